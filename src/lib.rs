@@ -1,0 +1,21 @@
+//! # drillcal
+//!
+//! Reference-free calibration of directional-drilling sensor modules (a 3-axis
+//! accelerometer and a 3-axis magnetometer) on a 3-axis positioning table, after
+//! Gheorghe & Bodea, "Practical optimization of reference-free calibration methods".
+//!
+//! - [`profile`]: sensitivities, optimal and common table orientations (midpoint rule),
+//!   dilution, orientation lists and their time;
+//! - [`calibrate`]: the three steps (sensor frame, Z-axis, X-axis alignment) with
+//!   uncertainties and the quality report;
+//! - [`simulate`]: a module with known errors, read over a profile.
+//!
+//! All user-facing angles are degrees. See `SPEC.md` in the project for the model.
+
+pub mod dip;
+pub mod error;
+pub mod geometry;
+pub mod model;
+pub mod profile;
+
+pub use error::{Error, Result};

@@ -1,0 +1,259 @@
+//! The calibration model and its residuals: the one source of truth used by the
+//! optimizer (profile sensitivities), the calibrator and the simulator.
+//!
+//! Per triad (SPEC 2): `c = A·(raw − b)`, `A = R·M`,
+//! `M = [[m_xx, m_xy, m_xz], [0, m_yy, m_yz], [0, 0, m_zz]]`,
+//! `R = Rz(ψ)·Ry(θ)·Rx(φ)`.
+//!
+//! Residuals (SPEC 3), written once, generic over [`Real`] so that the same code runs
+//! on `f64` and on forward-mode [`Dual`] numbers for exact Jacobians:
+//! - sensor frame: `e_sf = |M(r − b)| − F`;
+//! - Z-axis alignment: `e_za = [Ry(θ)·Rx(φ)·c]_z` (minus its roll-group mean);
+//! - X-axis alignment: `e_xa = û × (Rz(ψ)·c)_xy`, the cross-track component of the
+//!   in-plane field relative to the expected tool-face direction `û = (−cos t, sin t)`.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// The scalar operations the residuals need.
+pub trait Real:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
+{
+    fn cst(x: f64) -> Self;
+    fn re(self) -> f64;
+    fn sqrt(self) -> Self;
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
+}
+
+impl Real for f64 {
+    fn cst(x: f64) -> Self {
+        x
+    }
+    fn re(self) -> f64 {
+        self
+    }
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    fn sin(self) -> Self {
+        f64::sin(self)
+    }
+    fn cos(self) -> Self {
+        f64::cos(self)
+    }
+}
+
+/// Forward-mode dual number with `N` derivative components.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dual<const N: usize> {
+    pub re: f64,
+    pub eps: [f64; N],
+}
+
+impl<const N: usize> Dual<N> {
+    /// The `k`-th independent variable at value `x`.
+    pub fn var(x: f64, k: usize) -> Self {
+        let mut eps = [0.0; N];
+        if k < N {
+            eps[k] = 1.0;
+        }
+        Dual { re: x, eps }
+    }
+    fn chain(self, f: f64, df: f64) -> Self {
+        let mut eps = self.eps;
+        eps.iter_mut().for_each(|e| *e *= df);
+        Dual { re: f, eps }
+    }
+}
+
+impl<const N: usize> Add for Dual<N> {
+    type Output = Self;
+    fn add(mut self, o: Self) -> Self {
+        self.re += o.re;
+        self.eps.iter_mut().zip(o.eps).for_each(|(a, b)| *a += b);
+        self
+    }
+}
+impl<const N: usize> Sub for Dual<N> {
+    type Output = Self;
+    fn sub(mut self, o: Self) -> Self {
+        self.re -= o.re;
+        self.eps.iter_mut().zip(o.eps).for_each(|(a, b)| *a -= b);
+        self
+    }
+}
+impl<const N: usize> Mul for Dual<N> {
+    type Output = Self;
+    fn mul(self, o: Self) -> Self {
+        let mut eps = [0.0; N];
+        for k in 0..N {
+            eps[k] = self.eps[k] * o.re + self.re * o.eps[k];
+        }
+        Dual { re: self.re * o.re, eps }
+    }
+}
+impl<const N: usize> Div for Dual<N> {
+    type Output = Self;
+    fn div(self, o: Self) -> Self {
+        let inv = 1.0 / o.re;
+        let q = self.re * inv;
+        let mut eps = [0.0; N];
+        for k in 0..N {
+            eps[k] = (self.eps[k] - q * o.eps[k]) * inv;
+        }
+        Dual { re: q, eps }
+    }
+}
+impl<const N: usize> Neg for Dual<N> {
+    type Output = Self;
+    fn neg(self) -> Self {
+        self.chain(-self.re, -1.0)
+    }
+}
+impl<const N: usize> Real for Dual<N> {
+    fn cst(x: f64) -> Self {
+        Dual { re: x, eps: [0.0; N] }
+    }
+    fn re(self) -> f64 {
+        self.re
+    }
+    fn sqrt(self) -> Self {
+        let s = self.re.sqrt();
+        self.chain(s, if s > 0.0 { 0.5 / s } else { 0.0 })
+    }
+    fn sin(self) -> Self {
+        self.chain(self.re.sin(), self.re.cos())
+    }
+    fn cos(self) -> Self {
+        self.chain(self.re.cos(), -self.re.sin())
+    }
+}
+
+/// Names of the nine sensor-frame parameters, in vector order.
+pub const SF_NAMES: [&str; 9] = ["m_xx", "m_xy", "m_xz", "m_yy", "m_yz", "m_zz", "b_x", "b_y", "b_z"];
+/// Names of all twelve parameters of a triad, in vector order.
+pub const PARAM_NAMES: [&str; 12] =
+    ["m_xx", "m_xy", "m_xz", "m_yy", "m_yz", "m_zz", "b_x", "b_y", "b_z", "phi", "theta", "psi"];
+
+/// Ortho-normalized reading `M·(r − b)`; `p = [m_xx, m_xy, m_xz, m_yy, m_yz, m_zz, b_x, b_y, b_z]`.
+pub fn ortho<T: Real>(p: &[T; 9], r: &[T; 3]) -> [T; 3] {
+    let u = [r[0] - p[6], r[1] - p[7], r[2] - p[8]];
+    [p[0] * u[0] + p[1] * u[1] + p[2] * u[2], p[3] * u[1] + p[4] * u[2], p[5] * u[2]]
+}
+
+/// Sensor-frame residual `e_sf = |M(r − b)| − F` (field units).
+pub fn sf_residual<T: Real>(p: &[T; 9], r: &[T; 3], field: f64) -> T {
+    let y = ortho(p, r);
+    (y[0] * y[0] + y[1] * y[1] + y[2] * y[2]).sqrt() - T::cst(field)
+}
+
+/// `Ry(θ)·Rx(φ)·c`, the Z-axis alignment of an ortho-normalized reading.
+pub fn z_align<T: Real>(phi: T, theta: T, c: &[T; 3]) -> [T; 3] {
+    let (sp, cp) = (phi.sin(), phi.cos());
+    let (st, ct) = (theta.sin(), theta.cos());
+    let (x, y, z) = (c[0], cp * c[1] - sp * c[2], sp * c[1] + cp * c[2]);
+    [ct * x + st * z, y, ct * z - st * x]
+}
+
+/// `Rz(ψ)·c`, the X-axis alignment.
+pub fn x_align<T: Real>(psi: T, c: &[T; 3]) -> [T; 3] {
+    let (s, k) = (psi.sin(), psi.cos());
+    [k * c[0] - s * c[1], s * c[0] + k * c[1], c[2]]
+}
+
+/// Z-axis alignment residual before the group mean: `[Ry(θ)·Rx(φ)·c]_z`.
+pub fn za_residual<T: Real>(phi: T, theta: T, c: &[T; 3]) -> T {
+    z_align(phi, theta, c)[2]
+}
+
+/// X-axis alignment residual: cross-track component of `(Rz(ψ)·c)_xy` relative to the
+/// expected tool-face direction `û = (−cos t, sin t)` (so that `atan2(v_y, −v_x) = t`).
+/// Its derivative in ψ at alignment is the lever arm `|c_xy|`.
+pub fn xa_residual<T: Real>(psi: T, c: &[T; 3], expected_toolface: f64) -> T {
+    let v = x_align(psi, c);
+    let (ux, uy) = (-expected_toolface.cos(), expected_toolface.sin());
+    T::cst(ux) * v[1] - T::cst(uy) * v[0]
+}
+
+/// Value and gradient of a scalar function of `N` variables, by forward-mode duals.
+pub fn gradient<const N: usize>(x: &[f64; N], f: impl Fn(&[Dual<N>; N]) -> Dual<N>) -> (f64, [f64; N]) {
+    let xs: [Dual<N>; N] = std::array::from_fn(|k| Dual::var(x[k], k));
+    let y = f(&xs);
+    (y.re, y.eps)
+}
+
+/// Calibration of one triad: `c = R·M·(raw − b)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TriadCal {
+    /// `[m_xx, m_xy, m_xz, m_yy, m_yz, m_zz]`.
+    pub m: [f64; 6],
+    pub b: [f64; 3],
+    /// Rotation angles (radians).
+    pub phi: f64,
+    pub theta: f64,
+    pub psi: f64,
+}
+
+impl Default for TriadCal {
+    fn default() -> Self {
+        TriadCal { m: [1.0, 0.0, 0.0, 1.0, 0.0, 1.0], b: [0.0; 3], phi: 0.0, theta: 0.0, psi: 0.0 }
+    }
+}
+
+impl TriadCal {
+    /// The nine sensor-frame parameters in vector order.
+    pub fn sf(&self) -> [f64; 9] {
+        let (m, b) = (self.m, self.b);
+        [m[0], m[1], m[2], m[3], m[4], m[5], b[0], b[1], b[2]]
+    }
+    /// All twelve parameters in [`PARAM_NAMES`] order (angles in radians).
+    pub fn params(&self) -> [f64; 12] {
+        let s = self.sf();
+        std::array::from_fn(|k| if k < 9 { s[k] } else { [self.phi, self.theta, self.psi][k - 9] })
+    }
+    pub fn from_sf(p: &[f64; 9]) -> Self {
+        TriadCal { m: [p[0], p[1], p[2], p[3], p[4], p[5]], b: [p[6], p[7], p[8]], ..Default::default() }
+    }
+    pub fn m_matrix(&self) -> Matrix3<f64> {
+        let m = self.m;
+        Matrix3::new(m[0], m[1], m[2], 0.0, m[3], m[4], 0.0, 0.0, m[5])
+    }
+    pub fn r_matrix(&self) -> Matrix3<f64> {
+        crate::geometry::rz(self.psi) * crate::geometry::ry(self.theta) * crate::geometry::rx(self.phi)
+    }
+    /// `A = R·M`.
+    pub fn a_matrix(&self) -> Matrix3<f64> {
+        self.r_matrix() * self.m_matrix()
+    }
+    /// Corrected reading `c = R·M·(raw − b)`, through the same residual code.
+    pub fn apply(&self, raw: &Vector3<f64>) -> Vector3<f64> {
+        let c = ortho(&self.sf(), &[raw.x, raw.y, raw.z]);
+        let c = x_align(self.psi, &z_align(self.phi, self.theta, &c));
+        Vector3::new(c[0], c[1], c[2])
+    }
+    /// The calibration that inverts `raw = A⁻¹·v + b`: `A = R·M` by QR decomposition
+    /// (M upper triangular with positive diagonal; every invertible A with det > 0 has one).
+    pub fn from_matrix(a: &Matrix3<f64>, b: [f64; 3]) -> Option<Self> {
+        if a.determinant() <= 0.0 {
+            return None;
+        }
+        let qr = a.qr();
+        let (mut q, mut r) = (qr.q(), qr.r());
+        for k in 0..3 {
+            if r[(k, k)] < 0.0 {
+                r.row_mut(k).neg_mut();
+                q.column_mut(k).neg_mut();
+            }
+        }
+        let (phi, theta, psi) = crate::geometry::zyx_angles(&q);
+        Some(TriadCal {
+            m: [r[(0, 0)], r[(0, 1)], r[(0, 2)], r[(1, 1)], r[(1, 2)], r[(2, 2)]],
+            b,
+            phi,
+            theta,
+            psi,
+        })
+    }
+}
