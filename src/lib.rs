@@ -12,10 +12,16 @@
 //!
 //! All user-facing angles are degrees. See `SPEC.md` in the project for the model.
 
+pub mod calibrate;
+pub mod csv;
 pub mod dip;
 pub mod error;
 pub mod geometry;
 pub mod model;
 pub mod profile;
+pub mod simulate;
 
 pub use error::{Error, Result};
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;

@@ -1,0 +1,481 @@
+//! The three-step body-frame calibration (SPEC 3) and its quality report.
+//!
+//! 1. [`sensor_frame`]: scale factors, misalignments and biases from the field modulus;
+//! 2. [`z_align`]: φ, θ from roll groups;
+//! 3. [`x_align`]: ψ from tool faces (needs table angles).
+//!
+//! Without table angles only step 1 runs, plus step 2 where a `group` column marks
+//! rolls, plus, with both triads, a relative alignment of the magnetometer to the
+//! accelerometer that makes the dip (24) as constant as possible.
+
+pub mod quality;
+pub mod sensor_frame;
+pub mod uncertainty;
+pub mod x_align;
+pub mod z_align;
+
+use crate::csv::{AxisMap, Samples};
+use crate::error::{Error, Result};
+use crate::geometry::{dip, toolface, zyx_angles, Orientation};
+use crate::model::{gradient, x_align as rot_z, z_align as rot_zy, TriadCal, SF_NAMES};
+use nalgebra::{Matrix3, SMatrix, Vector3};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use z_align::RollGroup;
+
+/// Calibration options (SPEC 5 `drillcal calibrate`).
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(default)]
+pub struct Options {
+    /// The user's dip (degrees); if none, the mean of (24) over the rows.
+    pub dip_deg: Option<f64>,
+    /// Field moduli F (1 = normalized).
+    pub g: f64,
+    pub h: f64,
+    pub g_axes: Option<String>,
+    pub h_axes: Option<String>,
+    /// Include the corrected CSV in the result.
+    pub corrected_csv: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { dip_deg: None, g: 1.0, h: 1.0, g_axes: None, h_axes: None, corrected_csv: false }
+    }
+}
+
+/// One triad's calibration (SPEC 5 JSON keys).
+#[derive(Debug, Clone, Serialize)]
+pub struct TriadReport {
+    pub bias: [f64; 3],
+    pub m: BTreeMap<&'static str, f64>,
+    pub phi_deg: f64,
+    pub theta_deg: f64,
+    pub psi_deg: f64,
+    /// A = R·M, row-major.
+    pub matrix: [[f64; 3]; 3],
+    /// Standard errors (field units; angles in degrees as `phi_deg` …); null where not estimated.
+    pub std_err: BTreeMap<&'static str, Option<f64>>,
+    pub residual_rms: f64,
+    pub residual_max: f64,
+    pub condition_number: f64,
+    pub unobservable: Vec<String>,
+    pub field: f64,
+    /// Reading noise per component implied by the residuals (raw units).
+    pub noise_estimate: f64,
+    pub iterations: usize,
+    pub termination: sensor_frame::Termination,
+    /// Axis mapping applied to the raw columns.
+    pub axes: String,
+    #[serde(skip)]
+    pub cal: TriadCal,
+    #[serde(skip)]
+    pub covariance: Option<uncertainty::Mat12>,
+}
+
+/// Relative alignment of the magnetometer to the accelerometer (no table angles).
+#[derive(Debug, Clone, Serialize)]
+pub struct Relative {
+    /// (φ, θ, ψ) of the extra rotation applied to the magnetometer, degrees.
+    pub rotation_deg: [f64; 3],
+    pub dip_std_before_deg: f64,
+    pub dip_std_after_deg: f64,
+}
+
+/// The result of `drillcal calibrate`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    pub accelerometer: Option<TriadReport>,
+    pub magnetometer: Option<TriadReport>,
+    pub steps_run: Vec<&'static str>,
+    pub warnings: Vec<String>,
+    pub dip_used_deg: Option<f64>,
+    pub dip_source: &'static str,
+    pub has_angles: bool,
+    pub rows: usize,
+    pub relative_alignment: Option<Relative>,
+    pub quality: quality::Quality,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub corrected_csv: Option<String>,
+}
+
+struct Triad {
+    name: &'static str,
+    raw: Vec<[f64; 3]>,
+    field: f64,
+    axes: AxisMap,
+    sf: sensor_frame::SfFit,
+    cal: TriadCal,
+    za_ok: bool,
+    xa: Option<(Vec<usize>, Vec<f64>)>,
+    unobservable: Vec<String>,
+}
+
+fn mapped(raw: &Option<Vec<[f64; 3]>>, axes: &Option<String>, what: &str) -> Result<Option<(Vec<[f64; 3]>, AxisMap)>> {
+    let map = match axes {
+        Some(t) if !t.trim().is_empty() => AxisMap::parse(t, what)?,
+        _ => AxisMap::IDENTITY,
+    };
+    Ok(raw.as_ref().map(|r| (r.iter().map(|x| map.apply(x)).collect(), map)))
+}
+
+fn check_field(f: f64, what: &str) -> Result<()> {
+    if !(f.is_finite() && f > 0.0) {
+        return Err(Error::input(what, format!("the field modulus must be a finite number > 0, got {f}")));
+    }
+    Ok(())
+}
+
+/// Parses CSV text and calibrates it.
+pub fn calibrate_csv(text: &str, o: &Options) -> Result<Report> {
+    calibrate(&crate::csv::parse(text)?, o)
+}
+
+fn ortho_all(t: &Triad) -> Vec<Vector3<f64>> {
+    t.raw.iter().map(|r| Vector3::from(crate::model::ortho(&t.sf.p, r))).collect()
+}
+
+fn rotate(c: &[Vector3<f64>], phi: f64, theta: f64, psi: f64) -> Vec<Vector3<f64>> {
+    c.iter().map(|v| Vector3::from(rot_z(psi, &rot_zy(phi, theta, &[v.x, v.y, v.z])))).collect()
+}
+
+fn dips(g: &[Vector3<f64>], h: &[Vector3<f64>]) -> Vec<f64> {
+    g.iter().zip(h).map(|(a, b)| dip(a, b).to_degrees()).collect()
+}
+
+/// Mean and standard deviation.
+pub fn mean_std(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    if x.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let m = x.iter().sum::<f64>() / n;
+    let v = if x.len() > 1 { x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0) } else { 0.0 };
+    (m, v.sqrt())
+}
+
+/// The signed axis permutation of the magnetometer (relative to the accelerometer's
+/// axes) that makes the dip most constant; the sign of the dip is taken from the
+/// user's dip if given, else the mapping keeps the magnetometer's handedness.
+fn best_relative_mapping(g: &[Vector3<f64>], h: &[Vector3<f64>], user_dip: Option<f64>) -> (AxisMap, f64, f64) {
+    let mut best = (AxisMap::IDENTITY, f64::INFINITY, 0.0);
+    for m in AxisMap::all() {
+        let p = m.matrix();
+        let want_det = 1.0;
+        if user_dip.is_none() && (p.determinant() - want_det).abs() > 0.5 {
+            continue;
+        }
+        let hh: Vec<Vector3<f64>> = h.iter().map(|v| p * v).collect();
+        let (mean, std) = mean_std(&dips(g, &hh));
+        if let Some(d) = user_dip {
+            if d != 0.0 && mean.signum() != d.signum() {
+                continue;
+            }
+        }
+        if std < best.1 {
+            best = (m, std, mean);
+        }
+    }
+    best
+}
+
+/// Calibrates parsed samples.
+pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
+    check_field(o.g, "g")?;
+    check_field(o.h, "h")?;
+    if let Some(d) = o.dip_deg {
+        crate::profile::check_dip(d)?;
+    }
+    let mut warnings: Vec<String> = Vec::new();
+    let mut steps: Vec<&'static str> = Vec::new();
+    let n = s.len();
+    let mut triads: Vec<Triad> = Vec::new();
+    let inputs = [
+        ("accelerometer", mapped(&s.g, &o.g_axes, "g-axes")?, o.g),
+        ("magnetometer", mapped(&s.h, &o.h_axes, "h-axes")?, o.h),
+    ];
+    for (name, input, field) in inputs {
+        let Some((raw, axes)) = input else { continue };
+        let sf = sensor_frame::fit(&raw, field, name)?;
+        let cal = TriadCal::from_sf(&sf.p);
+        triads.push(Triad { name, raw, field, axes, sf, cal, za_ok: false, xa: None, unobservable: vec![] });
+    }
+    steps.push("sf");
+    let groups: Vec<RollGroup> = z_align::roll_groups(s)?;
+    let angles = s.angles.as_ref();
+    let orient: Option<Vec<Orientation>> = angles.map(|a| a.iter().map(|x| Orientation::new(x[0], x[1], x[2])).collect());
+    let ortho: Vec<Vec<Vector3<f64>>> = triads.iter().map(ortho_all).collect();
+    let both = triads.len() == 2;
+    // dip: the user's, else the mean of (24) on the ortho-normalized readings
+    let mut dip_source = "user";
+    let mut dip_used = o.dip_deg;
+    if dip_used.is_none() && both {
+        dip_used = Some(mean_std(&dips(&ortho[0], &ortho[1])).0);
+        dip_source = "mean of (24) over the rows";
+    }
+    // step 2
+    if !groups.is_empty() {
+        for (t, c) in triads.iter_mut().zip(&ortho) {
+            let expected: Option<Vec<f64>> = orient.as_ref().and_then(|os| match t.name {
+                "accelerometer" => Some(os.iter().map(|o| o.gravity().z).collect()),
+                _ => dip_used.map(|d| os.iter().map(|o| o.field(d).z).collect()),
+            });
+            match z_align::solve(c, &groups, expected.as_deref(), t.name) {
+                Ok((phi, theta, u)) => {
+                    t.cal.phi = phi;
+                    t.cal.theta = theta;
+                    t.za_ok = true;
+                    let tilt = u.z.clamp(-1.0, 1.0).acos().to_degrees();
+                    if tilt > 30.0 {
+                        warnings.push(format!(
+                            "{}: the roll axis is {tilt:.1}° from the triad's z axis; the roll (tool) axis must be body z — check the axis mapping (--{}-axes)",
+                            t.name,
+                            &t.name[..1].replace('a', "g").replace('m', "h")
+                        ));
+                    }
+                }
+                Err(Error::Unobservable { parameters, reason, .. }) => {
+                    warnings.push(format!("{}: Z-axis alignment skipped: {reason}", t.name));
+                    t.unobservable.extend(parameters);
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        if triads.iter().any(|t| t.za_ok) {
+            steps.push("za");
+        }
+    }
+    // step 3 (table angles)
+    if let Some(os) = &orient {
+        for (t, c) in triads.iter_mut().zip(&ortho) {
+            let tf: Vec<f64> = match t.name {
+                "accelerometer" => os.iter().map(|o| toolface(&o.gravity())).collect(),
+                _ => match dip_used {
+                    Some(d) => os.iter().map(|o| toolface(&o.field(d))).collect(),
+                    None => {
+                        warnings.push("magnetometer: X-axis alignment needs the dip: give --dip".into());
+                        t.unobservable.push("psi".into());
+                        continue;
+                    }
+                },
+            };
+            let cz = rotate(c, t.cal.phi, t.cal.theta, 0.0);
+            match x_align::solve(&cz, &tf) {
+                Some((psi, used)) => {
+                    t.cal.psi = psi;
+                    t.xa = Some((used, tf));
+                }
+                None => {
+                    warnings.push(format!("{}: X-axis alignment skipped: fewer than 2 rows with the field off the roll axis", t.name));
+                    t.unobservable.push("psi".into());
+                }
+            }
+        }
+        if triads.iter().any(|t| t.xa.is_some()) {
+            steps.push("xa");
+        }
+    }
+    let mut relative = None;
+    let corrected_now = |t: &Triad| -> Vec<Vector3<f64>> { t.raw.iter().map(|r| t.cal.apply(&Vector3::from(*r))).collect() };
+    if both {
+        let (cg, ch) = (corrected_now(&triads[0]), corrected_now(&triads[1]));
+        let (mean, std) = mean_std(&dips(&cg, &ch));
+        let (map, std_best, mean_best) = best_relative_mapping(&cg, &ch, o.dip_deg);
+        if std > 5.0 && std_best < 0.5 * std {
+            warnings.push(format!(
+                "the dip spread is {std:.1}° (std over {n} rows, mean {mean:.1}°): the two triads do not share axes. Mapping the magnetometer by {map} relative to the accelerometer's axes (as given) makes the dip {mean_best:.2}° ± {std_best:.2}°; set --h-axes (and --g-axes so the roll axis is z) accordingly"
+            ));
+        }
+        if let Some(d) = o.dip_deg {
+            if d != 0.0 && mean.signum() != d.signum() && std <= 5.0 {
+                warnings.push(format!(
+                    "the mean dip {mean:.2}° has the opposite sign of the given dip {d}°: one triad is reversed (left-handed or mirrored). Mapping the magnetometer by {map} gives {mean_best:.2}°"
+                ));
+            }
+        }
+        if orient.is_none() && std <= 5.0 {
+            let rel = relative_alignment(&cg, &ch, triads[0].za_ok && triads[1].za_ok);
+            if rel.dip_std_after_deg < rel.dip_std_before_deg {
+                let r = [rel.rotation_deg[0].to_radians(), rel.rotation_deg[1].to_radians(), rel.rotation_deg[2].to_radians()];
+                let rm = crate::geometry::rz(r[2]) * crate::geometry::ry(r[1]) * crate::geometry::rx(r[0]);
+                let total = rm * triads[1].cal.r_matrix();
+                let (phi, theta, psi) = zyx_angles(&total);
+                triads[1].cal.phi = phi;
+                triads[1].cal.theta = theta;
+                triads[1].cal.psi = psi;
+                steps.push("relative");
+                relative = Some(rel);
+            }
+        }
+    }
+    // handedness / axis check against the table (SPEC 5)
+    if let Some(os) = &orient {
+        for (t, c) in triads.iter().zip(&ortho) {
+            let expected: Option<Vec<Vector3<f64>>> = match t.name {
+                "accelerometer" => Some(os.iter().map(|o| o.gravity()).collect()),
+                _ => dip_used.map(|d| os.iter().map(|o| o.field(d)).collect()),
+            };
+            if let Some(e) = expected {
+                if let Some(w) = axis_check(t.name, c, &e, &t.axes) {
+                    warnings.push(w);
+                }
+            }
+        }
+    }
+    // uncertainty and reports
+    let mut reports: Vec<TriadReport> = Vec::new();
+    for t in &triads {
+        let sigma2_raw = uncertainty::raw_noise(&t.raw, &t.sf.p, t.field);
+        let st = uncertainty::Steps {
+            raw: &t.raw,
+            field: t.field,
+            p: t.sf.p,
+            jtj_inv: t.sf.jtj_inv,
+            za: if t.za_ok { Some((&groups, t.cal.phi, t.cal.theta)) } else { None },
+            xa: t.xa.as_ref().map(|(u, tf)| (u.as_slice(), tf.as_slice(), t.cal.psi)),
+        };
+        let cov = uncertainty::covariance(&st, sigma2_raw);
+        let sf_err = t.sf.std_err();
+        let mut std_err = BTreeMap::new();
+        for k in 0..9 {
+            std_err.insert(SF_NAMES[k], finite(sf_err[k]));
+        }
+        let ang = |k: usize, on: bool| if on { finite(cov[(k, k)].sqrt().to_degrees()) } else { None };
+        std_err.insert("phi_deg", ang(9, t.za_ok));
+        std_err.insert("theta_deg", ang(10, t.za_ok));
+        std_err.insert("psi_deg", ang(11, t.xa.is_some()));
+        let a = t.cal.a_matrix();
+        reports.push(TriadReport {
+            bias: t.cal.b,
+            m: ["m_xx", "m_xy", "m_xz", "m_yy", "m_yz", "m_zz"].into_iter().zip(t.cal.m).collect(),
+            phi_deg: t.cal.phi.to_degrees(),
+            theta_deg: t.cal.theta.to_degrees(),
+            psi_deg: t.cal.psi.to_degrees(),
+            matrix: std::array::from_fn(|i| std::array::from_fn(|j| a[(i, j)])),
+            std_err,
+            residual_rms: t.sf.residual_rms,
+            residual_max: t.sf.residual_max,
+            condition_number: t.sf.condition_number,
+            unobservable: t.unobservable.clone(),
+            field: t.field,
+            noise_estimate: sigma2_raw.sqrt(),
+            iterations: t.sf.iterations,
+            termination: t.sf.termination,
+            axes: t.axes.to_string(),
+            cal: t.cal,
+            covariance: Some(cov),
+        });
+        if t.sf.termination == sensor_frame::Termination::MaxIterations {
+            warnings.push(format!("{}: the sensor-frame solver stopped at its iteration limit", t.name));
+        }
+        if n == 9 {
+            warnings.push(format!("{}: 9 rows for 9 parameters: no degrees of freedom, standard errors unavailable", t.name));
+        }
+    }
+    let corrected: Vec<Vec<Vector3<f64>>> = triads.iter().zip(&reports).map(|(t, r)| t.raw.iter().map(|x| r.cal.apply(&Vector3::from(*x))).collect()).collect();
+    let find = |name: &str| triads.iter().position(|t| t.name == name);
+    let (gi, hi) = (find("accelerometer"), find("magnetometer"));
+    let q = quality::Quality::new(quality::Inputs {
+        samples: s,
+        g: gi.map(|i| (&triads[i].raw[..], &corrected[i][..], triads[i].field)),
+        h: hi.map(|i| (&triads[i].raw[..], &corrected[i][..], triads[i].field)),
+        orient: orient.as_deref(),
+        dip_deg: dip_used,
+        groups: &groups,
+    });
+    let corrected_csv = if o.corrected_csv { Some(quality::corrected_csv(s, gi.map(|i| &corrected[i][..]), hi.map(|i| &corrected[i][..]))) } else { None };
+    let mut it = reports.into_iter();
+    let (acc, mag) = match (gi, hi) {
+        (Some(_), Some(_)) => (it.next(), it.next()),
+        (Some(_), None) => (it.next(), None),
+        _ => (None, it.next()),
+    };
+    if !s.ignored_columns.is_empty() {
+        warnings.push(format!("columns kept and ignored: {}", s.ignored_columns.join(", ")));
+    }
+    Ok(Report {
+        accelerometer: acc,
+        magnetometer: mag,
+        steps_run: steps,
+        warnings,
+        dip_used_deg: dip_used,
+        dip_source: if dip_used.is_some() { dip_source } else { "none" },
+        has_angles: s.angles.is_some(),
+        rows: n,
+        relative_alignment: relative,
+        quality: q,
+        corrected_csv,
+    })
+}
+
+fn finite(x: f64) -> Option<f64> {
+    if x.is_finite() { Some(x) } else { None }
+}
+
+/// Best orthogonal map (proper or not) from ortho-normalized readings to the expected
+/// body-frame fields; a mirrored triad, or one far from the body axes, is reported with
+/// the mapping that fixes it.
+fn axis_check(name: &str, c: &[Vector3<f64>], expected: &[Vector3<f64>], axes: &AxisMap) -> Option<String> {
+    let mut w = Matrix3::zeros();
+    for (ci, ei) in c.iter().zip(expected) {
+        w += ei * ci.normalize().transpose();
+    }
+    let svd = w.svd(true, true);
+    let (u, vt) = (svd.u?, svd.v_t?);
+    let q = u * vt;
+    let flag = if name == "accelerometer" { "g-axes" } else { "h-axes" };
+    let fix = AxisMap::nearest(&(q * axes.matrix()));
+    if q.determinant() < 0.0 {
+        return Some(format!(
+            "{name}: the triad is mirrored (left-handed) relative to the table: the model cannot represent it (det A > 0). Use --{flag}={fix} (mapping of the raw columns)"
+        ));
+    }
+    let angle = ((q.trace() - 1.0) / 2.0).clamp(-1.0, 1.0).acos().to_degrees();
+    if angle > 30.0 {
+        return Some(format!("{name}: the triad's axes are {angle:.0}° from the body frame; --{flag}={fix} would put them on the body axes"));
+    }
+    None
+}
+
+/// Rotation of the magnetometer (φ, θ, ψ; only ψ when both triads are z-aligned) that
+/// makes `ĝ·R·ĥ` most constant: Gauss–Newton with dual-number Jacobians.
+fn relative_alignment(g: &[Vector3<f64>], h: &[Vector3<f64>], z_only: bool) -> Relative {
+    let gu: Vec<[f64; 3]> = g.iter().map(|v| v.normalize().into()).collect();
+    let hu: Vec<[f64; 3]> = h.iter().map(|v| v.normalize().into()).collect();
+    let resid = |x: &[crate::model::Dual<4>; 4], i: usize| {
+        let hh = hu[i].map(crate::model::Dual::<4>::from);
+        let r = rot_z(x[2], &rot_zy(x[0], x[1], &hh));
+        let gg = gu[i];
+        r[0] * gg[0].into() + r[1] * gg[1].into() + r[2] * gg[2].into() - x[3]
+    };
+    let s0 = gu.iter().zip(&hu).map(|(a, b)| a[0] * b[0] + a[1] * b[1] + a[2] * b[2]).sum::<f64>() / gu.len() as f64;
+    let mut x = [0.0, 0.0, 0.0, s0];
+    let free = if z_only { [false, false, true, true] } else { [true; 4] };
+    for _ in 0..20 {
+        let mut jtj = SMatrix::<f64, 4, 4>::zeros();
+        let mut jte = SMatrix::<f64, 4, 1>::zeros();
+        for i in 0..gu.len() {
+            let (e, j) = gradient(&x, |v| resid(v, i));
+            let j = SMatrix::<f64, 4, 1>::from_fn(|k, _| if free[k] { j[k] } else { 0.0 });
+            jtj += j * j.transpose();
+            jte += j * e;
+        }
+        let scale = (0..4).map(|k| jtj[(k, k)]).fold(0.0, f64::max).max(1e-300);
+        for k in 0..4 {
+            jtj[(k, k)] += if free[k] { 1e-9 * scale } else { 1.0 };
+        }
+        let Some(step) = jtj.cholesky().map(|c| c.solve(&(-jte))) else { break };
+        for k in 0..4 {
+            x[k] += step[k];
+        }
+        if step.norm() < 1e-13 {
+            break;
+        }
+    }
+    let after: Vec<Vector3<f64>> = h.iter().map(|v| Vector3::from(rot_z(x[2], &rot_zy(x[0], x[1], &[v.x, v.y, v.z])))).collect();
+    Relative {
+        rotation_deg: [x[0].to_degrees(), x[1].to_degrees(), x[2].to_degrees()],
+        dip_std_before_deg: mean_std(&dips(g, h)).1,
+        dip_std_after_deg: mean_std(&dips(g, &after)).1,
+    }
+}

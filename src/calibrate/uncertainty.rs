@@ -1,0 +1,156 @@
+//! Linearized uncertainty of the three-step estimator.
+//!
+//! Each step's estimate solves its own least-squares problem on the same readings, so
+//! a reading error δr_i moves the sensor-frame parameters, and through them (and
+//! directly) the alignment angles. With the Gauss–Newton sensitivities of each step,
+//! - sf: `δp = −(JᵀJ)⁻¹ Σ_i J_iᵀ (∂e_i/∂r_i) δr_i`,
+//! - za: `δ(φ,θ) = −H_za⁻¹ Σ_i J̃_iᵀ (∂e_i/∂r_i δr_i + ∂e_i/∂p δp)`, J̃ centred per roll group,
+//! - xa: `δψ = −H_xa⁻¹ Σ_i J_iᵀ (∂e_i/∂r_i δr_i + ∂e_i/∂p δp + ∂e_i/∂(φ,θ) δ(φ,θ))`,
+//!
+//! so `δθ = Σ_i L_i δr_i` and, for isotropic reading noise σ² per component,
+//! `Cov = σ² Σ_i L_i L_iᵀ` (12×12). All derivatives are dual-number derivatives of
+//! the residual code in [`crate::model`]. The same function gives the calibrator's
+//! standard errors (σ̂ from the residuals) and the profile accuracy prediction (σ given).
+
+use super::z_align::RollGroup;
+use crate::model::{gradient, ortho, sf_residual, xa_residual, z_align, za_residual};
+use nalgebra::{SMatrix, SVector};
+
+pub type Mat12 = SMatrix<f64, 12, 12>;
+
+/// What the steps estimated, for the propagation.
+pub struct Steps<'a> {
+    pub raw: &'a [[f64; 3]],
+    pub field: f64,
+    pub p: [f64; 9],
+    pub jtj_inv: SMatrix<f64, 9, 9>,
+    /// Roll groups and (φ, θ), if step 2 ran.
+    pub za: Option<(&'a [RollGroup], f64, f64)>,
+    /// Rows used, expected tool face per row (all rows), ψ — if step 3 ran.
+    pub xa: Option<(&'a [usize], &'a [f64], f64)>,
+}
+
+fn sf_row(p: &[f64; 9], r: &[f64; 3], field: f64) -> (f64, [f64; 12]) {
+    let x: [f64; 12] = std::array::from_fn(|k| if k < 9 { p[k] } else { r[k - 9] });
+    gradient(&x, |v| {
+        let q: [_; 9] = std::array::from_fn(|k| v[k]);
+        sf_residual(&q, &[v[9], v[10], v[11]], field)
+    })
+}
+
+fn za_row(phi: f64, theta: f64, p: &[f64; 9], r: &[f64; 3]) -> [f64; 14] {
+    let x: [f64; 14] = std::array::from_fn(|k| match k {
+        0 => phi,
+        1 => theta,
+        2..=10 => p[k - 2],
+        _ => r[k - 11],
+    });
+    gradient(&x, |v| {
+        let q: [_; 9] = std::array::from_fn(|k| v[k + 2]);
+        za_residual(v[0], v[1], &ortho(&q, &[v[11], v[12], v[13]]))
+    })
+    .1
+}
+
+fn xa_row(psi: f64, phi: f64, theta: f64, p: &[f64; 9], r: &[f64; 3], tf: f64) -> [f64; 15] {
+    let x: [f64; 15] = std::array::from_fn(|k| match k {
+        0 => psi,
+        1 => phi,
+        2 => theta,
+        3..=11 => p[k - 3],
+        _ => r[k - 12],
+    });
+    gradient(&x, |v| {
+        let q: [_; 9] = std::array::from_fn(|k| v[k + 3]);
+        xa_residual(v[0], &z_align(v[1], v[2], &ortho(&q, &[v[12], v[13], v[14]])), tf)
+    })
+    .1
+}
+
+/// Reading noise σ² per component (raw units) implied by the sensor-frame residuals:
+/// `Σe² / ((N − 9)·mean|∂e/∂r|²)`.
+pub fn raw_noise(raw: &[[f64; 3]], p: &[f64; 9], field: f64) -> f64 {
+    let (mut ssr, mut d2) = (0.0, 0.0);
+    for r in raw {
+        let (e, g) = sf_row(p, r, field);
+        ssr += e * e;
+        d2 += g[9] * g[9] + g[10] * g[10] + g[11] * g[11];
+    }
+    let n = raw.len() as f64;
+    if raw.len() <= 9 || d2 == 0.0 {
+        return f64::NAN;
+    }
+    ssr / ((n - 9.0) * d2 / n)
+}
+
+/// Covariance of the twelve parameters (angles in radians) for reading noise `sigma2`.
+pub fn covariance(s: &Steps, sigma2: f64) -> Mat12 {
+    let n = s.raw.len();
+    let (phi, theta) = s.za.map(|z| (z.1, z.2)).unwrap_or((0.0, 0.0));
+    // step 2 pre-pass: group means of the (φ, θ) Jacobian, H_za and C_za
+    let mut group_of = vec![u32::MAX; n];
+    let mut gmean: Vec<[f64; 2]> = Vec::new();
+    let mut h_za = SMatrix::<f64, 2, 2>::zeros();
+    let mut c_za = SMatrix::<f64, 2, 9>::zeros();
+    if let Some((groups, _, _)) = s.za {
+        for (gi, g) in groups.iter().enumerate() {
+            let rows: Vec<[f64; 14]> = g.rows.iter().map(|&i| za_row(phi, theta, &s.p, &s.raw[i])).collect();
+            let m = rows.iter().fold([0.0; 2], |a, d| [a[0] + d[0], a[1] + d[1]]).map(|x| x / rows.len() as f64);
+            for (&i, d) in g.rows.iter().zip(&rows) {
+                group_of[i] = gi as u32;
+                let jt = SVector::<f64, 2>::new(d[0] - m[0], d[1] - m[1]);
+                h_za += jt * jt.transpose();
+                c_za += jt * SMatrix::<f64, 1, 9>::from_fn(|_, k| d[2 + k]);
+            }
+            gmean.push(m);
+        }
+    }
+    let h_za_inv = h_za.try_inverse().unwrap_or_else(SMatrix::zeros);
+    // step 3 pre-pass
+    let mut used = vec![false; n];
+    let (mut h_xa, mut c_xa_sf, mut c_xa_za) = (0.0, SMatrix::<f64, 1, 9>::zeros(), SMatrix::<f64, 1, 2>::zeros());
+    if let Some((rows, tf, psi)) = s.xa {
+        for &i in rows {
+            used[i] = true;
+            let d = xa_row(psi, phi, theta, &s.p, &s.raw[i], tf[i]);
+            h_xa += d[0] * d[0];
+            c_xa_sf += d[0] * SMatrix::<f64, 1, 9>::from_fn(|_, k| d[3 + k]);
+            c_xa_za += d[0] * SMatrix::<f64, 1, 2>::new(d[1], d[2]);
+        }
+    }
+    let h_xa_inv = if h_xa > 0.0 { 1.0 / h_xa } else { 0.0 };
+    let mut cov = Mat12::zeros();
+    for i in 0..n {
+        let r = &s.raw[i];
+        let (_, g) = sf_row(&s.p, r, s.field);
+        let j = SVector::<f64, 9>::from_fn(|k, _| g[k]);
+        let d = SMatrix::<f64, 1, 3>::new(g[9], g[10], g[11]);
+        let l_sf: SMatrix<f64, 9, 3> = -(s.jtj_inv * j) * d;
+        let mut l_za = SMatrix::<f64, 2, 3>::zeros();
+        if s.za.is_some() {
+            let mut src = c_za * l_sf;
+            if group_of[i] != u32::MAX {
+                let z = za_row(phi, theta, &s.p, r);
+                let m = gmean[group_of[i] as usize];
+                let jt = SVector::<f64, 2>::new(z[0] - m[0], z[1] - m[1]);
+                src += jt * SMatrix::<f64, 1, 3>::new(z[11], z[12], z[13]);
+            }
+            l_za = -(h_za_inv * src);
+        }
+        let mut l_xa = SMatrix::<f64, 1, 3>::zeros();
+        if let Some((_, tf, psi)) = s.xa {
+            let mut src = c_xa_sf * l_sf + c_xa_za * l_za;
+            if used[i] {
+                let x = xa_row(psi, phi, theta, &s.p, r, tf[i]);
+                src += x[0] * SMatrix::<f64, 1, 3>::new(x[12], x[13], x[14]);
+            }
+            l_xa = -(h_xa_inv * src);
+        }
+        let mut l = SMatrix::<f64, 12, 3>::zeros();
+        l.fixed_view_mut::<9, 3>(0, 0).copy_from(&l_sf);
+        l.fixed_view_mut::<2, 3>(9, 0).copy_from(&l_za);
+        l.fixed_view_mut::<1, 3>(11, 0).copy_from(&l_xa);
+        cov += l * l.transpose();
+    }
+    cov * sigma2
+}

@@ -1,0 +1,121 @@
+//! Step 2, Z-axis alignment from roll groups (SPEC 3): during a roll about body z the
+//! body-z component of the field is constant. The roll axis `u` in the
+//! ortho-normalized frame is the eigenvector of the smallest eigenvalue of the pooled
+//! within-group scatter `Σ_g Σ_i (c_i − c̄_g)(c_i − c̄_g)ᵀ`; then `φ = atan2(u_y, u_z)`,
+//! `θ = atan2(−u'_x, u'_z)` with `u' = Rx(φ)·u`, so that `Ry(θ)·Rx(φ)·u = ẑ`.
+
+use crate::csv::Samples;
+use crate::error::{Error, Result};
+use crate::geometry::{rx, wrap_deg};
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+
+/// A roll group: row indices and a label.
+#[derive(Debug, Clone)]
+pub struct RollGroup {
+    pub label: String,
+    pub rows: Vec<usize>,
+}
+
+/// Roll groups of SPEC 3: rows sharing a non-empty `group` label (≥ 3 rows, and with
+/// table angles ≥ 3 distinct α_I), else rows sharing (α_M, α_O) within 0.5° with ≥ 3
+/// distinct α_I. A labelled group that is too small is an error naming its lines.
+pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
+    let distinct_ai = |rows: &[usize], a: &[[f64; 3]]| {
+        let mut v: Vec<f64> = Vec::new();
+        for &i in rows {
+            if !v.iter().any(|x| wrap_deg(x - a[i][0], 360.0).abs() < 0.5) {
+                v.push(a[i][0]);
+            }
+        }
+        v.len()
+    };
+    if let Some(ids) = &s.group {
+        let mut out = Vec::new();
+        for (k, label) in s.group_labels.iter().enumerate() {
+            let rows: Vec<usize> = (0..ids.len()).filter(|&i| ids[i] == k as u32).collect();
+            let lines = || rows.iter().map(|&i| s.lines[i].to_string()).collect::<Vec<_>>().join(", ");
+            if rows.len() < 3 {
+                return Err(Error::input("group", format!("roll group {label:?} has {} row(s) (lines {}); a roll group needs at least 3 rows at distinct roll angles", rows.len(), lines())));
+            }
+            if let Some(a) = &s.angles {
+                let d = distinct_ai(&rows, a);
+                if d < 3 {
+                    return Err(Error::input("group", format!("roll group {label:?} has only {d} distinct α_I (lines {}); a roll group needs at least 3", lines())));
+                }
+            }
+            out.push(RollGroup { label: label.clone(), rows });
+        }
+        if !out.is_empty() {
+            return Ok(out);
+        }
+    }
+    let Some(a) = &s.angles else { return Ok(vec![]) };
+    let mut clusters: Vec<(f64, f64, Vec<usize>)> = Vec::new();
+    for (i, ang) in a.iter().enumerate() {
+        let near = |c: &(f64, f64, Vec<usize>)| wrap_deg(c.0 - ang[1], 360.0).abs() <= 0.5 && wrap_deg(c.1 - ang[2], 360.0).abs() <= 0.5;
+        match clusters.iter_mut().find(|c| near(c)) {
+            Some(c) => c.2.push(i),
+            None => clusters.push((ang[1], ang[2], vec![i])),
+        }
+    }
+    let groups: Vec<RollGroup> = clusters
+        .iter()
+        .filter(|c| distinct_ai(&c.2, a) >= 3)
+        .map(|c| RollGroup { label: format!("α_M {:.1}°, α_O {:.1}°", c.0, c.1), rows: c.2.clone() })
+        .collect();
+    if groups.is_empty() {
+        let best = clusters.iter().max_by_key(|c| distinct_ai(&c.2, a));
+        let detail = match best {
+            Some(c) => format!(
+                "the best candidate, α_M {:.1}°, α_O {:.1}° (lines {}), has {} distinct α_I",
+                c.0,
+                c.1,
+                c.2.iter().map(|&i| s.lines[i].to_string()).collect::<Vec<_>>().join(", "),
+                distinct_ai(&c.2, a)
+            ),
+            None => "there are no rows".into(),
+        };
+        return Err(Error::input(
+            "roll groups",
+            format!("Z-axis alignment needs a roll group — rows sharing (α_M, α_O) within 0.5° with at least 3 distinct α_I, or a `group` column; {detail}"),
+        ));
+    }
+    Ok(groups)
+}
+
+/// Closed-form roll axis and (φ, θ) in radians. `expected_z[i]`, where known, is the
+/// body-z component the field should have at row i (fixes the sign of the axis);
+/// otherwise the axis is taken with u_z ≥ 0.
+pub fn solve(c: &[Vector3<f64>], groups: &[RollGroup], expected_z: Option<&[f64]>, sensor: &str) -> Result<(f64, f64, Vector3<f64>)> {
+    let mut scatter = Matrix3::zeros();
+    for g in groups {
+        let mean = g.rows.iter().fold(Vector3::zeros(), |a, &i| a + c[i]) / g.rows.len() as f64;
+        for &i in &g.rows {
+            let d = c[i] - mean;
+            scatter += d * d.transpose();
+        }
+    }
+    let eig = SymmetricEigen::new(scatter);
+    let mut order = [0, 1, 2];
+    order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+    let (l0, l1) = (eig.eigenvalues[order[0]], eig.eigenvalues[order[1]]);
+    if !(l1 > 100.0 * l0.max(0.0)) || l1 <= 0.0 {
+        return Err(Error::Unobservable {
+            sensor: sensor.into(),
+            parameters: vec!["phi".into(), "theta".into()],
+            reason: "the roll groups do not move the field around a single axis (the field is along the roll axis, or the rolls are too small)".into(),
+        });
+    }
+    let mut u: Vector3<f64> = eig.eigenvectors.column(order[0]).into_owned();
+    let score = match expected_z {
+        Some(ez) => (0..c.len()).map(|i| c[i].dot(&u) * ez[i]).sum::<f64>(),
+        None => 0.0,
+    };
+    if score < 0.0 || (score.abs() < 1e-9 && u.z < 0.0) {
+        u = -u;
+    }
+    let phi = u.y.atan2(u.z);
+    let up = rx(phi) * u;
+    let theta = (-up.x).atan2(up.z);
+    Ok((phi, theta, u))
+}
