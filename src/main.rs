@@ -1,1 +1,295 @@
-fn main() {}
+//! The `drillcal` command line: parse arguments, read files, call the core, print.
+//! Exit status 0 on success, 2 on bad input with a one-line reason on stderr.
+
+use drillcal::calibrate::{self, Options, Report};
+use drillcal::profile::{Profile, Timing};
+use drillcal::simulate::{simulate, SimOptions};
+use drillcal::{dip, Error};
+use std::collections::HashMap;
+use std::process::ExitCode;
+
+const USAGE: &str = "usage:
+  drillcal profile (--dip D | --lat LAT --lon LON [--date YYYY-MM-DD] [--height M]) [--dwell S] [--move-rate DEG_S] [--format json|table]
+  drillcal calibrate FILE.csv [--dip D] [--g 1] [--h 1] [--g-axes MAP] [--h-axes MAP] [--format json|table] [--corrected OUT.csv]
+  drillcal simulate --dip D --profile dual|common [--seed S] [--noise-g SIGMA] [--noise-h SIGMA] [--out FILE.csv] [--truth TRUTH.json]
+angles take 73, -35.5, 61°50', 61d50m; negative values also as --dip=-35";
+
+struct Args {
+    positional: Vec<String>,
+    flags: HashMap<String, String>,
+}
+
+impl Args {
+    fn parse(raw: &[String], allowed: &[&str]) -> Result<Args, String> {
+        let mut a = Args { positional: vec![], flags: HashMap::new() };
+        let mut it = raw.iter();
+        while let Some(t) = it.next() {
+            if let Some(flag) = t.strip_prefix("--") {
+                let (name, value) = match flag.split_once('=') {
+                    Some((n, v)) => (n.to_string(), v.to_string()),
+                    None => {
+                        let v = it.next().ok_or_else(|| format!("--{flag} needs a value"))?;
+                        (flag.to_string(), v.clone())
+                    }
+                };
+                if !allowed.contains(&name.as_str()) {
+                    return Err(format!("unknown option --{name} (options here: {})", allowed.iter().map(|s| format!("--{s}")).collect::<Vec<_>>().join(" ")));
+                }
+                if a.flags.insert(name.clone(), value).is_some() {
+                    return Err(format!("--{name} given twice"));
+                }
+            } else {
+                a.positional.push(t.clone());
+            }
+        }
+        Ok(a)
+    }
+    fn get(&self, k: &str) -> Option<&str> {
+        self.flags.get(k).map(String::as_str)
+    }
+    fn num(&self, k: &str, default: f64) -> Result<f64, String> {
+        match self.get(k) {
+            None => Ok(default),
+            Some(v) => v.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| format!("--{k}: {v:?} is not a finite number")),
+        }
+    }
+    fn format(&self) -> Result<&str, String> {
+        match self.get("format").unwrap_or("table") {
+            f @ ("json" | "table") => Ok(f),
+            other => Err(format!("--format: must be json or table, got {other:?}")),
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let result = match argv.first().map(String::as_str) {
+        Some("profile") => cmd_profile(&argv[1..]),
+        Some("calibrate") => cmd_calibrate(&argv[1..]),
+        Some("simulate") => cmd_simulate(&argv[1..]),
+        Some("-h" | "--help" | "help") => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        Some(other) => Err(format!("unknown command {other:?}\n{USAGE}")),
+        None => Err(USAGE.to_string()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("drillcal: {}", msg.lines().next().unwrap_or(""));
+            for l in msg.lines().skip(1) {
+                eprintln!("{l}");
+            }
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn e(x: Error) -> String {
+    x.to_string()
+}
+
+fn json<T: serde::Serialize>(v: &T) -> Result<String, String> {
+    serde_json::to_string_pretty(v).map_err(|x| format!("internal: {x}"))
+}
+
+fn cmd_profile(argv: &[String]) -> Result<(), String> {
+    let a = Args::parse(argv, &["dip", "lat", "lon", "date", "height", "dwell", "move-rate", "format"])?;
+    let fmt = a.format()?;
+    let mut location = None;
+    let d = match (a.get("dip"), a.get("lat"), a.get("lon")) {
+        (Some(d), None, None) => dip::parse_dip(d).map_err(e)?,
+        (None, Some(lat), Some(lon)) => {
+            let lat = dip::parse_angle(lat, "lat").map_err(e)?;
+            let lon = dip::parse_angle(lon, "lon").map_err(e)?;
+            let today = a.get("date").map(str::to_string).unwrap_or_else(today);
+            let f = dip::field_at(lat, lon, a.num("height", 0.0)?, &today).map_err(e)?;
+            let d = f.dip_deg;
+            location = Some(f);
+            d
+        }
+        (None, None, None) => return Err("profile needs --dip D, or --lat and --lon".into()),
+        _ => return Err("give either --dip or both --lat and --lon".into()),
+    };
+    let t = Timing { dwell_s: a.num("dwell", 30.0)?, move_rate_deg_s: a.num("move-rate", 10.0)? };
+    let p = Profile::new(d, &t).map_err(e)?;
+    if fmt == "json" {
+        #[derive(serde::Serialize)]
+        struct Out<'a> {
+            #[serde(flatten)]
+            p: &'a Profile,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            location: Option<dip::FieldAt>,
+        }
+        println!("{}", json(&Out { p: &p, location })?);
+        return Ok(());
+    }
+    if let Some(f) = &location {
+        println!("{} at the given place and date: dip {:.2}° ± {:.2}°, field {:.0} nT, declination {:.2}° (valid {} to {})", f.model, f.dip_deg, f.dip_uncertainty_deg, f.total_field_nt, f.declination_deg, f.valid_from, f.valid_to);
+    }
+    print!("{}", profile_table(&p));
+    Ok(())
+}
+
+fn today() -> String {
+    // days since 1970-01-01 → civil date (Howard Hinnant's algorithm)
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0) as i64;
+    let z = secs / 86400 + 719468;
+    let era = z.div_euclid(146097);
+    let doe = z - era * 146097;
+    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + if m <= 2 { 1 } else { 0 };
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+fn mmss(s: f64) -> String {
+    let t = s.round() as i64;
+    format!("{}:{:02}", t / 60, t % 60)
+}
+
+fn profile_table(p: &Profile) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    let _ = writeln!(o, "dip {:.4}°   (α_O = 0°; angles in degrees)", p.dip_deg);
+    let _ = writeln!(o, "{:<6} {:<4} {:>6} {:>8} {:>8} {:>9} {:>10}  note", "param", "step", "α_I", "α_M,G", "α_M,H", "common", "dilution");
+    for q in &p.parameters {
+        let ai = if q.roll_invariant { "−".to_string() } else { format!("{:.1}", q.alpha_i_deg) };
+        let _ = writeln!(
+            o,
+            "{:<6} {:<4} {:>6} {:>8.2} {:>8.2} {:>8.2}{} {:>9.2}%  {}",
+            q.name,
+            q.step,
+            ai,
+            q.alpha_m_g_deg,
+            q.alpha_m_h_deg,
+            q.alpha_m_common_deg,
+            if q.tie { "*" } else { " " },
+            q.dilution_pct,
+            q.table1_note.unwrap_or("")
+        );
+    }
+    if p.parameters.iter().any(|q| q.tie) {
+        let _ = writeln!(o, "* tie: the two peaks are half a period apart; both crossovers are equally good");
+    }
+    let g = &p.dilution_pct_max;
+    let _ = writeln!(o, "worst dilution: scale {:.1}%, misalignment {:.1}%, bias {:.1}%, alignment {:.1}%", g.scale, g.misalignment, g.bias, g.alignment);
+    let t = &p.times;
+    let _ = writeln!(
+        o,
+        "dual profile: {} orientations, {}; common profile: {} orientations, {} (saves {}, {:.0}%) at {} s dwell, {} °/s",
+        t.dual_count, mmss(t.dual_s), t.common_count, mmss(t.common_s), mmss(t.saving_s), t.saving_pct, p.timing.dwell_s, p.timing.move_rate_deg_s
+    );
+    for (name, list) in [("dual", &p.profiles.dual), ("common", &p.profiles.common)] {
+        let _ = writeln!(o, "{name} orientations (α_I, α_M, α_O):");
+        for (i, s) in list.iter().enumerate() {
+            let _ = writeln!(o, "  {:>2}  {:>7.2} {:>7.2} {:>7.2}  {}", i + 1, s.alpha_i_deg, s.alpha_m_deg, s.alpha_o_deg, s.serves.join(" "));
+        }
+    }
+    o
+}
+
+fn read_file(path: &str) -> Result<String, String> {
+    let meta = std::fs::metadata(path).map_err(|x| format!("{path}: {x}"))?;
+    if meta.len() as usize > drillcal::csv::limits::MAX_BYTES {
+        return Err(format!("{path}: the file is too large: {:.1} MiB (limit {} MiB)", meta.len() as f64 / 1048576.0, drillcal::csv::limits::MAX_BYTES >> 20));
+    }
+    let bytes = std::fs::read(path).map_err(|x| format!("{path}: {x}"))?;
+    String::from_utf8(bytes).map_err(|x| format!("{path}: not UTF-8 text (byte {})", x.utf8_error().valid_up_to()))
+}
+
+fn write_file(path: &str, text: &str) -> Result<(), String> {
+    std::fs::write(path, text).map_err(|x| format!("{path}: {x}"))
+}
+
+fn cmd_calibrate(argv: &[String]) -> Result<(), String> {
+    let a = Args::parse(argv, &["dip", "g", "h", "g-axes", "h-axes", "format", "corrected"])?;
+    let fmt = a.format()?;
+    let [file] = a.positional.as_slice() else { return Err("calibrate needs exactly one FILE.csv".into()) };
+    let text = read_file(file)?;
+    let o = Options {
+        dip_deg: a.get("dip").map(dip::parse_dip).transpose().map_err(e)?,
+        g: a.num("g", 1.0)?,
+        h: a.num("h", 1.0)?,
+        g_axes: a.get("g-axes").map(str::to_string),
+        h_axes: a.get("h-axes").map(str::to_string),
+        corrected_csv: a.get("corrected").is_some(),
+    };
+    let mut r = calibrate::calibrate_csv(&text, &o).map_err(|x| format!("{file}: {x}"))?;
+    if let (Some(path), Some(csv)) = (a.get("corrected"), r.corrected_csv.take()) {
+        write_file(path, &csv)?;
+    }
+    if fmt == "json" {
+        println!("{}", json(&r)?);
+    } else {
+        print!("{}", calibration_table(&r));
+    }
+    Ok(())
+}
+
+fn calibration_table(r: &Report) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    let _ = writeln!(o, "{} rows; steps run: {}", r.rows, r.steps_run.join(", "));
+    if let Some(d) = r.dip_used_deg {
+        let _ = writeln!(o, "dip used: {d:.3}° ({})", r.dip_source);
+    }
+    for (name, t) in [("accelerometer", &r.accelerometer), ("magnetometer", &r.magnetometer)] {
+        let Some(t) = t else { continue };
+        let _ = writeln!(o, "{name} (axes {}, F = {}): residual rms {:.3e} (field units; {:.4} raw units), max {:.3e}, condition number {:.1} ({:.1} scaled)", t.axes, t.field, t.residual_rms, t.residual_rms_raw, t.residual_max, t.condition_number, t.condition_number_scaled);
+        let se = |k: &str| t.std_err.get(k).copied().flatten().map(|v| format!("{v:.2e}")).unwrap_or_else(|| "—".into());
+        for (k, v) in &t.m {
+            let _ = writeln!(o, "  {k:<6} {v:>+12.6} ± {}", se(k));
+        }
+        for (i, k) in ["b_x", "b_y", "b_z"].iter().enumerate() {
+            let _ = writeln!(o, "  {k:<6} {:>+12.6} ± {}", t.bias[i], se(k));
+        }
+        for (k, v) in [("phi_deg", t.phi_deg), ("theta_deg", t.theta_deg), ("psi_deg", t.psi_deg)] {
+            let _ = writeln!(o, "  {:<6} {:>+11.4}° ± {}", k.trim_end_matches("_deg"), v, se(k));
+        }
+        if !t.unobservable.is_empty() {
+            let _ = writeln!(o, "  not observable: {}", t.unobservable.join(", "));
+        }
+    }
+    let q = &r.quality;
+    let f = |x: Option<f64>, p: usize| x.map(|v| format!("{v:.p$}")).unwrap_or_else(|| "—".into());
+    let _ = writeln!(o, "quality: dip {}° ± {}°, |g| error rms {}, |h| error rms {}, roll-test inclination spread max {}°", f(q.dip_mean_deg, 3), f(q.dip_std_deg, 3), f(q.g_modulus_error_rms, 6), f(q.h_modulus_error_rms, 6), f(q.roll_inclination_spread_deg_max, 3));
+    if r.has_angles {
+        let _ = writeln!(o, "  vs table: inclination rms {}°, tool face rms {}°, azimuth rms {}°", f(q.inclination_error_rms_deg, 3), f(q.toolface_error_rms_deg, 3), f(q.azimuth_error_rms_deg, 3));
+    }
+    for w in &r.warnings {
+        let _ = writeln!(o, "warning: {w}");
+    }
+    o
+}
+
+fn cmd_simulate(argv: &[String]) -> Result<(), String> {
+    let a = Args::parse(argv, &["dip", "profile", "seed", "noise-g", "noise-h", "out", "truth", "repeats"])?;
+    let d = dip::parse_dip(a.get("dip").ok_or("simulate needs --dip D")?).map_err(e)?;
+    let seed = match a.get("seed") {
+        None => 1,
+        Some(s) => s.trim().parse::<u64>().map_err(|_| format!("--seed: {s:?} is not a non-negative integer"))?,
+    };
+    let o = SimOptions {
+        dip_deg: d,
+        profile: a.get("profile").unwrap_or("common").to_string(),
+        seed,
+        noise_g: a.num("noise-g", 1e-3)?,
+        noise_h: a.num("noise-h", 1e-3)?,
+        repeats: a.num("repeats", 1.0)? as usize,
+        ..Default::default()
+    };
+    let sim = simulate(&o).map_err(e)?;
+    match a.get("out") {
+        Some(p) => write_file(p, &sim.csv())?,
+        None => print!("{}", sim.csv()),
+    }
+    if let Some(p) = a.get("truth") {
+        write_file(p, &json(&sim)?)?;
+    }
+    Ok(())
+}

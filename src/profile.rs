@@ -113,16 +113,18 @@ impl Curve {
     }
 }
 
-const GRID_DEG: f64 = 7.5;
+const GRID_DEG: f64 = 15.0;
 
 /// Local maxima of a 360°-periodic function: a grid, then golden-section refinement.
 fn local_maxima(f: &impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
     let n = (360.0 / GRID_DEG) as usize;
     let ys: Vec<f64> = (0..n).map(|i| f(i as f64 * GRID_DEG)).collect();
     let mut out: Vec<(f64, f64)> = Vec::new();
+    let top = ys.iter().cloned().fold(0.0, f64::max);
     for i in 0..n {
         let (yl, y, yr) = (ys[(i + n - 1) % n], ys[i], ys[(i + 1) % n]);
-        if y >= yl && y > yr || (y > yl && y >= yr) {
+        // curves are trigonometric of period ≥ 90°: a global peak's grid neighbour is ≥ 0.8 of it
+        if (y >= yl && y > yr || (y > yl && y >= yr)) && y >= 0.8 * top {
             let x = golden_max(f, i as f64 * GRID_DEG - GRID_DEG, i as f64 * GRID_DEG + GRID_DEG);
             let x = snap(x.rem_euclid(360.0));
             if !out.iter().any(|p| (wrap_deg(p.0 - x, 360.0)).abs() < 1e-6) {
@@ -158,7 +160,7 @@ fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     if slope(b) >= 0.0 {
         return b;
     }
-    for _ in 0..80 {
+    for _ in 0..52 {
         let m = 0.5 * (a + b);
         if slope(m) > 0.0 { a = m } else { b = m }
     }
@@ -327,7 +329,13 @@ struct AccelOptimum {
     period: f64,
 }
 
-fn accel_optima() -> [AccelOptimum; 12] {
+/// Dip-independent, so computed once.
+fn accel_optima() -> &'static [AccelOptimum; 12] {
+    static CELL: std::sync::OnceLock<[AccelOptimum; 12]> = std::sync::OnceLock::new();
+    CELL.get_or_init(compute_accel_optima)
+}
+
+fn compute_accel_optima() -> [AccelOptimum; 12] {
     std::array::from_fn(|k| {
         let alpha_i = optimal_alpha_i(k);
         let c = Curve { k, sensor: Sensor::Accelerometer, alpha_i: alpha_i.unwrap_or(0.0), dip: 0.0 };
@@ -438,7 +446,7 @@ fn station_list(params: &[ParameterProfile], alpha_m: impl Fn(&ParameterProfile)
 impl Profile {
     /// Section 4 at dip `dip_deg` (degrees, [−90°, 90°]).
     pub fn new(dip_deg: f64, timing: &Timing) -> Result<Self> {
-        Self::with_optima(dip_deg, timing, &accel_optima())
+        Self::with_optima(dip_deg, timing, accel_optima())
     }
 
     fn with_optima(dip_deg: f64, timing: &Timing, optima: &[AccelOptimum; 12]) -> Result<Self> {

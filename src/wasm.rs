@@ -49,3 +49,109 @@ pub fn dilution_sweep(n: usize) -> Result<JsValue, JsError> {
 pub fn field_at(lat_deg: f64, lon_deg: f64, height_m: f64, date: &str) -> Result<JsValue, JsError> {
     to_js(&crate::dip::field_at(lat_deg, lon_deg, height_m, date).map_err(err)?)
 }
+
+/// Options of [`calibrate_csv`] as the page sends them (dip as text).
+#[derive(serde::Deserialize, Default)]
+#[serde(default)]
+struct CalibrateOptionsJs {
+    dip: Option<String>,
+    g: Option<f64>,
+    h: Option<f64>,
+    g_axes: Option<String>,
+    h_axes: Option<String>,
+    corrected_csv: bool,
+}
+
+fn from_js<T: serde::de::DeserializeOwned + Default>(v: JsValue, what: &str) -> Result<T, JsError> {
+    if v.is_undefined() || v.is_null() {
+        return Ok(T::default());
+    }
+    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what}: {e}")))
+}
+
+/// Parses and calibrates a CSV text; options `{dip, g, h, g_axes, h_axes, corrected_csv}`.
+#[wasm_bindgen(js_name = calibrateCsv)]
+pub fn calibrate_csv(text: &str, options: JsValue) -> Result<JsValue, JsError> {
+    let o: CalibrateOptionsJs = from_js(options, "options")?;
+    let dip_deg = match o.dip.as_deref().map(str::trim) {
+        Some(d) if !d.is_empty() => Some(crate::dip::parse_dip(d).map_err(err)?),
+        _ => None,
+    };
+    let opts = crate::calibrate::Options {
+        dip_deg,
+        g: o.g.unwrap_or(1.0),
+        h: o.h.unwrap_or(1.0),
+        g_axes: o.g_axes,
+        h_axes: o.h_axes,
+        corrected_csv: o.corrected_csv,
+    };
+    to_js(&crate::calibrate::calibrate_csv(text, &opts).map_err(err)?)
+}
+
+#[derive(serde::Deserialize, Default)]
+#[serde(default)]
+struct SimulateOptionsJs {
+    dip: Option<String>,
+    profile: Option<String>,
+    seed: Option<f64>,
+    noise_g: Option<f64>,
+    noise_h: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct SimulationView<'a> {
+    csv: String,
+    truth: &'a crate::simulate::Simulation,
+}
+
+/// A simulated module's readings `{csv, truth}`; options `{dip, profile, seed, noise_g, noise_h}`.
+#[wasm_bindgen(js_name = simulate)]
+pub fn simulate(options: JsValue) -> Result<JsValue, JsError> {
+    let o: SimulateOptionsJs = from_js(options, "options")?;
+    let d = crate::dip::parse_dip(o.dip.as_deref().unwrap_or("73")).map_err(err)?;
+    let seed = o.seed.unwrap_or(1.0);
+    if !(seed.is_finite() && seed >= 0.0 && seed.fract() == 0.0 && seed < 9.0e15) {
+        return Err(JsError::new(&format!("seed: must be a non-negative integer, got {seed}")));
+    }
+    let defaults = crate::simulate::SimOptions::default();
+    let so = crate::simulate::SimOptions {
+        dip_deg: d,
+        profile: o.profile.unwrap_or_else(|| "common".into()),
+        seed: seed as u64,
+        noise_g: o.noise_g.unwrap_or(defaults.noise_g),
+        noise_h: o.noise_h.unwrap_or(defaults.noise_h),
+        ..defaults
+    };
+    let sim = crate::simulate::simulate(&so).map_err(err)?;
+    to_js(&SimulationView { csv: sim.csv(), truth: &sim })
+}
+
+/// The input limits (bytes, rows, line and field length), for the page to check a file's
+/// size before reading it.
+#[wasm_bindgen(js_name = limits)]
+pub fn limits() -> Result<JsValue, JsError> {
+    use crate::csv::limits::*;
+    #[derive(Serialize)]
+    struct L {
+        max_bytes: usize,
+        max_rows: usize,
+        max_line: usize,
+        max_field: usize,
+        max_columns: usize,
+    }
+    to_js(&L { max_bytes: MAX_BYTES, max_rows: MAX_ROWS, max_line: MAX_LINE, max_field: MAX_FIELD, max_columns: MAX_COLUMNS })
+}
+
+/// Refuses a file larger than the limit with a message that gives both sizes.
+#[wasm_bindgen(js_name = checkSize)]
+pub fn check_size(bytes: f64) -> Result<(), JsError> {
+    let max = crate::csv::limits::MAX_BYTES as f64;
+    if !(bytes <= max) {
+        return Err(err(crate::Error::TooLarge {
+            what: "the CSV file".into(),
+            limit: format!("{} MiB", crate::csv::limits::MAX_BYTES >> 20),
+            found: format!("{:.1} MiB", bytes / 1048576.0),
+        }));
+    }
+    Ok(())
+}

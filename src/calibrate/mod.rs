@@ -58,7 +58,12 @@ pub struct TriadReport {
     pub std_err: BTreeMap<&'static str, Option<f64>>,
     pub residual_rms: f64,
     pub residual_max: f64,
+    /// Residual RMS in the raw units of the readings (field units × mean |raw − b| / F).
+    pub residual_rms_raw: f64,
+    /// Condition number of JᵀJ (SPEC 3; depends on the units of the readings).
     pub condition_number: f64,
+    /// Condition number of JᵀJ with unit-diagonal scaling (unit-free).
+    pub condition_number_scaled: f64,
     pub unobservable: Vec<String>,
     pub field: f64,
     /// Reading noise per component implied by the residuals (raw units).
@@ -280,7 +285,8 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
     if both {
         let (cg, ch) = (corrected_now(&triads[0]), corrected_now(&triads[1]));
         let (mean, std) = mean_std(&dips(&cg, &ch));
-        let (map, std_best, mean_best) = best_relative_mapping(&cg, &ch, o.dip_deg);
+        // the mapping search works on the sensor-frame output, before any rotation
+        let (map, std_best, mean_best) = best_relative_mapping(&ortho[0], &ortho[1], o.dip_deg);
         if std > 5.0 && std_best < 0.5 * std {
             warnings.push(format!(
                 "the dip spread is {std:.1}° (std over {n} rows, mean {mean:.1}°): the two triads do not share axes. Mapping the magnetometer by {map} relative to the accelerometer's axes (as given) makes the dip {mean_best:.2}° ± {std_best:.2}°; set --h-axes (and --g-axes so the roll axis is z) accordingly"
@@ -355,7 +361,9 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
             std_err,
             residual_rms: t.sf.residual_rms,
             residual_max: t.sf.residual_max,
+            residual_rms_raw: t.sf.residual_rms * t.raw.iter().map(|r| (Vector3::from(*r) - Vector3::from(t.cal.b)).norm()).sum::<f64>() / (n as f64 * t.field),
             condition_number: t.sf.condition_number,
+            condition_number_scaled: t.sf.condition_number_scaled,
             unobservable: t.unobservable.clone(),
             field: t.field,
             noise_estimate: sigma2_raw.sqrt(),

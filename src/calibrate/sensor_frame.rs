@@ -36,6 +36,8 @@ pub struct SfFit {
     pub residual_rms: f64,
     pub residual_max: f64,
     pub condition_number: f64,
+    /// Condition number of `D⁻½·JᵀJ·D⁻½`, D = diag(JᵀJ) (unit-free).
+    pub condition_number_scaled: f64,
     pub iterations: usize,
     pub termination: Termination,
 }
@@ -241,6 +243,10 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
     let eig = SymmetricEigen::new(jtj);
     let (lmin, lmax) = (eig.eigenvalues.min(), eig.eigenvalues.max());
     let condition_number = if lmin > 0.0 { lmax / lmin } else { f64::INFINITY };
+    let dsc: [f64; 9] = std::array::from_fn(|k| 1.0 / jtj[(k, k)].max(1e-300).sqrt());
+    let scaled = Mat9::from_fn(|i, j| jtj[(i, j)] * dsc[i] * dsc[j]);
+    let es = SymmetricEigen::new(scaled);
+    let condition_number_scaled = if es.eigenvalues.min() > 0.0 { es.eigenvalues.max() / es.eigenvalues.min() } else { f64::INFINITY };
     let names = null_space_names(&jtj, &SF_NAMES);
     let jtj_inv = jtj.try_inverse();
     if !names.is_empty() || jtj_inv.is_none() {
@@ -259,6 +265,7 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
         residual_rms: (ssr / n as f64).sqrt(),
         residual_max: res.iter().fold(0.0, |a, e| a.max(e.abs())),
         condition_number,
+        condition_number_scaled,
         iterations,
         termination,
     })

@@ -64,7 +64,7 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
         .map(|c| RollGroup { label: format!("α_M {:.1}°, α_O {:.1}°", c.0, c.1), rows: c.2.clone() })
         .collect();
     if groups.is_empty() {
-        let best = clusters.iter().max_by_key(|c| distinct_ai(&c.2, a));
+        let best = clusters.iter().rev().max_by_key(|c| distinct_ai(&c.2, a)); // the first of equals
         let detail = match best {
             Some(c) => format!(
                 "the best candidate, α_M {:.1}°, α_O {:.1}° (lines {}), has {} distinct α_I",

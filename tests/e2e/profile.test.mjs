@@ -1,0 +1,182 @@
+// Profile view over http: the paper's figures from the DOM, plots drawn, bad input, offline.
+import assert from 'node:assert/strict';
+import { after, before, describe, it } from 'node:test';
+import { browser, canvasStats, enterDip, EXPECTED_73, openPage, readProfile, screenshotPath, serve } from './helpers.mjs';
+
+let server, chrome, page, requests, problems;
+
+before(async () => {
+  server = await serve();
+  chrome = await browser();
+  ({ page, requests, problems } = await openPage(chrome.context, server.url));
+});
+after(async () => {
+  await chrome?.close();
+  server?.close();
+});
+
+describe('profile view', () => {
+  it('shows dip 73 on load, with the paper Table 1 common angles and dilutions', async () => {
+    const p = await readProfile(page);
+    assert.equal(p.dip, 73);
+    assert.deepEqual(p.common, EXPECTED_73.common);
+    assert.deepEqual(p.maxima, EXPECTED_73.maxima);
+    assert.equal(Object.keys(p.dilution).length, 12);
+    await page.screenshot({ path: screenshotPath('profile-73'), fullPage: true });
+  });
+
+  it('recomputes for a typed 73', async () => {
+    await enterDip(page, '60');
+    await enterDip(page, '73');
+    const p = await readProfile(page);
+    assert.deepEqual(p.common, EXPECTED_73.common);
+    assert.deepEqual(p.maxima, EXPECTED_73.maxima);
+  });
+
+  for (const [dip, maxima] of [
+    ["61°50'", { scale: 5.9, misalignment: 11.8, bias: 3.0, alignment: 3.0 }],
+    ['61d50m', { scale: 5.9, misalignment: 11.8, bias: 3.0, alignment: 3.0 }],
+    ['45', { scale: 14.6, misalignment: 29.3, bias: 7.6, alignment: 7.6 }],
+  ]) {
+    it(`gives the paper's group maxima for ${dip}`, async () => {
+      await enterDip(page, dip);
+      const p = await readProfile(page);
+      assert.deepEqual(p.maxima, maxima);
+      assert.equal(await page.textContent('#profile-error'), '');
+    });
+  }
+
+  it('marks ties (dip 45: m_xz and m_yz peaks half a period apart)', async () => {
+    await enterDip(page, '45');
+    const p = await readProfile(page);
+    assert.deepEqual(p.ties.sort(), ['m_xz', 'm_yz']);
+  });
+
+  it('shows the three Table 1 notes and "−" for roll-invariant α_I', async () => {
+    await enterDip(page, '73');
+    const notes = await page.$$eval('#params-table tbody tr', (trs) => trs.filter((tr) => tr.querySelector('.note').textContent.trim()).map((tr) => tr.dataset.param));
+    assert.deepEqual(notes.sort(), ['b_x', 'm_yz', 'm_zz']);
+    const ai = await page.$$eval('#params-table tbody tr', (trs) => Object.fromEntries(trs.map((tr) => [tr.dataset.param, tr.querySelector('[data-col="ai"]').textContent])));
+    assert.equal(ai.m_zz, '\u2212');
+    assert.equal(ai.b_z, '\u2212');
+    assert.equal(ai.m_xy, '45.0°');
+  });
+
+  it('lists the dual and common orientations with counts and min:s times', async () => {
+    const dual = await page.$$eval('#list-dual tbody tr', (r) => r.length);
+    const common = await page.$$eval('#list-common tbody tr', (r) => r.length);
+    assert.equal(dual, 24);
+    assert.equal(common, 12);
+    assert.match(await page.textContent('#count-dual'), /^24 orientations · 17:49/);
+    assert.match(await page.textContent('#count-common'), /^12 orientations · 8:51/);
+    assert.match(await page.textContent('#time-saving'), /8:58 \(50\.3\s%\)/);
+  });
+
+  it('downloads an orientation list as CSV (ai,am,ao,steps)', async () => {
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-download="common"]')]);
+    assert.match(dl.suggestedFilename(), /^drillcal-common-dip73\.00\.csv$/);
+    const chunks = [];
+    for await (const c of await dl.createReadStream()) chunks.push(c);
+    const lines = Buffer.concat(chunks).toString('utf8').trim().split('\n');
+    assert.equal(lines[0], 'ai,am,ao,steps');
+    assert.equal(lines.length, 13);
+    assert.equal(lines[1], '0,98.5,0,sf za xa');
+  });
+
+  it('updates the timing when dwell and move rate change', async () => {
+    await page.fill('#dwell', '60');
+    await page.press('#dwell', 'Enter');
+    await page.waitForFunction(() => document.querySelector('#count-common').textContent.includes('60 s dwell'));
+    await page.fill('#dwell', '30');
+    await page.press('#dwell', 'Enter');
+    await page.waitForFunction(() => document.querySelector('#count-common').textContent.includes('30 s dwell'));
+  });
+
+  it('draws every plot (canvases with size and non-blank pixels)', async () => {
+    const stats = await canvasStats(page, '#view-profile');
+    assert.deepEqual(stats.map((s) => s.id).sort(), ['chart-alignment', 'chart-bias', 'chart-misalignment', 'chart-scale', 'chart-sweep']);
+    for (const s of stats) {
+      assert.ok(s.width > 200 && s.height > 100, `${s.id} has size ${s.width}x${s.height}`);
+      assert.ok(s.painted > 500 && s.colours > 5, `${s.id} looks blank: ${JSON.stringify(s)}`);
+    }
+  });
+
+  for (const bad of ['abc', '95']) {
+    it(`keeps the previous table and shows a readable message for dip "${bad}"`, async () => {
+      await enterDip(page, '73');
+      const before = await page.textContent('#params-table tbody');
+      await enterDip(page, bad);
+      const msg = await page.textContent('#profile-error');
+      assert.match(msg, /dip/i);
+      assert.match(msg, bad === '95' ? /between -90° and 90°/ : /cannot read "abc"/);
+      assert.match(msg, /still for δ = 73\.00°/);
+      assert.equal(await page.textContent('#params-table tbody'), before);
+      assert.equal(await page.inputValue('#dip'), bad, 'the input keeps what the user typed');
+      assert.ok(await page.isVisible('#profile-error'));
+      if (bad === 'abc') await page.screenshot({ path: screenshotPath('profile-bad-dip'), clip: { x: 0, y: 0, width: 1360, height: 700 } });
+      await enterDip(page, '73');
+      assert.equal(await page.textContent('#profile-error'), '');
+    });
+  }
+
+  it('fills the dip from a location and shows the model, validity, field and declination', async () => {
+    await page.fill('#date', '2026-06-01');
+    await page.click('#use-location');
+    await page.waitForFunction(() => /WMM/.test(document.querySelector('#field-info').textContent));
+    const info = await page.textContent('#field-info');
+    assert.match(info, /WMM\d{4} \(valid \d{4}-\d\d-\d\d to \d{4}-\d\d-\d\d\)/);
+    assert.match(info, /dip 7\d\.\d\d° ± /);
+    assert.match(info, /total field [\d\u2009]+\s*nT/);
+    assert.match(info, /declination \d+\.\d\d° [EW]/);
+    const dip = Number(await page.inputValue('#dip'));
+    assert.ok(dip > 70 && dip < 76, `EGF dip ${dip}`);
+    assert.equal((await readProfile(page)).dip, dip);
+  });
+
+  it('shows the model-validity message for a date outside the model', async () => {
+    await page.fill('#date', '2040-01-01');
+    await page.click('#use-location');
+    assert.match(await page.textContent('#profile-error'), /^Location: date: 2040-01-01 is outside/);
+    await page.fill('#date', '2026-06-01');
+    await enterDip(page, '73');
+  });
+
+  it('prints on one A4 and one Letter page', async () => {
+    await page.emulateMedia({ media: 'print' });
+    await page.screenshot({ path: screenshotPath('profile-print'), fullPage: true });
+    await page.emulateMedia({ media: 'screen' });
+    for (const format of ['A4', 'Letter']) {
+      const pdf = (await page.pdf({ format, printBackground: false })).toString('latin1');
+      const pages = pdf.match(/\/Type\s*\/Page(?![s\w])/g)?.length;
+      assert.equal(pages, 1, `${format}: ${pages} pages`);
+    }
+  });
+
+  it('is keyboard reachable: every control is focusable and labelled', async () => {
+    const unlabelled = await page.$$eval('#view-profile input, #view-profile button', (els) => els
+      .filter((e) => !(e.labels?.length || e.getAttribute('aria-label') || e.textContent.trim()))
+      .map((e) => e.id || e.outerHTML));
+    assert.deepEqual(unlabelled, []);
+    const seen = new Set();
+    await page.focus('#tab-profile');
+    for (let i = 0; i < 25; i++) {
+      await page.keyboard.press('Tab');
+      seen.add(await page.evaluate(() => document.activeElement.id || document.activeElement.dataset.download || document.activeElement.dataset.copy || document.activeElement.tagName));
+    }
+    for (const id of ['dip', 'lat', 'lon', 'height', 'date', 'use-location', 'dwell', 'rate', 'dual', 'common']) assert.ok(seen.has(id), `Tab reaches ${id}: ${[...seen]}`);
+    await page.focus('#tab-profile');
+    await page.keyboard.press('ArrowRight');
+    assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-calibrate');
+    assert.ok(await page.isVisible('#view-calibrate'));
+    await page.keyboard.press('ArrowLeft');
+    assert.ok(await page.isVisible('#view-profile'));
+  });
+
+  it('requested nothing outside its own origin and logged no errors', async () => {
+    const origin = new URL(server.url).origin;
+    const foreign = requests.filter((u) => !(u.startsWith(origin + '/') || u.startsWith(`blob:${origin}/`) || u.startsWith('data:')));
+    assert.deepEqual(foreign, []);
+    assert.ok(requests.some((u) => u.endsWith('/pkg/drillcal_bg.wasm')));
+    assert.deepEqual(problems, []);
+  });
+});

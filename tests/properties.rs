@@ -1,0 +1,36 @@
+//! Property tests (proptest): geometry identities over random angles and the
+//! calibrator's totality (any finite input gives Ok or a typed error, never a panic).
+
+use drillcal::calibrate::{calibrate, Options};
+use drillcal::csv::Samples;
+use drillcal::geometry::Orientation;
+use proptest::prelude::*;
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// SPEC 1: with α_O = 0, h_B(α_I, α_M)/H = g_B(α_I, α_M + δ − 90°)/G.
+    #[test]
+    fn magnetometer_is_shifted_accelerometer(ai in -720.0f64..720.0, am in -360.0f64..360.0, dip in -90.0f64..=90.0) {
+        let h = Orientation::new(ai, am, 0.0).field(dip);
+        let g = Orientation::new(ai, am + dip - 90.0, 0.0).gravity();
+        prop_assert!((h - g).norm() < 1e-12);
+    }
+
+    /// Any finite readings and angles: Ok or a typed error, never a panic.
+    #[test]
+    fn calibrate_is_total(
+        rows in proptest::collection::vec((proptest::array::uniform3(-1e3f64..1e3), proptest::array::uniform3(-1e3f64..1e3), proptest::array::uniform3(-400.0f64..400.0)), 0..40),
+        angles in any::<bool>(),
+        dip in proptest::option::of(-90.0f64..=90.0),
+    ) {
+        let s = Samples {
+            lines: (2..rows.len() + 2).collect(),
+            g: Some(rows.iter().map(|r| r.0).collect()),
+            h: Some(rows.iter().map(|r| r.1).collect()),
+            angles: if angles { Some(rows.iter().map(|r| r.2).collect()) } else { None },
+            ..Default::default()
+        };
+        let _ = calibrate(&s, &Options { dip_deg: dip, ..Default::default() });
+    }
+}
