@@ -68,6 +68,8 @@ pub struct TriadReport {
     pub field: f64,
     /// Reading noise per component implied by the residuals (raw units).
     pub noise_estimate: f64,
+    /// Degrees of freedom of the noise estimate (residuals of all steps that ran).
+    pub noise_dof: f64,
     pub iterations: usize,
     pub termination: sensor_frame::Termination,
     /// Axis mapping applied to the raw columns.
@@ -331,7 +333,6 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
     // uncertainty and reports
     let mut reports: Vec<TriadReport> = Vec::new();
     for t in &triads {
-        let sigma2_raw = uncertainty::raw_noise(&t.raw, &t.sf.p, t.field);
         let st = uncertainty::Steps {
             raw: &t.raw,
             field: t.field,
@@ -340,8 +341,12 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
             za: if t.za_ok { Some((&groups, t.cal.phi, t.cal.theta)) } else { None },
             xa: t.xa.as_ref().map(|(u, tf)| (u.as_slice(), tf.as_slice(), t.cal.psi)),
         };
-        let cov = uncertainty::covariance(&st, sigma2_raw);
-        let sf_err = t.sf.std_err();
+        let an = uncertainty::analyze(&st);
+        let (sigma2_raw, noise_dof) = (an.sigma2, an.dof);
+        let cov = an.unit_cov * sigma2_raw;
+        // SPEC 3: σ̂²(JᵀJ)⁻¹, with σ̂² in field units from the pooled reading noise
+        let sigma2_field = sigma2_raw * t.sf.d2_mean;
+        let sf_err: [f64; 9] = std::array::from_fn(|k| (sigma2_field * t.sf.jtj_inv[(k, k)]).sqrt());
         let mut std_err = BTreeMap::new();
         for k in 0..9 {
             std_err.insert(SF_NAMES[k], finite(sf_err[k]));
@@ -367,6 +372,7 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
             unobservable: t.unobservable.clone(),
             field: t.field,
             noise_estimate: sigma2_raw.sqrt(),
+            noise_dof,
             iterations: t.sf.iterations,
             termination: t.sf.termination,
             axes: t.axes.to_string(),

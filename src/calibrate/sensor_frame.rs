@@ -35,6 +35,8 @@ pub struct SfFit {
     pub sigma2: f64,
     pub residual_rms: f64,
     pub residual_max: f64,
+    /// mean |∂e/∂r|² over the rows (field units per raw unit, squared).
+    pub d2_mean: f64,
     pub condition_number: f64,
     /// Condition number of `D⁻½·JᵀJ·D⁻½`, D = diag(JᵀJ) (unit-free).
     pub condition_number_scaled: f64,
@@ -257,6 +259,14 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
         });
     }
     let res: Vec<f64> = r.iter().map(|ri| sf_residual(&p, ri, field)).collect();
+    let d2_mean = r
+        .iter()
+        .map(|ri| {
+            let (_, g) = gradient(ri, |x| sf_residual(&p.map(Into::into), x, field));
+            g[0] * g[0] + g[1] * g[1] + g[2] * g[2]
+        })
+        .sum::<f64>()
+        / n as f64;
     let ssr: f64 = res.iter().map(|e| e * e).sum();
     Ok(SfFit {
         p,
@@ -264,6 +274,7 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
         sigma2: if n > 9 { ssr / (n - 9) as f64 } else { f64::NAN },
         residual_rms: (ssr / n as f64).sqrt(),
         residual_max: res.iter().fold(0.0, |a, e| a.max(e.abs())),
+        d2_mean,
         condition_number,
         condition_number_scaled,
         iterations,

@@ -38,7 +38,7 @@ fn sf_row(p: &[f64; 9], r: &[f64; 3], field: f64) -> (f64, [f64; 12]) {
     })
 }
 
-fn za_row(phi: f64, theta: f64, p: &[f64; 9], r: &[f64; 3]) -> [f64; 14] {
+fn za_row(phi: f64, theta: f64, p: &[f64; 9], r: &[f64; 3]) -> (f64, [f64; 14]) {
     let x: [f64; 14] = std::array::from_fn(|k| match k {
         0 => phi,
         1 => theta,
@@ -49,10 +49,9 @@ fn za_row(phi: f64, theta: f64, p: &[f64; 9], r: &[f64; 3]) -> [f64; 14] {
         let q: [_; 9] = std::array::from_fn(|k| v[k + 2]);
         za_residual(v[0], v[1], &ortho(&q, &[v[11], v[12], v[13]]))
     })
-    .1
 }
 
-fn xa_row(psi: f64, phi: f64, theta: f64, p: &[f64; 9], r: &[f64; 3], tf: f64) -> [f64; 15] {
+fn xa_row(psi: f64, phi: f64, theta: f64, p: &[f64; 9], r: &[f64; 3], tf: f64) -> (f64, [f64; 15]) {
     let x: [f64; 15] = std::array::from_fn(|k| match k {
         0 => psi,
         1 => phi,
@@ -64,45 +63,69 @@ fn xa_row(psi: f64, phi: f64, theta: f64, p: &[f64; 9], r: &[f64; 3], tf: f64) -
         let q: [_; 9] = std::array::from_fn(|k| v[k + 3]);
         xa_residual(v[0], &z_align(v[1], v[2], &ortho(&q, &[v[12], v[13], v[14]])), tf)
     })
-    .1
 }
 
-/// Reading noise σ² per component (raw units) implied by the sensor-frame residuals:
-/// `Σe² / ((N − 9)·mean|∂e/∂r|²)`.
-pub fn raw_noise(raw: &[[f64; 3]], p: &[f64; 9], field: f64) -> f64 {
-    let (mut ssr, mut d2) = (0.0, 0.0);
-    for r in raw {
-        let (e, g) = sf_row(p, r, field);
-        ssr += e * e;
-        d2 += g[9] * g[9] + g[10] * g[10] + g[11] * g[11];
-    }
-    let n = raw.len() as f64;
-    if raw.len() <= 9 || d2 == 0.0 {
-        return f64::NAN;
-    }
-    ssr / ((n - 9.0) * d2 / n)
+/// Covariance and noise estimate of the three-step estimator.
+#[derive(Debug, Clone)]
+pub struct Analysis {
+    /// `Σ L_i L_iᵀ`: the covariance for unit reading noise (angles in radians).
+    pub unit_cov: Mat12,
+    /// Pooled reading noise σ̂² per component (raw units), NaN without redundancy.
+    pub sigma2: f64,
+    /// Degrees of freedom behind σ̂² (expected residual sum of squares / σ² per step,
+    /// in units of each step's mean |∂e/∂r|²).
+    pub dof: f64,
 }
 
-/// Covariance of the twelve parameters (angles in radians) for reading noise `sigma2`.
-pub fn covariance(s: &Steps, sigma2: f64) -> Mat12 {
+/// Residual bookkeeping of one step for the noise estimate.
+#[derive(Default)]
+struct Ssr {
+    ssr: f64,
+    u: Mat12,
+    cross: f64,
+    local: f64,
+    d2: f64,
+    n: usize,
+}
+
+impl Ssr {
+    fn add(&mut self, e: f64, u: &SVector<f64, 12>, l: &SMatrix<f64, 12, 3>, d: &SMatrix<f64, 1, 3>, group_n: Option<usize>) {
+        self.ssr += e * e;
+        self.u += u * u.transpose();
+        self.cross += (u.transpose() * l * d.transpose())[(0, 0)];
+        let d2 = d.norm_squared();
+        self.local += d2 * group_n.map_or(1.0, |n| 1.0 - 1.0 / n as f64);
+        self.d2 += d2;
+        self.n += 1;
+    }
+    /// `E[Σe²]/σ²`.
+    fn expected(&self, s: &Mat12) -> f64 {
+        (self.u * s).trace() + 2.0 * self.cross + self.local
+    }
+}
+
+/// Propagates reading noise through the three steps (see the module docs).
+pub fn analyze(s: &Steps) -> Analysis {
     let n = s.raw.len();
     let (phi, theta) = s.za.map(|z| (z.1, z.2)).unwrap_or((0.0, 0.0));
-    // step 2 pre-pass: group means of the (φ, θ) Jacobian, H_za and C_za
+    // step 2 pre-pass: group means of the za residual and its Jacobian, H_za and C_za
     let mut group_of = vec![u32::MAX; n];
-    let mut gmean: Vec<[f64; 2]> = Vec::new();
+    let mut gmean: Vec<(f64, [f64; 11], usize)> = Vec::new();
     let mut h_za = SMatrix::<f64, 2, 2>::zeros();
     let mut c_za = SMatrix::<f64, 2, 9>::zeros();
     if let Some((groups, _, _)) = s.za {
         for (gi, g) in groups.iter().enumerate() {
-            let rows: Vec<[f64; 14]> = g.rows.iter().map(|&i| za_row(phi, theta, &s.p, &s.raw[i])).collect();
-            let m = rows.iter().fold([0.0; 2], |a, d| [a[0] + d[0], a[1] + d[1]]).map(|x| x / rows.len() as f64);
-            for (&i, d) in g.rows.iter().zip(&rows) {
+            let rows: Vec<(f64, [f64; 14])> = g.rows.iter().map(|&i| za_row(phi, theta, &s.p, &s.raw[i])).collect();
+            let k = rows.len() as f64;
+            let e_mean = rows.iter().map(|r| r.0).sum::<f64>() / k;
+            let j_mean: [f64; 11] = std::array::from_fn(|c| rows.iter().map(|r| r.1[c]).sum::<f64>() / k);
+            for (&i, (_, d)) in g.rows.iter().zip(&rows) {
                 group_of[i] = gi as u32;
-                let jt = SVector::<f64, 2>::new(d[0] - m[0], d[1] - m[1]);
+                let jt = SVector::<f64, 2>::new(d[0] - j_mean[0], d[1] - j_mean[1]);
                 h_za += jt * jt.transpose();
                 c_za += jt * SMatrix::<f64, 1, 9>::from_fn(|_, k| d[2 + k]);
             }
-            gmean.push(m);
+            gmean.push((e_mean, j_mean, rows.len()));
         }
     }
     let h_za_inv = h_za.try_inverse().unwrap_or_else(SMatrix::zeros);
@@ -112,7 +135,7 @@ pub fn covariance(s: &Steps, sigma2: f64) -> Mat12 {
     if let Some((rows, tf, psi)) = s.xa {
         for &i in rows {
             used[i] = true;
-            let d = xa_row(psi, phi, theta, &s.p, &s.raw[i], tf[i]);
+            let (_, d) = xa_row(psi, phi, theta, &s.p, &s.raw[i], tf[i]);
             h_xa += d[0] * d[0];
             c_xa_sf += d[0] * SMatrix::<f64, 1, 9>::from_fn(|_, k| d[3 + k]);
             c_xa_za += d[0] * SMatrix::<f64, 1, 2>::new(d[1], d[2]);
@@ -120,29 +143,46 @@ pub fn covariance(s: &Steps, sigma2: f64) -> Mat12 {
     }
     let h_xa_inv = if h_xa > 0.0 { 1.0 / h_xa } else { 0.0 };
     let mut cov = Mat12::zeros();
+    let (mut sf_ssr, mut za_ssr, mut xa_ssr) = (Ssr::default(), Ssr::default(), Ssr::default());
     for i in 0..n {
         let r = &s.raw[i];
-        let (_, g) = sf_row(&s.p, r, s.field);
+        let (e_sf, g) = sf_row(&s.p, r, s.field);
         let j = SVector::<f64, 9>::from_fn(|k, _| g[k]);
-        let d = SMatrix::<f64, 1, 3>::new(g[9], g[10], g[11]);
-        let l_sf: SMatrix<f64, 9, 3> = -(s.jtj_inv * j) * d;
+        let d_sf = SMatrix::<f64, 1, 3>::new(g[9], g[10], g[11]);
+        let l_sf: SMatrix<f64, 9, 3> = -(s.jtj_inv * j) * d_sf;
         let mut l_za = SMatrix::<f64, 2, 3>::zeros();
+        let mut za_here = None;
         if s.za.is_some() {
             let mut src = c_za * l_sf;
             if group_of[i] != u32::MAX {
-                let z = za_row(phi, theta, &s.p, r);
-                let m = gmean[group_of[i] as usize];
-                let jt = SVector::<f64, 2>::new(z[0] - m[0], z[1] - m[1]);
-                src += jt * SMatrix::<f64, 1, 3>::new(z[11], z[12], z[13]);
+                let (e, z) = za_row(phi, theta, &s.p, r);
+                let (em, jm, gn) = gmean[group_of[i] as usize];
+                let jt = SVector::<f64, 2>::new(z[0] - jm[0], z[1] - jm[1]);
+                let d = SMatrix::<f64, 1, 3>::new(z[11], z[12], z[13]);
+                src += jt * d;
+                let u = SVector::<f64, 12>::from_fn(|k, _| match k {
+                    0..=8 => z[2 + k] - jm[2 + k],
+                    9 | 10 => z[k - 9] - jm[k - 9],
+                    _ => 0.0,
+                });
+                za_here = Some((e - em, u, d, gn));
             }
             l_za = -(h_za_inv * src);
         }
         let mut l_xa = SMatrix::<f64, 1, 3>::zeros();
+        let mut xa_here = None;
         if let Some((_, tf, psi)) = s.xa {
             let mut src = c_xa_sf * l_sf + c_xa_za * l_za;
             if used[i] {
-                let x = xa_row(psi, phi, theta, &s.p, r, tf[i]);
-                src += x[0] * SMatrix::<f64, 1, 3>::new(x[12], x[13], x[14]);
+                let (e, x) = xa_row(psi, phi, theta, &s.p, r, tf[i]);
+                let d = SMatrix::<f64, 1, 3>::new(x[12], x[13], x[14]);
+                src += x[0] * d;
+                let u = SVector::<f64, 12>::from_fn(|k, _| match k {
+                    0..=8 => x[3 + k],
+                    9 | 10 => x[k - 8],
+                    _ => x[0],
+                });
+                xa_here = Some((e, u, d));
             }
             l_xa = -(h_xa_inv * src);
         }
@@ -151,6 +191,26 @@ pub fn covariance(s: &Steps, sigma2: f64) -> Mat12 {
         l.fixed_view_mut::<2, 3>(9, 0).copy_from(&l_za);
         l.fixed_view_mut::<1, 3>(11, 0).copy_from(&l_xa);
         cov += l * l.transpose();
+        let u_sf = SVector::<f64, 12>::from_fn(|k, _| if k < 9 { g[k] } else { 0.0 });
+        sf_ssr.add(e_sf, &u_sf, &l, &d_sf, None);
+        if let Some((e, u, d, gn)) = za_here {
+            za_ssr.add(e, &u, &l, &d, Some(gn));
+        }
+        if let Some((e, u, d)) = xa_here {
+            xa_ssr.add(e, &u, &l, &d, None);
+        }
     }
-    cov * sigma2
+    let (mut ssr, mut expected, mut dof) = (0.0, 0.0, 0.0);
+    for t in [&sf_ssr, &za_ssr, &xa_ssr] {
+        if t.n == 0 {
+            continue;
+        }
+        let ex = t.expected(&cov);
+        if ex > 1e-9 * t.d2 {
+            ssr += t.ssr;
+            expected += ex;
+            dof += ex / (t.d2 / t.n as f64);
+        }
+    }
+    Analysis { unit_cov: cov, sigma2: if expected > 0.0 { ssr / expected } else { f64::NAN }, dof }
 }

@@ -142,14 +142,17 @@ describe('profile view', () => {
   });
 
   it('prints on one A4 and one Letter page', async () => {
-    await page.emulateMedia({ media: 'print' });
-    await page.screenshot({ path: screenshotPath('profile-print'), fullPage: true });
-    await page.emulateMedia({ media: 'screen' });
     for (const format of ['A4', 'Letter']) {
-      const pdf = (await page.pdf({ format, printBackground: false })).toString('latin1');
+      const pdf = (await page.pdf({ format })).toString('latin1'); // page.pdf() lays out with print CSS
       const pages = pdf.match(/\/Type\s*\/Page(?![s\w])/g)?.length;
       assert.equal(pages, 1, `${format}: ${pages} pages`);
     }
+    // what the printed page holds, at the width of A4 less the margins (190 mm ≈ 718 px)
+    await page.emulateMedia({ media: 'print' });
+    await page.setViewportSize({ width: 718, height: 1000 });
+    await page.screenshot({ path: screenshotPath('profile-print'), fullPage: true });
+    await page.emulateMedia({ media: null });
+    await page.setViewportSize({ width: 1360, height: 900 });
   });
 
   it('is keyboard reachable: every control is focusable and labelled', async () => {

@@ -1,0 +1,209 @@
+// Calibrate view over http: file upload, drop, example, errors, progress, responsiveness.
+import assert from 'node:assert/strict';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { after, before, describe, it } from 'node:test';
+import { browser, canvasStats, FIXTURES, openPage, screenshotPath, serve } from './helpers.mjs';
+
+const BB = join(FIXTURES, 'sap6-BB.csv');
+let server, chrome, page, requests, problems, scratch;
+
+before(async () => {
+  scratch = mkdtempSync(join(tmpdir(), 'drillcal-e2e-files-'));
+  server = await serve();
+  chrome = await browser();
+  ({ page, requests, problems } = await openPage(chrome.context, `${server.url}#calibrate`));
+});
+after(async () => {
+  await chrome?.close();
+  server?.close();
+  rmSync(scratch, { recursive: true, force: true });
+});
+
+const done = () => page.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
+async function setOptions({ dip = '', g = '1', h = '1', gAxes = '', hAxes = '' } = {}) {
+  await page.fill('#c-dip', dip);
+  await page.fill('#c-g', g);
+  await page.fill('#c-h', h);
+  await page.fill('#c-g-axes', gAxes);
+  await page.fill('#c-h-axes', hAxes);
+}
+const cell = (sensor, name) => page.textContent(`#calib-table tbody tr:has([data-param="${name}"]) td:nth-child(${sensor === 'g' ? 2 : 3})`);
+const num = (s) => parseFloat(String(s).replace('\u2212', '-'));
+
+async function assertPlotsDrew() {
+  const stats = await canvasStats(page, '#view-calibrate');
+  assert.deepEqual(stats.map((s) => s.id).sort(), ['chart-dip', 'chart-modulus', 'chart-roll']);
+  for (const s of stats) {
+    assert.ok(s.width > 200 && s.height > 100, `${s.id} has size ${s.width}x${s.height}`);
+    assert.ok(s.painted > 300 && s.colours > 5, `${s.id} looks blank: ${JSON.stringify(s)}`);
+  }
+}
+
+describe('calibrate view', () => {
+  it('calibrates the example (simulated, common profile, dip 73) in the worker', async () => {
+    await page.click('#load-example');
+    await done();
+    assert.equal(await page.textContent('#calib-error'), '');
+    assert.match(await page.textContent('#calib-source'), /example \(simulated\) — 12 rows with table angles; steps run sf za xa; dip used 72\.\d\d°/);
+    for (const s of ['g', 'h']) {
+      for (const name of ['m_xx', 'm_yz', 'b_x', 'phi', 'psi']) assert.match(await cell(s, name), /^−?\d+\.\d+°? ± \d+\.\d+°?/, `${s} ${name}`);
+    }
+    assert.ok(Math.abs(num(await cell('g', 'm_xx')) - 1.017) < 0.003);
+    assert.match(await page.textContent('#quality'), /Dip from data73\.0\d° ± 0\.\d\d° \(1σ\)/);
+    await assertPlotsDrew();
+    await page.screenshot({ path: screenshotPath('calibrate-example'), fullPage: true });
+  });
+
+  it('downloads the calibration JSON and the corrected CSV', async () => {
+    const read = async (sel) => {
+      const [dl] = await Promise.all([page.waitForEvent('download'), page.click(sel)]);
+      const chunks = [];
+      for await (const c of await dl.createReadStream()) chunks.push(c);
+      return { name: dl.suggestedFilename(), text: Buffer.concat(chunks).toString('utf8') };
+    };
+    const json = await read('#download-json');
+    assert.equal(json.name, 'drillcal-example-calibration.json');
+    const report = JSON.parse(json.text);
+    for (const k of ['accelerometer', 'magnetometer', 'steps_run', 'warnings', 'quality']) assert.ok(k in report, k);
+    assert.equal(report.corrected_csv, undefined);
+    assert.equal(report.accelerometer.matrix.length, 3);
+    const csv = await read('#download-corrected');
+    assert.equal(csv.name, 'drillcal-example-corrected.csv');
+    assert.match(csv.text.split('\n')[0], /gx,gy,gz,hx,hy,hz/);
+    assert.equal(csv.text.trim().split('\n').length, 13);
+  });
+
+  it('calibrates a real file uploaded through the file input (SAP6, axis mappings)', async () => {
+    await setOptions({ g: '9.80665', gAxes: '-Y+Z-X', hAxes: '+X-Z+Y' });
+    await page.setInputFiles('#file', BB);
+    await done();
+    assert.equal(await page.textContent('#calib-error'), '');
+    const source = await page.textContent('#calib-source');
+    assert.match(source, /sap6-BB\.csv — 24 rows, no table angles; steps run sf za relative/);
+    const dip = num((await page.textContent('#quality')).match(/Dip from data(\S+)°/)[1]);
+    assert.ok(dip > 66 && dip < 70, `SAP6 dip ${dip}`);
+    assert.ok(Math.abs(num(await cell('g', 'm_xx')) - 1) < 0.05);
+    assert.match(await cell('g', 'psi'), /not estimated/);
+    assert.match(await page.textContent('#quality'), /roll1: G 0\.\d\d°, H 0\.\d\d°/);
+    assert.equal(await page.$$eval('#chart-roll .u-legend .u-series', (s) => s.length), 4, 'roll1 and roll2, G and H');
+    await assertPlotsDrew();
+    await page.screenshot({ path: screenshotPath('calibrate-sap6'), fullPage: true });
+  });
+
+  it('shows the core warnings prominently (SAP6 without axis mappings)', async () => {
+    await setOptions({ g: '9.80665' });
+    await page.click('#recalibrate');
+    await done();
+    const warnings = await page.textContent('#calib-warnings');
+    assert.match(warnings, /warnings/);
+    assert.match(warnings, /check the axis mapping/);
+    assert.ok(await page.isVisible('#calib-warnings'));
+    await page.locator('#calib-warnings').screenshot({ path: screenshotPath('calibrate-warnings') });
+  });
+
+  it('takes a dropped file', async () => {
+    const text = readFileSync(BB, 'utf8');
+    await setOptions({ g: '9.80665', gAxes: '-Y+Z-X', hAxes: '+X-Z+Y' });
+    await page.evaluate((t) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([t], 'dropped.csv', { type: 'text/csv' }));
+      document.querySelector('#drop').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, text);
+    await done();
+    assert.match(await page.textContent('#calib-source'), /^dropped\.csv — 24 rows/);
+    assert.equal(await page.textContent('#calib-warnings'), '');
+  });
+
+  it('shows err.message for a malformed CSV, keeping the inputs and the previous results', async () => {
+    const before = await page.textContent('#calib-table tbody');
+    await page.setInputFiles('#file', { name: 'broken.csv', mimeType: 'text/csv', buffer: Buffer.from('gx,gy,gz\n0.1,0.2,0.9\n0.1,oops,0.9\n') });
+    await done();
+    const msg = await page.textContent('#calib-error');
+    assert.match(msg, /^line 3, column 2 \(gy\): "oops" is not a number/);
+    assert.match(msg, /results below are from the previous run/);
+    assert.ok(await page.isVisible('[role="alert"]#calib-error'));
+    assert.equal(await page.textContent('#calib-table tbody'), before);
+    assert.equal(await page.inputValue('#c-g-axes'), '-Y+Z-X');
+    assert.equal(await page.inputValue('#c-g'), '9.80665');
+    await page.screenshot({ path: screenshotPath('calibrate-error'), clip: { x: 0, y: 0, width: 1360, height: 520 } });
+
+    await page.setInputFiles('#file', { name: 'empty.csv', mimeType: 'text/csv', buffer: Buffer.alloc(0) });
+    await done();
+    assert.match(await page.textContent('#calib-error'), /^line 1: the file is empty/);
+  });
+
+  it('reports bad options (dip, axis mapping) as messages', async () => {
+    await setOptions({ dip: '95', g: '9.80665', gAxes: '-Y+Z-X', hAxes: '+X-Z+Y' });
+    await page.setInputFiles('#file', BB);
+    await done();
+    assert.match(await page.textContent('#calib-error'), /^dip: must be between -90° and 90°/);
+    await setOptions({ g: '9.80665', gAxes: '-Y+Q-X', hAxes: '+X-Z+Y' });
+    await page.click('#recalibrate');
+    await done();
+    assert.match(await page.textContent('#calib-error'), /axes|mapping/i);
+  });
+
+  it('stays responsive on a large file, with progress through the stages', async () => {
+    // 150 000 rows of the example, repeated: about 12 MB
+    const example = await page.evaluate(async () => (await import('./pkg/drillcal.js')).simulate({ dip: '73', profile: 'dual', seed: 3, noise_g: 0.001, noise_h: 0.001 }).csv);
+    const lines = example.split('\n').filter((l) => l && !l.startsWith('#'));
+    const rows = [];
+    for (let i = 0; rows.length < 150000; i++) rows.push(lines[1 + (i % (lines.length - 1))]);
+    const file = join(scratch, 'large.csv');
+    writeFileSync(file, `${lines[0]}\n${rows.join('\n')}\n`);
+    await setOptions();
+
+    // watch the main thread (longest gap between 10 ms timers) and the stages it shows
+    await page.evaluate(() => {
+      const w = (window.__watch = { maxGap: 0, stages: new Set(), last: performance.now(), on: true });
+      const tick = () => {
+        const now = performance.now();
+        w.maxGap = Math.max(w.maxGap, now - w.last);
+        w.last = now;
+        const active = document.querySelector('#progress:not([hidden]) .stages .active');
+        if (active) w.stages.add(active.dataset.stage);
+        if (w.on) setTimeout(tick, 10);
+      };
+      tick();
+    });
+    await page.setInputFiles('#file', file);
+    await page.waitForFunction(() => document.querySelector('#progress-label').textContent.startsWith('Parsing'), null, { timeout: 30000 });
+    await page.screenshot({ path: screenshotPath('calibrate-progress'), clip: { x: 0, y: 0, width: 1360, height: 420 } });
+    // while the worker parses and calibrates, the page answers and still computes a profile
+    const t0 = Date.now();
+    await page.evaluate(() => document.querySelector('#tab-profile').click());
+    assert.ok(Date.now() - t0 < 500, 'the page answered a click while calibrating');
+    await page.evaluate(() => document.querySelector('#tab-calibrate').click());
+    const calibratingGap = await page.evaluate(() => window.__watch.maxGap);
+    await done();
+    const watch = await page.evaluate(() => { window.__watch.on = false; return { maxGap: window.__watch.maxGap, stages: [...window.__watch.stages] }; });
+    assert.equal(await page.textContent('#calib-error'), '');
+    assert.match(await page.textContent('#calib-source'), /large\.csv — 150000 rows/);
+    assert.deepEqual(watch.stages.filter((s) => s !== 'reading'), ['calibrating', 'drawing']);
+    assert.ok(calibratingGap < 250, `main thread blocked ${calibratingGap.toFixed(0)} ms while reading/calibrating`);
+    await assertPlotsDrew();
+  });
+
+  it('cancels a running calibration and keeps working', async () => {
+    const file = join(scratch, 'large.csv');
+    await page.setInputFiles('#file', file);
+    await page.waitForSelector('#progress:not([hidden])');
+    await page.click('#cancel');
+    assert.ok(await page.isHidden('#progress'));
+    assert.equal(await page.textContent('#calib-error'), 'Cancelled.');
+    await page.click('#load-example');
+    await done();
+    assert.equal(await page.textContent('#calib-error'), '');
+    assert.match(await page.textContent('#calib-source'), /^example \(simulated\)/);
+  });
+
+  it('requested nothing outside its own origin and logged no errors', async () => {
+    const origin = new URL(server.url).origin;
+    const foreign = requests.filter((u) => !(u.startsWith(origin + '/') || u.startsWith(`blob:${origin}/`) || u.startsWith('data:')));
+    assert.deepEqual(foreign, []);
+    assert.ok(requests.some((u) => u.endsWith('/worker.js')));
+    assert.deepEqual(problems, []);
+  });
+});
