@@ -87,10 +87,7 @@ impl<const N: usize> Sub for Dual<N> {
 impl<const N: usize> Mul for Dual<N> {
     type Output = Self;
     fn mul(self, o: Self) -> Self {
-        let mut eps = [0.0; N];
-        for k in 0..N {
-            eps[k] = self.eps[k] * o.re + self.re * o.eps[k];
-        }
+        let eps = std::array::from_fn(|k| self.eps[k] * o.re + self.re * o.eps[k]);
         Dual { re: self.re * o.re, eps }
     }
 }
@@ -99,10 +96,7 @@ impl<const N: usize> Div for Dual<N> {
     fn div(self, o: Self) -> Self {
         let inv = 1.0 / o.re;
         let q = self.re * inv;
-        let mut eps = [0.0; N];
-        for k in 0..N {
-            eps[k] = (self.eps[k] - q * o.eps[k]) * inv;
-        }
+        let eps = std::array::from_fn(|k| (self.eps[k] - q * o.eps[k]) * inv);
         Dual { re: q, eps }
     }
 }

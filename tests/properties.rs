@@ -1,5 +1,6 @@
 //! Property tests (proptest): geometry identities over random angles and the
 //! calibrator's totality (any finite input gives Ok or a typed error, never a panic).
+#![cfg(not(target_arch = "wasm32"))]
 
 use drillcal::calibrate::{calibrate, Options};
 use drillcal::csv::Samples;

@@ -54,11 +54,14 @@ pub struct Quality {
     pub rows: Vec<Row>,
 }
 
-/// What the report is made from: per triad (raw, corrected, F).
+/// One triad's readings for the report: raw, corrected and the field modulus F.
+pub type TriadRows<'a> = (&'a [[f64; 3]], &'a [Vector3<f64>], f64);
+
+/// What the report is made from.
 pub struct Inputs<'a> {
     pub samples: &'a Samples,
-    pub g: Option<(&'a [[f64; 3]], &'a [Vector3<f64>], f64)>,
-    pub h: Option<(&'a [[f64; 3]], &'a [Vector3<f64>], f64)>,
+    pub g: Option<TriadRows<'a>>,
+    pub h: Option<TriadRows<'a>>,
     pub orient: Option<&'a [Orientation]>,
     pub dip_deg: Option<f64>,
     pub groups: &'a [RollGroup],
@@ -73,7 +76,7 @@ fn maxabs(x: impl Iterator<Item = Option<f64>>) -> Option<f64> {
     x.flatten().map(f64::abs).fold(None, |a: Option<f64>, b| Some(a.map_or(b, |a| a.max(b))))
 }
 
-fn modulus_errors(t: Option<(&[[f64; 3]], &[Vector3<f64>], f64)>, n: usize) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
+fn modulus_errors(t: Option<TriadRows>, n: usize) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
     match t {
         None => (vec![None; n], vec![None; n]),
         Some((raw, c, f)) => {

@@ -133,7 +133,7 @@ fn ellipsoid_start(r: &[[f64; 3]], field: f64) -> Option<[f64; 9]> {
     let n = r.len() as f64;
     let c0 = r.iter().fold(Vector3::zeros(), |a, x| a + Vector3::from(*x)) / n;
     let s0 = (r.iter().map(|x| (Vector3::from(*x) - c0).norm_squared()).sum::<f64>() / n).sqrt();
-    if !(s0 > 0.0) {
+    if s0.is_nan() || s0 <= 0.0 {
         return None;
     }
     let mut dtd = SMatrix::<f64, 10, 10>::zeros();

@@ -15,7 +15,7 @@ pub fn solve(c: &[Vector3<f64>], expected_tf: &[f64]) -> Option<(f64, Vec<usize>
     let mut used = Vec::new();
     for (i, v) in c.iter().enumerate() {
         let w = (v.x * v.x + v.y * v.y) / v.norm_squared();
-        if !(w >= MIN_WEIGHT) {
+        if w.is_nan() || w < MIN_WEIGHT {
             continue;
         }
         let d = toolface(v) - expected_tf[i];

@@ -99,7 +99,7 @@ pub fn solve(c: &[Vector3<f64>], groups: &[RollGroup], expected_z: Option<&[f64]
     let mut order = [0, 1, 2];
     order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
     let (l0, l1) = (eig.eigenvalues[order[0]], eig.eigenvalues[order[1]]);
-    if !(l1 > 100.0 * l0.max(0.0)) || l1 <= 0.0 {
+    if l1.is_nan() || l1 <= 100.0 * l0.max(0.0) || l1 <= 0.0 {
         return Err(Error::Unobservable {
             sensor: sensor.into(),
             parameters: vec!["phi".into(), "theta".into()],

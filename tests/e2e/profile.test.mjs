@@ -113,6 +113,7 @@ describe('profile view', () => {
       assert.equal(await page.textContent('#params-table tbody'), before);
       assert.equal(await page.inputValue('#dip'), bad, 'the input keeps what the user typed');
       assert.ok(await page.isVisible('#profile-error'));
+      await page.evaluate(() => window.scrollTo(0, 0));
       if (bad === 'abc') await page.screenshot({ path: screenshotPath('profile-bad-dip'), clip: { x: 0, y: 0, width: 1360, height: 700 } });
       await enterDip(page, '73');
       assert.equal(await page.textContent('#profile-error'), '');
@@ -181,5 +182,43 @@ describe('profile view', () => {
     assert.deepEqual(foreign, []);
     assert.ok(requests.some((u) => u.endsWith('/pkg/drillcal_bg.wasm')));
     assert.deepEqual(problems, []);
+  });
+});
+
+describe('profile view, with the pairing fields the core will add later', () => {
+  it('shows pairing, paired columns, paired maxima and dashed paired sweeps', async () => {
+    const page2 = await chrome.context.newPage();
+    // wrap the core's profile()/dilutionSweep() so they return the announced extra keys
+    await page2.route('**/pkg/drillcal.js', async (route) => {
+      const res = await route.fetch();
+      let js = await res.text();
+      js = js.replace('export function profile(', 'function profileCore(').replace('export function dilutionSweep(', 'function sweepCore(');
+      js += `
+export function profile(...a) {
+  const p = profileCore(...a);
+  p.pairing = 'cross-axis';
+  p.dilution_paired_pct_max = { scale: 1.5, misalignment: 3.25, bias: 0.75, alignment: 0.5 };
+  for (const q of p.parameters) { q.alpha_m_paired_deg = q.alpha_m_common_deg + 1; q.dilution_paired_pct = q.dilution_pct / 2; }
+  return p;
+}
+export function dilutionSweep(n) {
+  const s = sweepCore(n);
+  for (const g of ['scale', 'misalignment', 'bias', 'alignment']) s[g + '_paired'] = s[g].map((v) => v / 2);
+  return s;
+}`;
+      await route.fulfill({ response: res, body: js, headers: { ...res.headers(), 'content-type': 'text/javascript' } });
+    });
+    await page2.goto(server.url);
+    await page2.waitForSelector('html[data-ready="true"]');
+    assert.match(await page2.textContent('#pairing-info'), /cross-axis/);
+    assert.match(await page2.textContent('#max-misalignment'), /^4\.4\s%paired 3\.3\s%$/);
+    assert.equal(await page2.textContent('tr[data-param="m_xx"] [data-col="paired-common"]'), '99.5°');
+    assert.equal(await page2.textContent('tr[data-param="m_xz"] [data-col="paired-dilution"]'), '2.2\u00a0%');
+    assert.ok(await page2.isVisible('th.paired-col'));
+    const legend = await page2.$$eval('#chart-sweep .u-legend .u-series', (s) => s.map((x) => x.textContent.trim()));
+    assert.deepEqual(legend, ['scale factors', 'misalignments', 'biases = alignment', 'scale factors (paired)', 'misalignments (paired)', 'biases = alignment (paired)']);
+    // the real core's numbers are untouched
+    assert.deepEqual((await readProfile(page2)).maxima, EXPECTED_73.maxima);
+    await page2.close();
   });
 });

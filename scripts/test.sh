@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Runs every test: native (cargo test), the same core tests in headless Chromium
+# (wasm-bindgen-test), the no-panic lint, and the browser end-to-end suite (Playwright).
+# Fails when any suite fails or when a suite that should run tests ran none.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+export PATH="$HOME/.cargo/bin:$PWD/node_modules/.bin:$PATH"
+LOG=$(mktemp -d)
+status=0
+total_pass=0
+total_fail=0
+
+bash scripts/setup.sh || { echo "test: setup failed" >&2; exit 1; }
+
+suite() { # name, expected minimum of tests, log file, passed, failed
+  local name=$1 min=$2 pass=$3 fail=$4
+  total_pass=$((total_pass + pass)); total_fail=$((total_fail + fail))
+  if [ "$fail" -gt 0 ]; then echo "FAIL  $name: $fail failed"; status=1;
+  elif [ "$pass" -lt "$min" ]; then echo "FAIL  $name: ran $pass tests, expected at least $min"; status=1;
+  else echo "ok    $name: $pass passed"; fi
+}
+
+count() { # sum "N passed" / "N failed" over cargo-style "test result:" lines
+  grep -E '^test result:' "$1" | sed -E "s/.* ([0-9]+) $2.*/\1/" | awk '{s+=$1} END {print s+0}'
+}
+
+echo "== native tests (cargo test --release)"
+cargo test --release --all-targets 2>&1 | tee "$LOG/native.txt" | grep -E '^(test result|error|failures:)|panicked' || true
+[ "${PIPESTATUS[0]}" -eq 0 ] || status=1
+cargo test --release --doc 2>&1 | tee "$LOG/doc.txt" | grep -E '^test result' || true
+suite "native" 40 "$(($(count "$LOG/native.txt" passed) + $(count "$LOG/doc.txt" passed)))" "$(($(count "$LOG/native.txt" failed) + $(count "$LOG/doc.txt" failed)))"
+
+echo "== no-panic lint (clippy: unwrap/expect/panic denied in library code)"
+if cargo clippy --release --lib --quiet -- -D clippy::unwrap_used -D clippy::expect_used -D clippy::panic -D clippy::unimplemented -D clippy::todo 2>&1 | tee "$LOG/clippy.txt" | grep -E '^error' ; then
+  echo "FAIL  clippy no-panic check"; status=1
+else
+  echo "ok    clippy no-panic check"
+fi
+
+echo "== wasm tests in headless Chromium (wasm-pack test --chrome)"
+WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --headless --chrome --release 2>&1 | tee "$LOG/wasm.txt" | grep -E '^(test result|error)|Running tests/|panicked' || true
+[ "${PIPESTATUS[0]}" -eq 0 ] || status=1
+for t in calibration csv_errors dip model paper web; do
+  grep -q "Running tests/$t.rs" "$LOG/wasm.txt" || { echo "FAIL  wasm suite tests/$t.rs did not run"; status=1; }
+done
+suite "wasm (Chromium)" 30 "$(count "$LOG/wasm.txt" passed)" "$(count "$LOG/wasm.txt" failed)"
+
+echo "== browser end-to-end (Playwright + Chromium)"
+if bash scripts/build-web.sh && node scripts/single-file.mjs; then
+  node --test tests/e2e/ 2>&1 | tee "$LOG/e2e.txt" | grep -E '^# (tests|pass|fail)|^not ok' || true
+  [ "${PIPESTATUS[0]}" -eq 0 ] || status=1
+  suite "e2e" 5 "$(sed -nE 's/^# pass ([0-9]+).*/\1/p' "$LOG/e2e.txt" | tail -1)" "$(sed -nE 's/^# fail ([0-9]+).*/\1/p' "$LOG/e2e.txt" | tail -1)"
+else
+  echo "FAIL  web build"; status=1
+fi
+
+echo
+echo "tests: $total_pass passed, $total_fail failed"
+[ "$status" -eq 0 ] && echo "all suites passed" || echo "SOME SUITES FAILED (logs in $LOG)"
+exit "$status"

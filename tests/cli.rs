@@ -1,0 +1,117 @@
+//! The `drillcal` binary: SPEC 5 JSON keys, exit codes, one-line errors.
+#![cfg(not(target_arch = "wasm32"))]
+
+use serde_json::Value;
+use std::process::Command;
+
+fn drillcal(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_drillcal")).args(args).output().expect("runs");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+fn json(args: &[&str]) -> Value {
+    let (code, out, err) = drillcal(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).expect("json")
+}
+
+fn has(v: &Value, keys: &[&str]) {
+    for k in keys {
+        assert!(v.get(k).is_some(), "missing key {k} in {}", v);
+    }
+}
+
+#[test]
+fn profile_json_keys() {
+    for dip in ["73", "61°50'", "61d50m", "--dip=-35"] {
+        let args: Vec<&str> = if dip.starts_with("--") { vec!["profile", dip, "--format", "json"] } else { vec!["profile", "--dip", dip, "--format", "json"] };
+        let v = json(&args);
+        has(&v, &["dip_deg", "parameters", "dilution_pct_max", "profiles"]);
+        let p = v["parameters"].as_array().expect("array");
+        assert_eq!(p.len(), 12);
+        for q in p {
+            has(q, &["name", "step", "alpha_i_deg", "alpha_m_g_deg", "alpha_m_h_deg", "alpha_m_common_deg", "dilution_pct"]);
+        }
+        has(&v["dilution_pct_max"], &["scale", "misalignment", "bias", "alignment"]);
+        for list in ["dual", "common"] {
+            for s in v["profiles"][list].as_array().expect("list") {
+                has(s, &["alpha_i_deg", "alpha_m_deg", "alpha_o_deg"]);
+            }
+        }
+    }
+    let v = json(&["profile", "--dip", "61d50m", "--format", "json"]);
+    assert!((v["dip_deg"].as_f64().expect("dip") - 61.833333333).abs() < 1e-6);
+    assert_eq!(v["parameters"][0]["name"], "m_xx");
+    let v = json(&["profile", "--dip=-35", "--format", "json"]);
+    assert_eq!(v["dip_deg"], -35.0);
+}
+
+#[test]
+fn profile_from_location() {
+    // Bucharest, 2026-06-01: WMM2025 dip about 61.9°
+    let v = json(&["profile", "--lat", "44.43", "--lon", "26.10", "--date", "2026-06-01", "--format", "json"]);
+    let d = v["dip_deg"].as_f64().expect("dip");
+    assert!((61.0..63.0).contains(&d), "dip {d}");
+    assert_eq!(v["location"]["model"], "WMM2025");
+    let (code, _, err) = drillcal(&["profile", "--lat", "44.43", "--lon", "26.10", "--date", "2031-01-01"]);
+    assert_eq!(code, 2);
+    assert_eq!(err.trim(), "drillcal: date: 2031-01-01 is outside the World Magnetic Model's validity (2020-01-01 to 2029-12-31)");
+}
+
+#[test]
+fn simulate_then_calibrate_json_keys() {
+    let dir = std::env::temp_dir().join(format!("drillcal-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp");
+    let (csv, truth, corrected) = (dir.join("s.csv"), dir.join("t.json"), dir.join("c.csv"));
+    let (code, _, err) = drillcal(&["simulate", "--dip", "73", "--profile", "dual", "--seed", "4", "--out", csv.to_str().unwrap_or(""), "--truth", truth.to_str().unwrap_or("")]);
+    assert_eq!(code, 0, "{err}");
+    let t: Value = serde_json::from_str(&std::fs::read_to_string(&truth).expect("truth")).expect("json");
+    has(&t, &["accelerometer", "magnetometer", "dip_deg", "seed"]);
+    let v = json(&["calibrate", csv.to_str().unwrap_or(""), "--dip", "73", "--format", "json", "--corrected", corrected.to_str().unwrap_or("")]);
+    has(&v, &["accelerometer", "magnetometer", "steps_run", "warnings", "quality"]);
+    for s in ["accelerometer", "magnetometer"] {
+        has(&v[s], &["bias", "m", "phi_deg", "theta_deg", "psi_deg", "matrix", "std_err", "residual_rms", "residual_max", "condition_number", "unobservable"]);
+        has(&v[s]["m"], &["m_xx", "m_xy", "m_xz", "m_yy", "m_yz", "m_zz"]);
+        assert_eq!(v[s]["matrix"].as_array().map(Vec::len), Some(3));
+        // the estimate is near the truth: within 5 reported standard errors
+        let (e, w, se) = (v[s]["m"]["m_xx"].as_f64().unwrap_or(0.0), t[s]["m"][0].as_f64().unwrap_or(9.0), v[s]["std_err"]["m_xx"].as_f64().unwrap_or(0.0));
+        assert!((e - w).abs() < 5.0 * se, "{s} m_xx {e} vs {w} ± {se}");
+    }
+    assert_eq!(v["steps_run"], serde_json::json!(["sf", "za", "xa"]));
+    has(&v["quality"], &["dip_mean_deg", "dip_std_deg", "g_modulus_error_rms", "h_modulus_error_rms", "roll_inclination_spread_deg_max", "rows"]);
+    let row = &v["quality"]["rows"][0];
+    has(row, &["g_modulus_error", "h_modulus_error", "dip_deg", "inclination_deg", "inclination_error_deg", "toolface_error_deg", "azimuth_error_deg"]);
+    assert_eq!(std::fs::read_to_string(&corrected).expect("corrected").lines().count(), 25);
+    let (code, table, _) = drillcal(&["calibrate", csv.to_str().unwrap_or(""), "--dip", "73"]);
+    assert_eq!(code, 0);
+    assert!(table.contains("steps run: sf, za, xa"), "{table}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line() {
+    let cases: [(&[&str], &str); 6] = [
+        (&["profile", "--dip", "abc"], "drillcal: dip: cannot read \"abc\" as an angle: unexpected character 'a' (examples: 73, -35.5, 61°50', 61d50m)"),
+        (&["profile", "--dip", "95"], "drillcal: dip: must be between -90° and 90°, got 95"),
+        (&["profile", "--dip", "73", "--format", "xml"], "drillcal: --format: must be json or table, got \"xml\""),
+        (&["calibrate", "/nonexistent/x.csv"], "drillcal: /nonexistent/x.csv: No such file or directory (os error 2)"),
+        (&["simulate", "--dip", "73", "--profile", "triple"], "drillcal: profile: must be dual or common, got \"triple\""),
+        (&["frobnicate"], "drillcal: unknown command \"frobnicate\""),
+    ];
+    for (args, want) in cases {
+        let (code, out, err) = drillcal(args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(out.is_empty());
+        assert_eq!(err.lines().next(), Some(want), "{args:?}");
+    }
+}
+
+#[test]
+fn calibrate_reports_csv_errors_with_the_file() {
+    let p = std::env::temp_dir().join(format!("drillcal-bad-{}.csv", std::process::id()));
+    std::fs::write(&p, "gx,gy,gz\n1,2,3\n1,oops,3\n").expect("write");
+    let (code, _, err) = drillcal(&["calibrate", p.to_str().unwrap_or("")]);
+    assert_eq!(code, 2);
+    assert!(err.trim().ends_with("line 3, column 2 (gy): \"oops\" is not a number (decimal point '.')"), "{err}");
+    let _ = std::fs::remove_file(&p);
+}
