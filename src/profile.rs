@@ -203,6 +203,13 @@ pub struct ParameterProfile {
     /// Accelerometer and magnetometer normalized sensitivities at the common angle.
     pub norm_g_at_common: f64,
     pub norm_h_at_common: f64,
+    /// Best accelerometer / magnetometer orientation α_M for this parameter in the common
+    /// profile of the pairing in use (`alpha_m_paired_deg` is the accelerometer's).
+    pub alpha_m_paired_deg: f64,
+    pub alpha_m_paired_h_deg: f64,
+    /// Dilution in the common profile of the pairing in use: 1 − min over both sensors of
+    /// the best normalized sensitivity over that profile's orientations (%).
+    pub dilution_paired_pct: f64,
     /// Where the printed Table 1 of the paper differs, why (one line).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub table1_note: Option<&'static str>,
@@ -295,7 +302,10 @@ pub struct Profiles {
     pub accelerometer: Vec<Station>,
     pub magnetometer: Vec<Station>,
     pub dual: Vec<Station>,
+    /// The common list of the pairing in use ([`Profile::pairing`]).
     pub common: Vec<Station>,
+    /// The paper's (same-axis) common list, for comparison.
+    pub paper_common: Vec<Station>,
 }
 
 /// Counts and setup times of the dual and common lists.
@@ -318,6 +328,14 @@ pub struct Profile {
     pub profiles: Profiles,
     pub timing: Timing,
     pub times: Times,
+    /// The pairing `profiles.common` is built from (the better of the two at this dip).
+    pub pairing: Pairing,
+    /// Group maxima of the paired dilution (the pairing in use).
+    pub dilution_paired_pct_max: GroupMax,
+    /// The same for the other pairing, for comparison.
+    pub dilution_other_pairing_pct_max: GroupMax,
+    /// Orientations in the paper's (same-axis) common list.
+    pub paper_common_count: usize,
 }
 
 /// The accelerometer-side facts of a parameter, which do not depend on dip.
@@ -395,6 +413,9 @@ fn parameter_profile(k: usize, a: &AccelOptimum, dip: f64) -> ParameterProfile {
         dilution_pct: 100.0 * (1.0 - ng.min(nh)),
         norm_g_at_common: ng,
         norm_h_at_common: nh,
+        alpha_m_paired_deg: common,
+        alpha_m_paired_h_deg: common,
+        dilution_paired_pct: 100.0 * (1.0 - ng.min(nh)),
         table1_note: table1_note(k),
     }
 }
@@ -409,8 +430,10 @@ pub fn table1_note(k: usize) -> Option<&'static str> {
     }
 }
 
-/// Orientation list of one sensor (or the common one) from per-parameter α_M.
-fn station_list(params: &[ParameterProfile], alpha_m: impl Fn(&ParameterProfile) -> f64) -> Vec<Station> {
+/// Orientation list from per-parameter α_M values: each sensor-frame α_M with its mirror
+/// (α_I + 180°, or α_M + 180° for the roll-invariant z terms), each alignment α_M as a
+/// roll at α_I ∈ {0°, 90°, 180°, 270°}; duplicates (within 0.01°) merged.
+fn station_list(params: &[ParameterProfile], alpha_m: impl Fn(&ParameterProfile) -> Vec<f64>) -> Vec<Station> {
     let mut list: Vec<Station> = Vec::new();
     let mut add = |ai: f64, am: f64, p: &ParameterProfile| {
         let (ai, am) = (snap(ai.rem_euclid(360.0)), snap(am.rem_euclid(360.0)));
@@ -426,21 +449,106 @@ fn station_list(params: &[ParameterProfile], alpha_m: impl Fn(&ParameterProfile)
         }
     };
     for p in params.iter().filter(|p| p.step == "sf") {
-        let am = alpha_m(p);
-        if p.roll_invariant {
-            add(0.0, am, p);
-            add(0.0, am + 180.0, p);
-        } else {
-            add(p.alpha_i_deg, am, p);
-            add(p.alpha_i_deg + 180.0, am, p);
+        for am in alpha_m(p) {
+            if p.roll_invariant {
+                add(0.0, am, p);
+                add(0.0, am + 180.0, p);
+            } else {
+                add(p.alpha_i_deg, am, p);
+                add(p.alpha_i_deg + 180.0, am, p);
+            }
         }
     }
     for p in params.iter().filter(|p| p.step != "sf") {
-        for ai in [0.0, 90.0, 180.0, 270.0] {
-            add(ai, alpha_m(p), p);
+        for am in alpha_m(p) {
+            for ai in [0.0, 90.0, 180.0, 270.0] {
+                add(ai, am, p);
+            }
         }
     }
     list
+}
+
+/// How the accelerometer's and the magnetometer's optimal orientations are merged into
+/// one common set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Pairing {
+    /// The paper's rule: each parameter's two optima, midpoint (19).
+    SameAxis,
+    /// Each optimum of a roll-dependent parameter paired with the other sensor's optimum
+    /// of the roll-invariant z terms (m_zz, b_z), which fits any α_I: near the equator the
+    /// accelerometer's m_xx orientation (α_M = 90°) meets the magnetometer's m_zz
+    /// orientation (α_M = 90° − δ) at 90° − δ/2, dilution sin²(δ/2).
+    CrossAxis,
+}
+
+/// The common orientation list of a pairing.
+fn paired_stations(params: &[ParameterProfile], pairing: Pairing) -> Vec<Station> {
+    match pairing {
+        Pairing::SameAxis => station_list(params, |p| vec![p.alpha_m_common_deg]),
+        Pairing::CrossAxis => {
+            // partners: the roll-invariant z terms of the sensor frame (m_zz, b_z)
+            let inv: Vec<&ParameterProfile> = params.iter().filter(|p| p.roll_invariant && p.step == "sf").collect();
+            let side = |from: f64, partners: &[f64]| {
+                let w = partners.iter().map(|c| wrap_deg(c - from, 180.0)).min_by(|a, b| a.abs().total_cmp(&b.abs())).unwrap_or(0.0);
+                from + w / 2.0
+            };
+            let h_inv: Vec<f64> = inv.iter().map(|p| p.alpha_m_h_deg).collect();
+            let g_inv: Vec<f64> = inv.iter().map(|p| p.alpha_m_g_deg).collect();
+            station_list(params, |p| {
+                if p.period_deg < 180.0 {
+                    vec![p.alpha_m_common_deg] // period 90°: the two pairings coincide
+                } else if p.roll_invariant {
+                    vec![] // served by the other parameters' orientations
+                } else {
+                    vec![side(p.alpha_m_g_deg, &h_inv), side(p.alpha_m_h_deg, &g_inv)]
+                }
+            })
+        }
+    }
+}
+
+/// Best normalized sensitivity of every parameter for both sensors over a list of
+/// orientations, with the α_M where each is reached.
+fn best_over(stations: &[Station], dip: f64, optima: &[AccelOptimum; 12]) -> [[(f64, f64); 2]; 12] {
+    std::array::from_fn(|k| {
+        [Sensor::Accelerometer, Sensor::Magnetometer].map(|sensor| {
+            stations.iter().fold((0.0, 0.0), |best, s| {
+                let v = sensitivity(k, &field_at(sensor, s.alpha_i_deg, s.alpha_m_deg, dip)) / optima[k].top_g;
+                if v > best.0 + 1e-12 { (v, s.alpha_m_deg) } else { best }
+            })
+        })
+    })
+}
+
+/// (worst, sum) of the per-parameter dilutions: compared worst first, then the sum.
+fn dilution_score(best: &[[(f64, f64); 2]; 12]) -> (f64, f64) {
+    let d = best.iter().map(|b| 1.0 - b[0].0.min(b[1].0));
+    (d.clone().fold(0.0, f64::max), d.sum())
+}
+
+/// Both pairings' common lists and per-parameter evaluation; the better first (lower
+/// worst dilution, then lower total; the paper's on a tie within 1e-9).
+fn pairings(params: &[ParameterProfile], dip: f64, optima: &[AccelOptimum; 12]) -> [(Pairing, Vec<Station>, [[(f64, f64); 2]; 12]); 2] {
+    let eval = |p: Pairing| {
+        let st = paired_stations(params, p);
+        let b = best_over(&st, dip, optima);
+        (p, st, b)
+    };
+    let (same, cross) = (eval(Pairing::SameAxis), eval(Pairing::CrossAxis));
+    let (c, s) = (dilution_score(&cross.2), dilution_score(&same.2));
+    let better = c.0 < s.0 - 1e-9 || ((c.0 - s.0).abs() <= 1e-9 && c.1 < s.1 - 1e-9);
+    if better { [cross, same] } else { [same, cross] }
+}
+
+fn group_max_of(params: &[ParameterProfile], best: &[[(f64, f64); 2]; 12]) -> GroupMax {
+    let ps: Vec<ParameterProfile> = params
+        .iter()
+        .zip(best)
+        .map(|(p, b)| ParameterProfile { dilution_pct: 100.0 * (1.0 - b[0].0.min(b[1].0)), ..p.clone() })
+        .collect();
+    GroupMax::from_params(&ps)
 }
 
 impl Profile {
@@ -452,10 +560,19 @@ impl Profile {
     fn with_optima(dip_deg: f64, timing: &Timing, optima: &[AccelOptimum; 12]) -> Result<Self> {
         check_dip(dip_deg)?;
         timing.validate()?;
-        let parameters: Vec<ParameterProfile> = (0..12).map(|k| parameter_profile(k, &optima[k], dip_deg)).collect();
-        let accelerometer = station_list(&parameters, |p| p.alpha_m_g_deg);
-        let magnetometer = station_list(&parameters, |p| p.alpha_m_h_deg);
-        let common = station_list(&parameters, |p| p.alpha_m_common_deg);
+        let mut parameters: Vec<ParameterProfile> = (0..12).map(|k| parameter_profile(k, &optima[k], dip_deg)).collect();
+        let accelerometer = station_list(&parameters, |p| vec![p.alpha_m_g_deg]);
+        let magnetometer = station_list(&parameters, |p| vec![p.alpha_m_h_deg]);
+        let [(pairing, common, best), (_, _, other)] = pairings(&parameters, dip_deg, optima);
+        let dilution_paired_pct_max = group_max_of(&parameters, &best);
+        let dilution_other_pairing_pct_max = group_max_of(&parameters, &other);
+        let paper_common = paired_stations(&parameters, Pairing::SameAxis);
+        let paper_common_count = paper_common.len();
+        for (p, b) in parameters.iter_mut().zip(&best) {
+            p.alpha_m_paired_deg = b[0].1;
+            p.alpha_m_paired_h_deg = b[1].1;
+            p.dilution_paired_pct = 100.0 * (1.0 - b[0].0.min(b[1].0));
+        }
         let dual: Vec<Station> = accelerometer.iter().chain(magnetometer.iter()).cloned().collect();
         let (dual_s, common_s) = (timing.total_s(&dual), timing.total_s(&common));
         Ok(Profile {
@@ -469,9 +586,13 @@ impl Profile {
                 saving_s: dual_s - common_s,
                 saving_pct: 100.0 * (dual_s - common_s) / dual_s,
             },
-            profiles: Profiles { accelerometer, magnetometer, dual, common },
+            profiles: Profiles { accelerometer, magnetometer, dual, common, paper_common },
             parameters,
             timing: *timing,
+            pairing,
+            dilution_paired_pct_max,
+            dilution_other_pairing_pct_max,
+            paper_common_count,
         })
     }
 }
@@ -484,6 +605,13 @@ pub struct DipSweep {
     pub misalignment: Vec<f64>,
     pub bias: Vec<f64>,
     pub alignment: Vec<f64>,
+    /// The same for the cross-axis pairing's common profile.
+    pub scale_cross: Vec<f64>,
+    pub misalignment_cross: Vec<f64>,
+    pub bias_cross: Vec<f64>,
+    pub alignment_cross: Vec<f64>,
+    /// The better pairing at each dip.
+    pub pairing: Vec<Pairing>,
 }
 
 /// Group-maximum dilution at `n` dips evenly spaced over [−90°, 90°].
@@ -492,7 +620,18 @@ pub fn dilution_sweep(n: usize) -> Result<DipSweep> {
         return Err(Error::input("points", format!("must be between 2 and 10000, got {n}")));
     }
     let optima = accel_optima();
-    let mut s = DipSweep { dip_deg: vec![], scale: vec![], misalignment: vec![], bias: vec![], alignment: vec![] };
+    let mut s = DipSweep {
+        dip_deg: vec![],
+        scale: vec![],
+        misalignment: vec![],
+        bias: vec![],
+        alignment: vec![],
+        scale_cross: vec![],
+        misalignment_cross: vec![],
+        bias_cross: vec![],
+        alignment_cross: vec![],
+        pairing: vec![],
+    };
     for i in 0..n {
         let dip = -90.0 + 180.0 * i as f64 / (n - 1) as f64;
         let params: Vec<ParameterProfile> = (0..12).map(|k| parameter_profile(k, &optima[k], dip)).collect();
@@ -502,6 +641,13 @@ pub fn dilution_sweep(n: usize) -> Result<DipSweep> {
         s.misalignment.push(g.misalignment);
         s.bias.push(g.bias);
         s.alignment.push(g.alignment);
+        let cross = paired_stations(&params, Pairing::CrossAxis);
+        let c = group_max_of(&params, &best_over(&cross, dip, optima));
+        s.scale_cross.push(c.scale);
+        s.misalignment_cross.push(c.misalignment);
+        s.bias_cross.push(c.bias);
+        s.alignment_cross.push(c.alignment);
+        s.pairing.push(pairings(&params, dip, optima)[0].0);
     }
     Ok(s)
 }

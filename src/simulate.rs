@@ -130,7 +130,7 @@ impl TriadTruth {
 #[serde(default)]
 pub struct SimOptions {
     pub dip_deg: f64,
-    /// `dual` or `common`.
+    /// `dual`, `common` (the better pairing) or `paper` (the paper's same-axis common list).
     pub profile: String,
     pub seed: u64,
     pub noise_g: f64,
@@ -201,7 +201,8 @@ pub fn simulate(o: &SimOptions) -> Result<Simulation> {
     let list = match o.profile.as_str() {
         "dual" => &p.profiles.dual,
         "common" => &p.profiles.common,
-        other => return Err(Error::input("profile", format!("must be dual or common, got {other:?}"))),
+        "paper" => &p.profiles.paper_common,
+        other => return Err(Error::input("profile", format!("must be dual, common or paper, got {other:?}"))),
     };
     let stations: Vec<Orientation> = list.iter().map(|s| s.orientation()).collect();
     simulate_over(o, &stations)

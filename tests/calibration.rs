@@ -40,9 +40,8 @@ fn truth_recovered_and_uncertainty_honest() {
     let (mut n, mut in1, mut in3) = (0usize, 0usize, 0usize);
     let (mut noise2, mut sim2, mut count) = (0.0, 0.0, 0.0);
     for seed in 0..200u64 {
-        // the paper's common profile is degenerate for -40° <= dip <= 0° (8 orientations)
         let profile = if seed % 2 == 0 { "dual" } else { "common" };
-        let dip = if profile == "dual" { [73.0, 45.0, 20.0, -35.0, -80.0] } else { [73.0, 61.8, 30.0, -60.0, -75.0] }[(seed / 2) as usize % 5];
+        let dip = [73.0, 45.0, 20.0, -35.0, -80.0, 61.8, 30.0, 0.0, -60.0, -10.0][seed as usize % 10];
         let noise = [5e-4, 1e-3, 2e-3][seed as usize % 3];
         let (r, sim) = run(dip, profile, 1000 + seed, noise);
         assert_eq!(r.steps_run, ["sf", "za", "xa"], "seed {seed}");
@@ -73,9 +72,6 @@ fn truth_recovered_and_uncertainty_honest() {
 fn exact_recovery_without_noise() {
     for dip in [-80.0, -45.0, -10.0, 30.0, 73.0, 89.0] {
         for profile in ["dual", "common"] {
-            if profile == "common" && dip == -10.0 {
-                continue; // see common_profile_of_the_paper_is_degenerate_near_the_equator
-            }
             let (r, sim) = run(dip, profile, 42, 0.0);
             for (t, truth) in [(r.accelerometer.as_ref().expect("g"), &sim.accelerometer), (r.magnetometer.as_ref().expect("h"), &sim.magnetometer)] {
                 let (e, w) = (t.cal.params(), truth.cal.params());
@@ -165,9 +161,10 @@ fn sap6_without_mappings_warns_and_suggests() {
 
 /// The paper's midpoint rule merges orientations for −40° ≤ δ ≤ 0°: its common
 /// profile has 8 orientations and the sensor frame is not observable — said, not fitted.
+/// (The cross-axis pairing, in use there, has 16.)
 #[test]
 fn common_profile_of_the_paper_is_degenerate_near_the_equator() {
-    let o = SimOptions { dip_deg: -20.0, profile: "common".into(), ..Default::default() };
+    let o = SimOptions { dip_deg: -20.0, profile: "paper".into(), ..Default::default() };
     let sim = simulate(&o).expect("simulate");
     assert_eq!(sim.stations.len(), 8);
     let e = calibrate(&sim.samples(), &Options::default()).expect_err("8 orientations").to_string();

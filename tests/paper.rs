@@ -150,3 +150,35 @@ fn bad_dips_are_errors() {
     let e = Profile::new(73.0, &Timing { dwell_s: 30.0, move_rate_deg_s: 0.0 }).expect_err("zero rate");
     assert!(e.to_string().contains("move rate"), "{e}");
 }
+
+/// Issue 4: the better pairing's worst dilution is 0 at δ = 0° and ±90° and peaks at ±45°
+/// at the paper's 14.6 / 29.3 / 7.6 %; it follows the closed forms with
+/// Δ = min(|δ|, 90° − |δ|)/2 (sin²Δ, 1 − cos 2Δ, 1 − cos Δ) within 0.01 pp at every dip.
+#[test]
+fn better_pairing_over_all_dips() {
+    for i in -90i32..=90 {
+        let d = i as f64;
+        let p = profile(d);
+        let g = p.dilution_paired_pct_max;
+        let delta = (d.abs().min(90.0 - d.abs()) / 2.0).to_radians();
+        let want = [delta.sin().powi(2), 1.0 - (2.0 * delta).cos(), 1.0 - delta.cos(), 1.0 - delta.cos()].map(|x| 100.0 * x);
+        let got = [g.scale, g.misalignment, g.bias, g.alignment];
+        for k in 0..4 {
+            assert!((got[k] - want[k]).abs() < 0.01, "dip {d}: group {k} {} vs {}", got[k], want[k]);
+        }
+        let expect = if i.abs() < 45 { drillcal::profile::Pairing::CrossAxis } else { drillcal::profile::Pairing::SameAxis };
+        assert_eq!(p.pairing, expect, "dip {d}");
+        if i.abs() == 45 {
+            assert_eq!([g.scale, g.misalignment, g.bias].map(|x| format!("{x:.1}")), ["14.6", "29.3", "7.6"]);
+        }
+        if i == 0 || i.abs() == 90 {
+            assert!(got.iter().all(|x| x.abs() < 1e-9), "dip {d}: {got:?}");
+        }
+        // the paired fields of the paper's pairing reproduce its midpoint dilution
+        if p.pairing == drillcal::profile::Pairing::SameAxis {
+            for q in &p.parameters {
+                assert!((q.dilution_paired_pct - q.dilution_pct).abs() < 1e-9, "dip {d} {}", q.name);
+            }
+        }
+    }
+}

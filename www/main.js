@@ -95,7 +95,7 @@ async function loadCore() {
 }
 
 // ── charts (vendored uPlot) ───────────────────────────────────────────────────
-const COLORS = ['#1f6fb4', '#c8423b', '#2a8a4a'];
+const COLORS = ['#0072b2', '#d55e00', '#009e73']; // Okabe–Ito: distinct for colour-blind readers too
 const GROUP_COLORS = { scale: '#1f6fb4', misalignment: '#c8423b', bias: '#2a8a4a', alignment: '#8a5ac2' };
 const charts = new Map();
 const resizer = new ResizeObserver((entries) => {
@@ -215,6 +215,7 @@ function stationsCsv(list) {
 }
 
 function computeProfile() {
+  if (!core) return; // still loading
   const dipText = $('#dip').value;
   const dwell = $('#dwell').value === '' ? NaN : Number($('#dwell').value);
   const rate = $('#rate').value === '' ? NaN : Number($('#rate').value);
@@ -280,17 +281,34 @@ function renderProfile(p) {
   drawSweep(p);
 }
 
+// Parameters whose curves coincide (m_xx and m_yy, φ θ ψ, …) share one labelled series.
+function mergeEqual(items, arraysOf) {
+  const same = (a, b) => a.length === b.length && a.every((v, i) => Math.abs(v - b[i]) < 1e-9);
+  const merged = [];
+  for (const it of items) {
+    const twin = merged.find((m) => arraysOf(m.items[0]).every((a, k) => same(a, arraysOf(it)[k])));
+    if (twin) twin.items.push(it);
+    else merged.push({ items: [it] });
+  }
+  return merged;
+}
+
 function drawCurves(group, p) {
   const params = p.parameters.filter((q) => q.group === group);
-  const curves = params.map((q) => p.curves.find((c) => c.name === q.name));
+  const curveOf = Object.fromEntries(p.curves.map((c) => [c.name, c]));
+  const merged = mergeEqual(params, (q) => [curveOf[q.name].g_norm, curveOf[q.name].h_norm]);
   const series = [];
   const points = [];
   const vlines = [];
-  params.forEach((q, i) => {
-    const color = COLORS[i % COLORS.length];
-    const width = [4.5, 3, 1.6][i % 3]; // identical curves (e.g. m_xx, m_yy) stay visible as layered stripes
-    series.push({ label: `${paramText(q.name)} G`, stroke: color, width, value: (u, v) => (v == null ? '—' : v.toFixed(3)) });
-    series.push({ label: `${paramText(q.name)} H`, stroke: color, width, dash: [7, 4], value: (u, v) => (v == null ? '—' : v.toFixed(3)) });
+  const data = [curveOf[params[0].name].alpha_m_deg];
+  merged.forEach(({ items }) => {
+    const q = items[0];
+    const color = COLORS[params.indexOf(q) % COLORS.length];
+    const label = items.map((x) => paramText(x.name)).join(' = ');
+    const value = (u, v) => (v == null ? '—' : v.toFixed(3));
+    series.push({ label: `${label} G`, stroke: color, width: 2, value });
+    series.push({ label: `${label} H`, stroke: color, width: 2, dash: [7, 4], value });
+    data.push(curveOf[q.name].g_norm, curveOf[q.name].h_norm);
     const P = q.period_deg || 180;
     for (let k = -4; k <= 4; k++) {
       points.push({ x: q.alpha_m_g_deg + k * P, y: 1, color, shape: 'dot' });
@@ -299,7 +317,6 @@ function drawCurves(group, p) {
       vlines.push({ x: q.alpha_m_common_deg + k * P, color: color + '80', width: 1, dash: [2, 3] });
     }
   });
-  const data = [curves[0].alpha_m_deg, ...curves.flatMap((c) => [c.g_norm, c.h_norm])];
   drawChart(`chart-${group}`, {
     series, data, marks: { vlines, points },
     x: { label: 'middle angle α_M (°)', name: 'α_M', range: [0, 360], incrs: [15, 30, 45, 90], fmt: (v) => `${v}°` },
@@ -308,14 +325,15 @@ function drawCurves(group, p) {
 }
 
 function drawSweep(p) {
-  // biases and alignment coincide: the wider line below shows through the thinner one
-  const width = { scale: 2.5, misalignment: 2.5, bias: 4.5, alignment: 1.8 };
-  const series = GROUPS.map((g) => ({ label: GROUP_NAMES[g], stroke: GROUP_COLORS[g], width: width[g], value: (u, v) => (v == null ? '—' : pct(v)) }));
-  const data = [sweep.dip_deg, ...GROUPS.map((g) => sweep[g])];
-  for (const g of GROUPS) {
-    if (Array.isArray(sweep[`${g}_paired`])) {
-      series.push({ label: `${GROUP_NAMES[g]} (paired)`, stroke: GROUP_COLORS[g], width: 1.5, dash: [8, 4], value: (u, v) => (v == null ? '—' : pct(v)) });
-      data.push(sweep[`${g}_paired`]);
+  const value = (u, v) => (v == null ? '—' : pct(v));
+  const series = [];
+  const data = [sweep.dip_deg];
+  for (const suffix of ['', '_cross']) {
+    const present = GROUPS.filter((g) => Array.isArray(sweep[g + suffix]));
+    for (const { items } of mergeEqual(present, (g) => [sweep[g + suffix]])) {
+      const label = items.map((g) => GROUP_NAMES[g]).join(' = ') + (suffix ? ' (cross-axis pairing)' : ' (paper)');
+      series.push({ label, stroke: GROUP_COLORS[items[0]], width: suffix ? 1.5 : 2.5, dash: suffix ? [8, 4] : undefined, value });
+      data.push(sweep[items[0] + suffix]);
     }
   }
   const points = GROUPS.map((g) => ({ x: p.dip_deg, y: p.dilution_pct_max[g], color: GROUP_COLORS[g], shape: 'dot' }));
@@ -522,7 +540,8 @@ function renderReport(r, source, ms) {
   $('#download-corrected').disabled = typeof r.corrected_csv !== 'string';
 
   const warnings = r.warnings ?? [];
-  $('#calib-warnings').innerHTML = warnings.length ? `<strong>${warnings.length === 1 ? 'Warning' : `${warnings.length} warnings`}</strong><ul>${warnings.map((w) => `<li>${esc(w)}</li>`).join('')}</ul>` : '';
+  const flags = warnings.some((w) => /--[gh]-axes/.test(w)) ? '<p class="small">--g-axes and --h-axes are the Accelerometer axes and Magnetometer axes fields above.</p>' : '';
+  $('#calib-warnings').innerHTML = warnings.length ? `<strong>⚠ ${warnings.length === 1 ? 'Warning' : `${warnings.length} warnings`}</strong><ul>${warnings.map((w) => `<li>${esc(w)}</li>`).join('')}</ul>${flags}` : '';
 
   const [acc, mag] = [r.accelerometer, r.magnetometer];
   const row = (label, name) => `<tr><th scope="row">${label}</th>${triadCell(acc, name)}${triadCell(mag, name)}</tr>`;
@@ -546,13 +565,16 @@ function renderReport(r, source, ms) {
     ['|g| error RMS', sig(q.g_modulus_error_rms, 3)],
     ['|h| error RMS', sig(q.h_modulus_error_rms, 3)],
     ['Roll-test inclination spread, max', deg(q.roll_inclination_spread_deg_max, 2)],
-    ['Roll groups', (q.roll_groups ?? []).map((g) => `${esc(g.label)}: G ${deg(g.g_inclination_spread_deg, 2)}, H ${deg(g.h_inclination_spread_deg, 2)}`).join('<br>') || 'none'],
+    ['Roll groups', String((q.roll_groups ?? []).length || 'none')],
   ];
   if (r.dip_source) kv.splice(2, 0, ['Dip source', esc(r.dip_source)]);
   if (r.has_angles) {
     kv.push(['Inclination error RMS', deg(q.inclination_error_rms_deg, 3)], ['Tool-face error RMS', deg(q.toolface_error_rms_deg, 3)], ['Azimuth error RMS', deg(q.azimuth_error_rms_deg, 3)]);
   }
   $('#quality').innerHTML = kv.map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`).join('');
+  const groups = q.roll_groups ?? [];
+  $('#roll-groups').innerHTML = groups.length ? `<thead><tr><th scope="col">Roll group</th><th scope="col">rows</th><th scope="col">G spread</th><th scope="col">H spread</th></tr></thead><tbody>${groups.map((g) =>
+    `<tr><td>${esc(g.label)}</td><td>${g.lines.length}</td><td>${deg(g.g_inclination_spread_deg, 2)}</td><td>${deg(g.h_inclination_spread_deg, 2)}</td></tr>`).join('')}</tbody>` : '';
   $('#matrices').innerHTML = SENSORS.map(([s]) => r[s]?.matrix ? `<p>${s}</p><table class="data matrix">${r[s].matrix.map((rw) => `<tr>${rw.map((v) => `<td>${sig(v, 6)}</td>`).join('')}</tr>`).join('')}</table>` : '').join('');
 
   drawQuality(r);
@@ -560,6 +582,7 @@ function renderReport(r, source, ms) {
 
 function drawQuality(r) {
   const rows = r.quality?.rows ?? [];
+  const dots = (size) => ({ show: rows.length <= 2000, size }); // per-point markers cost too much on big files
   const lines = rows.map((w, i) => w.line ?? i + 1);
   const col = (k) => rows.map((w) => w[k] ?? null);
   const has = (k) => rows.some((w) => w[k] != null);
@@ -572,12 +595,12 @@ function drawQuality(r) {
   const add = (k, label, color, width, dash) => {
     if (!has(k)) return;
     const v = col(k);
-    s.push({ label: `${label} (RMS ${sig(rms(v.filter((x) => x != null)), 2)})`, stroke: color, width, dash, points: { show: true, size: 4 }, value: val(3) });
+    s.push({ label: `${label} (RMS ${sig(rms(v.filter((x) => x != null)), 2)})`, stroke: color, width, dash, points: dots(4), value: val(3) });
     d.push(v);
   };
   add('g_modulus_error_raw', 'g before', '#8fb5da', 1.2, [4, 3]);
   add('g_modulus_error', 'g after', COLORS[0], 2.2);
-  add('h_modulus_error_raw', 'h before', '#e3a29c', 1.2, [4, 3]);
+  add('h_modulus_error_raw', 'h before', '#efb27f', 1.2, [4, 3]);
   add('h_modulus_error', 'h after', COLORS[1], 2.2);
   if (s.length && rows.length) {
     drawChart('chart-modulus', {
@@ -599,7 +622,7 @@ function drawQuality(r) {
         const ok = v.filter((x) => x != null);
         if (!ok.length) continue;
         const mean = ok.reduce((a, b) => a + b, 0) / ok.length;
-        rs.push({ label: `${g.label} ${sensor} (spread ${deg(spread, 2)})`, stroke: color, width: 2, dash, points: { show: true, size: 5 }, value: (u, x) => (x == null ? '—' : deg(x, 3)) });
+        rs.push({ label: `${g.label} ${sensor} (spread ${deg(spread, 2)})`, stroke: color, width: 2, dash, points: dots(5), value: (u, x) => (x == null ? '—' : deg(x, 3)) });
         rd.push(Array.from({ length: n }, (_, i) => (v[i] == null ? null : v[i] - mean)));
       }
     });
@@ -617,7 +640,7 @@ function drawQuality(r) {
     if (r.quality.dip_mean_deg != null) hl.push({ y: r.quality.dip_mean_deg, color: COLORS[2], dash: [6, 4], width: 1.5 });
     if (r.dip_used_deg != null) hl.push({ y: r.dip_used_deg, color: '#555', width: 1 });
     drawChart('chart-dip', {
-      series: [{ label: 'dip per row', stroke: COLORS[2], width: 2, points: { show: true, size: 5 }, value: (u, v) => (v == null ? '—' : deg(v, 3)) }],
+      series: [{ label: 'dip per row', stroke: COLORS[2], width: 2, points: dots(5), value: (u, v) => (v == null ? '—' : deg(v, 3)) }],
       data: [lines, col('dip_deg')], marks: { hlines: hl },
       x: xRow, y: { label: 'dip (°)', fmt: (v) => sig(v, 3) },
     });
@@ -674,6 +697,10 @@ async function start() {
     return;
   }
   computeProfile();
+  try {
+    const lim = core.wasm.limits?.();
+    if (lim) $('#drop .hint').append(` — up to ${Math.round(lim.max_bytes / 1048576)} MiB, ${lim.max_rows.toLocaleString('en-US')} rows`);
+  } catch { /* the limits are only a hint */ }
   document.documentElement.dataset.ready = 'true';
 }
 start();

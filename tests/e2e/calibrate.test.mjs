@@ -86,7 +86,9 @@ describe('calibrate view', () => {
     assert.ok(dip > 66 && dip < 70, `SAP6 dip ${dip}`);
     assert.ok(Math.abs(num(await cell('g', 'm_xx')) - 1) < 0.05);
     assert.match(await cell('g', 'psi'), /not estimated/);
-    assert.match(await page.textContent('#quality'), /roll1: G 0\.\d\d°, H 0\.\d\d°/);
+    const groups = await page.$$eval('#roll-groups tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+    assert.deepEqual(groups.map((g) => g.slice(0, 2)), [['roll1', '8'], ['roll2', '8']]);
+    for (const g of groups) for (const spread of g.slice(2)) assert.match(spread, /^0\.\d\d°$/);
     assert.equal(await page.$$eval('#chart-roll .u-legend .u-series', (s) => s.length), 4, 'roll1 and roll2, G and H');
     await assertPlotsDrew();
     await page.screenshot({ path: screenshotPath('calibrate-sap6'), fullPage: true });

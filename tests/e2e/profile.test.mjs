@@ -185,40 +185,21 @@ describe('profile view', () => {
   });
 });
 
-describe('profile view, with the pairing fields the core will add later', () => {
-  it('shows pairing, paired columns, paired maxima and dashed paired sweeps', async () => {
+describe('profile view, pairing of the two orientation sets (issue 4)', () => {
+  it('uses the cross-axis pairing near the equator and shows both pairings on the sweep', async () => {
     const page2 = await chrome.context.newPage();
-    // wrap the core's profile()/dilutionSweep() so they return the announced extra keys
-    await page2.route('**/pkg/drillcal.js', async (route) => {
-      const res = await route.fetch();
-      let js = await res.text();
-      js = js.replace('export function profile(', 'function profileCore(').replace('export function dilutionSweep(', 'function sweepCore(');
-      js += `
-export function profile(...a) {
-  const p = profileCore(...a);
-  p.pairing = 'cross-axis';
-  p.dilution_paired_pct_max = { scale: 1.5, misalignment: 3.25, bias: 0.75, alignment: 0.5 };
-  for (const q of p.parameters) { q.alpha_m_paired_deg = q.alpha_m_common_deg + 1; q.dilution_paired_pct = q.dilution_pct / 2; }
-  return p;
-}
-export function dilutionSweep(n) {
-  const s = sweepCore(n);
-  for (const g of ['scale', 'misalignment', 'bias', 'alignment']) s[g + '_paired'] = s[g].map((v) => v / 2);
-  return s;
-}`;
-      await route.fulfill({ response: res, body: js, headers: { ...res.headers(), 'content-type': 'text/javascript' } });
-    });
     await page2.goto(server.url);
     await page2.waitForSelector('html[data-ready="true"]');
-    assert.match(await page2.textContent('#pairing-info'), /cross-axis/);
-    assert.match(await page2.textContent('#max-misalignment'), /^4\.4\s%paired 3\.3\s%$/);
-    assert.equal(await page2.textContent('tr[data-param="m_xx"] [data-col="paired-common"]'), '99.5°');
-    assert.equal(await page2.textContent('tr[data-param="m_xz"] [data-col="paired-dilution"]'), '2.2\u00a0%');
-    assert.ok(await page2.isVisible('th.paired-col'));
+    assert.match(await page2.textContent('#pairing-info'), /same-axis/);
+    await page2.fill('#dip', '0');
+    await page2.press('#dip', 'Enter');
+    await page2.waitForFunction(() => document.querySelector('#pairing-info')?.textContent.includes('cross-axis'));
+    // the paper's rule dilutes the scale factors by 50 % at the equator; the cross-axis pairing by 0
+    assert.match(await page2.textContent('#max-scale'), /^50\.0\s%paired 0\.0\s%$/);
+    assert.equal(await page2.textContent('tr[data-param="m_xx"] [data-col="paired-dilution"]'), '0.0\u00a0%');
     const legend = await page2.$$eval('#chart-sweep .u-legend .u-series', (s) => s.map((x) => x.textContent.trim()));
-    assert.deepEqual(legend, ['scale factors', 'misalignments', 'biases = alignment', 'scale factors (paired)', 'misalignments (paired)', 'biases = alignment (paired)']);
-    // the real core's numbers are untouched
-    assert.deepEqual((await readProfile(page2)).maxima, EXPECTED_73.maxima);
+    assert.ok(legend.some((l) => l.includes('(cross-axis pairing)')), legend.join(' | '));
+    assert.ok(legend.some((l) => l.includes('(paper)')), legend.join(' | '));
     await page2.close();
   });
 });
