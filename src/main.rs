@@ -156,12 +156,12 @@ fn profile_table(p: &Profile) -> String {
     use std::fmt::Write;
     let mut o = String::new();
     let _ = writeln!(o, "dip {:.4}°   (α_O = 0°; angles in degrees)", p.dip_deg);
-    let _ = writeln!(o, "{:<6} {:<4} {:>6} {:>8} {:>8} {:>9} {:>10}  note", "param", "step", "α_I", "α_M,G", "α_M,H", "common", "dilution");
+    let _ = writeln!(o, "{:<6} {:<4} {:>6} {:>8} {:>8} {:>9} {:>10} {:>8} {:>8} {:>10}  note", "param", "step", "α_I", "α_M,G", "α_M,H", "common", "dilution", "paired G", "paired H", "dilution");
     for q in &p.parameters {
         let ai = if q.roll_invariant { "−".to_string() } else { format!("{:.1}", q.alpha_i_deg) };
         let _ = writeln!(
             o,
-            "{:<6} {:<4} {:>6} {:>8.2} {:>8.2} {:>8.2}{} {:>9.2}%  {}",
+            "{:<6} {:<4} {:>6} {:>8.2} {:>8.2} {:>8.2}{} {:>9.2}% {:>8.2} {:>8.2} {:>9.2}%  {}",
             q.name,
             q.step,
             ai,
@@ -170,6 +170,9 @@ fn profile_table(p: &Profile) -> String {
             q.alpha_m_common_deg,
             if q.tie { "*" } else { " " },
             q.dilution_pct,
+            q.alpha_m_paired_deg,
+            q.alpha_m_paired_h_deg,
+            q.dilution_paired_pct,
             q.table1_note.unwrap_or("")
         );
     }
@@ -177,7 +180,13 @@ fn profile_table(p: &Profile) -> String {
         let _ = writeln!(o, "* tie: the two peaks are half a period apart; both crossovers are equally good");
     }
     let g = &p.dilution_pct_max;
-    let _ = writeln!(o, "worst dilution: scale {:.1}%, misalignment {:.1}%, bias {:.1}%, alignment {:.1}%", g.scale, g.misalignment, g.bias, g.alignment);
+    let _ = writeln!(o, "worst dilution, paper's midpoint rule: scale {:.1}%, misalignment {:.1}%, bias {:.1}%, alignment {:.1}%", g.scale, g.misalignment, g.bias, g.alignment);
+    let pg = &p.dilution_paired_pct_max;
+    let name = match p.pairing {
+        drillcal::profile::Pairing::SameAxis => "same-axis (the paper's)",
+        drillcal::profile::Pairing::CrossAxis => "cross-axis",
+    };
+    let _ = writeln!(o, "common profile uses the {name} pairing: worst dilution scale {:.1}%, misalignment {:.1}%, bias {:.1}%, alignment {:.1}%", pg.scale, pg.misalignment, pg.bias, pg.alignment);
     let t = &p.times;
     let _ = writeln!(
         o,

@@ -398,6 +398,9 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
         groups: &groups,
     });
     let corrected_csv = if o.corrected_csv { Some(quality::corrected_csv(s, gi.map(|i| &corrected[i][..]), hi.map(|i| &corrected[i][..]))) } else { None };
+    if dip_source != "user" && orient.is_none() {
+        dip_used = q.dip_mean_deg; // nothing used the estimate: report the final mean of (24)
+    }
     let mut it = reports.into_iter();
     let (acc, mag) = match (gi, hi) {
         (Some(_), Some(_)) => (it.next(), it.next()),
