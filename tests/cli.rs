@@ -95,7 +95,7 @@ fn bad_input_exits_2_with_one_line() {
         (&["profile", "--dip", "95"], "drillcal: dip: must be between -90° and 90°, got 95"),
         (&["profile", "--dip", "73", "--format", "xml"], "drillcal: --format: must be json or table, got \"xml\""),
         (&["calibrate", "/nonexistent/x.csv"], "drillcal: /nonexistent/x.csv: No such file or directory (os error 2)"),
-        (&["simulate", "--dip", "73", "--profile", "triple"], "drillcal: profile: must be dual or common, got \"triple\""),
+        (&["simulate", "--dip", "73", "--profile", "triple"], "drillcal: profile: must be dual, common or paper, got \"triple\""),
         (&["frobnicate"], "drillcal: unknown command \"frobnicate\""),
     ];
     for (args, want) in cases {
