@@ -12,6 +12,7 @@
 //!
 //! All user-facing angles are degrees. See `SPEC.md` in the project for the model.
 
+pub mod accuracy;
 pub mod calibrate;
 pub mod csv;
 pub mod dip;

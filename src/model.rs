@@ -207,6 +207,10 @@ impl TriadCal {
         let s = self.sf();
         std::array::from_fn(|k| if k < 9 { s[k] } else { [self.phi, self.theta, self.psi][k - 9] })
     }
+    /// From twelve parameters in [`PARAM_NAMES`] order (angles in radians).
+    pub fn from_params(p: &[f64; 12]) -> Self {
+        TriadCal { m: [p[0], p[1], p[2], p[3], p[4], p[5]], b: [p[6], p[7], p[8]], phi: p[9], theta: p[10], psi: p[11] }
+    }
     pub fn from_sf(p: &[f64; 9]) -> Self {
         TriadCal { m: [p[0], p[1], p[2], p[3], p[4], p[5]], b: [p[6], p[7], p[8]], ..Default::default() }
     }

@@ -377,12 +377,14 @@ fn parameter_profile(k: usize, a: &AccelOptimum, dip: f64) -> ParameterProfile {
     let (top_h, h_at) = h.peaks();
     let p = a.period;
     let gm = a.alpha_m_g;
-    // every H peak is congruent mod P; report the one nearest the G peak (mod 180°)
+    // every H peak is congruent mod P; report the one that continues the G peak under the
+    // SPEC 1 shift (nearest α_M,G + 90° − δ mod 180°: 62° for m_xz at 73°, 90° at 45°)
+    let target = gm + 90.0 - dip;
     let hm = h_at
         .iter()
         .copied()
         .filter(|x| *x < 180.0)
-        .min_by(|x, y| wrap_deg(x - gm, 180.0).abs().total_cmp(&wrap_deg(y - gm, 180.0).abs()))
+        .min_by(|x, y| wrap_deg(x - target, 180.0).abs().total_cmp(&wrap_deg(y - target, 180.0).abs()))
         .unwrap_or(h_at[0]);
     let w = wrap_deg(hm - gm, p);
     let tie = (w.abs() - p / 2.0).abs() < 1e-6;
@@ -471,7 +473,7 @@ fn station_list(params: &[ParameterProfile], alpha_m: impl Fn(&ParameterProfile)
 
 /// How the accelerometer's and the magnetometer's optimal orientations are merged into
 /// one common set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Pairing {
     /// The paper's rule: each parameter's two optima, midpoint (19).
@@ -481,6 +483,15 @@ pub enum Pairing {
     /// accelerometer's m_xx orientation (α_M = 90°) meets the magnetometer's m_zz
     /// orientation (α_M = 90° − δ) at 90° − δ/2, dilution sin²(δ/2).
     CrossAxis,
+}
+
+impl std::fmt::Display for Pairing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Pairing::SameAxis => "same-axis",
+            Pairing::CrossAxis => "cross-axis",
+        })
+    }
 }
 
 /// The common orientation list of a pairing.

@@ -119,9 +119,14 @@ impl TriadTruth {
     }
     /// A raw reading of the body-frame unit field `v` (scaled by `field`).
     pub fn read(&self, v: &Vector3<f64>, rng: &mut Rng) -> [f64; 3] {
+        let x = self.read_exact(v);
+        std::array::from_fn(|i| x[i] + self.noise * rng.normal())
+    }
+    /// The noise-free reading.
+    pub fn read_exact(&self, v: &Vector3<f64>) -> [f64; 3] {
         let f = Matrix3::from_fn(|i, j| self.forward[i][j]);
         let x = f * (v * self.field);
-        std::array::from_fn(|i| x[i] + self.bias[i] + self.noise * rng.normal())
+        std::array::from_fn(|i| x[i] + self.bias[i])
     }
 }
 
@@ -166,6 +171,29 @@ pub struct Simulation {
 
 /// Reads a random module (from `o.seed`) over `stations`.
 pub fn simulate_over(o: &SimOptions, stations: &[Orientation]) -> Result<Simulation> {
+    let mut rng = Rng::new(o.seed);
+    check(o)?;
+    let acc = TriadTruth::random(&mut rng, &o.errors, o.noise_g, o.g);
+    let mag = TriadTruth::random(&mut rng, &o.errors, o.noise_h, o.h);
+    Ok(read_module(o, acc, mag, stations, &mut rng))
+}
+
+/// Reads a given module over `stations`, drawing the noise from `rng`.
+pub fn read_module(o: &SimOptions, acc: TriadTruth, mag: TriadTruth, stations: &[Orientation], rng: &mut Rng) -> Simulation {
+    let mut all = Vec::new();
+    let (mut g, mut h) = (Vec::new(), Vec::new());
+    for st in stations {
+        for _ in 0..o.repeats {
+            g.push(acc.read(&st.gravity(), rng));
+            h.push(mag.read(&st.field(o.dip_deg), rng));
+            all.push(*st);
+        }
+    }
+    Simulation { dip_deg: o.dip_deg, profile: o.profile.clone(), seed: o.seed, accelerometer: acc, magnetometer: mag, stations: all, g, h }
+}
+
+/// Checks the options of a simulation.
+pub fn check(o: &SimOptions) -> Result<()> {
     crate::profile::check_dip(o.dip_deg)?;
     for (v, what) in [(o.noise_g, "noise-g"), (o.noise_h, "noise-h")] {
         if !(v.is_finite() && v >= 0.0) {
@@ -180,19 +208,7 @@ pub fn simulate_over(o: &SimOptions, stations: &[Orientation]) -> Result<Simulat
     if !(1..=100_000).contains(&o.repeats) {
         return Err(Error::input("repeats", format!("must be between 1 and 100000, got {}", o.repeats)));
     }
-    let mut rng = Rng::new(o.seed);
-    let acc = TriadTruth::random(&mut rng, &o.errors, o.noise_g, o.g);
-    let mag = TriadTruth::random(&mut rng, &o.errors, o.noise_h, o.h);
-    let mut all = Vec::new();
-    let (mut g, mut h) = (Vec::new(), Vec::new());
-    for st in stations {
-        for _ in 0..o.repeats {
-            g.push(acc.read(&st.gravity(), &mut rng));
-            h.push(mag.read(&st.field(o.dip_deg), &mut rng));
-            all.push(*st);
-        }
-    }
-    Ok(Simulation { dip_deg: o.dip_deg, profile: o.profile.clone(), seed: o.seed, accelerometer: acc, magnetometer: mag, stations: all, g, h })
+    Ok(())
 }
 
 /// Reads a random module over the dual or common profile at `o.dip_deg`.

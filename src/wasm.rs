@@ -155,3 +155,40 @@ pub fn check_size(bytes: f64) -> Result<(), JsError> {
     }
     Ok(())
 }
+
+fn accuracy_options(v: JsValue) -> Result<crate::accuracy::AccuracyOptions, JsError> {
+    from_js(v, "options")
+}
+
+/// Predicted accuracy, dual vs common at `dip`; options `{noise_g, noise_h}`.
+#[wasm_bindgen(js_name = accuracy)]
+pub fn accuracy(dip: &str, options: JsValue) -> Result<JsValue, JsError> {
+    let d = crate::dip::parse_dip(dip).map_err(err)?;
+    to_js(&crate::accuracy::compare(d, &accuracy_options(options)?).map_err(err)?)
+}
+
+/// Common/dual error ratios at `n` dips over [−90°, 90°].
+#[wasm_bindgen(js_name = accuracySweep)]
+pub fn accuracy_sweep(n: usize, options: JsValue) -> Result<JsValue, JsError> {
+    to_js(&crate::accuracy::ratio_sweep(n, &accuracy_options(options)?).map_err(err)?)
+}
+
+/// Monte Carlo runs `first .. first + count` (sums, to merge in the worker for progress).
+#[wasm_bindgen(js_name = monteCarloChunk)]
+pub fn monte_carlo_chunk(dip: &str, options: JsValue, first: f64, count: usize) -> Result<JsValue, JsError> {
+    let d = crate::dip::parse_dip(dip).map_err(err)?;
+    if !(first.is_finite() && first >= 0.0 && first.fract() == 0.0) {
+        return Err(JsError::new(&format!("first: must be a non-negative integer, got {first}")));
+    }
+    to_js(&crate::accuracy::monte_carlo(d, &accuracy_options(options)?, first as u64, count).map_err(err)?)
+}
+
+/// Merged Monte Carlo sums → observed RMS next to the prediction.
+#[wasm_bindgen(js_name = monteCarloSummary)]
+pub fn monte_carlo_summary(dip: &str, options: JsValue, sums: JsValue) -> Result<JsValue, JsError> {
+    let d = crate::dip::parse_dip(dip).map_err(err)?;
+    let o = accuracy_options(options)?;
+    let s: crate::accuracy::McSums = serde_wasm_bindgen::from_value(sums).map_err(|e| JsError::new(&format!("sums: {e}")))?;
+    let c = crate::accuracy::compare(d, &o).map_err(err)?;
+    to_js(&crate::accuracy::summarize(&s, &c))
+}

@@ -78,6 +78,9 @@ pub struct TriadReport {
     pub cal: TriadCal,
     #[serde(skip)]
     pub covariance: Option<uncertainty::Mat12>,
+    /// Covariance for unit reading noise (raw units), the Fisher-information part.
+    #[serde(skip)]
+    pub unit_covariance: Option<uncertainty::Mat12>,
 }
 
 /// Relative alignment of the magnetometer to the accelerometer (no table angles).
@@ -378,6 +381,7 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
             axes: t.axes.to_string(),
             cal: t.cal,
             covariance: Some(cov),
+            unit_covariance: Some(an.unit_cov),
         });
         if t.sf.termination == sensor_frame::Termination::MaxIterations {
             warnings.push(format!("{}: the sensor-frame solver stopped at its iteration limit", t.name));

@@ -52,7 +52,7 @@ impl SfFit {
 }
 
 /// Normal equations `JᵀJ`, `Jᵀe` and the cost at `p`.
-fn normal_equations(p: &[f64; 9], r: &[[f64; 3]], field: f64) -> (Mat9, Vec9, f64) {
+pub fn normal_equations(p: &[f64; 9], r: &[[f64; 3]], field: f64) -> (Mat9, Vec9, f64) {
     let mut jtj = Mat9::zeros();
     let mut jte = Vec9::zeros();
     let mut cost = 0.0;
