@@ -267,16 +267,21 @@ pub fn ratio_sweep(n: usize, o: &AccuracyOptions) -> Result<RatioSweep> {
 #[derive(Debug, Clone, Serialize, serde::Deserialize, Default)]
 pub struct McSums {
     pub runs: usize,
-    /// [profile][sensor][parameter] (profile 0 dual, 1 common; angles in degrees).
-    pub param_sq: [[[f64; 12]; 2]; 2],
+    /// [profile][sensor][parameter] (for [`monte_carlo`] profile 0 is the dual, 1 the
+    /// common; angles in degrees).
+    pub param_sq: Vec<[[f64; 12]; 2]>,
     /// [profile][attitude][inclination, azimuth, tool face] (degrees²).
-    pub survey_sq: [[[f64; 3]; 7]; 2],
+    pub survey_sq: Vec<[[f64; 3]; 7]>,
 }
 
 impl McSums {
     pub fn merge(&mut self, o: &McSums) {
+        if self.param_sq.is_empty() {
+            *self = o.clone();
+            return;
+        }
         self.runs += o.runs;
-        for p in 0..2 {
+        for p in 0..self.param_sq.len().min(o.param_sq.len()) {
             for s in 0..2 {
                 for k in 0..12 {
                     self.param_sq[p][s][k] += o.param_sq[p][s][k];
@@ -295,16 +300,21 @@ impl McSums {
 /// its index), read with noise over the dual and the common profile (equal dwell) and
 /// calibrated by [`calibrate`]; squared errors of every parameter and survey angle.
 pub fn monte_carlo(dip: f64, o: &AccuracyOptions, first: u64, count: usize) -> Result<McSums> {
+    let p = Profile::new(dip, &Timing::default())?;
+    monte_carlo_over(&[orientations(&p.profiles.dual), orientations(&p.profiles.common)], dip, o, first, count)
+}
+
+/// [`monte_carlo`] over any orientation lists (the same modules read over each list).
+pub fn monte_carlo_over(lists: &[Vec<Orientation>], dip: f64, o: &AccuracyOptions, first: u64, count: usize) -> Result<McSums> {
     check_noise(o.noise_g, "noise-g")?;
     check_noise(o.noise_h, "noise-h")?;
+    crate::profile::check_dip(dip)?;
     if count > 1_000_000 {
         return Err(Error::input("runs", format!("at most 1000000, got {count}")));
     }
-    let p = Profile::new(dip, &Timing::default())?;
-    let lists = [orientations(&p.profiles.dual), orientations(&p.profiles.common)];
     let sim = SimOptions { dip_deg: dip, noise_g: o.noise_g, noise_h: o.noise_h, ..Default::default() };
     let copts = Options { dip_deg: Some(dip), ..Default::default() };
-    let mut sums = McSums { runs: count, ..Default::default() };
+    let mut sums = McSums { runs: count, param_sq: vec![[[0.0; 12]; 2]; lists.len()], survey_sq: vec![[[0.0; 3]; 7]; lists.len()] };
     for run in first..first + count as u64 {
         let mut rng = Rng::new(0x5eed_0000 + run);
         let acc = TriadTruth::random(&mut rng, &ErrorSizes::default(), o.noise_g, 1.0);
@@ -352,9 +362,17 @@ pub struct MonteCarlo {
 
 /// Turns sums into RMS next to the comparison's equal-dwell predictions.
 pub fn summarize(sums: &McSums, c: &Comparison) -> MonteCarlo {
+    summarize_over(sums, [&c.dual, &c.common_equal_dwell])
+}
+
+/// Observed RMS of two lists' sums next to their predictions.
+pub fn summarize_over(sums: &McSums, preds: [&Prediction; 2]) -> MonteCarlo {
     let n = sums.runs.max(1) as f64;
-    let preds = [&c.dual, &c.common_equal_dwell];
-    let observed_rms: [[Vec<f64>; 2]; 2] = std::array::from_fn(|p| std::array::from_fn(|s| sums.param_sq[p][s].iter().map(|x| (x / n).sqrt()).collect()));
+    let zero = [[0.0; 12]; 2];
+    let psq = |p: usize| sums.param_sq.get(p).unwrap_or(&zero);
+    let zs = [[0.0; 3]; 7];
+    let ssq = |p: usize| sums.survey_sq.get(p).unwrap_or(&zs);
+    let observed_rms: [[Vec<f64>; 2]; 2] = std::array::from_fn(|p| std::array::from_fn(|s| psq(p)[s].iter().map(|x| (x / n).sqrt()).collect()));
     let predicted_std: [[Vec<f64>; 2]; 2] = std::array::from_fn(|p| [preds[p].std_g.clone(), preds[p].std_h.clone()]);
     let mut worst: f64 = 0.0;
     for p in 0..2 {
@@ -369,7 +387,7 @@ pub fn summarize(sums: &McSums, c: &Comparison) -> MonteCarlo {
         runs: sums.runs,
         observed_rms,
         predicted_std,
-        survey_observed_rms_deg: std::array::from_fn(|p| sums.survey_sq[p].iter().map(|a| a.map(|x| (x / n).sqrt())).collect()),
+        survey_observed_rms_deg: std::array::from_fn(|p| ssq(p).iter().map(|a| a.map(|x| (x / n).sqrt())).collect()),
         survey_predicted_std_deg: std::array::from_fn(|p| preds[p].survey_std_deg.clone()),
         worst_relative_deviation: worst,
     }

@@ -19,6 +19,7 @@ pub mod dip;
 pub mod error;
 pub mod geometry;
 pub mod model;
+pub mod optimize;
 pub mod profile;
 pub mod simulate;
 

@@ -97,7 +97,13 @@ fn json<T: serde::Serialize>(v: &T) -> Result<String, String> {
 }
 
 fn cmd_profile(argv: &[String]) -> Result<(), String> {
-    let a = Args::parse(argv, &["dip", "lat", "lon", "date", "height", "dwell", "move-rate", "format"])?;
+    // --optimize takes no value: strip it before the key-value parse
+    let optimize_flag = argv.iter().any(|a| a == "--optimize");
+    let argv: Vec<String> = argv.iter().filter(|a| *a != "--optimize").cloned().collect();
+    let a = Args::parse(&argv, &["dip", "lat", "lon", "date", "height", "dwell", "move-rate", "format", "stations", "rolls"])?;
+    if !optimize_flag && (a.get("stations").is_some() || a.get("rolls").is_some()) {
+        return Err("--stations and --rolls need --optimize".into());
+    }
     let fmt = a.format()?;
     let mut location = None;
     let d = match (a.get("dip"), a.get("lat"), a.get("lon")) {
@@ -116,22 +122,56 @@ fn cmd_profile(argv: &[String]) -> Result<(), String> {
     };
     let t = Timing { dwell_s: a.num("dwell", 30.0)?, move_rate_deg_s: a.num("move-rate", 10.0)? };
     let p = Profile::new(d, &t).map_err(e)?;
+    let opt = if optimize_flag {
+        let count = |k: &str, default: usize| -> Result<usize, String> {
+            match a.get(k) {
+                None => Ok(default),
+                Some(v) => v.trim().parse::<usize>().map_err(|_| format!("--{k}: {v:?} is not a positive integer")),
+            }
+        };
+        let o = drillcal::optimize::OptimizeOptions { stations: count("stations", 3)?, rolls: count("rolls", 4)?, ..Default::default() };
+        Some(drillcal::optimize::compare(d, &o, &t).map_err(e)?)
+    } else {
+        None
+    };
     if fmt == "json" {
-        #[derive(serde::Serialize)]
-        struct Out<'a> {
-            #[serde(flatten)]
-            p: &'a Profile,
-            #[serde(skip_serializing_if = "Option::is_none")]
-            location: Option<dip::FieldAt>,
+        let mut v = serde_json::to_value(&p).map_err(|x| format!("internal: {x}"))?;
+        if let Some(f) = location {
+            v["location"] = serde_json::to_value(f).map_err(|x| format!("internal: {x}"))?;
         }
-        println!("{}", json(&Out { p: &p, location })?);
+        if let Some(c) = &opt {
+            v["profiles"]["optimized"] = serde_json::to_value(&c.optimized.orientations).map_err(|x| format!("internal: {x}"))?;
+            v["optimized"] = serde_json::to_value(c).map_err(|x| format!("internal: {x}"))?;
+            v["optimized"]["std"] = serde_json::to_value(&c.optimized.std).map_err(|x| format!("internal: {x}"))?;
+        }
+        println!("{}", json(&v)?);
         return Ok(());
     }
     if let Some(f) = &location {
         println!("{} at the given place and date: dip {:.2}° ± {:.2}°, field {:.0} nT, declination {:.2}° (valid {} to {})", f.model, f.dip_deg, f.dip_uncertainty_deg, f.total_field_nt, f.declination_deg, f.valid_from, f.valid_to);
     }
     print!("{}", profile_table(&p));
+    if let Some(c) = &opt {
+        print!("{}", optimized_table(c, &t));
+    }
     Ok(())
+}
+
+fn optimized_table(c: &drillcal::optimize::Comparison, t: &Timing) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    let opt = &c.optimized;
+    let _ = writeln!(o, "optimized common profile: {} roll stations × {} rolls (α_I, α_M, α_O):", opt.stations, opt.rolls);
+    for (i, s) in opt.orientations.iter().enumerate() {
+        let _ = writeln!(o, "  {:>2}  {:>7.2} {:>7.2} {:>7.2}  station {}", i + 1, s.alpha_i_deg, s.alpha_m_deg, s.alpha_o_deg, s.station);
+    }
+    let _ = writeln!(o, "worst sensor-frame std at equal total time: accelerometer {:.3} σ, magnetometer {:.3} σ; worst alignment angle {:.2}°/σ", opt.worst_sf_std_g, opt.worst_sf_std_h, opt.worst_alignment_std_deg);
+    let _ = writeln!(o, "{:<13} {:>5} {:>13} {:>13} {:>10} {:>20}", "profile", "n", "worst (dwell)", "worst (time)", "time", "time to match opt.");
+    for k in &c.candidates {
+        let _ = writeln!(o, "{:<13} {:>5} {:>11.3} σ {:>11.3} σ {:>10} {:>20}", k.name, k.orientations, k.worst_equal_dwell, k.worst_equal_time, mmss(k.time_s), mmss(k.time_to_match_s));
+    }
+    let _ = writeln!(o, "(std per unit reading noise σ: field units; angles in rad for the worst; times at {} s dwell, {} °/s)", t.dwell_s, t.move_rate_deg_s);
+    o
 }
 
 fn today() -> String {

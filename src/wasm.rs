@@ -192,3 +192,22 @@ pub fn monte_carlo_summary(dip: &str, options: JsValue, sums: JsValue) -> Result
     let c = crate::accuracy::compare(d, &o).map_err(err)?;
     to_js(&crate::accuracy::summarize(&s, &c))
 }
+
+/// Optimized common profile next to the dual and common ones; options
+/// `{stations, rolls, starts, seed}`, timing as in [`profile_js`].
+#[wasm_bindgen(js_name = optimize)]
+pub fn optimize(dip: &str, options: JsValue, dwell_s: f64, move_rate_deg_s: f64) -> Result<JsValue, JsError> {
+    let d = crate::dip::parse_dip(dip).map_err(err)?;
+    let o: crate::optimize::OptimizeOptions = from_js(options, "options")?;
+    let t = Timing { dwell_s, move_rate_deg_s };
+    t.validate().map_err(err)?;
+    to_js(&crate::optimize::compare(d, &o, &t).map_err(err)?)
+}
+
+/// Worst-case std (equal total time) of the optimized, dual and common profiles at one
+/// dip: `[optimized, dual, common]` (null where not observable).
+#[wasm_bindgen(js_name = optimizeWorstAt)]
+pub fn optimize_worst_at(dip: f64, options: JsValue) -> Result<JsValue, JsError> {
+    let o: crate::optimize::OptimizeOptions = from_js(options, "options")?;
+    to_js(&crate::optimize::worst_at(dip, &o).map_err(err)?)
+}
