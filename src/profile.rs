@@ -150,9 +150,11 @@ fn snap_mod(x: f64, period: f64) -> f64 {
 }
 
 /// Peak of `f` inside the bracket [a, b] around a grid maximum: the zero of the
-/// central-difference slope, by bisection (a flat maximum located to ~1e-10°).
+/// symmetric difference `f(x + h) − f(x − h)`, by bisection. The curves are harmonics in
+/// α_M, symmetric about their peaks, so a wide h (0.5°) is exact and keeps rounding out:
+/// peaks located to ~1e-12°.
 fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    const H: f64 = 1e-4;
+    const H: f64 = 0.5;
     let slope = |x: f64| f(x + H) - f(x - H);
     if slope(a) <= 0.0 {
         return a;
@@ -494,8 +496,28 @@ impl std::fmt::Display for Pairing {
     }
 }
 
+/// Worst sensor-frame standard deviation (unit reading noise, both sensors) of a list,
+/// from the calibrator's own normal equations at the nominal calibration; ∞ if singular.
+pub fn sf_worst_std(stations: &[Station], dip: f64) -> f64 {
+    let nominal = [1.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+    let mut w: f64 = 0.0;
+    for sensor in [Sensor::Accelerometer, Sensor::Magnetometer] {
+        let f: Vec<[f64; 3]> = stations.iter().map(|s| field_at(sensor, s.alpha_i_deg, s.alpha_m_deg, dip).into()).collect();
+        let (jtj, _, _) = crate::calibrate::sensor_frame::normal_equations(&nominal, &f, 1.0);
+        let Some(inv) = jtj.try_inverse() else { return f64::INFINITY };
+        for k in 0..9 {
+            let v = inv[(k, k)];
+            if v.is_nan() || v <= 0.0 {
+                return f64::INFINITY;
+            }
+            w = w.max(v.sqrt());
+        }
+    }
+    w
+}
+
 /// The common orientation list of a pairing.
-fn paired_stations(params: &[ParameterProfile], pairing: Pairing) -> Vec<Station> {
+fn paired_stations(params: &[ParameterProfile], pairing: Pairing, dip: f64) -> Vec<Station> {
     match pairing {
         Pairing::SameAxis => station_list(params, |p| vec![p.alpha_m_common_deg]),
         Pairing::CrossAxis => {
@@ -507,15 +529,22 @@ fn paired_stations(params: &[ParameterProfile], pairing: Pairing) -> Vec<Station
             };
             let h_inv: Vec<f64> = inv.iter().map(|p| p.alpha_m_h_deg).collect();
             let g_inv: Vec<f64> = inv.iter().map(|p| p.alpha_m_g_deg).collect();
-            station_list(params, |p| {
-                if p.period_deg < 180.0 {
-                    vec![p.alpha_m_common_deg] // period 90°: the two pairings coincide
-                } else if p.roll_invariant {
-                    vec![] // served by the other parameters' orientations
-                } else {
-                    vec![side(p.alpha_m_g_deg, &h_inv), side(p.alpha_m_h_deg, &g_inv)]
-                }
-            })
+            // period-90° parameters (m_xz, m_yz) keep their midpoint, on whichever of the
+            // two equivalent branches (α_M or α_M + 90°) gives the better-conditioned
+            // sensor frame: near δ = 45° one branch leaves only two planes of h_z
+            let variant = |k: f64| {
+                station_list(params, |p| {
+                    if p.period_deg < 180.0 {
+                        vec![p.alpha_m_common_deg + 90.0 * k]
+                    } else if p.roll_invariant {
+                        vec![] // served by the other parameters' orientations
+                    } else {
+                        vec![side(p.alpha_m_g_deg, &h_inv), side(p.alpha_m_h_deg, &g_inv)]
+                    }
+                })
+            };
+            let (a, b) = (variant(0.0), variant(1.0));
+            if sf_worst_std(&b, dip) < sf_worst_std(&a, dip) { b } else { a }
         }
     }
 }
@@ -543,7 +572,7 @@ fn dilution_score(best: &[[(f64, f64); 2]; 12]) -> (f64, f64) {
 /// worst dilution, then lower total; the paper's on a tie within 1e-9).
 fn pairings(params: &[ParameterProfile], dip: f64, optima: &[AccelOptimum; 12]) -> [(Pairing, Vec<Station>, [[(f64, f64); 2]; 12]); 2] {
     let eval = |p: Pairing| {
-        let st = paired_stations(params, p);
+        let st = paired_stations(params, p, dip);
         let b = best_over(&st, dip, optima);
         (p, st, b)
     };
@@ -577,7 +606,7 @@ impl Profile {
         let [(pairing, common, best), (_, _, other)] = pairings(&parameters, dip_deg, optima);
         let dilution_paired_pct_max = group_max_of(&parameters, &best);
         let dilution_other_pairing_pct_max = group_max_of(&parameters, &other);
-        let paper_common = paired_stations(&parameters, Pairing::SameAxis);
+        let paper_common = paired_stations(&parameters, Pairing::SameAxis, dip_deg);
         let paper_common_count = paper_common.len();
         for (p, b) in parameters.iter_mut().zip(&best) {
             p.alpha_m_paired_deg = b[0].1;
@@ -652,7 +681,7 @@ pub fn dilution_sweep(n: usize) -> Result<DipSweep> {
         s.misalignment.push(g.misalignment);
         s.bias.push(g.bias);
         s.alignment.push(g.alignment);
-        let cross = paired_stations(&params, Pairing::CrossAxis);
+        let cross = paired_stations(&params, Pairing::CrossAxis, dip);
         let c = group_max_of(&params, &best_over(&cross, dip, optima));
         s.scale_cross.push(c.scale);
         s.misalignment_cross.push(c.misalignment);

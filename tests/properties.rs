@@ -18,6 +18,25 @@ proptest! {
         prop_assert!((h - g).norm() < 1e-12);
     }
 
+    /// simulate → calibrate round trip over random modules, dips and profiles: the three
+    /// steps run and every parameter is within 6 reported standard errors of the truth.
+    #[test]
+    fn simulate_calibrate_round_trip(seed in 0u64..1_000_000, dip in -90.0f64..=90.0, dual in any::<bool>(), noise in 1e-4f64..3e-3) {
+        let o = drillcal::simulate::SimOptions { dip_deg: dip, profile: if dual { "dual" } else { "common" }.into(), seed, noise_g: noise, noise_h: noise, ..Default::default() };
+        let sim = drillcal::simulate::simulate(&o).expect("simulate");
+        let r = calibrate(&sim.samples(), &Options { dip_deg: Some(dip), ..Default::default() });
+        let r = match r { Ok(r) => r, Err(e) => { prop_assert!(false, "dip {dip} {}: {e}", o.profile); unreachable!() } };
+        prop_assert_eq!(&r.steps_run, &vec!["sf", "za", "xa"]);
+        for (t, truth) in [(r.accelerometer.as_ref(), &sim.accelerometer), (r.magnetometer.as_ref(), &sim.magnetometer)] {
+            let t = t.expect("triad");
+            let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.covariance.expect("cov"));
+            for k in 0..12 {
+                let se = cov[(k, k)].sqrt();
+                prop_assert!((e[k] - w[k]).abs() <= 6.0 * se, "dip {} param {}: {} vs {} ± {}", dip, k, e[k], w[k], se);
+            }
+        }
+    }
+
     /// Any finite readings and angles: Ok or a typed error, never a panic.
     #[test]
     fn calibrate_is_total(

@@ -4,7 +4,7 @@ import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { browser, canvasStats, FIXTURES, openPage, screenshotPath, serve } from './helpers.mjs';
+import { browser, foreignRequests, canvasStats, FIXTURES, openPage, screenshotPath, serve } from './helpers.mjs';
 
 const BB = join(FIXTURES, 'sap6-BB.csv');
 let server, chrome, page, requests, problems, scratch;
@@ -202,9 +202,7 @@ describe('calibrate view', () => {
   });
 
   it('requested nothing outside its own origin and logged no errors', async () => {
-    const origin = new URL(server.url).origin;
-    const foreign = requests.filter((u) => !(u.startsWith(origin + '/') || u.startsWith(`blob:${origin}/`) || u.startsWith('data:')));
-    assert.deepEqual(foreign, []);
+    assert.deepEqual(foreignRequests(chrome.requests, new URL(server.url).origin), []);
     assert.ok(requests.some((u) => u.endsWith('/worker.js')));
     assert.deepEqual(problems, []);
   });

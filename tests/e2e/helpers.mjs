@@ -37,14 +37,25 @@ export function serve(dir = WWW) {
 export const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 
-/** A persistent headless Chromium context in a fresh profile; close() also removes the profile. */
+/**
+ * A persistent headless Chromium context in a fresh profile; close() also removes the profile.
+ * `requests` records every request of every page and worker of the context.
+ */
 export async function browser(options = {}) {
   const profile = mkdtempSync(join(tmpdir(), 'drillcal-e2e-'));
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: '/usr/bin/chromium', headless: true, args: CHROMIUM_ARGS,
     viewport: { width: 1360, height: 900 }, acceptDownloads: true, ...options,
   });
-  return { context, close: async () => { await context.close(); rmSync(profile, { recursive: true, force: true }); } };
+  const requests = [];
+  context.on('request', (r) => requests.push(r.url()));
+  return { context, requests, close: async () => { await context.close(); rmSync(profile, { recursive: true, force: true }); } };
+}
+
+/** The requests that left `origin` (a page's own blob: and data: URLs stay inside). */
+export function foreignRequests(requests, origin) {
+  const own = origin === 'file://' ? ['file://', 'blob:null/', 'data:'] : [`${origin}/`, `blob:${origin}/`, 'data:'];
+  return requests.filter((u) => !own.some((p) => u.startsWith(p)));
 }
 
 /** Opens a page that records every request and every console error / page error. */
@@ -88,6 +99,10 @@ export async function readProfile(page) {
     text: raw,
   };
 }
+
+/** Waits until the background task behind a progress box is done (the box hidden again). */
+export const idle = (page, selector, timeout = 60000) =>
+  page.waitForFunction((sel) => document.querySelector(sel).hidden, selector, { timeout });
 
 /** Sets the dip field and waits until the table shows that dip (or an error appears). */
 export async function enterDip(page, text) {

@@ -1,7 +1,7 @@
 // Profile view over http: the paper's figures from the DOM, plots drawn, bad input, offline.
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { browser, canvasStats, enterDip, EXPECTED_73, openPage, readProfile, screenshotPath, serve } from './helpers.mjs';
+import { browser, foreignRequests, canvasStats, enterDip, EXPECTED_73, openPage, readProfile, screenshotPath, serve } from './helpers.mjs';
 
 let server, chrome, page, requests, problems;
 
@@ -177,9 +177,7 @@ describe('profile view', () => {
   });
 
   it('requested nothing outside its own origin and logged no errors', async () => {
-    const origin = new URL(server.url).origin;
-    const foreign = requests.filter((u) => !(u.startsWith(origin + '/') || u.startsWith(`blob:${origin}/`) || u.startsWith('data:')));
-    assert.deepEqual(foreign, []);
+    assert.deepEqual(foreignRequests(chrome.requests, new URL(server.url).origin), []);
     assert.ok(requests.some((u) => u.endsWith('/pkg/drillcal_bg.wasm')));
     assert.deepEqual(problems, []);
   });

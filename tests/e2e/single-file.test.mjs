@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import { existsSync } from 'node:fs';
 import { after, before, describe, it } from 'node:test';
 import { pathToFileURL } from 'node:url';
-import { browser, canvasStats, DIST_HTML, enterDip, EXPECTED_73, FIXTURES, openPage, readProfile, screenshotPath } from './helpers.mjs';
+import { browser, foreignRequests, canvasStats, DIST_HTML, enterDip, EXPECTED_73, FIXTURES, openPage, readProfile, screenshotPath } from './helpers.mjs';
 
 let chrome, page, requests, problems;
 
@@ -47,8 +47,7 @@ describe('single-file build from file://', () => {
   });
 
   it('made no network request and logged no errors', async () => {
-    const foreign = requests.filter((u) => !(u.startsWith('file://') || u.startsWith('blob:null/') || u.startsWith('data:')));
-    assert.deepEqual(foreign, []);
+    assert.deepEqual(foreignRequests(chrome.requests, 'file://'), []);
     assert.deepEqual(requests.filter((u) => u.startsWith('file://')), [pathToFileURL(DIST_HTML).href], 'one file, nothing beside it');
     assert.deepEqual(problems, []);
   });

@@ -1,0 +1,89 @@
+// Offline and locked down (issue 5): the service worker's copy serves the page with no
+// network after the first visit; the CSP lets the page talk to nothing but its own origin.
+import assert from 'node:assert/strict';
+import { after, before, describe, it } from 'node:test';
+import { browser, EXPECTED_73, foreignRequests, openPage, readProfile, screenshotPath, serve } from './helpers.mjs';
+
+let server, chrome, page, problems;
+
+before(async () => {
+  server = await serve();
+  chrome = await browser();
+  ({ page, problems } = await openPage(chrome.context, server.url));
+});
+after(async () => {
+  await chrome?.close();
+  server?.close();
+});
+
+/** fetch(url) from the page: how it ended and the CSP violation it raised, if any. */
+export function fetchBlocked(page, url) {
+  return page.evaluate(async (u) => {
+    const violations = [];
+    document.addEventListener('securitypolicyviolation', (e) => violations.push({ directive: e.effectiveDirective, blocked: e.blockedURI }));
+    let outcome;
+    try {
+      await fetch(u);
+      outcome = 'fetched';
+    } catch (err) {
+      outcome = `rejected: ${err.name}`;
+    }
+    await new Promise((r) => setTimeout(r, 100)); // the event is queued as a task
+    return { outcome, violations };
+  }, url);
+}
+
+describe('offline and CSP', () => {
+  it('declares a Content-Security-Policy of its own origin only', async () => {
+    const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
+    assert.ok(csp, 'the CSP meta is present');
+    const d = Object.fromEntries(csp.split(';').map((x) => x.trim().split(/\s+/)).map(([k, ...v]) => [k, v]));
+    assert.deepEqual(d['default-src'], ["'self'"]);
+    assert.deepEqual(d['script-src'], ["'self'", "'wasm-unsafe-eval'"]);
+    assert.deepEqual(d['connect-src'], ["'self'"]);
+    assert.deepEqual(d['style-src'], ["'self'"]);
+    assert.doesNotMatch(csp, /unsafe-inline|'unsafe-eval'|https?:|\*/);
+  });
+
+  it('works with no network after the first visit (service worker)', async () => {
+    await page.evaluate(() => navigator.serviceWorker.ready);
+    await page.waitForFunction(() => navigator.serviceWorker.controller?.state === 'activated');
+    const cached = await page.evaluate(async () => (await (await caches.open((await caches.keys())[0])).keys()).map((r) => new URL(r.url).pathname));
+    for (const f of ['/', '/index.html', '/main.js', '/worker.js', '/style.css', '/vendor/uPlot.iife.min.js', '/vendor/uPlot.min.css', '/pkg/drillcal.js', '/pkg/drillcal_bg.wasm']) {
+      assert.ok(cached.includes(f), `${f} is precached: ${cached}`);
+    }
+    // no network at all: the browser offline and the server gone
+    await chrome.context.setOffline(true);
+    server.close();
+    const fromCache = [];
+    const onResponse = (r) => fromCache.push([new URL(r.url()).pathname, r.fromServiceWorker()]);
+    page.on('response', onResponse);
+    await page.reload();
+    await page.waitForSelector('html[data-ready="true"]', { timeout: 20000 });
+    const p = await readProfile(page);
+    assert.equal(p.dip, 73);
+    assert.deepEqual(p.common, EXPECTED_73.common);
+    assert.ok(fromCache.some(([path, sw]) => path === '/main.js' && sw), JSON.stringify(fromCache));
+    // the worker (module script + its import of the core) comes from the cache as well
+    await page.click('#tab-calibrate');
+    await page.click('#load-example');
+    await page.waitForFunction(() => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden, null, { timeout: 30000 });
+    assert.equal(await page.textContent('#calib-error'), '');
+    assert.match(await page.textContent('#calib-source'), /^example \(simulated\) — 12 rows with table angles/);
+    await page.screenshot({ path: screenshotPath('offline-calibrate'), clip: { x: 0, y: 0, width: 1360, height: 900 } });
+    page.off('response', onResponse);
+    await chrome.context.setOffline(false);
+  });
+
+  it('requested nothing outside its own origin and logged no errors', async () => {
+    assert.deepEqual(foreignRequests(chrome.requests, new URL(server.url).origin), []);
+    assert.deepEqual(problems.filter((m) => !/ERR_INTERNET_DISCONNECTED|ERR_CONNECTION_REFUSED/.test(m)), []);
+  });
+
+  it('blocks a fetch to another origin by its CSP (securitypolicyviolation)', async () => {
+    const r = await fetchBlocked(page, 'https://example.com/');
+    assert.equal(r.outcome, 'rejected: TypeError');
+    assert.deepEqual(r.violations, [{ directive: 'connect-src', blocked: 'https://example.com/' }]);
+    assert.deepEqual(foreignRequests(chrome.requests, new URL(server.url).origin), [], 'the blocked fetch never became a request');
+  });
+});
