@@ -2,7 +2,10 @@
 // Builds dist/drillcal.html: www/ in one file that works opened from file:// (no server).
 // CSS, uPlot and main.js are inlined; the wasm-bindgen glue and the worker (glue + worker.js
 // as one classic script) travel as text blocks that main.js turns into Blob URLs; the wasm is
-// base64 in an octet-stream block and reaches the worker as bytes.
+// base64 in an octet-stream block and reaches the worker as bytes. The page's CSP becomes
+// one for this file: its inline scripts and styles by hash, blob: for the glue and the
+// worker, no connections at all.
+import { createHash } from 'node:crypto';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -49,17 +52,35 @@ function classicWorker(glue, worker) {
   return `const core = (() => {\n${body}\nreturn { ${names.join(', ')} };\n})();\n${worker.replace(importLine, '')}`;
 }
 
+// The inline blocks that run, kept to hash them for the CSP.
+const hashes = { script: [], style: [] };
+function inline(tag, text, attrs = '') {
+  const body = embed(text, tag);
+  if (tag === 'style' || !/type="(text\/plain|application\/octet-stream)"/.test(attrs)) {
+    hashes[tag].push(`'sha256-${createHash('sha256').update(body, 'utf8').digest('base64')}'`);
+  }
+  return `<${tag}${attrs}>${body}</${tag}>`;
+}
+
 const wasm = readFileSync(www('pkg/drillcal_bg.wasm'));
 let html = read('index.html');
-html = replaceOnce(html, '<link rel="stylesheet" href="vendor/uPlot.min.css">', `<style>${embed(read('vendor/uPlot.min.css'), 'style')}</style>`);
-html = replaceOnce(html, '<link rel="stylesheet" href="style.css">', `<style>\n${embed(read('style.css'), 'style')}</style>`);
-html = replaceOnce(html, '<script src="vendor/uPlot.iife.min.js"></script>', `<script>${embed(read('vendor/uPlot.iife.min.js'), 'script')}</script>`);
+html = replaceOnce(html, '<link rel="stylesheet" href="vendor/uPlot.min.css">', inline('style', read('vendor/uPlot.min.css')));
+html = replaceOnce(html, '<link rel="stylesheet" href="style.css">', inline('style', `\n${read('style.css')}`));
+html = replaceOnce(html, '<script src="vendor/uPlot.iife.min.js"></script>', inline('script', read('vendor/uPlot.iife.min.js')));
 html = replaceOnce(html, '<script type="module" src="main.js"></script>', [
-  `<script type="text/plain" id="drillcal-glue">\n${embed(read('pkg/drillcal.js'), 'script')}</script>`,
-  `<script type="text/plain" id="drillcal-worker">\n${embed(classicWorker(read('pkg/drillcal.js'), read('worker.js')), 'script')}</script>`,
+  inline('script', `\n${read('pkg/drillcal.js')}`, ' type="text/plain" id="drillcal-glue"'),
+  inline('script', `\n${classicWorker(read('pkg/drillcal.js'), read('worker.js'))}`, ' type="text/plain" id="drillcal-worker"'),
   `<script type="application/octet-stream" id="drillcal-wasm">${wasm.toString('base64')}</script>`,
-  `<script type="module">\n${embed(read('main.js'), 'script')}</script>`,
+  inline('script', `\n${read('main.js')}`, ' type="module"'),
 ].join('\n'));
+const csp = html.match(/<meta http-equiv="Content-Security-Policy" content="[^"]*">/g);
+if (csp?.length !== 1) throw new Error('single-file: expected exactly one Content-Security-Policy meta in www/index.html');
+html = html.replace(csp[0], `<meta http-equiv="Content-Security-Policy" content="${[
+  "default-src 'none'",
+  `script-src ${hashes.script.join(' ')} blob: 'wasm-unsafe-eval'`, // blob: the glue module and the worker
+  `style-src ${hashes.style.join(' ')}`,
+  'img-src data:', 'worker-src blob:', "connect-src 'none'", "object-src 'none'", "base-uri 'none'", "form-action 'none'",
+].join('; ')}">`);
 
 const out = join(root, 'dist', 'drillcal.html');
 mkdirSync(dirname(out), { recursive: true });

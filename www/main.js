@@ -201,6 +201,66 @@ function emptyChart(id, message) {
   document.getElementById(id).replaceChildren(p);
 }
 
+// ── background tasks (accuracy, Monte Carlo, optimizer) ────────────────────────
+// A second worker, apart from the calibration's (whose Cancel terminates it): these tasks
+// run in chunks, report progress and stop between chunks when cancelled.
+let taskWorker = null;
+let taskSeq = 0;
+const pending = new Map(); // id → { resolve, reject, progress }
+const cancelledError = () => Object.assign(new Error('Cancelled.'), { cancelled: true });
+
+function getTaskWorker() {
+  if (taskWorker) return taskWorker;
+  taskWorker = new Worker(core.workerUrl, { type: core.workerType });
+  taskWorker.onmessage = ({ data: m }) => {
+    const t = pending.get(m.id);
+    if (!t) return; // cancelled
+    if (m.type === 'progress') return t.progress?.(m.fraction);
+    pending.delete(m.id);
+    if (m.type === 'result') t.resolve({ result: m.result, ms: m.ms });
+    else if (m.type === 'cancelled') t.reject(cancelledError());
+    else {
+      if (m.fatal) resetTaskWorker(m.message);
+      t.reject(new Error(m.message));
+    }
+  };
+  taskWorker.onerror = (e) => {
+    e.preventDefault();
+    resetTaskWorker(`The background worker failed${e.message ? `: ${e.message}` : ' to start'}`);
+  };
+  if (core.wasmBytes) taskWorker.postMessage({ type: 'init', wasm: core.wasmBytes });
+  return taskWorker;
+}
+function resetTaskWorker(message) {
+  taskWorker?.terminate();
+  taskWorker = null;
+  for (const t of pending.values()) t.reject(new Error(message));
+  pending.clear();
+}
+
+/** Runs TASKS[task] of worker.js; a promise of { result, ms } with a cancel() method. */
+function runTask(task, args, progress) {
+  const id = ++taskSeq;
+  const promise = new Promise((resolve, reject) => {
+    pending.set(id, { resolve, reject, progress });
+    try {
+      getTaskWorker().postMessage({ ...args, type: 'task', task, id });
+    } catch (err) {
+      pending.delete(id);
+      reject(err);
+    }
+  });
+  promise.cancel = () => {
+    const t = pending.get(id);
+    if (!t) return;
+    pending.delete(id);
+    taskWorker?.postMessage({ type: 'cancel', id });
+    t.reject(cancelledError());
+  };
+  return promise;
+}
+const seconds = (ms) => (ms < 1000 ? `${Math.max(1, Math.round(ms))}${NB}ms` : `${(ms / 1000).toFixed(2)}${NB}s`);
+
 // ── Profile view ──────────────────────────────────────────────────────────────
 const GROUPS = ['scale', 'misalignment', 'bias', 'alignment'];
 const GROUP_NAMES = { scale: 'scale factors', misalignment: 'misalignments', bias: 'biases', alignment: 'alignment' };
@@ -232,21 +292,31 @@ function computeProfile() {
   $('#profile-results').classList.remove('stale');
   lastProfile = p;
   renderProfile(p);
+  accDirty = true;
+  if ($('#opt-on').checked) computeOptimize();
 }
 
 function renderProfile(p) {
-  const paired = p.parameters.some((q) => q.alpha_m_paired_deg != null || q.dilution_paired_pct != null);
+  // the paired columns and card lines only say something when they differ from the midpoint rule's
+  const differs = (a, b, f) => a != null && f(a) !== f(b);
+  const paired = p.parameters.some((q) => differs(q.alpha_m_paired_deg, q.alpha_m_common_deg, deg) || differs(q.dilution_paired_pct, q.dilution_pct, pct));
   $('#dip-shown').textContent = deg(p.dip_deg, 2);
   for (const g of GROUPS) {
     const dd = $(`#max-${g}`);
     dd.textContent = pct(p.dilution_pct_max[g]);
-    if (p.dilution_paired_pct_max?.[g] != null) {
+    if (differs(p.dilution_paired_pct_max?.[g], p.dilution_pct_max[g], pct)) {
       dd.insertAdjacentHTML('beforeend', `<small>paired ${esc(pct(p.dilution_paired_pct_max[g]))}</small>`);
     }
   }
   const info = $('#pairing-info');
   info.hidden = !p.pairing;
-  if (p.pairing) info.textContent = `Common profile uses ${p.pairing} pairing.`;
+  if (p.pairing) {
+    const other = p.dilution_other_pairing_pct_max ? Math.max(...GROUPS.map((g) => p.dilution_other_pairing_pct_max[g])) : null;
+    info.textContent = p.pairing === 'same-axis'
+      ? `The common list uses the same-axis pairing (the paper's rule), ${p.times.common_count} orientations` + (other != null ? `; the cross-axis pairing would dilute up to ${pct(other)} here.` : '.')
+      : `The common list uses the cross-axis pairing, ${p.times.common_count} orientations (“paired” on the cards and in the table)` +
+        (other != null ? `; the paper's same-axis list${p.paper_common_count ? ` (${p.paper_common_count} orientations)` : ''} would dilute up to ${pct(other)} here.` : '.');
+  }
 
   $('#time-dual').textContent = `${p.times.dual_count} orientations · ${minSec(p.times.dual_s)}`;
   $('#time-common').textContent = `${p.times.common_count} orientations · ${minSec(p.times.common_s)}`;
@@ -350,7 +420,7 @@ async function useLocation() {
   const info = $('#field-info');
   try {
     const f = core.wasm.fieldAt(num('#lat'), num('#lon'), num('#height'), $('#date').value);
-    $('#dip').value = f.dip_deg.toFixed(2);
+    $('#dip').value = $('#a-dip').value = f.dip_deg.toFixed(2);
     const dec = `${fixed(Math.abs(f.declination_deg), 2)}° ${f.declination_deg < 0 ? 'W' : 'E'}`;
     info.innerHTML = `<strong>${esc(f.model)}</strong> (valid ${esc(f.valid_from)} to ${esc(f.valid_to)}): dip ${deg(f.dip_deg, 2)} ± ${fixed(f.dip_uncertainty_deg, 2)}°, total field ${Math.round(f.total_field_nt).toLocaleString('en-US').replace(/,/g, '\u2009')}${NB}nT, horizontal ${Math.round(f.horizontal_field_nt).toLocaleString('en-US').replace(/,/g, '\u2009')}${NB}nT, declination ${dec}` +
       (f.warning ? `<br><span class="warn-text">⚠ ${esc(f.warning)}</span>` : '');
@@ -358,6 +428,149 @@ async function useLocation() {
   } catch (err) {
     showAlert($('#profile-error'), `Location: ${err.message}`);
   }
+}
+
+// ── optimized common profile (in the Profile view) ───────────────────────────
+const WORST_DIPS = Array.from({ length: 37 }, (_, i) => -90 + 5 * i);
+let lastOpt = null; // { c: optimize() result, ms, options }
+let optReq = 0;
+const worstSweeps = new Map(); // "S×R" → { sweep, ms }
+let worstTask = null; // { key, promise }
+
+function wholeNumber(id, what) {
+  const raw = $(id).value.trim();
+  const v = raw === '' ? NaN : Number(raw);
+  if (!Number.isInteger(v)) throw new Error(`${what}: must be a whole number, got "${raw}"`);
+  return v;
+}
+
+function optimizedCsv(list) {
+  const n = (v) => String(+v.toFixed(4));
+  return 'ai,am,ao,group\n' + list.map((s) => `${n(s.alpha_i_deg)},${n(s.alpha_m_deg)},${n(s.alpha_o_deg)},station ${s.station}`).join('\n') + '\n';
+}
+
+function showOptimize(on) {
+  $('#opt-section').hidden = !on;
+  $('.list[data-profile="optimized"]').hidden = !on;
+  $('#profile-results').classList.toggle('with-optimized', on);
+}
+
+async function computeOptimize() {
+  const on = $('#opt-on').checked;
+  showOptimize(on);
+  if (!on || !core || !lastProfile) {
+    worstTask?.promise.cancel();
+    return;
+  }
+  let options;
+  try {
+    options = { stations: wholeNumber('#opt-s', 'stations'), rolls: wholeNumber('#opt-r', 'rolls') };
+  } catch (err) {
+    optFailed(err.message);
+    return;
+  }
+  const req = ++optReq;
+  const { dwell_s, move_rate_deg_s } = lastProfile.timing;
+  try {
+    const { result, ms } = await runTask('optimize', { dip: String(lastProfile.dip_deg), options, dwell_s, move_rate_deg_s });
+    if (req !== optReq) return;
+    lastOpt = { c: result, ms, options };
+    showAlert($('#opt-error'), '');
+    $('#opt-section').classList.remove('stale');
+    $('.list[data-profile="optimized"]').classList.remove('stale');
+    renderOptimize();
+  } catch (err) {
+    if (req !== optReq || err.cancelled) return;
+    optFailed(err.message);
+    return;
+  }
+  drawWorst(options);
+}
+
+function optFailed(message) {
+  const keep = lastOpt ? ` The optimized results below are still for δ = ${deg(lastOpt.c.dip_deg, 2)}, ${lastOpt.options.stations} × ${lastOpt.options.rolls}.` : '';
+  showAlert($('#opt-error'), `Optimize: ${message}.${keep}`.replace(/\.\./, '.'));
+  $('#opt-section').classList.toggle('stale', !!lastOpt);
+  $('.list[data-profile="optimized"]').classList.toggle('stale', !!lastOpt);
+}
+
+function renderOptimize() {
+  const { c, ms, options } = lastOpt;
+  const o = c.optimized;
+  const sr = `${o.stations} stations × ${o.rolls} rolls`;
+  const cand = Object.fromEntries(c.candidates.map((x) => [x.name, x]));
+  $('#opt-label').textContent = sr;
+  $('#opt-subtitle').textContent = `δ = ${deg(c.dip_deg, 2)}, ${sr}, optimized in ${seconds(ms)}`;
+  const timing = lastProfile.timing;
+  $('#count-optimized').textContent = `${o.orientations.length} orientations · ${minSec(cand.optimized?.time_s)} (min:s) at ${plain(timing.dwell_s)} s dwell, ${plain(timing.move_rate_deg_s)} °/s`;
+  $('#optimized-hint').textContent = `${o.stations} roll stations × ${o.rolls} rolls, α_I spaced ${plain(360 / o.rolls)}°; every orientation serves all steps`;
+  $('#opt-worst').innerHTML = `Worst σ at equal total time, per unit reading noise: sensor frame <strong data-worst="g">${sig(o.worst_sf_std_g, 3)}</strong> (accelerometer), <strong data-worst="h">${sig(o.worst_sf_std_h, 3)}</strong> (magnetometer); alignment <strong>${sig(o.worst_alignment_std_deg, 3)}°</strong>.`;
+  $('#list-optimized tbody').innerHTML = o.orientations.map((s, i) =>
+    `<tr class="${i > 0 && s.station !== o.orientations[i - 1].station ? 'new-station' : ''}"><td>${i + 1}</td><td>${s.station}</td><td>${deg(s.alpha_i_deg, 2)}</td><td>${deg(s.alpha_m_deg, 2)}</td><td>${deg(s.alpha_o_deg, 2)}</td></tr>`).join('');
+
+  // the paper's common list is the common list whenever the same-axis pairing is in use
+  const same = (a, b) => a && b && a.orientations === b.orientations && a.worst_equal_dwell === b.worst_equal_dwell && a.time_s === b.time_s;
+  const rows = c.candidates.filter((x) => !(x.name === 'paper common' && same(x, cand.common)));
+  const label = (x) => ({
+    optimized: `Optimized <span class="hint">${o.stations} stations × ${o.rolls} rolls</span>`,
+    dual: 'Dual',
+    common: `Common${lastProfile.pairing ? ` <span class="hint">${lastProfile.pairing}${same(cand['paper common'], x) ? ', the paper’s' : ''}</span>` : ''}`,
+    'paper common': 'Common <span class="hint">the paper’s same-axis</span>',
+  })[x.name] ?? esc(x.name);
+  $('#cand-table tbody').innerHTML = rows.map((x) => `<tr data-candidate="${esc(x.name)}"${x.name === 'optimized' ? ' class="strong"' : ''}>
+    <th scope="row">${label(x)}</th><td>${x.orientations}</td>
+    <td data-col="worst-dwell">${sig(x.worst_equal_dwell, 3)}</td><td data-col="worst-time">${sig(x.worst_equal_time, 3)}</td>
+    <td data-col="time">${minSec(x.time_s)}</td><td data-col="match">${minSec(x.time_to_match_s)}</td></tr>`).join('') +
+    (cand['paper common'] || !cand.common ? '' : `<tr class="absent"><th scope="row">Common <span class="hint">the paper’s same-axis</span></th><td colspan="5">not observable at this dip</td></tr>`);
+}
+
+function drawWorst(options) {
+  const key = `${options.stations}×${options.rolls}`;
+  $('#opt-chart-sr').textContent = `${options.stations} stations × ${options.rolls} rolls`;
+  const done = worstSweeps.get(key);
+  if (done) return drawWorstChart(done, key);
+  if (worstTask?.key === key) return; // running: it draws when done
+  worstTask?.promise.cancel();
+  emptyChart('chart-opt', `Computing the ${key} profile at ${WORST_DIPS.length} dips…`);
+  const bar = $('#opt-progress-bar');
+  const label = $('#opt-progress-label');
+  $('#opt-progress').hidden = false;
+  bar.value = 0;
+  label.textContent = `0 of ${WORST_DIPS.length} dips`;
+  const promise = runTask('worstSweep', { dips: WORST_DIPS, options }, (f) => {
+    bar.value = f;
+    label.textContent = `${Math.round(f * WORST_DIPS.length)} of ${WORST_DIPS.length} dips`;
+  });
+  worstTask = { key, promise };
+  promise.then(({ result, ms }) => {
+    worstSweeps.set(key, { sweep: result, ms });
+    if (lastOpt && `${lastOpt.options.stations}×${lastOpt.options.rolls}` === key) drawWorstChart(worstSweeps.get(key), key);
+  }, (err) => {
+    if (!err.cancelled) emptyChart('chart-opt', `Cannot compute the chart: ${err.message}`);
+  }).finally(() => {
+    if (worstTask?.promise !== promise) return;
+    worstTask = null;
+    $('#opt-progress').hidden = true;
+  });
+}
+
+function drawWorstChart({ sweep: w, ms }, key) {
+  const value = (u, v) => (v == null ? 'not observable' : sig(v, 3));
+  const dip = lastProfile?.dip_deg;
+  drawChart('chart-opt', {
+    series: [
+      { label: `optimized ${key}`, stroke: COLORS[2], width: 2.5, points: { show: true, size: 5 }, value },
+      { label: 'dual', stroke: COLORS[0], width: 2, value },
+      { label: 'common', stroke: COLORS[1], width: 2, dash: [7, 4], value },
+    ],
+    data: [w.dip_deg, w.optimized, w.dual, w.common], height: 250,
+    marks: { vlines: dip == null ? [] : [{ x: dip, color: '#222', width: 1.5, dash: [5, 3], label: `δ = ${deg(dip, 2)}` }] },
+    x: { label: 'dip δ (°)', name: 'δ', range: [-90, 90], incrs: [15, 30, 45], fmt: (v) => `${v}°` },
+    // log scale: the common profile nearly loses observability at some dips
+    y: { label: 'worst σ per unit noise (log)', scale: { distr: 3, log: 2 }, range: (u, lo, hi) => [0.5, Math.max(2, 2 ** Math.ceil(Math.log2(hi)))], fmt: (v) => plain(v) },
+  });
+  const gaps = [w.optimized, w.dual, w.common].some((v) => v.includes(null)) ? '; gaps: not observable there' : '';
+  $('#chart-opt').insertAdjacentHTML('beforeend', `<p class="chart-note">${w.dip_deg.length} dips in ${seconds(ms)}${gaps}</p>`);
 }
 
 function debounce(fn, ms) {
@@ -371,21 +584,242 @@ function setupProfile() {
   const later = debounce(computeProfile, 300);
   $('#profile-form').addEventListener('submit', (e) => { e.preventDefault(); computeProfile(); });
   for (const id of ['#dip', '#dwell', '#rate']) $(id).addEventListener('input', later);
+  $('#dip').addEventListener('input', () => ($('#a-dip').value = $('#dip').value));
   $('#use-location').addEventListener('click', useLocation);
-  for (const kind of ['dual', 'common']) {
-    const name = () => `drillcal-${kind}-dip${lastProfile.dip_deg.toFixed(2)}.csv`;
-    $(`[data-download="${kind}"]`).addEventListener('click', () => lastProfile && download(name(), stationsCsv(lastProfile.profiles[kind])));
+  $('#opt-on').addEventListener('change', computeOptimize);
+  const laterOpt = debounce(computeOptimize, 300);
+  for (const id of ['#opt-s', '#opt-r']) {
+    $(id).addEventListener('input', () => {
+      $('#opt-label').textContent = `${$('#opt-s').value || 'S'} stations × ${$('#opt-r').value || 'R'} rolls`;
+      if ($('#opt-on').checked) laterOpt();
+    });
+  }
+  // CSV text of each list: [rows, csv] or null while there is none
+  const lists = {
+    dual: () => lastProfile && [lastProfile.profiles.dual.length, stationsCsv(lastProfile.profiles.dual), lastProfile.dip_deg],
+    common: () => lastProfile && [lastProfile.profiles.common.length, stationsCsv(lastProfile.profiles.common), lastProfile.dip_deg],
+    optimized: () => lastOpt && [lastOpt.c.optimized.orientations.length, optimizedCsv(lastOpt.c.optimized.orientations), lastOpt.c.dip_deg],
+  };
+  for (const [kind, get] of Object.entries(lists)) {
+    const name = (dip) => `drillcal-${kind}${kind === 'optimized' ? `-${lastOpt.options.stations}x${lastOpt.options.rolls}` : ''}-dip${dip.toFixed(2)}.csv`;
+    $(`[data-download="${kind}"]`).addEventListener('click', () => {
+      const l = get();
+      if (l) download(name(l[2]), l[1]);
+    });
     $(`[data-copy="${kind}"]`).addEventListener('click', async () => {
-      if (!lastProfile) return;
+      const l = get();
+      if (!l) return;
       try {
-        await copyText(stationsCsv(lastProfile.profiles[kind]));
-        $('#copy-status').textContent = `Copied the ${kind} list (${lastProfile.profiles[kind].length} rows, CSV) to the clipboard.`;
+        await copyText(l[1]);
+        $('#copy-status').textContent = `Copied the ${kind} list (${l[0]} rows, CSV) to the clipboard.`;
       } catch (err) {
         $('#copy-status').textContent = `Copy failed: ${err.message}`;
       }
     });
   }
 }
+
+// ── Accuracy view ─────────────────────────────────────────────────────────────
+let accDirty = true; // the inputs changed since the last prediction
+let lastAcc = null; // { c: accuracy() result, ms, options }
+let accReq = 0;
+const ratioSweeps = new Map(); // noise key → { result, ms } (or { promise } while running)
+let mcTask = null;
+let lastMc = null; // { r: monteCarloSummary() result, ms, dipDeg, options, key }
+
+function accInputs() {
+  const num = (id) => ($(id).value.trim() === '' ? NaN : Number($(id).value));
+  return { dip: $('#dip').value, options: { noise_g: num('#noise-g'), noise_h: num('#noise-h') } };
+}
+
+async function computeAccuracy() {
+  if (!core) return;
+  accDirty = false;
+  const { dip, options } = accInputs();
+  const req = ++accReq;
+  try {
+    const { result, ms } = await runTask('accuracy', { dip, options });
+    if (req !== accReq) return;
+    lastAcc = { c: result, ms, options };
+    showAlert($('#acc-error'), '');
+    $('#acc-results').hidden = false;
+    $('#acc-results').classList.remove('stale');
+    renderAccuracy();
+    drawRatio(options);
+  } catch (err) {
+    if (req !== accReq || err.cancelled) return;
+    const keep = lastAcc ? ` The results below are still for δ = ${deg(lastAcc.c.dip_deg, 2)}, σ_g = ${plain(lastAcc.options.noise_g)}, σ_h = ${plain(lastAcc.options.noise_h)}.` : '';
+    showAlert($('#acc-error'), `${err.message}.${keep}`.replace(/\.\./, '.'));
+    $('#acc-results').classList.toggle('stale', !!lastAcc);
+  }
+}
+
+const ratioCell = (v, col) => `<td data-col="${col}" class="ratio${v > 1 ? ' up' : ''}">${fixed(v, 3)}</td>`;
+
+function renderAccuracy() {
+  const { c, ms, options } = lastAcc;
+  $('#acc-dip').textContent = deg(c.dip_deg, 2);
+  const [nd, nc] = [c.dual.orientations, c.common_equal_dwell.orientations];
+  $('#acc-meta').textContent = `σ_g = ${plain(options.noise_g)}, σ_h = ${plain(options.noise_h)}; computed in ${seconds(ms)}`;
+  $('#fair-dwell').innerHTML = `The same time per orientation: the common profile (${c.pairing} pairing) takes ${nc} readings, the dual ${nd}, so its σ is larger — about √(${nd}/${nc}) when the dilution is small.`;
+  $('#fair-time').innerHTML = `The same total dwell: the common profile dwells ${plain(nd / nc)}× longer per orientation, so its reading noise is σ·√(${nc}/${nd}). Table moves are not counted.`;
+  const rows = [];
+  c.parameters.forEach((name, k) => {
+    if (k === 0) rows.push('<tr class="sub"><th colspan="11" scope="colgroup">sensor frame M, b (field units)</th></tr>');
+    if (k === 9) rows.push('<tr class="sub"><th colspan="11" scope="colgroup">alignment angles (degrees)</th></tr>');
+    const cells = ['g', 'h'].map((s) => {
+      const std = `std_${s}`;
+      const f = (v) => (k >= 9 ? sig(v, 3) + '°' : sig(v, 3)); // φ θ ψ in degrees
+      return `<td data-col="${s}-dual" class="sep">${f(c.dual[std][k])}</td><td data-col="${s}-dwell">${f(c.common_equal_dwell[std][k])}</td><td data-col="${s}-time">${f(c.common_equal_time[std][k])}</td>` +
+        ratioCell(c.ratio_equal_dwell[s][k], `${s}-ratio-dwell`) + ratioCell(c.ratio_equal_time[s][k], `${s}-ratio-time`);
+    }).join('');
+    rows.push(`<tr data-param="${esc(name)}"><th scope="row">${paramHtml(name)}</th>${cells}</tr>`);
+  });
+  $('#pred-table tbody').innerHTML = rows.join('');
+
+  const d3 = (v) => (v == null || !Number.isFinite(v) ? '—' : sig(v, 3) + '°');
+  const trio = (a, cls = '') => a.map((v, i) => `<td${i === 0 ? ' class="sep"' : ''}${cls}>${d3(v)}</td>`).join('');
+  $('#survey-table tbody').innerHTML = c.attitudes.map((a, i) => `<tr data-attitude="${i}">
+    <td>${deg(a.inclination_deg, 0)}</td><td>${deg(a.azimuth_deg, 0)}</td><td>${deg(a.toolface_deg, 0)}</td>
+    ${trio(c.dual.survey_std_deg[i])}${trio(c.common_equal_dwell.survey_std_deg[i])}${trio(c.common_equal_time.survey_std_deg[i])}</tr>`).join('');
+  const ratios = (r) => r.map((v, i) => `<td${i === 0 ? ' class="sep"' : ''}>${fixed(v, 3)}</td>`).join('');
+  $('#survey-table tfoot').innerHTML =
+    `<tr><th scope="row" colspan="3">RMS over the attitudes</th>${trio(c.dual.survey_rms_deg)}${trio(c.common_equal_dwell.survey_rms_deg)}${trio(c.common_equal_time.survey_rms_deg)}</tr>` +
+    `<tr data-row="survey-ratio"><th scope="row" colspan="3">Ratio common / dual (RMS)</th><td class="sep" colspan="3"></td>${ratios(c.ratio_equal_dwell.survey)}${ratios(c.ratio_equal_time.survey)}</tr>`;
+  $('#acc-print-title').textContent = `drillcal accuracy — δ = ${deg(c.dip_deg, 2)}, σ_g = ${plain(options.noise_g)}, σ_h = ${plain(options.noise_h)}`;
+  $('#mc-results').classList.toggle('stale', !!lastMc && lastMc.key !== accKey(lastAcc));
+}
+const accKey = (a) => `${a.c.dip_deg}/${a.options.noise_g}/${a.options.noise_h}`;
+
+function drawRatio(options) {
+  const key = `${options.noise_g}/${options.noise_h}`;
+  const have = ratioSweeps.get(key);
+  if (have?.result) return drawRatioChart(have);
+  if (have?.promise) return; // running: it draws when done
+  emptyChart('chart-ratio', 'Computing the ratio at 37 dips…');
+  const promise = runTask('accuracySweep', { n: 37, options });
+  ratioSweeps.set(key, { promise });
+  promise.then((r) => {
+    ratioSweeps.set(key, r);
+    if (lastAcc && `${lastAcc.options.noise_g}/${lastAcc.options.noise_h}` === key) drawRatioChart(r);
+  }, (err) => {
+    ratioSweeps.delete(key);
+    emptyChart('chart-ratio', `Cannot compute the sweep: ${err.message}`);
+  });
+}
+
+function drawRatioChart({ result: w }) {
+  const value = (u, v) => (v == null ? '—' : fixed(v, 3));
+  const dip = lastAcc.c.dip_deg;
+  drawChart('chart-ratio', {
+    series: [
+      { label: 'accelerometer, worst sensor-frame σ', stroke: COLORS[0], width: 2.5, value },
+      { label: 'magnetometer, worst sensor-frame σ', stroke: COLORS[1], width: 2.5, value },
+      { label: 'azimuth', stroke: COLORS[2], width: 2, dash: [7, 4], value },
+      { label: 'inclination', stroke: '#8a5ac2', width: 1.5, dash: [2, 3], value },
+    ],
+    // NaN (azimuth at a magnetic pole) is a gap for uPlot
+    data: [w.dip_deg, ...[w.g_worst_ratio, w.h_worst_ratio, w.azimuth_ratio, w.inclination_ratio].map((v) => v.map((x) => (Number.isFinite(x) ? x : null)))], height: 260,
+    marks: { vlines: [{ x: dip, color: '#222', width: 1.5, dash: [5, 3], label: `δ = ${deg(dip, 2)}` }], hlines: [{ y: 1, color: '#888', width: 1 }] },
+    x: { label: 'dip δ (°)', name: 'δ', range: [-90, 90], incrs: [15, 30, 45], fmt: (v) => `${v}°` },
+    y: { label: 'common σ / dual σ', range: (u, lo, hi) => [Math.min(0.8, Math.floor(lo * 10) / 10), Math.max(1.2, Math.ceil(hi * 10) / 10)], fmt: (v) => (+v).toFixed(1) },
+  });
+}
+
+function runMonteCarlo() {
+  const { dip, options } = accInputs();
+  const raw = $('#mc-runs').value.trim();
+  const runs = raw === '' ? NaN : Number(raw);
+  showAlert($('#mc-error'), '');
+  if (!(Number.isInteger(runs) && runs >= 1)) return showAlert($('#mc-error'), `Runs: must be a whole number ≥ 1, got "${raw}".`);
+  let dipDeg;
+  try {
+    dipDeg = core.wasm.parseDip(dip);
+  } catch (err) {
+    return showAlert($('#mc-error'), `${err.message}.`.replace(/\.\./, '.'));
+  }
+  mcTask?.cancel();
+  const bar = $('#mc-progress-bar');
+  const label = $('#mc-progress-label');
+  $('#mc-progress').hidden = false;
+  $('#mc-run').disabled = true;
+  bar.value = 0;
+  label.textContent = `0 of ${runs} runs…`;
+  const task = runTask('monteCarlo', { dip, options, runs, chunk: 25 }, (f) => {
+    bar.value = f;
+    label.textContent = `${Math.round(f * runs)} of ${runs} runs…`;
+  });
+  mcTask = task;
+  task.then(({ result, ms }) => {
+    if (mcTask !== task) return;
+    lastMc = { r: result, ms, dipDeg, options, key: `${dipDeg}/${options.noise_g}/${options.noise_h}` };
+    renderMonteCarlo();
+  }, (err) => {
+    if (mcTask !== task) return;
+    showAlert($('#mc-error'), err.cancelled ? 'Cancelled.' : `${err.message}.`.replace(/\.\./, '.'));
+  }).finally(() => {
+    if (mcTask !== task) return;
+    mcTask = null;
+    $('#mc-progress').hidden = true;
+    $('#mc-run').disabled = false;
+  });
+}
+
+function renderMonteCarlo() {
+  const { r, ms, dipDeg, options } = lastMc;
+  const names = lastAcc?.c.parameters ?? [];
+  const attitudes = lastAcc?.c.attitudes ?? [];
+  $('#mc-empty').hidden = true;
+  $('#mc-results').hidden = false;
+  $('#mc-results').classList.toggle('stale', !!lastAcc && lastMc.key !== accKey(lastAcc));
+  $('#mc-summary').innerHTML = `<strong id="mc-runs-done">${r.runs}</strong> runs at δ = ${deg(dipDeg, 2)}, σ_g = ${plain(options.noise_g)}, σ_h = ${plain(options.noise_h)} in ${seconds(ms)}. ` +
+    `Worst |observed / predicted − 1| over the 48 parameter values: <strong id="mc-worst">${pct(100 * r.worst_relative_deviation)}</strong> ` +
+    `<span class="hint">(sampling scatter of one ratio ≈ 1/√(2N) = ${pct(100 / Math.sqrt(2 * r.runs))})</span>`;
+  const ratio = (o, p) => {
+    const q = o / p;
+    const off = Math.abs(q - 1) > 0.1;
+    return { q, off, html: off ? `<span class="off" title="more than 10 % from the prediction">${fixed(q, 2)} ≠</span>` : fixed(q, 2) };
+  };
+  const rows = [];
+  for (const [s, sensor] of [[0, 'accelerometer'], [1, 'magnetometer']]) {
+    rows.push(`<tr class="sub"><th colspan="7" scope="colgroup">${sensor}</th></tr>`);
+    names.forEach((name, k) => {
+      const f = (v) => (k >= 9 ? sig(v, 3) + '°' : sig(v, 3));
+      const cells = [0, 1].map((p) => {
+        const o = r.observed_rms[p][s][k], w = r.predicted_std[p][s][k];
+        const q = ratio(o, w);
+        return `<td class="sep">${f(o)}</td><td>${f(w)}</td><td data-col="ratio-${p ? 'common' : 'dual'}"${q.off ? ' class="off-cell"' : ''}>${q.html}</td>`;
+      }).join('');
+      rows.push(`<tr data-param="${esc(name)}" data-sensor="${sensor}"><th scope="row">${paramHtml(name)}</th>${cells}</tr>`);
+    });
+  }
+  $('#mc-table tbody').innerHTML = rows.join('');
+  $('#mc-survey-table tbody').innerHTML = attitudes.map((a, i) => {
+    const cells = [0, 1].map((p) => [0, 1, 2].map((j) => {
+      const o = r.survey_observed_rms_deg[p][i][j], w = r.survey_predicted_std_deg[p][i][j];
+      const q = ratio(o, w);
+      return `<td${j === 0 ? ' class="sep"' : ''}${q.off ? ' class="off-cell"' : ''}>${sig(o, 3)}° <small>(${q.html})</small></td>`;
+    }).join('')).join('');
+    return `<tr><th scope="row">${fixed(a.inclination_deg, 0)}° / ${fixed(a.azimuth_deg, 0)}° / ${fixed(a.toolface_deg, 0)}°</th>${cells}</tr>`;
+  }).join('');
+}
+
+function setupAccuracy() {
+  const later = debounce(() => (accDirty = true) && isShown('accuracy') && computeAccuracy(), 300);
+  $('#accuracy-form').addEventListener('submit', (e) => {
+    e.preventDefault();
+    computeAccuracy();
+  });
+  $('#a-dip').addEventListener('input', () => {
+    $('#dip').value = $('#a-dip').value;
+    $('#dip').dispatchEvent(new Event('input')); // the Profile view follows (debounced)
+    later();
+  });
+  for (const id of ['#noise-g', '#noise-h']) $(id).addEventListener('input', later);
+  $('#mc-run').addEventListener('click', runMonteCarlo);
+  $('#mc-cancel').addEventListener('click', () => mcTask?.cancel());
+}
+const isShown = (name) => !document.getElementById(`view-${name}`).hidden;
 
 // ── tabs ──────────────────────────────────────────────────────────────────────
 function selectTab(name, focus = false) {
@@ -397,6 +831,7 @@ function selectTab(name, focus = false) {
     if (on && focus) tab.focus();
   }
   if (location.hash !== `#${name}`) history.replaceState(null, '', `#${name}`);
+  if (name === 'accuracy' && accDirty) computeAccuracy();
 }
 function setupTabs() {
   const names = $$('[role="tab"]').map((t) => t.id.slice(4));
@@ -410,7 +845,7 @@ function setupTabs() {
       selectTab(names[(next + names.length) % names.length], true);
     });
   }
-  const fromHash = () => selectTab(location.hash === '#calibrate' ? 'calibrate' : 'profile');
+  const fromHash = () => selectTab(names.includes(location.hash.slice(1)) ? location.hash.slice(1) : 'profile');
   window.addEventListener('hashchange', fromHash);
   fromHash();
 }
@@ -644,7 +1079,10 @@ function drawQuality(r) {
       data: [lines, col('dip_deg')], marks: { hlines: hl },
       x: xRow, y: { label: 'dip (°)', fmt: (v) => sig(v, 3) },
     });
-    $('#chart-dip').insertAdjacentHTML('beforeend', `<p class="chart-note"><span class="key-line dashed" style="border-color:${COLORS[2]}"></span>mean ${deg(r.quality.dip_mean_deg, 2)} <span class="key-line" style="border-color:#555"></span>used ${deg(r.dip_used_deg, 2)}</p>`);
+    $('#chart-dip').insertAdjacentHTML('beforeend', `<p class="chart-note"><span class="key-line dashed"></span>mean ${deg(r.quality.dip_mean_deg, 2)} <span class="key-line"></span>used ${deg(r.dip_used_deg, 2)}</p>`);
+    const [mean, used] = $$('#chart-dip .key-line');
+    mean.style.borderColor = COLORS[2]; // CSSOM, not a style attribute: the CSP allows no inline styles
+    used.style.borderColor = '#555';
   } else emptyChart('chart-dip', 'The dip needs both sensors in the file.');
 }
 
@@ -685,10 +1123,17 @@ function setupCalibrate() {
 const baseName = () => (lastSource?.kind === 'file' ? lastSource.name.replace(/\.[^.]*$/, '') : 'drillcal-example');
 
 // ── start ─────────────────────────────────────────────────────────────────────
+// Offline after the first visit (sw.js precaches the page); not for file:// or the single file.
+function registerServiceWorker() {
+  if (!('serviceWorker' in navigator) || location.protocol === 'file:' || document.getElementById('drillcal-wasm')) return;
+  navigator.serviceWorker.register('sw.js').catch((err) => console.warn(`drillcal: no offline copy: ${err.message}`));
+}
+
 async function start() {
   setupTabs();
   setupProfile();
   setupCalibrate();
+  setupAccuracy();
   try {
     core = await loadCore();
     sweep = core.wasm.dilutionSweep(181);
@@ -697,6 +1142,8 @@ async function start() {
     return;
   }
   computeProfile();
+  if (isShown('accuracy')) computeAccuracy();
+  registerServiceWorker();
   try {
     const lim = core.wasm.limits?.();
     if (lim) $('#drop .hint').append(` — up to ${Math.round(lim.max_bytes / 1048576)} MiB, ${lim.max_rows.toLocaleString('en-US')} rows`);

@@ -1,5 +1,6 @@
-// Calibration off the main thread: reads the File here (large files never cross as text),
-// makes one call into the wasm core and posts progress, the report or err.message.
+// Long work off the main thread. Calibration reads the File here (large files never cross
+// as text) and makes one call into the wasm core; the accuracy and optimizer tasks call the
+// core in chunks, post progress between chunks and stop at a {type: 'cancel'} message.
 import * as core from './pkg/drillcal.js';
 
 let ready;
@@ -30,11 +31,55 @@ async function readText(file, onProgress) {
   return parts.join('');
 }
 
+const cancelled = new Set();
+class Cancelled extends Error {}
+// between chunks: lets a cancel message (or a short task) in, then checks for it
+const breathe = (id) => new Promise((ok) => setTimeout(ok, 0)).then(() => { if (cancelled.delete(id)) throw new Cancelled(); });
+
+// Monte Carlo sums of two chunks: runs add, and every squared error element-wise.
+function mergeSums(a, b) {
+  if (!a) return b;
+  const add = (x, y) => (Array.isArray(x) ? x.map((v, i) => add(v, y[i])) : x + y);
+  return { runs: a.runs + b.runs, param_sq: add(a.param_sq, b.param_sq), survey_sq: add(a.survey_sq, b.survey_sq) };
+}
+
+const TASKS = {
+  accuracy: (m) => need('accuracy')(m.dip, m.options),
+  accuracySweep: (m) => need('accuracySweep')(m.n, m.options),
+  optimize: (m) => need('optimize')(m.dip, m.options, m.dwell_s, m.move_rate_deg_s),
+  async monteCarlo(m, progress) {
+    const chunk = need('monteCarloChunk');
+    let sums = null;
+    for (let first = 0; first < m.runs; first += m.chunk) {
+      sums = mergeSums(sums, chunk(m.dip, m.options, first, Math.min(m.chunk, m.runs - first)));
+      progress(sums.runs / m.runs);
+      await breathe(m.id);
+    }
+    return need('monteCarloSummary')(m.dip, m.options, sums);
+  },
+  async worstSweep(m, progress) {
+    const at = need('optimizeWorstAt');
+    const worst = [];
+    for (const [i, dip] of m.dips.entries()) {
+      await breathe(m.id);
+      worst.push(at(dip, m.options));
+      progress((i + 1) / m.dips.length);
+    }
+    return { dip_deg: m.dips, optimized: worst.map((w) => w[0]), dual: worst.map((w) => w[1]), common: worst.map((w) => w[2]) };
+  },
+};
+
 self.onmessage = async ({ data: msg }) => {
   if (msg.type === 'init') return void initOnce(msg.wasm);
+  if (msg.type === 'cancel') return void cancelled.add(msg.id);
   const post = (m, transfer) => self.postMessage({ id: msg.id, ...m }, transfer ?? []);
   try {
     await initOnce();
+    if (msg.type === 'task') {
+      const t0 = performance.now();
+      const result = await TASKS[msg.task](msg, (fraction) => post({ type: 'progress', fraction }));
+      return post({ type: 'result', result, ms: performance.now() - t0 });
+    }
     let text, csv;
     if (msg.type === 'example') {
       post({ type: 'progress', stage: 'calibrating' });
@@ -47,6 +92,8 @@ self.onmessage = async ({ data: msg }) => {
     const report = need('calibrateCsv')(text, msg.options);
     post({ type: 'result', report, csv });
   } catch (err) {
+    if (err instanceof Cancelled) return post({ type: 'cancelled' });
+    cancelled.delete(msg.id);
     // a trap (panic) leaves the instance unusable: the page starts a fresh worker
     post({ type: 'error', message: err?.message || String(err), fatal: err instanceof WebAssembly.RuntimeError });
   }

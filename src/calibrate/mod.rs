@@ -109,6 +109,43 @@ pub struct Report {
     pub corrected_csv: Option<String>,
 }
 
+/// Expected unit body fields per row from the table angles, computed once per distinct
+/// orientation (a run repeats few orientations; rows index into the distinct list).
+pub struct Expected {
+    index: Vec<u32>,
+    g: Vec<Vector3<f64>>,
+    h: Vec<Option<Vector3<f64>>>,
+}
+
+impl Expected {
+    fn new(angles: &[[f64; 3]], dip_deg: Option<f64>) -> Self {
+        let mut map: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
+        let mut e = Expected { index: Vec::with_capacity(angles.len()), g: vec![], h: vec![] };
+        for a in angles {
+            let key = a.map(f64::to_bits);
+            let k = *map.entry(key).or_insert_with(|| {
+                let o = Orientation::new(a[0], a[1], a[2]);
+                e.g.push(o.gravity());
+                e.h.push(dip_deg.map(|d| o.field(d)));
+                (e.g.len() - 1) as u32
+            });
+            e.index.push(k);
+        }
+        e
+    }
+    /// Expected unit gravity at row `i`.
+    pub fn g(&self, i: usize) -> Vector3<f64> {
+        self.g[self.index[i] as usize]
+    }
+    /// Expected unit Earth field at row `i` (needs the dip).
+    pub fn h(&self, i: usize) -> Option<Vector3<f64>> {
+        self.h[self.index[i] as usize]
+    }
+    fn of(&self, sensor: &str, i: usize) -> Option<Vector3<f64>> {
+        if sensor == "accelerometer" { Some(self.g(i)) } else { self.h(i) }
+    }
+}
+
 struct Triad {
     name: &'static str,
     raw: Vec<[f64; 3]>,
@@ -149,8 +186,34 @@ fn rotate(c: &[Vector3<f64>], phi: f64, theta: f64, psi: f64) -> Vec<Vector3<f64
     c.iter().map(|v| Vector3::from(rot_z(psi, &rot_zy(phi, theta, &[v.x, v.y, v.z])))).collect()
 }
 
-fn dips(g: &[Vector3<f64>], h: &[Vector3<f64>]) -> Vec<f64> {
-    g.iter().zip(h).map(|(a, b)| dip(a, b).to_degrees()).collect()
+
+/// Streaming mean and sample standard deviation (Welford: no cancellation).
+#[derive(Default, Clone, Copy)]
+pub(crate) struct Welford {
+    pub n: f64,
+    pub mean: f64,
+    m2: f64,
+}
+
+impl Welford {
+    pub fn add(&mut self, x: f64) {
+        self.n += 1.0;
+        let d = x - self.mean;
+        self.mean += d / self.n;
+        self.m2 += d * (x - self.mean);
+    }
+    pub fn std(&self) -> f64 {
+        if self.n > 1.0 { (self.m2.max(0.0) / (self.n - 1.0)).sqrt() } else { 0.0 }
+    }
+}
+
+/// Mean and standard deviation of the dip (24) over the rows (every `stride`-th if given).
+fn dip_stats(g: &[Vector3<f64>], h: &[Vector3<f64>], stride: Option<usize>) -> (f64, f64) {
+    let mut w = Welford::default();
+    for i in (0..g.len().min(h.len())).step_by(stride.unwrap_or(1).max(1)) {
+        w.add(dip(&g[i], &h[i]).to_degrees());
+    }
+    if w.n == 0.0 { (f64::NAN, f64::NAN) } else { (w.mean, w.std()) }
 }
 
 /// Mean and standard deviation.
@@ -169,14 +232,16 @@ pub fn mean_std(x: &[f64]) -> (f64, f64) {
 /// user's dip if given, else the mapping keeps the magnetometer's handedness.
 fn best_relative_mapping(g: &[Vector3<f64>], h: &[Vector3<f64>], user_dip: Option<f64>) -> (AxisMap, f64, f64) {
     let mut best = (AxisMap::IDENTITY, f64::INFINITY, 0.0);
+    let stride = g.len().div_ceil(4096).max(1); // a spread needs no more than ~4096 rows
     for m in AxisMap::all() {
         let p = m.matrix();
         let want_det = 1.0;
         if user_dip.is_none() && (p.determinant() - want_det).abs() > 0.5 {
             continue;
         }
-        let hh: Vec<Vector3<f64>> = h.iter().map(|v| p * v).collect();
-        let (mean, std) = mean_std(&dips(g, &hh));
+        let hh: Vec<Vector3<f64>> = h.iter().step_by(stride).map(|v| p * v).collect();
+        let gg: Vec<Vector3<f64>> = g.iter().step_by(stride).copied().collect();
+        let (mean, std) = dip_stats(&gg, &hh, None);
         if let Some(d) = user_dip {
             if d != 0.0 && mean.signum() != d.signum() {
                 continue;
@@ -213,23 +278,20 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
     steps.push("sf");
     let groups: Vec<RollGroup> = z_align::roll_groups(s)?;
     let angles = s.angles.as_ref();
-    let orient: Option<Vec<Orientation>> = angles.map(|a| a.iter().map(|x| Orientation::new(x[0], x[1], x[2])).collect());
     let ortho: Vec<Vec<Vector3<f64>>> = triads.iter().map(ortho_all).collect();
     let both = triads.len() == 2;
     // dip: the user's, else the mean of (24) on the ortho-normalized readings
     let mut dip_source = "user";
     let mut dip_used = o.dip_deg;
     if dip_used.is_none() && both {
-        dip_used = Some(mean_std(&dips(&ortho[0], &ortho[1])).0);
+        dip_used = Some(dip_stats(&ortho[0], &ortho[1], None).0);
         dip_source = "mean of (24) over the rows";
     }
+    let expected: Option<Expected> = angles.map(|a| Expected::new(a, dip_used));
     // step 2
     if !groups.is_empty() {
         for (t, c) in triads.iter_mut().zip(&ortho) {
-            let expected: Option<Vec<f64>> = orient.as_ref().and_then(|os| match t.name {
-                "accelerometer" => Some(os.iter().map(|o| o.gravity().z).collect()),
-                _ => dip_used.map(|d| os.iter().map(|o| o.field(d).z).collect()),
-            });
+            let expected: Option<Vec<f64>> = expected.as_ref().and_then(|x| (0..n).map(|i| x.of(t.name, i).map(|v| v.z)).collect());
             match z_align::solve(c, &groups, expected.as_deref(), t.name) {
                 Ok((phi, theta, u)) => {
                     t.cal.phi = phi;
@@ -256,12 +318,12 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
         }
     }
     // step 3 (table angles)
-    if let Some(os) = &orient {
+    if let Some(x) = &expected {
         for (t, c) in triads.iter_mut().zip(&ortho) {
             let tf: Vec<f64> = match t.name {
-                "accelerometer" => os.iter().map(|o| toolface(&o.gravity())).collect(),
+                "accelerometer" => (0..n).map(|i| toolface(&x.g(i))).collect(),
                 _ => match dip_used {
-                    Some(d) => os.iter().map(|o| toolface(&o.field(d))).collect(),
+                    Some(_) => (0..n).map(|i| x.h(i).map_or(0.0, |h| toolface(&h))).collect(),
                     None => {
                         warnings.push("magnetometer: X-axis alignment needs the dip: give --dip".into());
                         t.unobservable.push("psi".into());
@@ -289,22 +351,24 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
     let corrected_now = |t: &Triad| -> Vec<Vector3<f64>> { t.raw.iter().map(|r| t.cal.apply(&Vector3::from(*r))).collect() };
     if both {
         let (cg, ch) = (corrected_now(&triads[0]), corrected_now(&triads[1]));
-        let (mean, std) = mean_std(&dips(&cg, &ch));
-        // the mapping search works on the sensor-frame output, before any rotation
-        let (map, std_best, mean_best) = best_relative_mapping(&ortho[0], &ortho[1], o.dip_deg);
-        if std > 5.0 && std_best < 0.5 * std {
-            warnings.push(format!(
-                "the dip spread is {std:.1}° (std over {n} rows, mean {mean:.1}°): the two triads do not share axes. Mapping the magnetometer by {map} relative to the accelerometer's axes (as given) makes the dip {mean_best:.2}° ± {std_best:.2}°; set --h-axes (and --g-axes so the roll axis is z) accordingly"
-            ));
-        }
-        if let Some(d) = o.dip_deg {
-            if d != 0.0 && mean.signum() != d.signum() && std <= 5.0 {
+        let (mean, std) = dip_stats(&cg, &ch, None);
+        let reversed = o.dip_deg.is_some_and(|d| d != 0.0 && mean.signum() != d.signum() && std <= 5.0);
+        if std > 5.0 || reversed {
+            // the mapping search works on the sensor-frame output, before any rotation
+            let (map, std_best, mean_best) = best_relative_mapping(&ortho[0], &ortho[1], o.dip_deg);
+            if std > 5.0 && std_best < 0.5 * std {
                 warnings.push(format!(
-                    "the mean dip {mean:.2}° has the opposite sign of the given dip {d}°: one triad is reversed (left-handed or mirrored). Mapping the magnetometer by {map} gives {mean_best:.2}°"
+                    "the dip spread is {std:.1}° (std over {n} rows, mean {mean:.1}°): the two triads do not share axes. Mapping the magnetometer by {map} relative to the accelerometer's axes (as given) makes the dip {mean_best:.2}° ± {std_best:.2}°; set --h-axes (and --g-axes so the roll axis is z) accordingly"
+                ));
+            }
+            if reversed {
+                warnings.push(format!(
+                    "the mean dip {mean:.2}° has the opposite sign of the given dip {}°: one triad is reversed (left-handed or mirrored). Mapping the magnetometer by {map} gives {mean_best:.2}°",
+                    o.dip_deg.unwrap_or(0.0)
                 ));
             }
         }
-        if orient.is_none() && std <= 5.0 {
+        if expected.is_none() && std <= 5.0 {
             let rel = relative_alignment(&cg, &ch, triads[0].za_ok && triads[1].za_ok);
             if rel.dip_std_after_deg < rel.dip_std_before_deg {
                 let r = [rel.rotation_deg[0].to_radians(), rel.rotation_deg[1].to_radians(), rel.rotation_deg[2].to_radians()];
@@ -320,14 +384,10 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
         }
     }
     // handedness / axis check against the table (SPEC 5)
-    if let Some(os) = &orient {
+    if let Some(x) = &expected {
         for (t, c) in triads.iter().zip(&ortho) {
-            let expected: Option<Vec<Vector3<f64>>> = match t.name {
-                "accelerometer" => Some(os.iter().map(|o| o.gravity()).collect()),
-                _ => dip_used.map(|d| os.iter().map(|o| o.field(d)).collect()),
-            };
-            if let Some(e) = expected {
-                if let Some(w) = axis_check(t.name, c, &e, &t.axes) {
+            if x.of(t.name, 0).is_some() {
+                if let Some(w) = axis_check(t.name, c, |i| x.of(t.name, i).unwrap_or_else(Vector3::zeros), &t.axes) {
                     warnings.push(w);
                 }
             }
@@ -390,19 +450,26 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
             warnings.push(format!("{}: 9 rows for 9 parameters: no degrees of freedom, standard errors unavailable", t.name));
         }
     }
-    let corrected: Vec<Vec<Vector3<f64>>> = triads.iter().zip(&reports).map(|(t, r)| t.raw.iter().map(|x| r.cal.apply(&Vector3::from(*x))).collect()).collect();
     let find = |name: &str| triads.iter().position(|t| t.name == name);
     let (gi, hi) = (find("accelerometer"), find("magnetometer"));
     let q = quality::Quality::new(quality::Inputs {
         samples: s,
-        g: gi.map(|i| (&triads[i].raw[..], &corrected[i][..], triads[i].field)),
-        h: hi.map(|i| (&triads[i].raw[..], &corrected[i][..], triads[i].field)),
-        orient: orient.as_deref(),
+        g: gi.map(|i| (&triads[i].raw[..], &reports[i].cal, triads[i].field)),
+        h: hi.map(|i| (&triads[i].raw[..], &reports[i].cal, triads[i].field)),
+        expected: expected.as_ref(),
         dip_deg: dip_used,
         groups: &groups,
     });
-    let corrected_csv = if o.corrected_csv { Some(quality::corrected_csv(s, gi.map(|i| &corrected[i][..]), hi.map(|i| &corrected[i][..]))) } else { None };
-    if dip_source != "user" && orient.is_none() {
+    let corrected_csv = if o.corrected_csv {
+        let tr = |k: Option<usize>| k.map(|i| (&triads[i].raw[..], &reports[i].cal, triads[i].field));
+        Some(quality::corrected_csv(s, tr(gi), tr(hi)))
+    } else {
+        None
+    };
+    if q.rows_stride > 1 {
+        warnings.push(format!("{n} rows: the per-row quality figures list every {}-th row; the summary uses all rows", q.rows_stride));
+    }
+    if dip_source != "user" && expected.is_none() {
         dip_used = q.dip_mean_deg; // nothing used the estimate: report the final mean of (24)
     }
     let mut it = reports.into_iter();
@@ -436,10 +503,10 @@ fn finite(x: f64) -> Option<f64> {
 /// Best orthogonal map (proper or not) from ortho-normalized readings to the expected
 /// body-frame fields; a mirrored triad, or one far from the body axes, is reported with
 /// the mapping that fixes it.
-fn axis_check(name: &str, c: &[Vector3<f64>], expected: &[Vector3<f64>], axes: &AxisMap) -> Option<String> {
+fn axis_check(name: &str, c: &[Vector3<f64>], expected: impl Fn(usize) -> Vector3<f64>, axes: &AxisMap) -> Option<String> {
     let mut w = Matrix3::zeros();
-    for (ci, ei) in c.iter().zip(expected) {
-        w += ei * ci.normalize().transpose();
+    for (i, ci) in c.iter().enumerate() {
+        w += expected(i) * ci.normalize().transpose();
     }
     let svd = w.svd(true, true);
     let (u, vt) = (svd.u?, svd.v_t?);
@@ -496,7 +563,7 @@ fn relative_alignment(g: &[Vector3<f64>], h: &[Vector3<f64>], z_only: bool) -> R
     let after: Vec<Vector3<f64>> = h.iter().map(|v| Vector3::from(rot_z(x[2], &rot_zy(x[0], x[1], &[v.x, v.y, v.z])))).collect();
     Relative {
         rotation_deg: [x[0].to_degrees(), x[1].to_degrees(), x[2].to_degrees()],
-        dip_std_before_deg: mean_std(&dips(g, h)).1,
-        dip_std_after_deg: mean_std(&dips(g, &after)).1,
+        dip_std_before_deg: dip_stats(g, h, None).1,
+        dip_std_after_deg: dip_stats(g, &after, None).1,
     }
 }

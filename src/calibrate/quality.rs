@@ -2,10 +2,9 @@
 //! and its spread in each roll group (Fig. 9), dip (24) (Fig. 10), and with table
 //! angles the inclination, tool face and azimuth errors.
 
-use super::mean_std;
 use super::z_align::RollGroup;
 use crate::csv::Samples;
-use crate::geometry::{azimuth, dip, inclination, toolface, wrap_deg, Orientation};
+use crate::geometry::{azimuth, dip, inclination, toolface, wrap_deg};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -51,134 +50,188 @@ pub struct Quality {
     pub toolface_error_rms_deg: Option<f64>,
     pub azimuth_error_rms_deg: Option<f64>,
     pub roll_groups: Vec<GroupSpread>,
+    /// Per-row figures; above [`MAX_ROWS_REPORTED`] rows every `rows_stride`-th row only
+    /// (the summary figures always use every row).
     pub rows: Vec<Row>,
+    pub rows_stride: usize,
 }
 
-/// One triad's readings for the report: raw, corrected and the field modulus F.
-pub type TriadRows<'a> = (&'a [[f64; 3]], &'a [Vector3<f64>], f64);
+/// Most rows listed in [`Quality::rows`].
+pub const MAX_ROWS_REPORTED: usize = 100_000;
+
+/// One triad for the report: raw readings, its calibration and the field modulus F.
+pub type TriadRows<'a> = (&'a [[f64; 3]], &'a crate::model::TriadCal, f64);
 
 /// What the report is made from.
 pub struct Inputs<'a> {
     pub samples: &'a Samples,
     pub g: Option<TriadRows<'a>>,
     pub h: Option<TriadRows<'a>>,
-    pub orient: Option<&'a [Orientation]>,
+    pub expected: Option<&'a super::Expected>,
     pub dip_deg: Option<f64>,
     pub groups: &'a [RollGroup],
 }
 
-fn rms(x: impl Iterator<Item = Option<f64>>) -> Option<f64> {
-    let v: Vec<f64> = x.flatten().collect();
-    if v.is_empty() { None } else { Some((v.iter().map(|a| a * a).sum::<f64>() / v.len() as f64).sqrt()) }
+/// Streaming RMS and max |x|.
+#[derive(Default, Clone, Copy)]
+struct Acc {
+    n: f64,
+    s2: f64,
+    max: f64,
 }
 
-fn maxabs(x: impl Iterator<Item = Option<f64>>) -> Option<f64> {
-    x.flatten().map(f64::abs).fold(None, |a: Option<f64>, b| Some(a.map_or(b, |a| a.max(b))))
-}
-
-fn modulus_errors(t: Option<TriadRows>, n: usize) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
-    match t {
-        None => (vec![None; n], vec![None; n]),
-        Some((raw, c, f)) => {
-            let mean = raw.iter().map(|r| Vector3::from(*r).norm()).sum::<f64>() / n as f64;
-            (
-                c.iter().map(|v| Some(v.norm() - f)).collect(),
-                raw.iter().map(|r| Some(Vector3::from(*r).norm() * f / mean - f)).collect(),
-            )
+impl Acc {
+    fn add(&mut self, x: Option<f64>) {
+        if let Some(x) = x {
+            self.n += 1.0;
+            self.s2 += x * x;
+            self.max = self.max.max(x.abs());
         }
     }
+    fn rms(&self) -> Option<f64> {
+        if self.n > 0.0 { Some((self.s2 / self.n).sqrt()) } else { None }
+    }
+    fn max(&self) -> Option<f64> {
+        if self.n > 0.0 { Some(self.max) } else { None }
+    }
+}
+
+/// Streaming min / max / mean.
+#[derive(Clone, Copy)]
+struct Range {
+    n: f64,
+    sum: f64,
+    lo: f64,
+    hi: f64,
+}
+
+impl Range {
+    const EMPTY: Range = Range { n: 0.0, sum: 0.0, lo: f64::MAX, hi: f64::MIN };
+    fn add(&mut self, x: Option<f64>) {
+        if let Some(x) = x {
+            self.n += 1.0;
+            self.sum += x;
+            self.lo = self.lo.min(x);
+            self.hi = self.hi.max(x);
+        }
+    }
+    fn spread(&self) -> Option<f64> {
+        if self.n > 0.0 { Some(self.hi - self.lo) } else { None }
+    }
+    fn mean(&self) -> Option<f64> {
+        if self.n > 0.0 { Some(self.sum / self.n) } else { None }
+    }
+}
+
+fn mean_modulus(t: Option<TriadRows>) -> f64 {
+    t.map_or(1.0, |(raw, _, _)| raw.iter().map(|r| Vector3::from(*r).norm()).sum::<f64>() / raw.len().max(1) as f64)
 }
 
 impl Quality {
     pub fn new(q: Inputs) -> Self {
         let s = q.samples;
         let n = s.len();
-        let (g_err, g_raw) = modulus_errors(q.g, n);
-        let (h_err, h_raw) = modulus_errors(q.h, n);
-        let mut rows = Vec::with_capacity(n);
+        let stride = n.div_ceil(MAX_ROWS_REPORTED).max(1);
+        let (mg, mh) = (mean_modulus(q.g), mean_modulus(q.h));
+        let mut group_of = vec![u32::MAX; if q.groups.is_empty() { 0 } else { n }];
+        for (k, g) in q.groups.iter().enumerate() {
+            for &i in &g.rows {
+                group_of[i] = k as u32;
+            }
+        }
+        let mut spreads = vec![(Range::EMPTY, Range::EMPTY); q.groups.len()];
+        let (mut ge, mut he, mut ie, mut te, mut ae) = (Acc::default(), Acc::default(), Acc::default(), Acc::default(), Acc::default());
+        let mut dips = super::Welford::default();
+        let mut rows = Vec::with_capacity(n.min(MAX_ROWS_REPORTED));
+        let apply = |t: Option<TriadRows>, i: usize| t.map(|(raw, cal, _)| cal.apply(&Vector3::from(raw[i])));
+        let raw_err = |t: Option<TriadRows>, i: usize, mean: f64| t.map(|(raw, _, f)| Vector3::from(raw[i]).norm() * f / mean - f);
         for i in 0..n {
-            let g = q.g.map(|t| t.1[i]);
-            let h = q.h.map(|t| t.1[i]);
-            let o = q.orient.map(|o| o[i]);
+            let (g, h) = (apply(q.g, i), apply(q.h, i));
+            let g_err = g.zip(q.g).map(|(v, t)| v.norm() - t.2);
+            let h_err = h.zip(q.h).map(|(v, t)| v.norm() - t.2);
             let inc = g.map(|g| inclination(&g).to_degrees());
+            let inc_h = h.map(|h| inclination(&h).to_degrees());
+            let dip_deg = g.zip(h).map(|(g, h)| dip(&g, &h).to_degrees());
             let (mut inc_e, mut tf_e, mut az_e) = (None, None, None);
-            if let (Some(o), Some(g)) = (o, g) {
-                let ge = o.gravity();
-                inc_e = Some(inclination(&g).to_degrees() - inclination(&ge).to_degrees());
-                if ge.x.hypot(ge.y) > 0.1 {
-                    tf_e = Some(wrap_deg((toolface(&g) - toolface(&ge)).to_degrees(), 360.0));
+            if let (Some(x), Some(g)) = (q.expected, g) {
+                let gx = x.g(i);
+                let ie0 = inclination(&gx).to_degrees();
+                inc_e = Some(inclination(&g).to_degrees() - ie0);
+                if gx.x.hypot(gx.y) > 0.1 {
+                    tf_e = Some(wrap_deg((toolface(&g) - toolface(&gx)).to_degrees(), 360.0));
                 }
-                if let (Some(h), Some(d)) = (h, q.dip_deg) {
-                    let he = o.field(d);
-                    let ie = inclination(&ge).to_degrees();
-                    if (1.0..179.0).contains(&ie) {
-                        if let (Some(a), Some(b)) = (azimuth(&g, &h), azimuth(&ge, &he)) {
+                if let (Some(h), Some(hx)) = (h, x.h(i)) {
+                    if (1.0..179.0).contains(&ie0) {
+                        if let (Some(a), Some(b)) = (azimuth(&g, &h), azimuth(&gx, &hx)) {
                             az_e = Some(wrap_deg((a - b).to_degrees(), 360.0));
                         }
                     }
                 }
             }
-            rows.push(Row {
-                line: s.lines[i],
-                group: s.group_of(i).map(str::to_string),
-                g_modulus_error: g_err[i],
-                h_modulus_error: h_err[i],
-                g_modulus_error_raw: g_raw[i],
-                h_modulus_error_raw: h_raw[i],
-                dip_deg: match (g, h) {
-                    (Some(g), Some(h)) => Some(dip(&g, &h).to_degrees()),
-                    _ => None,
-                },
-                inclination_deg: inc,
-                inclination_h_deg: h.map(|h| inclination(&h).to_degrees()),
-                inclination_error_deg: inc_e,
-                toolface_error_deg: tf_e,
-                azimuth_error_deg: az_e,
-            });
-        }
-        let spread = |f: &dyn Fn(&Row) -> Option<f64>, g: &RollGroup| {
-            let v: Vec<f64> = g.rows.iter().filter_map(|&i| f(&rows[i])).collect();
-            if v.is_empty() {
-                None
-            } else {
-                Some(v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min))
+            ge.add(g_err);
+            he.add(h_err);
+            ie.add(inc_e);
+            te.add(tf_e);
+            ae.add(az_e);
+            if let Some(d) = dip_deg {
+                dips.add(d);
             }
-        };
+            if let Some(&k) = group_of.get(i) {
+                if k != u32::MAX {
+                    spreads[k as usize].0.add(inc);
+                    spreads[k as usize].1.add(inc_h);
+                }
+            }
+            if i % stride == 0 {
+                rows.push(Row {
+                    line: s.lines[i],
+                    group: s.group_of(i).map(str::to_string),
+                    g_modulus_error: g_err,
+                    h_modulus_error: h_err,
+                    g_modulus_error_raw: raw_err(q.g, i, mg),
+                    h_modulus_error_raw: raw_err(q.h, i, mh),
+                    dip_deg,
+                    inclination_deg: inc,
+                    inclination_h_deg: inc_h,
+                    inclination_error_deg: inc_e,
+                    toolface_error_deg: tf_e,
+                    azimuth_error_deg: az_e,
+                });
+            }
+        }
         let roll_groups: Vec<GroupSpread> = q
             .groups
             .iter()
-            .map(|g| GroupSpread {
+            .zip(&spreads)
+            .map(|(g, (rg, rh))| GroupSpread {
                 label: g.label.clone(),
-                lines: g.rows.iter().map(|&i| s.lines[i]).collect(),
-                g_inclination_mean_deg: {
-                    let v: Vec<f64> = g.rows.iter().filter_map(|&i| rows[i].inclination_deg).collect();
-                    if v.is_empty() { None } else { Some(mean_std(&v).0) }
-                },
-                g_inclination_spread_deg: spread(&|r| r.inclination_deg, g),
-                h_inclination_spread_deg: spread(&|r| r.inclination_h_deg, g),
+                lines: g.rows.iter().take(1000).map(|&i| s.lines[i]).collect(),
+                g_inclination_mean_deg: rg.mean(),
+                g_inclination_spread_deg: rg.spread(),
+                h_inclination_spread_deg: rh.spread(),
             })
             .collect();
-        let d: Vec<f64> = rows.iter().filter_map(|r| r.dip_deg).collect();
-        let (dm, ds) = mean_std(&d);
+        let (dm, dsd) = if dips.n > 0.0 { (Some(dips.mean), Some(dips.std())) } else { (None, None) };
         Quality {
-            dip_mean_deg: if d.is_empty() { None } else { Some(dm) },
-            dip_std_deg: if d.is_empty() { None } else { Some(ds) },
-            g_modulus_error_rms: rms(rows.iter().map(|r| r.g_modulus_error)),
-            g_modulus_error_max: maxabs(rows.iter().map(|r| r.g_modulus_error)),
-            h_modulus_error_rms: rms(rows.iter().map(|r| r.h_modulus_error)),
-            h_modulus_error_max: maxabs(rows.iter().map(|r| r.h_modulus_error)),
+            dip_mean_deg: dm,
+            dip_std_deg: dsd,
+            g_modulus_error_rms: ge.rms(),
+            g_modulus_error_max: ge.max(),
+            h_modulus_error_rms: he.rms(),
+            h_modulus_error_max: he.max(),
             roll_inclination_spread_deg_max: roll_groups.iter().filter_map(|g| g.g_inclination_spread_deg).fold(None, |a: Option<f64>, b| Some(a.map_or(b, |a| a.max(b)))),
-            inclination_error_rms_deg: rms(rows.iter().map(|r| r.inclination_error_deg)),
-            toolface_error_rms_deg: rms(rows.iter().map(|r| r.toolface_error_deg)),
-            azimuth_error_rms_deg: rms(rows.iter().map(|r| r.azimuth_error_deg)),
+            inclination_error_rms_deg: ie.rms(),
+            toolface_error_rms_deg: te.rms(),
+            azimuth_error_rms_deg: ae.rms(),
             roll_groups,
             rows,
+            rows_stride: stride,
         }
     }
 }
 
 /// The input rows with corrected triads (`gx_c …`, `hx_c …`) appended, as CSV.
-pub fn corrected_csv(s: &Samples, g: Option<&[Vector3<f64>]>, h: Option<&[Vector3<f64>]>) -> String {
+pub fn corrected_csv(s: &Samples, g: Option<TriadRows>, h: Option<TriadRows>) -> String {
     let mut out = String::with_capacity(s.len() * 96);
     out.push_str("line");
     if s.angles.is_some() {
@@ -200,8 +253,9 @@ pub fn corrected_csv(s: &Samples, g: Option<&[Vector3<f64>]>, h: Option<&[Vector
         if let Some(a) = &s.angles {
             let _ = write!(out, ",{},{},{}", a[i][0], a[i][1], a[i][2]);
         }
-        for v in [g, h].into_iter().flatten() {
-            let _ = write!(out, ",{:.9},{:.9},{:.9}", v[i].x, v[i].y, v[i].z);
+        for (raw, cal, _) in [g, h].into_iter().flatten() {
+            let v = cal.apply(&Vector3::from(raw[i]));
+            let _ = write!(out, ",{:.9},{:.9},{:.9}", v.x, v.y, v.z);
         }
         if s.group.is_some() {
             let _ = write!(out, ",{}", s.group_of(i).unwrap_or(""));

@@ -89,10 +89,14 @@ struct Ssr {
 }
 
 impl Ssr {
-    fn add(&mut self, e: f64, u: &SVector<f64, 12>, l: &SMatrix<f64, 12, 3>, d: &SMatrix<f64, 1, 3>, group_n: Option<usize>) {
+    /// Adds a residual; `weight` > 0 also adds its share of the O(p) terms (U, cross),
+    /// which for large N are taken from every k-th row with weight k.
+    fn add(&mut self, e: f64, u: &SVector<f64, 12>, l: &SMatrix<f64, 12, 3>, d: &SMatrix<f64, 1, 3>, group_n: Option<usize>, weight: f64) {
         self.ssr += e * e;
-        self.u += u * u.transpose();
-        self.cross += (u.transpose() * l * d.transpose())[(0, 0)];
+        if weight > 0.0 {
+            self.u.syger(weight, u, u, 1.0);
+            self.cross += weight * (u.transpose() * l * d.transpose())[(0, 0)];
+        }
         let d2 = d.norm_squared();
         self.local += d2 * group_n.map_or(1.0, |n| 1.0 - 1.0 / n as f64);
         self.d2 += d2;
@@ -100,7 +104,9 @@ impl Ssr {
     }
     /// `E[Σe²]/σ²`.
     fn expected(&self, s: &Mat12) -> f64 {
-        (self.u * s).trace() + 2.0 * self.cross + self.local
+        let mut u = self.u;
+        u.fill_upper_triangle_with_lower_triangle();
+        (u * s).trace() + 2.0 * self.cross + self.local
     }
 }
 
@@ -144,7 +150,10 @@ pub fn analyze(s: &Steps) -> Analysis {
     let h_xa_inv = if h_xa > 0.0 { 1.0 / h_xa } else { 0.0 };
     let mut cov = Mat12::zeros();
     let (mut sf_ssr, mut za_ssr, mut xa_ssr) = (Ssr::default(), Ssr::default(), Ssr::default());
+    // the O(p) terms of E[Σe²] (p/N of the total) from at most ~20000 rows
+    let stride = n.div_ceil(20_000).max(1);
     for i in 0..n {
+        let weight = if i % stride == 0 { stride as f64 } else { 0.0 };
         let r = &s.raw[i];
         let (e_sf, g) = sf_row(&s.p, r, s.field);
         let j = SVector::<f64, 9>::from_fn(|k, _| g[k]);
@@ -190,16 +199,19 @@ pub fn analyze(s: &Steps) -> Analysis {
         l.fixed_view_mut::<9, 3>(0, 0).copy_from(&l_sf);
         l.fixed_view_mut::<2, 3>(9, 0).copy_from(&l_za);
         l.fixed_view_mut::<1, 3>(11, 0).copy_from(&l_xa);
-        cov += l * l.transpose();
+        cov.syger(1.0, &l.column(0), &l.column(0), 1.0);
+        cov.syger(1.0, &l.column(1), &l.column(1), 1.0);
+        cov.syger(1.0, &l.column(2), &l.column(2), 1.0);
         let u_sf = SVector::<f64, 12>::from_fn(|k, _| if k < 9 { g[k] } else { 0.0 });
-        sf_ssr.add(e_sf, &u_sf, &l, &d_sf, None);
+        sf_ssr.add(e_sf, &u_sf, &l, &d_sf, None, weight);
         if let Some((e, u, d, gn)) = za_here {
-            za_ssr.add(e, &u, &l, &d, Some(gn));
+            za_ssr.add(e, &u, &l, &d, Some(gn), weight);
         }
         if let Some((e, u, d)) = xa_here {
-            xa_ssr.add(e, &u, &l, &d, None);
+            xa_ssr.add(e, &u, &l, &d, None, weight);
         }
     }
+    cov.fill_upper_triangle_with_lower_triangle();
     let (mut ssr, mut expected, mut dof) = (0.0, 0.0, 0.0);
     for t in [&sf_ssr, &za_ssr, &xa_ssr] {
         if t.n == 0 {

@@ -1,16 +1,18 @@
-// Accessibility: axe-core (vendored from node_modules, injected locally) on both views.
+// Accessibility: axe-core (from node_modules, evaluated in the page: the CSP admits no
+// injected script tag) on every view, with results showing.
 import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { after, before, describe, it } from 'node:test';
-import { browser, openPage, serve } from './helpers.mjs';
+import { browser, foreignRequests, idle, openPage, serve } from './helpers.mjs';
 
-const axePath = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
-let server, chrome, page;
+const axeSource = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
+let server, chrome, page, problems;
 
 before(async () => {
   server = await serve();
   chrome = await browser();
-  ({ page } = await openPage(chrome.context, server.url));
+  ({ page, problems } = await openPage(chrome.context, server.url));
 });
 after(async () => {
   await chrome?.close();
@@ -18,7 +20,7 @@ after(async () => {
 });
 
 async function axe(selector) {
-  await page.addScriptTag({ path: axePath });
+  if (!(await page.evaluate(() => !!window.axe))) await page.evaluate(axeSource);
   const result = await page.evaluate((sel) => window.axe.run(sel, { resultTypes: ['violations'] }), selector);
   return result.violations.filter((v) => ['serious', 'critical'].includes(v.impact))
     .map((v) => `${v.id}: ${v.help} — ${v.nodes.map((n) => n.target.join(' ')).slice(0, 3).join(', ')}`);
@@ -29,10 +31,32 @@ describe('accessibility', () => {
     assert.deepEqual(await axe('body'), []);
   });
 
+  it('Profile view with the optimized profile has no serious or critical axe violations', async () => {
+    await page.check('#opt-on');
+    await page.waitForFunction(() => document.querySelectorAll('#list-optimized tbody tr').length > 0);
+    await idle(page, '#opt-progress');
+    assert.deepEqual(await axe('body'), []);
+    await page.uncheck('#opt-on');
+  });
+
   it('Calibrate view with a report has no serious or critical axe violations', async () => {
     await page.click('#tab-calibrate');
     await page.click('#load-example');
     await page.waitForFunction(() => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden, null, { timeout: 30000 });
     assert.deepEqual(await axe('body'), []);
+  });
+
+  it('Accuracy view with Monte Carlo results has no serious or critical axe violations', async () => {
+    await page.click('#tab-accuracy');
+    await page.waitForSelector('#chart-ratio .uplot');
+    await page.fill('#mc-runs', '50');
+    await page.click('#mc-run');
+    await idle(page, '#mc-progress');
+    assert.deepEqual(await axe('body'), []);
+  });
+
+  it('requested nothing outside its own origin and logged no errors', async () => {
+    assert.deepEqual(foreignRequests(chrome.requests, new URL(server.url).origin), []);
+    assert.deepEqual(problems, []);
   });
 });

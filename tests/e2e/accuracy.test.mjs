@@ -51,6 +51,7 @@ describe('accuracy view', () => {
   it('follows a dip typed here in the Profile view too, and says what is wrong with bad input', async () => {
     await page.fill('#a-dip', '45');
     await page.waitForFunction(() => document.querySelector('#acc-dip').textContent === '45.00°');
+    assert.ok(await page.$('#chart-ratio .uplot canvas'), 'the ratio chart is kept (it does not depend on the dip)');
     assert.equal(await page.inputValue('#dip'), '45');
     await page.waitForFunction(() => document.querySelector('#dip-shown').textContent === '45.00°');
     await page.fill('#noise-g', '0');
@@ -81,6 +82,7 @@ describe('accuracy view', () => {
       if (Math.abs(r - 1) < 0.095) assert.ok(!off, `ratio ${r} is marked`);
     }
     t.diagnostic(`monte carlo: ${await page.textContent('#mc-summary')}`);
+    assert.ok(await page.$('#chart-ratio .uplot canvas'));
     await page.screenshot({ path: screenshotPath('accuracy-73'), fullPage: true });
   });
 

@@ -100,6 +100,23 @@ export async function readProfile(page) {
   };
 }
 
+/** fetch(url) from the page: how it ended and the CSP violation it raised, if any. */
+export function fetchBlocked(page, url) {
+  return page.evaluate(async (u) => {
+    const violations = [];
+    document.addEventListener('securitypolicyviolation', (e) => violations.push({ directive: e.effectiveDirective, blocked: e.blockedURI }));
+    let outcome;
+    try {
+      await fetch(u);
+      outcome = 'fetched';
+    } catch (err) {
+      outcome = `rejected: ${err.name}`;
+    }
+    await new Promise((r) => setTimeout(r, 100)); // the event is queued as a task
+    return { outcome, violations };
+  }, url);
+}
+
 /** Waits until the background task behind a progress box is done (the box hidden again). */
 export const idle = (page, selector, timeout = 60000) =>
   page.waitForFunction((sel) => document.querySelector(sel).hidden, selector, { timeout });

@@ -2,7 +2,7 @@
 // network after the first visit; the CSP lets the page talk to nothing but its own origin.
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { browser, EXPECTED_73, foreignRequests, openPage, readProfile, screenshotPath, serve } from './helpers.mjs';
+import { browser, EXPECTED_73, fetchBlocked, foreignRequests, openPage, readProfile, screenshotPath, serve } from './helpers.mjs';
 
 let server, chrome, page, problems;
 
@@ -15,23 +15,6 @@ after(async () => {
   await chrome?.close();
   server?.close();
 });
-
-/** fetch(url) from the page: how it ended and the CSP violation it raised, if any. */
-export function fetchBlocked(page, url) {
-  return page.evaluate(async (u) => {
-    const violations = [];
-    document.addEventListener('securitypolicyviolation', (e) => violations.push({ directive: e.effectiveDirective, blocked: e.blockedURI }));
-    let outcome;
-    try {
-      await fetch(u);
-      outcome = 'fetched';
-    } catch (err) {
-      outcome = `rejected: ${err.name}`;
-    }
-    await new Promise((r) => setTimeout(r, 100)); // the event is queued as a task
-    return { outcome, violations };
-  }, url);
-}
 
 describe('offline and CSP', () => {
   it('declares a Content-Security-Policy of its own origin only', async () => {

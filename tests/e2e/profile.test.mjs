@@ -163,11 +163,11 @@ describe('profile view', () => {
     assert.deepEqual(unlabelled, []);
     const seen = new Set();
     await page.focus('#tab-profile');
-    for (let i = 0; i < 25; i++) {
+    for (let i = 0; i < 32; i++) {
       await page.keyboard.press('Tab');
       seen.add(await page.evaluate(() => document.activeElement.id || document.activeElement.dataset.download || document.activeElement.dataset.copy || document.activeElement.tagName));
     }
-    for (const id of ['dip', 'lat', 'lon', 'height', 'date', 'use-location', 'dwell', 'rate', 'dual', 'common']) assert.ok(seen.has(id), `Tab reaches ${id}: ${[...seen]}`);
+    for (const id of ['dip', 'lat', 'lon', 'height', 'date', 'use-location', 'dwell', 'rate', 'opt-on', 'opt-s', 'opt-r', 'dual', 'common']) assert.ok(seen.has(id), `Tab reaches ${id}: ${[...seen]}`);
     await page.focus('#tab-profile');
     await page.keyboard.press('ArrowRight');
     assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-calibrate');
@@ -199,5 +199,9 @@ describe('profile view, pairing of the two orientation sets (issue 4)', () => {
     assert.ok(legend.some((l) => l.includes('(cross-axis pairing)')), legend.join(' | '));
     assert.ok(legend.some((l) => l.includes('(paper)')), legend.join(' | '));
     await page2.close();
+  });
+
+  it('still requested nothing outside its own origin (every page of the context)', () => {
+    assert.deepEqual(foreignRequests(chrome.requests, new URL(server.url).origin), []);
   });
 });

@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import { existsSync } from 'node:fs';
 import { after, before, describe, it } from 'node:test';
 import { pathToFileURL } from 'node:url';
-import { browser, foreignRequests, canvasStats, DIST_HTML, enterDip, EXPECTED_73, FIXTURES, openPage, readProfile, screenshotPath } from './helpers.mjs';
+import { browser, fetchBlocked, foreignRequests, canvasStats, DIST_HTML, enterDip, EXPECTED_73, FIXTURES, openPage, readProfile, screenshotPath } from './helpers.mjs';
 
 let chrome, page, requests, problems;
 
@@ -46,9 +46,38 @@ describe('single-file build from file://', () => {
     await page.screenshot({ path: screenshotPath('single-file-calibrate'), fullPage: true });
   });
 
+  it('runs the accuracy, Monte Carlo and optimizer tasks in its worker', async () => {
+    await page.click('#tab-accuracy');
+    await page.waitForFunction(() => document.querySelector('#acc-dip').textContent === '73.00°');
+    assert.equal(await page.textContent('#pred-table tr[data-param="m_xx"] [data-col="g-ratio-time"]'), '0.990');
+    await page.fill('#mc-runs', '50');
+    await page.click('#mc-run');
+    await page.waitForFunction(() => document.querySelector('#mc-progress').hidden, null, { timeout: 30000 });
+    assert.equal(await page.textContent('#mc-runs-done'), '50');
+    await page.click('#tab-profile');
+    await page.check('#opt-on');
+    await page.waitForFunction(() => document.querySelectorAll('#list-optimized tbody tr').length === 12, null, { timeout: 30000 });
+    await page.uncheck('#opt-on'); // stops the 37-dip chart
+  });
+
   it('made no network request and logged no errors', async () => {
     assert.deepEqual(foreignRequests(chrome.requests, 'file://'), []);
     assert.deepEqual(requests.filter((u) => u.startsWith('file://')), [pathToFileURL(DIST_HTML).href], 'one file, nothing beside it');
     assert.deepEqual(problems, []);
+  });
+
+  it('has its own CSP: inline code by hash, no connections; a fetch is blocked', async () => {
+    const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
+    const d = Object.fromEntries(csp.split(';').map((x) => x.trim().split(/\s+/)).map(([k, ...v]) => [k, v]));
+    assert.deepEqual(d['default-src'], ["'none'"]);
+    assert.deepEqual(d['connect-src'], ["'none'"]);
+    assert.equal(d['script-src'].filter((v) => v.startsWith("'sha256-")).length, 2, 'uPlot and main.js');
+    assert.equal(d['style-src'].filter((v) => v.startsWith("'sha256-")).length, 2, 'uPlot.css and style.css');
+    assert.doesNotMatch(csp, /unsafe-inline|'unsafe-eval'|https?:|\*/);
+    assert.equal(await page.evaluate(() => navigator.serviceWorker?.controller ?? null), null, 'no service worker from file://');
+    const r = await fetchBlocked(page, 'https://example.com/');
+    assert.equal(r.outcome, 'rejected: TypeError');
+    assert.deepEqual(r.violations, [{ directive: 'connect-src', blocked: 'https://example.com/' }]);
+    assert.deepEqual(foreignRequests(chrome.requests, 'file://'), []);
   });
 });

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Benchmarks the core and writes BENCHMARKS.md:
+#   1. release build, the data: drillcal simulate --dip 73 --profile dual --seed 1
+#      (24 rows) and the same with --repeats 41667 (1,000,008 rows) in bench/out/;
+#   2. criterion (benches/core.rs) on those files;
+#   3. the SciPy baseline (bench/scipy_baseline.py, venv in bench/.venv) on the same files;
+#   4. the wasm core in node (a nodejs wasm-pack build in a temp dir; bench/wasm-node.mjs);
+#   5. the page bench in headless Chromium (bench/wasm-bench.mjs), where present;
+#   6. bench/report.py: BENCHMARKS.md from bench/out/*.json.
+#
+#   bash scripts/bench.sh            # everything (~6 min on 2 cores)
+#   SKIP_CHROMIUM=1 bash scripts/bench.sh
+# Numbers depend on the load of the machine: the report records it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+export PATH="$HOME/.cargo/bin:$ROOT/node_modules/.bin:$PATH"
+OUT=bench/out
+mkdir -p "$OUT"
+rm -f "$OUT"/*.json "$OUT"/*.jsonl "$OUT"/*.txt
+say() { printf '[bench] %s\n' "$*"; }
+uptime >"$OUT/load-start.txt"
+date -u +%Y-%m-%dT%H:%M:%SZ >"$OUT/date.txt"
+
+say "release build"
+cargo build --release --quiet
+say "data: dual profile at 73°, 24 rows and 1,000,008 rows"
+./target/release/drillcal simulate --dip 73 --profile dual --seed 1 --out "$OUT/dual24.csv"
+./target/release/drillcal simulate --dip 73 --profile dual --seed 1 --repeats 41667 --out "$OUT/dual1m.csv"
+
+say "criterion (benches/core.rs)"
+rm -rf "${CARGO_TARGET_DIR:-target}/criterion" # no stale estimates in the report
+DRILLCAL_BENCH_DATA="$ROOT/$OUT" cargo bench --bench core 2>&1 | tee "$OUT/criterion.txt" | grep -E '^[a-z_0-9]+/[a-z_0-9/]+|time:' || true
+[ "${PIPESTATUS[0]}" -eq 0 ] || { echo "bench: cargo bench failed (see $OUT/criterion.txt)" >&2; exit 1; }
+
+say "SciPy baseline"
+PY=bench/.venv/bin/python
+if ! "$PY" -c 'import numpy, scipy, threadpoolctl' 2>/dev/null; then
+  say "creating bench/.venv (numpy, scipy, threadpoolctl)"
+  python3 -m venv bench/.venv
+  "$PY" -m pip install --quiet --disable-pip-version-check numpy==2.4.6 scipy==1.17.1 threadpoolctl==3.8.0
+fi
+# OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE (set on some machines of this kind for old
+# OpenBLAS builds) slow a current numpy: unset in this command only; the report records
+# which kernel ran (threadpoolctl) and whether they were set.
+printf '{"OPENBLAS_CORETYPE": "%s", "OPENBLAS_L2_SIZE": "%s"}\n' "${OPENBLAS_CORETYPE:-}" "${OPENBLAS_L2_SIZE:-}" >"$OUT/openblas-env.json"
+env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "$PY" bench/scipy_baseline.py "$OUT/dual24.csv" "$OUT/dual1m.csv" >"$OUT/scipy.jsonl"
+
+say "wasm in node"
+PKG=$(mktemp -d "${TMPDIR:-/tmp}/drillcal-wasm-node.XXXXXX")
+trap 'rm -rf "$PKG"' EXIT
+wasm-pack build --target nodejs --release --out-dir "$PKG" --no-typescript 2>&1 | grep -E '^Error|error' || true
+test -s "$PKG/drillcal_bg.wasm" || { echo "bench: the nodejs wasm build failed" >&2; exit 1; }
+node bench/wasm-node.mjs "$PKG" "$OUT" >"$OUT/wasm-node.json"
+
+if [ -f bench/wasm-bench.mjs ] && [ -z "${SKIP_CHROMIUM:-}" ]; then
+  say "wasm in headless Chromium (bench/wasm-bench.mjs)"
+  if bash scripts/build-web.sh >"$OUT/build-web.txt" 2>&1 && node bench/wasm-bench.mjs >"$OUT/wasm-chromium.json" 2>"$OUT/wasm-chromium.err"; then
+    :
+  else
+    say "Chromium bench failed (recorded in the report): $(tail -n 3 "$OUT/wasm-chromium.err" "$OUT/build-web.txt" 2>/dev/null | tr '\n' ' ' | cut -c1-300)"
+    rm -f "$OUT/wasm-chromium.json"
+  fi
+fi
+
+uptime >"$OUT/load-end.txt"
+say "writing BENCHMARKS.md"
+python3 bench/report.py "$OUT" BENCHMARKS.md

@@ -1,0 +1,36 @@
+// Offline copy of the page: precaches its own files at install; then network first (so
+// a new build shows at once when online), the cached copy when the network fails.
+// Bump VERSION when the file list changes; old caches are dropped on activation.
+const VERSION = 'drillcal-v1';
+const FILES = [
+  './', 'index.html', 'main.js', 'worker.js', 'style.css',
+  'vendor/uPlot.iife.min.js', 'vendor/uPlot.min.css',
+  'pkg/drillcal.js', 'pkg/drillcal_bg.wasm',
+];
+
+self.addEventListener('install', (e) => {
+  e.waitUntil(caches.open(VERSION).then((c) => c.addAll(FILES.map((f) => new Request(f, { cache: 'reload' })))).then(() => self.skipWaiting()));
+});
+
+self.addEventListener('activate', (e) => {
+  e.waitUntil(caches.keys()
+    .then((keys) => Promise.all(keys.filter((k) => k.startsWith('drillcal-') && k !== VERSION).map((k) => caches.delete(k))))
+    .then(() => self.clients.claim()));
+});
+
+self.addEventListener('fetch', (e) => {
+  const url = new URL(e.request.url);
+  if (e.request.method !== 'GET' || url.origin !== self.location.origin) return; // nothing else is ours
+  e.respondWith((async () => {
+    const cache = await caches.open(VERSION);
+    try {
+      const fresh = await fetch(e.request);
+      if (fresh.ok && fresh.type === 'basic') cache.put(e.request, fresh.clone());
+      return fresh;
+    } catch (err) {
+      const hit = await cache.match(e.request, { ignoreSearch: true });
+      if (hit) return hit;
+      throw err;
+    }
+  })());
+});
