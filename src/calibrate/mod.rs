@@ -443,6 +443,14 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
             covariance: Some(cov),
             unit_covariance: Some(an.unit_cov),
         });
+        if !t.sf.weak.is_empty() {
+            warnings.push(format!(
+                "{}: nearly unobservable: {} (scaled condition number {:.1e}): the orientations barely separate these parameters; their standard errors are large and the fit may be unreliable",
+                t.name,
+                t.sf.weak.join(", "),
+                t.sf.condition_number_scaled
+            ));
+        }
         if t.sf.termination == sensor_frame::Termination::MaxIterations {
             warnings.push(format!("{}: the sensor-frame solver stopped at its iteration limit", t.name));
         }

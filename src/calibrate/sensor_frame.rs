@@ -42,6 +42,8 @@ pub struct SfFit {
     pub condition_number_scaled: f64,
     pub iterations: usize,
     pub termination: Termination,
+    /// Parameters in the weakest directions when the scaled condition number exceeds 1e6.
+    pub weak: Vec<&'static str>,
 }
 
 impl SfFit {
@@ -71,8 +73,9 @@ fn cost(p: &[f64; 9], r: &[[f64; 3]], field: f64) -> f64 {
     r.iter().map(|ri| sf_residual(p, ri, field).powi(2)).sum()
 }
 
-/// Parameters with weight in the near-null space of the column-scaled `JᵀJ`.
-pub fn null_space_names(jtj: &Mat9, names: &[&'static str; 9]) -> Vec<&'static str> {
+/// Parameters with weight in the near-null space (eigenvalues below `tol`·λ_max) of the
+/// column-scaled `JᵀJ`.
+pub fn null_space_names(jtj: &Mat9, names: &[&'static str; 9], tol: f64) -> Vec<&'static str> {
     let d: Vec<f64> = (0..9).map(|k| jtj[(k, k)]).collect();
     let top = d.iter().cloned().fold(0.0, f64::max);
     if top <= 0.0 {
@@ -94,7 +97,7 @@ pub fn null_space_names(jtj: &Mat9, names: &[&'static str; 9]) -> Vec<&'static s
     let eig = SymmetricEigen::new(scaled);
     let lmax = eig.eigenvalues.max();
     for (m, &l) in eig.eigenvalues.iter().enumerate() {
-        if l < 1e-9 * lmax && s.iter().any(|&x| x > 0.0) {
+        if l < tol * lmax && s.iter().any(|&x| x > 0.0) {
             for k in 0..9 {
                 if s[k] > 0.0 {
                     weight[k] += eig.eigenvectors[(k, m)].powi(2);
@@ -189,7 +192,7 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
             let sc = field / s0;
             let p = [sc, 0.0, 0.0, sc, 0.0, sc, c0.x, c0.y, c0.z];
             let (jtj, _, _) = normal_equations(&p, r, field);
-            let mut names = null_space_names(&jtj, &SF_NAMES);
+            let mut names = null_space_names(&jtj, &SF_NAMES, 1e-9);
             if names.is_empty() {
                 names = SF_NAMES.to_vec();
             }
@@ -242,14 +245,16 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
             }
         }
     }
-    let eig = SymmetricEigen::new(jtj);
-    let (lmin, lmax) = (eig.eigenvalues.min(), eig.eigenvalues.max());
+    let ev = jtj.symmetric_eigenvalues();
+    let (lmin, lmax) = (ev.min(), ev.max());
     let condition_number = if lmin > 0.0 { lmax / lmin } else { f64::INFINITY };
     let dsc: [f64; 9] = std::array::from_fn(|k| 1.0 / jtj[(k, k)].max(1e-300).sqrt());
     let scaled = Mat9::from_fn(|i, j| jtj[(i, j)] * dsc[i] * dsc[j]);
-    let es = SymmetricEigen::new(scaled);
-    let condition_number_scaled = if es.eigenvalues.min() > 0.0 { es.eigenvalues.max() / es.eigenvalues.min() } else { f64::INFINITY };
-    let names = null_space_names(&jtj, &SF_NAMES);
+    let es = scaled.symmetric_eigenvalues();
+    let condition_number_scaled = if es.min() > 0.0 { es.max() / es.min() } else { f64::INFINITY };
+    let names = if condition_number_scaled > 1e9 { null_space_names(&jtj, &SF_NAMES, 1e-9) } else { vec![] };
+    // nearly unobservable: fitted, but said
+    let weak = if condition_number_scaled > 1e6 { null_space_names(&jtj, &SF_NAMES, 1e-6) } else { vec![] };
     let jtj_inv = jtj.try_inverse();
     if !names.is_empty() || jtj_inv.is_none() {
         return Err(Error::Unobservable {
@@ -279,5 +284,6 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
         condition_number_scaled,
         iterations,
         termination,
+        weak,
     })
 }
