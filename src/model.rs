@@ -231,6 +231,11 @@ impl TriadCal {
         let c = x_align(self.psi, &z_align(self.phi, self.theta, &c));
         Vector3::new(c[0], c[1], c[2])
     }
+    /// [`TriadCal::apply`] for many readings: `A = R·M` formed once (equal to 1e-15).
+    pub fn corrector(&self) -> impl Fn(&Vector3<f64>) -> Vector3<f64> {
+        let (a, b) = (self.a_matrix(), Vector3::from(self.b));
+        move |raw| a * (raw - b)
+    }
     /// The calibration that inverts `raw = A⁻¹·v + b`: `A = R·M` by QR decomposition
     /// (M upper triangular with positive diagonal; every invertible A with det > 0 has one).
     pub fn from_matrix(a: &Matrix3<f64>, b: [f64; 3]) -> Option<Self> {

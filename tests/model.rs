@@ -114,6 +114,7 @@ fn calibration_matrix_round_trip() {
         assert!(cal.m[0] > 0.0 && cal.m[3] > 0.0 && cal.m[5] > 0.0);
         let raw = Vector3::new(rng.normal(), rng.normal(), rng.normal());
         assert!((cal.apply(&raw) - a * (raw - Vector3::from(b))).norm() < 1e-12);
+        assert!((cal.corrector()(&raw) - cal.apply(&raw)).norm() < 1e-14);
         let c = ortho(&cal.sf(), &[raw.x, raw.y, raw.z]);
         let zc = z_align(cal.phi, cal.theta, &c);
         assert!((Vector3::from(drillcal::model::x_align(cal.psi, &zc)) - cal.apply(&raw)).norm() < 1e-12);

@@ -348,7 +348,10 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
         }
     }
     let mut relative = None;
-    let corrected_now = |t: &Triad| -> Vec<Vector3<f64>> { t.raw.iter().map(|r| t.cal.apply(&Vector3::from(*r))).collect() };
+    let corrected_now = |t: &Triad| -> Vec<Vector3<f64>> {
+        let f = t.cal.corrector();
+        t.raw.iter().map(|r| f(&Vector3::from(*r))).collect()
+    };
     if both {
         let (cg, ch) = (corrected_now(&triads[0]), corrected_now(&triads[1]));
         let (mean, std) = dip_stats(&cg, &ch, None);

@@ -143,10 +143,12 @@ impl Quality {
         let (mut ge, mut he, mut ie, mut te, mut ae) = (Acc::default(), Acc::default(), Acc::default(), Acc::default(), Acc::default());
         let mut dips = super::Welford::default();
         let mut rows = Vec::with_capacity(n.min(MAX_ROWS_REPORTED));
-        let apply = |t: Option<TriadRows>, i: usize| t.map(|(raw, cal, _)| cal.apply(&Vector3::from(raw[i])));
+        let (cg, ch) = (q.g.map(|t| t.1.corrector()), q.h.map(|t| t.1.corrector()));
+        let apply_g = |i: usize| q.g.zip(cg.as_ref()).map(|(t, f)| f(&Vector3::from(t.0[i])));
+        let apply_h = |i: usize| q.h.zip(ch.as_ref()).map(|(t, f)| f(&Vector3::from(t.0[i])));
         let raw_err = |t: Option<TriadRows>, i: usize, mean: f64| t.map(|(raw, _, f)| Vector3::from(raw[i]).norm() * f / mean - f);
         for i in 0..n {
-            let (g, h) = (apply(q.g, i), apply(q.h, i));
+            let (g, h) = (apply_g(i), apply_h(i));
             let g_err = g.zip(q.g).map(|(v, t)| v.norm() - t.2);
             let h_err = h.zip(q.h).map(|(v, t)| v.norm() - t.2);
             let inc = g.map(|g| inclination(&g).to_degrees());
