@@ -211,3 +211,12 @@ pub fn optimize_worst_at(dip: f64, options: JsValue) -> Result<JsValue, JsError>
     let o: crate::optimize::OptimizeOptions = from_js(options, "options")?;
     to_js(&crate::optimize::worst_at(dip, &o).map_err(err)?)
 }
+
+/// Merges two Monte Carlo chunks' sums (`a` may be null).
+#[wasm_bindgen(js_name = monteCarloMerge)]
+pub fn monte_carlo_merge(a: JsValue, b: JsValue) -> Result<JsValue, JsError> {
+    let mut a: crate::accuracy::McSums = from_js(a, "a")?;
+    let b: crate::accuracy::McSums = from_js(b, "b")?;
+    a.merge(&b);
+    to_js(&a)
+}

@@ -36,22 +36,16 @@ class Cancelled extends Error {}
 // between chunks: lets a cancel message (or a short task) in, then checks for it
 const breathe = (id) => new Promise((ok) => setTimeout(ok, 0)).then(() => { if (cancelled.delete(id)) throw new Cancelled(); });
 
-// Monte Carlo sums of two chunks: runs add, and every squared error element-wise.
-function mergeSums(a, b) {
-  if (!a) return b;
-  const add = (x, y) => (Array.isArray(x) ? x.map((v, i) => add(v, y[i])) : x + y);
-  return { runs: a.runs + b.runs, param_sq: add(a.param_sq, b.param_sq), survey_sq: add(a.survey_sq, b.survey_sq) };
-}
-
 const TASKS = {
   accuracy: (m) => need('accuracy')(m.dip, m.options),
   accuracySweep: (m) => need('accuracySweep')(m.n, m.options),
   optimize: (m) => need('optimize')(m.dip, m.options, m.dwell_s, m.move_rate_deg_s),
   async monteCarlo(m, progress) {
     const chunk = need('monteCarloChunk');
+    const merge = need('monteCarloMerge');
     let sums = null;
     for (let first = 0; first < m.runs; first += m.chunk) {
-      sums = mergeSums(sums, chunk(m.dip, m.options, first, Math.min(m.chunk, m.runs - first)));
+      sums = merge(sums, chunk(m.dip, m.options, first, Math.min(m.chunk, m.runs - first)));
       progress(sums.runs / m.runs);
       await breathe(m.id);
     }
