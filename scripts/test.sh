@@ -31,8 +31,11 @@ cargo test --release --doc 2>&1 | tee "$LOG/doc.txt" | grep -E '^test result' ||
 suite "native" 40 "$(($(count "$LOG/native.txt" passed) + $(count "$LOG/doc.txt" passed)))" "$(($(count "$LOG/native.txt" failed) + $(count "$LOG/doc.txt" failed)))"
 
 echo "== no-panic lint (clippy: unwrap/expect/panic denied in library code)"
-if cargo clippy --release --lib --quiet -- -D clippy::unwrap_used -D clippy::expect_used -D clippy::panic -D clippy::unimplemented -D clippy::todo 2>&1 | tee "$LOG/clippy.txt" | grep -E '^error' ; then
-  echo "FAIL  clippy no-panic check"; status=1
+cargo clippy --release --lib --quiet -- -D clippy::unwrap_used -D clippy::expect_used -D clippy::panic -D clippy::unimplemented -D clippy::todo > "$LOG/clippy.txt" 2>&1
+clippy_rc=$?
+if [ "$clippy_rc" -ne 0 ] || grep -qE '^error' "$LOG/clippy.txt"; then
+  grep -E '^error' -A6 "$LOG/clippy.txt" | head -40
+  echo "FAIL  clippy no-panic check (exit $clippy_rc)"; status=1
 else
   echo "ok    clippy no-panic check"
 fi

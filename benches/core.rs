@@ -1,0 +1,131 @@
+//! Criterion benchmarks of the core (BENCHMARKS.md; `bash scripts/bench.sh` runs them
+//! with the wasm and SciPy comparisons). Data: `drillcal simulate --dip 73 --profile
+//! dual --seed 1` (24 rows, two triads, table angles: all three steps), and the same
+//! with `--repeats 41667` (1,000,008 rows, ~87 MB of CSV).
+//!
+//!   cargo bench --bench core                 # everything (~2.5 min)
+//!   cargo bench --bench core -- calibrate_24 # a subset
+//!
+//! Under `cargo test --all-targets` (criterion's test mode: each routine once) the
+//! 1M-row data set is not built.
+//!
+//! `DRILLCAL_BENCH_DATA=DIR`: read `DIR/dual24.csv` and `DIR/dual1m.csv` (the files the
+//! SciPy baseline and the wasm runs use) instead of simulating them in process (the
+//! same text either way), and write `DIR/native-residuals.json` (residual RMS of each
+//! fit, for BENCHMARKS.md).
+//!
+//! `sf_fit` is step 1 alone for the accelerometer, the like-for-like comparison with
+//! bench/scipy_baseline.py; `calibrate_*` is the whole product path (two triads, three
+//! steps, uncertainties, quality report).
+use criterion::{black_box, criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
+use drillcal::calibrate::sensor_frame::fit;
+use drillcal::calibrate::{calibrate, calibrate_csv, Options};
+use drillcal::simulate::{simulate, SimOptions};
+use std::time::Duration;
+
+/// Repeats of the 24-row dual profile for the large data set: 1,000,008 rows.
+pub const REPEATS_1M: usize = 41_667;
+
+fn sim_csv(repeats: usize) -> String {
+    let file = if repeats == 1 { "dual24.csv" } else { "dual1m.csv" };
+    if let Some(dir) = std::env::var_os("DRILLCAL_BENCH_DATA") {
+        let p = std::path::Path::new(&dir).join(file);
+        return std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    }
+    let o = SimOptions { dip_deg: 73.0, profile: "dual".into(), seed: 1, repeats, ..Default::default() };
+    simulate(&o).expect("simulate").csv()
+}
+
+/// Records a residual RMS in `$DRILLCAL_BENCH_DATA/native-residuals.json` (merged).
+fn record(key: &str, value: serde_json::Value) {
+    let Some(dir) = std::env::var_os("DRILLCAL_BENCH_DATA") else { return };
+    let p = std::path::Path::new(&dir).join("native-residuals.json");
+    let mut all: serde_json::Map<String, serde_json::Value> =
+        std::fs::read_to_string(&p).ok().and_then(|t| serde_json::from_str(&t).ok()).unwrap_or_default();
+    all.insert(key.into(), value);
+    let _ = std::fs::write(&p, serde_json::to_string_pretty(&all).unwrap_or_default());
+}
+
+fn report_json(r: &drillcal::calibrate::Report) -> serde_json::Value {
+    let t = |t: &Option<drillcal::calibrate::TriadReport>| t.as_ref().map(|t| serde_json::json!({"residual_rms": t.residual_rms, "residual_max": t.residual_max, "iterations": t.iterations, "termination": t.termination}));
+    serde_json::json!({"rows": r.rows, "steps_run": r.steps_run, "accelerometer": t(&r.accelerometer), "magnetometer": t(&r.magnetometer)})
+}
+
+fn sf_json(f: &drillcal::calibrate::sensor_frame::SfFit, rows: usize) -> serde_json::Value {
+    serde_json::json!({"rows": rows, "residual_rms": f.residual_rms, "residual_max": f.residual_max, "iterations": f.iterations, "termination": f.termination, "p": f.p})
+}
+
+fn opts() -> Options {
+    Options { dip_deg: Some(73.0), ..Default::default() }
+}
+
+fn profile(c: &mut Criterion) {
+    let timing = drillcal::profile::Timing::default();
+    c.bench_function("profile/73", |b| b.iter(|| drillcal::profile::Profile::new(black_box(73.0), &timing).expect("profile")));
+    // what the wasm `profile(dip, dwell, rate, 361)` export computes (before converting to JS)
+    c.bench_function("profile/73_curves361", |b| {
+        b.iter(|| (drillcal::profile::Profile::new(black_box(73.0), &timing).expect("profile"), drillcal::profile::curves(73.0, 361).expect("curves")))
+    });
+    c.bench_function("dilution_sweep/181", |b| b.iter(|| drillcal::profile::dilution_sweep(black_box(181)).expect("sweep")));
+}
+
+fn calibrate_24(c: &mut Criterion) {
+    let text = sim_csv(1);
+    let samples = drillcal::csv::parse(&text).expect("parse");
+    assert_eq!(samples.len(), 24);
+    let o = opts();
+    let r = calibrate(&samples, &o).expect("calibrate");
+    assert_eq!(r.steps_run, ["sf", "za", "xa"], "the 24-row data must run all three steps");
+    record("calibrate_24", report_json(&r));
+    let g_raw = samples.g.clone().expect("g");
+    record("sf_fit_24", sf_json(&fit(&g_raw, 1.0, "accelerometer").expect("fit"), g_raw.len()));
+    c.bench_function("sf_fit/24", |b| b.iter(|| fit(black_box(&g_raw), 1.0, "accelerometer").expect("fit")));
+    let mut g = c.benchmark_group("calibrate_24");
+    g.bench_function("parse_calibrate", |b| b.iter(|| calibrate_csv(black_box(&text), &o).expect("calibrate")));
+    // the report serialized too: a proxy for the wasm export's conversion of it to JS objects
+    g.bench_function("parse_calibrate_json", |b| b.iter(|| serde_json::to_string(&calibrate_csv(black_box(&text), &o).expect("calibrate")).expect("json")));
+    g.bench_function("calibrate_parsed", |b| b.iter(|| calibrate(black_box(&samples), &o).expect("calibrate")));
+    g.bench_function("parse", |b| b.iter(|| drillcal::csv::parse(black_box(&text)).expect("parse")));
+    g.finish();
+}
+
+fn rows_1m(c: &mut Criterion) {
+    if !std::env::args().any(|a| a == "--bench") {
+        eprintln!("rows_1m: skipped in test mode (run cargo bench)");
+        return;
+    }
+    let text = sim_csv(REPEATS_1M);
+    let rows = 24 * REPEATS_1M;
+    let o = opts();
+    let samples = drillcal::csv::parse(&text).expect("parse");
+    assert_eq!(samples.len(), rows);
+    record("calibrate_1m", report_json(&calibrate(&samples, &o).expect("calibrate")));
+    let g_raw = samples.g.clone().expect("g");
+    drop(samples);
+    record("sf_fit_1m", sf_json(&fit(&g_raw, 1.0, "accelerometer").expect("fit"), rows));
+    let mut g = c.benchmark_group("rows_1m");
+    g.sample_size(10).sampling_mode(SamplingMode::Flat).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(12));
+    g.throughput(Throughput::Elements(rows as u64));
+    g.bench_function("parse_calibrate", |b| b.iter(|| calibrate_csv(black_box(&text), &o).expect("calibrate")));
+    g.bench_function("parse", |b| b.iter(|| drillcal::csv::parse(black_box(&text)).expect("parse")));
+    g.bench_function("sf_fit", |b| b.iter(|| fit(black_box(&g_raw), 1.0, "accelerometer").expect("fit")));
+    g.finish();
+}
+
+/// Accuracy prediction (dual vs common at 73°) and 100 Monte Carlo runs (each: a random
+/// module read over both profiles and calibrated twice), as the page's accuracy tab.
+fn accuracy(c: &mut Criterion) {
+    let o = drillcal::accuracy::AccuracyOptions::default();
+    c.bench_function("accuracy/compare_73", |b| b.iter(|| drillcal::accuracy::compare(black_box(73.0), &o).expect("compare")));
+    let mut g = c.benchmark_group("monte_carlo");
+    g.sample_size(20);
+    g.bench_function("100_runs_73", |b| b.iter(|| drillcal::accuracy::monte_carlo(black_box(73.0), &o, 0, 100).expect("monte carlo")));
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
+    targets = profile, calibrate_24, accuracy, rows_1m
+}
+criterion_main!(benches);
