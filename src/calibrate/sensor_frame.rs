@@ -17,7 +17,7 @@ pub type Vec9 = SVector<f64, 9>;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Termination {
-    /// Relative change of the cost below 1e-14.
+    /// Relative change of the cost below 1e-14, or a step far below the standard errors.
     Converged,
     /// Step smaller than 1e-12 relative to the parameters.
     SmallStep,
@@ -225,7 +225,11 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
         let ct = if valid { cost(&trial, r, field) } else { f64::INFINITY };
         if ct <= c {
             let small = step.norm() <= 1e-12 * (Vec9::from(p).norm() + 1e-12);
-            let converged = c - ct <= 1e-14 * c.max(1e-300);
+            // converged: the cost no longer changes, or (above 10,000 rows, where the
+            // cost's own rounding is larger) the Gauss–Newton decrease δᵀJᵀJδ of this step
+            // is below 1e-12 of the cost: a step ~1e-6 of the standard errors
+            let decrease = (step.transpose() * jtj * step)[(0, 0)];
+            let converged = c - ct <= 1e-14 * c.max(1e-300) || (n > 10_000 && decrease <= 1e-12 * ct);
             p = trial;
             (jtj, jte, c) = normal_equations(&p, r, field);
             lambda = (lambda * 0.1).max(1e-12);
