@@ -8,7 +8,8 @@ use drillcal::geometry::Orientation;
 use proptest::prelude::*;
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    // fixed seed: the same cases on every run (CI reproducible); failures persist in a regressions file
+    #![proptest_config(ProptestConfig { cases: 256, rng_seed: proptest::test_runner::RngSeed::Fixed(20261214), ..ProptestConfig::default() })]
 
     /// SPEC 1: with α_O = 0, h_B(α_I, α_M)/H = g_B(α_I, α_M + δ − 90°)/G.
     #[test]
@@ -19,7 +20,9 @@ proptest! {
     }
 
     /// simulate → calibrate round trip over random modules, dips and profiles: the three
-    /// steps run and every parameter is within 6 reported standard errors of the truth.
+    /// steps run and every parameter is within 6 standard deviations of the truth (the
+    /// linearized covariance at the simulated noise; the estimated noise is tested by the
+    /// coverage tests — with 12 rows its few degrees of freedom make rare 6σ̂ excursions).
     #[test]
     fn simulate_calibrate_round_trip(seed in 0u64..1_000_000, dip in -90.0f64..=90.0, dual in any::<bool>(), noise in 1e-4f64..3e-3) {
         let o = drillcal::simulate::SimOptions { dip_deg: dip, profile: if dual { "dual" } else { "common" }.into(), seed, noise_g: noise, noise_h: noise, ..Default::default() };
@@ -29,9 +32,9 @@ proptest! {
         prop_assert_eq!(&r.steps_run, &vec!["sf", "za", "xa"]);
         for (t, truth) in [(r.accelerometer.as_ref(), &sim.accelerometer), (r.magnetometer.as_ref(), &sim.magnetometer)] {
             let t = t.expect("triad");
-            let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.covariance.expect("cov"));
+            let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.unit_covariance.expect("cov"));
             for k in 0..12 {
-                let se = cov[(k, k)].sqrt();
+                let se = cov[(k, k)].sqrt() * noise;
                 prop_assert!((e[k] - w[k]).abs() <= 6.0 * se, "dip {} param {}: {} vs {} ± {}", dip, k, e[k], w[k], se);
             }
         }
