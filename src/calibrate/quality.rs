@@ -57,7 +57,7 @@ pub struct Quality {
 }
 
 /// Most rows listed in [`Quality::rows`].
-pub const MAX_ROWS_REPORTED: usize = 100_000;
+pub const MAX_ROWS_REPORTED: usize = 20_000;
 
 /// One triad for the report: raw readings, its calibration and the field modulus F.
 pub type TriadRows<'a> = (&'a [[f64; 3]], &'a crate::model::TriadCal, f64);
