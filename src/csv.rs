@@ -149,6 +149,7 @@ pub fn parse(text: &str) -> Result<Samples> {
     };
     let mut tri: [Vec<[f64; 3]>; 3] = [vec![], vec![], vec![]];
     let mut groups: Vec<u32> = vec![];
+    let mut label_ids: std::collections::HashMap<String, u32> = std::collections::HashMap::new();
     let mut fields: Vec<&str> = Vec::with_capacity(names.len());
     for (n, line) in all {
         if line.len() > limits::MAX_LINE {
@@ -186,11 +187,13 @@ pub fn parse(text: &str) -> Result<Samples> {
             groups.push(if label.is_empty() {
                 u32::MAX
             } else {
-                match s.group_labels.iter().position(|l| l == label) {
-                    Some(k) => k as u32,
+                match label_ids.get(label) {
+                    Some(&k) => k,
                     None => {
                         s.group_labels.push(label.to_string());
-                        (s.group_labels.len() - 1) as u32
+                        let k = (s.group_labels.len() - 1) as u32;
+                        label_ids.insert(label.to_string(), k);
+                        k
                     }
                 }
             });

@@ -31,8 +31,13 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
     };
     if let Some(ids) = &s.group {
         let mut out = Vec::new();
-        for (k, label) in s.group_labels.iter().enumerate() {
-            let rows: Vec<usize> = (0..ids.len()).filter(|&i| ids[i] == k as u32).collect();
+        let mut members: Vec<Vec<usize>> = vec![Vec::new(); s.group_labels.len()];
+        for (i, &id) in ids.iter().enumerate() {
+            if let Some(m) = members.get_mut(id as usize) {
+                m.push(i);
+            }
+        }
+        for (label, rows) in s.group_labels.iter().zip(members) {
             let lines = || rows.iter().map(|&i| s.lines[i].to_string()).collect::<Vec<_>>().join(", ");
             if rows.len() < 3 {
                 return Err(Error::input("group", format!("roll group {label:?} has {} row(s) (lines {}); a roll group needs at least 3 rows at distinct roll angles", rows.len(), lines())));
@@ -50,12 +55,30 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
         }
     }
     let Some(a) = &s.angles else { return Ok(vec![]) };
+    // clusters of (α_M, α_O) within 0.5° of their first row, found through 1° cells
     let mut clusters: Vec<(f64, f64, Vec<usize>)> = Vec::new();
+    let mut cells: std::collections::HashMap<(i64, i64), Vec<usize>> = std::collections::HashMap::new();
+    let cell = |x: f64| x.rem_euclid(360.0).floor() as i64;
     for (i, ang) in a.iter().enumerate() {
+        let (cm, co) = (cell(ang[1]), cell(ang[2]));
         let near = |c: &(f64, f64, Vec<usize>)| wrap_deg(c.0 - ang[1], 360.0).abs() <= 0.5 && wrap_deg(c.1 - ang[2], 360.0).abs() <= 0.5;
-        match clusters.iter_mut().find(|c| near(c)) {
-            Some(c) => c.2.push(i),
-            None => clusters.push((ang[1], ang[2], vec![i])),
+        let mut found = None;
+        'search: for dm in -1..=1 {
+            for dn in -1..=1 {
+                if let Some(list) = cells.get(&((cm + dm).rem_euclid(360), (co + dn).rem_euclid(360))) {
+                    if let Some(&k) = list.iter().find(|&&k| near(&clusters[k])) {
+                        found = Some(k);
+                        break 'search;
+                    }
+                }
+            }
+        }
+        match found {
+            Some(k) => clusters[k].2.push(i),
+            None => {
+                cells.entry((cm, co)).or_default().push(clusters.len());
+                clusters.push((ang[1], ang[2], vec![i]));
+            }
         }
     }
     let groups: Vec<RollGroup> = clusters
