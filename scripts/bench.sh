@@ -22,16 +22,46 @@ say() { printf '[bench] %s\n' "$*"; }
 uptime >"$OUT/load-start.txt"
 date -u +%Y-%m-%dT%H:%M:%SZ >"$OUT/date.txt"
 
-say "release build"
-cargo build --release --quiet
+# Everything is built first, then measured from the built binaries, so that edits to
+# src/ during the (minutes-long) measurements cannot mix versions; a change during the
+# builds makes them start again (twice at most), and the report names the source.
+fingerprint() { cat Cargo.toml Cargo.lock $(find src -type f | sort) | sha1sum | cut -c1-12; }
+PKG=$(mktemp -d "${TMPDIR:-/tmp}/drillcal-wasm-node.XXXXXX")
+trap 'rm -rf "$PKG"' EXIT
+CHROMIUM=0
+[ -f bench/wasm-bench.mjs ] && [ -z "${SKIP_CHROMIUM:-}" ] && CHROMIUM=1
+for attempt in 1 2 3; do
+  before=$(fingerprint)
+  say "release build (native CLI, criterion bench, nodejs wasm$([ $CHROMIUM = 1 ] && echo ', www/pkg'))"
+  cargo build --release --quiet
+  BENCH_EXE=$(cargo bench --bench core --no-run --message-format=json 2>"$OUT/cargo-bench-build.txt" \
+    | python3 -c 'import json, sys
+for m in map(json.loads, sys.stdin):
+    if m.get("reason") == "compiler-artifact" and m.get("executable") and m["target"]["name"] == "core":
+        print(m["executable"])')
+  [ -x "$BENCH_EXE" ] || { cat "$OUT/cargo-bench-build.txt" >&2; echo "bench: building benches/core.rs failed" >&2; exit 1; }
+  wasm-pack build --target nodejs --release --out-dir "$PKG" --no-typescript >"$OUT/wasm-pack.txt" 2>&1 || true
+  test -s "$PKG/drillcal_bg.wasm" || { cat "$OUT/wasm-pack.txt" >&2; echo "bench: the nodejs wasm build failed" >&2; exit 1; }
+  if [ $CHROMIUM = 1 ] && ! bash scripts/build-web.sh >"$OUT/build-web.txt" 2>&1; then
+    say "www/pkg build failed: no Chromium numbers ($(tail -n 2 "$OUT/build-web.txt" | tr '\n' ' '))"
+    CHROMIUM=0
+  fi
+  cp target/release/drillcal "$PKG/drillcal-cli"
+  [ "$(fingerprint)" = "$before" ] && break
+  say "src/ changed during the builds: building again"
+done
+printf '{"commit": "%s", "dirty": %s, "fingerprint": "%s", "consistent": %s}\n' "$(git rev-parse --short HEAD 2>/dev/null || echo '?')" \
+  "$(git diff --quiet HEAD -- src Cargo.toml 2>/dev/null && echo false || echo true)" "$before" \
+  "$([ "$(fingerprint)" = "$before" ] && echo true || echo false)" >"$OUT/source.json"
+
 say "data: dual profile at 73°, 24 rows and 1,000,008 rows"
-./target/release/drillcal simulate --dip 73 --profile dual --seed 1 --out "$OUT/dual24.csv"
-./target/release/drillcal simulate --dip 73 --profile dual --seed 1 --repeats 41667 --out "$OUT/dual1m.csv"
+"$PKG/drillcal-cli" simulate --dip 73 --profile dual --seed 1 --out "$OUT/dual24.csv"
+"$PKG/drillcal-cli" simulate --dip 73 --profile dual --seed 1 --repeats 41667 --out "$OUT/dual1m.csv"
 
 say "criterion (benches/core.rs)"
 rm -rf "${CARGO_TARGET_DIR:-target}/criterion" # no stale estimates in the report
-DRILLCAL_BENCH_DATA="$ROOT/$OUT" cargo bench --bench core 2>&1 | tee "$OUT/criterion.txt" | grep -E '^[a-z_0-9]+/[a-z_0-9/]+|time:' || true
-[ "${PIPESTATUS[0]}" -eq 0 ] || { echo "bench: cargo bench failed (see $OUT/criterion.txt)" >&2; exit 1; }
+DRILLCAL_BENCH_DATA="$ROOT/$OUT" "$BENCH_EXE" --bench 2>&1 | tee "$OUT/criterion.txt" | grep -E '^[a-z_0-9]+/[a-z_0-9/]+|time:' || true
+[ "${PIPESTATUS[0]}" -eq 0 ] || { echo "bench: the criterion run failed (see $OUT/criterion.txt)" >&2; exit 1; }
 
 say "SciPy baseline"
 PY=bench/.venv/bin/python
@@ -47,18 +77,12 @@ printf '{"OPENBLAS_CORETYPE": "%s", "OPENBLAS_L2_SIZE": "%s"}\n' "${OPENBLAS_COR
 env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "$PY" bench/scipy_baseline.py "$OUT/dual24.csv" "$OUT/dual1m.csv" >"$OUT/scipy.jsonl"
 
 say "wasm in node"
-PKG=$(mktemp -d "${TMPDIR:-/tmp}/drillcal-wasm-node.XXXXXX")
-trap 'rm -rf "$PKG"' EXIT
-wasm-pack build --target nodejs --release --out-dir "$PKG" --no-typescript 2>&1 | grep -E '^Error|error' || true
-test -s "$PKG/drillcal_bg.wasm" || { echo "bench: the nodejs wasm build failed" >&2; exit 1; }
 node bench/wasm-node.mjs "$PKG" "$OUT" >"$OUT/wasm-node.json"
 
-if [ -f bench/wasm-bench.mjs ] && [ -z "${SKIP_CHROMIUM:-}" ]; then
+if [ $CHROMIUM = 1 ]; then
   say "wasm in headless Chromium (bench/wasm-bench.mjs)"
-  if bash scripts/build-web.sh >"$OUT/build-web.txt" 2>&1 && node bench/wasm-bench.mjs >"$OUT/wasm-chromium.json" 2>"$OUT/wasm-chromium.err"; then
-    :
-  else
-    say "Chromium bench failed (recorded in the report): $(tail -n 3 "$OUT/wasm-chromium.err" "$OUT/build-web.txt" 2>/dev/null | tr '\n' ' ' | cut -c1-300)"
+  if ! node bench/wasm-bench.mjs >"$OUT/wasm-chromium.json" 2>"$OUT/wasm-chromium.err"; then
+    say "Chromium bench failed (no Chromium column): $(tail -n 3 "$OUT/wasm-chromium.err" | tr '\n' ' ' | cut -c1-300)"
     rm -f "$OUT/wasm-chromium.json"
   fi
 fi

@@ -1,0 +1,103 @@
+#!/usr/bin/env node
+// Serves www/, opens it in headless Chromium and times the wasm core in the page.
+// Prints one JSON line. Needs www/pkg built (bash scripts/build-web.sh).
+//   node bench/wasm-bench.mjs
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { gzipSync } from 'node:zlib';
+import { browser, openPage, serve, WWW } from '../tests/e2e/helpers.mjs';
+
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+const round = (x, d = 3) => +x.toFixed(d);
+
+const wasm = readFileSync(join(WWW, 'pkg', 'drillcal_bg.wasm'));
+const server = await serve();
+const chrome = await browser();
+try {
+  // time to the first results table: performance mark set by main.js, relative to navigation start
+  async function firstTable(cache) {
+    const times = [];
+    for (let i = 0; i < 5; i++) {
+      const page = await chrome.context.newPage();
+      const cdp = await chrome.context.newCDPSession(page);
+      await cdp.send('Network.setCacheDisabled', { cacheDisabled: !cache });
+      await page.goto(server.url);
+      await page.waitForSelector('html[data-ready="true"]');
+      times.push(await page.evaluate(() => performance.getEntriesByName('drillcal:first-table')[0].startTime));
+      await page.close();
+    }
+    return times;
+  }
+  const cold = await firstTable(false);
+  const warm = await firstTable(true);
+
+  const { page } = await openPage(chrome.context, server.url);
+  const inPage = await page.evaluate(async () => {
+    const core = await import('./pkg/drillcal.js'); // the instance main.js initialised
+    const time = (n, f) => {
+      f(); // warm-up
+      const t = [];
+      for (let i = 0; i < n; i++) {
+        const t0 = performance.now();
+        f();
+        t.push(performance.now() - t0);
+      }
+      return t;
+    };
+    const out = {
+      profile: time(50, () => core.profile('73', 30, 10, 361)),
+      sweep: time(10, () => core.dilutionSweep(181)),
+    };
+    if (core.calibrateCsv && core.simulate) {
+      const example = core.simulate({ dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001 }).csv;
+      out.calibrateExample = time(20, () => core.calibrateCsv(example, { corrected_csv: true }));
+      const lines = core.simulate({ dip: '73', profile: 'dual', seed: 2, noise_g: 0.001, noise_h: 0.001 }).csv.split('\n').filter((l) => l && !l.startsWith('#'));
+      const rows = [];
+      for (let i = 0; rows.length < 100000; i++) rows.push(lines[1 + (i % (lines.length - 1))]);
+      const big = `${lines[0]}\n${rows.join('\n')}\n`;
+      out.calibrate100k = time(3, () => core.calibrateCsv(big, { corrected_csv: false }));
+      out.bigBytes = big.length;
+      // end to end through the page: worker read + calibrate + post + draw
+      const e2e = [];
+      const file = new File([big], 'big.csv', { type: 'text/csv' });
+      document.querySelector('#tab-calibrate').click();
+      for (let i = 0; i < 3; i++) {
+        const t0 = performance.now();
+        const dt = new DataTransfer();
+        dt.items.add(file);
+        document.querySelector('#drop').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+        await new Promise((r) => requestAnimationFrame(r));
+        while (!document.querySelector('#progress').hidden) await new Promise((r) => setTimeout(r, 5));
+        e2e.push(performance.now() - t0);
+      }
+      out.pageCalibrate100k = e2e;
+    }
+    return out;
+  });
+
+  const result = {
+    bench: 'drillcal-wasm',
+    chromium: chrome.context.browser()?.version() ?? null,
+    wasm_bytes: wasm.length,
+    wasm_gzip_bytes: gzipSync(wasm, { level: 9 }).length,
+    profile_73_361_ms_median50: round(median(inPage.profile)),
+    dilution_sweep_181_ms_median10: round(median(inPage.sweep)),
+    first_table_ms_median5_no_cache: round(median(cold), 1),
+    first_table_ms_median5_cached: round(median(warm), 1),
+  };
+  if (inPage.calibrateExample) {
+    Object.assign(result, {
+      calibrate_example_12_rows_ms_median20: round(median(inPage.calibrateExample)),
+      calibrate_100k_rows_ms_median3: round(median(inPage.calibrate100k), 1),
+      calibrate_100k_rows_bytes: inPage.bigBytes,
+      page_calibrate_100k_rows_ms_median3: round(median(inPage.pageCalibrate100k), 1),
+    });
+  }
+  console.log(JSON.stringify(result));
+} finally {
+  await chrome.close();
+  server.close();
+}

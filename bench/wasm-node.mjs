@@ -1,0 +1,73 @@
+#!/usr/bin/env node
+// Times the wasm core in node through its JS exports (the same calls the page makes).
+// Needs a nodejs build of the package (scripts/bench.sh makes one in a temp dir):
+//   wasm-pack build --target nodejs --release --out-dir PKG --no-typescript
+//   node bench/wasm-node.mjs PKG DATA_DIR    # DATA_DIR has dual24.csv and dual1m.csv
+// Prints one JSON line: median times in ms (and every sample).
+import { readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { join, resolve } from 'node:path';
+import { performance } from 'node:perf_hooks';
+
+const [pkgDir, dataDir] = process.argv.slice(2);
+if (!pkgDir || !dataDir) {
+  console.error('usage: node bench/wasm-node.mjs PKG_DIR DATA_DIR');
+  process.exit(2);
+}
+const core = createRequire(import.meta.url)(join(resolve(pkgDir), 'drillcal.js'));
+
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+// warm-up calls (V8 tiers wasm up from Liftoff to TurboFan on hot functions), then n timed calls
+function time(n, f, warm = Math.min(n, 20)) {
+  for (let i = 0; i < warm; i++) f();
+  const t = [];
+  for (let i = 0; i < n; i++) {
+    const t0 = performance.now();
+    f();
+    t.push(performance.now() - t0);
+  }
+  return { median_ms: median(t), min_ms: Math.min(...t), n, samples_ms: n <= 10 ? t : undefined };
+}
+
+const small = readFileSync(join(dataDir, 'dual24.csv'), 'utf8');
+const opts = { dip: '73', corrected_csv: false };
+const out = { bench: 'drillcal-wasm-node', node: process.version, v8: process.versions.v8 };
+out.wasm_bytes = readFileSync(join(resolve(pkgDir), 'drillcal_bg.wasm')).length;
+
+out.profile_73_curves361 = time(200, () => core.profile('73', 30, 10, 361));
+out.dilution_sweep_181 = time(10, () => core.dilutionSweep(181), 2);
+const r24 = core.calibrateCsv(small, opts);
+if (r24.rows !== 24 || r24.steps_run.join() !== 'sf,za,xa') throw new Error(`unexpected 24-row result: ${r24.rows} rows, steps ${r24.steps_run}`);
+out.calibrate_24 = time(2000, () => core.calibrateCsv(small, opts), 200);
+out.calibrate_24_residual_rms = { g: r24.accelerometer.residual_rms, h: r24.magnetometer.residual_rms };
+
+if (core.accuracy && core.monteCarloChunk) {
+  out.accuracy_73 = time(50, () => core.accuracy('73', {}), 5);
+  out.monte_carlo_100 = time(20, () => core.monteCarloChunk('73', {}, 0, 100), 2);
+}
+
+// 1,000,008 rows: the file is read once (not timed); each call passes the text to wasm,
+// parses, calibrates and converts the report to JS objects (as the page does)
+if (!process.env.SKIP_1M) {
+  const t0 = performance.now();
+  const big = readFileSync(join(dataDir, 'dual1m.csv'), 'utf8');
+  out.read_1m_ms = performance.now() - t0;
+  out.bytes_1m = big.length;
+  let r;
+  const samples = [];
+  for (let i = 0; i < 3; i++) {
+    const t1 = performance.now();
+    r = core.calibrateCsv(big, opts);
+    samples.push(performance.now() - t1);
+    r = i < 2 ? null : r;
+  }
+  out.calibrate_1m = { median_ms: median(samples), min_ms: Math.min(...samples), n: 3, samples_ms: samples };
+  out.calibrate_1m_rows = r.rows;
+  out.calibrate_1m_residual_rms = { g: r.accelerometer.residual_rms, h: r.magnetometer.residual_rms };
+}
+out.heap_used_mb = Math.round(process.memoryUsage().heapUsed / 1048576);
+out.rss_mb = Math.round(process.memoryUsage().rss / 1048576);
+console.log(JSON.stringify(out));
