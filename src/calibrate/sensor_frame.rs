@@ -242,6 +242,13 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
                 break;
             }
         } else {
+            // rejected only by rounding (the trial's cost equals the current one to 1e-12),
+            // or a step far below the standard errors: this is the minimum
+            let decrease = (step.transpose() * jtj * step)[(0, 0)];
+            if ct.is_finite() && (ct - c <= 1e-12 * c || (n > 10_000 && decrease <= 1e-12 * c)) {
+                termination = Termination::Converged;
+                break;
+            }
             lambda *= 10.0;
             if lambda > 1e10 {
                 termination = Termination::SmallStep;
