@@ -4,20 +4,13 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { after, before, describe, it } from 'node:test';
-import { browser, foreignRequests, idle, openPage, serve } from './helpers.mjs';
+import { foreignRequests, idle, startPage, stopPage } from './helpers.mjs';
 
 const axeSource = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
 let server, chrome, page, problems;
 
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-  ({ page, problems } = await openPage(chrome.context, server.url));
-});
-after(async () => {
-  await chrome?.close();
-  server?.close();
-});
+before(async () => ({ server, chrome, page, problems } = await startPage()));
+after(() => stopPage({ server, chrome }));
 
 async function axe(selector) {
   if (!(await page.evaluate(() => !!window.axe))) await page.evaluate(axeSource);

@@ -2,19 +2,12 @@
 // the Monte Carlo check in the worker (progress, cancel).
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { browser, canvasStats, enterDip, foreignRequests, idle, openPage, screenshotPath, serve } from './helpers.mjs';
+import { canvasStats, enterDip, foreignRequests, idle, screenshotPath, startPage, stopPage } from './helpers.mjs';
 
 let server, chrome, page, problems;
 
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-  ({ page, problems } = await openPage(chrome.context, server.url));
-});
-after(async () => {
-  await chrome?.close();
-  server?.close();
-});
+before(async () => ({ server, chrome, page, problems } = await startPage()));
+after(() => stopPage({ server, chrome }));
 
 const num = (s) => parseFloat(String(s).replace('\u2212', '-'));
 const cell = (param, col) => page.textContent(`#pred-table tr[data-param="${param}"] [data-col="${col}"]`);

@@ -154,3 +154,17 @@ export const EXPECTED_73 = {
   common: { m_xx: 98.5, m_xy: 98.5, m_yy: 98.5, b_x: 98.5, b_y: 98.5, phi: 98.5, theta: 98.5, psi: 98.5, m_xz: 53.5, m_yz: 53.5, m_zz: 8.5, b_z: 8.5 },
   maxima: { scale: 2.2, misalignment: 4.4, bias: 1.1, alignment: 1.1 },
 };
+
+/** Serves www/, starts Chromium and opens the page: `{ server, chrome, page, problems }`. */
+export async function startPage() {
+  const server = await serve();
+  const chrome = await browser();
+  const { page, problems } = await openPage(chrome.context, server.url);
+  return { server, chrome, page, problems };
+}
+
+/** Closes what `startPage` opened. */
+export async function stopPage({ server, chrome } = {}) {
+  await chrome?.close();
+  server?.close();
+}

@@ -2,19 +2,12 @@
 // network after the first visit; the CSP lets the page talk to nothing but its own origin.
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { browser, EXPECTED_73, fetchBlocked, foreignRequests, openPage, readProfile, screenshotPath, serve } from './helpers.mjs';
+import { EXPECTED_73, fetchBlocked, foreignRequests, readProfile, screenshotPath, startPage, stopPage } from './helpers.mjs';
 
 let server, chrome, page, problems;
 
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-  ({ page, problems } = await openPage(chrome.context, server.url));
-});
-after(async () => {
-  await chrome?.close();
-  server?.close();
-});
+before(async () => ({ server, chrome, page, problems } = await startPage()));
+after(() => stopPage({ server, chrome }));
 
 describe('offline and CSP', () => {
   it('declares a Content-Security-Policy of its own origin only', async () => {
