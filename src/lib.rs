@@ -25,5 +25,13 @@ pub mod simulate;
 
 pub use error::{Error, Result};
 
+/// Version and commit of this build (the commit from `build.rs`).
+pub mod build {
+    /// The crate version (Cargo.toml).
+    pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+    /// The commit the build was made from (12 hex digits), or `unknown`.
+    pub const COMMIT: &str = env!("DRILLCAL_COMMIT");
+}
+
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

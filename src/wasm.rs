@@ -22,6 +22,17 @@ struct ProfileView<'a> {
     curves: Vec<profile::CurveSet>,
 }
 
+/// Version and commit of this build: `{version, commit}`.
+#[wasm_bindgen(js_name = buildInfo)]
+pub fn build_info() -> Result<JsValue, JsError> {
+    #[derive(Serialize)]
+    struct B {
+        version: &'static str,
+        commit: &'static str,
+    }
+    to_js(&B { version: crate::build::VERSION, commit: crate::build::COMMIT })
+}
+
 /// Parses a dip (`73`, `61°50'`, `61d50m`, `-35.5`) to degrees.
 #[wasm_bindgen(js_name = parseDip)]
 pub fn parse_dip(text: &str) -> Result<f64, JsError> {
