@@ -1,4 +1,4 @@
-//! What the common profile costs in accuracy (issue 4): predicted standard deviations
+//! What the common profile costs in accuracy (docs/MODEL.md §4.5): predicted standard deviations
 //! of every parameter and of the survey angles, from the information of the same
 //! residuals the calibrator minimizes, and a Monte Carlo check through the calibrator.
 //!
@@ -14,12 +14,14 @@
 //! σ·√(N_common/N_dual)); dwell time only, moves not counted.
 
 use crate::calibrate::{calibrate, Options, TriadReport};
-use crate::csv::Samples;
+use crate::samples::Samples;
 use crate::error::{Error, Result};
 use crate::geometry::{azimuth, inclination, toolface, wrap_deg, Orientation};
 use crate::model::{TriadCal, PARAM_NAMES};
+use crate::params::Step;
 use crate::profile::{Profile, Station, Timing};
-use crate::simulate::{read_module, ErrorSizes, Rng, SimOptions, TriadTruth};
+use crate::rng::Rng;
+use crate::simulate::{read_module, ErrorSizes, SimOptions, TriadTruth};
 use nalgebra::{SMatrix, Vector3};
 use serde::Serialize;
 
@@ -89,12 +91,6 @@ pub struct Prediction {
     pub cov_h: SMatrix<f64, 12, 12>,
 }
 
-fn check_noise(x: f64, what: &str) -> Result<()> {
-    if !(x.is_finite() && x > 0.0) {
-        return Err(Error::input(what, format!("the noise must be a finite number > 0, got {x}")));
-    }
-    Ok(())
-}
 
 fn nominal_samples(stations: &[Orientation], dip: f64) -> Samples {
     Samples {
@@ -113,10 +109,10 @@ fn unit_cov(t: &Option<TriadReport>) -> Result<SMatrix<f64, 12, 12>> {
 /// Predicts the accuracy of calibrating over `stations` at `dip` with reading noise
 /// σ_g, σ_h (field units, unit field). An unobservable profile is an error naming why.
 pub fn predict(stations: &[Orientation], dip: f64, noise_g: f64, noise_h: f64) -> Result<Prediction> {
-    check_noise(noise_g, "noise-g")?;
-    check_noise(noise_h, "noise-h")?;
+    crate::validate::noise(noise_g, "noise-g")?;
+    crate::validate::noise(noise_h, "noise-h")?;
     let r = calibrate(&nominal_samples(stations, dip), &Options { dip_deg: Some(dip), ..Default::default() })?;
-    let not_run: Vec<&str> = ["za", "xa"].into_iter().filter(|s| !r.steps_run.contains(s)).collect();
+    let not_run: Vec<String> = [Step::Za, Step::Xa].into_iter().filter(|s| !r.steps_run.contains(s)).map(|s| s.to_string()).collect();
     if !not_run.is_empty() {
         return Err(Error::input("profile", format!("the profile does not allow step(s) {}", not_run.join(", "))));
     }
@@ -306,9 +302,9 @@ pub fn monte_carlo(dip: f64, o: &AccuracyOptions, first: u64, count: usize) -> R
 
 /// [`monte_carlo`] over any orientation lists (the same modules read over each list).
 pub fn monte_carlo_over(lists: &[Vec<Orientation>], dip: f64, o: &AccuracyOptions, first: u64, count: usize) -> Result<McSums> {
-    check_noise(o.noise_g, "noise-g")?;
-    check_noise(o.noise_h, "noise-h")?;
-    crate::profile::check_dip(dip)?;
+    crate::validate::noise(o.noise_g, "noise-g")?;
+    crate::validate::noise(o.noise_h, "noise-h")?;
+    crate::validate::dip(dip)?;
     if count > 1_000_000 {
         return Err(Error::input("runs", format!("at most 1000000, got {count}")));
     }

@@ -6,7 +6,8 @@
 //! `group`; anything else is kept by name and ignored.
 
 use crate::error::{Error, Result};
-use serde::Serialize;
+pub use crate::axes::AxisMap;
+pub use crate::samples::Samples;
 
 /// Documented input limits (README "Limits").
 pub mod limits {
@@ -20,36 +21,6 @@ pub mod limits {
     pub const MAX_FIELD: usize = 256;
     /// Most columns.
     pub const MAX_COLUMNS: usize = 64;
-}
-
-/// Parsed readings. Raw triads as read (axis mappings are applied later).
-#[derive(Debug, Clone, Default, Serialize)]
-pub struct Samples {
-    /// 1-based source line of each row.
-    pub lines: Vec<usize>,
-    pub g: Option<Vec<[f64; 3]>>,
-    pub h: Option<Vec<[f64; 3]>>,
-    /// Table angles (α_I, α_M, α_O) in degrees.
-    pub angles: Option<Vec<[f64; 3]>>,
-    /// Roll-group index per row into `group_labels` (`u32::MAX`: no group).
-    pub group: Option<Vec<u32>>,
-    pub group_labels: Vec<String>,
-    /// Columns present but not used.
-    pub ignored_columns: Vec<String>,
-}
-
-impl Samples {
-    pub fn len(&self) -> usize {
-        self.lines.len()
-    }
-    pub fn is_empty(&self) -> bool {
-        self.lines.is_empty()
-    }
-    /// Group label of row `i`, if any.
-    pub fn group_of(&self, i: usize) -> Option<&str> {
-        let id = *self.group.as_ref()?.get(i)?;
-        self.group_labels.get(id as usize).map(String::as_str)
-    }
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -228,91 +199,4 @@ fn number(field: &str, line: usize, col: usize, name: &str) -> Result<f64> {
         return Err(e(format!("{field:?} is not a finite number")));
     }
     Ok(x)
-}
-
-/// A signed axis permutation: body axis k = `sign[k]`·raw column `src[k]`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct AxisMap {
-    pub src: [usize; 3],
-    pub sign: [i8; 3],
-}
-
-impl AxisMap {
-    pub const IDENTITY: AxisMap = AxisMap { src: [0, 1, 2], sign: [1, 1, 1] };
-
-    /// Parses `+X+Y-Z`, `-Y-X+Z`, … (signs optional, case-insensitive).
-    pub fn parse(text: &str, what: &str) -> Result<Self> {
-        let bad = |why: &str| Error::input(what, format!("{text:?} is not an axis mapping ({why}); write e.g. +X+Y-Z or -Y+Z-X"));
-        let mut src = [0; 3];
-        let mut sign = [1i8; 3];
-        let mut k = 0;
-        let mut pending: i8 = 1;
-        for ch in text.trim().chars() {
-            match ch {
-                '+' => pending = 1,
-                '-' | '−' => pending = -1,
-                'x' | 'X' | 'y' | 'Y' | 'z' | 'Z' => {
-                    if k == 3 {
-                        return Err(bad("more than three axes"));
-                    }
-                    src[k] = (ch.to_ascii_lowercase() as u8 - b'x') as usize;
-                    sign[k] = pending;
-                    pending = 1;
-                    k += 1;
-                }
-                ' ' => {}
-                _ => return Err(bad(&format!("unexpected character {ch:?}"))),
-            }
-        }
-        if k != 3 {
-            return Err(bad("it needs three axes"));
-        }
-        if src[0] == src[1] || src[1] == src[2] || src[0] == src[2] {
-            return Err(bad("each of X, Y, Z must appear once"));
-        }
-        Ok(AxisMap { src, sign })
-    }
-    pub fn apply(&self, r: &[f64; 3]) -> [f64; 3] {
-        std::array::from_fn(|k| self.sign[k] as f64 * r[self.src[k]])
-    }
-    /// The mapping as a matrix (body = P·raw).
-    pub fn matrix(&self) -> nalgebra::Matrix3<f64> {
-        let mut m = nalgebra::Matrix3::zeros();
-        for k in 0..3 {
-            m[(k, self.src[k])] = self.sign[k] as f64;
-        }
-        m
-    }
-    /// The nearest signed permutation to a 3×3 matrix.
-    pub fn nearest(m: &nalgebra::Matrix3<f64>) -> Self {
-        let mut best = (f64::MIN, AxisMap::IDENTITY);
-        for perm in [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]] {
-            let sign: [i8; 3] = std::array::from_fn(|k| if m[(k, perm[k])] < 0.0 { -1 } else { 1 });
-            let score: f64 = (0..3).map(|k| m[(k, perm[k])].abs()).sum();
-            if score > best.0 {
-                best = (score, AxisMap { src: perm, sign });
-            }
-        }
-        best.1
-    }
-    /// All 48 signed permutations.
-    pub fn all() -> Vec<AxisMap> {
-        let mut v = Vec::with_capacity(48);
-        for src in [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]] {
-            for s in 0..8u8 {
-                let sign = std::array::from_fn(|k| if s >> k & 1 == 1 { -1 } else { 1 });
-                v.push(AxisMap { src, sign });
-            }
-        }
-        v
-    }
-}
-
-impl std::fmt::Display for AxisMap {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        for k in 0..3 {
-            write!(f, "{}{}", if self.sign[k] < 0 { '-' } else { '+' }, ['X', 'Y', 'Z'][self.src[k]])?;
-        }
-        Ok(())
-    }
 }

@@ -83,7 +83,7 @@ pub fn parse_angle(text: &str, what: &str) -> Result<f64> {
 /// Parses a dip and checks it is in [−90°, 90°].
 pub fn parse_dip(text: &str) -> Result<f64> {
     let d = parse_angle(text, "dip")?;
-    crate::profile::check_dip(d)?;
+    crate::validate::dip(d)?;
     Ok(d)
 }
 

@@ -10,18 +10,27 @@
 //!   uncertainties and the quality report;
 //! - [`simulate`]: a module with known errors, read over a profile.
 //!
-//! All user-facing angles are degrees. See `SPEC.md` in the project for the model.
+//! All user-facing angles are degrees. `docs/MODEL.md` states the model: frames, error
+//! model, the three steps, the profile rule; comments point to its sections (§n).
 
 pub mod accuracy;
+pub mod axes;
 pub mod calibrate;
 pub mod csv;
 pub mod dip;
+pub mod dual;
 pub mod error;
 pub mod geometry;
+pub mod information;
 pub mod model;
 pub mod optimize;
+pub mod params;
 pub mod profile;
+pub mod rng;
+pub mod samples;
 pub mod simulate;
+pub mod stats;
+pub mod validate;
 
 pub use error::{Error, Result};
 

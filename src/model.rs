@@ -1,11 +1,11 @@
 //! The calibration model and its residuals: the one source of truth used by the
 //! optimizer (profile sensitivities), the calibrator and the simulator.
 //!
-//! Per triad (SPEC 2): `c = A·(raw − b)`, `A = R·M`,
+//! Per triad (docs/MODEL.md §2): `c = A·(raw − b)`, `A = R·M`,
 //! `M = [[m_xx, m_xy, m_xz], [0, m_yy, m_yz], [0, 0, m_zz]]`,
 //! `R = Rz(ψ)·Ry(θ)·Rx(φ)`.
 //!
-//! Residuals (SPEC 3), written once, generic over [`Real`] so that the same code runs
+//! Residuals (docs/MODEL.md §3), written once, generic over [`Real`] so that the same code runs
 //! on `f64` and on forward-mode [`Dual`] numbers for exact Jacobians:
 //! - sensor frame: `e_sf = |M(r − b)| − F`;
 //! - Z-axis alignment: `e_za = [Ry(θ)·Rx(φ)·c]_z` (minus its roll-group mean);
@@ -14,122 +14,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
-use std::ops::{Add, Div, Mul, Neg, Sub};
+pub use crate::dual::{gradient, Dual, Real};
 
-/// The scalar operations the residuals need.
-pub trait Real:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
-{
-    fn cst(x: f64) -> Self;
-    fn re(self) -> f64;
-    fn sqrt(self) -> Self;
-    fn sin(self) -> Self;
-    fn cos(self) -> Self;
-}
-
-impl Real for f64 {
-    fn cst(x: f64) -> Self {
-        x
-    }
-    fn re(self) -> f64 {
-        self
-    }
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
-    fn sin(self) -> Self {
-        f64::sin(self)
-    }
-    fn cos(self) -> Self {
-        f64::cos(self)
-    }
-}
-
-/// Forward-mode dual number with `N` derivative components.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Dual<const N: usize> {
-    pub re: f64,
-    pub eps: [f64; N],
-}
-
-impl<const N: usize> Dual<N> {
-    /// The `k`-th independent variable at value `x`.
-    pub fn var(x: f64, k: usize) -> Self {
-        let mut eps = [0.0; N];
-        if k < N {
-            eps[k] = 1.0;
-        }
-        Dual { re: x, eps }
-    }
-    fn chain(self, f: f64, df: f64) -> Self {
-        let mut eps = self.eps;
-        eps.iter_mut().for_each(|e| *e *= df);
-        Dual { re: f, eps }
-    }
-}
-
-impl<const N: usize> Add for Dual<N> {
-    type Output = Self;
-    fn add(mut self, o: Self) -> Self {
-        self.re += o.re;
-        self.eps.iter_mut().zip(o.eps).for_each(|(a, b)| *a += b);
-        self
-    }
-}
-impl<const N: usize> Sub for Dual<N> {
-    type Output = Self;
-    fn sub(mut self, o: Self) -> Self {
-        self.re -= o.re;
-        self.eps.iter_mut().zip(o.eps).for_each(|(a, b)| *a -= b);
-        self
-    }
-}
-impl<const N: usize> Mul for Dual<N> {
-    type Output = Self;
-    fn mul(self, o: Self) -> Self {
-        let eps = std::array::from_fn(|k| self.eps[k] * o.re + self.re * o.eps[k]);
-        Dual { re: self.re * o.re, eps }
-    }
-}
-impl<const N: usize> Div for Dual<N> {
-    type Output = Self;
-    fn div(self, o: Self) -> Self {
-        let inv = 1.0 / o.re;
-        let q = self.re * inv;
-        let eps = std::array::from_fn(|k| (self.eps[k] - q * o.eps[k]) * inv);
-        Dual { re: q, eps }
-    }
-}
-impl<const N: usize> Neg for Dual<N> {
-    type Output = Self;
-    fn neg(self) -> Self {
-        self.chain(-self.re, -1.0)
-    }
-}
-impl<const N: usize> Real for Dual<N> {
-    fn cst(x: f64) -> Self {
-        Dual { re: x, eps: [0.0; N] }
-    }
-    fn re(self) -> f64 {
-        self.re
-    }
-    fn sqrt(self) -> Self {
-        let s = self.re.sqrt();
-        self.chain(s, if s > 0.0 { 0.5 / s } else { 0.0 })
-    }
-    fn sin(self) -> Self {
-        self.chain(self.re.sin(), self.re.cos())
-    }
-    fn cos(self) -> Self {
-        self.chain(self.re.cos(), -self.re.sin())
-    }
-}
-
-/// Names of the nine sensor-frame parameters, in vector order.
-pub const SF_NAMES: [&str; 9] = ["m_xx", "m_xy", "m_xz", "m_yy", "m_yz", "m_zz", "b_x", "b_y", "b_z"];
-/// Names of all twelve parameters of a triad, in vector order.
-pub const PARAM_NAMES: [&str; 12] =
-    ["m_xx", "m_xy", "m_xz", "m_yy", "m_yz", "m_zz", "b_x", "b_y", "b_z", "phi", "theta", "psi"];
+pub use crate::params::{NOMINAL_SF, PARAM_NAMES, SF_NAMES};
 
 /// Ortho-normalized reading `M·(r − b)`; `p = [m_xx, m_xy, m_xz, m_yy, m_yz, m_zz, b_x, b_y, b_z]`.
 pub fn ortho<T: Real>(p: &[T; 9], r: &[T; 3]) -> [T; 3] {
@@ -171,13 +58,6 @@ pub fn xa_residual<T: Real>(psi: T, c: &[T; 3], expected_toolface: f64) -> T {
     T::cst(ux) * v[1] - T::cst(uy) * v[0]
 }
 
-/// Value and gradient of a scalar function of `N` variables, by forward-mode duals.
-pub fn gradient<const N: usize>(x: &[f64; N], f: impl Fn(&[Dual<N>; N]) -> Dual<N>) -> (f64, [f64; N]) {
-    let xs: [Dual<N>; N] = std::array::from_fn(|k| Dual::var(x[k], k));
-    let y = f(&xs);
-    (y.re, y.eps)
-}
-
 /// Calibration of one triad: `c = R·M·(raw − b)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TriadCal {
@@ -192,7 +72,7 @@ pub struct TriadCal {
 
 impl Default for TriadCal {
     fn default() -> Self {
-        TriadCal { m: [1.0, 0.0, 0.0, 1.0, 0.0, 1.0], b: [0.0; 3], phi: 0.0, theta: 0.0, psi: 0.0 }
+        TriadCal::from_sf(&NOMINAL_SF)
     }
 }
 
@@ -212,7 +92,7 @@ impl TriadCal {
         TriadCal { m: [p[0], p[1], p[2], p[3], p[4], p[5]], b: [p[6], p[7], p[8]], phi: p[9], theta: p[10], psi: p[11] }
     }
     pub fn from_sf(p: &[f64; 9]) -> Self {
-        TriadCal { m: [p[0], p[1], p[2], p[3], p[4], p[5]], b: [p[6], p[7], p[8]], ..Default::default() }
+        TriadCal { m: [p[0], p[1], p[2], p[3], p[4], p[5]], b: [p[6], p[7], p[8]], phi: 0.0, theta: 0.0, psi: 0.0 }
     }
     pub fn m_matrix(&self) -> Matrix3<f64> {
         let m = self.m;

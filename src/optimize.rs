@@ -6,28 +6,28 @@
 //! ([`crate::calibrate::uncertainty::analyze`]) on a nominal module. Deterministic:
 //! seeded multi-start Nelder–Mead.
 
-use crate::calibrate::sensor_frame::normal_equations;
+use crate::information::{normal_equations, worst_sf_std};
 use crate::calibrate::uncertainty::{analyze, Mat12, Steps};
 use crate::calibrate::x_align::MIN_WEIGHT;
 use crate::calibrate::z_align::RollGroup;
 use crate::error::{Error, Result};
 use crate::geometry::{toolface, Orientation};
 use crate::model::PARAM_NAMES;
-use crate::simulate::Rng;
+use crate::params::{Sensor, NOMINAL_SF};
+use crate::rng::Rng;
 use serde::Serialize;
 
 /// Unit-noise covariance of one triad calibrated over `stations` (grouped into roll
 /// groups of `rolls` consecutive rows), reading the unit fields `fields`.
 fn triad_cov(fields: &[[f64; 3]], groups: &[RollGroup]) -> Option<Mat12> {
-    let nominal = [1.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0];
-    let (jtj, _, _) = normal_equations(&nominal, fields, 1.0);
+    let (jtj, _, _) = normal_equations(&NOMINAL_SF, fields, 1.0);
     let jtj_inv = jtj.try_inverse()?;
     let tf: Vec<f64> = fields.iter().map(|f| toolface(&nalgebra::Vector3::from(*f))).collect();
     let used: Vec<usize> = (0..fields.len()).filter(|&i| fields[i][0].powi(2) + fields[i][1].powi(2) >= MIN_WEIGHT).collect();
     if used.len() < 2 {
         return None;
     }
-    let st = Steps { raw: fields, field: 1.0, p: nominal, jtj_inv, za: Some((groups, 0.0, 0.0)), xa: Some((&used, &tf, 0.0)) };
+    let st = Steps { raw: fields, field: 1.0, p: NOMINAL_SF, jtj_inv, za: Some((groups, 0.0, 0.0)), xa: Some((&used, &tf, 0.0)) };
     let c = analyze(&st).unit_cov;
     let ok = (0..12).all(|k| c[(k, k)].is_finite() && c[(k, k)] > 0.0);
     // a near-singular information matrix shows as huge variances
@@ -58,24 +58,10 @@ pub fn expand(x: &[f64], rolls: usize) -> Vec<Orientation> {
     v
 }
 
-/// The sensor-frame part of the objective alone (√diag of (JᵀJ)⁻¹ for both triads):
-/// ~10× cheaper, used for the multi-start search before the full objective polishes.
+/// The sensor-frame part of the objective alone: ~10× cheaper, used for the
+/// multi-start search before the full objective polishes.
 fn sf_objective(x: &[f64], rolls: usize, dip: f64) -> f64 {
-    let list = expand(x, rolls);
-    let nominal = [1.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0];
-    let mut w: f64 = 0.0;
-    for sensor in 0..2 {
-        let f: Vec<[f64; 3]> = list.iter().map(|o| if sensor == 0 { o.gravity().into() } else { o.field(dip).into() }).collect();
-        let (jtj, _, _) = normal_equations(&nominal, &f, 1.0);
-        let Some(inv) = jtj.try_inverse() else { return f64::INFINITY };
-        for k in 0..9 {
-            if !(inv[(k, k)] > 0.0) {
-                return f64::INFINITY;
-            }
-            w = w.max(inv[(k, k)].sqrt());
-        }
-    }
-    w
+    worst_sf_std(&expand(x, rolls), dip)
 }
 
 fn objective(x: &[f64], rolls: usize, dip: f64) -> f64 {
@@ -161,7 +147,7 @@ pub struct OptimizedStation {
 #[derive(Debug, Clone, Serialize)]
 pub struct ParamStd {
     pub name: &'static str,
-    pub sensor: &'static str,
+    pub sensor: Sensor,
     pub std: f64,
 }
 
@@ -183,7 +169,7 @@ pub struct Optimized {
 
 fn std_list(s: &[[f64; 12]; 2], scale: f64) -> Vec<ParamStd> {
     let mut v = Vec::new();
-    for (si, sensor) in ["accelerometer", "magnetometer"].into_iter().enumerate() {
+    for (si, sensor) in Sensor::BOTH.into_iter().enumerate() {
         for k in 0..12 {
             let deg = if k >= 9 { 180.0 / std::f64::consts::PI } else { 1.0 };
             v.push(ParamStd { name: PARAM_NAMES[k], sensor, std: s[si][k] * scale * deg });
@@ -201,7 +187,7 @@ fn worst(s: &[[f64; 12]; 2], scale: f64) -> (f64, f64, f64) {
 
 /// Optimizes S × R stations at `dip` (degrees).
 pub fn optimize(dip: f64, o: &OptimizeOptions) -> Result<Optimized> {
-    crate::profile::check_dip(dip)?;
+    crate::validate::dip(dip)?;
     if !(2..=8).contains(&o.stations) {
         return Err(Error::input("stations", format!("must be between 2 and 8, got {}", o.stations)));
     }
@@ -299,14 +285,10 @@ fn candidate(name: &'static str, list: &[Orientation], rolls_of: Option<usize>, 
     };
     let scale = (list.len() as f64 / 24.0).sqrt();
     let w = s.iter().flatten().cloned().fold(0.0, f64::max);
-    let stations: Vec<crate::profile::Station> = list
-        .iter()
-        .map(|o| crate::profile::Station { alpha_i_deg: o.alpha_i_deg, alpha_m_deg: o.alpha_m_deg, alpha_o_deg: o.alpha_o_deg, steps: vec![], serves: vec![] })
-        .collect();
-    let time_s = t.total_s(&stations);
+    let time_s = t.total_s(list);
     let target = target.unwrap_or(w);
     let dwell = t.dwell_s * (w / target).powi(2);
-    let time_to_match_s = crate::profile::Timing { dwell_s: dwell, ..*t }.total_s(&stations);
+    let time_to_match_s = crate::profile::Timing { dwell_s: dwell, ..*t }.total_s(list);
     Some(Candidate {
         name,
         orientations: list.len(),
@@ -338,17 +320,8 @@ pub fn compare(dip: f64, o: &OptimizeOptions, t: &crate::profile::Timing) -> Res
     Ok(Comparison { dip_deg: dip, optimized: opt, candidates })
 }
 
-/// Worst-case std (equal total time, σ) versus dip for the optimized, dual and common
-/// profiles.
-#[derive(Debug, Clone, Serialize)]
-pub struct WorstSweep {
-    pub dip_deg: Vec<f64>,
-    pub optimized: Vec<Option<f64>>,
-    pub dual: Vec<Option<f64>>,
-    pub common: Vec<Option<f64>>,
-}
-
-/// One dip of [`WorstSweep`] (so a worker can report progress between dips).
+/// Worst-case std (equal total time, σ) of the optimized, dual and common profiles at
+/// one dip (a worker calls it dip by dip, with progress in between).
 pub fn worst_at(dip: f64, o: &OptimizeOptions) -> Result<[Option<f64>; 3]> {
     let c = compare(dip, o, &crate::profile::Timing::default())?;
     let get = |n: &str| c.candidates.iter().find(|x| x.name == n).map(|x| x.worst_equal_time);

@@ -7,7 +7,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use drillcal::calibrate::{calibrate, calibrate_csv, Options, Report, TriadReport};
-use drillcal::model::PARAM_NAMES;
+use drillcal::calibrate::Warning;
+use drillcal::params::{Sensor, Step, PARAM_NAMES};
 use drillcal::simulate::{simulate, SimOptions, TriadTruth};
 
 /// Normalized errors (estimate − truth)/σ̂ of the twelve parameters of a triad.
@@ -44,7 +45,7 @@ fn truth_recovered_and_uncertainty_honest() {
         let dip = [73.0, 45.0, 20.0, -35.0, -80.0, 61.8, 30.0, 0.0, -60.0, -10.0][seed as usize % 10];
         let noise = [5e-4, 1e-3, 2e-3][seed as usize % 3];
         let (r, sim) = run(dip, profile, 1000 + seed, noise);
-        assert_eq!(r.steps_run, ["sf", "za", "xa"], "seed {seed}");
+        assert_eq!(r.steps_run, [Step::Sf, Step::Za, Step::Xa], "seed {seed}");
         for (t, truth) in [(r.accelerometer.as_ref(), &sim.accelerometer), (r.magnetometer.as_ref(), &sim.magnetometer)] {
             let t = t.expect("triad");
             for z in z_scores(t, truth) {
@@ -116,8 +117,9 @@ fn mirrored_triad_is_reported_with_its_fix() {
         g.iter_mut().for_each(|r| *r = r.map(|x| -x));
     }
     let r = calibrate(&s, &Options { dip_deg: Some(73.0), ..Default::default() }).expect("runs");
-    let w = r.warnings.join("\n");
-    assert!(w.contains("accelerometer: the triad is mirrored (left-handed)") && w.contains("--g-axes=-X-Y-Z"), "{w}");
+    let mirrored = Warning::Mirrored { sensor: Sensor::Accelerometer, mapping: "-X-Y-Z".into() };
+    assert!(r.warnings.contains(&mirrored), "{:?}", r.warnings);
+    assert!(mirrored.to_string().starts_with("accelerometer: the triad is mirrored (left-handed)"), "{mirrored}");
     let fixed = calibrate(&s, &Options { dip_deg: Some(73.0), g_axes: Some("-X-Y-Z".into()), ..Default::default() }).expect("fixed");
     assert!(fixed.warnings.is_empty(), "{:?}", fixed.warnings);
     assert!(fixed.quality.toolface_error_rms_deg.expect("tf") < 1e-6);
@@ -134,7 +136,7 @@ fn sap6_with_mappings() {
     for text in [SAP6_BB, SAP6_HC] {
         let o = Options { g_axes: Some("-Y+Z-X".into()), h_axes: Some("+X-Z+Y".into()), ..Default::default() };
         let r = calibrate_csv(text, &o).expect("calibrates");
-        assert_eq!(r.steps_run, ["sf", "za", "relative"]);
+        assert_eq!(r.steps_run, [Step::Sf, Step::Za, Step::Relative]);
         let q = &r.quality;
         let dip = q.dip_mean_deg.expect("dip");
         assert!((67.0..69.0).contains(&dip), "mean dip {dip}");
@@ -155,8 +157,9 @@ fn sap6_without_mappings_warns_and_suggests() {
     let r = calibrate_csv(SAP6_BB, &Options::default()).expect("calibrates");
     let std = r.quality.dip_std_deg.expect("std");
     assert!(std > 10.0, "dip std {std}");
-    let w = r.warnings.iter().find(|w| w.contains("do not share axes")).expect("warning");
-    assert!(w.contains("Mapping the magnetometer by -Y-X-Z"), "{w}");
+    let w = r.warnings.iter().find(|w| matches!(w, Warning::AxesNotShared { .. })).expect("warning");
+    assert_eq!(w.suggested_mapping(), Some((Sensor::Magnetometer, "-Y-X-Z")));
+    assert!(w.to_string().contains("do not share axes. Mapping the magnetometer by -Y-X-Z"), "{w}");
 }
 
 /// The paper's midpoint rule merges orientations for −40° ≤ δ ≤ 0°: its common

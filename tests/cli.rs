@@ -90,13 +90,15 @@ fn simulate_then_calibrate_json_keys() {
 
 #[test]
 fn bad_input_exits_2_with_one_line() {
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 8] = [
         (&["profile", "--dip", "abc"], "drillcal: dip: cannot read \"abc\" as an angle: unexpected character 'a' (examples: 73, -35.5, 61°50', 61d50m)"),
         (&["profile", "--dip", "95"], "drillcal: dip: must be between -90° and 90°, got 95"),
-        (&["profile", "--dip", "73", "--format", "xml"], "drillcal: --format: must be json or table, got \"xml\""),
+        (&["profile", "--dip", "73", "--format", "xml"], "drillcal: invalid value 'xml' for '--format <FORMAT>'"),
         (&["calibrate", "/nonexistent/x.csv"], "drillcal: /nonexistent/x.csv: No such file or directory (os error 2)"),
-        (&["simulate", "--dip", "73", "--profile", "triple"], "drillcal: profile: must be dual, common or paper, got \"triple\""),
-        (&["frobnicate"], "drillcal: unknown command \"frobnicate\""),
+        (&["simulate", "--dip", "73", "--profile", "triple"], "drillcal: invalid value 'triple' for '--profile <PROFILE>'"),
+        (&["frobnicate"], "drillcal: unrecognized subcommand 'frobnicate'"),
+        (&["profile", "--dip", "73", "--stations", "4"], "drillcal: the following required arguments were not provided:"),
+        (&["calibrate", "x.csv", "--g", "one"], "drillcal: invalid value 'one' for '--g <G>': invalid float literal"),
     ];
     for (args, want) in cases {
         let (code, out, err) = drillcal(args);
@@ -114,4 +116,71 @@ fn calibrate_reports_csv_errors_with_the_file() {
     assert_eq!(code, 2);
     assert!(err.trim().ends_with("line 3, column 2 (gy): \"oops\" is not a number (decimal point '.')"), "{err}");
     let _ = std::fs::remove_file(&p);
+}
+
+/// `--help` on every command lists every option with its default; `--version` and
+/// `help` work; a negative dip is a value, in both spellings.
+#[test]
+fn help_version_and_negative_values() {
+    let options: [(&str, &[&str]); 4] = [
+        ("profile", &["--dip", "--lat", "--lon", "--date", "--height", "--dwell", "--move-rate", "--optimize", "--stations", "--rolls", "--format"]),
+        ("calibrate", &["--dip", "--g", "--h", "--g-axes", "--h-axes", "--format", "--corrected"]),
+        ("simulate", &["--dip", "--profile", "--seed", "--noise-g", "--noise-h", "--repeats", "--out", "--truth"]),
+        ("accuracy", &["--dip", "--runs", "--noise-g", "--noise-h", "--format"]),
+    ];
+    for (cmd, flags) in options {
+        let (code, out, err) = drillcal(&[cmd, "--help"]);
+        assert_eq!(code, 0, "{cmd} --help: {err}");
+        for f in flags {
+            assert!(out.contains(&format!("{f} ")), "{cmd} --help lacks {f}:\n{out}");
+        }
+        // every option with a value states its default, but for those that have none
+        let no_default = ["--dip <", "--lat <", "--lon <", "--out <", "--truth <", "--corrected <"];
+        for line in out.lines().map(str::trim_start).filter(|l| l.starts_with("--") && l.contains('<')) {
+            assert!(line.contains("[default: ") || no_default.iter().any(|p| line.starts_with(p)), "{cmd}: no default in {line:?}");
+        }
+        let (code, help, _) = drillcal(&["help", cmd]);
+        assert_eq!((code, help.lines().next()), (0, out.lines().next()), "drillcal help {cmd}");
+    }
+    let (_, out, _) = drillcal(&["profile", "--help"]);
+    assert!(out.contains("[default: 30]") && out.contains("[default: 10]") && out.contains("[default: table]"), "{out}");
+    let (code, out, _) = drillcal(&["--version"]);
+    assert_eq!(code, 0);
+    assert!(out.starts_with(&format!("drillcal {} (", env!("CARGO_PKG_VERSION"))), "{out}");
+    for args in [&["profile", "--dip", "-35", "--format", "json"][..], &["profile", "--dip=-35", "--format", "json"]] {
+        assert_eq!(json(args)["dip_deg"], -35.0, "{args:?}");
+    }
+    let v = json(&["profile", "--lat", "-33.9", "--lon", "18.4", "--date", "2026-06-01", "--format", "json"]);
+    assert!(v["dip_deg"].as_f64().expect("dip") < -50.0, "Cape Town dip {}", v["dip_deg"]);
+    let (code, out, _) = drillcal(&["completions", "bash"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("drillcal") && out.contains("calibrate"), "completions");
+}
+
+/// The CLI renders the core's warnings in its own words: the flag that fixes them.
+#[test]
+fn warnings_name_the_flag() {
+    let dir = std::env::temp_dir().join(format!("drillcal-cli-w-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp");
+    let csv = dir.join("s.csv");
+    let (code, _, err) = drillcal(&["simulate", "--dip", "73", "--profile", "dual", "--seed", "8", "--noise-g", "0", "--noise-h", "0", "--out", csv.to_str().unwrap_or("")]);
+    assert_eq!(code, 0, "{err}");
+    // a specific-force accelerometer: every gravity column negated
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let flipped: String = text
+        .lines()
+        .map(|l| {
+            let f: Vec<String> = l.split(',').enumerate().map(|(i, x)| if (3..6).contains(&i) && !l.starts_with(['#', 'a']) { format!("{}", -x.parse::<f64>().unwrap_or(0.0)) } else { x.to_string() }).collect();
+            f.join(",") + "\n"
+        })
+        .collect();
+    std::fs::write(&csv, flipped).expect("write");
+    let (code, table, _) = drillcal(&["calibrate", csv.to_str().unwrap_or(""), "--dip", "73"]);
+    assert_eq!(code, 0);
+    assert!(table.contains("accelerometer: the triad is mirrored (left-handed)") && table.contains("use --g-axes=-X-Y-Z"), "{table}");
+    let v = json(&["calibrate", csv.to_str().unwrap_or(""), "--dip", "73", "--format", "json"]);
+    let w = v["warnings"].as_array().expect("warnings").iter().find(|w| w["code"] == "mirrored").expect("mirrored");
+    assert_eq!((w["sensor"].as_str(), w["mapping"].as_str()), (Some("accelerometer"), Some("-X-Y-Z")));
+    assert!(!w["message"].as_str().unwrap_or("--").contains("--"), "the core's message names no flag: {w}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -85,7 +85,7 @@ fn optimized_profile_passes_recovery() {
             let mag = TriadTruth::random(&mut rng, &ErrorSizes::default(), 1e-3, 1.0);
             let s = read_module(&SimOptions { dip_deg: dip, ..Default::default() }, acc, mag, &opt, &mut rng);
             let r = calibrate(&s.samples(), &Options { dip_deg: Some(dip), ..Default::default() }).expect("calibrate");
-            assert_eq!(r.steps_run, ["sf", "za", "xa"]);
+            assert_eq!(r.steps_run, [drillcal::params::Step::Sf, drillcal::params::Step::Za, drillcal::params::Step::Xa]);
             for (t, truth) in [(r.accelerometer.as_ref().expect("g"), &s.accelerometer), (r.magnetometer.as_ref().expect("h"), &s.magnetometer)] {
                 let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.covariance.expect("cov"));
                 for k in 0..12 {

@@ -123,7 +123,7 @@ fn orientation_lists_at_73() {
     assert!(p.times.common_s < 0.55 * p.times.dual_s);
     assert!((p.times.dual_s - 24.0 * 30.0) > 0.0 && (p.times.common_s - 12.0 * 30.0) > 0.0);
     let t = Timing { dwell_s: 10.0, move_rate_deg_s: 1e9 };
-    let total = t.total_s(&p.profiles.common);
+    let total = t.stations_s(&p.profiles.common);
     assert!((total - 120.0).abs() < 1e-5, "{total}");
 }
 

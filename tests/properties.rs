@@ -29,7 +29,7 @@ proptest! {
         let sim = drillcal::simulate::simulate(&o).expect("simulate");
         let r = calibrate(&sim.samples(), &Options { dip_deg: Some(dip), ..Default::default() });
         let r = match r { Ok(r) => r, Err(e) => { prop_assert!(false, "dip {dip} {}: {e}", o.profile); unreachable!() } };
-        prop_assert_eq!(&r.steps_run, &vec!["sf", "za", "xa"]);
+        prop_assert_eq!(&r.steps_run, &vec![drillcal::params::Step::Sf, drillcal::params::Step::Za, drillcal::params::Step::Xa]);
         for (t, truth) in [(r.accelerometer.as_ref(), &sim.accelerometer), (r.magnetometer.as_ref(), &sim.magnetometer)] {
             let t = t.expect("triad");
             let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.unit_covariance.expect("cov"));

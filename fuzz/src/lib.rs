@@ -108,7 +108,7 @@ pub fn calibrate(data: &[u8]) {
         assert!(r.rows > 0);
         assert!(r.accelerometer.is_some() || r.magnetometer.is_some(), "Ok without a triad");
         assert_eq!(r.corrected_csv.is_some(), o.corrected_csv);
-        assert!(r.steps_run.contains(&"sf"));
+        assert!(r.steps_run.contains(&drillcal::params::Step::Sf));
     }
 }
 

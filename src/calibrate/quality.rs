@@ -1,10 +1,12 @@
-//! Quality report (the paper's section 7): field modulus errors (Fig. 8), inclination
+//! Quality report (docs/MODEL.md §3.7): field modulus errors (Fig. 8), inclination
 //! and its spread in each roll group (Fig. 9), dip (24) (Fig. 10), and with table
 //! angles the inclination, tool face and azimuth errors.
 
+use super::expected::Expected;
 use super::z_align::RollGroup;
-use crate::csv::Samples;
 use crate::geometry::{azimuth, dip, inclination, toolface, wrap_deg};
+use crate::samples::Samples;
+use crate::stats::{Range, RmsMax, Welford};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -24,6 +26,9 @@ pub struct Row {
     pub inclination_error_deg: Option<f64>,
     pub toolface_error_deg: Option<f64>,
     pub azimuth_error_deg: Option<f64>,
+    /// Inclination from gravity (from the field) minus its roll group's mean: the roll test.
+    pub roll_inclination_dev_deg: Option<f64>,
+    pub roll_inclination_h_dev_deg: Option<f64>,
 }
 
 /// One roll group's inclination spread (max − min).
@@ -45,6 +50,9 @@ pub struct Quality {
     pub g_modulus_error_max: Option<f64>,
     pub h_modulus_error_rms: Option<f64>,
     pub h_modulus_error_max: Option<f64>,
+    /// RMS of the modulus error before calibration (raw scaled to the field).
+    pub g_modulus_error_raw_rms: Option<f64>,
+    pub h_modulus_error_raw_rms: Option<f64>,
     pub roll_inclination_spread_deg_max: Option<f64>,
     pub inclination_error_rms_deg: Option<f64>,
     pub toolface_error_rms_deg: Option<f64>,
@@ -67,60 +75,9 @@ pub struct Inputs<'a> {
     pub samples: &'a Samples,
     pub g: Option<TriadRows<'a>>,
     pub h: Option<TriadRows<'a>>,
-    pub expected: Option<&'a super::Expected>,
+    pub expected: Option<&'a Expected>,
     pub dip_deg: Option<f64>,
     pub groups: &'a [RollGroup],
-}
-
-/// Streaming RMS and max |x|.
-#[derive(Default, Clone, Copy)]
-struct Acc {
-    n: f64,
-    s2: f64,
-    max: f64,
-}
-
-impl Acc {
-    fn add(&mut self, x: Option<f64>) {
-        if let Some(x) = x {
-            self.n += 1.0;
-            self.s2 += x * x;
-            self.max = self.max.max(x.abs());
-        }
-    }
-    fn rms(&self) -> Option<f64> {
-        if self.n > 0.0 { Some((self.s2 / self.n).sqrt()) } else { None }
-    }
-    fn max(&self) -> Option<f64> {
-        if self.n > 0.0 { Some(self.max) } else { None }
-    }
-}
-
-/// Streaming min / max / mean.
-#[derive(Clone, Copy)]
-struct Range {
-    n: f64,
-    sum: f64,
-    lo: f64,
-    hi: f64,
-}
-
-impl Range {
-    const EMPTY: Range = Range { n: 0.0, sum: 0.0, lo: f64::MAX, hi: f64::MIN };
-    fn add(&mut self, x: Option<f64>) {
-        if let Some(x) = x {
-            self.n += 1.0;
-            self.sum += x;
-            self.lo = self.lo.min(x);
-            self.hi = self.hi.max(x);
-        }
-    }
-    fn spread(&self) -> Option<f64> {
-        if self.n > 0.0 { Some(self.hi - self.lo) } else { None }
-    }
-    fn mean(&self) -> Option<f64> {
-        if self.n > 0.0 { Some(self.sum / self.n) } else { None }
-    }
 }
 
 fn mean_modulus(t: Option<TriadRows>) -> f64 {
@@ -140,9 +97,11 @@ impl Quality {
             }
         }
         let mut spreads = vec![(Range::EMPTY, Range::EMPTY); q.groups.len()];
-        let (mut ge, mut he, mut ie, mut te, mut ae) = (Acc::default(), Acc::default(), Acc::default(), Acc::default(), Acc::default());
-        let mut dips = super::Welford::default();
+        let (mut ge, mut he, mut ie, mut te, mut ae) = (RmsMax::default(), RmsMax::default(), RmsMax::default(), RmsMax::default(), RmsMax::default());
+        let mut dips = Welford::default();
+        let (mut ge_raw, mut he_raw) = (RmsMax::default(), RmsMax::default());
         let mut rows = Vec::with_capacity(n.min(MAX_ROWS_REPORTED));
+        let mut row_index = Vec::with_capacity(n.min(MAX_ROWS_REPORTED));
         let (cg, ch) = (q.g.map(|t| t.1.corrector()), q.h.map(|t| t.1.corrector()));
         let apply_g = |i: usize| q.g.zip(cg.as_ref()).map(|(t, f)| f(&Vector3::from(t.0[i])));
         let apply_h = |i: usize| q.h.zip(ch.as_ref()).map(|(t, f)| f(&Vector3::from(t.0[i])));
@@ -170,8 +129,11 @@ impl Quality {
                     }
                 }
             }
+            let (g_raw, h_raw) = (raw_err(q.g, i, mg), raw_err(q.h, i, mh));
             ge.add(g_err);
             he.add(h_err);
+            ge_raw.add(g_raw);
+            he_raw.add(h_raw);
             ie.add(inc_e);
             te.add(tf_e);
             ae.add(az_e);
@@ -190,15 +152,26 @@ impl Quality {
                     group: s.group_of(i).map(str::to_string),
                     g_modulus_error: g_err,
                     h_modulus_error: h_err,
-                    g_modulus_error_raw: raw_err(q.g, i, mg),
-                    h_modulus_error_raw: raw_err(q.h, i, mh),
+                    g_modulus_error_raw: g_raw,
+                    h_modulus_error_raw: h_raw,
                     dip_deg,
                     inclination_deg: inc,
                     inclination_h_deg: inc_h,
                     inclination_error_deg: inc_e,
                     toolface_error_deg: tf_e,
                     azimuth_error_deg: az_e,
+                    roll_inclination_dev_deg: None,
+                    roll_inclination_h_dev_deg: None,
                 });
+                row_index.push(i);
+            }
+        }
+        // the roll test: each row's inclination minus its roll group's mean
+        for (row, &i) in rows.iter_mut().zip(&row_index) {
+            if let Some(&k) = group_of.get(i).filter(|&&k| k != u32::MAX) {
+                let (rg, rh) = &spreads[k as usize];
+                row.roll_inclination_dev_deg = row.inclination_deg.zip(rg.mean()).map(|(a, m)| a - m);
+                row.roll_inclination_h_dev_deg = row.inclination_h_deg.zip(rh.mean()).map(|(a, m)| a - m);
             }
         }
         let roll_groups: Vec<GroupSpread> = q
@@ -221,6 +194,8 @@ impl Quality {
             g_modulus_error_max: ge.max(),
             h_modulus_error_rms: he.rms(),
             h_modulus_error_max: he.max(),
+            g_modulus_error_raw_rms: ge_raw.rms(),
+            h_modulus_error_raw_rms: he_raw.rms(),
             roll_inclination_spread_deg_max: roll_groups.iter().filter_map(|g| g.g_inclination_spread_deg).fold(None, |a: Option<f64>, b| Some(a.map_or(b, |a| a.max(b)))),
             inclination_error_rms_deg: ie.rms(),
             toolface_error_rms_deg: te.rms(),
@@ -230,39 +205,4 @@ impl Quality {
             rows_stride: stride,
         }
     }
-}
-
-/// The input rows with corrected triads (`gx_c …`, `hx_c …`) appended, as CSV.
-pub fn corrected_csv(s: &Samples, g: Option<TriadRows>, h: Option<TriadRows>) -> String {
-    let mut out = String::with_capacity(s.len() * 96);
-    out.push_str("line");
-    if s.angles.is_some() {
-        out.push_str(",ai,am,ao");
-    }
-    if g.is_some() {
-        out.push_str(",gx,gy,gz");
-    }
-    if h.is_some() {
-        out.push_str(",hx,hy,hz");
-    }
-    if s.group.is_some() {
-        out.push_str(",group");
-    }
-    out.push('\n');
-    use std::fmt::Write;
-    for i in 0..s.len() {
-        let _ = write!(out, "{}", s.lines[i]);
-        if let Some(a) = &s.angles {
-            let _ = write!(out, ",{},{},{}", a[i][0], a[i][1], a[i][2]);
-        }
-        for (raw, cal, _) in [g, h].into_iter().flatten() {
-            let v = cal.apply(&Vector3::from(raw[i]));
-            let _ = write!(out, ",{:.9},{:.9},{:.9}", v.x, v.y, v.z);
-        }
-        if s.group.is_some() {
-            let _ = write!(out, ",{}", s.group_of(i).unwrap_or(""));
-        }
-        out.push('\n');
-    }
-    out
 }

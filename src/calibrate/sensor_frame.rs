@@ -7,11 +7,9 @@
 //! equations are well conditioned (the condition number is reported and checked).
 
 use crate::error::{Error, Result};
+pub use crate::information::{normal_equations, Mat9, Vec9};
 use crate::model::{gradient, sf_residual, SF_NAMES};
 use nalgebra::{Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
-
-pub type Mat9 = SMatrix<f64, 9, 9>;
-pub type Vec9 = SVector<f64, 9>;
 
 /// Why the solver stopped (a non-converging solve is reported, not an error).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -31,8 +29,6 @@ pub struct SfFit {
     pub p: [f64; 9],
     /// `(JᵀJ)⁻¹` at the solution.
     pub jtj_inv: Mat9,
-    /// `σ̂² = Σe²/(N − 9)`, NaN when N = 9.
-    pub sigma2: f64,
     pub residual_rms: f64,
     pub residual_max: f64,
     /// mean |∂e/∂r|² over the rows (field units per raw unit, squared).
@@ -44,29 +40,6 @@ pub struct SfFit {
     pub termination: Termination,
     /// Parameters in the weakest directions when the scaled condition number exceeds 1e6.
     pub weak: Vec<&'static str>,
-}
-
-impl SfFit {
-    /// Standard errors `√diag(σ̂²(JᵀJ)⁻¹)`.
-    pub fn std_err(&self) -> [f64; 9] {
-        std::array::from_fn(|k| (self.sigma2 * self.jtj_inv[(k, k)]).sqrt())
-    }
-}
-
-/// Normal equations `JᵀJ`, `Jᵀe` and the cost at `p`.
-pub fn normal_equations(p: &[f64; 9], r: &[[f64; 3]], field: f64) -> (Mat9, Vec9, f64) {
-    let mut jtj = Mat9::zeros();
-    let mut jte = Vec9::zeros();
-    let mut cost = 0.0;
-    for ri in r {
-        let (e, j) = gradient(p, |q| sf_residual(q, &ri.map(Into::into), field));
-        let j = Vec9::from(j);
-        jtj.syger(1.0, &j, &j, 1.0);
-        jte += e * j;
-        cost += e * e;
-    }
-    jtj.fill_upper_triangle_with_lower_triangle();
-    (jtj, jte, cost)
 }
 
 fn cost(p: &[f64; 9], r: &[[f64; 3]], field: f64) -> f64 {
@@ -287,7 +260,6 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
     Ok(SfFit {
         p,
         jtj_inv: jtj_inv.unwrap_or_else(Mat9::zeros),
-        sigma2: if n > 9 { ssr / (n - 9) as f64 } else { f64::NAN },
         residual_rms: (ssr / n as f64).sqrt(),
         residual_max: res.iter().fold(0.0, |a, e| a.max(e.abs())),
         d2_mean,

@@ -1,0 +1,192 @@
+//! The calibration report: per triad the parameters with standard errors
+//! (docs/MODEL.md §3.6), the steps that ran, the warnings, and the quality figures.
+
+use super::fit::{Fit, Triad};
+use super::relative::Relative;
+use super::sensor_frame::Termination;
+use super::uncertainty::{self, Mat12};
+use super::warning::{self, Warning};
+use super::{corrected, quality};
+use crate::model::TriadCal;
+use crate::params::{Step, M_NAMES, SF_NAMES};
+use nalgebra::Vector3;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// One triad's calibration (the JSON keys of docs/FORMATS.md).
+#[derive(Debug, Clone, Serialize)]
+pub struct TriadReport {
+    pub bias: [f64; 3],
+    pub m: BTreeMap<&'static str, f64>,
+    pub phi_deg: f64,
+    pub theta_deg: f64,
+    pub psi_deg: f64,
+    /// A = R·M, row-major.
+    pub matrix: [[f64; 3]; 3],
+    /// Standard errors (field units; angles in degrees as `phi_deg` …); null where not estimated.
+    pub std_err: BTreeMap<&'static str, Option<f64>>,
+    pub residual_rms: f64,
+    pub residual_max: f64,
+    /// Residual RMS in the raw units of the readings (field units × mean |raw − b| / F).
+    pub residual_rms_raw: f64,
+    /// Condition number of JᵀJ (depends on the units of the readings).
+    pub condition_number: f64,
+    /// Condition number of JᵀJ with unit-diagonal scaling (unit-free).
+    pub condition_number_scaled: f64,
+    pub unobservable: Vec<String>,
+    pub field: f64,
+    /// Reading noise per component implied by the residuals (raw units).
+    pub noise_estimate: f64,
+    /// Degrees of freedom of the noise estimate (residuals of all steps that ran).
+    pub noise_dof: f64,
+    pub iterations: usize,
+    pub termination: Termination,
+    /// Axis mapping applied to the raw columns.
+    pub axes: String,
+    #[serde(skip)]
+    pub cal: TriadCal,
+    #[serde(skip)]
+    pub covariance: Option<Mat12>,
+    /// Covariance for unit reading noise (raw units), the Fisher-information part.
+    #[serde(skip)]
+    pub unit_covariance: Option<Mat12>,
+}
+
+/// The result of a calibration.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    pub accelerometer: Option<TriadReport>,
+    pub magnetometer: Option<TriadReport>,
+    pub steps_run: Vec<Step>,
+    #[serde(serialize_with = "warning::serialize_all")]
+    pub warnings: Vec<Warning>,
+    pub dip_used_deg: Option<f64>,
+    pub dip_source: &'static str,
+    pub has_angles: bool,
+    pub rows: usize,
+    pub relative_alignment: Option<Relative>,
+    pub quality: quality::Quality,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub corrected_csv: Option<String>,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+/// Parameters, standard errors and fit figures of one triad.
+fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
+    let st = uncertainty::Steps {
+        raw: &t.raw,
+        field: t.field,
+        p: t.sf.p,
+        jtj_inv: t.sf.jtj_inv,
+        za: if t.za_ok { Some((&fit.groups, t.cal.phi, t.cal.theta)) } else { None },
+        xa: t.xa.as_ref().map(|(u, tf)| (u.as_slice(), tf.as_slice(), t.cal.psi)),
+    };
+    let an = uncertainty::analyze(&st);
+    let cov = an.unit_cov * an.sigma2;
+    // σ̂²(JᵀJ)⁻¹, with σ̂² in field units from the pooled reading noise
+    let sigma2_field = an.sigma2 * t.sf.d2_mean;
+    let mut std_err = BTreeMap::new();
+    for (k, name) in SF_NAMES.into_iter().enumerate() {
+        std_err.insert(name, finite((sigma2_field * t.sf.jtj_inv[(k, k)]).sqrt()));
+    }
+    let ang = |k: usize, on: bool| if on { finite(cov[(k, k)].sqrt().to_degrees()) } else { None };
+    std_err.insert("phi_deg", ang(9, t.za_ok));
+    std_err.insert("theta_deg", ang(10, t.za_ok));
+    std_err.insert("psi_deg", ang(11, t.xa.is_some()));
+    let a = t.cal.a_matrix();
+    let n = t.raw.len() as f64;
+    let mean_raw_modulus = t.raw.iter().map(|r| (Vector3::from(*r) - Vector3::from(t.cal.b)).norm()).sum::<f64>() / n;
+    TriadReport {
+        bias: t.cal.b,
+        m: M_NAMES.into_iter().zip(t.cal.m).collect(),
+        phi_deg: t.cal.phi.to_degrees(),
+        theta_deg: t.cal.theta.to_degrees(),
+        psi_deg: t.cal.psi.to_degrees(),
+        matrix: std::array::from_fn(|i| std::array::from_fn(|j| a[(i, j)])),
+        std_err,
+        residual_rms: t.sf.residual_rms,
+        residual_max: t.sf.residual_max,
+        residual_rms_raw: t.sf.residual_rms * mean_raw_modulus / t.field,
+        condition_number: t.sf.condition_number,
+        condition_number_scaled: t.sf.condition_number_scaled,
+        unobservable: t.unobservable.clone(),
+        field: t.field,
+        noise_estimate: an.sigma2.sqrt(),
+        noise_dof: an.dof,
+        iterations: t.sf.iterations,
+        termination: t.sf.termination,
+        axes: t.axes.to_string(),
+        cal: t.cal,
+        covariance: Some(cov),
+        unit_covariance: Some(an.unit_cov),
+    }
+}
+
+/// The fit's own warnings about each triad's sensor frame.
+fn sensor_frame_warnings(t: &Triad, warnings: &mut Vec<Warning>) {
+    if !t.sf.weak.is_empty() {
+        warnings.push(Warning::NearlyUnobservable {
+            sensor: t.sensor,
+            parameters: t.sf.weak.iter().map(|s| s.to_string()).collect(),
+            condition_number_scaled: t.sf.condition_number_scaled,
+        });
+    }
+    if t.sf.termination == Termination::MaxIterations {
+        warnings.push(Warning::IterationLimit { sensor: t.sensor });
+    }
+    if t.raw.len() == 9 {
+        warnings.push(Warning::NoDegreesOfFreedom { sensor: t.sensor, rows: 9 });
+    }
+}
+
+/// The report of a finished fit.
+pub fn build(mut fit: Fit) -> Report {
+    let s = fit.samples;
+    let mut warnings = std::mem::take(&mut fit.warnings);
+    let mut reports: Vec<TriadReport> = Vec::new();
+    for t in &fit.triads {
+        reports.push(triad_report(t, &fit));
+        sensor_frame_warnings(t, &mut warnings);
+    }
+    let rows_of = |k: usize| (&fit.triads[k].raw[..], &reports[k].cal, fit.triads[k].field);
+    let gi = fit.triads.iter().position(|t| t.sensor == crate::params::Sensor::Accelerometer);
+    let hi = fit.triads.iter().position(|t| t.sensor == crate::params::Sensor::Magnetometer);
+    let q = quality::Quality::new(quality::Inputs {
+        samples: s,
+        g: gi.map(rows_of),
+        h: hi.map(rows_of),
+        expected: fit.expected.as_ref(),
+        dip_deg: fit.dip_used,
+        groups: &fit.groups,
+    });
+    let corrected_csv = fit.options.corrected_csv.then(|| corrected::csv(s, gi.map(rows_of), hi.map(rows_of)));
+    if q.rows_stride > 1 {
+        warnings.push(Warning::RowsDecimated { rows: s.len(), stride: q.rows_stride });
+    }
+    let mut dip_used = fit.dip_used;
+    if fit.dip_source != super::fit::DIP_FROM_USER && fit.expected.is_none() {
+        dip_used = q.dip_mean_deg; // nothing used the estimate: report the final mean of (24)
+    }
+    if !s.ignored_columns.is_empty() {
+        warnings.push(Warning::IgnoredColumns { columns: s.ignored_columns.clone() });
+    }
+    let mut it = reports.into_iter();
+    let accelerometer = if gi.is_some() { it.next() } else { None };
+    let magnetometer = if hi.is_some() { it.next() } else { None };
+    Report {
+        accelerometer,
+        magnetometer,
+        steps_run: fit.steps,
+        warnings,
+        dip_used_deg: dip_used,
+        dip_source: if dip_used.is_some() { fit.dip_source } else { "none" },
+        has_angles: s.angles.is_some(),
+        rows: s.len(),
+        relative_alignment: fit.relative,
+        quality: q,
+        corrected_csv,
+    }
+}

@@ -1,0 +1,108 @@
+//! What a calibration says besides its numbers. Each warning is data (a `code` and the
+//! figures behind it) with a neutral message; the CLI and the page add their own words
+//! for what the user should change (a flag, a field).
+
+use crate::params::Sensor;
+use serde::{Serialize, Serializer};
+
+/// One warning of a calibration report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "code", rename_all = "snake_case")]
+pub enum Warning {
+    /// The roll groups turn the field about an axis far from the triad's z axis.
+    RollAxisTilted { sensor: Sensor, tilt_deg: f64 },
+    /// Step 2 could not run for this triad.
+    ZAlignSkipped { sensor: Sensor, reason: String },
+    /// Step 3 of the magnetometer needs the dip, and none was given.
+    XAlignNeedsDip { sensor: Sensor },
+    /// Step 3 could not run: too few rows with the field off the roll axis.
+    XAlignSkipped { sensor: Sensor },
+    /// The dip (24) varies so much that the triads cannot share axes; `mapping` is the
+    /// magnetometer mapping (of its raw columns) that makes the dip most constant.
+    AxesNotShared { sensor: Sensor, dip_std_deg: f64, dip_mean_deg: f64, rows: usize, mapping: String, mapped_dip_mean_deg: f64, mapped_dip_std_deg: f64 },
+    /// The mean dip has the opposite sign of the given dip: one triad is reversed.
+    ReversedTriad { sensor: Sensor, dip_mean_deg: f64, given_dip_deg: f64, mapping: String, mapped_dip_mean_deg: f64 },
+    /// The triad is left-handed relative to the table; `mapping` fixes it.
+    Mirrored { sensor: Sensor, mapping: String },
+    /// The triad's axes are far from the body axes; `mapping` puts them there.
+    AxesOffBody { sensor: Sensor, angle_deg: f64, mapping: String },
+    /// The orientations barely separate some parameters (fitted, but weak).
+    NearlyUnobservable { sensor: Sensor, parameters: Vec<String>, condition_number_scaled: f64 },
+    /// The sensor-frame solver stopped at its iteration limit.
+    IterationLimit { sensor: Sensor },
+    /// As many rows as parameters: no residual, no standard errors.
+    NoDegreesOfFreedom { sensor: Sensor, rows: usize },
+    /// Only every `stride`-th row is listed in the per-row quality figures.
+    RowsDecimated { rows: usize, stride: usize },
+    /// Columns the file has that the calibration does not use.
+    IgnoredColumns { columns: Vec<String> },
+}
+
+impl Warning {
+    /// The triad whose axis mapping would change, and the mapping, where the warning
+    /// suggests one.
+    pub fn suggested_mapping(&self) -> Option<(Sensor, &str)> {
+        match self {
+            Warning::AxesNotShared { sensor, mapping, .. }
+            | Warning::ReversedTriad { sensor, mapping, .. }
+            | Warning::Mirrored { sensor, mapping }
+            | Warning::AxesOffBody { sensor, mapping, .. } => Some((*sensor, mapping)),
+            _ => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Warning::RollAxisTilted { sensor, tilt_deg } => write!(
+                f,
+                "{sensor}: the roll axis is {tilt_deg:.1}° from the triad's z axis; the roll (tool) axis must be body z — check the axis mapping"
+            ),
+            Warning::ZAlignSkipped { sensor, reason } => write!(f, "{sensor}: Z-axis alignment skipped: {reason}"),
+            Warning::XAlignNeedsDip { sensor } => write!(f, "{sensor}: X-axis alignment needs the dip"),
+            Warning::XAlignSkipped { sensor } => {
+                write!(f, "{sensor}: X-axis alignment skipped: fewer than 2 rows with the field off the roll axis")
+            }
+            Warning::AxesNotShared { dip_std_deg, dip_mean_deg, rows, mapping, mapped_dip_mean_deg, mapped_dip_std_deg, .. } => write!(
+                f,
+                "the dip spread is {dip_std_deg:.1}° (std over {rows} rows, mean {dip_mean_deg:.1}°): the two triads do not share axes. Mapping the magnetometer by {mapping} makes the dip {mapped_dip_mean_deg:.2}° ± {mapped_dip_std_deg:.2}°"
+            ),
+            Warning::ReversedTriad { dip_mean_deg, given_dip_deg, mapping, mapped_dip_mean_deg, .. } => write!(
+                f,
+                "the mean dip {dip_mean_deg:.2}° has the opposite sign of the given dip {given_dip_deg}°: one triad is reversed (left-handed or mirrored). Mapping the magnetometer by {mapping} gives {mapped_dip_mean_deg:.2}°"
+            ),
+            Warning::Mirrored { sensor, mapping } => write!(
+                f,
+                "{sensor}: the triad is mirrored (left-handed) relative to the table: the model cannot represent it (det A > 0). The axis mapping {mapping} of the raw columns fixes it"
+            ),
+            Warning::AxesOffBody { sensor, angle_deg, mapping } => {
+                write!(f, "{sensor}: the triad's axes are {angle_deg:.0}° from the body frame; the axis mapping {mapping} would put them on the body axes")
+            }
+            Warning::NearlyUnobservable { sensor, parameters, condition_number_scaled } => write!(
+                f,
+                "{sensor}: nearly unobservable: {} (scaled condition number {condition_number_scaled:.1e}): the orientations barely separate these parameters; their standard errors are large and the fit may be unreliable",
+                parameters.join(", ")
+            ),
+            Warning::IterationLimit { sensor } => write!(f, "{sensor}: the sensor-frame solver stopped at its iteration limit"),
+            Warning::NoDegreesOfFreedom { sensor, rows } => {
+                write!(f, "{sensor}: {rows} rows for 9 parameters: no degrees of freedom, standard errors unavailable")
+            }
+            Warning::RowsDecimated { rows, stride } => {
+                write!(f, "{rows} rows: the per-row quality figures list every {stride}-th row; the summary uses all rows")
+            }
+            Warning::IgnoredColumns { columns } => write!(f, "columns kept and ignored: {}", columns.join(", ")),
+        }
+    }
+}
+
+/// Serializes warnings as objects: `code`, the warning's figures, and `message`.
+pub fn serialize_all<S: Serializer>(warnings: &[Warning], s: S) -> Result<S::Ok, S::Error> {
+    #[derive(Serialize)]
+    struct WithMessage<'a> {
+        #[serde(flatten)]
+        warning: &'a Warning,
+        message: String,
+    }
+    s.collect_seq(warnings.iter().map(|w| WithMessage { warning: w, message: w.to_string() }))
+}

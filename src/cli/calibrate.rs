@@ -1,0 +1,109 @@
+//! `drillcal calibrate FILE.csv`: the three steps, as a table or JSON.
+
+use super::io::{json, read_file, warning_line, write_file};
+use super::Format;
+use drillcal::calibrate::{self, Options, Report};
+use drillcal::dip;
+use std::fmt::Write;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// CSV of raw readings (docs/FORMATS.md)
+    file: String,
+    /// Magnetic dip δ (degrees) for the X-axis step of the magnetometer [default: the mean of (24) over the rows]
+    #[arg(long, allow_hyphen_values = true)]
+    dip: Option<String>,
+    /// Gravity modulus G in the units of the file (1 = normalized)
+    #[arg(long, default_value_t = 1.0)]
+    g: f64,
+    /// Earth-field modulus H in the units of the file (1 = normalized)
+    #[arg(long, default_value_t = 1.0)]
+    h: f64,
+    /// Accelerometer axis mapping: the signed raw column of body x, y, z (e.g. -X-Y-Z) [default: +X+Y+Z]
+    #[arg(long, allow_hyphen_values = true)]
+    g_axes: Option<String>,
+    /// Magnetometer axis mapping (e.g. +X-Z+Y) [default: +X+Y+Z]
+    #[arg(long, allow_hyphen_values = true)]
+    h_axes: Option<String>,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+    /// Also write the corrected readings to this CSV
+    #[arg(long, value_name = "OUT.csv")]
+    corrected: Option<String>,
+}
+
+pub fn run(a: Args) -> Result<(), String> {
+    let text = read_file(&a.file)?;
+    let o = Options {
+        dip_deg: a.dip.as_deref().map(dip::parse_dip).transpose().map_err(|x| x.to_string())?,
+        g: a.g,
+        h: a.h,
+        g_axes: a.g_axes,
+        h_axes: a.h_axes,
+        corrected_csv: a.corrected.is_some(),
+    };
+    let mut r = calibrate::calibrate_csv(&text, &o).map_err(|x| format!("{}: {x}", a.file))?;
+    if let (Some(path), Some(csv)) = (&a.corrected, r.corrected_csv.take()) {
+        write_file(path, &csv)?;
+    }
+    match a.format {
+        Format::Json => println!("{}", json(&r)?),
+        Format::Table => print!("{}", table(&r)),
+    }
+    Ok(())
+}
+
+fn table(r: &Report) -> String {
+    let mut o = String::new();
+    let steps: Vec<String> = r.steps_run.iter().map(|s| s.to_string()).collect();
+    let _ = writeln!(o, "{} rows; steps run: {}", r.rows, steps.join(", "));
+    if let Some(d) = r.dip_used_deg {
+        let _ = writeln!(o, "dip used: {d:.3}° ({})", r.dip_source);
+    }
+    for (name, t) in [("accelerometer", &r.accelerometer), ("magnetometer", &r.magnetometer)] {
+        let Some(t) = t else { continue };
+        let _ = writeln!(
+            o,
+            "{name} (axes {}, F = {}): residual rms {:.3e} (field units; {:.4} raw units), max {:.3e}, condition number {:.1} ({:.1} scaled)",
+            t.axes, t.field, t.residual_rms, t.residual_rms_raw, t.residual_max, t.condition_number, t.condition_number_scaled
+        );
+        let se = |k: &str| t.std_err.get(k).copied().flatten().map(|v| format!("{v:.2e}")).unwrap_or_else(|| "—".into());
+        for (k, v) in &t.m {
+            let _ = writeln!(o, "  {k:<6} {v:>+12.6} ± {}", se(k));
+        }
+        for (i, k) in ["b_x", "b_y", "b_z"].iter().enumerate() {
+            let _ = writeln!(o, "  {k:<6} {:>+12.6} ± {}", t.bias[i], se(k));
+        }
+        for (k, v) in [("phi_deg", t.phi_deg), ("theta_deg", t.theta_deg), ("psi_deg", t.psi_deg)] {
+            let _ = writeln!(o, "  {:<6} {:>+11.4}° ± {}", k.trim_end_matches("_deg"), v, se(k));
+        }
+        if !t.unobservable.is_empty() {
+            let _ = writeln!(o, "  not observable: {}", t.unobservable.join(", "));
+        }
+    }
+    let q = &r.quality;
+    let f = |x: Option<f64>, p: usize| x.map(|v| format!("{v:.p$}")).unwrap_or_else(|| "—".into());
+    let _ = writeln!(
+        o,
+        "quality: dip {}° ± {}°, |g| error rms {}, |h| error rms {}, roll-test inclination spread max {}°",
+        f(q.dip_mean_deg, 3),
+        f(q.dip_std_deg, 3),
+        f(q.g_modulus_error_rms, 6),
+        f(q.h_modulus_error_rms, 6),
+        f(q.roll_inclination_spread_deg_max, 3)
+    );
+    if r.has_angles {
+        let _ = writeln!(
+            o,
+            "  vs table: inclination rms {}°, tool face rms {}°, azimuth rms {}°",
+            f(q.inclination_error_rms_deg, 3),
+            f(q.toolface_error_rms_deg, 3),
+            f(q.azimuth_error_rms_deg, 3)
+        );
+    }
+    for w in &r.warnings {
+        let _ = writeln!(o, "{}", warning_line(w));
+    }
+    o
+}

@@ -1,0 +1,66 @@
+//! Files, JSON and the small text formats the commands share.
+
+use drillcal::calibrate::Warning;
+use drillcal::params::Sensor;
+
+/// Reads a text file, refusing one larger than the CSV limit before reading it.
+pub fn read_file(path: &str) -> Result<String, String> {
+    let meta = std::fs::metadata(path).map_err(|x| format!("{path}: {x}"))?;
+    let max = drillcal::csv::limits::MAX_BYTES;
+    if meta.len() > max as u64 {
+        return Err(format!("{path}: the file is too large: {:.1} MiB (limit {} MiB)", meta.len() as f64 / 1048576.0, max >> 20));
+    }
+    let bytes = std::fs::read(path).map_err(|x| format!("{path}: {x}"))?;
+    String::from_utf8(bytes).map_err(|x| format!("{path}: not UTF-8 text (byte {})", x.utf8_error().valid_up_to()))
+}
+
+pub fn write_file(path: &str, text: &str) -> Result<(), String> {
+    std::fs::write(path, text).map_err(|x| format!("{path}: {x}"))
+}
+
+pub fn json<T: serde::Serialize>(v: &T) -> Result<String, String> {
+    serde_json::to_string_pretty(v).map_err(|x| format!("internal: {x}"))
+}
+
+/// Today's date (UTC) as `YYYY-MM-DD`.
+pub fn today() -> String {
+    // days since 1970-01-01 → civil date (Howard Hinnant's algorithm)
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0) as i64;
+    let z = secs / 86400 + 719468;
+    let era = z.div_euclid(146097);
+    let doe = z - era * 146097;
+    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + if m <= 2 { 1 } else { 0 };
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// Seconds as `m:ss`.
+pub fn mmss(s: f64) -> String {
+    let t = s.round() as i64;
+    format!("{}:{:02}", t / 60, t % 60)
+}
+
+fn axes_flag(sensor: Sensor) -> &'static str {
+    match sensor {
+        Sensor::Accelerometer => "--g-axes",
+        Sensor::Magnetometer => "--h-axes",
+    }
+}
+
+/// A warning in the command line's words: the core's message and the flag to change.
+pub fn warning_line(w: &Warning) -> String {
+    let hint = match w {
+        Warning::AxesNotShared { mapping, .. } => format!("; set --h-axes={mapping} (and --g-axes so the roll axis is z)"),
+        Warning::RollAxisTilted { sensor, .. } => format!(" ({})", axes_flag(*sensor)),
+        Warning::XAlignNeedsDip { .. } => ": give --dip".into(),
+        _ => match w.suggested_mapping() {
+            Some((sensor, mapping)) => format!(": use {}={mapping}", axes_flag(sensor)),
+            None => String::new(),
+        },
+    };
+    format!("warning: {w}{hint}")
+}

@@ -1,0 +1,164 @@
+//! Sensitivity curves and their peaks (docs/MODEL.md §4.1).
+//!
+//! The sensitivity of a parameter for a sensor at a table orientation is the absolute
+//! partial derivative of that step's residual ([`crate::model`]) at the nominal
+//! calibration, for the unit field the sensor sees there. It is obtained by
+//! differentiating the residual code with dual numbers, never from a typed copy of its
+//! closed form. With α_O = 0 and α_I at the accelerometer optimum, each curve is
+//! periodic in α_M with period P (90° or 180°, found numerically).
+
+use crate::geometry::{toolface, wrap_deg, Orientation};
+use crate::model::{sf_residual, xa_residual, za_residual, Dual, NOMINAL_SF};
+pub use crate::params::Sensor;
+use nalgebra::Vector3;
+
+/// Sensitivity of parameter `k` ([`PARAM_NAMES`] order) for the unit field `r` in the
+/// body frame: the absolute derivative of the step's residual at the nominal
+/// calibration (M = I, b = 0, R = I, F = 1).
+pub fn sensitivity(k: usize, r: &Vector3<f64>) -> f64 {
+    let rr = [Dual::<1>::from(r.x), Dual::from(r.y), Dual::from(r.z)];
+    let d = match k {
+        0..=8 => {
+            let p: [Dual<1>; 9] = std::array::from_fn(|j| if j == k { Dual::var(NOMINAL_SF[j], 0) } else { NOMINAL_SF[j].into() });
+            sf_residual(&p, &rr, 1.0)
+        }
+        9 => za_residual(Dual::var(0.0, 0), 0.0.into(), &rr),
+        10 => za_residual(0.0.into(), Dual::var(0.0, 0), &rr),
+        _ => xa_residual(Dual::var(0.0, 0), &rr, toolface(r)),
+    };
+    d.eps[0].abs()
+}
+
+/// Unit field that `sensor` sees at (α_I, α_M), α_O = 0, dip δ (degrees).
+pub fn field_at(sensor: Sensor, ai: f64, am: f64, dip: f64) -> Vector3<f64> {
+    let o = Orientation::new(ai, am, 0.0);
+    match sensor {
+        Sensor::Accelerometer => o.gravity(),
+        Sensor::Magnetometer => o.field(dip),
+    }
+}
+
+/// One sensitivity curve versus α_M (degrees) at fixed α_I, α_O = 0.
+#[derive(Debug, Clone, Copy)]
+pub struct Curve {
+    pub k: usize,
+    pub sensor: Sensor,
+    pub alpha_i: f64,
+    pub dip: f64,
+}
+
+impl Curve {
+    pub fn at(&self, am: f64) -> f64 {
+        sensitivity(self.k, &field_at(self.sensor, self.alpha_i, am, self.dip))
+    }
+    /// All global maxima over [0°, 360°) (equal within 1e-9 relative), ascending.
+    pub fn peaks(&self) -> (f64, Vec<f64>) {
+        let f = |x: f64| self.at(x);
+        let peaks = local_maxima(&f);
+        let top = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
+        let at: Vec<f64> = peaks.iter().filter(|p| p.1 >= top * (1.0 - 1e-9)).map(|p| p.0).collect();
+        (top, at)
+    }
+    /// Period in α_M: the smaller of 90° and 180° under which the curve repeats.
+    pub fn period(&self) -> f64 {
+        let repeats = |p: f64| (0..24).all(|i| {
+            let x = 7.3 + 15.0 * i as f64;
+            (self.at(x) - self.at(x + p)).abs() < 1e-12
+        });
+        if repeats(90.0) { 90.0 } else { 180.0 }
+    }
+}
+
+const GRID_DEG: f64 = 15.0;
+
+/// Local maxima of a 360°-periodic function: a grid, then golden-section refinement.
+fn local_maxima(f: &impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+    let n = (360.0 / GRID_DEG) as usize;
+    let ys: Vec<f64> = (0..n).map(|i| f(i as f64 * GRID_DEG)).collect();
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let top = ys.iter().cloned().fold(0.0, f64::max);
+    for i in 0..n {
+        let (yl, y, yr) = (ys[(i + n - 1) % n], ys[i], ys[(i + 1) % n]);
+        // curves are trigonometric of period ≥ 90°: a global peak's grid neighbour is ≥ 0.8 of it
+        if (y >= yl && y > yr || (y > yl && y >= yr)) && y >= 0.8 * top {
+            let x = golden_max(f, i as f64 * GRID_DEG - GRID_DEG, i as f64 * GRID_DEG + GRID_DEG);
+            let x = snap(x.rem_euclid(360.0));
+            if !out.iter().any(|p| (wrap_deg(p.0 - x, 360.0)).abs() < 1e-6) {
+                out.push((x, f(x)));
+            }
+        }
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
+/// Rounds away floating-point dust (angles within 1e-7° of a multiple of 1e-6°).
+pub(super) fn snap(x: f64) -> f64 {
+    snap_mod(x, 360.0)
+}
+
+/// [`snap`] into [0, period).
+pub(super) fn snap_mod(x: f64, period: f64) -> f64 {
+    let x = x.rem_euclid(period);
+    let r = (x * 1e6).round() / 1e6;
+    let r = if (x - r).abs() < 1e-7 { r } else { x };
+    if r >= period { r - period } else { r }
+}
+
+/// Peak of `f` inside the bracket [a, b] around a grid maximum: the zero of the
+/// symmetric difference `f(x + h) − f(x − h)`, by bisection. The curves are harmonics in
+/// α_M, symmetric about their peaks, so a wide h (0.5°) is exact and keeps rounding out:
+/// peaks located to ~1e-12°.
+fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    const H: f64 = 0.5;
+    let slope = |x: f64| f(x + H) - f(x - H);
+    if slope(a) <= 0.0 {
+        return a;
+    }
+    if slope(b) >= 0.0 {
+        return b;
+    }
+    for _ in 0..52 {
+        let m = 0.5 * (a + b);
+        if slope(m) > 0.0 { a = m } else { b = m }
+    }
+    0.5 * (a + b)
+}
+
+/// Accelerometer-optimal α_I of parameter `k` in [0°, 180°), or `None` when the
+/// sensitivity does not depend on α_I (roll-invariant: m_zz, b_z, ψ).
+pub fn optimal_alpha_i(k: usize) -> Option<f64> {
+    let best = |ai: f64| Curve { k, sensor: Sensor::Accelerometer, alpha_i: ai, dip: 0.0 }.peaks().0;
+    let vals: Vec<f64> = (0..36).map(|i| best(i as f64 * 5.0)).collect();
+    let (lo, hi) = vals.iter().fold((f64::MAX, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
+    if hi - lo < 1e-9 * hi {
+        return None;
+    }
+    let i = vals.iter().position(|&v| v >= hi * (1.0 - 1e-12)).unwrap_or(0);
+    let x = golden_max(&best, i as f64 * 5.0 - 5.0, i as f64 * 5.0 + 5.0);
+    Some(snap_mod(x, 180.0))
+}
+
+/// The accelerometer-side facts of a parameter, which do not depend on dip.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct AccelOptimum {
+    pub alpha_i: Option<f64>,
+    pub alpha_m_g: f64,
+    pub top_g: f64,
+    pub period: f64,
+}
+
+/// Dip-independent, so computed once.
+pub(super) fn accel_optima() -> &'static [AccelOptimum; 12] {
+    static CELL: std::sync::OnceLock<[AccelOptimum; 12]> = std::sync::OnceLock::new();
+    CELL.get_or_init(compute_accel_optima)
+}
+
+fn compute_accel_optima() -> [AccelOptimum; 12] {
+    std::array::from_fn(|k| {
+        let alpha_i = optimal_alpha_i(k);
+        let c = Curve { k, sensor: Sensor::Accelerometer, alpha_i: alpha_i.unwrap_or(0.0), dip: 0.0 };
+        let (top_g, at) = c.peaks();
+        AccelOptimum { alpha_i, alpha_m_g: at[0], top_g, period: c.period() }
+    })
+}
