@@ -31,6 +31,7 @@ pub mod samples;
 pub mod simulate;
 pub mod stats;
 pub mod validate;
+pub mod warning;
 
 pub use error::{Error, Result};
 

@@ -3,7 +3,7 @@
 //! not show in step 1, so it is found here and reported with the mapping that fixes it.
 
 use super::fit::Fit;
-use super::warning::Warning;
+use crate::warning::Warning;
 use crate::axes::AxisMap;
 use nalgebra::{Matrix3, Vector3};
 

@@ -4,7 +4,7 @@
 use super::expected::Expected;
 use super::relative::Relative;
 use super::sensor_frame::{self, SfFit};
-use super::warning::Warning;
+use crate::warning::Warning;
 use super::z_align::{self, RollGroup};
 use super::{x_align, Options};
 use crate::axes::AxisMap;

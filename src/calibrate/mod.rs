@@ -18,15 +18,14 @@ pub mod relative;
 pub mod report;
 pub mod sensor_frame;
 pub mod uncertainty;
-pub mod warning;
 pub mod x_align;
 pub mod z_align;
 
 use crate::error::Result;
 use crate::samples::Samples;
 pub use relative::Relative;
-pub use report::{Report, TriadReport};
-pub use warning::Warning;
+pub use report::{NamedCovariance, Report, TriadReport, SCHEMA};
+pub use crate::warning::Warning;
 
 /// Calibration options (`drillcal calibrate`, the page's Calibrate view).
 #[derive(Debug, Clone, serde::Deserialize)]
@@ -41,11 +40,14 @@ pub struct Options {
     pub h_axes: Option<String>,
     /// Include the corrected CSV in the result.
     pub corrected_csv: bool,
+    /// What the user says about the run (module serial, operator, place, date, profile …),
+    /// copied into the report's `meta`.
+    pub meta: std::collections::BTreeMap<String, String>,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { dip_deg: None, g: 1.0, h: 1.0, g_axes: None, h_axes: None, corrected_csv: false }
+        Options { dip_deg: None, g: 1.0, h: 1.0, g_axes: None, h_axes: None, corrected_csv: false, meta: Default::default() }
     }
 }
 

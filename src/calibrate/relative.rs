@@ -4,7 +4,7 @@
 //! (docs/MODEL.md §3.4).
 
 use super::fit::{dip_stats, Fit};
-use super::warning::Warning;
+use crate::warning::Warning;
 use crate::axes::AxisMap;
 use crate::dual::{gradient, Dual};
 use crate::geometry::{rx, ry, rz, zyx_angles};

@@ -5,10 +5,10 @@ use super::fit::{Fit, Triad};
 use super::relative::Relative;
 use super::sensor_frame::Termination;
 use super::uncertainty::{self, Mat12};
-use super::warning::{self, Warning};
+use crate::warning::{self, Warning};
 use super::{corrected, quality};
 use crate::model::TriadCal;
-use crate::params::{Step, M_NAMES, SF_NAMES};
+use crate::params::{Step, M_NAMES, PARAM_NAMES, SF_NAMES};
 use nalgebra::Vector3;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -43,6 +43,9 @@ pub struct TriadReport {
     pub termination: Termination,
     /// Axis mapping applied to the raw columns.
     pub axes: String,
+    /// Covariance of the parameters (raw units of the file; angles in degrees).
+    #[serde(rename = "covariance")]
+    pub covariance_named: Option<NamedCovariance>,
     #[serde(skip)]
     pub cal: TriadCal,
     #[serde(skip)]
@@ -52,9 +55,34 @@ pub struct TriadReport {
     pub unit_covariance: Option<Mat12>,
 }
 
+/// A covariance matrix with the name of each row (and column).
+#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
+pub struct NamedCovariance {
+    pub names: Vec<String>,
+    pub matrix: Vec<Vec<f64>>,
+}
+
+impl NamedCovariance {
+    /// The 12×12 covariance of [`PARAM_NAMES`] order with the angles turned into degrees.
+    fn of_triad(cov: &Mat12) -> Self {
+        let scale = |k: usize| if k >= 9 { 180.0 / std::f64::consts::PI } else { 1.0 };
+        NamedCovariance {
+            names: PARAM_NAMES.iter().enumerate().map(|(k, n)| if k >= 9 { format!("{n}_deg") } else { n.to_string() }).collect(),
+            matrix: (0..12).map(|i| (0..12).map(|j| cov[(i, j)] * scale(i) * scale(j)).collect()).collect(),
+        }
+    }
+}
+
+/// The schema of the calibration file (`drillcal calibrate --format json`).
+pub const SCHEMA: &str = "drillcal.calibration/1";
+
 /// The result of a calibration.
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
+    /// [`SCHEMA`]: what `apply` and `compare` accept.
+    pub schema: &'static str,
+    /// What the user said about the run: module serial, operator, place, date, profile …
+    pub meta: BTreeMap<String, String>,
     pub accelerometer: Option<TriadReport>,
     pub magnetometer: Option<TriadReport>,
     pub steps_run: Vec<Step>,
@@ -119,6 +147,7 @@ fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
         iterations: t.sf.iterations,
         termination: t.sf.termination,
         axes: t.axes.to_string(),
+        covariance_named: cov.iter().all(|x| x.is_finite()).then(|| NamedCovariance::of_triad(&cov)),
         cal: t.cal,
         covariance: Some(cov),
         unit_covariance: Some(an.unit_cov),
@@ -177,6 +206,8 @@ pub fn build(mut fit: Fit) -> Report {
     let accelerometer = if gi.is_some() { it.next() } else { None };
     let magnetometer = if hi.is_some() { it.next() } else { None };
     Report {
+        schema: SCHEMA,
+        meta: fit.options.meta.clone(),
         accelerometer,
         magnetometer,
         steps_run: fit.steps,

@@ -1,7 +1,7 @@
 //! `drillcal accuracy`: predicted standard deviations of the dual and common profiles,
 //! and a Monte Carlo check through the calibrator.
 
-use super::io::json;
+use super::io::{json, print};
 use super::Format;
 use drillcal::accuracy::{compare, monte_carlo, summarize, AccuracyOptions, ATTITUDES};
 use drillcal::dip;
@@ -39,7 +39,7 @@ pub fn run(a: Args) -> Result<(), String> {
             c: &'a drillcal::accuracy::Comparison,
             monte_carlo: Option<drillcal::accuracy::MonteCarlo>,
         }
-        println!("{}", json(&Out { c: &c, monte_carlo: mc })?);
+        print(&(json(&Out { c: &c, monte_carlo: mc })? + "\n"));
         return Ok(());
     }
     use std::fmt::Write;
@@ -65,6 +65,6 @@ pub fn run(a: Args) -> Result<(), String> {
     if let Some(m) = &mc {
         let _ = writeln!(t, "Monte Carlo: {} modules, worst |observed/predicted − 1| over the parameters = {:.3}", m.runs, m.worst_relative_deviation);
     }
-    print!("{t}");
+    print(&t);
     Ok(())
 }

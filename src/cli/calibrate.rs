@@ -1,6 +1,6 @@
 //! `drillcal calibrate FILE.csv`: the three steps, as a table or JSON.
 
-use super::io::{json, read_file, warning_line, write_file};
+use super::io::{print, json, read_file, warning_line, write_file};
 use super::Format;
 use drillcal::calibrate::{self, Options, Report};
 use drillcal::dip;
@@ -31,6 +31,16 @@ pub struct Args {
     /// Also write the corrected readings to this CSV
     #[arg(long, value_name = "OUT.csv")]
     corrected: Option<String>,
+    /// About the run, into the calibration file's `meta` (repeatable): module=SN123, operator=…, place=…, date=…, profile=…
+    #[arg(long, value_name = "KEY=VALUE", value_parser = key_value)]
+    meta: Vec<(String, String)>,
+}
+
+fn key_value(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.trim().to_string())),
+        _ => Err(format!("{s:?} is not KEY=VALUE (e.g. module=SN1234)")),
+    }
 }
 
 pub fn run(a: Args) -> Result<(), String> {
@@ -42,14 +52,15 @@ pub fn run(a: Args) -> Result<(), String> {
         g_axes: a.g_axes,
         h_axes: a.h_axes,
         corrected_csv: a.corrected.is_some(),
+        meta: a.meta.into_iter().collect(),
     };
     let mut r = calibrate::calibrate_csv(&text, &o).map_err(|x| format!("{}: {x}", a.file))?;
     if let (Some(path), Some(csv)) = (&a.corrected, r.corrected_csv.take()) {
         write_file(path, &csv)?;
     }
     match a.format {
-        Format::Json => println!("{}", json(&r)?),
-        Format::Table => print!("{}", table(&r)),
+        Format::Json => print(&(json(&r)? + "\n")),
+        Format::Table => print(&table(&r)),
     }
     Ok(())
 }

@@ -14,6 +14,13 @@ pub fn read_file(path: &str) -> Result<String, String> {
     String::from_utf8(bytes).map_err(|x| format!("{path}: not UTF-8 text (byte {})", x.utf8_error().valid_up_to()))
 }
 
+/// Writes to standard output; a closed pipe (`drillcal … | head`) ends the output quietly.
+pub fn print(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+}
+
 pub fn write_file(path: &str, text: &str) -> Result<(), String> {
     std::fs::write(path, text).map_err(|x| format!("{path}: {x}"))
 }

@@ -1,6 +1,6 @@
 //! `drillcal profile`: the orientations for a dip, as a table or JSON.
 
-use super::io::{json, mmss, today};
+use super::io::{print, json, mmss, today};
 use super::Format;
 use drillcal::optimize::{compare, Comparison, OptimizeOptions};
 use drillcal::profile::{Pairing, Profile, Timing};
@@ -82,18 +82,18 @@ pub fn run(a: Args) -> Result<(), String> {
             v["optimized"] = value(c)?;
             v["optimized"]["std"] = value(&c.optimized.std)?;
         }
-        println!("{}", json(&v)?);
+        print(&(json(&v)? + "\n"));
         return Ok(());
     }
     if let Some(f) = &location {
-        println!(
-            "{} at the given place and date: dip {:.2}° ± {:.2}°, field {:.0} nT, declination {:.2}° (valid {} to {})",
+        print(&format!(
+            "{} at the given place and date: dip {:.2}° ± {:.2}°, field {:.0} nT, declination {:.2}° (valid {} to {})\n",
             f.model, f.dip_deg, f.dip_uncertainty_deg, f.total_field_nt, f.declination_deg, f.valid_from, f.valid_to
-        );
+        ));
     }
-    print!("{}", profile_table(&p));
+    print(&profile_table(&p));
     if let Some(c) = &opt {
-        print!("{}", optimized_table(c, &t));
+        print(&optimized_table(c, &t));
     }
     Ok(())
 }

@@ -1,6 +1,6 @@
 //! `drillcal simulate`: readings of a module with known errors, and its truth as JSON.
 
-use super::io::{json, write_file};
+use super::io::{print, json, write_file};
 use drillcal::dip;
 use drillcal::simulate::{simulate, SimOptions};
 
@@ -45,7 +45,7 @@ pub fn run(a: Args) -> Result<(), String> {
     let sim = simulate(&o).map_err(|x| x.to_string())?;
     match &a.out {
         Some(p) => write_file(p, &sim.csv())?,
-        None => print!("{}", sim.csv()),
+        None => print(&sim.csv()),
     }
     if let Some(p) = &a.truth {
         write_file(p, &json(&sim)?)?;

@@ -1,11 +1,11 @@
-//! What a calibration says besides its numbers. Each warning is data (a `code` and the
+//! What a result says besides its numbers (reading a file, calibrating, applying). Each warning is data (a `code` and the
 //! figures behind it) with a neutral message; the CLI and the page add their own words
 //! for what the user should change (a flag, a field).
 
 use crate::params::Sensor;
 use serde::{Serialize, Serializer};
 
-/// One warning of a calibration report.
+/// One warning of a report.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "code", rename_all = "snake_case")]
 pub enum Warning {
