@@ -47,7 +47,9 @@ fn record(key: &str, value: serde_json::Value) {
 }
 
 fn report_json(r: &drillcal::calibrate::Report) -> serde_json::Value {
-    let t = |t: &Option<drillcal::calibrate::TriadReport>| t.as_ref().map(|t| serde_json::json!({"residual_rms": t.residual_rms, "residual_max": t.residual_max, "iterations": t.iterations, "termination": t.termination}));
+    let t = |t: &Option<drillcal::calibrate::TriadReport>| {
+        t.as_ref().map(|t| serde_json::json!({"residual_rms": t.residual_rms, "residual_max": t.residual_max, "iterations": t.iterations, "termination": t.termination}))
+    };
     serde_json::json!({"rows": r.rows, "steps_run": r.steps_run, "accelerometer": t(&r.accelerometer), "magnetometer": t(&r.magnetometer)})
 }
 
@@ -64,7 +66,12 @@ fn profile(c: &mut Criterion) {
     c.bench_function("profile/73", |b| b.iter(|| drillcal::profile::Profile::new(black_box(73.0), &timing).expect("profile")));
     // what the wasm `profile(dip, dwell, rate, 361)` export computes (before converting to JS)
     c.bench_function("profile/73_curves361", |b| {
-        b.iter(|| (drillcal::profile::Profile::new(black_box(73.0), &timing).expect("profile"), drillcal::profile::curves(73.0, 361).expect("curves")))
+        b.iter(|| {
+            (
+                drillcal::profile::Profile::new(black_box(73.0), &timing).expect("profile"),
+                drillcal::profile::curves(73.0, 361).expect("curves"),
+            )
+        })
     });
     c.bench_function("dilution_sweep/181", |b| b.iter(|| drillcal::profile::dilution_sweep(black_box(181)).expect("sweep")));
 }
@@ -83,7 +90,9 @@ fn calibrate_24(c: &mut Criterion) {
     let mut g = c.benchmark_group("calibrate_24");
     g.bench_function("parse_calibrate", |b| b.iter(|| calibrate_csv(black_box(&text), &o).expect("calibrate")));
     // the report serialized too: a proxy for the wasm export's conversion of it to JS objects
-    g.bench_function("parse_calibrate_json", |b| b.iter(|| serde_json::to_string(&calibrate_csv(black_box(&text), &o).expect("calibrate")).expect("json")));
+    g.bench_function("parse_calibrate_json", |b| {
+        b.iter(|| serde_json::to_string(&calibrate_csv(black_box(&text), &o).expect("calibrate")).expect("json"))
+    });
     g.bench_function("calibrate_parsed", |b| b.iter(|| calibrate(black_box(&samples), &o).expect("calibrate")));
     g.bench_function("parse", |b| b.iter(|| drillcal::csv::parse(black_box(&text)).expect("parse")));
     g.finish();

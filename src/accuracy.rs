@@ -14,13 +14,13 @@
 //! σ·√(N_common/N_dual)); dwell time only, moves not counted.
 
 use crate::calibrate::{calibrate, Options, TriadReport};
-use crate::samples::Samples;
 use crate::error::{Error, Result};
 use crate::geometry::{azimuth, inclination, toolface, wrap_deg, Orientation};
 use crate::model::{TriadCal, PARAM_NAMES};
 use crate::params::Step;
 use crate::profile::{Profile, Station, Timing};
 use crate::rng::Rng;
+use crate::samples::Samples;
 use crate::simulate::{read_module, ErrorSizes, SimOptions, TriadTruth};
 use nalgebra::{SMatrix, Vector3};
 use serde::Serialize;
@@ -57,11 +57,7 @@ impl Attitude {
 
 /// Survey angles (degrees) from corrected g and h: inclination, azimuth, tool face.
 fn survey(g: &Vector3<f64>, h: &Vector3<f64>) -> [f64; 3] {
-    [
-        inclination(g).to_degrees(),
-        azimuth(g, h).map_or(f64::NAN, f64::to_degrees),
-        toolface(g).to_degrees(),
-    ]
+    [inclination(g).to_degrees(), azimuth(g, h).map_or(f64::NAN, f64::to_degrees), toolface(g).to_degrees()]
 }
 
 /// Survey-angle errors (degrees) at an attitude of calibrations `cg`, `ch` of a module
@@ -91,7 +87,6 @@ pub struct Prediction {
     pub cov_h: SMatrix<f64, 12, 12>,
 }
 
-
 fn nominal_samples(stations: &[Orientation], dip: f64) -> Samples {
     Samples {
         lines: (1..=stations.len()).collect(),
@@ -118,7 +113,9 @@ pub fn predict(stations: &[Orientation], dip: f64, noise_g: f64, noise_h: f64) -
     }
     let cov_g = unit_cov(&r.accelerometer)? * (noise_g * noise_g);
     let cov_h = unit_cov(&r.magnetometer)? * (noise_h * noise_h);
-    let std = |c: &SMatrix<f64, 12, 12>| (0..12).map(|k| c[(k, k)].sqrt() * if k >= 9 { 180.0 / std::f64::consts::PI } else { 1.0 }).collect::<Vec<_>>();
+    let std = |c: &SMatrix<f64, 12, 12>| {
+        (0..12).map(|k| c[(k, k)].sqrt() * if k >= 9 { 180.0 / std::f64::consts::PI } else { 1.0 }).collect::<Vec<_>>()
+    };
     let nominal = TriadCal::default();
     let mut survey_std_deg = Vec::new();
     for a in &ATTITUDES {
@@ -151,8 +148,19 @@ pub fn predict(stations: &[Orientation], dip: f64, noise_g: f64, noise_h: f64) -
         }
         survey_std_deg.push(var.map(f64::sqrt));
     }
-    let survey_rms_deg = std::array::from_fn(|i| (survey_std_deg.iter().map(|s| s[i] * s[i]).sum::<f64>() / survey_std_deg.len() as f64).sqrt());
-    Ok(Prediction { orientations: stations.len(), noise_g, noise_h, std_g: std(&cov_g), std_h: std(&cov_h), survey_std_deg, survey_rms_deg, cov_g, cov_h })
+    let survey_rms_deg =
+        std::array::from_fn(|i| (survey_std_deg.iter().map(|s| s[i] * s[i]).sum::<f64>() / survey_std_deg.len() as f64).sqrt());
+    Ok(Prediction {
+        orientations: stations.len(),
+        noise_g,
+        noise_h,
+        std_g: std(&cov_g),
+        std_h: std(&cov_h),
+        survey_std_deg,
+        survey_rms_deg,
+        cov_g,
+        cov_h,
+    })
 }
 
 fn orientations(list: &[Station]) -> Vec<Orientation> {
@@ -245,7 +253,8 @@ pub fn ratio_sweep(n: usize, o: &AccuracyOptions) -> Result<RatioSweep> {
     if !(2..=1000).contains(&n) {
         return Err(Error::input("points", format!("must be between 2 and 1000, got {n}")));
     }
-    let mut s = RatioSweep { dip_deg: vec![], g_worst_ratio: vec![], h_worst_ratio: vec![], azimuth_ratio: vec![], inclination_ratio: vec![] };
+    let mut s =
+        RatioSweep { dip_deg: vec![], g_worst_ratio: vec![], h_worst_ratio: vec![], azimuth_ratio: vec![], inclination_ratio: vec![] };
     let worst = |v: &[f64]| v[..9].iter().cloned().fold(0.0, f64::max);
     for i in 0..n {
         let dip = -90.0 + 180.0 * i as f64 / (n - 1) as f64;
@@ -368,7 +377,8 @@ pub fn summarize_over(sums: &McSums, preds: [&Prediction; 2]) -> MonteCarlo {
     let psq = |p: usize| sums.param_sq.get(p).unwrap_or(&zero);
     let zs = [[0.0; 3]; 7];
     let ssq = |p: usize| sums.survey_sq.get(p).unwrap_or(&zs);
-    let observed_rms: [[Vec<f64>; 2]; 2] = std::array::from_fn(|p| std::array::from_fn(|s| psq(p)[s].iter().map(|x| (x / n).sqrt()).collect()));
+    let observed_rms: [[Vec<f64>; 2]; 2] =
+        std::array::from_fn(|p| std::array::from_fn(|s| psq(p)[s].iter().map(|x| (x / n).sqrt()).collect()));
     let predicted_std: [[Vec<f64>; 2]; 2] = std::array::from_fn(|p| [preds[p].std_g.clone(), preds[p].std_h.clone()]);
     let mut worst: f64 = 0.0;
     for p in 0..2 {

@@ -5,8 +5,8 @@
 //! and/or `hx hy hz`; optional `ai am ao` (aliases `alpha_i …`, `inner middle outer`),
 //! `group`; anything else is kept by name and ignored.
 
-use crate::error::{Error, Result};
 pub use crate::axes::AxisMap;
+use crate::error::{Error, Result};
 pub use crate::samples::Samples;
 
 /// Documented input limits (README "Limits").
@@ -74,14 +74,14 @@ pub fn parse(text: &str) -> Result<Samples> {
             Some(x) => break x,
         }
     };
-    let delim = [',', ';', '\t']
-        .into_iter()
-        .max_by_key(|d| header.matches(*d).count())
-        .filter(|d| header.contains(*d))
-        .unwrap_or(',');
+    let delim = [',', ';', '\t'].into_iter().max_by_key(|d| header.matches(*d).count()).filter(|d| header.contains(*d)).unwrap_or(',');
     let names: Vec<String> = header.split(delim).map(|s| s.trim().to_string()).collect();
     if names.len() > limits::MAX_COLUMNS {
-        return Err(Error::TooLarge { what: format!("the header (line {header_line})"), limit: format!("{} columns", limits::MAX_COLUMNS), found: format!("{} columns", names.len()) });
+        return Err(Error::TooLarge {
+            what: format!("the header (line {header_line})"),
+            limit: format!("{} columns", limits::MAX_COLUMNS),
+            found: format!("{} columns", names.len()),
+        });
     }
     let roles: Vec<Role> = names.iter().map(|n| role(n)).collect();
     for (j, n) in names.iter().enumerate() {
@@ -93,7 +93,12 @@ pub fn parse(text: &str) -> Result<Samples> {
         }
         if roles[j] != Role::Ignored {
             if let Some(k) = roles[..j].iter().position(|r| *r == roles[j]) {
-                return Err(Error::csv(header_line, Some(j + 1), Some(n), format!("duplicate column: {n:?} means the same as {:?} (column {})", names[k], k + 1)));
+                return Err(Error::csv(
+                    header_line,
+                    Some(j + 1),
+                    Some(n),
+                    format!("duplicate column: {n:?} means the same as {:?} (column {})", names[k], k + 1),
+                ));
             }
         }
     }
@@ -105,13 +110,23 @@ pub fn parse(text: &str) -> Result<Samples> {
         if idx.iter().any(Option::is_some) {
             if let Some(a) = idx.iter().position(Option::is_none) {
                 let have: Vec<&str> = (0..3).filter(|&a| idx[a].is_some()).map(|a| ROLE_NAMES[t][a]).collect();
-                return Err(Error::csv(header_line, None, None, format!("required column {} is missing (the header has {})", ROLE_NAMES[t][a], have.join(", "))));
+                return Err(Error::csv(
+                    header_line,
+                    None,
+                    None,
+                    format!("required column {} is missing (the header has {})", ROLE_NAMES[t][a], have.join(", ")),
+                ));
             }
             cols[t] = Some([idx[0].unwrap_or(0), idx[1].unwrap_or(0), idx[2].unwrap_or(0)]);
         }
     }
     if cols[0].is_none() && cols[1].is_none() {
-        return Err(Error::csv(header_line, None, None, format!("required columns missing: need gx,gy,gz and/or hx,hy,hz (the header has {})", names.join(", "))));
+        return Err(Error::csv(
+            header_line,
+            None,
+            None,
+            format!("required columns missing: need gx,gy,gz and/or hx,hy,hz (the header has {})", names.join(", ")),
+        ));
     }
     let group_col = find(Role::Group);
     let mut s = Samples {
@@ -130,7 +145,11 @@ pub fn parse(text: &str) -> Result<Samples> {
             continue;
         }
         if s.lines.len() >= limits::MAX_ROWS {
-            return Err(Error::TooLarge { what: "the CSV file".into(), limit: format!("{} rows", limits::MAX_ROWS), found: format!("more rows (line {n})") });
+            return Err(Error::TooLarge {
+                what: "the CSV file".into(),
+                limit: format!("{} rows", limits::MAX_ROWS),
+                found: format!("more rows (line {n})"),
+            });
         }
         fields.clear();
         fields.extend(line.split(delim).map(str::trim));
@@ -153,7 +172,12 @@ pub fn parse(text: &str) -> Result<Samples> {
         if let Some(j) = group_col {
             let label = fields[j];
             if label.len() > limits::MAX_FIELD {
-                return Err(Error::csv(n, Some(j + 1), Some(&names[j]), format!("field is {} bytes long (limit {})", label.len(), limits::MAX_FIELD)));
+                return Err(Error::csv(
+                    n,
+                    Some(j + 1),
+                    Some(&names[j]),
+                    format!("field is {} bytes long (limit {})", label.len(), limits::MAX_FIELD),
+                ));
             }
             groups.push(if label.is_empty() {
                 u32::MAX

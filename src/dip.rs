@@ -139,10 +139,9 @@ pub fn field_at(lat_deg: f64, lon_deg: f64, height_m: f64, date: &str) -> Result
         day,
     )
     .map_err(|e| match e {
-        world_magnetic_model::Error::DateOutsideOfValidityRange { min_date, max_date } => Error::input(
-            "date",
-            format!("{date} is outside the World Magnetic Model's validity ({min_date} to {max_date})"),
-        ),
+        world_magnetic_model::Error::DateOutsideOfValidityRange { min_date, max_date } => {
+            Error::input("date", format!("{date} is outside the World Magnetic Model's validity ({min_date} to {max_date})"))
+        }
         other => Error::input("location", other.to_string()),
     })?;
     let model = if day.year() >= 2025 { "WMM2025" } else { "WMM2020" };

@@ -5,9 +5,7 @@
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// The scalar operations the residuals need.
-pub trait Real:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
-{
+pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self> {
     fn cst(x: f64) -> Self;
     fn re(self) -> f64;
     fn sqrt(self) -> Self;

@@ -7,20 +7,11 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     /// A CSV problem at a 1-based line (and, where it applies, column).
-    Csv {
-        line: usize,
-        column: Option<usize>,
-        column_name: Option<String>,
-        message: String,
-    },
+    Csv { line: usize, column: Option<usize>, column_name: Option<String>, message: String },
     /// A bad value for a named parameter or option (`--dip`, `--g-axes`, …).
     Input { parameter: String, message: String },
     /// The data cannot determine some parameters of a triad.
-    Unobservable {
-        sensor: String,
-        parameters: Vec<String>,
-        reason: String,
-    },
+    Unobservable { sensor: String, parameters: Vec<String>, reason: String },
     /// The input exceeds a documented limit.
     TooLarge { what: String, limit: String, found: String },
 }
@@ -50,11 +41,9 @@ impl fmt::Display for Error {
                 write!(f, ": {message}")
             }
             Error::Input { parameter, message } => write!(f, "{parameter}: {message}"),
-            Error::Unobservable { sensor, parameters, reason } => write!(
-                f,
-                "{sensor}: not observable: {} — {reason}",
-                parameters.join(", ")
-            ),
+            Error::Unobservable { sensor, parameters, reason } => {
+                write!(f, "{sensor}: not observable: {} — {reason}", parameters.join(", "))
+            }
             Error::TooLarge { what, limit, found } => {
                 write!(f, "{what} is too large: {found} (limit {limit})")
             }

@@ -12,9 +12,9 @@
 //! - X-axis alignment: `e_xa = û × (Rz(ψ)·c)_xy`, the cross-track component of the
 //!   in-plane field relative to the expected tool-face direction `û = (−cos t, sin t)`.
 
+pub use crate::dual::{gradient, Dual, Real};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
-pub use crate::dual::{gradient, Dual, Real};
 
 pub use crate::params::{NOMINAL_SF, PARAM_NAMES, SF_NAMES};
 
@@ -131,12 +131,6 @@ impl TriadCal {
             }
         }
         let (phi, theta, psi) = crate::geometry::zyx_angles(&q);
-        Some(TriadCal {
-            m: [r[(0, 0)], r[(0, 1)], r[(0, 2)], r[(1, 1)], r[(1, 2)], r[(2, 2)]],
-            b,
-            phi,
-            theta,
-            psi,
-        })
+        Some(TriadCal { m: [r[(0, 0)], r[(0, 1)], r[(0, 2)], r[(1, 1)], r[(1, 2)], r[(2, 2)]], b, phi, theta, psi })
     }
 }

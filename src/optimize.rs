@@ -6,12 +6,12 @@
 //! ([`crate::calibrate::uncertainty::analyze`]) on a nominal module. Deterministic:
 //! seeded multi-start Nelder–Mead.
 
-use crate::information::{normal_equations, worst_sf_std};
 use crate::calibrate::uncertainty::{analyze, Mat12, Steps};
 use crate::calibrate::x_align::MIN_WEIGHT;
 use crate::calibrate::z_align::RollGroup;
 use crate::error::{Error, Result};
 use crate::geometry::{toolface, Orientation};
+use crate::information::{normal_equations, worst_sf_std};
 use crate::model::PARAM_NAMES;
 use crate::params::{Sensor, NOMINAL_SF};
 use crate::rng::Rng;
@@ -31,7 +31,11 @@ fn triad_cov(fields: &[[f64; 3]], groups: &[RollGroup]) -> Option<Mat12> {
     let c = analyze(&st).unit_cov;
     let ok = (0..12).all(|k| c[(k, k)].is_finite() && c[(k, k)] > 0.0);
     // a near-singular information matrix shows as huge variances
-    if ok { Some(c) } else { None }
+    if ok {
+        Some(c)
+    } else {
+        None
+    }
 }
 
 /// Both triads' unit-noise standard deviations over a list of orientations in roll
@@ -234,7 +238,12 @@ pub fn optimize(dip: f64, o: &OptimizeOptions) -> Result<Optimized> {
         orientations: list
             .iter()
             .enumerate()
-            .map(|(i, x)| OptimizedStation { alpha_i_deg: round6(x.alpha_i_deg), alpha_m_deg: round6(x.alpha_m_deg), alpha_o_deg: round6(x.alpha_o_deg), station: i / o.rolls + 1 })
+            .map(|(i, x)| OptimizedStation {
+                alpha_i_deg: round6(x.alpha_i_deg),
+                alpha_m_deg: round6(x.alpha_m_deg),
+                alpha_o_deg: round6(x.alpha_o_deg),
+                station: i / o.rolls + 1,
+            })
             .collect(),
         std: std_list(&s, scale),
         worst_sf_std_g: wg,
@@ -274,7 +283,14 @@ pub struct Comparison {
     pub candidates: Vec<Candidate>,
 }
 
-fn candidate(name: &'static str, list: &[Orientation], rolls_of: Option<usize>, dip: f64, t: &crate::profile::Timing, target: Option<f64>) -> Option<Candidate> {
+fn candidate(
+    name: &'static str,
+    list: &[Orientation],
+    rolls_of: Option<usize>,
+    dip: f64,
+    t: &crate::profile::Timing,
+    target: Option<f64>,
+) -> Option<Candidate> {
     let s = match rolls_of {
         Some(r) => stds(list, r, dip)?,
         None => {

@@ -109,7 +109,17 @@ pub struct SimOptions {
 
 impl Default for SimOptions {
     fn default() -> Self {
-        SimOptions { dip_deg: 73.0, profile: "common".into(), seed: 1, noise_g: 1e-3, noise_h: 1e-3, g: 1.0, h: 1.0, errors: ErrorSizes::default(), repeats: 1 }
+        SimOptions {
+            dip_deg: 73.0,
+            profile: "common".into(),
+            seed: 1,
+            noise_g: 1e-3,
+            noise_h: 1e-3,
+            g: 1.0,
+            h: 1.0,
+            errors: ErrorSizes::default(),
+            repeats: 1,
+        }
     }
 }
 

@@ -16,7 +16,11 @@ impl Welford {
         self.m2 += d * (x - self.mean);
     }
     pub fn std(&self) -> f64 {
-        if self.n > 1.0 { (self.m2.max(0.0) / (self.n - 1.0)).sqrt() } else { 0.0 }
+        if self.n > 1.0 {
+            (self.m2.max(0.0) / (self.n - 1.0)).sqrt()
+        } else {
+            0.0
+        }
     }
 }
 
@@ -37,10 +41,18 @@ impl RmsMax {
         }
     }
     pub fn rms(&self) -> Option<f64> {
-        if self.n > 0.0 { Some((self.s2 / self.n).sqrt()) } else { None }
+        if self.n > 0.0 {
+            Some((self.s2 / self.n).sqrt())
+        } else {
+            None
+        }
     }
     pub fn max(&self) -> Option<f64> {
-        if self.n > 0.0 { Some(self.max) } else { None }
+        if self.n > 0.0 {
+            Some(self.max)
+        } else {
+            None
+        }
     }
 }
 
@@ -64,9 +76,17 @@ impl Range {
         }
     }
     pub fn spread(&self) -> Option<f64> {
-        if self.n > 0.0 { Some(self.hi - self.lo) } else { None }
+        if self.n > 0.0 {
+            Some(self.hi - self.lo)
+        } else {
+            None
+        }
     }
     pub fn mean(&self) -> Option<f64> {
-        if self.n > 0.0 { Some(self.sum / self.n) } else { None }
+        if self.n > 0.0 {
+            Some(self.sum / self.n)
+        } else {
+            None
+        }
     }
 }

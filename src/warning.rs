@@ -19,7 +19,15 @@ pub enum Warning {
     XAlignSkipped { sensor: Sensor },
     /// The dip (24) varies so much that the triads cannot share axes; `mapping` is the
     /// magnetometer mapping (of its raw columns) that makes the dip most constant.
-    AxesNotShared { sensor: Sensor, dip_std_deg: f64, dip_mean_deg: f64, rows: usize, mapping: String, mapped_dip_mean_deg: f64, mapped_dip_std_deg: f64 },
+    AxesNotShared {
+        sensor: Sensor,
+        dip_std_deg: f64,
+        dip_mean_deg: f64,
+        rows: usize,
+        mapping: String,
+        mapped_dip_mean_deg: f64,
+        mapped_dip_std_deg: f64,
+    },
     /// The mean dip has the opposite sign of the given dip: one triad is reversed.
     ReversedTriad { sensor: Sensor, dip_mean_deg: f64, given_dip_deg: f64, mapping: String, mapped_dip_mean_deg: f64 },
     /// The triad is left-handed relative to the table; `mapping` fixes it.

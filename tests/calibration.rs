@@ -6,8 +6,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::calibrate::{calibrate, calibrate_csv, Options, Report, TriadReport};
 use drillcal::calibrate::Warning;
+use drillcal::calibrate::{calibrate, calibrate_csv, Options, Report, TriadReport};
 use drillcal::params::{Sensor, Step, PARAM_NAMES};
 use drillcal::simulate::{simulate, SimOptions, TriadTruth};
 
@@ -74,7 +74,9 @@ fn exact_recovery_without_noise() {
     for dip in [-80.0, -45.0, -10.0, 30.0, 73.0, 89.0] {
         for profile in ["dual", "common"] {
             let (r, sim) = run(dip, profile, 42, 0.0);
-            for (t, truth) in [(r.accelerometer.as_ref().expect("g"), &sim.accelerometer), (r.magnetometer.as_ref().expect("h"), &sim.magnetometer)] {
+            for (t, truth) in
+                [(r.accelerometer.as_ref().expect("g"), &sim.accelerometer), (r.magnetometer.as_ref().expect("h"), &sim.magnetometer)]
+            {
                 let (e, w) = (t.cal.params(), truth.cal.params());
                 for k in 0..12 {
                     assert!((e[k] - w[k]).abs() < 1e-9, "dip {dip} {profile} {}: {} vs {}", PARAM_NAMES[k], e[k], w[k]);

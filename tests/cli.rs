@@ -24,7 +24,11 @@ fn has(v: &Value, keys: &[&str]) {
 #[test]
 fn profile_json_keys() {
     for dip in ["73", "61°50'", "61d50m", "--dip=-35"] {
-        let args: Vec<&str> = if dip.starts_with("--") { vec!["profile", dip, "--format", "json"] } else { vec!["profile", "--dip", dip, "--format", "json"] };
+        let args: Vec<&str> = if dip.starts_with("--") {
+            vec!["profile", dip, "--format", "json"]
+        } else {
+            vec!["profile", "--dip", dip, "--format", "json"]
+        };
         let v = json(&args);
         has(&v, &["dip_deg", "parameters", "dilution_pct_max", "profiles"]);
         let p = v["parameters"].as_array().expect("array");
@@ -63,24 +67,78 @@ fn simulate_then_calibrate_json_keys() {
     let dir = std::env::temp_dir().join(format!("drillcal-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("tmp");
     let (csv, truth, corrected) = (dir.join("s.csv"), dir.join("t.json"), dir.join("c.csv"));
-    let (code, _, err) = drillcal(&["simulate", "--dip", "73", "--profile", "dual", "--seed", "4", "--out", csv.to_str().unwrap_or(""), "--truth", truth.to_str().unwrap_or("")]);
+    let (code, _, err) = drillcal(&[
+        "simulate",
+        "--dip",
+        "73",
+        "--profile",
+        "dual",
+        "--seed",
+        "4",
+        "--out",
+        csv.to_str().unwrap_or(""),
+        "--truth",
+        truth.to_str().unwrap_or(""),
+    ]);
     assert_eq!(code, 0, "{err}");
     let t: Value = serde_json::from_str(&std::fs::read_to_string(&truth).expect("truth")).expect("json");
     has(&t, &["accelerometer", "magnetometer", "dip_deg", "seed"]);
-    let v = json(&["calibrate", csv.to_str().unwrap_or(""), "--dip", "73", "--format", "json", "--corrected", corrected.to_str().unwrap_or("")]);
+    let v = json(&[
+        "calibrate",
+        csv.to_str().unwrap_or(""),
+        "--dip",
+        "73",
+        "--format",
+        "json",
+        "--corrected",
+        corrected.to_str().unwrap_or(""),
+    ]);
     has(&v, &["accelerometer", "magnetometer", "steps_run", "warnings", "quality"]);
     for s in ["accelerometer", "magnetometer"] {
-        has(&v[s], &["bias", "m", "phi_deg", "theta_deg", "psi_deg", "matrix", "std_err", "residual_rms", "residual_max", "condition_number", "unobservable"]);
+        has(
+            &v[s],
+            &[
+                "bias",
+                "m",
+                "phi_deg",
+                "theta_deg",
+                "psi_deg",
+                "matrix",
+                "std_err",
+                "residual_rms",
+                "residual_max",
+                "condition_number",
+                "unobservable",
+            ],
+        );
         has(&v[s]["m"], &["m_xx", "m_xy", "m_xz", "m_yy", "m_yz", "m_zz"]);
         assert_eq!(v[s]["matrix"].as_array().map(Vec::len), Some(3));
         // the estimate is near the truth: within 5 reported standard errors
-        let (e, w, se) = (v[s]["m"]["m_xx"].as_f64().unwrap_or(0.0), t[s]["m"][0].as_f64().unwrap_or(9.0), v[s]["std_err"]["m_xx"].as_f64().unwrap_or(0.0));
+        let (e, w, se) = (
+            v[s]["m"]["m_xx"].as_f64().unwrap_or(0.0),
+            t[s]["m"][0].as_f64().unwrap_or(9.0),
+            v[s]["std_err"]["m_xx"].as_f64().unwrap_or(0.0),
+        );
         assert!((e - w).abs() < 5.0 * se, "{s} m_xx {e} vs {w} ± {se}");
     }
     assert_eq!(v["steps_run"], serde_json::json!(["sf", "za", "xa"]));
-    has(&v["quality"], &["dip_mean_deg", "dip_std_deg", "g_modulus_error_rms", "h_modulus_error_rms", "roll_inclination_spread_deg_max", "rows"]);
+    has(
+        &v["quality"],
+        &["dip_mean_deg", "dip_std_deg", "g_modulus_error_rms", "h_modulus_error_rms", "roll_inclination_spread_deg_max", "rows"],
+    );
     let row = &v["quality"]["rows"][0];
-    has(row, &["g_modulus_error", "h_modulus_error", "dip_deg", "inclination_deg", "inclination_error_deg", "toolface_error_deg", "azimuth_error_deg"]);
+    has(
+        row,
+        &[
+            "g_modulus_error",
+            "h_modulus_error",
+            "dip_deg",
+            "inclination_deg",
+            "inclination_error_deg",
+            "toolface_error_deg",
+            "azimuth_error_deg",
+        ],
+    );
     assert_eq!(std::fs::read_to_string(&corrected).expect("corrected").lines().count(), 25);
     let (code, table, _) = drillcal(&["calibrate", csv.to_str().unwrap_or(""), "--dip", "73"]);
     assert_eq!(code, 0);
@@ -91,7 +149,10 @@ fn simulate_then_calibrate_json_keys() {
 #[test]
 fn bad_input_exits_2_with_one_line() {
     let cases: [(&[&str], &str); 8] = [
-        (&["profile", "--dip", "abc"], "drillcal: dip: cannot read \"abc\" as an angle: unexpected character 'a' (examples: 73, -35.5, 61°50', 61d50m)"),
+        (
+            &["profile", "--dip", "abc"],
+            "drillcal: dip: cannot read \"abc\" as an angle: unexpected character 'a' (examples: 73, -35.5, 61°50', 61d50m)",
+        ),
         (&["profile", "--dip", "95"], "drillcal: dip: must be between -90° and 90°, got 95"),
         (&["profile", "--dip", "73", "--format", "xml"], "drillcal: invalid value 'xml' for '--format <FORMAT>'"),
         (&["calibrate", "/nonexistent/x.csv"], "drillcal: /nonexistent/x.csv: No such file or directory (os error 2)"),
@@ -123,7 +184,10 @@ fn calibrate_reports_csv_errors_with_the_file() {
 #[test]
 fn help_version_and_negative_values() {
     let options: [(&str, &[&str]); 4] = [
-        ("profile", &["--dip", "--lat", "--lon", "--date", "--height", "--dwell", "--move-rate", "--optimize", "--stations", "--rolls", "--format"]),
+        (
+            "profile",
+            &["--dip", "--lat", "--lon", "--date", "--height", "--dwell", "--move-rate", "--optimize", "--stations", "--rolls", "--format"],
+        ),
         ("calibrate", &["--dip", "--g", "--h", "--g-axes", "--h-axes", "--format", "--corrected"]),
         ("simulate", &["--dip", "--profile", "--seed", "--noise-g", "--noise-h", "--repeats", "--out", "--truth"]),
         ("accuracy", &["--dip", "--runs", "--noise-g", "--noise-h", "--format"]),
@@ -163,14 +227,38 @@ fn warnings_name_the_flag() {
     let dir = std::env::temp_dir().join(format!("drillcal-cli-w-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("tmp");
     let csv = dir.join("s.csv");
-    let (code, _, err) = drillcal(&["simulate", "--dip", "73", "--profile", "dual", "--seed", "8", "--noise-g", "0", "--noise-h", "0", "--out", csv.to_str().unwrap_or("")]);
+    let (code, _, err) = drillcal(&[
+        "simulate",
+        "--dip",
+        "73",
+        "--profile",
+        "dual",
+        "--seed",
+        "8",
+        "--noise-g",
+        "0",
+        "--noise-h",
+        "0",
+        "--out",
+        csv.to_str().unwrap_or(""),
+    ]);
     assert_eq!(code, 0, "{err}");
     // a specific-force accelerometer: every gravity column negated
     let text = std::fs::read_to_string(&csv).expect("csv");
     let flipped: String = text
         .lines()
         .map(|l| {
-            let f: Vec<String> = l.split(',').enumerate().map(|(i, x)| if (3..6).contains(&i) && !l.starts_with(['#', 'a']) { format!("{}", -x.parse::<f64>().unwrap_or(0.0)) } else { x.to_string() }).collect();
+            let f: Vec<String> = l
+                .split(',')
+                .enumerate()
+                .map(|(i, x)| {
+                    if (3..6).contains(&i) && !l.starts_with(['#', 'a']) {
+                        format!("{}", -x.parse::<f64>().unwrap_or(0.0))
+                    } else {
+                        x.to_string()
+                    }
+                })
+                .collect();
             f.join(",") + "\n"
         })
         .collect();

@@ -94,14 +94,22 @@ fn sim_csv(profile: &str) -> String {
 #[test]
 fn fewer_rows_than_parameters() {
     let text: String = sim_csv("common").lines().take(2 + 8).map(|l| format!("{l}\n")).collect();
-    assert_eq!(cal_err(&text, &Options::default()), "accelerometer readings: fewer rows than parameters: 8 rows for 9 sensor-frame parameters (at least 9, better 12 or more)");
+    assert_eq!(
+        cal_err(&text, &Options::default()),
+        "accelerometer readings: fewer rows than parameters: 8 rows for 9 sensor-frame parameters (at least 9, better 12 or more)"
+    );
 }
 
 #[test]
 fn all_rows_at_one_orientation() {
     let text = "gx,gy,gz\n".to_string() + &"0.01,0.02,1.0\n".repeat(12);
     let e = cal_err(&text, &Options::default());
-    assert!(e.starts_with("accelerometer: not observable: m_xx, m_xy, m_xz, m_yy, m_yz, m_zz, b_x, b_y, b_z — all 12 rows are at one orientation"), "{e}");
+    assert!(
+        e.starts_with(
+            "accelerometer: not observable: m_xx, m_xy, m_xz, m_yy, m_yz, m_zz, b_x, b_y, b_z — all 12 rows are at one orientation"
+        ),
+        "{e}"
+    );
 }
 
 #[test]
@@ -149,6 +157,7 @@ fn oversized_input_is_refused_with_its_size() {
 fn bad_options() {
     let text = sim_csv("dual");
     assert_eq!(cal_err(&text, &Options { g: 0.0, ..Default::default() }), "g: the field modulus must be a finite number > 0, got 0");
-    assert!(cal_err(&text, &Options { g_axes: Some("+X+Y".into()), ..Default::default() }).starts_with("g-axes: \"+X+Y\" is not an axis mapping"));
+    assert!(cal_err(&text, &Options { g_axes: Some("+X+Y".into()), ..Default::default() })
+        .starts_with("g-axes: \"+X+Y\" is not an axis mapping"));
     assert!(cal_err(&text, &Options { dip_deg: Some(100.0), ..Default::default() }).starts_with("dip: must be between"));
 }

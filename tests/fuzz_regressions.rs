@@ -20,7 +20,13 @@ fn corpus(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
         .collect();
     files.sort();
     assert!(files.len() >= 10, "{}: only {} seed files", dir.display(), files.len());
-    files.into_iter().map(|p| { let b = std::fs::read(&p).expect("read seed"); (p, b) }).collect()
+    files
+        .into_iter()
+        .map(|p| {
+            let b = std::fs::read(&p).expect("read seed");
+            (p, b)
+        })
+        .collect()
 }
 
 /// Runs every seed of `target` through `f`; fails naming each seed that panicked.
@@ -31,7 +37,8 @@ fn run_all(target: &str, f: fn(&[u8])) {
         .iter()
         .filter_map(|(p, data)| {
             catch_unwind(AssertUnwindSafe(|| f(data))).err().map(|e| {
-                let msg = e.downcast_ref::<String>().cloned().or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
+                let msg =
+                    e.downcast_ref::<String>().cloned().or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
                 format!("{}: {msg}", p.display())
             })
         })
@@ -82,7 +89,10 @@ fn calibrate_header_round_trips() {
 /// (the seeds exercise the full path, not only the error paths).
 #[test]
 fn sap6_seeds_calibrate() {
-    let seeds: Vec<_> = corpus("calibrate").into_iter().filter(|(p, _)| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("sap6-mapped-"))).collect();
+    let seeds: Vec<_> = corpus("calibrate")
+        .into_iter()
+        .filter(|(p, _)| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("sap6-mapped-")))
+        .collect();
     assert!(seeds.len() >= 5);
     for (p, data) in seeds {
         let (o, text) = harness::calibrate_input(&data).expect("header");

@@ -47,7 +47,14 @@ fn values() -> BTreeMap<String, f64> {
     for dip in [73.0, 61.0 + 50.0 / 60.0, 45.0, 0.0, -20.0] {
         let p = Profile::new(dip, &Timing::default()).expect("profile");
         for q in &p.parameters {
-            for (k, x) in [("g", q.alpha_m_g_deg), ("h", q.alpha_m_h_deg), ("c", q.alpha_m_common_deg), ("x", q.alpha_m_crossover_deg), ("d", q.dilution_pct), ("dp", q.dilution_paired_pct)] {
+            for (k, x) in [
+                ("g", q.alpha_m_g_deg),
+                ("h", q.alpha_m_h_deg),
+                ("c", q.alpha_m_common_deg),
+                ("x", q.alpha_m_crossover_deg),
+                ("d", q.dilution_pct),
+                ("dp", q.dilution_paired_pct),
+            ] {
                 v.insert(format!("profile/{dip:.4}/{}/{k}", q.name), x);
             }
         }

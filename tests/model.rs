@@ -68,10 +68,8 @@ fn sensitivities_are_the_spec_shapes() {
     let mut rng = Rng::new(5);
     for _ in 0..500 {
         let r = Vector3::new(rng.normal(), rng.normal(), rng.normal()).normalize();
-        let want = [
-            r.x * r.x, r.x * r.y, r.x * r.z, r.y * r.y, r.y * r.z, r.z * r.z, r.x, r.y, r.z, r.y, r.x, r.x.hypot(r.y),
-        ]
-        .map(f64::abs);
+        let want =
+            [r.x * r.x, r.x * r.y, r.x * r.z, r.y * r.y, r.y * r.z, r.z * r.z, r.x, r.y, r.z, r.y, r.x, r.x.hypot(r.y)].map(f64::abs);
         for k in 0..12 {
             assert!((sensitivity(k, &r) - want[k]).abs() < 1e-12, "param {k}: {} vs {}", sensitivity(k, &r), want[k]);
         }
@@ -84,7 +82,12 @@ fn sensitivities_are_the_spec_shapes() {
 fn geometry_identities() {
     let mut rng = Rng::new(3);
     for _ in 0..1000 {
-        let (ai, am, ao, dip) = (rand_in(&mut rng, -180.0, 180.0), rand_in(&mut rng, 1.0, 179.0), rand_in(&mut rng, 0.0, 360.0), rand_in(&mut rng, -89.0, 89.0));
+        let (ai, am, ao, dip) = (
+            rand_in(&mut rng, -180.0, 180.0),
+            rand_in(&mut rng, 1.0, 179.0),
+            rand_in(&mut rng, 0.0, 360.0),
+            rand_in(&mut rng, -89.0, 89.0),
+        );
         let o = Orientation::new(ai, am, ao);
         let r = o.rotation();
         assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-14 && (r.determinant() - 1.0).abs() < 1e-14);

@@ -27,7 +27,11 @@ fn worst_sensor_frame_std_at_most_075_sigma_everywhere() {
         let o = optimize(d as f64, &OptimizeOptions::default()).expect("optimize");
         assert_eq!(o.orientations.len(), 12);
         assert!(o.worst_sf_std_g <= 0.75 && o.worst_sf_std_h <= 0.75, "dip {d}: {} / {}", o.worst_sf_std_g, o.worst_sf_std_h);
-        assert!(o.worst_alignment_std_deg.is_finite() && o.worst_alignment_std_deg < 30.0, "dip {d}: alignment {}°/σ", o.worst_alignment_std_deg);
+        assert!(
+            o.worst_alignment_std_deg.is_finite() && o.worst_alignment_std_deg < 30.0,
+            "dip {d}: alignment {}°/σ",
+            o.worst_alignment_std_deg
+        );
         worst = worst.max(o.worst_sf_std_g).max(o.worst_sf_std_h);
     }
     eprintln!("worst sensor-frame std over all dips: {worst:.3} σ");
@@ -43,7 +47,13 @@ fn deterministic_and_better_than_dual_and_common() {
     assert_eq!(names, ["optimized", "dual", "common", "paper common"]);
     let opt = &c.candidates[0];
     for other in &c.candidates[1..] {
-        assert!(opt.worst_equal_time < 0.75 * other.worst_equal_time, "{}: {} vs {}", other.name, opt.worst_equal_time, other.worst_equal_time);
+        assert!(
+            opt.worst_equal_time < 0.75 * other.worst_equal_time,
+            "{}: {} vs {}",
+            other.name,
+            opt.worst_equal_time,
+            other.worst_equal_time
+        );
         assert!(other.time_to_match_s > 2.0 * opt.time_to_match_s, "{}", other.name);
     }
     let e = optimize(73.0, &OptimizeOptions { rolls: 2, ..Default::default() }).expect_err("2 rolls").to_string();
@@ -86,7 +96,9 @@ fn optimized_profile_passes_recovery() {
             let s = read_module(&SimOptions { dip_deg: dip, ..Default::default() }, acc, mag, &opt, &mut rng);
             let r = calibrate(&s.samples(), &Options { dip_deg: Some(dip), ..Default::default() }).expect("calibrate");
             assert_eq!(r.steps_run, [drillcal::params::Step::Sf, drillcal::params::Step::Za, drillcal::params::Step::Xa]);
-            for (t, truth) in [(r.accelerometer.as_ref().expect("g"), &s.accelerometer), (r.magnetometer.as_ref().expect("h"), &s.magnetometer)] {
+            for (t, truth) in
+                [(r.accelerometer.as_ref().expect("g"), &s.accelerometer), (r.magnetometer.as_ref().expect("h"), &s.magnetometer)]
+            {
                 let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.covariance.expect("cov"));
                 for k in 0..12 {
                     let se = if k < 9 { t.std_err[PARAM_NAMES[k]].expect("se") } else { cov[(k, k)].sqrt() };

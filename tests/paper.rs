@@ -16,11 +16,8 @@ fn profile(dip: f64) -> Profile {
 /// Paper, footnotes 4, 8, 9, 10 and SPEC 4: group maxima to the printed digit.
 #[test]
 fn dilution_figures_to_the_printed_digit() {
-    let cases = [
-        (73.0, ["2.2", "4.4", "1.1", "1.1"]),
-        (61.0 + 50.0 / 60.0, ["5.9", "11.8", "3.0", "3.0"]),
-        (45.0, ["14.6", "29.3", "7.6", "7.6"]),
-    ];
+    let cases =
+        [(73.0, ["2.2", "4.4", "1.1", "1.1"]), (61.0 + 50.0 / 60.0, ["5.9", "11.8", "3.0", "3.0"]), (45.0, ["14.6", "29.3", "7.6", "7.6"])];
     for (dip, want) in cases {
         let g = profile(dip).dilution_pct_max;
         let got = [g.scale, g.misalignment, g.bias, g.alignment].map(|x| format!("{x:.1}"));

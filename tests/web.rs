@@ -51,7 +51,9 @@ fn bad_inputs_are_js_errors() {
     assert!(message(wasm::calibrate_csv(&one, JsValue::UNDEFINED).expect_err("one")).contains("all 12 rows are at one orientation"));
     assert!(message(wasm::parse_dip("abc").expect_err("dip")).starts_with("dip: cannot read"));
     assert!(message(wasm::profile_js("95", 30.0, 10.0, 10).expect_err("dip")).starts_with("dip: must be between"));
-    assert!(message(wasm::check_size(200.0 * 1048576.0).expect_err("size")).starts_with("the CSV file is too large: 200.0 MiB (limit 128 MiB)"));
+    assert!(
+        message(wasm::check_size(200.0 * 1048576.0).expect_err("size")).starts_with("the CSV file is too large: 200.0 MiB (limit 128 MiB)")
+    );
     assert!(message(wasm::field_at(0.0, 0.0, 0.0, "2035-01-01").expect_err("date")).contains("outside the World Magnetic Model's validity"));
     let opts = js_sys::JSON::parse("{\"g_axes\": \"+X+X+Z\"}").unwrap_or(JsValue::NULL);
     let sim = wasm::simulate(JsValue::UNDEFINED).expect("simulate");

@@ -48,7 +48,8 @@ pub fn dip_parse(data: &[u8]) {
 }
 
 /// Axis-map texts the `calibrate` target can pick besides the 48 signed permutations.
-const ODD_AXES: [&str; 16] = ["", " ", "+X+X+Z", "XYZ", "xyz", "-x-y-z", "+X+Y", "+X+Y+Z+X", "−Y−X+Z", "+Q+Y+Z", "++X+Y+Z", "X Y Z", "+X+Y-", "-", "+Z+Y+X", "é"];
+const ODD_AXES: [&str; 16] =
+    ["", " ", "+X+X+Z", "XYZ", "xyz", "-x-y-z", "+X+Y", "+X+Y+Z+X", "−Y−X+Z", "+Q+Y+Z", "++X+Y+Z", "X Y Z", "+X+Y-", "-", "+Z+Y+X", "é"];
 
 fn axes(b: u8) -> Option<String> {
     let all = AxisMap::all();

@@ -3,8 +3,8 @@
 //! not show in step 1, so it is found here and reported with the mapping that fixes it.
 
 use super::fit::Fit;
-use crate::warning::Warning;
 use crate::axes::AxisMap;
+use crate::warning::Warning;
 use nalgebra::{Matrix3, Vector3};
 
 /// Above this angle (degrees) between a triad's frame and the body frame, the triad's

@@ -4,7 +4,6 @@
 use super::expected::Expected;
 use super::relative::Relative;
 use super::sensor_frame::{self, SfFit};
-use crate::warning::Warning;
 use super::z_align::{self, RollGroup};
 use super::{x_align, Options};
 use crate::axes::AxisMap;
@@ -14,6 +13,7 @@ use crate::model::{ortho, x_align as rot_z, z_align as rot_zy, TriadCal};
 use crate::params::{Sensor, Step};
 use crate::samples::Samples;
 use crate::stats::Welford;
+use crate::warning::Warning;
 use nalgebra::Vector3;
 
 /// One triad through the steps.
@@ -74,7 +74,11 @@ pub fn dip_stats(g: &[Vector3<f64>], h: &[Vector3<f64>], stride: usize) -> (f64,
     for i in (0..g.len().min(h.len())).step_by(stride.max(1)) {
         w.add(dip(&g[i], &h[i]).to_degrees());
     }
-    if w.n == 0.0 { (f64::NAN, f64::NAN) } else { (w.mean, w.std()) }
+    if w.n == 0.0 {
+        (f64::NAN, f64::NAN)
+    } else {
+        (w.mean, w.std())
+    }
 }
 
 /// Applies (φ, θ, ψ) to sensor-frame outputs.
@@ -105,7 +109,18 @@ impl<'a> Fit<'a> {
             dip_source = DIP_FROM_ROWS;
         }
         let expected = s.angles.as_ref().map(|a| Expected::new(a, dip_used));
-        Ok(Fit { samples: s, options: o, triads, groups, expected, dip_used, dip_source, steps: vec![Step::Sf], warnings: vec![], relative: None })
+        Ok(Fit {
+            samples: s,
+            options: o,
+            triads,
+            groups,
+            expected,
+            dip_used,
+            dip_source,
+            steps: vec![Step::Sf],
+            warnings: vec![],
+            relative: None,
+        })
     }
 
     /// Step 2: φ, θ of each triad from the roll groups, where there are any.

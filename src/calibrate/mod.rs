@@ -23,9 +23,9 @@ pub mod z_align;
 
 use crate::error::Result;
 use crate::samples::Samples;
+pub use crate::warning::Warning;
 pub use relative::Relative;
 pub use report::{NamedCovariance, Report, TriadReport, SCHEMA};
-pub use crate::warning::Warning;
 
 /// Calibration options (`drillcal calibrate`, the page's Calibrate view).
 #[derive(Debug, Clone, serde::Deserialize)]

@@ -97,7 +97,8 @@ impl Quality {
             }
         }
         let mut spreads = vec![(Range::EMPTY, Range::EMPTY); q.groups.len()];
-        let (mut ge, mut he, mut ie, mut te, mut ae) = (RmsMax::default(), RmsMax::default(), RmsMax::default(), RmsMax::default(), RmsMax::default());
+        let (mut ge, mut he, mut ie, mut te, mut ae) =
+            (RmsMax::default(), RmsMax::default(), RmsMax::default(), RmsMax::default(), RmsMax::default());
         let mut dips = Welford::default();
         let (mut ge_raw, mut he_raw) = (RmsMax::default(), RmsMax::default());
         let mut rows = Vec::with_capacity(n.min(MAX_ROWS_REPORTED));
@@ -196,7 +197,10 @@ impl Quality {
             h_modulus_error_max: he.max(),
             g_modulus_error_raw_rms: ge_raw.rms(),
             h_modulus_error_raw_rms: he_raw.rms(),
-            roll_inclination_spread_deg_max: roll_groups.iter().filter_map(|g| g.g_inclination_spread_deg).fold(None, |a: Option<f64>, b| Some(a.map_or(b, |a| a.max(b)))),
+            roll_inclination_spread_deg_max: roll_groups
+                .iter()
+                .filter_map(|g| g.g_inclination_spread_deg)
+                .fold(None, |a: Option<f64>, b| Some(a.map_or(b, |a| a.max(b)))),
             inclination_error_rms_deg: ie.rms(),
             toolface_error_rms_deg: te.rms(),
             azimuth_error_rms_deg: ae.rms(),

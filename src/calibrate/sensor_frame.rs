@@ -144,7 +144,10 @@ fn ellipsoid_start(r: &[[f64; 3]], field: f64) -> Option<[f64; 9]> {
 pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
     let n = r.len();
     if n < 9 {
-        return Err(Error::input(format!("{sensor} readings"), format!("fewer rows than parameters: {n} rows for 9 sensor-frame parameters (at least 9, better 12 or more)")));
+        return Err(Error::input(
+            format!("{sensor} readings"),
+            format!("fewer rows than parameters: {n} rows for 9 sensor-frame parameters (at least 9, better 12 or more)"),
+        ));
     }
     let k = distinct_directions(r, 9);
     if k <= 1 {
@@ -174,7 +177,11 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
             } else {
                 "the readings lie on a plane or a cone (coplanar orientations): no unique ellipsoid passes through them; add orientations out of that plane".to_string()
             };
-            return Err(Error::Unobservable { sensor: sensor.into(), parameters: names.iter().map(|s| s.to_string()).collect(), reason: why });
+            return Err(Error::Unobservable {
+                sensor: sensor.into(),
+                parameters: names.iter().map(|s| s.to_string()).collect(),
+                reason: why,
+            });
         }
     };
     let mut p = p0;
@@ -190,7 +197,9 @@ pub fn fit(r: &[[f64; 3]], field: f64, sensor: &str) -> Result<SfFit> {
         }
         let Some(step) = a.cholesky().map(|ch| ch.solve(&(-jte))) else {
             lambda *= 10.0;
-            if lambda > 1e10 { break; }
+            if lambda > 1e10 {
+                break;
+            }
             continue;
         };
         let trial: [f64; 9] = std::array::from_fn(|k| p[k] + step[k]);

@@ -40,12 +40,22 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
         for (label, rows) in s.group_labels.iter().zip(members) {
             let lines = || rows.iter().map(|&i| s.lines[i].to_string()).collect::<Vec<_>>().join(", ");
             if rows.len() < 3 {
-                return Err(Error::input("group", format!("roll group {label:?} has {} row(s) (lines {}); a roll group needs at least 3 rows at distinct roll angles", rows.len(), lines())));
+                return Err(Error::input(
+                    "group",
+                    format!(
+                        "roll group {label:?} has {} row(s) (lines {}); a roll group needs at least 3 rows at distinct roll angles",
+                        rows.len(),
+                        lines()
+                    ),
+                ));
             }
             if let Some(a) = &s.angles {
                 let d = distinct_ai(&rows, a);
                 if d < 3 {
-                    return Err(Error::input("group", format!("roll group {label:?} has only {d} distinct α_I (lines {}); a roll group needs at least 3", lines())));
+                    return Err(Error::input(
+                        "group",
+                        format!("roll group {label:?} has only {d} distinct α_I (lines {}); a roll group needs at least 3", lines()),
+                    ));
                 }
             }
             out.push(RollGroup { label: label.clone(), rows });
@@ -126,7 +136,9 @@ pub fn solve(c: &[Vector3<f64>], groups: &[RollGroup], expected_z: Option<&[f64]
         return Err(Error::Unobservable {
             sensor: sensor.into(),
             parameters: vec!["phi".into(), "theta".into()],
-            reason: "the roll groups do not move the field around a single axis (the field is along the roll axis, or the rolls are too small)".into(),
+            reason:
+                "the roll groups do not move the field around a single axis (the field is along the roll axis, or the rolls are too small)"
+                    .into(),
         });
     }
     let mut u: Vector3<f64> = eig.eigenvectors.column(order[0]).into_owned();

@@ -44,11 +44,40 @@ pub fn run(a: Args) -> Result<(), String> {
     }
     use std::fmt::Write;
     let mut t = String::new();
-    let _ = writeln!(t, "dip {d:.4}°, noise σ_g = {}, σ_h = {} (unit field); dual {} vs common {} orientations ({} pairing)", o.noise_g, o.noise_h, c.dual.orientations, c.common_equal_dwell.orientations, c.pairing);
-    let _ = writeln!(t, "predicted standard deviation (angles in degrees); ratio = common/dual at equal dwell | equal total time{}", if mc.is_some() { "; MC = observed RMS / predicted" } else { "" });
-    let _ = writeln!(t, "{:<7} {:>10} {:>14} {:>14} {:>10} {:>14} {:>14}{}", "param", "G dual", "G ratio", "", "H dual", "H ratio", "", if mc.is_some() { "   MC G dual/common  MC H dual/common" } else { "" });
+    let _ = writeln!(
+        t,
+        "dip {d:.4}°, noise σ_g = {}, σ_h = {} (unit field); dual {} vs common {} orientations ({} pairing)",
+        o.noise_g, o.noise_h, c.dual.orientations, c.common_equal_dwell.orientations, c.pairing
+    );
+    let _ = writeln!(
+        t,
+        "predicted standard deviation (angles in degrees); ratio = common/dual at equal dwell | equal total time{}",
+        if mc.is_some() { "; MC = observed RMS / predicted" } else { "" }
+    );
+    let _ = writeln!(
+        t,
+        "{:<7} {:>10} {:>14} {:>14} {:>10} {:>14} {:>14}{}",
+        "param",
+        "G dual",
+        "G ratio",
+        "",
+        "H dual",
+        "H ratio",
+        "",
+        if mc.is_some() { "   MC G dual/common  MC H dual/common" } else { "" }
+    );
     for k in 0..12 {
-        let _ = write!(t, "{:<7} {:>10.3e} {:>6.3} | {:>5.3} {:>10.3e} {:>6.3} | {:>5.3}", PARAM_NAMES[k], c.dual.std_g[k], c.ratio_equal_dwell.g[k], c.ratio_equal_time.g[k], c.dual.std_h[k], c.ratio_equal_dwell.h[k], c.ratio_equal_time.h[k]);
+        let _ = write!(
+            t,
+            "{:<7} {:>10.3e} {:>6.3} | {:>5.3} {:>10.3e} {:>6.3} | {:>5.3}",
+            PARAM_NAMES[k],
+            c.dual.std_g[k],
+            c.ratio_equal_dwell.g[k],
+            c.ratio_equal_time.g[k],
+            c.dual.std_h[k],
+            c.ratio_equal_dwell.h[k],
+            c.ratio_equal_time.h[k]
+        );
         if let Some(m) = &mc {
             let r = |p: usize, s: usize| m.observed_rms[p][s][k] / m.predicted_std[p][s][k];
             let _ = write!(t, "   {:>6.3} {:>6.3}       {:>6.3} {:>6.3}", r(0, 0), r(1, 0), r(0, 1), r(1, 1));
@@ -57,13 +86,33 @@ pub fn run(a: Args) -> Result<(), String> {
     }
     let _ = writeln!(t, "survey angles at {} attitudes (inclination, azimuth, tool face), RMS of the std over attitudes:", ATTITUDES.len());
     let s = &c.dual.survey_rms_deg;
-    let _ = writeln!(t, "  dual {:.4}° {:.4}° {:.4}°; ratio equal dwell {:.3} {:.3} {:.3}; equal time {:.3} {:.3} {:.3}", s[0], s[1], s[2], c.ratio_equal_dwell.survey[0], c.ratio_equal_dwell.survey[1], c.ratio_equal_dwell.survey[2], c.ratio_equal_time.survey[0], c.ratio_equal_time.survey[1], c.ratio_equal_time.survey[2]);
+    let _ = writeln!(
+        t,
+        "  dual {:.4}° {:.4}° {:.4}°; ratio equal dwell {:.3} {:.3} {:.3}; equal time {:.3} {:.3} {:.3}",
+        s[0],
+        s[1],
+        s[2],
+        c.ratio_equal_dwell.survey[0],
+        c.ratio_equal_dwell.survey[1],
+        c.ratio_equal_dwell.survey[2],
+        c.ratio_equal_time.survey[0],
+        c.ratio_equal_time.survey[1],
+        c.ratio_equal_time.survey[2]
+    );
     for (i, at) in ATTITUDES.iter().enumerate() {
         let (sd, sc) = (c.dual.survey_std_deg[i], c.common_equal_dwell.survey_std_deg[i]);
-        let _ = writeln!(t, "  I {:>4.0}° A {:>4.0}° TF {:>4.0}°: dual {:.4}° {:.4}° {:.4}°  common {:.4}° {:.4}° {:.4}°", at.inclination_deg, at.azimuth_deg, at.toolface_deg, sd[0], sd[1], sd[2], sc[0], sc[1], sc[2]);
+        let _ = writeln!(
+            t,
+            "  I {:>4.0}° A {:>4.0}° TF {:>4.0}°: dual {:.4}° {:.4}° {:.4}°  common {:.4}° {:.4}° {:.4}°",
+            at.inclination_deg, at.azimuth_deg, at.toolface_deg, sd[0], sd[1], sd[2], sc[0], sc[1], sc[2]
+        );
     }
     if let Some(m) = &mc {
-        let _ = writeln!(t, "Monte Carlo: {} modules, worst |observed/predicted − 1| over the parameters = {:.3}", m.runs, m.worst_relative_deviation);
+        let _ = writeln!(
+            t,
+            "Monte Carlo: {} modules, worst |observed/predicted − 1| over the parameters = {:.3}",
+            m.runs, m.worst_relative_deviation
+        );
     }
     print(&t);
     Ok(())

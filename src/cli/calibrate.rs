@@ -1,6 +1,6 @@
 //! `drillcal calibrate FILE.csv`: the three steps, as a table or JSON.
 
-use super::io::{print, json, read_file, warning_line, write_file};
+use super::io::{json, print, read_file, warning_line, write_file};
 use super::Format;
 use drillcal::calibrate::{self, Options, Report};
 use drillcal::dip;

@@ -1,6 +1,6 @@
 //! `drillcal profile`: the orientations for a dip, as a table or JSON.
 
-use super::io::{print, json, mmss, today};
+use super::io::{json, mmss, print, today};
 use super::Format;
 use drillcal::optimize::{compare, Comparison, OptimizeOptions};
 use drillcal::profile::{Pairing, Profile, Timing};
@@ -114,7 +114,11 @@ fn optimized_table(c: &Comparison, t: &Timing) -> String {
         "worst sensor-frame std at equal total time: accelerometer {:.3} σ, magnetometer {:.3} σ; worst alignment angle {:.2}°/σ",
         opt.worst_sf_std_g, opt.worst_sf_std_h, opt.worst_alignment_std_deg
     );
-    let _ = writeln!(o, "{:<13} {:>5} {:>13} {:>13} {:>10} {:>20}", "profile", "n", "worst (dwell)", "worst (time)", "time", "time to match opt.");
+    let _ = writeln!(
+        o,
+        "{:<13} {:>5} {:>13} {:>13} {:>10} {:>20}",
+        "profile", "n", "worst (dwell)", "worst (time)", "time", "time to match opt."
+    );
     for k in &c.candidates {
         let _ = writeln!(
             o,
@@ -127,7 +131,11 @@ fn optimized_table(c: &Comparison, t: &Timing) -> String {
             mmss(k.time_to_match_s)
         );
     }
-    let _ = writeln!(o, "(std per unit reading noise σ: field units; angles in rad for the worst; times at {} s dwell, {} °/s)", t.dwell_s, t.move_rate_deg_s);
+    let _ = writeln!(
+        o,
+        "(std per unit reading noise σ: field units; angles in rad for the worst; times at {} s dwell, {} °/s)",
+        t.dwell_s, t.move_rate_deg_s
+    );
     o
 }
 
@@ -194,7 +202,8 @@ fn profile_table(p: &Profile) -> String {
         let _ = writeln!(o, "{name} orientations (α_I, α_M, α_O):");
         for (i, s) in list.iter().enumerate() {
             let steps: Vec<String> = s.serves.iter().map(|x| x.to_string()).collect();
-            let _ = writeln!(o, "  {:>2}  {:>7.2} {:>7.2} {:>7.2}  {}", i + 1, s.alpha_i_deg, s.alpha_m_deg, s.alpha_o_deg, steps.join(" "));
+            let _ =
+                writeln!(o, "  {:>2}  {:>7.2} {:>7.2} {:>7.2}  {}", i + 1, s.alpha_i_deg, s.alpha_m_deg, s.alpha_o_deg, steps.join(" "));
         }
     }
     o

@@ -1,6 +1,6 @@
 //! `drillcal simulate`: readings of a module with known errors, and its truth as JSON.
 
-use super::io::{print, json, write_file};
+use super::io::{json, print, write_file};
 use drillcal::dip;
 use drillcal::simulate::{simulate, SimOptions};
 

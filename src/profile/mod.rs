@@ -24,8 +24,8 @@ use crate::params::{group_of, step_of, ParamGroup, Step, PARAM_NAMES};
 use sensitivity::{accel_optima, snap_mod, AccelOptimum, Curve};
 pub use sensitivity::{field_at, optimal_alpha_i, sensitivity, Sensor};
 use serde::Serialize;
-pub use stations::{Pairing, Station};
 use stations::{group_max_of, paired_stations, pairings, station_list};
+pub use stations::{Pairing, Station};
 pub use sweep::{curves, dilution_sweep, CurveSet, DipSweep};
 pub use timing::Timing;
 
@@ -155,8 +155,14 @@ fn parameter_profile(k: usize, a: &AccelOptimum, dip: f64) -> ParameterProfile {
     let (mut lo, mut hi) = (gm, gm + w);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if gn(mid) - hn(mid) > 0.0 { lo = mid } else { hi = mid }
-        if (hi - lo).abs() < 1e-12 { break; }
+        if gn(mid) - hn(mid) > 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+        if (hi - lo).abs() < 1e-12 {
+            break;
+        }
     }
     let crossover = snap_mod(0.5 * (lo + hi), 180.0);
     let (ng, nh) = (gn(common), hn(common));

@@ -61,11 +61,17 @@ impl Curve {
     }
     /// Period in α_M: the smaller of 90° and 180° under which the curve repeats.
     pub fn period(&self) -> f64 {
-        let repeats = |p: f64| (0..24).all(|i| {
-            let x = 7.3 + 15.0 * i as f64;
-            (self.at(x) - self.at(x + p)).abs() < 1e-12
-        });
-        if repeats(90.0) { 90.0 } else { 180.0 }
+        let repeats = |p: f64| {
+            (0..24).all(|i| {
+                let x = 7.3 + 15.0 * i as f64;
+                (self.at(x) - self.at(x + p)).abs() < 1e-12
+            })
+        };
+        if repeats(90.0) {
+            90.0
+        } else {
+            180.0
+        }
     }
 }
 
@@ -102,7 +108,11 @@ pub(super) fn snap_mod(x: f64, period: f64) -> f64 {
     let x = x.rem_euclid(period);
     let r = (x * 1e6).round() / 1e6;
     let r = if (x - r).abs() < 1e-7 { r } else { x };
-    if r >= period { r - period } else { r }
+    if r >= period {
+        r - period
+    } else {
+        r
+    }
 }
 
 /// Peak of `f` inside the bracket [a, b] around a grid maximum: the zero of the
@@ -120,7 +130,11 @@ fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     }
     for _ in 0..52 {
         let m = 0.5 * (a + b);
-        if slope(m) > 0.0 { a = m } else { b = m }
+        if slope(m) > 0.0 {
+            a = m
+        } else {
+            b = m
+        }
     }
     0.5 * (a + b)
 }

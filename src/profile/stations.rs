@@ -31,13 +31,15 @@ pub(super) fn station_list(params: &[ParameterProfile], alpha_m: impl Fn(&Parame
     let mut list: Vec<Station> = Vec::new();
     let mut add = |ai: f64, am: f64, p: &ParameterProfile| {
         let (ai, am) = (snap(ai.rem_euclid(360.0)), snap(am.rem_euclid(360.0)));
-        let same = |s: &Station| {
-            wrap_deg(s.alpha_i_deg - ai, 360.0).abs() < 0.01 && wrap_deg(s.alpha_m_deg - am, 360.0).abs() < 0.01
-        };
+        let same = |s: &Station| wrap_deg(s.alpha_i_deg - ai, 360.0).abs() < 0.01 && wrap_deg(s.alpha_m_deg - am, 360.0).abs() < 0.01;
         match list.iter_mut().find(|s| same(s)) {
             Some(s) => {
-                if !s.steps.contains(&p.step) { s.steps.push(p.step); }
-                if !s.serves.contains(&p.name) { s.serves.push(p.name); }
+                if !s.steps.contains(&p.step) {
+                    s.steps.push(p.step);
+                }
+                if !s.serves.contains(&p.name) {
+                    s.serves.push(p.name);
+                }
             }
             None => list.push(Station { alpha_i_deg: ai, alpha_m_deg: am, alpha_o_deg: 0.0, steps: vec![p.step], serves: vec![p.name] }),
         }
@@ -115,7 +117,11 @@ pub(super) fn paired_stations(params: &[ParameterProfile], pairing: Pairing, dip
             };
             let (a, b) = (variant(0.0), variant(1.0));
             let worst = |l: &[Station]| worst_sf_std(&l.iter().map(Station::orientation).collect::<Vec<_>>(), dip);
-            if worst(&b) < worst(&a) { b } else { a }
+            if worst(&b) < worst(&a) {
+                b
+            } else {
+                a
+            }
         }
     }
 }
@@ -127,7 +133,11 @@ pub(super) fn best_over(stations: &[Station], dip: f64, optima: &[AccelOptimum; 
         Sensor::BOTH.map(|sensor| {
             stations.iter().fold((0.0, 0.0), |best, s| {
                 let v = sensitivity(k, &field_at(sensor, s.alpha_i_deg, s.alpha_m_deg, dip)) / optima[k].top_g;
-                if v > best.0 + 1e-12 { (v, s.alpha_m_deg) } else { best }
+                if v > best.0 + 1e-12 {
+                    (v, s.alpha_m_deg)
+                } else {
+                    best
+                }
             })
         })
     })
@@ -141,7 +151,11 @@ fn dilution_score(best: &[[(f64, f64); 2]; 12]) -> (f64, f64) {
 
 /// Both pairings' common lists and per-parameter evaluation; the better first (lower
 /// worst dilution, then lower total; the paper's on a tie within 1e-9).
-pub(super) fn pairings(params: &[ParameterProfile], dip: f64, optima: &[AccelOptimum; 12]) -> [(Pairing, Vec<Station>, [[(f64, f64); 2]; 12]); 2] {
+pub(super) fn pairings(
+    params: &[ParameterProfile],
+    dip: f64,
+    optima: &[AccelOptimum; 12],
+) -> [(Pairing, Vec<Station>, [[(f64, f64); 2]; 12]); 2] {
     let eval = |p: Pairing| {
         let st = paired_stations(params, p, dip);
         let b = best_over(&st, dip, optima);
@@ -150,14 +164,15 @@ pub(super) fn pairings(params: &[ParameterProfile], dip: f64, optima: &[AccelOpt
     let (same, cross) = (eval(Pairing::SameAxis), eval(Pairing::CrossAxis));
     let (c, s) = (dilution_score(&cross.2), dilution_score(&same.2));
     let better = c.0 < s.0 - 1e-9 || ((c.0 - s.0).abs() <= 1e-9 && c.1 < s.1 - 1e-9);
-    if better { [cross, same] } else { [same, cross] }
+    if better {
+        [cross, same]
+    } else {
+        [same, cross]
+    }
 }
 
 pub(super) fn group_max_of(params: &[ParameterProfile], best: &[[(f64, f64); 2]; 12]) -> GroupMax {
-    let ps: Vec<ParameterProfile> = params
-        .iter()
-        .zip(best)
-        .map(|(p, b)| ParameterProfile { dilution_pct: 100.0 * (1.0 - b[0].0.min(b[1].0)), ..p.clone() })
-        .collect();
+    let ps: Vec<ParameterProfile> =
+        params.iter().zip(best).map(|(p, b)| ParameterProfile { dilution_pct: 100.0 * (1.0 - b[0].0.min(b[1].0)), ..p.clone() }).collect();
     GroupMax::from_params(&ps)
 }

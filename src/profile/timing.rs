@@ -36,9 +36,7 @@ impl Timing {
             .windows(2)
             .map(|w| {
                 let d = |a: f64, b: f64| wrap_deg(b - a, 360.0).abs();
-                d(w[0].alpha_i_deg, w[1].alpha_i_deg)
-                    .max(d(w[0].alpha_m_deg, w[1].alpha_m_deg))
-                    .max(d(w[0].alpha_o_deg, w[1].alpha_o_deg))
+                d(w[0].alpha_i_deg, w[1].alpha_i_deg).max(d(w[0].alpha_m_deg, w[1].alpha_m_deg)).max(d(w[0].alpha_o_deg, w[1].alpha_o_deg))
             })
             .sum();
         list.len() as f64 * self.dwell_s + moves / self.move_rate_deg_s
