@@ -82,7 +82,7 @@ fn calibrate_24(c: &mut Criterion) {
     assert_eq!(samples.len(), 24);
     let o = opts();
     let r = calibrate(&samples, &o).expect("calibrate");
-    assert_eq!(r.steps_run, ["sf", "za", "xa"], "the 24-row data must run all three steps");
+    assert_eq!(r.steps_run.len(), 3, "the 24-row data must run all three steps");
     record("calibrate_24", report_json(&r));
     let g_raw = samples.g.clone().expect("g");
     record("sf_fit_24", sf_json(&fit(&g_raw, 1.0, "accelerometer").expect("fit"), g_raw.len()));

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every test: native (cargo test), the same core tests in headless Chromium
-# (wasm-bindgen-test), the no-panic lint, and the browser end-to-end suite (Playwright).
+# (wasm-bindgen-test), formatting and lints, and the browser end-to-end suite (Playwright).
 # Fails when any suite fails or when a suite that should run tests ran none.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -25,20 +25,24 @@ count() { # sum "N passed" / "N failed" over cargo-style "test result:" lines
 }
 
 echo "== native tests (cargo test --release)"
-cargo test --release --all-targets 2>&1 | tee "$LOG/native.txt" | grep -E '^(test result|error|failures:)|panicked' || true
+cargo test --release --all-targets --no-fail-fast 2>&1 | tee "$LOG/native.txt" | grep -E '^(test result|error|failures:)|panicked' || true
 [ "${PIPESTATUS[0]}" -eq 0 ] || status=1
 cargo test --release --doc 2>&1 | tee "$LOG/doc.txt" | grep -E '^test result' || true
 suite "native" 40 "$(($(count "$LOG/native.txt" passed) + $(count "$LOG/doc.txt" passed)))" "$(($(count "$LOG/native.txt" failed) + $(count "$LOG/doc.txt" failed)))"
 
-echo "== no-panic lint (clippy: unwrap/expect/panic denied in library code)"
-cargo clippy --release --lib --quiet -- -D clippy::unwrap_used -D clippy::expect_used -D clippy::panic -D clippy::unimplemented -D clippy::todo > "$LOG/clippy.txt" 2>&1
-clippy_rc=$?
-if [ "$clippy_rc" -ne 0 ] || grep -qE '^error' "$LOG/clippy.txt"; then
-  grep -E '^error' -A6 "$LOG/clippy.txt" | head -40
-  echo "FAIL  clippy no-panic check (exit $clippy_rc)"; status=1
-else
-  echo "ok    clippy no-panic check"
-fi
+echo "== format and lints (cargo fmt --check; clippy -D warnings natively and for wasm32; no-panic in library code)"
+lint() { # name, command...
+  local name=$1; shift
+  if "$@" > "$LOG/lint.txt" 2>&1; then echo "ok    $name"; else
+    grep -E '^(error|warning|Diff in)' -A6 "$LOG/lint.txt" | head -40
+    echo "FAIL  $name"; status=1
+  fi
+}
+lint "cargo fmt --check" cargo fmt --check
+lint "clippy, all targets" cargo clippy --release --all-targets --quiet -- -D warnings
+lint "clippy, wasm32 (library and its tests)" cargo clippy --release --target wasm32-unknown-unknown --lib --tests --quiet -- -D warnings
+lint "clippy no-panic (unwrap/expect/panic denied in library code)" cargo clippy --release --lib --quiet -- -D warnings \
+  -D clippy::unwrap_used -D clippy::expect_used -D clippy::panic -D clippy::unimplemented -D clippy::todo
 
 echo "== wasm tests in headless Chromium (wasm-pack test --chrome)"
 WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --headless --chrome --release 2>&1 | tee "$LOG/wasm.txt" | grep -E '^(test result|error)|Running tests/|panicked' || true

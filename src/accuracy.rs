@@ -342,8 +342,8 @@ pub fn monte_carlo_over(lists: &[Vec<Orientation>], dip: f64, o: &AccuracyOption
                 let rg = Vector3::from(acc.read_exact(&at.gravity()));
                 let rh = Vector3::from(mag.read_exact(&at.field(dip)));
                 let err = survey_error(a, &g.cal, &h.cal, &rg, &rh);
-                for i in 0..3 {
-                    sums.survey_sq[pi][ai][i] += err[i] * err[i];
+                for (s, e) in sums.survey_sq[pi][ai].iter_mut().zip(err) {
+                    *s += e * e;
                 }
             }
         }

@@ -70,6 +70,7 @@ impl<const N: usize> Sub for Dual<N> {
         self
     }
 }
+#[allow(clippy::suspicious_arithmetic_impl)] // the product rule adds
 impl<const N: usize> Mul for Dual<N> {
     type Output = Self;
     fn mul(self, o: Self) -> Self {

@@ -71,6 +71,7 @@ struct CalibrateOptionsJs {
     g_axes: Option<String>,
     h_axes: Option<String>,
     corrected_csv: bool,
+    meta: std::collections::BTreeMap<String, String>,
 }
 
 fn from_js<T: serde::de::DeserializeOwned + Default>(v: JsValue, what: &str) -> Result<T, JsError> {
@@ -95,6 +96,7 @@ pub fn calibrate_csv(text: &str, options: JsValue) -> Result<JsValue, JsError> {
         g_axes: o.g_axes,
         h_axes: o.h_axes,
         corrected_csv: o.corrected_csv,
+        meta: o.meta,
     };
     to_js(&crate::calibrate::calibrate_csv(text, &opts).map_err(err)?)
 }
@@ -157,7 +159,7 @@ pub fn limits() -> Result<JsValue, JsError> {
 #[wasm_bindgen(js_name = checkSize)]
 pub fn check_size(bytes: f64) -> Result<(), JsError> {
     let max = crate::csv::limits::MAX_BYTES as f64;
-    if !(bytes <= max) {
+    if bytes.is_nan() || bytes > max {
         return Err(err(crate::Error::TooLarge {
             what: "the CSV file".into(),
             limit: format!("{} MiB", crate::csv::limits::MAX_BYTES >> 20),

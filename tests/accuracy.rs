@@ -44,7 +44,7 @@ fn issue6_reference_figures() {
 
 /// common/dual standard-deviation ratios, pinned (4 decimals) at 73°, 61°50′, 45°:
 /// (dip, equal dwell G[12], H[12], survey [inc, az, tf], equal time G, H, survey).
-#[allow(clippy::type_complexity)]
+#[allow(clippy::type_complexity, clippy::approx_constant)] // measured ratios, not constants
 const PINNED: [(f64, [f64; 12], [f64; 12], [f64; 3], [f64; 12], [f64; 12], [f64; 3]); 3] = [
     (
         73.0,

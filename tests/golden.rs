@@ -13,7 +13,10 @@ use drillcal::calibrate::{calibrate_csv, Options};
 use drillcal::profile::{Profile, Timing};
 use std::collections::BTreeMap;
 
-const FIXTURES: [(&str, &str, f64, Option<(&str, &str)>); 4] = [
+/// name, CSV text, dip (NaN: none), axis mappings (g, h).
+type Fixture = (&'static str, &'static str, f64, Option<(&'static str, &'static str)>);
+
+const FIXTURES: [Fixture; 4] = [
     ("sim-73-dual", include_str!("data/sim-73-dual.csv"), 73.0, None),
     ("sim-73-common", include_str!("data/sim-73-common.csv"), 73.0, None),
     ("sim-m20-cross", include_str!("data/sim-m20-cross.csv"), -20.0, None),

@@ -1,4 +1,6 @@
-//! Issue 6: common profiles designed from the information of the calibrator's residuals.
+//! Common profiles designed from the information of the calibrator's residuals.
+// the Monte Carlo checks below are native only; their helpers are unused in wasm
+#![cfg_attr(target_arch = "wasm32", allow(unused_imports, dead_code))]
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;

@@ -126,9 +126,12 @@ pub(super) fn paired_stations(params: &[ParameterProfile], pairing: Pairing, dip
     }
 }
 
+/// Per parameter and sensor: the best normalized sensitivity over a list and its α_M.
+pub(super) type Best = [[(f64, f64); 2]; 12];
+
 /// Best normalized sensitivity of every parameter for both sensors over a list of
 /// orientations, with the α_M where each is reached.
-pub(super) fn best_over(stations: &[Station], dip: f64, optima: &[AccelOptimum; 12]) -> [[(f64, f64); 2]; 12] {
+pub(super) fn best_over(stations: &[Station], dip: f64, optima: &[AccelOptimum; 12]) -> Best {
     std::array::from_fn(|k| {
         Sensor::BOTH.map(|sensor| {
             stations.iter().fold((0.0, 0.0), |best, s| {
@@ -144,18 +147,14 @@ pub(super) fn best_over(stations: &[Station], dip: f64, optima: &[AccelOptimum; 
 }
 
 /// (worst, sum) of the per-parameter dilutions: compared worst first, then the sum.
-fn dilution_score(best: &[[(f64, f64); 2]; 12]) -> (f64, f64) {
+fn dilution_score(best: &Best) -> (f64, f64) {
     let d = best.iter().map(|b| 1.0 - b[0].0.min(b[1].0));
     (d.clone().fold(0.0, f64::max), d.sum())
 }
 
 /// Both pairings' common lists and per-parameter evaluation; the better first (lower
 /// worst dilution, then lower total; the paper's on a tie within 1e-9).
-pub(super) fn pairings(
-    params: &[ParameterProfile],
-    dip: f64,
-    optima: &[AccelOptimum; 12],
-) -> [(Pairing, Vec<Station>, [[(f64, f64); 2]; 12]); 2] {
+pub(super) fn pairings(params: &[ParameterProfile], dip: f64, optima: &[AccelOptimum; 12]) -> [(Pairing, Vec<Station>, Best); 2] {
     let eval = |p: Pairing| {
         let st = paired_stations(params, p, dip);
         let b = best_over(&st, dip, optima);
@@ -171,7 +170,7 @@ pub(super) fn pairings(
     }
 }
 
-pub(super) fn group_max_of(params: &[ParameterProfile], best: &[[(f64, f64); 2]; 12]) -> GroupMax {
+pub(super) fn group_max_of(params: &[ParameterProfile], best: &Best) -> GroupMax {
     let ps: Vec<ParameterProfile> =
         params.iter().zip(best).map(|(p, b)| ParameterProfile { dilution_pct: 100.0 * (1.0 - b[0].0.min(b[1].0)), ..p.clone() }).collect();
     GroupMax::from_params(&ps)
