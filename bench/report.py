@@ -187,7 +187,7 @@ def main():
     a("")
     a("## drillcal vs SciPy")
     a("")
-    a("bench/scipy_baseline.py (a baseline, not product code) fits the same sensor-frame model (SPEC 3 step 1:")
+    a("bench/scipy_baseline.py (a baseline, not product code) fits the same sensor-frame model (docs/MODEL.md §3.1:")
     a("residual |M(r − b)| − F, M upper triangular, 9 parameters, F = 1) to the accelerometer of the same files")
     a("with `scipy.optimize.least_squares(method='lm')` and an analytic Jacobian, from the same algebraic")
     a("ellipsoid start drillcal uses (the start is part of the timed fit), and from M = I, b = 0.")

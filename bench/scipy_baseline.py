@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""BASELINE ONLY, not product code: the sensor-frame step (SPEC 3 step 1) of one triad
+"""BASELINE ONLY, not product code: the sensor-frame step (docs/MODEL.md §3.1) of one triad
 fitted with NumPy / SciPy, to compare drillcal's speed and residuals against.
 
 Model (as drillcal's): residual_i = |M (r_i - b)| - F, M upper triangular

@@ -1,4 +1,4 @@
-//! Frames, table kinematics and fields (SPEC section 1).
+//! Frames, table kinematics and fields (docs/MODEL.md §1).
 //!
 //! Lab frame L is NED (x magnetic north, y east, z down). The table is a ZYZ gimbal,
 //! outer → middle → inner: `R_LB(α_I, α_M, α_O) = Rz(α_O)·Ry(α_M)·Rz(α_I)`, and a field

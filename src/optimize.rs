@@ -1,5 +1,5 @@
 //! Common profiles designed from the information of the calibrator's residuals
-//! (issue 6): S roll stations (α_M, α_O, a starting α_I) with R rolls each, α_I spaced
+//! (docs/MODEL.md §4.5): S roll stations (α_M, α_O, a starting α_I) with R rolls each, α_I spaced
 //! 360°/R. Objective: the worst predicted standard deviation over both sensors' twelve
 //! parameters (nine sensor-frame in field units, φ θ ψ in radians, per unit reading
 //! noise) — the same linearized propagation as the calibrator's standard errors

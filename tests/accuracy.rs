@@ -1,7 +1,6 @@
-//! Issue 4: what the common profile costs in accuracy. Predictions from the information
-//! of the calibrator's own residuals, checked against the figures of issue 6 (computed
-//! independently), pinned at the paper's three dips, and against Monte Carlo runs through
-//! the real calibrator.
+//! What the common profile costs in accuracy. Predictions from the information of the
+//! calibrator's own residuals, checked against figures computed independently, pinned at
+//! the paper's three dips, and against Monte Carlo runs through the real calibrator.
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -19,11 +18,11 @@ fn list(l: &[Station]) -> Vec<drillcal::geometry::Orientation> {
     l.iter().map(Station::orientation).collect()
 }
 
-/// Issue 6's table (sensor-frame step, unit field, σ per reading; equal total time scales
+/// An independent table (sensor-frame step, unit field, σ per reading; equal total time scales
 /// a K-orientation profile by √(K/24)): dual 1.24/1.34 σ at 73°, 1.43/1.50 at 45°,
 /// 1.61/1.61 at 0°; the paper's common 1.22/1.45 at 73°, and singular at 0°. To 0.01 σ.
 #[test]
-fn issue6_reference_figures() {
+fn independent_reference_figures() {
     for (dip, g, h) in [(73.0, 1.24, 1.34), (45.0, 1.43, 1.50), (0.0, 1.61, 1.61)] {
         let p = Profile::new(dip, &Timing::default()).expect("profile");
         let d = predict(&list(&p.profiles.dual), dip, 1.0, 1.0).expect("dual");

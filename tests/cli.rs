@@ -1,4 +1,4 @@
-//! The `drillcal` binary: SPEC 5 JSON keys, exit codes, one-line errors.
+//! The `drillcal` binary: the JSON keys of docs/FORMATS.md, exit codes, one-line errors.
 #![cfg(not(target_arch = "wasm32"))]
 
 use serde_json::Value;

@@ -1,4 +1,4 @@
-//! Same answers everywhere (issue 5): the calibrations of every fixture, the profile at
+//! Same answers everywhere: the calibrations of every fixture, the profile at
 //! five dips and the accuracy prediction, checked against `tests/data/golden.json` to
 //! 1e-12 relative (plus 1e-14 absolute for values at zero), natively and in wasm — so
 //! native and wasm agree to 2e-12. Regenerate natively with

@@ -1,5 +1,5 @@
 //! Derivatives of the residual code against central differences, sensitivities against
-//! the closed-form shapes of SPEC 4, and the geometry identities of SPEC 1. Seeded
+//! the closed-form shapes of docs/MODEL.md §4.1, and the geometry identities of §1. Seeded
 //! pseudo-random points (the crate's own generator), so it runs the same in wasm.
 
 #[cfg(target_arch = "wasm32")]
@@ -61,7 +61,7 @@ fn jacobians_match_finite_differences() {
     }
 }
 
-/// SPEC 4 shapes at the nominal calibration: r_x², r_x r_y, r_x r_z, r_y², r_y r_z, r_z²,
+/// The §4.1 shapes at the nominal calibration: r_x², r_x r_y, r_x r_z, r_y², r_y r_z, r_z²,
 /// r_x, r_y, r_z (abs), |r_y|, |r_x|, |r_xy| — to 1e-12 at random unit fields.
 #[test]
 fn sensitivities_are_the_spec_shapes() {
@@ -76,7 +76,7 @@ fn sensitivities_are_the_spec_shapes() {
     }
 }
 
-/// SPEC 1: closed-form gravity, tool face α_I, inclination α_M, azimuth α_O, RᵀR = I,
+/// §1: closed-form gravity, tool face α_I, inclination α_M, azimuth α_O, RᵀR = I,
 /// and h_B(α_I, α_M)/H = g_B(α_I, α_M + δ − 90°)/G, at 1000 random angles.
 #[test]
 fn geometry_identities() {
@@ -100,7 +100,7 @@ fn geometry_identities() {
         assert!(wrap_deg(az - ao, 360.0).abs() < 1e-8, "azimuth {az} vs α_O {ao}");
         let h = Orientation::new(ai, am, 0.0).field(dip);
         let shifted = Orientation::new(ai, am + dip - 90.0, 0.0).gravity();
-        assert!((h - shifted).norm() < 1e-14, "SPEC 1 identity");
+        assert!((h - shifted).norm() < 1e-14, "the §1 identity");
         assert!((drillcal::geometry::dip(&g, &o.field(dip)).to_degrees() - dip).abs() < 1e-9);
     }
 }

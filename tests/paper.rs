@@ -1,4 +1,4 @@
-//! The paper's printed figures and SPEC 4's Table 1, reproduced by the profile code.
+//! The paper's printed figures and its Table 1 as corrected in docs/MODEL.md §4.2, reproduced by the profile code.
 //! Runs natively and, through wasm-bindgen-test, in headless Chromium.
 
 #[cfg(target_arch = "wasm32")]
@@ -13,7 +13,7 @@ fn profile(dip: f64) -> Profile {
     Profile::new(dip, &Timing::default()).expect("valid dip")
 }
 
-/// Paper, footnotes 4, 8, 9, 10 and SPEC 4: group maxima to the printed digit.
+/// Paper, footnotes 4, 8, 9, 10 (docs/MODEL.md §4.2): group maxima to the printed digit.
 #[test]
 fn dilution_figures_to_the_printed_digit() {
     let cases =
@@ -25,7 +25,7 @@ fn dilution_figures_to_the_printed_digit() {
     }
 }
 
-/// SPEC 4's corrected Table 1 at δ = 73°: α_I / α_M,G → α_M,H → common, exact to 1e-9°.
+/// The corrected Table 1 at δ = 73°: α_I / α_M,G → α_M,H → common, exact to 1e-9°.
 #[test]
 fn table1_at_73() {
     // (name, α_I or None for "−", α_M,G, α_M,H, common); b_z's printed 180° is 0° mod its 180° period
@@ -60,7 +60,7 @@ fn table1_at_73() {
     assert_eq!(noted, ["m_yz", "m_zz", "b_x"]);
 }
 
-/// Closed forms of SPEC 4 with Δ = |wrap_P(α_M,H − α_M,G)|/2.
+/// Closed forms of docs/MODEL.md §4.2 with Δ = |wrap_P(α_M,H − α_M,G)|/2.
 fn closed_form_dilution(name: &str, delta_deg: f64) -> f64 {
     let d = delta_deg.to_radians();
     100.0
@@ -106,7 +106,7 @@ fn magnetometer_optimum_is_shifted_by_90_minus_dip() {
     }
 }
 
-/// SPEC 4 profiles: 24 dual and 12 common orientations at 73°, every one within
+/// The profiles (docs/MODEL.md §4.3): 24 dual and 12 common orientations at 73°, every one within
 /// the table's reach, and the common list at the common angles.
 #[test]
 fn orientation_lists_at_73() {
@@ -148,7 +148,7 @@ fn bad_dips_are_errors() {
     assert!(e.to_string().contains("move rate"), "{e}");
 }
 
-/// Issue 4: the better pairing's worst dilution is 0 at δ = 0° and ±90° and peaks at ±45°
+/// The better pairing's worst dilution is 0 at δ = 0° and ±90° and peaks at ±45°
 /// at the paper's 14.6 / 29.3 / 7.6 %; it follows the closed forms with
 /// Δ = min(|δ|, 90° − |δ|)/2 (sin²Δ, 1 − cos 2Δ, 1 − cos Δ) within 0.01 pp at every dip.
 #[test]

@@ -11,7 +11,7 @@ proptest! {
     // fixed seed: the same cases on every run (CI reproducible); failures persist in a regressions file
     #![proptest_config(ProptestConfig { cases: 256, rng_seed: proptest::test_runner::RngSeed::Fixed(20261214), ..ProptestConfig::default() })]
 
-    /// SPEC 1: with α_O = 0, h_B(α_I, α_M)/H = g_B(α_I, α_M + δ − 90°)/G.
+    /// docs/MODEL.md §1: with α_O = 0, h_B(α_I, α_M)/H = g_B(α_I, α_M + δ − 90°)/G.
     #[test]
     fn magnetometer_is_shifted_accelerometer(ai in -720.0f64..720.0, am in -360.0f64..360.0, dip in -90.0f64..=90.0) {
         let h = Orientation::new(ai, am, 0.0).field(dip);

@@ -1,4 +1,4 @@
-//! Step 3, X-axis alignment (SPEC 3): `Rz(ψ)` lowers a tool face by ψ, so ψ is the
+//! Step 3, X-axis alignment (docs/MODEL.md §3.3): `Rz(ψ)` lowers a tool face by ψ, so ψ is the
 //! circular mean of (measured − expected tool face), weighted by the squared in-plane
 //! field `|v_xy|²/|v|²` of each row. Rows within ~5.7° of the field's z axis
 //! (weight < 0.01) do not count.

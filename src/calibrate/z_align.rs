@@ -1,4 +1,4 @@
-//! Step 2, Z-axis alignment from roll groups (SPEC 3): during a roll about body z the
+//! Step 2, Z-axis alignment from roll groups (docs/MODEL.md §3.2): during a roll about body z the
 //! body-z component of the field is constant. The roll axis `u` in the
 //! ortho-normalized frame is the eigenvector of the smallest eigenvalue of the pooled
 //! within-group scatter `Σ_g Σ_i (c_i − c̄_g)(c_i − c̄_g)ᵀ`; then `φ = atan2(u_y, u_z)`,
@@ -16,7 +16,7 @@ pub struct RollGroup {
     pub rows: Vec<usize>,
 }
 
-/// Roll groups of SPEC 3: rows sharing a non-empty `group` label (≥ 3 rows, and with
+/// Roll groups (docs/MODEL.md §3.2): rows sharing a non-empty `group` label (≥ 3 rows, and with
 /// table angles ≥ 3 distinct α_I), else rows sharing (α_M, α_O) within 0.5° with ≥ 3
 /// distinct α_I. A labelled group that is too small is an error naming its lines.
 pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {

@@ -138,7 +138,7 @@ fn parameter_profile(k: usize, a: &AccelOptimum, dip: f64) -> ParameterProfile {
     let p = a.period;
     let gm = a.alpha_m_g;
     // every H peak is congruent mod P; report the one that continues the G peak under the
-    // SPEC 1 shift (nearest α_M,G + 90° − δ mod 180°: 62° for m_xz at 73°, 90° at 45°)
+    // §1 shift (nearest α_M,G + 90° − δ mod 180°: 62° for m_xz at 73°, 90° at 45°)
     let target = gm + 90.0 - dip;
     let hm = h_at
         .iter()
