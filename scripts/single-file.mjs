@@ -1,19 +1,32 @@
 #!/usr/bin/env node
-// Builds dist/drillcal.html: www/ in one file that works opened from file:// (no server).
-// CSS, uPlot and main.js are inlined; the wasm-bindgen glue and the worker (glue + worker.js
-// as one classic script) travel as text blocks that main.js turns into Blob URLs; the wasm is
-// base64 in an octet-stream block and reaches the worker as bytes. The page's CSP becomes
-// one for this file: its inline scripts and styles by hash, blob: for the glue and the
-// worker, no connections at all.
+// Builds dist/drillcal.html: www/ in one file that works opened from file:// (no server,
+// no connections). esbuild bundles main.js with its modules and the wasm-bindgen glue into
+// one module script, and worker.js with the glue into one classic script (Chromium refuses
+// module workers from blob: URLs of a file:// page) that travels as a text block for
+// lib/core.js to start from a Blob URL; the wasm is base64 in an octet-stream block and
+// reaches the worker as bytes. uPlot and the CSS are inlined. The page's CSP becomes one for
+// this file: its inline scripts and styles by hash, workers from blob:, no connections.
+// The output depends on the inputs only (no dates, no paths): scripts/release.sh relies on it.
 import { createHash } from 'node:crypto';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { gzipSync } from 'node:zlib';
+import { build } from 'esbuild';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const www = (p) => join(root, 'www', p);
-const read = (p) => readFileSync(www(p), 'utf8');
+const read = (p) => readFileSync(p, 'utf8');
+const uplot = (p) => join(root, 'node_modules', 'uplot', 'dist', p); // what setup.sh vendors into www/vendor
+
+async function bundle(entry, format, define = {}) {
+  const r = await build({
+    entryPoints: [www(entry)], bundle: true, format, define, write: false,
+    absWorkingDir: root, // the bundle's file comments name paths relative to the repository
+    charset: 'utf8', legalComments: 'inline', logLevel: 'warning',
+  });
+  return r.outputFiles[0].text;
+}
 
 // Text inside <script>/<style> ends at the first "</script" / "</style": escape it.
 // "<\/" means the same as "</" in JS strings and regexes; CSS never needs it.
@@ -28,30 +41,6 @@ function replaceOnce(html, needle, replacement) {
   return html.slice(0, at) + replacement + html.slice(at + needle.length);
 }
 
-// Chromium refuses module workers (and import()) from blob: URLs of a file:// page, but
-// runs classic ones: so the worker becomes one classic script, the glue's exports gathered
-// into the `core` object that worker.js otherwise imports.
-function classicWorker(glue, worker) {
-  if (/^\s*import\s/m.test(glue)) throw new Error('single-file: the wasm-bindgen glue imports other modules');
-  const names = [];
-  let body = glue.replace(/^export\s+(?:async\s+)?(function\*?|class|const|let)\s+([A-Za-z_$][\w$]*)/gm, (m, kind, name) => {
-    names.push(`${name}: ${name}`);
-    return m.replace(/^export\s+/, '');
-  });
-  body = body.replace(/^export\s*\{([^}]*)\};?\s*$/gm, (m, list) => {
-    for (const item of list.split(',').map((x) => x.trim()).filter(Boolean)) {
-      const [local, as = local] = item.split(/\s+as\s+/);
-      names.push(`${JSON.stringify(as)}: ${local}`);
-    }
-    return '';
-  });
-  if (/^\s*export\s/m.test(body)) throw new Error('single-file: an export form the worker build does not handle');
-  body = body.replaceAll('import.meta.url', 'self.location.href'); // unused: the page posts the wasm bytes
-  const importLine = "import * as core from './pkg/drillcal.js';";
-  if (!worker.includes(importLine)) throw new Error(`single-file: worker.js must start with ${importLine}`);
-  return `const core = (() => {\n${body}\nreturn { ${names.join(', ')} };\n})();\n${worker.replace(importLine, '')}`;
-}
-
 // The inline blocks that run, kept to hash them for the CSP.
 const hashes = { script: [], style: [] };
 function inline(tag, text, attrs = '') {
@@ -62,22 +51,24 @@ function inline(tag, text, attrs = '') {
   return `<${tag}${attrs}>${body}</${tag}>`;
 }
 
+const page = await bundle('main.js', 'esm');
+// the glue's default wasm URL is never used (the page posts the bytes), but must parse
+const worker = await bundle('worker.js', 'iife', { 'import.meta.url': 'self.location.href' });
 const wasm = readFileSync(www('pkg/drillcal_bg.wasm'));
-let html = read('index.html');
-html = replaceOnce(html, '<link rel="stylesheet" href="vendor/uPlot.min.css">', inline('style', read('vendor/uPlot.min.css')));
-html = replaceOnce(html, '<link rel="stylesheet" href="style.css">', inline('style', `\n${read('style.css')}`));
-html = replaceOnce(html, '<script src="vendor/uPlot.iife.min.js"></script>', inline('script', read('vendor/uPlot.iife.min.js')));
+let html = read(www('index.html'));
+html = replaceOnce(html, '<link rel="stylesheet" href="vendor/uPlot.min.css">', inline('style', read(uplot('uPlot.min.css'))));
+html = replaceOnce(html, '<link rel="stylesheet" href="style.css">', inline('style', `\n${read(www('style.css'))}`));
+html = replaceOnce(html, '<script src="vendor/uPlot.iife.min.js"></script>', inline('script', read(uplot('uPlot.iife.min.js'))));
 html = replaceOnce(html, '<script type="module" src="main.js"></script>', [
-  inline('script', `\n${read('pkg/drillcal.js')}`, ' type="text/plain" id="drillcal-glue"'),
-  inline('script', `\n${classicWorker(read('pkg/drillcal.js'), read('worker.js'))}`, ' type="text/plain" id="drillcal-worker"'),
+  inline('script', `\n${worker}`, ' type="text/plain" id="drillcal-worker"'),
   `<script type="application/octet-stream" id="drillcal-wasm">${wasm.toString('base64')}</script>`,
-  inline('script', `\n${read('main.js')}`, ' type="module"'),
+  inline('script', `\n${page}`, ' type="module"'),
 ].join('\n'));
 const csp = html.match(/<meta http-equiv="Content-Security-Policy" content="[^"]*">/g);
 if (csp?.length !== 1) throw new Error('single-file: expected exactly one Content-Security-Policy meta in www/index.html');
 html = html.replace(csp[0], `<meta http-equiv="Content-Security-Policy" content="${[
   "default-src 'none'",
-  `script-src ${hashes.script.join(' ')} blob: 'wasm-unsafe-eval'`, // blob: the glue module and the worker
+  `script-src ${hashes.script.join(' ')} 'wasm-unsafe-eval'`,
   `style-src ${hashes.style.join(' ')}`,
   'img-src data:', 'worker-src blob:', "connect-src 'none'", "object-src 'none'", "base-uri 'none'", "form-action 'none'",
 ].join('; ')}">`);

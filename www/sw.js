@@ -1,12 +1,9 @@
-// Offline copy of the page: precaches its own files at install; then network first (so
-// a new build shows at once when online), the cached copy when the network fails.
-// Bump VERSION when the file list changes; old caches are dropped on activation.
-const VERSION = 'drillcal-v1';
-const FILES = [
-  './', 'index.html', 'main.js', 'worker.js', 'style.css',
-  'vendor/uPlot.iife.min.js', 'vendor/uPlot.min.css',
-  'pkg/drillcal.js', 'pkg/drillcal_bg.wasm',
-];
+// Offline copy of the page: precaches its files at install; then network first (so a new
+// build shows at once when online), the cached copy when the network fails. The file list
+// and the cache name come from the build (sw-files.js); old caches go on activation.
+importScripts('sw-files.js');
+const VERSION = self.DRILLCAL_CACHE;
+const FILES = ['./', ...self.DRILLCAL_FILES];
 
 self.addEventListener('install', (e) => {
   e.waitUntil(caches.open(VERSION).then((c) => c.addAll(FILES.map((f) => new Request(f, { cache: 'reload' })))).then(() => self.skipWaiting()));

@@ -1,6 +1,9 @@
-// Long work off the main thread. Calibration reads the File here (large files never cross
-// as text) and makes one call into the wasm core; the accuracy and optimizer tasks call the
-// core in chunks, post progress between chunks and stop at a {type: 'cancel'} message.
+// Long work off the main thread, driven by lib/worker-client.js. Messages in:
+// {type: 'init', wasm} (the single file's bytes), {type: 'task', task, id, ...args},
+// {type: 'cancel', id}; out: progress {fraction, stage}, result {result, ms}, cancelled,
+// error {message, fatal}. Chunked tasks stop at a cancel between chunks; calibration is one
+// call into the core (the page restarts the worker to cancel it) and reads the File here,
+// so that large files never cross as text.
 import * as core from './pkg/drillcal.js';
 
 let ready;
@@ -61,30 +64,32 @@ const TASKS = {
     }
     return { dip_deg: m.dips, optimized: worst.map((w) => w[0]), dual: worst.map((w) => w[1]), common: worst.map((w) => w[2]) };
   },
+  // a CSV (m.file, a File, or m.text), or the example m.simulate describes; csv: the example's input
+  async calibrate(m, progress) {
+    let text, csv;
+    if (m.simulate) {
+      progress(undefined, 'calibrating');
+      text = csv = need('simulate')(m.simulate).csv;
+    } else {
+      if (m.file && typeof core.checkSize === 'function') core.checkSize(m.file.size); // before reading it all
+      text = m.file ? await readText(m.file, (fraction) => progress(fraction, 'reading')) : m.text;
+      progress(undefined, 'calibrating');
+    }
+    return { report: need('calibrateCsv')(text, m.options), csv };
+  },
 };
 
 self.onmessage = async ({ data: msg }) => {
   if (msg.type === 'init') return void initOnce(msg.wasm);
   if (msg.type === 'cancel') return void cancelled.add(msg.id);
-  const post = (m, transfer) => self.postMessage({ id: msg.id, ...m }, transfer ?? []);
+  const post = (m) => self.postMessage({ id: msg.id, ...m });
   try {
     await initOnce();
-    if (msg.type === 'task') {
-      const t0 = performance.now();
-      const result = await TASKS[msg.task](msg, (fraction) => post({ type: 'progress', fraction }));
-      return post({ type: 'result', result, ms: performance.now() - t0 });
-    }
-    let text, csv;
-    if (msg.type === 'example') {
-      post({ type: 'progress', stage: 'calibrating' });
-      text = csv = need('simulate')(msg.simulate).csv;
-    } else {
-      if (msg.file && typeof core.checkSize === 'function') core.checkSize(msg.file.size); // before reading it all
-      text = msg.file ? await readText(msg.file, (fraction) => post({ type: 'progress', stage: 'reading', fraction })) : msg.text;
-      post({ type: 'progress', stage: 'calibrating' });
-    }
-    const report = need('calibrateCsv')(text, msg.options);
-    post({ type: 'result', report, csv });
+    const task = Object.hasOwn(TASKS, msg.task) ? TASKS[msg.task] : null;
+    if (msg.type !== 'task' || !task) throw new Error(`worker.js has no task ${msg.task}`);
+    const t0 = performance.now();
+    const result = await task(msg, (fraction, stage) => post({ type: 'progress', fraction, stage }));
+    post({ type: 'result', result, ms: performance.now() - t0 });
   } catch (err) {
     if (err instanceof Cancelled) return post({ type: 'cancelled' });
     cancelled.delete(msg.id);

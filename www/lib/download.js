@@ -1,0 +1,45 @@
+// Saving and copying text the page made (orientation lists, reports, corrected CSV).
+import { $ } from './dom.js';
+
+export function download(filename, text, type = 'text/csv') {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const a = Object.assign(document.createElement('a'), { href: url, download: filename });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+export async function copyText(text) {
+  try {
+    await navigator.clipboard.writeText(text);
+  } catch {
+    const ta = Object.assign(document.createElement('textarea'), { value: text });
+    document.body.append(ta);
+    ta.select();
+    const ok = document.execCommand('copy');
+    ta.remove();
+    if (!ok) throw new Error('the browser refused to copy');
+  }
+}
+
+/**
+ * Wires the [data-download=kind] and [data-copy=kind] buttons of an orientation list;
+ * `get()` gives { rows, csv, filename }, or null while there is no list.
+ */
+export function listButtons(kind, get) {
+  $(`[data-download="${kind}"]`).addEventListener('click', () => {
+    const l = get();
+    if (l) download(l.filename, l.csv);
+  });
+  $(`[data-copy="${kind}"]`).addEventListener('click', async () => {
+    const l = get();
+    if (!l) return;
+    try {
+      await copyText(l.csv);
+      $('#copy-status').textContent = `Copied the ${kind} list (${l.rows} rows, CSV) to the clipboard.`;
+    } catch (err) {
+      $('#copy-status').textContent = `Copy failed: ${err.message}`;
+    }
+  });
+}

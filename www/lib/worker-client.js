@@ -1,0 +1,94 @@
+// The page's side of worker.js: runs a task of its TASKS by name, relays progress, cancels.
+// Chunked tasks stop at a cancel message between chunks; a task that is one long call into
+// the core (calibration) cannot be interrupted, so its cancel restarts the worker and sends
+// the other tasks still running there to the new one.
+
+const cancelledError = () => Object.assign(new Error('Cancelled.'), { cancelled: true });
+
+export class WorkerClient {
+  #core;
+  #name;
+  #worker = null;
+  #seq = 0;
+  #pending = new Map(); // id → { msg, resolve, reject, progress, cancel }
+
+  /** `name` is how error messages call the worker ("calibration worker"). */
+  constructor(core, name = 'background worker') {
+    this.#core = core;
+    this.#name = name;
+  }
+
+  /**
+   * Runs TASKS[task](args) in the worker: a promise of { result, ms } with a cancel()
+   * method. progress(fraction, stage) follows the task; cancel: 'message' (between chunks)
+   * or 'terminate' (at once, by restarting the worker). A cancelled task rejects with an
+   * error whose `cancelled` is true.
+   */
+  run(task, args = {}, { progress, cancel = 'message' } = {}) {
+    const id = ++this.#seq;
+    const promise = new Promise((resolve, reject) => {
+      const t = { msg: { ...args, type: 'task', task, id }, resolve, reject, progress, cancel };
+      this.#pending.set(id, t);
+      try {
+        this.#ensure().postMessage(t.msg);
+      } catch (err) {
+        this.#pending.delete(id);
+        reject(err);
+      }
+    });
+    promise.cancel = () => {
+      const t = this.#pending.get(id);
+      if (!t) return;
+      this.#pending.delete(id);
+      if (t.cancel === 'terminate') this.#restart();
+      else this.#worker?.postMessage({ type: 'cancel', id });
+      t.reject(cancelledError());
+    };
+    return promise;
+  }
+
+  #ensure() {
+    if (this.#worker) return this.#worker;
+    const w = this.#core.startWorker();
+    w.onmessage = ({ data: m }) => this.#receive(m);
+    w.onerror = (e) => {
+      e.preventDefault();
+      this.#failAll(`The ${this.#name} failed${e.message ? `: ${e.message}` : ' to start'}.`);
+    };
+    this.#worker = w;
+    return w;
+  }
+
+  #receive(m) {
+    const t = this.#pending.get(m.id);
+    if (!t) return; // cancelled or replaced
+    if (m.type === 'progress') return t.progress?.(m.fraction, m.stage);
+    this.#pending.delete(m.id);
+    if (m.type === 'result') return t.resolve({ result: m.result, ms: m.ms });
+    if (m.type === 'cancelled') return t.reject(cancelledError());
+    if (m.fatal) this.#restart(); // a trap leaves the wasm instance unusable
+    t.reject(new Error(m.message));
+  }
+
+  // a fresh worker for the tasks still pending (they start over)
+  #restart() {
+    this.#worker?.terminate();
+    this.#worker = null;
+    for (const [id, t] of this.#pending) {
+      try {
+        this.#ensure().postMessage(t.msg);
+      } catch (err) {
+        this.#pending.delete(id);
+        t.reject(err);
+      }
+    }
+  }
+
+  #failAll(message) {
+    this.#worker?.terminate();
+    this.#worker = null;
+    const failed = [...this.#pending.values()];
+    this.#pending.clear();
+    for (const t of failed) t.reject(new Error(message));
+  }
+}
