@@ -56,6 +56,7 @@ if bash scripts/build-web.sh && node scripts/single-file.mjs; then
 else
   echo "FAIL  web build"; status=1
 fi
+bash scripts/check-release.sh || status=1
 
 echo
 echo "tests: $total_pass passed, $total_fail failed"
