@@ -105,6 +105,38 @@ describe('calibrate view', () => {
     await page.locator('#calib-warnings').screenshot({ path: screenshotPath('calibrate-warnings') });
   });
 
+  it('renders structured warnings: the page\'s words for a suggested mapping, and Apply', async () => {
+    const r = await page.evaluate(async () => {
+      const { renderWarnings } = await import('./lib/warnings.js');
+      const el = document.createElement('div');
+      const applied = [];
+      renderWarnings(el, [
+        'accelerometer: check the axis mapping (--g-axes)',
+        { code: 'axes_mirrored', message: 'accelerometer: the triad is mirrored', sensor: 'accelerometer', mapping: '-X-Y-Z', lines: [4, 5] },
+        { code: 'ignored_columns', message: 'columns ignored: temp' },
+      ], { onApply: (a) => applied.push(a) });
+      el.querySelector('button[data-apply]').click();
+      return { text: el.textContent, items: el.querySelectorAll('li').length, buttons: el.querySelectorAll('button').length, applied };
+    });
+    assert.equal(r.items, 3);
+    assert.equal(r.buttons, 1, 'Apply only where the core suggests a mapping');
+    assert.match(r.text, /^⚠ 3 warnings/);
+    assert.match(r.text, /accelerometer: the triad is mirrored \(CSV lines 4, 5\) Set Accelerometer axes to -X-Y-Z\. Apply/);
+    assert.match(r.text, /--g-axes and --h-axes are the Accelerometer axes and Magnetometer axes fields above/, 'strings still get the footnote');
+    assert.deepEqual(r.applied, [{ sensor: 'g', mapping: '-X-Y-Z' }]);
+  });
+
+  it('applies a mapping the core suggests and calibrates again', async (t) => {
+    const apply = await page.$('#calib-warnings button[data-apply]');
+    if (!apply) return t.skip('the core gives its warnings as strings (no suggested mapping to apply)');
+    const { apply: sensor, mapping } = await apply.evaluate((b) => ({ ...b.dataset }));
+    await apply.click();
+    await done();
+    assert.equal(await page.inputValue(sensor === 'g' ? '#c-g-axes' : '#c-h-axes'), mapping);
+    assert.equal(await page.textContent('#calib-error'), '');
+    assert.match(await page.textContent('#calib-source'), /^sap6-BB\.csv — 24 rows/);
+  });
+
   it('takes a dropped file', async () => {
     const text = readFileSync(BB, 'utf8');
     await setOptions({ g: '9.80665', gAxes: '-Y+Z-X', hAxes: '+X-Z+Y' });

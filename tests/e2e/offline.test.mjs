@@ -1,8 +1,10 @@
-// Offline and locked down (issue 5): the service worker's copy serves the page with no
+// Offline and locked down: the service worker's copy serves the page with no
 // network after the first visit; the CSP lets the page talk to nothing but its own origin.
 import assert from 'node:assert/strict';
+import { readdirSync } from 'node:fs';
+import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { EXPECTED_73, fetchBlocked, foreignRequests, readProfile, screenshotPath, startPage, stopPage } from './helpers.mjs';
+import { EXPECTED_73, WWW, fetchBlocked, foreignRequests, readProfile, screenshotPath, startPage, stopPage } from './helpers.mjs';
 
 let server, chrome, page, problems;
 
@@ -49,6 +51,14 @@ describe('offline and CSP', () => {
     await page.screenshot({ path: screenshotPath('offline-calibrate'), clip: { x: 0, y: 0, width: 1360, height: 900 } });
     page.off('response', onResponse);
     await chrome.context.setOffline(false);
+  });
+
+  it('precaches every module of the page (the list the build writes)', async () => {
+    const cached = await page.evaluate(async () => (await (await caches.open((await caches.keys())[0])).keys()).map((r) => new URL(r.url).pathname));
+    const modules = ['lib', 'views'].flatMap((d) => readdirSync(join(WWW, d)).filter((f) => f.endsWith('.js')).map((f) => `/${d}/${f}`));
+    assert.ok(modules.length >= 10, modules.join(' '));
+    assert.deepEqual(modules.filter((m) => !cached.includes(m)), []);
+    assert.equal((await page.evaluate(() => caches.keys())).length, 1, "one cache: an older build's is dropped");
   });
 
   it('requested nothing outside its own origin and logged no errors', async () => {

@@ -25,6 +25,10 @@ describe('profile view', () => {
     await page.screenshot({ path: screenshotPath('profile-73'), fullPage: true });
   });
 
+  it('shows version and commit in the footer (buildInfo of the core)', async () => {
+    assert.match(await page.textContent('#build-info'), /^drillcal \d+\.\d+\.\d+\S* \(([0-9a-f]{12}(-dirty)?|unknown)\)$/);
+  });
+
   it('recomputes for a typed 73', async () => {
     await enterDip(page, '60');
     await enterDip(page, '73');
@@ -183,7 +187,7 @@ describe('profile view', () => {
   });
 });
 
-describe('profile view, pairing of the two orientation sets (issue 4)', () => {
+describe('profile view, pairing of the two orientation sets', () => {
   it('uses the cross-axis pairing near the equator and shows both pairings on the sweep', async () => {
     const page2 = await chrome.context.newPage();
     await page2.goto(server.url);

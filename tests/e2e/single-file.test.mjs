@@ -29,6 +29,10 @@ describe('single-file build from file://', () => {
     await page.screenshot({ path: screenshotPath('single-file-profile'), fullPage: true });
   });
 
+  it('shows version and commit in the footer', async () => {
+    assert.match(await page.textContent('#build-info'), /^drillcal \d+\.\d+\.\d+\S* \(([0-9a-f]{12}(-dirty)?|unknown)\)$/);
+  });
+
   it('calibrates in its worker (Load example and an uploaded file)', async () => {
     await page.click('#tab-calibrate');
     await page.click('#load-example');
