@@ -121,7 +121,7 @@ describe('calibrate view', () => {
     assert.equal(r.items, 3);
     assert.equal(r.buttons, 1, 'Apply only where the core suggests a mapping');
     assert.match(r.text, /^⚠ 3 warnings/);
-    assert.match(r.text, /accelerometer: the triad is mirrored \(CSV lines 4, 5\) Set Accelerometer axes to -X-Y-Z\. Apply/);
+    assert.match(r.text, /accelerometer: the triad is mirrored \(CSV lines 4, 5\) — set Accelerometer axes to -X-Y-Z\. Apply/);
     assert.match(r.text, /--g-axes and --h-axes are the Accelerometer axes and Magnetometer axes fields above/, 'strings still get the footnote');
     assert.deepEqual(r.applied, [{ sensor: 'g', mapping: '-X-Y-Z' }]);
   });
@@ -135,6 +135,43 @@ describe('calibrate view', () => {
     assert.equal(await page.inputValue(sensor === 'g' ? '#c-g-axes' : '#c-h-axes'), mapping);
     assert.equal(await page.textContent('#calib-error'), '');
     assert.match(await page.textContent('#calib-source'), /^sap6-BB\.csv — 24 rows/);
+  });
+
+  it('applies a suggested mapping end to end (the core\'s warnings turned into objects by a worker shim)', async () => {
+    // stands in for the core until its warnings are objects: worker.js behind a module that rewrites them
+    const rewrite = `const post = self.postMessage.bind(self);
+      self.postMessage = (m, t) => {
+        const w = m?.result?.report?.warnings;
+        if (Array.isArray(w)) m.result.report.warnings = w.map((text) => {
+          const x = typeof text === 'string' && text.match(/^(accelerometer|magnetometer): .*check the axis mapping/);
+          return x ? { code: 'roll_axis', message: text.replace(/ \\(--[gh]-axes\\)$/, ''), sensor: x[1], mapping: x[1] === 'accelerometer' ? '-Y+Z-X' : '+X-Z+Y' } : text;
+        });
+        post(m, t);
+      };`;
+    const shim = { '/worker.js': "import './test-rewrite.js';\nimport './worker.js?real';", '/test-rewrite.js': rewrite };
+    const other = await browser({ serviceWorkers: 'block' });
+    try {
+      await other.context.route((url) => url.pathname in shim && !url.search, (route) => route.fulfill({ contentType: 'text/javascript', body: shim[new URL(route.request().url()).pathname] }));
+      const { page: p, problems: pp } = await openPage(other.context, `${server.url}#calibrate`);
+      await p.fill('#c-g', '9.80665');
+      await p.setInputFiles('#file', BB);
+      const settled = () => p.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
+      await settled();
+      assert.equal(await p.$$eval('#calib-warnings button[data-apply]', (b) => b.length), 2);
+      assert.match(await p.textContent('#calib-warnings'), /check the axis mapping — set Accelerometer axes to -Y\+Z-X\. Apply/);
+      await p.click('#calib-warnings button[data-apply="g"]');
+      await settled();
+      assert.equal(await p.inputValue('#c-g-axes'), '-Y+Z-X');
+      assert.deepEqual(await p.$$eval('#calib-warnings button[data-apply]', (b) => b.map((x) => x.dataset.apply)), ['h']);
+      await p.click('#calib-warnings button[data-apply="h"]');
+      await settled();
+      assert.equal(await p.inputValue('#c-h-axes'), '+X-Z+Y');
+      assert.equal(await p.textContent('#calib-warnings'), '');
+      assert.match(await p.textContent('#calib-source'), /^sap6-BB\.csv — 24 rows, no table angles; steps run sf za relative/);
+      assert.deepEqual(pp, []);
+    } finally {
+      await other.close();
+    }
   });
 
   it('takes a dropped file', async () => {

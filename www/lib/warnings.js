@@ -12,7 +12,7 @@ function item(w) {
     ? ` <span class="muted small">(CSV ${w.lines.length === 1 ? 'line' : 'lines'} ${w.lines.slice(0, MAX_LINES).join(', ')}${w.lines.length > MAX_LINES ? ', …' : ''})</span>` : '';
   const s = sensorKey(w.sensor);
   const fix = s && w.mapping
-    ? ` <span class="suggest">Set ${FIELDS[s]} to <code>${esc(w.mapping)}</code>.</span> <button type="button" class="apply" data-apply="${s}" data-mapping="${esc(w.mapping)}">Apply</button>` : '';
+    ? ` <span class="suggest">${/[.!?]$/.test(w.message ?? '') ? 'Set' : '— set'} ${FIELDS[s]} to <code>${esc(w.mapping)}</code>.</span> <button type="button" class="apply" data-apply="${s}" data-mapping="${esc(w.mapping)}">Apply</button>` : '';
   return `<li${w.code ? ` data-code="${esc(w.code)}"` : ''}>${esc(w.message ?? '')}${lines}${fix}</li>`;
 }
 
