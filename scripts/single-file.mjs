@@ -8,7 +8,7 @@
 // this file: its inline scripts and styles by hash, workers from blob:, no connections.
 // The output depends on the inputs only (no dates, no paths): scripts/release.sh relies on it.
 import { createHash } from 'node:crypto';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { gzipSync } from 'node:zlib';
@@ -76,5 +76,6 @@ html = html.replace(csp[0], `<meta http-equiv="Content-Security-Policy" content=
 const out = join(root, 'dist', 'drillcal.html');
 mkdirSync(dirname(out), { recursive: true });
 writeFileSync(out, html);
+rmSync(`${out}.sha256`, { force: true }); // a release's hash must not stay beside another build
 const kb = (n) => `${(n / 1024).toFixed(0)} KiB`;
 console.log(`[single-file] ${relative(root, out)}: ${kb(Buffer.byteLength(html))} (${kb(gzipSync(html).length)} gzipped), wasm ${kb(wasm.length)}`);
