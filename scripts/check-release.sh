@@ -25,7 +25,7 @@ build b Pacific/Chatham C.UTF-8
 sha() { cut -d' ' -f1 "$WORK/$1/drillcal.html.sha256"; }
 took=$(($(date +%s) - start))
 if cmp -s "$WORK/a/drillcal.html" "$WORK/b/drillcal.html"; then
-  echo "ok    release: two builds identical ($(wc -c <"$WORK/a/drillcal.html") bytes, sha256 $(sha a), ${took} s)"
+  echo "ok    release: two builds identical ($(wc -c <"$WORK/a/drillcal.html") bytes, sha256 $(sha a) and $(sha b), ${took} s)"
 else
   echo "FAIL  release: two builds differ (sha256 $(sha a) and $(sha b)); first differing bytes:"
   cmp -l "$WORK/a/drillcal.html" "$WORK/b/drillcal.html" | head -5 | sed 's/^/    /'
