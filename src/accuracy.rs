@@ -98,7 +98,11 @@ fn nominal_samples(stations: &[Orientation], dip: f64) -> Samples {
 }
 
 fn unit_cov(t: &Option<TriadReport>) -> Result<SMatrix<f64, 12, 12>> {
-    t.as_ref().and_then(|t| t.unit_covariance).ok_or_else(|| Error::input("profile", "the calibration did not estimate this triad"))
+    let c = t
+        .as_ref()
+        .and_then(|t| t.unit_covariance.as_ref())
+        .ok_or_else(|| Error::input("profile", "the calibration did not estimate this triad"))?;
+    Ok(SMatrix::<f64, 12, 12>::from_fn(|i, j| c[(i, j)]))
 }
 
 /// Predicts the accuracy of calibrating over `stations` at `dip` with reading noise

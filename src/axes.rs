@@ -67,6 +67,18 @@ impl AxisMap {
         }
         best.1
     }
+    /// A proper mapping whose body z is the signed raw axis nearest `u` (the roll axis as
+    /// the triad sees it), body x the first remaining raw axis, body y the other.
+    pub fn with_z_along(u: &nalgebra::Vector3<f64>) -> Self {
+        let k = (0..3).max_by(|&a, &b| u[a].abs().total_cmp(&u[b].abs())).unwrap_or(2);
+        let rest: Vec<usize> = (0..3).filter(|&a| a != k).collect();
+        let z = if u[k] < 0.0 { -1 } else { 1 };
+        let mut m = AxisMap { src: [rest[0], rest[1], k], sign: [1, 1, z] };
+        if m.matrix().determinant() < 0.0 {
+            m.sign[1] = -1;
+        }
+        m
+    }
     /// All 48 signed permutations.
     pub fn all() -> Vec<AxisMap> {
         let mut v = Vec::with_capacity(48);

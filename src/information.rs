@@ -1,31 +1,189 @@
 //! What readings tell about a triad's sensor frame: the normal equations of the
-//! sensor-frame residual (docs/MODEL.md §3.1), accumulated row by row, and the worst
-//! standard deviation a list of orientations gives (docs/MODEL.md §4.5). The
-//! calibrator's solver, the profile's pairing choice and the optimizer all use these.
+//! sensor-frame residual (docs/MODEL.md §3.1), accumulated row by row in blocks, with
+//! the parameters optionally polynomials in temperature (§6), and the worst standard
+//! deviation a list of orientations gives (§4.5). The calibrator's solver, the profile's
+//! pairing choice and the optimizer all use these.
 
-use crate::dual::gradient;
+use crate::blocks;
 use crate::geometry::Orientation;
-use crate::model::sf_residual;
+use crate::model::sf_residual_grad;
 use crate::params::NOMINAL_SF;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, DVector};
 
-pub type Mat9 = SMatrix<f64, 9, 9>;
-pub type Vec9 = SVector<f64, 9>;
-
-/// Normal equations `JᵀJ`, `Jᵀe` and the cost `Σe²` of the sensor-frame residual at `p`.
-pub fn normal_equations(p: &[f64; 9], r: &[[f64; 3]], field: f64) -> (Mat9, Vec9, f64) {
-    let mut jtj = Mat9::zeros();
-    let mut jte = Vec9::zeros();
-    let mut cost = 0.0;
-    for ri in r {
-        let (e, j) = gradient(p, |q| sf_residual(q, &ri.map(Into::into), field));
-        let j = Vec9::from(j);
-        jtj.syger(1.0, &j, &j, 1.0);
-        jte += e * j;
-        cost += e * e;
+/// The 45 products `g_a·g_b`, a ≤ b, of the nine-parameter gradient.
+const PAIRS: [(u8, u8); 45] = {
+    let mut p = [(0u8, 0u8); 45];
+    let (mut a, mut k) = (0, 0);
+    while a < 9 {
+        let mut b = a;
+        while b < 9 {
+            p[k] = (a as u8, b as u8);
+            k += 1;
+            b += 1;
+        }
+        a += 1;
     }
-    jtj.fill_upper_triangle_with_lower_triangle();
-    (jtj, jte, cost)
+    p
+};
+
+/// Sensor-frame parameters as polynomials of order `order` in a temperature coordinate x
+/// per row: parameter `a` at row i is `Σ_j θ[a·(order + 1) + j]·x_i^j`. Order 0 (or no x)
+/// is the plain nine-parameter frame.
+#[derive(Debug, Clone, Copy)]
+pub struct Poly<'a> {
+    pub order: usize,
+    pub x: Option<&'a [f64]>,
+}
+
+impl Poly<'_> {
+    /// Coefficients per parameter.
+    pub fn width(&self) -> usize {
+        self.order + 1
+    }
+    /// Number of coefficients, 9·(order + 1).
+    pub fn len(&self) -> usize {
+        9 * self.width()
+    }
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+    /// The temperature coordinate of row `i` (0 without temperatures).
+    pub fn x(&self, i: usize) -> f64 {
+        self.x.map_or(0.0, |x| x[i])
+    }
+    /// The nine parameters at row `i`.
+    pub fn at(&self, theta: &[f64], i: usize) -> [f64; 9] {
+        let w = self.width();
+        if w == 1 {
+            return std::array::from_fn(|a| theta[a]);
+        }
+        let x = self.x(i);
+        std::array::from_fn(|a| theta[a * w..(a + 1) * w].iter().rev().fold(0.0, |s, c| s * x + c))
+    }
+}
+
+/// Sums of one pass over the rows: the normal equations `JᵀJ`, `Jᵀe` (through the
+/// moments `Σ g_a g_b x^s`, which depend on s = j + l only), the cost and residual figures.
+#[derive(Debug, Clone)]
+pub struct Moments {
+    order: usize,
+    s: Vec<[f64; 45]>,
+    t: Vec<[f64; 9]>,
+    pub cost: f64,
+    pub max_abs: f64,
+    /// `Σ |∂e/∂r|²`.
+    pub d2: f64,
+    pub rows: usize,
+    /// Every row has a positive diagonal of M.
+    pub valid: bool,
+}
+
+impl Moments {
+    pub fn new(order: usize) -> Self {
+        Moments {
+            order,
+            s: vec![[0.0; 45]; 2 * order + 1],
+            t: vec![[0.0; 9]; order + 1],
+            cost: 0.0,
+            max_abs: 0.0,
+            d2: 0.0,
+            rows: 0,
+            valid: true,
+        }
+    }
+    /// Adds a row with residual `e`, gradient `g` in its nine parameters, coordinate `x`.
+    #[inline]
+    pub fn add(&mut self, e: f64, g: &[f64; 9], x: f64, d2: f64) {
+        let mut gg = [0.0; 45];
+        for (k, &(a, b)) in PAIRS.iter().enumerate() {
+            gg[k] = g[a as usize] * g[b as usize];
+        }
+        let mut xs = 1.0;
+        for (s, row) in self.s.iter_mut().enumerate() {
+            if s > 0 {
+                xs *= x;
+            }
+            for k in 0..45 {
+                row[k] += gg[k] * xs;
+            }
+        }
+        let mut xj = 1.0;
+        for (j, row) in self.t.iter_mut().enumerate() {
+            if j > 0 {
+                xj *= x;
+            }
+            for a in 0..9 {
+                row[a] += e * g[a] * xj;
+            }
+        }
+        self.cost += e * e;
+        self.max_abs = self.max_abs.max(e.abs());
+        self.d2 += d2;
+        self.rows += 1;
+    }
+    /// Adds another block's sums.
+    pub fn merge(&mut self, o: Moments) {
+        for (a, b) in self.s.iter_mut().zip(&o.s) {
+            for k in 0..45 {
+                a[k] += b[k];
+            }
+        }
+        for (a, b) in self.t.iter_mut().zip(&o.t) {
+            for k in 0..9 {
+                a[k] += b[k];
+            }
+        }
+        self.cost += o.cost;
+        self.max_abs = self.max_abs.max(o.max_abs);
+        self.d2 += o.d2;
+        self.rows += o.rows;
+        self.valid &= o.valid;
+    }
+    /// `JᵀJ` (coefficients in [`Poly`] order).
+    pub fn jtj(&self) -> DMatrix<f64> {
+        let w = self.order + 1;
+        let mut m = DMatrix::zeros(9 * w, 9 * w);
+        for (k, &(a, b)) in PAIRS.iter().enumerate() {
+            for j in 0..w {
+                for l in 0..w {
+                    let v = self.s[j + l][k];
+                    m[(a as usize * w + j, b as usize * w + l)] = v;
+                    m[(b as usize * w + l, a as usize * w + j)] = v;
+                }
+            }
+        }
+        m
+    }
+    /// `Jᵀe`.
+    pub fn jte(&self) -> DVector<f64> {
+        let w = self.order + 1;
+        DVector::from_fn(9 * w, |i, _| self.t[i % w][i / w])
+    }
+}
+
+/// One pass over the rows at coefficients `theta`: the sums of [`Moments`].
+pub fn accumulate(theta: &[f64], poly: Poly, r: &[[f64; 3]], field: f64) -> Moments {
+    blocks::fold(
+        r.len(),
+        |rows| {
+            let mut m = Moments::new(poly.order);
+            for i in rows {
+                let p = poly.at(theta, i);
+                m.valid &= p[0] > 0.0 && p[3] > 0.0 && p[5] > 0.0;
+                let (e, g, d) = sf_residual_grad(&p, &r[i], field);
+                m.add(e, &g, poly.x(i), d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            }
+            m
+        },
+        Moments::merge,
+    )
+    .unwrap_or_else(|| Moments::new(poly.order))
+}
+
+/// Normal equations `JᵀJ`, `Jᵀe` and the cost `Σe²` of the nine-parameter residual at `p`.
+pub fn normal_equations(p: &[f64; 9], r: &[[f64; 3]], field: f64) -> (DMatrix<f64>, DVector<f64>, f64) {
+    let m = accumulate(p, Poly { order: 0, x: None }, r, field);
+    (m.jtj(), m.jte(), m.cost)
 }
 
 /// Worst sensor-frame standard deviation over both triads, per unit reading noise, of a

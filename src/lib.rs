@@ -15,6 +15,7 @@
 
 pub mod accuracy;
 pub mod axes;
+pub mod blocks;
 pub mod calibrate;
 pub mod csv;
 pub mod dip;

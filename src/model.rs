@@ -134,3 +134,48 @@ impl TriadCal {
         Some(TriadCal { m: [r[(0, 0)], r[(0, 1)], r[(0, 2)], r[(1, 1)], r[(1, 2)], r[(2, 2)]], b, phi, theta, psi })
     }
 }
+
+/// The derivatives of a function of the ortho-normalized reading `c = M(r − b)` with
+/// respect to the nine sensor-frame parameters and the reading, given its gradient `w`
+/// in c and `u = r − b`: `∂f/∂m_ab = w_a·u_b`, `∂f/∂b = −Mᵀw`, `∂f/∂r = Mᵀw`.
+pub fn through_ortho(p: &[f64; 9], u: &[f64; 3], w: &[f64; 3]) -> ([f64; 9], [f64; 3]) {
+    let dr = [p[0] * w[0], p[1] * w[0] + p[3] * w[1], p[2] * w[0] + p[4] * w[1] + p[5] * w[2]];
+    (([w[0] * u[0], w[0] * u[1], w[0] * u[2], w[1] * u[1], w[1] * u[2], w[2] * u[2], -dr[0], -dr[1], -dr[2]]), dr)
+}
+
+/// [`sf_residual`] with its exact derivatives: `(e, ∂e/∂p, ∂e/∂r)`. The hot loops use this;
+/// it is checked against the dual-number derivatives of [`sf_residual`] (tests/model.rs).
+pub fn sf_residual_grad(p: &[f64; 9], r: &[f64; 3], field: f64) -> (f64, [f64; 9], [f64; 3]) {
+    let u = [r[0] - p[6], r[1] - p[7], r[2] - p[8]];
+    let y = [p[0] * u[0] + p[1] * u[1] + p[2] * u[2], p[3] * u[1] + p[4] * u[2], p[5] * u[2]];
+    let n = (y[0] * y[0] + y[1] * y[1] + y[2] * y[2]).sqrt();
+    let w = if n > 0.0 { [y[0] / n, y[1] / n, y[2] / n] } else { [0.0; 3] };
+    let (dp, dr) = through_ortho(p, &u, &w);
+    (n - field, dp, dr)
+}
+
+/// [`za_residual`] with its exact derivatives: `(z, ∂z/∂(φ, θ), ∂z/∂c)`.
+pub fn za_residual_grad(phi: f64, theta: f64, c: &[f64; 3]) -> (f64, [f64; 2], [f64; 3]) {
+    let (sp, cp) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let (x, y, zz) = (c[0], cp * c[1] - sp * c[2], sp * c[1] + cp * c[2]);
+    (ct * zz - st * x, [ct * y, -st * zz - ct * x], [-st, ct * sp, ct * cp])
+}
+
+/// [`xa_residual`] of the Z-aligned reading with its exact derivatives:
+/// `(w, ∂w/∂ψ, ∂w/∂(φ, θ), ∂w/∂c)`, where `w = xa_residual(ψ, z_align(φ, θ, c), t)`.
+pub fn xa_residual_grad(psi: f64, phi: f64, theta: f64, c: &[f64; 3], expected_toolface: f64) -> (f64, f64, [f64; 2], [f64; 3]) {
+    let (sp, cp) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let (s, k) = psi.sin_cos();
+    let (ux, uy) = (-expected_toolface.cos(), expected_toolface.sin());
+    let (x, y, zz) = (c[0], cp * c[1] - sp * c[2], sp * c[1] + cp * c[2]);
+    let a = [ct * x + st * zz, y, ct * zz - st * x];
+    let v = [k * a[0] - s * a[1], s * a[0] + k * a[1]];
+    let w = ux * v[1] - uy * v[0];
+    let qa = [ux * s - uy * k, ux * k + uy * s]; // ∂w/∂a (its z part is 0)
+    let da_phi = [st * y, -zz];
+    let da_theta = [-st * x + ct * zz, 0.0];
+    let dc = [qa[0] * ct, qa[0] * st * sp + qa[1] * cp, qa[0] * st * cp - qa[1] * sp];
+    (w, ux * v[0] + uy * v[1], [qa[0] * da_phi[0] + qa[1] * da_phi[1], qa[0] * da_theta[0] + qa[1] * da_theta[1]], dc)
+}

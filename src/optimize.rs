@@ -6,20 +6,22 @@
 //! ([`crate::calibrate::uncertainty::analyze`]) on a nominal module. Deterministic:
 //! seeded multi-start Nelder–Mead.
 
-use crate::calibrate::uncertainty::{analyze, Mat12, Steps};
+use crate::calibrate::uncertainty::{analyze, Steps};
 use crate::calibrate::x_align::MIN_WEIGHT;
 use crate::calibrate::z_align::RollGroup;
 use crate::error::{Error, Result};
 use crate::geometry::{toolface, Orientation};
+use crate::information::Poly;
 use crate::information::{normal_equations, worst_sf_std};
 use crate::model::PARAM_NAMES;
 use crate::params::{Sensor, NOMINAL_SF};
 use crate::rng::Rng;
+use nalgebra::DMatrix;
 use serde::Serialize;
 
 /// Unit-noise covariance of one triad calibrated over `stations` (grouped into roll
 /// groups of `rolls` consecutive rows), reading the unit fields `fields`.
-fn triad_cov(fields: &[[f64; 3]], groups: &[RollGroup]) -> Option<Mat12> {
+fn triad_cov(fields: &[[f64; 3]], groups: &[RollGroup]) -> Option<DMatrix<f64>> {
     let (jtj, _, _) = normal_equations(&NOMINAL_SF, fields, 1.0);
     let jtj_inv = jtj.try_inverse()?;
     let tf: Vec<f64> = fields.iter().map(|f| toolface(&nalgebra::Vector3::from(*f))).collect();
@@ -27,7 +29,15 @@ fn triad_cov(fields: &[[f64; 3]], groups: &[RollGroup]) -> Option<Mat12> {
     if used.len() < 2 {
         return None;
     }
-    let st = Steps { raw: fields, field: 1.0, p: NOMINAL_SF, jtj_inv, za: Some((groups, 0.0, 0.0)), xa: Some((&used, &tf, 0.0)) };
+    let st = Steps {
+        raw: fields,
+        field: 1.0,
+        poly: Poly { order: 0, x: None },
+        theta: &NOMINAL_SF,
+        jtj_inv: &jtj_inv,
+        za: Some((groups, 0.0, 0.0)),
+        xa: Some((&used, &tf, 0.0)),
+    };
     let c = analyze(&st).unit_cov;
     let ok = (0..12).all(|k| c[(k, k)].is_finite() && c[(k, k)] > 0.0);
     // a near-singular information matrix shows as huge variances

@@ -9,8 +9,9 @@ use serde::{Serialize, Serializer};
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "code", rename_all = "snake_case")]
 pub enum Warning {
-    /// The roll groups turn the field about an axis far from the triad's z axis.
-    RollAxisTilted { sensor: Sensor, tilt_deg: f64 },
+    /// The roll groups turn the field about an axis far from the triad's z axis; `mapping`
+    /// (of the raw columns) puts that axis on body z.
+    RollAxisTilted { sensor: Sensor, tilt_deg: f64, mapping: String },
     /// Step 2 could not run for this triad.
     ZAlignSkipped { sensor: Sensor, reason: String },
     /// Step 3 of the magnetometer needs the dip, and none was given.
@@ -51,7 +52,8 @@ impl Warning {
     /// suggests one.
     pub fn suggested_mapping(&self) -> Option<(Sensor, &str)> {
         match self {
-            Warning::AxesNotShared { sensor, mapping, .. }
+            Warning::RollAxisTilted { sensor, mapping, .. }
+            | Warning::AxesNotShared { sensor, mapping, .. }
             | Warning::ReversedTriad { sensor, mapping, .. }
             | Warning::Mirrored { sensor, mapping }
             | Warning::AxesOffBody { sensor, mapping, .. } => Some((*sensor, mapping)),
@@ -63,7 +65,7 @@ impl Warning {
 impl std::fmt::Display for Warning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Warning::RollAxisTilted { sensor, tilt_deg } => write!(
+            Warning::RollAxisTilted { sensor, tilt_deg, .. } => write!(
                 f,
                 "{sensor}: the roll axis is {tilt_deg:.1}° from the triad's z axis; the roll (tool) axis must be body z — check the axis mapping"
             ),
@@ -74,7 +76,7 @@ impl std::fmt::Display for Warning {
             }
             Warning::AxesNotShared { dip_std_deg, dip_mean_deg, rows, mapping, mapped_dip_mean_deg, mapped_dip_std_deg, .. } => write!(
                 f,
-                "the dip spread is {dip_std_deg:.1}° (std over {rows} rows, mean {dip_mean_deg:.1}°): the two triads do not share axes. Mapping the magnetometer by {mapping} makes the dip {mapped_dip_mean_deg:.2}° ± {mapped_dip_std_deg:.2}°"
+                "the dip spread is {dip_std_deg:.1}° (std over {rows} rows, mean {dip_mean_deg:.1}°): the two triads do not share axes. Mapping the magnetometer by {mapping} (with the accelerometer's roll axis on z) makes the dip {mapped_dip_mean_deg:.2}° ± {mapped_dip_std_deg:.2}°"
             ),
             Warning::ReversedTriad { dip_mean_deg, given_dip_deg, mapping, mapped_dip_mean_deg, .. } => write!(
                 f,

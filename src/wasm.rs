@@ -72,6 +72,8 @@ struct CalibrateOptionsJs {
     h_axes: Option<String>,
     corrected_csv: bool,
     meta: std::collections::BTreeMap<String, String>,
+    temp_order: Option<usize>,
+    temp_ref_c: Option<f64>,
 }
 
 fn from_js<T: serde::de::DeserializeOwned + Default>(v: JsValue, what: &str) -> Result<T, JsError> {
@@ -97,6 +99,8 @@ pub fn calibrate_csv(text: &str, options: JsValue) -> Result<JsValue, JsError> {
         h_axes: o.h_axes,
         corrected_csv: o.corrected_csv,
         meta: o.meta,
+        temp_order: o.temp_order,
+        temp_ref_c: o.temp_ref_c.unwrap_or(25.0),
     };
     to_js(&crate::calibrate::calibrate_csv(text, &opts).map_err(err)?)
 }

@@ -14,7 +14,7 @@ use drillcal::simulate::{simulate, SimOptions, TriadTruth};
 /// Normalized errors (estimate − truth)/σ̂ of the twelve parameters of a triad.
 fn z_scores(t: &TriadReport, truth: &TriadTruth) -> Vec<f64> {
     let (est, tr) = (t.cal.params(), truth.cal.params());
-    let cov = t.covariance.expect("covariance");
+    let cov = t.covariance.clone().expect("covariance");
     (0..12)
         .map(|k| {
             let se = if k < 9 { t.std_err[PARAM_NAMES[k]].expect("std err") } else { cov[(k, k)].sqrt() };
@@ -152,16 +152,28 @@ fn sap6_with_mappings() {
     }
 }
 
-/// Without the mappings the triads do not share axes: the dip spread is tens of
-/// degrees and a warning suggests the magnetometer permutation that fixes it.
+/// Without the mappings the triads roll about their x axes and do not share axes: the dip
+/// spread is tens of degrees; the warnings suggest mappings (the accelerometer's puts its
+/// roll axis on z, the magnetometer's matches it), and with them the calibration is
+/// clean: no warning, dip about +68° ± < 0.5°.
 #[test]
 fn sap6_without_mappings_warns_and_suggests() {
     let r = calibrate_csv(SAP6_BB, &Options::default()).expect("calibrates");
     let std = r.quality.dip_std_deg.expect("std");
     assert!(std > 10.0, "dip std {std}");
     let w = r.warnings.iter().find(|w| matches!(w, Warning::AxesNotShared { .. })).expect("warning");
-    assert_eq!(w.suggested_mapping(), Some((Sensor::Magnetometer, "-Y-X-Z")));
-    assert!(w.to_string().contains("do not share axes. Mapping the magnetometer by -Y-X-Z"), "{w}");
+    assert!(w.to_string().contains("do not share axes. Mapping the magnetometer by"), "{w}");
+    let suggested = |s: Sensor| {
+        r.warnings.iter().filter_map(|w| w.suggested_mapping()).filter(|m| m.0 == s).map(|m| m.1.to_string()).collect::<Vec<_>>()
+    };
+    let (g, h) = (suggested(Sensor::Accelerometer), suggested(Sensor::Magnetometer));
+    assert_eq!(g.len(), 1, "{g:?}");
+    assert!(h.len() == 2 && h[0] == h[1], "the magnetometer's warnings agree: {h:?}");
+    let o = Options { g_axes: Some(g[0].clone()), h_axes: Some(h[0].clone()), ..Default::default() };
+    let fixed = calibrate_csv(SAP6_BB, &o).expect("with the suggestions");
+    assert!(fixed.warnings.is_empty(), "{:?}", fixed.warnings);
+    let dip = fixed.quality.dip_mean_deg.expect("dip");
+    assert!((67.0..69.0).contains(&dip) && fixed.quality.dip_std_deg.expect("std") < 0.5, "dip {dip}");
 }
 
 /// The paper's midpoint rule merges orientations for −40° ≤ δ ≤ 0°: its common

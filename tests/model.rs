@@ -124,3 +124,41 @@ fn calibration_matrix_round_trip() {
     }
     assert!(TriadCal::from_matrix(&Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0)), [0.0; 3]).is_none());
 }
+
+/// The exact derivatives the hot loops use equal the dual-number derivatives of the one
+/// residual code, to 1e-13, at random parameters, readings and angles (seeded).
+#[test]
+fn analytic_derivatives_equal_the_dual_numbers() {
+    use drillcal::model::{sf_residual_grad, xa_residual_grad, za_residual_grad};
+    let mut rng = drillcal::rng::Rng::new(7);
+    let mut u = || rng.uniform() * 2.0 - 1.0;
+    for _ in 0..200 {
+        let p: [f64; 9] =
+            [1.0 + 0.1 * u(), 0.05 * u(), 0.05 * u(), 1.0 + 0.1 * u(), 0.05 * u(), 1.0 + 0.1 * u(), 0.1 * u(), 0.1 * u(), 0.1 * u()];
+        let r = [u(), u(), u()];
+        let (phi, theta, psi, tf) = (0.3 * u(), 0.3 * u(), 3.0 * u(), 3.0 * u());
+        let x: [f64; 12] = std::array::from_fn(|k| if k < 9 { p[k] } else { r[k - 9] });
+        let (e, g) = gradient(&x, |v| sf_residual(&std::array::from_fn(|k| v[k]), &[v[9], v[10], v[11]], 1.3));
+        let (e2, gp, gr) = sf_residual_grad(&p, &r, 1.3);
+        assert!((e - e2).abs() < 1e-15);
+        for k in 0..12 {
+            let a = if k < 9 { gp[k] } else { gr[k - 9] };
+            assert!((a - g[k]).abs() < 1e-13, "sf {k}: {a} vs {}", g[k]);
+        }
+        let c = ortho(&p, &r);
+        let (z, g) = gradient(&[phi, theta, c[0], c[1], c[2]], |v| za_residual(v[0], v[1], &[v[2], v[3], v[4]]));
+        let (z2, ga, gc) = za_residual_grad(phi, theta, &c);
+        assert!((z - z2).abs() < 1e-15);
+        for k in 0..5 {
+            let a = if k < 2 { ga[k] } else { gc[k - 2] };
+            assert!((a - g[k]).abs() < 1e-13, "za {k}: {a} vs {}", g[k]);
+        }
+        let (w, g) = gradient(&[psi, phi, theta, c[0], c[1], c[2]], |v| xa_residual(v[0], &z_align(v[1], v[2], &[v[3], v[4], v[5]]), tf));
+        let (w2, gpsi, ga, gc) = xa_residual_grad(psi, phi, theta, &c, tf);
+        assert!((w - w2).abs() < 1e-15);
+        let all = [gpsi, ga[0], ga[1], gc[0], gc[1], gc[2]];
+        for k in 0..6 {
+            assert!((all[k] - g[k]).abs() < 1e-13, "xa {k}: {} vs {}", all[k], g[k]);
+        }
+    }
+}

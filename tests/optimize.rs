@@ -101,7 +101,7 @@ fn optimized_profile_passes_recovery() {
             for (t, truth) in
                 [(r.accelerometer.as_ref().expect("g"), &s.accelerometer), (r.magnetometer.as_ref().expect("h"), &s.magnetometer)]
             {
-                let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.covariance.expect("cov"));
+                let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.covariance.clone().expect("cov"));
                 for k in 0..12 {
                     let se = if k < 9 { t.std_err[PARAM_NAMES[k]].expect("se") } else { cov[(k, k)].sqrt() };
                     let z = (e[k] - w[k]) / se;

@@ -32,7 +32,7 @@ proptest! {
         prop_assert_eq!(&r.steps_run, &vec![drillcal::params::Step::Sf, drillcal::params::Step::Za, drillcal::params::Step::Xa]);
         for (t, truth) in [(r.accelerometer.as_ref(), &sim.accelerometer), (r.magnetometer.as_ref(), &sim.magnetometer)] {
             let t = t.expect("triad");
-            let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.unit_covariance.expect("cov"));
+            let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.unit_covariance.clone().expect("cov"));
             for k in 0..12 {
                 let se = cov[(k, k)].sqrt() * noise;
                 prop_assert!((e[k] - w[k]).abs() <= 6.0 * se, "dip {} param {}: {} vs {} ± {}", dip, k, e[k], w[k], se);

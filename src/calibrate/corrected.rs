@@ -2,7 +2,6 @@
 
 use super::quality::TriadRows;
 use crate::samples::Samples;
-use nalgebra::Vector3;
 
 /// The rows as CSV, the triads replaced by their corrected readings: `line`, the table
 /// angles, `gx gy gz`, `hx hy hz` (corrected), `group`.
@@ -28,8 +27,8 @@ pub fn csv(s: &Samples, g: Option<TriadRows>, h: Option<TriadRows>) -> String {
         if let Some(a) = &s.angles {
             let _ = write!(out, ",{},{},{}", a[i][0], a[i][1], a[i][2]);
         }
-        for (raw, cal, _) in [g, h].into_iter().flatten() {
-            let v = cal.apply(&Vector3::from(raw[i]));
+        for c in [g, h].into_iter().flatten() {
+            let v = c.at(i);
             let _ = write!(out, ",{:.9},{:.9},{:.9}", v.x, v.y, v.z);
         }
         if s.group.is_some() {

@@ -4,17 +4,19 @@
 use super::expected::Expected;
 use super::relative::Relative;
 use super::sensor_frame::{self, SfFit};
+use super::temperature::{self, Basis, OrderChoice};
 use super::z_align::{self, RollGroup};
 use super::{x_align, Options};
 use crate::axes::AxisMap;
 use crate::error::{Error, Result};
 use crate::geometry::{dip, toolface};
+use crate::information::Poly;
 use crate::model::{ortho, x_align as rot_z, z_align as rot_zy, TriadCal};
 use crate::params::{Sensor, Step};
 use crate::samples::Samples;
 use crate::stats::Welford;
 use crate::warning::Warning;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// One triad through the steps.
 pub struct Triad {
@@ -24,10 +26,16 @@ pub struct Triad {
     pub field: f64,
     pub axes: AxisMap,
     pub sf: SfFit,
+    /// The temperature order and why, where the file has temperatures.
+    pub order_choice: Option<OrderChoice>,
+    /// The angles, and M and b at the reference temperature (or the only ones).
     pub cal: TriadCal,
-    /// Sensor-frame output `M(r − b)` per row.
+    /// Sensor-frame output `M(T_i)(r_i − b(T_i))` per row.
     pub ortho: Vec<Vector3<f64>>,
     pub za_ok: bool,
+    /// Where the roll axis is far from z: the mapping of the current (mapped) axes that
+    /// puts it there.
+    pub roll_fix: Option<AxisMap>,
     /// Rows used by step 3 and the expected tool face of every row.
     pub xa: Option<(Vec<usize>, Vec<f64>)>,
     pub unobservable: Vec<String>,
@@ -36,9 +44,69 @@ pub struct Triad {
 impl Triad {
     /// The readings corrected by the calibration as it stands.
     pub fn corrected(&self) -> Vec<Vector3<f64>> {
-        let f = self.cal.corrector();
-        self.raw.iter().map(|r| f(&Vector3::from(*r))).collect()
+        rotate(&self.ortho, self.cal.phi, self.cal.theta, self.cal.psi)
     }
+    /// The sensor-frame polynomials over the rows' temperature coordinates.
+    pub fn poly<'a>(&self, x: Option<&'a [f64]>) -> Poly<'a> {
+        Poly { order: self.sf.order, x }
+    }
+    /// The calibration row by row, for the report.
+    pub fn corrector<'a>(&'a self, x: Option<&'a [f64]>) -> Corrector<'a> {
+        let cal = self.cal;
+        Corrector {
+            raw: &self.raw,
+            poly: self.poly(x),
+            theta: &self.sf.theta,
+            rot: cal.r_matrix(),
+            a: cal.a_matrix(),
+            b: Vector3::from(cal.b),
+            field: self.field,
+        }
+    }
+}
+
+/// A triad's correction at every row, `c_i = R·M(T_i)·(r_i − b(T_i))`; without temperature
+/// terms `A = R·M` is formed once.
+pub struct Corrector<'a> {
+    raw: &'a [[f64; 3]],
+    poly: Poly<'a>,
+    theta: &'a [f64],
+    rot: Matrix3<f64>,
+    a: Matrix3<f64>,
+    b: Vector3<f64>,
+    /// The field modulus F the triad is calibrated to.
+    pub field: f64,
+}
+
+impl Corrector<'_> {
+    /// The corrected reading of row `i`.
+    pub fn at(&self, i: usize) -> Vector3<f64> {
+        if self.poly.order == 0 {
+            return self.a * (Vector3::from(self.raw[i]) - self.b);
+        }
+        self.rot * Vector3::from(ortho(&self.poly.at(self.theta, i), &self.raw[i]))
+    }
+    /// The (mapped) raw reading of row `i`.
+    pub fn raw(&self, i: usize) -> [f64; 3] {
+        self.raw[i]
+    }
+    pub fn len(&self) -> usize {
+        self.raw.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.raw.is_empty()
+    }
+}
+
+/// The rows' temperatures as the fit uses them.
+pub struct Temps {
+    pub basis: Basis,
+    /// Coordinate of each row, `x = (T − centre)/half-span`.
+    pub x: Vec<f64>,
+    pub ref_c: f64,
+    pub range_c: [f64; 2],
+    /// Set-points: mean temperature and rows.
+    pub setpoints: Vec<(f64, Vec<usize>)>,
 }
 
 /// Where the dip used by step 3 came from.
@@ -53,6 +121,7 @@ pub struct Fit<'a> {
     pub triads: Vec<Triad>,
     pub groups: Vec<RollGroup>,
     pub expected: Option<Expected>,
+    pub temps: Option<Temps>,
     pub dip_used: Option<f64>,
     pub dip_source: &'static str,
     pub steps: Vec<Step>,
@@ -94,13 +163,47 @@ impl<'a> Fit<'a> {
             (Sensor::Accelerometer, mapped(s.triad(Sensor::Accelerometer), &o.g_axes, "g-axes")?, o.g),
             (Sensor::Magnetometer, mapped(s.triad(Sensor::Magnetometer), &o.h_axes, "h-axes")?, o.h),
         ];
+        let temps = s.temp.as_ref().map(|t| {
+            let basis = Basis::of(t);
+            let (lo, hi) = temperature::range(t);
+            Temps {
+                basis,
+                x: t.iter().map(|&v| basis.x(v)).collect(),
+                ref_c: o.temp_ref_c,
+                range_c: [lo, hi],
+                setpoints: temperature::setpoints(t),
+            }
+        });
         let mut triads = Vec::new();
         for (sensor, input, field) in inputs {
             let Some((raw, axes)) = input else { continue };
-            let sf = sensor_frame::fit(&raw, field, sensor.name())?;
-            let ortho = raw.iter().map(|r| Vector3::from(ortho(&sf.p, r))).collect();
-            let cal = TriadCal::from_sf(&sf.p);
-            triads.push(Triad { sensor, raw, field, axes, sf, cal, ortho, za_ok: false, xa: None, unobservable: vec![] });
+            let mut sf = sensor_frame::fit(&raw, Poly { order: 0, x: None }, field, sensor.name(), None)?;
+            let mut order_choice = None;
+            let mut x_ref = 0.0;
+            if let Some(tp) = &temps {
+                let span = tp.range_c[1] - tp.range_c[0];
+                let inputs = temperature::OrderInputs { x: &tp.x, requested: o.temp_order, setpoints: tp.setpoints.len(), span_c: span };
+                let (fit, choice) = temperature::fit_order(&raw, field, sensor.name(), sf, &inputs)?;
+                (sf, order_choice, x_ref) = (fit, Some(choice), tp.basis.x(tp.ref_c));
+            }
+            let poly = Poly { order: sf.order, x: temps.as_ref().map(|t| t.x.as_slice()) };
+            let ortho = (0..raw.len()).map(|i| Vector3::from(ortho(&poly.at(&sf.theta, i), &raw[i]))).collect();
+            let at_ref = Poly { order: sf.order, x: Some(std::slice::from_ref(&x_ref)) }.at(&sf.theta, 0);
+            let cal = TriadCal::from_sf(&at_ref);
+            triads.push(Triad {
+                sensor,
+                raw,
+                field,
+                axes,
+                sf,
+                order_choice,
+                cal,
+                ortho,
+                za_ok: false,
+                roll_fix: None,
+                xa: None,
+                unobservable: vec![],
+            });
         }
         let groups = z_align::roll_groups(s)?;
         let (mut dip_used, mut dip_source) = (o.dip_deg, DIP_FROM_USER);
@@ -115,6 +218,7 @@ impl<'a> Fit<'a> {
             triads,
             groups,
             expected,
+            temps,
             dip_used,
             dip_source,
             steps: vec![Step::Sf],
@@ -137,7 +241,10 @@ impl<'a> Fit<'a> {
                     (t.cal.phi, t.cal.theta, t.za_ok) = (phi, theta, true);
                     let tilt_deg = u.z.clamp(-1.0, 1.0).acos().to_degrees();
                     if tilt_deg > 30.0 {
-                        self.warnings.push(Warning::RollAxisTilted { sensor: t.sensor, tilt_deg });
+                        let fix = AxisMap::with_z_along(&u);
+                        t.roll_fix = Some(fix);
+                        let mapping = AxisMap::nearest(&(fix.matrix() * t.axes.matrix())).to_string();
+                        self.warnings.push(Warning::RollAxisTilted { sensor: t.sensor, tilt_deg, mapping });
                     }
                 }
                 Err(Error::Unobservable { parameters, reason, .. }) => {
@@ -187,5 +294,9 @@ impl<'a> Fit<'a> {
     /// The triad of `sensor`, if the file has it.
     pub fn triad(&self, sensor: Sensor) -> Option<&Triad> {
         self.triads.iter().find(|t| t.sensor == sensor)
+    }
+    /// The rows' temperature coordinates, if any.
+    pub fn x(&self) -> Option<&[f64]> {
+        self.temps.as_ref().map(|t| t.x.as_slice())
     }
 }

@@ -11,12 +11,14 @@
 
 pub mod axis_check;
 pub mod corrected;
+pub mod ellipsoid;
 pub mod expected;
 pub mod fit;
 pub mod quality;
 pub mod relative;
 pub mod report;
 pub mod sensor_frame;
+pub mod temperature;
 pub mod uncertainty;
 pub mod x_align;
 pub mod z_align;
@@ -43,11 +45,25 @@ pub struct Options {
     /// What the user says about the run (module serial, operator, place, date, profile …),
     /// copied into the report's `meta`.
     pub meta: std::collections::BTreeMap<String, String>,
+    /// Order of the temperature polynomials (0–3); `None`: chosen from the data.
+    pub temp_order: Option<usize>,
+    /// Reference temperature T_ref (°C) of the polynomials.
+    pub temp_ref_c: f64,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { dip_deg: None, g: 1.0, h: 1.0, g_axes: None, h_axes: None, corrected_csv: false, meta: Default::default() }
+        Options {
+            dip_deg: None,
+            g: 1.0,
+            h: 1.0,
+            g_axes: None,
+            h_axes: None,
+            corrected_csv: false,
+            meta: Default::default(),
+            temp_order: None,
+            temp_ref_c: 25.0,
+        }
     }
 }
 
@@ -57,6 +73,9 @@ impl Options {
         crate::validate::field_modulus(self.h, "h")?;
         if let Some(d) = self.dip_deg {
             crate::validate::dip(d)?;
+        }
+        if !self.temp_ref_c.is_finite() || self.temp_ref_c.abs() > 1000.0 {
+            return Err(crate::Error::input("temperature reference", format!("must be a temperature in °C, got {}", self.temp_ref_c)));
         }
         Ok(())
     }

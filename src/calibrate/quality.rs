@@ -3,6 +3,7 @@
 //! angles the inclination, tool face and azimuth errors.
 
 use super::expected::Expected;
+use super::fit::Corrector;
 use super::z_align::RollGroup;
 use crate::geometry::{azimuth, dip, inclination, toolface, wrap_deg};
 use crate::samples::Samples;
@@ -68,7 +69,7 @@ pub struct Quality {
 pub const MAX_ROWS_REPORTED: usize = 20_000;
 
 /// One triad for the report: raw readings, its calibration and the field modulus F.
-pub type TriadRows<'a> = (&'a [[f64; 3]], &'a crate::model::TriadCal, f64);
+pub type TriadRows<'a> = &'a Corrector<'a>;
 
 /// What the report is made from.
 pub struct Inputs<'a> {
@@ -81,7 +82,7 @@ pub struct Inputs<'a> {
 }
 
 fn mean_modulus(t: Option<TriadRows>) -> f64 {
-    t.map_or(1.0, |(raw, _, _)| raw.iter().map(|r| Vector3::from(*r).norm()).sum::<f64>() / raw.len().max(1) as f64)
+    t.map_or(1.0, |c| (0..c.len()).map(|i| Vector3::from(c.raw(i)).norm()).sum::<f64>() / c.len().max(1) as f64)
 }
 
 impl Quality {
@@ -103,14 +104,13 @@ impl Quality {
         let (mut ge_raw, mut he_raw) = (RmsMax::default(), RmsMax::default());
         let mut rows = Vec::with_capacity(n.min(MAX_ROWS_REPORTED));
         let mut row_index = Vec::with_capacity(n.min(MAX_ROWS_REPORTED));
-        let (cg, ch) = (q.g.map(|t| t.1.corrector()), q.h.map(|t| t.1.corrector()));
-        let apply_g = |i: usize| q.g.zip(cg.as_ref()).map(|(t, f)| f(&Vector3::from(t.0[i])));
-        let apply_h = |i: usize| q.h.zip(ch.as_ref()).map(|(t, f)| f(&Vector3::from(t.0[i])));
-        let raw_err = |t: Option<TriadRows>, i: usize, mean: f64| t.map(|(raw, _, f)| Vector3::from(raw[i]).norm() * f / mean - f);
+        let apply_g = |i: usize| q.g.map(|c| c.at(i));
+        let apply_h = |i: usize| q.h.map(|c| c.at(i));
+        let raw_err = |t: Option<TriadRows>, i: usize, mean: f64| t.map(|c| Vector3::from(c.raw(i)).norm() * c.field / mean - c.field);
         for i in 0..n {
             let (g, h) = (apply_g(i), apply_h(i));
-            let g_err = g.zip(q.g).map(|(v, t)| v.norm() - t.2);
-            let h_err = h.zip(q.h).map(|(v, t)| v.norm() - t.2);
+            let g_err = g.zip(q.g).map(|(v, t)| v.norm() - t.field);
+            let h_err = h.zip(q.h).map(|(v, t)| v.norm() - t.field);
             let inc = g.map(|g| inclination(&g).to_degrees());
             let inc_h = h.map(|h| inclination(&h).to_degrees());
             let dip_deg = g.zip(h).map(|(g, h)| dip(&g, &h).to_degrees());

@@ -37,10 +37,19 @@ pub fn check_and_align(fit: &mut Fit) {
     let user_dip = fit.options.dip_deg;
     let reversed = user_dip.is_some_and(|d| d != 0.0 && mean.signum() != d.signum() && std <= SHARED_AXES_MAX_DIP_STD);
     if std > SHARED_AXES_MAX_DIP_STD || reversed {
-        // the mapping search works on the sensor-frame output, before any rotation
-        let (map, std_best, mean_best) = best_relative_mapping(&g.ortho, &h.ortho, user_dip);
+        // the search works on the sensor-frame output, before any rotation, against the
+        // accelerometer with its roll axis on z (as its own warning suggests)
+        let fix_g = g.roll_fix.unwrap_or(AxisMap::IDENTITY).matrix();
+        let g_fixed: Vec<Vector3<f64>> = g.ortho.iter().map(|v| fix_g * v).collect();
+        let (map, std_best, mean_best) = best_relative_mapping(&g_fixed, &h.ortho, user_dip);
         let mapping = AxisMap::nearest(&(map.matrix() * h.axes.matrix())).to_string();
         if std > SHARED_AXES_MAX_DIP_STD && std_best < 0.5 * std {
+            // the magnetometer's own roll-axis warning then suggests the same mapping
+            for w in &mut fit.warnings {
+                if let Warning::RollAxisTilted { sensor: Sensor::Magnetometer, mapping: m, .. } = w {
+                    *m = mapping.clone();
+                }
+            }
             fit.warnings.push(Warning::AxesNotShared {
                 sensor: Sensor::Magnetometer,
                 dip_std_deg: std,

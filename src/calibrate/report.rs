@@ -4,12 +4,13 @@
 use super::fit::{Fit, Triad};
 use super::relative::Relative;
 use super::sensor_frame::Termination;
-use super::uncertainty::{self, Mat12};
+use super::temperature::{self, TemperatureReport};
+use super::uncertainty;
 use super::{corrected, quality};
 use crate::model::TriadCal;
 use crate::params::{Step, M_NAMES, PARAM_NAMES, SF_NAMES};
 use crate::warning::{self, Warning};
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, Vector3};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -43,16 +44,20 @@ pub struct TriadReport {
     pub termination: Termination,
     /// Axis mapping applied to the raw columns.
     pub axes: String,
+    /// The temperature polynomials, where the file has temperatures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub temperature: Option<TemperatureReport>,
     /// Covariance of the parameters (raw units of the file; angles in degrees).
     #[serde(rename = "covariance")]
     pub covariance_named: Option<NamedCovariance>,
     #[serde(skip)]
     pub cal: TriadCal,
+    /// Covariance of the reported coefficients, then φ, θ, ψ (radians).
     #[serde(skip)]
-    pub covariance: Option<Mat12>,
-    /// Covariance for unit reading noise (raw units), the Fisher-information part.
+    pub covariance: Option<DMatrix<f64>>,
+    /// The same for unit reading noise (raw units), the Fisher-information part.
     #[serde(skip)]
-    pub unit_covariance: Option<Mat12>,
+    pub unit_covariance: Option<DMatrix<f64>>,
 }
 
 /// A covariance matrix with the name of each row (and column).
@@ -63,13 +68,20 @@ pub struct NamedCovariance {
 }
 
 impl NamedCovariance {
-    /// The 12×12 covariance of [`PARAM_NAMES`] order with the angles turned into degrees.
-    fn of_triad(cov: &Mat12) -> Self {
-        let scale = |k: usize| if k >= 9 { 180.0 / std::f64::consts::PI } else { 1.0 };
-        NamedCovariance {
-            names: PARAM_NAMES.iter().enumerate().map(|(k, n)| if k >= 9 { format!("{n}_deg") } else { n.to_string() }).collect(),
-            matrix: (0..12).map(|i| (0..12).map(|j| cov[(i, j)] * scale(i) * scale(j)).collect()).collect(),
-        }
+    /// A triad's covariance, coefficients then angles, the angles turned into degrees;
+    /// temperature coefficients are named `m_xx*dT`, `m_xx*dT^2` …
+    fn of_triad(cov: &DMatrix<f64>, order: usize) -> Self {
+        let q = 9 * (order + 1);
+        let scale = |k: usize| if k >= q { 180.0 / std::f64::consts::PI } else { 1.0 };
+        let power = |j: usize| match j {
+            0 => String::new(),
+            1 => "*dT".into(),
+            j => format!("*dT^{j}"),
+        };
+        let mut names: Vec<String> = SF_NAMES.iter().flat_map(|n| (0..=order).map(move |j| format!("{n}{}", power(j)))).collect();
+        names.extend(PARAM_NAMES[9..].iter().map(|n| format!("{n}_deg")));
+        let n = names.len();
+        NamedCovariance { names, matrix: (0..n).map(|i| (0..n).map(|j| cov[(i, j)] * scale(i) * scale(j)).collect()).collect() }
     }
 }
 
@@ -102,28 +114,58 @@ fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
 
+/// Block diagonal: the coefficient map, then the identity for φ, θ, ψ.
+fn with_angles(map: &DMatrix<f64>) -> DMatrix<f64> {
+    let q = map.nrows();
+    let mut m = DMatrix::identity(q + 3, q + 3);
+    m.view_mut((0, 0), (q, q)).copy_from(map);
+    m
+}
+
 /// Parameters, standard errors and fit figures of one triad.
 fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
+    let poly = t.poly(fit.x());
     let st = uncertainty::Steps {
         raw: &t.raw,
         field: t.field,
-        p: t.sf.p,
-        jtj_inv: t.sf.jtj_inv,
+        poly,
+        theta: &t.sf.theta,
+        jtj_inv: &t.sf.jtj_inv,
         za: if t.za_ok { Some((&fit.groups, t.cal.phi, t.cal.theta)) } else { None },
         xa: t.xa.as_ref().map(|(u, tf)| (u.as_slice(), tf.as_slice(), t.cal.psi)),
     };
     let an = uncertainty::analyze(&st);
-    let cov = an.unit_cov * an.sigma2;
+    let (q, w) = (poly.len(), poly.width());
+    // the fit's coefficients (temperature coordinate x) → the reported ones (ΔT = T − T_ref)
+    let map = fit.temps.as_ref().map(|tp| temperature::coefficient_map(&tp.basis, tp.ref_c, t.sf.order));
+    let (unit_cov, jtj_inv) = match &map {
+        Some(m) => (with_angles(m) * &an.unit_cov * with_angles(m).transpose(), m * &t.sf.jtj_inv * m.transpose()),
+        None => (an.unit_cov.clone(), t.sf.jtj_inv.clone()),
+    };
+    let cov = &unit_cov * an.sigma2;
     // σ̂²(JᵀJ)⁻¹, with σ̂² in field units from the pooled reading noise
     let sigma2_field = an.sigma2 * t.sf.d2_mean;
+    let se = |k: usize| finite((sigma2_field * jtj_inv[(k, k)]).sqrt());
     let mut std_err = BTreeMap::new();
-    for (k, name) in SF_NAMES.into_iter().enumerate() {
-        std_err.insert(name, finite((sigma2_field * t.sf.jtj_inv[(k, k)]).sqrt()));
+    for (a, name) in SF_NAMES.into_iter().enumerate() {
+        std_err.insert(name, se(a * w));
     }
-    let ang = |k: usize, on: bool| if on { finite(cov[(k, k)].sqrt().to_degrees()) } else { None };
-    std_err.insert("phi_deg", ang(9, t.za_ok));
-    std_err.insert("theta_deg", ang(10, t.za_ok));
-    std_err.insert("psi_deg", ang(11, t.xa.is_some()));
+    let ang = |k: usize, on: bool| if on { finite(cov[(q + k, q + k)].sqrt().to_degrees()) } else { None };
+    std_err.insert("phi_deg", ang(0, t.za_ok));
+    std_err.insert("theta_deg", ang(1, t.za_ok));
+    std_err.insert("psi_deg", ang(2, t.xa.is_some()));
+    let temperature = fit.temps.as_ref().zip(map.as_ref()).map(|(tp, m)| {
+        let coef = m * nalgebra::DVector::from_column_slice(&t.sf.theta);
+        TemperatureReport {
+            ref_c: tp.ref_c,
+            order: t.sf.order,
+            order_reason: t.order_choice.as_ref().map(|c| c.reason.clone()).unwrap_or_default(),
+            range_c: tp.range_c,
+            coefficients: SF_NAMES.iter().enumerate().map(|(a, n)| (*n, (0..w).map(|j| coef[a * w + j]).collect())).collect(),
+            std_err: SF_NAMES.iter().enumerate().map(|(a, n)| (*n, (0..w).map(|j| se(a * w + j)).collect())).collect(),
+            setpoints: temperature::setpoint_fits(&t.raw, &tp.setpoints, t.field, t.sensor.name(), sigma2_field),
+        }
+    });
     let a = t.cal.a_matrix();
     let n = t.raw.len() as f64;
     let mean_raw_modulus = t.raw.iter().map(|r| (Vector3::from(*r) - Vector3::from(t.cal.b)).norm()).sum::<f64>() / n;
@@ -147,10 +189,11 @@ fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
         iterations: t.sf.iterations,
         termination: t.sf.termination,
         axes: t.axes.to_string(),
-        covariance_named: cov.iter().all(|x| x.is_finite()).then(|| NamedCovariance::of_triad(&cov)),
+        temperature,
+        covariance_named: cov.iter().all(|x| x.is_finite()).then(|| NamedCovariance::of_triad(&cov, t.sf.order)),
         cal: t.cal,
         covariance: Some(cov),
-        unit_covariance: Some(an.unit_cov),
+        unit_covariance: Some(unit_cov),
     }
 }
 
@@ -180,18 +223,18 @@ pub fn build(mut fit: Fit) -> Report {
         reports.push(triad_report(t, &fit));
         sensor_frame_warnings(t, &mut warnings);
     }
-    let rows_of = |k: usize| (&fit.triads[k].raw[..], &reports[k].cal, fit.triads[k].field);
     let gi = fit.triads.iter().position(|t| t.sensor == crate::params::Sensor::Accelerometer);
     let hi = fit.triads.iter().position(|t| t.sensor == crate::params::Sensor::Magnetometer);
+    let (cg, ch) = (gi.map(|k| fit.triads[k].corrector(fit.x())), hi.map(|k| fit.triads[k].corrector(fit.x())));
     let q = quality::Quality::new(quality::Inputs {
         samples: s,
-        g: gi.map(rows_of),
-        h: hi.map(rows_of),
+        g: cg.as_ref(),
+        h: ch.as_ref(),
         expected: fit.expected.as_ref(),
         dip_deg: fit.dip_used,
         groups: &fit.groups,
     });
-    let corrected_csv = fit.options.corrected_csv.then(|| corrected::csv(s, gi.map(rows_of), hi.map(rows_of)));
+    let corrected_csv = fit.options.corrected_csv.then(|| corrected::csv(s, cg.as_ref(), ch.as_ref()));
     if q.rows_stride > 1 {
         warnings.push(Warning::RowsDecimated { rows: s.len(), stride: q.rows_stride });
     }

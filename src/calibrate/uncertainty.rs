@@ -1,75 +1,43 @@
-//! Linearized uncertainty of the three-step estimator.
+//! Linearized uncertainty of the three-step estimator (docs/MODEL.md §3.6).
 //!
 //! Each step's estimate solves its own least-squares problem on the same readings, so
-//! a reading error δr_i moves the sensor-frame parameters, and through them (and
+//! a reading error δr_i moves the sensor-frame coefficients, and through them (and
 //! directly) the alignment angles. With the Gauss–Newton sensitivities of each step,
-//! - sf: `δp = −(JᵀJ)⁻¹ Σ_i J_iᵀ (∂e_i/∂r_i) δr_i`,
-//! - za: `δ(φ,θ) = −H_za⁻¹ Σ_i J̃_iᵀ (∂e_i/∂r_i δr_i + ∂e_i/∂p δp)`, J̃ centred per roll group,
-//! - xa: `δψ = −H_xa⁻¹ Σ_i J_iᵀ (∂e_i/∂r_i δr_i + ∂e_i/∂p δp + ∂e_i/∂(φ,θ) δ(φ,θ))`,
+//! `δθ = Σ_i L_i δr_i` and, for isotropic reading noise σ² per component,
+//! `Cov = σ² Σ_i L_i L_iᵀ`. Each `L_i = P·m_i`: P is the same for every row (the steps'
+//! normal matrices and couplings) and m_i stacks the row's own terms
+//! `[J_i d_iᵀ; J̃_i d_za,iᵀ; w_ψ,i d_xa,iᵀ]`, so `Cov = P (Σ_i m_i m_iᵀ) Pᵀ` takes one pass
+//! over the rows. The reading noise is pooled over all steps' residuals, each divided by
+//! its expected sum of squares under the same linearization.
 //!
-//! so `δθ = Σ_i L_i δr_i` and, for isotropic reading noise σ² per component,
-//! `Cov = σ² Σ_i L_i L_iᵀ` (12×12). All derivatives are dual-number derivatives of
-//! the residual code in [`crate::model`]. The same function gives the calibrator's
-//! standard errors (σ̂ from the residuals) and the profile accuracy prediction (σ given).
+//! Parameter order: the sensor-frame coefficients ([`Poly`] order), then φ, θ, ψ. The
+//! derivatives are the exact ones of [`crate::model`] (checked against its dual numbers).
 
 use super::z_align::RollGroup;
-use crate::model::{gradient, ortho, sf_residual, xa_residual, z_align, za_residual};
-use nalgebra::{SMatrix, SVector};
-
-pub type Mat12 = SMatrix<f64, 12, 12>;
+use crate::blocks;
+use crate::information::{Moments, Poly};
+use crate::model::{ortho, sf_residual_grad, through_ortho, xa_residual_grad, za_residual_grad};
+use nalgebra::{DMatrix, DVector};
 
 /// What the steps estimated, for the propagation.
 pub struct Steps<'a> {
     pub raw: &'a [[f64; 3]],
     pub field: f64,
-    pub p: [f64; 9],
-    pub jtj_inv: SMatrix<f64, 9, 9>,
+    pub poly: Poly<'a>,
+    pub theta: &'a [f64],
+    /// `(JᵀJ)⁻¹` of step 1.
+    pub jtj_inv: &'a DMatrix<f64>,
     /// Roll groups and (φ, θ), if step 2 ran.
     pub za: Option<(&'a [RollGroup], f64, f64)>,
     /// Rows used, expected tool face per row (all rows), ψ — if step 3 ran.
     pub xa: Option<(&'a [usize], &'a [f64], f64)>,
 }
 
-fn sf_row(p: &[f64; 9], r: &[f64; 3], field: f64) -> (f64, [f64; 12]) {
-    let x: [f64; 12] = std::array::from_fn(|k| if k < 9 { p[k] } else { r[k - 9] });
-    gradient(&x, |v| {
-        let q: [_; 9] = std::array::from_fn(|k| v[k]);
-        sf_residual(&q, &[v[9], v[10], v[11]], field)
-    })
-}
-
-fn za_row(phi: f64, theta: f64, p: &[f64; 9], r: &[f64; 3]) -> (f64, [f64; 14]) {
-    let x: [f64; 14] = std::array::from_fn(|k| match k {
-        0 => phi,
-        1 => theta,
-        2..=10 => p[k - 2],
-        _ => r[k - 11],
-    });
-    gradient(&x, |v| {
-        let q: [_; 9] = std::array::from_fn(|k| v[k + 2]);
-        za_residual(v[0], v[1], &ortho(&q, &[v[11], v[12], v[13]]))
-    })
-}
-
-fn xa_row(psi: f64, phi: f64, theta: f64, p: &[f64; 9], r: &[f64; 3], tf: f64) -> (f64, [f64; 15]) {
-    let x: [f64; 15] = std::array::from_fn(|k| match k {
-        0 => psi,
-        1 => phi,
-        2 => theta,
-        3..=11 => p[k - 3],
-        _ => r[k - 12],
-    });
-    gradient(&x, |v| {
-        let q: [_; 9] = std::array::from_fn(|k| v[k + 3]);
-        xa_residual(v[0], &z_align(v[1], v[2], &ortho(&q, &[v[12], v[13], v[14]])), tf)
-    })
-}
-
 /// Covariance and noise estimate of the three-step estimator.
 #[derive(Debug, Clone)]
 pub struct Analysis {
     /// `Σ L_i L_iᵀ`: the covariance for unit reading noise (angles in radians).
-    pub unit_cov: Mat12,
+    pub unit_cov: DMatrix<f64>,
     /// Pooled reading noise σ̂² per component (raw units), NaN without redundancy.
     pub sigma2: f64,
     /// Degrees of freedom behind σ̂² (expected residual sum of squares / σ² per step,
@@ -77,152 +45,364 @@ pub struct Analysis {
     pub dof: f64,
 }
 
-/// Residual bookkeeping of one step for the noise estimate.
-#[derive(Default)]
-struct Ssr {
-    ssr: f64,
-    u: Mat12,
-    cross: f64,
-    local: f64,
-    d2: f64,
-    n: usize,
+/// The derivatives of one row, for every step it takes part in.
+struct Row {
+    /// Step 1: residual, gradient in the nine parameters, ∂e/∂r.
+    e: f64,
+    g: [f64; 9],
+    d: [f64; 3],
+    /// Powers of the temperature coordinate, 1, x, x², x³.
+    pw: [f64; 4],
+    za: Option<ZaRow>,
+    xa: Option<XaRow>,
 }
 
-impl Ssr {
-    /// Adds a residual; `weight` > 0 also adds its share of the O(p) terms (U, cross),
-    /// which for large N are taken from every k-th row with weight k.
-    fn add(&mut self, e: f64, u: &SVector<f64, 12>, l: &SMatrix<f64, 12, 3>, d: &SMatrix<f64, 1, 3>, group_n: Option<usize>, weight: f64) {
-        self.ssr += e * e;
-        if weight > 0.0 {
-            self.u.syger(weight, u, u, 1.0);
-            self.cross += weight * (u.transpose() * l * d.transpose())[(0, 0)];
+/// Step 2 (a row in a roll group): centred residual, centred ∂/∂(φ, θ), ∂/∂p, ∂/∂r, group size.
+type ZaRow = (f64, [f64; 2], [f64; 9], [f64; 3], usize);
+/// Step 3 (a row used): residual, ∂/∂ψ, ∂/∂(φ, θ), ∂/∂p, ∂/∂r.
+type XaRow = (f64, f64, [f64; 2], [f64; 9], [f64; 3]);
+
+/// Per roll group: mean residual and mean ∂/∂(φ, θ) of step 2, and the mean gradient in
+/// the coefficients (for the centred residual's expected sum of squares).
+struct GroupMeans {
+    of_row: Vec<u32>,
+    e: Vec<f64>,
+    j: Vec<[f64; 2]>,
+    c: Vec<DVector<f64>>,
+    n: Vec<usize>,
+}
+
+fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+struct Ctx<'a> {
+    s: &'a Steps<'a>,
+    groups: Option<GroupMeans>,
+    used: Vec<bool>,
+    q: usize,
+}
+
+impl Ctx<'_> {
+    fn row(&self, i: usize) -> Row {
+        let s = self.s;
+        let r = &s.raw[i];
+        let p = s.poly.at(s.theta, i);
+        let x = s.poly.x(i);
+        let pw = [1.0, x, x * x, x * x * x];
+        let (e, g, d) = sf_residual_grad(&p, r, s.field);
+        let u = [r[0] - p[6], r[1] - p[7], r[2] - p[8]];
+        let c = ortho(&p, r);
+        let za = match (&self.groups, s.za) {
+            (Some(gm), Some((_, phi, theta))) if gm.of_row[i] != u32::MAX => {
+                let k = gm.of_row[i] as usize;
+                let (z, jz, wc) = za_residual_grad(phi, theta, &c);
+                let (zp, zr) = through_ortho(&p, &u, &wc);
+                Some((z - gm.e[k], [jz[0] - gm.j[k][0], jz[1] - gm.j[k][1]], zp, zr, gm.n[k]))
+            }
+            _ => None,
+        };
+        let xa = match s.xa {
+            Some((_, tf, psi)) if self.used[i] => {
+                let (phi, theta) = s.za.map_or((0.0, 0.0), |z| (z.1, z.2));
+                let (w, wpsi, wa, wc) = xa_residual_grad(psi, phi, theta, &c, tf[i]);
+                let (wp, wr) = through_ortho(&p, &u, &wc);
+                Some((w, wpsi, wa, wp, wr))
+            }
+            _ => None,
+        };
+        Row { e, g, d, pw, za, xa }
+    }
+
+    /// `J ⊗ powers`: a gradient in the nine parameters spread over the coefficients.
+    fn spread(&self, g: &[f64; 9], pw: &[f64; 4], out: &mut DVector<f64>, at: usize) {
+        let w = self.s.poly.width();
+        for a in 0..9 {
+            for j in 0..w {
+                out[at + a * w + j] = g[a] * pw[j];
+            }
         }
-        let d2 = d.norm_squared();
-        self.local += d2 * group_n.map_or(1.0, |n| 1.0 - 1.0 / n as f64);
-        self.d2 += d2;
-        self.n += 1;
     }
-    /// `E[Σe²]/σ²`.
-    fn expected(&self, s: &Mat12) -> f64 {
-        let mut u = self.u;
-        u.fill_upper_triangle_with_lower_triangle();
-        (u * s).trace() + 2.0 * self.cross + self.local
+
+    /// The row's own terms `m_i` (n×3), n = q + 3.
+    fn m(&self, row: &Row) -> DMatrix<f64> {
+        let q = self.q;
+        let mut m = DMatrix::zeros(q + 3, 3);
+        let mut jv = DVector::zeros(q);
+        self.spread(&row.g, &row.pw, &mut jv, 0);
+        for c in 0..3 {
+            for k in 0..q {
+                m[(k, c)] = jv[k] * row.d[c];
+            }
+            if let Some((_, jt, _, zr, _)) = &row.za {
+                m[(q, c)] = jt[0] * zr[c];
+                m[(q + 1, c)] = jt[1] * zr[c];
+            }
+            if let Some((_, wpsi, _, _, wr)) = &row.xa {
+                m[(q + 2, c)] = wpsi * wr[c];
+            }
+        }
+        m
     }
+}
+
+fn group_means(s: &Steps) -> Option<GroupMeans> {
+    let (groups, phi, theta) = s.za?;
+    let q = s.poly.len();
+    let w = s.poly.width();
+    let mut gm = GroupMeans { of_row: vec![u32::MAX; s.raw.len()], e: vec![], j: vec![], c: vec![], n: vec![] };
+    for (k, g) in groups.iter().enumerate() {
+        let (mut e, mut j, mut c) = (0.0, [0.0; 2], DVector::zeros(q));
+        for &i in &g.rows {
+            gm.of_row[i] = k as u32;
+            let r = &s.raw[i];
+            let p = s.poly.at(s.theta, i);
+            let x = s.poly.x(i);
+            let (z, jz, wc) = za_residual_grad(phi, theta, &ortho(&p, r));
+            let (zp, _) = through_ortho(&p, &[r[0] - p[6], r[1] - p[7], r[2] - p[8]], &wc);
+            e += z;
+            j[0] += jz[0];
+            j[1] += jz[1];
+            for a in 0..9 {
+                let mut xs = 1.0;
+                for l in 0..w {
+                    c[a * w + l] += zp[a] * xs;
+                    xs *= x;
+                }
+            }
+        }
+        let n = g.rows.len() as f64;
+        gm.e.push(e / n);
+        gm.j.push([j[0] / n, j[1] / n]);
+        gm.c.push(c / n);
+        gm.n.push(g.rows.len());
+    }
+    Some(gm)
+}
+
+/// Sums of the pass over every row.
+struct Sums {
+    /// `Σ |d|² J Jᵀ` through moments, and the rest of `Σ m mᵀ` (its sf-sf block left zero).
+    aa: Moments,
+    mm: DMatrix<f64>,
+    h_za: [[f64; 2]; 2],
+    c_za: DMatrix<f64>,
+    h_xa: f64,
+    c_xa: DVector<f64>,
+    /// Per step: Σ e², Σ |d|²·(1 − 1/n_group), Σ |d|², rows.
+    ssr: [[f64; 4]; 3],
+}
+
+impl Sums {
+    fn new(order: usize, q: usize) -> Self {
+        Sums {
+            aa: Moments::new(order),
+            mm: DMatrix::zeros(q + 3, q + 3),
+            h_za: [[0.0; 2]; 2],
+            c_za: DMatrix::zeros(2, q),
+            h_xa: 0.0,
+            c_xa: DVector::zeros(q + 2),
+            ssr: [[0.0; 4]; 3],
+        }
+    }
+    fn merge(&mut self, o: Sums) {
+        self.aa.merge(o.aa);
+        self.mm += o.mm;
+        for a in 0..2 {
+            for b in 0..2 {
+                self.h_za[a][b] += o.h_za[a][b];
+            }
+        }
+        self.c_za += o.c_za;
+        self.h_xa += o.h_xa;
+        self.c_xa += o.c_xa;
+        for s in 0..3 {
+            for k in 0..4 {
+                self.ssr[s][k] += o.ssr[s][k];
+            }
+        }
+    }
+    fn add(&mut self, ctx: &Ctx, row: &Row) {
+        let q = ctx.q;
+        let w = ctx.s.poly.width();
+        let d2 = dot3(&row.d, &row.d);
+        // the sf-sf block Σ |d|² J Jᵀ: moments of the gradient scaled by |d|
+        let sq = d2.sqrt();
+        self.aa.add(0.0, &std::array::from_fn(|a| row.g[a] * sq), row.pw[1], 0.0);
+        self.ssr[0][0] += row.e * row.e;
+        self.ssr[0][1] += d2;
+        self.ssr[0][2] += d2;
+        self.ssr[0][3] += 1.0;
+        let jv = |out: &mut DMatrix<f64>, r: usize, c: usize, scale: f64| {
+            for a in 0..9 {
+                for j in 0..w {
+                    out[(r + a * w + j, c)] += row.g[a] * row.pw[j] * scale;
+                }
+            }
+        };
+        if let Some((e, jt, zp, zr, n)) = &row.za {
+            for a in 0..2 {
+                for b in 0..2 {
+                    self.h_za[a][b] += jt[a] * jt[b];
+                }
+                for p in 0..9 {
+                    for j in 0..w {
+                        self.c_za[(a, p * w + j)] += jt[a] * zp[p] * row.pw[j];
+                    }
+                }
+            }
+            let dz = dot3(&row.d, zr);
+            jv(&mut self.mm, 0, q, jt[0] * dz);
+            jv(&mut self.mm, 0, q + 1, jt[1] * dz);
+            let zz = dot3(zr, zr);
+            for a in 0..2 {
+                for b in 0..2 {
+                    self.mm[(q + a, q + b)] += zz * jt[a] * jt[b];
+                }
+            }
+            self.ssr[1][0] += e * e;
+            self.ssr[1][1] += zz * (1.0 - 1.0 / *n as f64);
+            self.ssr[1][2] += zz;
+            self.ssr[1][3] += 1.0;
+        }
+        if let Some((e, wpsi, wa, wp, wr)) = &row.xa {
+            self.h_xa += wpsi * wpsi;
+            for p in 0..9 {
+                for j in 0..w {
+                    self.c_xa[p * w + j] += wpsi * wp[p] * row.pw[j];
+                }
+            }
+            self.c_xa[q] += wpsi * wa[0];
+            self.c_xa[q + 1] += wpsi * wa[1];
+            jv(&mut self.mm, 0, q + 2, wpsi * dot3(&row.d, wr));
+            if let Some((_, jt, _, zr, _)) = &row.za {
+                let zw = dot3(zr, wr) * wpsi;
+                self.mm[(q, q + 2)] += jt[0] * zw;
+                self.mm[(q + 1, q + 2)] += jt[1] * zw;
+            }
+            let ww = dot3(wr, wr);
+            self.mm[(q + 2, q + 2)] += ww * wpsi * wpsi;
+            self.ssr[2][0] += e * e;
+            self.ssr[2][1] += ww;
+            self.ssr[2][2] += ww;
+            self.ssr[2][3] += 1.0;
+        }
+    }
+}
+
+/// `P`: every row's influence is `L_i = P·m_i`.
+fn influence_matrix(s: &Steps, sums: &Sums, q: usize) -> DMatrix<f64> {
+    let n = q + 3;
+    let mut p = DMatrix::zeros(n, n);
+    let g = s.jtj_inv;
+    p.view_mut((0, 0), (q, q)).copy_from(&(-g));
+    let h = nalgebra::Matrix2::new(sums.h_za[0][0], sums.h_za[0][1], sums.h_za[1][0], sums.h_za[1][1]);
+    let h_inv = if s.za.is_some() { h.try_inverse().unwrap_or_else(nalgebra::Matrix2::zeros) } else { nalgebra::Matrix2::zeros() };
+    let hi = DMatrix::from_fn(2, 2, |a, b| h_inv[(a, b)]);
+    // za rows: H⁻¹ C G (sf part), −H⁻¹ (own part)
+    let za_sf = &hi * &sums.c_za * g;
+    p.view_mut((q, 0), (2, q)).copy_from(&za_sf);
+    p.view_mut((q, q), (2, 2)).copy_from(&(-&hi));
+    if s.xa.is_some() && sums.h_xa > 0.0 {
+        let hx = 1.0 / sums.h_xa;
+        let c_sf = sums.c_xa.rows(0, q).transpose();
+        let c_za = sums.c_xa.rows(q, 2).transpose();
+        // l_xa = −h⁻¹ (C_sf l_sf + C_za l_za + own): l_sf = −G a, l_za = H⁻¹CG a − H⁻¹ b
+        let sf = (&c_sf * g - &c_za * &za_sf) * hx;
+        let za = &c_za * &hi * hx;
+        p.view_mut((q + 2, 0), (1, q)).copy_from(&sf);
+        p.view_mut((q + 2, q), (1, 2)).copy_from(&za);
+        p[(q + 2, q + 2)] = -hx;
+    }
+    p
 }
 
 /// Propagates reading noise through the three steps (see the module docs).
 pub fn analyze(s: &Steps) -> Analysis {
     let n = s.raw.len();
-    let (phi, theta) = s.za.map(|z| (z.1, z.2)).unwrap_or((0.0, 0.0));
-    // step 2 pre-pass: group means of the za residual and its Jacobian, H_za and C_za
-    let mut group_of = vec![u32::MAX; n];
-    let mut gmean: Vec<(f64, [f64; 11], usize)> = Vec::new();
-    let mut h_za = SMatrix::<f64, 2, 2>::zeros();
-    let mut c_za = SMatrix::<f64, 2, 9>::zeros();
-    if let Some((groups, _, _)) = s.za {
-        for (gi, g) in groups.iter().enumerate() {
-            let rows: Vec<(f64, [f64; 14])> = g.rows.iter().map(|&i| za_row(phi, theta, &s.p, &s.raw[i])).collect();
-            let k = rows.len() as f64;
-            let e_mean = rows.iter().map(|r| r.0).sum::<f64>() / k;
-            let j_mean: [f64; 11] = std::array::from_fn(|c| rows.iter().map(|r| r.1[c]).sum::<f64>() / k);
-            for (&i, (_, d)) in g.rows.iter().zip(&rows) {
-                group_of[i] = gi as u32;
-                let jt = SVector::<f64, 2>::new(d[0] - j_mean[0], d[1] - j_mean[1]);
-                h_za += jt * jt.transpose();
-                c_za += jt * SMatrix::<f64, 1, 9>::from_fn(|_, k| d[2 + k]);
-            }
-            gmean.push((e_mean, j_mean, rows.len()));
-        }
-    }
-    let h_za_inv = h_za.try_inverse().unwrap_or_else(SMatrix::zeros);
-    // step 3 pre-pass
-    let mut used = vec![false; n];
-    let (mut h_xa, mut c_xa_sf, mut c_xa_za) = (0.0, SMatrix::<f64, 1, 9>::zeros(), SMatrix::<f64, 1, 2>::zeros());
-    if let Some((rows, tf, psi)) = s.xa {
+    let q = s.poly.len();
+    let mut used = vec![false; if s.xa.is_some() { n } else { 0 }];
+    if let Some((rows, _, _)) = s.xa {
         for &i in rows {
             used[i] = true;
-            let (_, d) = xa_row(psi, phi, theta, &s.p, &s.raw[i], tf[i]);
-            h_xa += d[0] * d[0];
-            c_xa_sf += d[0] * SMatrix::<f64, 1, 9>::from_fn(|_, k| d[3 + k]);
-            c_xa_za += d[0] * SMatrix::<f64, 1, 2>::new(d[1], d[2]);
         }
     }
-    let h_xa_inv = if h_xa > 0.0 { 1.0 / h_xa } else { 0.0 };
-    let mut cov = Mat12::zeros();
-    let (mut sf_ssr, mut za_ssr, mut xa_ssr) = (Ssr::default(), Ssr::default(), Ssr::default());
-    // the O(p) terms of E[Σe²] (p/N of the total) from at most ~20000 rows
+    let ctx = Ctx { s, groups: group_means(s), used, q };
+    let sums = blocks::fold(
+        n,
+        |rows| {
+            let mut sum = Sums::new(s.poly.order, q);
+            for i in rows {
+                sum.add(&ctx, &ctx.row(i));
+            }
+            sum
+        },
+        Sums::merge,
+    )
+    .unwrap_or_else(|| Sums::new(s.poly.order, q));
+    let p = influence_matrix(s, &sums, q);
+    let mut mm = sums.mm.clone();
+    mm.view_mut((0, 0), (q, q)).copy_from(&sums.aa.jtj());
+    for a in 0..q + 3 {
+        for b in 0..a {
+            mm[(a, b)] = mm[(b, a)]; // the pass filled the upper triangle
+        }
+    }
+    let cov = &p * &mm * p.transpose();
+    let (sigma2, dof) = pooled_noise(&ctx, &p, &cov, &sums);
+    Analysis { unit_cov: cov, sigma2, dof }
+}
+
+/// σ̂²: the residuals' sum of squares over all steps divided by its expected value
+/// `tr(U·Cov) + 2·cross + local` per unit σ², where the O(p) terms U and cross come from
+/// every k-th row with weight k (at most ~20,000 rows).
+fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) -> (f64, f64) {
+    let (s, q) = (ctx.s, ctx.q);
+    let n = s.raw.len();
     let stride = n.div_ceil(20_000).max(1);
-    for i in 0..n {
-        let weight = if i % stride == 0 { stride as f64 } else { 0.0 };
-        let r = &s.raw[i];
-        let (e_sf, g) = sf_row(&s.p, r, s.field);
-        let j = SVector::<f64, 9>::from_fn(|k, _| g[k]);
-        let d_sf = SMatrix::<f64, 1, 3>::new(g[9], g[10], g[11]);
-        let l_sf: SMatrix<f64, 9, 3> = -(s.jtj_inv * j) * d_sf;
-        let mut l_za = SMatrix::<f64, 2, 3>::zeros();
-        let mut za_here = None;
-        if s.za.is_some() {
-            let mut src = c_za * l_sf;
-            if group_of[i] != u32::MAX {
-                let (e, z) = za_row(phi, theta, &s.p, r);
-                let (em, jm, gn) = gmean[group_of[i] as usize];
-                let jt = SVector::<f64, 2>::new(z[0] - jm[0], z[1] - jm[1]);
-                let d = SMatrix::<f64, 1, 3>::new(z[11], z[12], z[13]);
-                src += jt * d;
-                let u = SVector::<f64, 12>::from_fn(|k, _| match k {
-                    0..=8 => z[2 + k] - jm[2 + k],
-                    9 | 10 => z[k - 9] - jm[k - 9],
-                    _ => 0.0,
-                });
-                za_here = Some((e - em, u, d, gn));
-            }
-            l_za = -(h_za_inv * src);
+    let np = q + 3;
+    let mut u = [DMatrix::zeros(np, np), DMatrix::zeros(np, np), DMatrix::zeros(np, np)];
+    let mut cross = [0.0; 3];
+    for i in (0..n).step_by(stride) {
+        let weight = stride as f64;
+        let row = ctx.row(i);
+        let l = p * ctx.m(&row);
+        let mut grad = DVector::zeros(np);
+        ctx.spread(&row.g, &row.pw, &mut grad, 0);
+        let terms = |grad: &DVector<f64>, d: &[f64; 3]| (l.transpose() * grad).dot(&DVector::from_column_slice(d));
+        u[0].ger(weight, &grad, &grad, 1.0);
+        cross[0] += weight * terms(&grad, &row.d);
+        if let (Some((_, jt, zp, zr, _)), Some(gm)) = (&row.za, &ctx.groups) {
+            let mut gz = DVector::zeros(np);
+            ctx.spread(zp, &row.pw, &mut gz, 0);
+            gz.rows_mut(0, q).axpy(-1.0, &gm.c[gm.of_row[i] as usize], 1.0);
+            gz[q] = jt[0];
+            gz[q + 1] = jt[1];
+            u[1].ger(weight, &gz, &gz, 1.0);
+            cross[1] += weight * terms(&gz, zr);
         }
-        let mut l_xa = SMatrix::<f64, 1, 3>::zeros();
-        let mut xa_here = None;
-        if let Some((_, tf, psi)) = s.xa {
-            let mut src = c_xa_sf * l_sf + c_xa_za * l_za;
-            if used[i] {
-                let (e, x) = xa_row(psi, phi, theta, &s.p, r, tf[i]);
-                let d = SMatrix::<f64, 1, 3>::new(x[12], x[13], x[14]);
-                src += x[0] * d;
-                let u = SVector::<f64, 12>::from_fn(|k, _| match k {
-                    0..=8 => x[3 + k],
-                    9 | 10 => x[k - 8],
-                    _ => x[0],
-                });
-                xa_here = Some((e, u, d));
-            }
-            l_xa = -(h_xa_inv * src);
-        }
-        let mut l = SMatrix::<f64, 12, 3>::zeros();
-        l.fixed_view_mut::<9, 3>(0, 0).copy_from(&l_sf);
-        l.fixed_view_mut::<2, 3>(9, 0).copy_from(&l_za);
-        l.fixed_view_mut::<1, 3>(11, 0).copy_from(&l_xa);
-        cov.syger(1.0, &l.column(0), &l.column(0), 1.0);
-        cov.syger(1.0, &l.column(1), &l.column(1), 1.0);
-        cov.syger(1.0, &l.column(2), &l.column(2), 1.0);
-        let u_sf = SVector::<f64, 12>::from_fn(|k, _| if k < 9 { g[k] } else { 0.0 });
-        sf_ssr.add(e_sf, &u_sf, &l, &d_sf, None, weight);
-        if let Some((e, u, d, gn)) = za_here {
-            za_ssr.add(e, &u, &l, &d, Some(gn), weight);
-        }
-        if let Some((e, u, d)) = xa_here {
-            xa_ssr.add(e, &u, &l, &d, None, weight);
+        if let Some((_, wpsi, wa, wp, wr)) = &row.xa {
+            let mut gx = DVector::zeros(np);
+            ctx.spread(wp, &row.pw, &mut gx, 0);
+            gx[q] = wa[0];
+            gx[q + 1] = wa[1];
+            gx[q + 2] = *wpsi;
+            u[2].ger(weight, &gx, &gx, 1.0);
+            cross[2] += weight * terms(&gx, wr);
         }
     }
-    cov.fill_upper_triangle_with_lower_triangle();
     let (mut ssr, mut expected, mut dof) = (0.0, 0.0, 0.0);
-    for t in [&sf_ssr, &za_ssr, &xa_ssr] {
-        if t.n == 0 {
+    for k in 0..3 {
+        let [e2, local, d2, rows] = sums.ssr[k];
+        if rows == 0.0 {
             continue;
         }
-        let ex = t.expected(&cov);
-        if ex > 1e-9 * t.d2 {
-            ssr += t.ssr;
+        let ex = (&u[k] * cov).trace() + 2.0 * cross[k] + local;
+        if ex > 1e-9 * d2 {
+            ssr += e2;
             expected += ex;
-            dof += ex / (t.d2 / t.n as f64);
+            dof += ex / (d2 / rows);
         }
     }
-    Analysis { unit_cov: cov, sigma2: if expected > 0.0 { ssr / expected } else { f64::NAN }, dof }
+    (if expected > 0.0 { ssr / expected } else { f64::NAN }, dof)
 }

@@ -31,9 +31,30 @@ pub struct Args {
     /// Also write the corrected readings to this CSV
     #[arg(long, value_name = "OUT.csv")]
     corrected: Option<String>,
+    /// Order of the temperature polynomials of the sensor frame: 0 to 3, or auto (with a temperature column)
+    #[arg(long, default_value = "auto", value_parser = temp_order)]
+    temp_order: TempOrder,
+    /// Reference temperature T_ref (°C) of the polynomials
+    #[arg(long, default_value_t = 25.0, allow_negative_numbers = true)]
+    temp_ref: f64,
     /// About the run, into the calibration file's `meta` (repeatable): module=SN123, operator=…, place=…, date=…, profile=…
     #[arg(long, value_name = "KEY=VALUE", value_parser = key_value)]
     meta: Vec<(String, String)>,
+}
+
+#[derive(Clone, Copy)]
+struct TempOrder(Option<usize>);
+
+fn temp_order(s: &str) -> Result<TempOrder, String> {
+    match s {
+        "auto" => Ok(TempOrder(None)),
+        _ => s
+            .parse::<usize>()
+            .ok()
+            .filter(|k| *k <= 3)
+            .map(|k| TempOrder(Some(k)))
+            .ok_or_else(|| format!("{s:?} is not 0, 1, 2, 3 or auto")),
+    }
 }
 
 fn key_value(s: &str) -> Result<(String, String), String> {
@@ -53,6 +74,8 @@ pub fn run(a: Args) -> Result<(), String> {
         h_axes: a.h_axes,
         corrected_csv: a.corrected.is_some(),
         meta: a.meta.into_iter().collect(),
+        temp_order: a.temp_order.0,
+        temp_ref_c: a.temp_ref,
     };
     let mut r = calibrate::calibrate_csv(&text, &o).map_err(|x| format!("{}: {x}", a.file))?;
     if let (Some(path), Some(csv)) = (&a.corrected, r.corrected_csv.take()) {

@@ -62,7 +62,6 @@ fn axes_flag(sensor: Sensor) -> &'static str {
 pub fn warning_line(w: &Warning) -> String {
     let hint = match w {
         Warning::AxesNotShared { mapping, .. } => format!("; set --h-axes={mapping} (and --g-axes so the roll axis is z)"),
-        Warning::RollAxisTilted { sensor, .. } => format!(" ({})", axes_flag(*sensor)),
         Warning::XAlignNeedsDip { .. } => ": give --dip".into(),
         _ => match w.suggested_mapping() {
             Some((sensor, mapping)) => format!(": use {}={mapping}", axes_flag(sensor)),

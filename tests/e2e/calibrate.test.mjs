@@ -137,35 +137,27 @@ describe('calibrate view', () => {
     assert.match(await page.textContent('#calib-source'), /^sap6-BB\.csv — 24 rows/);
   });
 
-  it('applies a suggested mapping end to end (the core\'s warnings turned into objects by a worker shim)', async () => {
-    // stands in for the core until its warnings are objects: worker.js behind a module that rewrites them
-    const rewrite = `const post = self.postMessage.bind(self);
-      self.postMessage = (m, t) => {
-        const w = m?.result?.report?.warnings;
-        if (Array.isArray(w)) m.result.report.warnings = w.map((text) => {
-          const x = typeof text === 'string' && text.match(/^(accelerometer|magnetometer): .*check the axis mapping/);
-          return x ? { code: 'roll_axis', message: text.replace(/ \\(--[gh]-axes\\)$/, ''), sensor: x[1], mapping: x[1] === 'accelerometer' ? '-Y+Z-X' : '+X-Z+Y' } : text;
-        });
-        post(m, t);
-      };`;
-    const shim = { '/worker.js': "import './test-rewrite.js';\nimport './worker.js?real';", '/test-rewrite.js': rewrite };
+  it('follows the core\'s suggested mappings, one Apply at a time, to a calibration without warnings', async () => {
     const other = await browser({ serviceWorkers: 'block' });
     try {
-      await other.context.route((url) => url.pathname in shim && !url.search, (route) => route.fulfill({ contentType: 'text/javascript', body: shim[new URL(route.request().url()).pathname] }));
       const { page: p, problems: pp } = await openPage(other.context, `${server.url}#calibrate`);
       await p.fill('#c-g', '9.80665');
       await p.setInputFiles('#file', BB);
       const settled = () => p.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
       await settled();
-      assert.equal(await p.$$eval('#calib-warnings button[data-apply]', (b) => b.length), 2);
-      assert.match(await p.textContent('#calib-warnings'), /check the axis mapping — set Accelerometer axes to -Y\+Z-X\. Apply/);
+      // both triads roll about an axis that is not their z: each warning has its own Apply
+      assert.deepEqual(await p.$$eval('#calib-warnings button[data-apply]', (b) => b.map((x) => x.dataset.apply).sort()), ['g', 'h', 'h']);
+      assert.match(await p.textContent('#calib-warnings'), /check the axis mapping — set Accelerometer axes to [+-][XYZ][+-][XYZ][+-][XYZ]\. Apply/);
+      const g = await p.$eval('#calib-warnings button[data-apply="g"]', (b) => b.dataset.mapping);
       await p.click('#calib-warnings button[data-apply="g"]');
       await settled();
-      assert.equal(await p.inputValue('#c-g-axes'), '-Y+Z-X');
-      assert.deepEqual(await p.$$eval('#calib-warnings button[data-apply]', (b) => b.map((x) => x.dataset.apply)), ['h']);
+      assert.equal(await p.inputValue('#c-g-axes'), g);
+      // the magnetometer's two warnings now agree on one mapping
+      const h = await p.$$eval('#calib-warnings button[data-apply="h"]', (b) => [...new Set(b.map((x) => x.dataset.mapping))]);
+      assert.equal(h.length, 1, `one magnetometer mapping, got ${h}`);
       await p.click('#calib-warnings button[data-apply="h"]');
       await settled();
-      assert.equal(await p.inputValue('#c-h-axes'), '+X-Z+Y');
+      assert.equal(await p.inputValue('#c-h-axes'), h[0]);
       assert.equal(await p.textContent('#calib-warnings'), '');
       assert.match(await p.textContent('#calib-source'), /^sap6-BB\.csv — 24 rows, no table angles; steps run sf za relative/);
       assert.deepEqual(pp, []);

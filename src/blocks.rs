@@ -1,0 +1,35 @@
+//! Sums over rows in fixed blocks of [`BLOCK`] rows, added in block order: natively the
+//! blocks run on all cores (rayon), in wasm one after another — the same blocks and the
+//! same order of addition, so both give the same bits.
+
+use std::ops::Range;
+
+/// Rows per block.
+pub const BLOCK: usize = 8192;
+
+/// `f` over the blocks of `0..n`, then the blocks' results merged in order.
+pub fn fold<T: Send>(n: usize, f: impl Fn(Range<usize>) -> T + Sync + Send, mut merge: impl FnMut(&mut T, T)) -> Option<T> {
+    let blocks = n.div_ceil(BLOCK);
+    let range = move |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n);
+    let results: Vec<T> = map(blocks, |b| f(range(b)));
+    let mut it = results.into_iter();
+    let mut acc = it.next()?;
+    for r in it {
+        merge(&mut acc, r);
+    }
+    Some(acc)
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn map<T: Send>(blocks: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    use rayon::prelude::*;
+    if blocks <= 1 {
+        return (0..blocks).map(f).collect(); // no thread for a small input
+    }
+    (0..blocks).into_par_iter().map(f).collect()
+}
+
+#[cfg(target_arch = "wasm32")]
+fn map<T: Send>(blocks: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    (0..blocks).map(f).collect()
+}
