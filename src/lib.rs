@@ -8,14 +8,22 @@
 //!   dilution, orientation lists and their time;
 //! - [`calibrate`]: the three steps (sensor frame, Z-axis, X-axis alignment) with
 //!   uncertainties and the quality report;
-//! - [`simulate`]: a module with known errors, read over a profile.
+//! - [`simulate`]: a module with known errors, read over a profile;
+//! - after the calibration: [`calfile`] reads a calibration file back, [`apply`] corrects
+//!   later readings and checks them against the reference field, [`compare`] shows a
+//!   module's drift between two calibrations, [`certificate`] computes what a
+//!   calibration certificate shows, [`survey_sim`] simulates survey shots.
 //!
 //! All user-facing angles are degrees. `docs/MODEL.md` states the model: frames, error
 //! model, the three steps, the profile rule; comments point to its sections (§n).
 
 pub mod accuracy;
+pub mod apply;
 pub mod axes;
+pub mod calfile;
 pub mod calibrate;
+pub mod certificate;
+pub mod compare;
 pub mod csv;
 pub mod dip;
 pub mod dual;
@@ -30,6 +38,8 @@ pub mod rng;
 pub mod samples;
 pub mod simulate;
 pub mod stats;
+pub mod survey_sim;
+pub mod units;
 pub mod validate;
 pub mod warning;
 

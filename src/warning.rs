@@ -44,6 +44,11 @@ pub enum Warning {
     RowsDecimated { rows: usize, stride: usize },
     /// Columns the file has that the calibration does not use.
     IgnoredColumns { columns: Vec<String> },
+    /// Rows (`lines`: the first 100 of `rows`) whose temperature is outside the range the
+    /// calibration's temperature model was fitted over; they are corrected by extrapolation.
+    TemperatureOutOfRange { range_c: [f64; 2], rows: usize, lines: Vec<usize> },
+    /// The median total field (or gravity) of the rows is far from the reference.
+    FarFromReference { sensor: Sensor, median: f64, reference: f64, units: String },
 }
 
 impl Warning {
@@ -100,6 +105,22 @@ impl std::fmt::Display for Warning {
                 write!(f, "{rows} rows: the per-row quality figures list every {stride}-th row; the summary uses all rows")
             }
             Warning::IgnoredColumns { columns } => write!(f, "columns kept and ignored: {}", columns.join(", ")),
+            Warning::TemperatureOutOfRange { range_c, rows, lines } => {
+                let list: Vec<String> = lines.iter().map(usize::to_string).collect();
+                let more = if *rows > lines.len() { format!(" and {} more", rows - lines.len()) } else { String::new() };
+                write!(
+                    f,
+                    "{rows} rows outside the calibration's temperature range {}–{} °C, corrected by extrapolating its model: lines {}{more}",
+                    range_c[0],
+                    range_c[1],
+                    list.join(", ")
+                )
+            }
+            Warning::FarFromReference { sensor, median, reference, units } => write!(
+                f,
+                "{sensor}: the rows' median total {median:.6} is {:.0} % from the reference {reference:.6} ({units}): the units of the calibration and the reference differ, or the reference is for another place",
+                100.0 * (median / reference - 1.0).abs()
+            ),
         }
     }
 }

@@ -90,6 +90,7 @@ pub fn options(head: &[u8; HEADER]) -> Options {
         g_axes: if bit(1) { axes(head[3]) } else { None },
         h_axes: if bit(2) { axes(head[4]) } else { None },
         corrected_csv: bit(3),
+        meta: Default::default(),
     }
 }
 

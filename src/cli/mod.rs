@@ -1,7 +1,9 @@
 //! Commands and options (clap), and the one place that turns an error into exit status 2.
 
 mod accuracy;
+mod apply;
 mod calibrate;
+mod compare;
 mod io;
 mod profile;
 mod simulate;
@@ -33,6 +35,10 @@ enum Command {
     Simulate(simulate::Args),
     /// Predicted accuracy of the dual and common profiles, checked by Monte Carlo.
     Accuracy(accuracy::Args),
+    /// A calibration applied to later readings: survey angles and QC against the reference field.
+    Apply(apply::Args),
+    /// Two calibrations of one module: every parameter's change in its own uncertainty.
+    Compare(compare::Args),
     /// A shell completion script (bash, zsh, fish, powershell, elvish) on standard output.
     Completions {
         #[arg(value_enum)]
@@ -71,6 +77,8 @@ pub fn main() -> ExitCode {
         Command::Calibrate(a) => calibrate::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Accuracy(a) => accuracy::run(a),
+        Command::Apply(a) => apply::run(a),
+        Command::Compare(a) => compare::run(a),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut Cli::command(), "drillcal", &mut std::io::stdout());
             Ok(())

@@ -1,0 +1,67 @@
+//! An applied run as CSV (`drillcal apply --format csv`, the page's download).
+
+use super::ApplyReport;
+use std::fmt::Write;
+
+fn opt(x: Option<f64>) -> String {
+    x.map(|v| format!("{v:.9}").trim_end_matches('0').trim_end_matches('.').to_string()).unwrap_or_default()
+}
+
+impl ApplyReport {
+    /// One line per row: `line`, `temp_c`, corrected `gx gy gz hx hy hz`, the survey angles,
+    /// totals, QC differences, `pass`, `failed` (`;`-separated), the errors against the
+    /// table and the predicted errors; `#` lines give the units, reference and limits.
+    pub fn csv(&self) -> String {
+        let mut s = String::with_capacity(64 + self.rows.len() * 256);
+        let g_units = self.units.g.as_ref().map_or("-", |u| u.name.as_str());
+        let _ = writeln!(s, "# drillcal apply: g in {g_units}, h and b_total in {}; angles in degrees", self.units.h_output);
+        let r = &self.qc.reference;
+        let _ = writeln!(
+            s,
+            "# reference: G {} ({}), field {} {} ({}), dip {} ({}); limits {}",
+            opt(r.g),
+            r.g_source,
+            opt(r.field),
+            r.field_units,
+            r.field_source,
+            opt(r.dip_deg),
+            r.dip_source,
+            self.qc.limits.text
+        );
+        s.push_str(
+            "line,temp_c,gx,gy,gz,hx,hy,hz,inclination_deg,azimuth_deg,toolface_gravity_deg,toolface_magnetic_deg,\
+             g_total,b_total,dip_deg,g_total_diff,b_total_diff,dip_diff_deg,pass,failed,\
+             inclination_error_deg,azimuth_error_deg,toolface_error_deg,\
+             inclination_std_deg,azimuth_std_deg,toolface_gravity_std_deg,toolface_magnetic_std_deg\n",
+        );
+        for row in &self.rows {
+            let v3 = |v: Option<[f64; 3]>| match v {
+                Some(v) => format!("{},{},{}", opt(Some(v[0])), opt(Some(v[1])), opt(Some(v[2]))),
+                None => ",,".into(),
+            };
+            let cells = [
+                opt(row.inclination_deg),
+                opt(row.azimuth_deg),
+                opt(row.toolface_gravity_deg),
+                opt(row.toolface_magnetic_deg),
+                opt(row.g_total),
+                opt(row.b_total),
+                opt(row.dip_deg),
+                opt(row.g_total_diff),
+                opt(row.b_total_diff),
+                opt(row.dip_diff_deg),
+                row.pass.to_string(),
+                row.failed.join(";"),
+                opt(row.inclination_error_deg),
+                opt(row.azimuth_error_deg),
+                opt(row.toolface_error_deg),
+                opt(row.inclination_std_deg),
+                opt(row.azimuth_std_deg),
+                opt(row.toolface_gravity_std_deg),
+                opt(row.toolface_magnetic_std_deg),
+            ];
+            let _ = writeln!(s, "{},{},{},{},{}", row.line, opt(row.temp_c), v3(row.g), v3(row.h), cells.join(","));
+        }
+        s
+    }
+}

@@ -1,0 +1,292 @@
+//! The reference a survey is checked against and the acceptance limits, in the units
+//! the check is made in: nanotesla for the magnetometer whenever its unit is known, the
+//! calibration's field units otherwise; gravity always relative to G.
+
+use super::ApplyOptions;
+use crate::calfile::Calibration;
+use crate::error::{Error, Result};
+use crate::params::Sensor;
+use crate::units::{self, FieldUnit};
+use serde::{Deserialize, Serialize};
+
+/// The default limits: the common MWD acceptance rule (Btotal ±300 nT, dip ±0.25°) and
+/// Gtotal ±0.003 of G.
+pub const DEFAULT_LIMITS: &str = "g=0.003,b=300,dip=0.25";
+
+/// Where a survey was taken, for the World Magnetic Model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Place {
+    pub lat_deg: f64,
+    pub lon_deg: f64,
+    #[serde(default)]
+    pub height_m: f64,
+    /// `YYYY-MM-DD`.
+    pub date: String,
+}
+
+/// The World Magnetic Model's figures used as the reference.
+#[derive(Debug, Clone, Serialize)]
+pub struct WmmReference {
+    #[serde(flatten)]
+    pub place: Place,
+    #[serde(flatten)]
+    pub field: crate::dip::FieldAt,
+}
+
+/// What each row is checked against.
+#[derive(Debug, Clone, Serialize)]
+pub struct Reference {
+    /// Gravity G, in the accelerometer's units.
+    pub g: Option<f64>,
+    /// `user` or `calibration` (the field the accelerometer was calibrated to).
+    pub g_source: &'static str,
+    /// Total magnetic field, in `field_units`.
+    pub field: Option<f64>,
+    /// `nT` or `field units`.
+    pub field_units: String,
+    /// `user`, `WMM`, `calibration` (the field the magnetometer was calibrated to) or `none`.
+    pub field_source: &'static str,
+    pub dip_deg: Option<f64>,
+    /// `user`, `WMM`, `calibration` (the dip the calibration used) or `none`.
+    pub dip_source: &'static str,
+    pub wmm: Option<WmmReference>,
+    /// Why the field is missing although a magnetometer is there.
+    #[serde(skip)]
+    pub field_missing: Option<String>,
+}
+
+/// The acceptance limits in the units of the check.
+#[derive(Debug, Clone, Serialize)]
+pub struct Limits {
+    /// |g_total − G| limit as a fraction of G; `None`: not checked.
+    pub g_fraction: Option<f64>,
+    /// The same in the accelerometer's units.
+    pub g: Option<f64>,
+    /// |b_total − field| limit, in `b_units`.
+    pub b: Option<f64>,
+    pub b_units: String,
+    pub dip_deg: Option<f64>,
+    /// The limits as given (`g=0.003,b=300,dip=0.25`).
+    pub text: String,
+}
+
+/// A Btotal limit as typed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BLimit {
+    /// A bare number: nT when the magnetometer's unit is known, field units otherwise.
+    Plain(f64),
+    /// With a unit (`300nT`, `0.3uT`): nanotesla.
+    Nt(f64),
+    /// A percentage of the reference field (`0.6%`).
+    Fraction(f64),
+}
+
+/// `--limits` parsed: each check's limit, `None` for a check turned off.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimitSpec {
+    pub g: Option<f64>,
+    pub b: Option<BLimit>,
+    pub dip_deg: Option<f64>,
+    pub text: String,
+}
+
+const KEYS: &str = "g (fraction of G: 0.003, 3mg or 0.3%), b (nT: 300, 300nT, or a share of the reference field: 0.6%) and dip (degrees)";
+
+/// Parses `g=0.003,b=300,dip=0.25` (any subset; the others keep their defaults; `off`
+/// turns a check off). Every error names the key.
+pub fn parse_limits(text: &str) -> Result<LimitSpec> {
+    let mut spec = LimitSpec { g: Some(0.003), b: Some(BLimit::Plain(300.0)), dip_deg: Some(0.25), text: text.trim().to_string() };
+    let mut seen: Vec<&str> = Vec::new();
+    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let Some((key, value)) = item.split_once('=') else {
+            return Err(Error::input("limits", format!("{item:?} is not KEY=VALUE; the keys are {KEYS}")));
+        };
+        let (key, value) = (key.trim().to_ascii_lowercase(), value.trim());
+        let key = match key.as_str() {
+            "g" | "gtotal" | "g_total" => "g",
+            "b" | "btotal" | "b_total" => "b",
+            "dip" | "dip_deg" => "dip",
+            _ => return Err(Error::input("limits", format!("unknown key {key:?} in {item:?}; the keys are {KEYS}"))),
+        };
+        if seen.contains(&key) {
+            return Err(Error::input("limits", format!("{key} is given twice")));
+        }
+        seen.push(key);
+        let what = format!("limits {key}");
+        if matches!(value.to_ascii_lowercase().as_str(), "off" | "none") {
+            match key {
+                "g" => spec.g = None,
+                "b" => spec.b = None,
+                _ => spec.dip_deg = None,
+            }
+            continue;
+        }
+        let positive = |x: f64| -> Result<f64> {
+            if x.is_finite() && x > 0.0 {
+                Ok(x)
+            } else {
+                Err(Error::input(&what, format!("must be a number > 0 (or off), got {value:?}")))
+            }
+        };
+        let number = |t: &str| -> Result<f64> {
+            t.trim().parse::<f64>().map_err(|_| Error::input(&what, format!("cannot read {value:?} as a number")))
+        };
+        match key {
+            "g" => {
+                let x = if let Some(p) = value.strip_suffix('%') {
+                    number(p)? / 100.0
+                } else if let Some(m) = value.strip_suffix("mg").or(value.strip_suffix("mG")) {
+                    number(m)? * 1e-3
+                } else {
+                    number(value)?
+                };
+                let x = positive(x)?;
+                if x >= 0.1 {
+                    return Err(Error::input(&what, format!("{value:?} is {:.0} % of G: g is a fraction of G (0.003 = 3 mg)", x * 100.0)));
+                }
+                spec.g = Some(x);
+            }
+            "b" => {
+                spec.b = Some(if let Some(p) = value.strip_suffix('%') {
+                    BLimit::Fraction(positive(number(p)? / 100.0)?)
+                } else {
+                    match units::parse_quantity(value, Sensor::Magnetometer, &what)? {
+                        (x, None) => BLimit::Plain(positive(x)?),
+                        (x, Some(si)) => BLimit::Nt(positive(x * si)?),
+                    }
+                });
+            }
+            _ => {
+                let t = value.trim_end_matches(['°']).trim_end_matches("deg");
+                let x = positive(number(t)?)?;
+                if x >= 10.0 {
+                    return Err(Error::input(&what, format!("{x}° checks nothing: the usual limit is 0.25°")));
+                }
+                spec.dip_deg = Some(x);
+            }
+        }
+    }
+    Ok(spec)
+}
+
+/// The reference: the user's figures, else the World Magnetic Model at `o.place`, else
+/// the calibration's own field and dip (a check run in the same lab).
+pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>) -> Result<Reference> {
+    let g_field = cal.accelerometer.as_ref().map(|t| t.field);
+    let (g, g_source) = match (o.reference_g, g_field) {
+        (_, None) => (None, "none"),
+        (Some(x), Some(_)) => {
+            crate::validate::field_modulus(x, "reference-g")?;
+            (Some(x), "user")
+        }
+        (None, Some(f)) => (Some(f), "calibration"),
+    };
+    let wmm = match &o.place {
+        Some(p) => Some(WmmReference { place: p.clone(), field: crate::dip::field_at(p.lat_deg, p.lon_deg, p.height_m, &p.date)? }),
+        None => None,
+    };
+    let si = h_unit.and_then(|u| u.si);
+    let unknown = |what: String| {
+        format!(
+            "{what} is in nT, but {}",
+            h_unit.and_then(|u| u.note.clone()).unwrap_or_else(|| "the magnetometer's unit is unknown".into())
+        )
+    };
+    let mut field_missing = None;
+    let (field, field_source) = match (cal.magnetometer.as_ref(), &o.reference_field) {
+        (None, _) => (None, "none"),
+        (Some(_), Some(text)) => match units::parse_quantity(text, Sensor::Magnetometer, "reference-field")? {
+            (x, None) => (Some(x), "user"),
+            (x, Some(x_si)) => match si {
+                Some(_) => (Some(x * x_si), "user"),
+                None => return Err(Error::input("reference-field", unknown(format!("{text:?}")))),
+            },
+        },
+        (Some(t), None) => match (&wmm, si) {
+            (Some(w), Some(_)) => (Some(w.field.total_field_nt), "WMM"),
+            (Some(w), None) => {
+                field_missing = Some(unknown(format!("the World Magnetic Model's field {:.0} nT", w.field.total_field_nt)));
+                (None, "none")
+            }
+            (None, _) => (Some(t.field * si.unwrap_or(1.0)), "calibration"),
+        },
+    };
+    let (dip_deg, dip_source) = match (o.reference_dip_deg, &wmm, cal.dip_used_deg) {
+        (Some(d), _, _) => {
+            crate::validate::dip(d).map_err(|_| Error::input("reference-dip", format!("must be between -90° and 90°, got {d}")))?;
+            (Some(d), "user")
+        }
+        (None, Some(w), _) => (Some(w.field.dip_deg), "WMM"),
+        (None, None, Some(d)) => (Some(d), "calibration"),
+        (None, None, None) => (None, "none"),
+    };
+    let both = cal.accelerometer.is_some() && cal.magnetometer.is_some();
+    Ok(Reference {
+        g,
+        g_source,
+        field,
+        field_units: if si.is_some() { "nT".into() } else { "field units".into() },
+        field_source,
+        dip_deg: if both { dip_deg } else { None },
+        dip_source: if both { dip_source } else { "none" },
+        wmm,
+        field_missing,
+    })
+}
+
+/// The limits in the units of the check; refuses a Btotal limit that cannot mean what it
+/// says (nT on a calibration of unknown unit, or a limit of 5 % of the field or more).
+pub fn limits(spec: &LimitSpec, r: &Reference, h_unit: Option<&FieldUnit>) -> Result<Limits> {
+    let si = h_unit.and_then(|u| u.si);
+    let units_note = || h_unit.and_then(|u| u.note.clone()).unwrap_or_default();
+    let b = match (spec.b, h_unit) {
+        (None, _) | (_, None) => None,
+        (Some(b), Some(_)) => {
+            let Some(field) = r.field else {
+                return Err(Error::input(
+                    "limits b",
+                    format!("{}; give the reference field in the calibration's units (--reference-field), or turn the check off (--limits b=off)", r.field_missing.clone().unwrap_or_else(|| "no reference field".into())),
+                ));
+            };
+            let x = match (b, si) {
+                (BLimit::Fraction(f), _) => f * field,
+                (BLimit::Plain(x), _) | (BLimit::Nt(x), Some(_)) => x,
+                (BLimit::Nt(x), None) => {
+                    return Err(Error::input(
+                        "limits b",
+                        format!("{x} nT cannot be checked: {}; or give b as a share of the field (b=0.6%)", units_note()),
+                    ));
+                }
+            };
+            if x >= 0.05 * field {
+                let why = if si.is_none() {
+                    format!(
+                        "{}. A bare b is then in field units; give b as a share of the field (b=0.6%) or in field units (b=0.006)",
+                        units_note()
+                    )
+                } else {
+                    "the usual limit is 300 nT".into()
+                };
+                return Err(Error::input(
+                    "limits b",
+                    format!(
+                        "{} {} is {:.0} % of the reference field {}: it checks nothing; {why}",
+                        units::short(x),
+                        r.field_units,
+                        100.0 * x / field,
+                        units::short(field)
+                    ),
+                ));
+            }
+            Some(x)
+        }
+    };
+    Ok(Limits {
+        g_fraction: spec.g.filter(|_| r.g.is_some()),
+        g: spec.g.zip(r.g).map(|(f, g)| f * g),
+        b,
+        b_units: r.field_units.clone(),
+        dip_deg: spec.dip_deg.filter(|_| r.dip_deg.is_some()),
+        text: spec.text.clone(),
+    })
+}

@@ -1,0 +1,428 @@
+//! A calibration file read back: the JSON of `drillcal calibrate` (the page's JSON
+//! download) as a typed [`Calibration`], checked before anything uses it.
+//!
+//! Per triad the file holds the model `c = R·M·(raw' − b)` (raw' the raw columns after
+//! the axis mapping), the field F it is scaled to, standard errors, the 12×12
+//! covariance (angles in degrees in the file, radians here) and, optionally, a
+//! temperature model: each sensor-frame parameter `p(T) = Σ_j p_j (T − T_ref)^j`, the
+//! angles constant, with `m` and `bias` the values at T_ref.
+
+use crate::axes::AxisMap;
+use crate::calibrate::SCHEMA;
+use crate::error::{Error, Result};
+use crate::model::TriadCal;
+use crate::params::{Sensor, PARAM_NAMES, SF_NAMES};
+use nalgebra::{SMatrix, Vector3};
+use serde::Deserialize;
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+/// 12×12 covariance in [`PARAM_NAMES`] order (angles in radians).
+pub type Cov12 = SMatrix<f64, 12, 12>;
+
+/// Sensor-frame parameters as polynomials in temperature.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TemperatureModel {
+    /// T_ref (°C).
+    pub ref_c: f64,
+    pub order: usize,
+    /// Temperatures the model was fitted over (°C).
+    pub range_c: [f64; 2],
+    /// Per sensor-frame parameter ([`SF_NAMES`] order): p_0, p_1, … (per °C^j).
+    pub coefficients: [Vec<f64>; 9],
+    /// Standard errors of the coefficients, same shape; `None` where not given.
+    pub std_err: [Vec<Option<f64>>; 9],
+}
+
+impl TemperatureModel {
+    /// The nine sensor-frame parameters at `t_c` (Horner).
+    pub fn sf_at(&self, t_c: f64) -> [f64; 9] {
+        let dt = t_c - self.ref_c;
+        std::array::from_fn(|k| self.coefficients[k].iter().rev().fold(0.0, |acc, p| acc * dt + p))
+    }
+    /// Whether `t_c` is inside the fitted range.
+    pub fn contains(&self, t_c: f64) -> bool {
+        (self.range_c[0]..=self.range_c[1]).contains(&t_c)
+    }
+}
+
+/// One triad of a calibration file.
+#[derive(Debug, Clone)]
+pub struct TriadFile {
+    pub sensor: Sensor,
+    /// The calibration (at T_ref when there is a temperature model).
+    pub cal: TriadCal,
+    /// Applied to the raw columns before `cal`.
+    pub axes: AxisMap,
+    /// The modulus F the corrected readings are scaled to.
+    pub field: f64,
+    /// Standard errors by the file's names (`m_xx` … `b_z`, `phi_deg` …); `None` where not estimated.
+    pub std_err: BTreeMap<String, Option<f64>>,
+    pub covariance: Option<Cov12>,
+    /// Reading noise per component (raw units) the calibration found.
+    pub noise: Option<f64>,
+    pub residual_rms: Option<f64>,
+    pub residual_max: Option<f64>,
+    pub condition_number_scaled: Option<f64>,
+    pub unobservable: Vec<String>,
+    pub temperature: Option<TemperatureModel>,
+}
+
+impl TriadFile {
+    /// The calibration at temperature `t_c` (at T_ref without a temperature or a model).
+    pub fn cal_at(&self, t_c: Option<f64>) -> TriadCal {
+        match (&self.temperature, t_c) {
+            (Some(tm), Some(t)) => {
+                TriadCal { phi: self.cal.phi, theta: self.cal.theta, psi: self.cal.psi, ..TriadCal::from_sf(&tm.sf_at(t)) }
+            }
+            _ => self.cal,
+        }
+    }
+    /// A raw reading (file columns) mapped to the body axes.
+    pub fn mapped(&self, raw: &[f64; 3]) -> [f64; 3] {
+        self.axes.apply(raw)
+    }
+    /// The corrected reading of raw file columns at `t_c`.
+    pub fn correct(&self, raw: &[f64; 3], t_c: Option<f64>) -> Vector3<f64> {
+        self.cal_at(t_c).apply(&Vector3::from(self.mapped(raw)))
+    }
+    /// The standard error of a parameter by its file name (angles `*_deg`, in degrees):
+    /// the file's `std_err`, else the covariance's diagonal.
+    pub fn se(&self, name: &str) -> Option<f64> {
+        if let Some(Some(s)) = self.std_err.get(name) {
+            return Some(*s);
+        }
+        let k = PARAM_NAMES.iter().position(|p| *p == name.trim_end_matches("_deg"))?;
+        let scale = if k >= 9 { 180.0 / std::f64::consts::PI } else { 1.0 };
+        self.covariance.map(|c| c[(k, k)].max(0.0).sqrt() * scale).filter(|s| *s > 0.0)
+    }
+}
+
+/// The figures of the calibration's own quality report that a certificate shows.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, serde::Serialize)]
+#[serde(default)]
+pub struct QualitySummary {
+    pub dip_mean_deg: Option<f64>,
+    pub dip_std_deg: Option<f64>,
+    pub g_modulus_error_rms: Option<f64>,
+    pub h_modulus_error_rms: Option<f64>,
+    pub roll_inclination_spread_deg_max: Option<f64>,
+    pub inclination_error_rms_deg: Option<f64>,
+    pub toolface_error_rms_deg: Option<f64>,
+    pub azimuth_error_rms_deg: Option<f64>,
+}
+
+/// A calibration file.
+#[derive(Debug, Clone)]
+pub struct Calibration {
+    pub meta: BTreeMap<String, String>,
+    pub accelerometer: Option<TriadFile>,
+    pub magnetometer: Option<TriadFile>,
+    /// The dip the calibration used (degrees), if any.
+    pub dip_used_deg: Option<f64>,
+    pub dip_source: Option<String>,
+    pub steps_run: Vec<String>,
+    pub rows: Option<usize>,
+    pub quality: QualitySummary,
+    /// The calibration's warnings, as messages.
+    pub warnings: Vec<String>,
+}
+
+impl Calibration {
+    pub fn triad(&self, sensor: Sensor) -> Option<&TriadFile> {
+        match sensor {
+            Sensor::Accelerometer => self.accelerometer.as_ref(),
+            Sensor::Magnetometer => self.magnetometer.as_ref(),
+        }
+    }
+    pub fn triads(&self) -> impl Iterator<Item = &TriadFile> {
+        self.accelerometer.iter().chain(self.magnetometer.iter())
+    }
+}
+
+fn bad(message: impl Into<String>) -> Error {
+    Error::input("calibration", message)
+}
+
+/// How to make a calibration file with this version.
+pub const REGENERATE: &str =
+    "calibrate the run again with this version (drillcal calibrate RUN.csv --format json > cal.json, or the page's JSON download)";
+
+#[derive(Deserialize)]
+struct RawTemperature {
+    ref_c: f64,
+    order: usize,
+    range_c: [f64; 2],
+    coefficients: BTreeMap<String, Vec<f64>>,
+    #[serde(default)]
+    std_err: BTreeMap<String, Vec<Option<f64>>>,
+}
+
+#[derive(Deserialize)]
+struct RawCovariance {
+    names: Vec<String>,
+    matrix: Vec<Vec<Option<f64>>>,
+}
+
+#[derive(Deserialize)]
+struct RawTriad {
+    bias: [f64; 3],
+    m: BTreeMap<String, f64>,
+    phi_deg: f64,
+    theta_deg: f64,
+    psi_deg: f64,
+    #[serde(default)]
+    matrix: Option<[[f64; 3]; 3]>,
+    #[serde(default)]
+    std_err: BTreeMap<String, Option<f64>>,
+    #[serde(default)]
+    covariance: Option<RawCovariance>,
+    #[serde(default)]
+    axes: Option<String>,
+    field: f64,
+    #[serde(default)]
+    noise_estimate: Option<f64>,
+    #[serde(default)]
+    residual_rms: Option<f64>,
+    #[serde(default)]
+    residual_max: Option<f64>,
+    #[serde(default)]
+    condition_number_scaled: Option<f64>,
+    #[serde(default)]
+    unobservable: Vec<String>,
+    #[serde(default)]
+    temperature: Option<RawTemperature>,
+}
+
+/// Reads a calibration file. Refuses a file without `schema` (an older drillcal: the
+/// message says how to regenerate it) and any schema but [`SCHEMA`].
+pub fn load(text: &str) -> Result<Calibration> {
+    let v: Value = serde_json::from_str(text).map_err(|e| bad(format!("not a JSON file: {e}")))?;
+    let Some(obj) = v.as_object() else {
+        return Err(bad("not a calibration file: expected a JSON object"));
+    };
+    match obj.get("schema") {
+        None | Some(Value::Null) => {
+            return Err(bad(format!("the file has no \"schema\": it was written by an older drillcal; {REGENERATE}")));
+        }
+        Some(Value::String(s)) if s == SCHEMA => {}
+        Some(other) => {
+            let s = other.as_str().map(str::to_string).unwrap_or_else(|| other.to_string());
+            let hint = if s.starts_with("drillcal.calibration/") { "written by another version of drillcal? " } else { "" };
+            return Err(bad(format!("the file's schema is {s:?}, not {SCHEMA:?}, the one this drillcal reads ({hint}{REGENERATE})")));
+        }
+    }
+    let meta = match obj.get("meta") {
+        Some(Value::Object(m)) => {
+            m.iter().map(|(k, v)| (k.clone(), v.as_str().map(str::to_string).unwrap_or_else(|| v.to_string()))).collect()
+        }
+        None | Some(Value::Null) => BTreeMap::new(),
+        Some(_) => return Err(bad("\"meta\" must be an object of strings")),
+    };
+    let triad = |sensor: Sensor| -> Result<Option<TriadFile>> {
+        match obj.get(sensor.name()) {
+            None | Some(Value::Null) => Ok(None),
+            Some(t) => {
+                let raw: RawTriad = serde_json::from_value(t.clone()).map_err(|e| bad(format!("{sensor}: {e}")))?;
+                triad_file(sensor, raw).map(Some).map_err(|e| match e {
+                    Error::Input { message, .. } => bad(format!("{sensor}: {message}")),
+                    other => other,
+                })
+            }
+        }
+    };
+    let (accelerometer, magnetometer) = (triad(Sensor::Accelerometer)?, triad(Sensor::Magnetometer)?);
+    if accelerometer.is_none() && magnetometer.is_none() {
+        return Err(bad("the file calibrates neither an accelerometer nor a magnetometer"));
+    }
+    let num = |k: &str| obj.get(k).and_then(Value::as_f64).filter(|x| x.is_finite());
+    let dip_used_deg = num("dip_used_deg");
+    if let Some(d) = dip_used_deg {
+        crate::validate::dip(d).map_err(|_| bad(format!("dip_used_deg {d} is not a dip")))?;
+    }
+    let strings = |k: &str| -> Vec<String> {
+        obj.get(k).and_then(Value::as_array).map_or_else(Vec::new, |a| {
+            a.iter()
+                .map(|w| w.get("message").and_then(Value::as_str).or(w.as_str()).map_or_else(|| w.to_string(), str::to_string))
+                .collect()
+        })
+    };
+    Ok(Calibration {
+        meta,
+        accelerometer,
+        magnetometer,
+        dip_used_deg,
+        dip_source: obj.get("dip_source").and_then(Value::as_str).map(str::to_string),
+        steps_run: strings("steps_run"),
+        rows: obj.get("rows").and_then(Value::as_u64).map(|n| n as usize),
+        quality: obj.get("quality").and_then(|q| serde_json::from_value(q.clone()).ok()).unwrap_or_default(),
+        warnings: strings("warnings"),
+    })
+}
+
+fn finite(x: f64, what: &str) -> Result<f64> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(bad(format!("{what} is not a finite number")))
+    }
+}
+
+fn triad_file(sensor: Sensor, r: RawTriad) -> Result<TriadFile> {
+    let mut m = [0.0; 6];
+    for (k, name) in SF_NAMES[..6].iter().enumerate() {
+        m[k] = finite(*r.m.get(*name).ok_or_else(|| bad(format!("m has no {name}")))?, name)?;
+    }
+    if let Some(extra) = r.m.keys().find(|k| !SF_NAMES[..6].contains(&k.as_str())) {
+        return Err(bad(format!("m has an unknown entry {extra:?}")));
+    }
+    if m[0] <= 0.0 || m[3] <= 0.0 || m[5] <= 0.0 {
+        return Err(bad("the diagonal of m (m_xx, m_yy, m_zz) must be positive"));
+    }
+    for (i, b) in r.bias.iter().enumerate() {
+        finite(*b, SF_NAMES[6 + i])?;
+    }
+    let angles = [finite(r.phi_deg, "phi_deg")?, finite(r.theta_deg, "theta_deg")?, finite(r.psi_deg, "psi_deg")?];
+    let cal = TriadCal { m, b: r.bias, phi: angles[0].to_radians(), theta: angles[1].to_radians(), psi: angles[2].to_radians() };
+    crate::validate::field_modulus(r.field, "field").map_err(|_| bad(format!("field must be a finite number > 0, got {}", r.field)))?;
+    if let Some(a) = r.matrix {
+        let want = cal.a_matrix();
+        let scale = want.abs().max();
+        let worst = (0..9).map(|k| (a[k / 3][k % 3] - want[(k / 3, k % 3)]).abs()).fold(0.0, f64::max);
+        if !(worst <= 1e-9 * scale) {
+            return Err(bad(format!("matrix differs from R·M of m and the angles by {worst:.1e}: the file was edited; {REGENERATE}")));
+        }
+    }
+    let axes = match r.axes.as_deref() {
+        Some(t) if !t.trim().is_empty() => AxisMap::parse(t, "axes").map_err(|e| bad(format!("{e}")))?,
+        _ => AxisMap::IDENTITY,
+    };
+    let covariance = r.covariance.map(covariance).transpose()?;
+    let temperature = r.temperature.map(|t| temperature(t, &cal)).transpose()?;
+    Ok(TriadFile {
+        sensor,
+        cal,
+        axes,
+        field: r.field,
+        std_err: r.std_err.into_iter().map(|(k, v)| (k, v.filter(|x| x.is_finite() && *x >= 0.0))).collect(),
+        covariance,
+        noise: r.noise_estimate.filter(|x| x.is_finite() && *x > 0.0),
+        residual_rms: r.residual_rms,
+        residual_max: r.residual_max,
+        condition_number_scaled: r.condition_number_scaled,
+        unobservable: r.unobservable,
+        temperature,
+    })
+}
+
+/// The file's named covariance (angles in degrees) → [`PARAM_NAMES`] order, radians.
+fn covariance(c: RawCovariance) -> Result<Cov12> {
+    if c.names.len() != 12 || c.matrix.len() != 12 || c.matrix.iter().any(|r| r.len() != 12) {
+        return Err(bad("covariance must have 12 names and a 12×12 matrix"));
+    }
+    let mut index = [0usize; 12];
+    for (i, n) in c.names.iter().enumerate() {
+        let base = n.strip_suffix("_deg").unwrap_or(n);
+        let k = PARAM_NAMES.iter().position(|p| *p == base).ok_or_else(|| bad(format!("covariance: unknown name {n:?}")))?;
+        if k >= 9 && !n.ends_with("_deg") {
+            return Err(bad(format!("covariance: the angle {n:?} must be named {n}_deg (degrees)")));
+        }
+        if index[..i].contains(&k) {
+            return Err(bad(format!("covariance: {n:?} appears twice")));
+        }
+        index[i] = k;
+    }
+    let to_rad = |k: usize| if k >= 9 { std::f64::consts::PI / 180.0 } else { 1.0 };
+    let mut out = Cov12::zeros();
+    for i in 0..12 {
+        for j in 0..12 {
+            let x = c.matrix[i][j].filter(|x| x.is_finite()).ok_or_else(|| bad("covariance: every entry must be a finite number"))?;
+            out[(index[i], index[j])] = x * to_rad(index[i]) * to_rad(index[j]);
+        }
+    }
+    if (0..12).any(|k| out[(k, k)] < 0.0) {
+        return Err(bad("covariance: a variance is negative"));
+    }
+    Ok(out)
+}
+
+fn temperature(t: RawTemperature, cal: &TriadCal) -> Result<TemperatureModel> {
+    let what = |m: String| bad(format!("temperature: {m}"));
+    finite(t.ref_c, "temperature ref_c")?;
+    if !(t.range_c[0].is_finite() && t.range_c[1].is_finite() && t.range_c[0] <= t.range_c[1]) {
+        return Err(what(format!("range_c must be [low, high] in °C, got {:?}", t.range_c)));
+    }
+    if t.order > 6 {
+        return Err(what(format!("order {} is above 6", t.order)));
+    }
+    if let Some(extra) = t.coefficients.keys().chain(t.std_err.keys()).find(|k| !SF_NAMES.contains(&k.as_str())) {
+        return Err(what(format!("unknown parameter {extra:?} (the angles are constant; the model covers {})", SF_NAMES.join(", "))));
+    }
+    let at_ref = cal.sf();
+    let mut coefficients: [Vec<f64>; 9] = Default::default();
+    let mut std_err: [Vec<Option<f64>>; 9] = Default::default();
+    for (k, name) in SF_NAMES.iter().enumerate() {
+        let c = t.coefficients.get(*name).ok_or_else(|| what(format!("coefficients has no {name}")))?;
+        if c.len() != t.order + 1 {
+            return Err(what(format!("{name} has {} coefficients; order {} needs {}", c.len(), t.order, t.order + 1)));
+        }
+        for x in c {
+            finite(*x, &format!("temperature coefficient of {name}"))?;
+        }
+        if (c[0] - at_ref[k]).abs() > 1e-9 * (c[0].abs() + at_ref[k].abs()) + 1e-300 {
+            return Err(what(format!("{name}'s p_0 {} is not its value at ref_c {} (the file was edited?)", c[0], at_ref[k])));
+        }
+        coefficients[k] = c.clone();
+        std_err[k] = match t.std_err.get(*name) {
+            Some(s) if s.len() == c.len() => s.iter().map(|x| x.filter(|v| v.is_finite() && *v >= 0.0)).collect(),
+            Some(s) => return Err(what(format!("std_err of {name} has {} entries, its coefficients {}", s.len(), c.len()))),
+            None => vec![None; c.len()],
+        };
+    }
+    Ok(TemperatureModel { ref_c: t.ref_c, order: t.order, range_c: t.range_c, coefficients, std_err })
+}
+
+/// The coefficient CSV export: one row per sensor × parameter with its value, standard
+/// error and unit, and, where a triad has a temperature model, its coefficients p_1 … p_k
+/// (per °C^j) with their standard errors; `#` lines carry the schema, meta and each
+/// triad's axes, field and temperature range.
+pub fn coefficients_csv(c: &Calibration) -> String {
+    use std::fmt::Write;
+    let fmt = |x: Option<f64>| x.map(|v| format!("{v}")).unwrap_or_default();
+    let k_max = c.triads().filter_map(|t| t.temperature.as_ref().map(|m| m.order)).max().unwrap_or(0);
+    let mut s = format!("# drillcal calibration coefficients ({SCHEMA})\n");
+    for (k, v) in &c.meta {
+        let _ = writeln!(s, "# meta {k}: {}", v.replace(['\n', '\r'], " "));
+    }
+    for t in c.triads() {
+        let _ = write!(s, "# {}: axes {}, field {}", t.sensor, t.axes, t.field);
+        if let Some(m) = &t.temperature {
+            let _ =
+                write!(s, ", temperature model order {} about {} °C, fitted over {}–{} °C", m.order, m.ref_c, m.range_c[0], m.range_c[1]);
+        }
+        s.push('\n');
+    }
+    s.push_str("sensor,parameter,value,std_err,unit");
+    for j in 1..=k_max {
+        let _ = write!(s, ",p{j},p{j}_std_err");
+    }
+    s.push('\n');
+    for t in c.triads() {
+        let p = t.cal.params();
+        for (k, name) in PARAM_NAMES.iter().enumerate() {
+            let (key, value, unit) = match k {
+                0..=5 => (name.to_string(), p[k], "field/raw"),
+                6..=8 => (name.to_string(), p[k], "raw"),
+                _ => (format!("{name}_deg"), p[k].to_degrees(), "deg"),
+            };
+            let _ = write!(s, "{},{key},{value},{},{unit}", t.sensor, fmt(t.se(&key)));
+            for j in 1..=k_max {
+                let m = t.temperature.as_ref().filter(|_| k < 9);
+                let (v, e) = m.map_or((None, None), |m| (m.coefficients[k].get(j).copied(), m.std_err[k].get(j).copied().flatten()));
+                let _ = write!(s, ",{},{}", fmt(v), fmt(e));
+            }
+            s.push('\n');
+        }
+    }
+    s
+}

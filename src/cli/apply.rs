@@ -1,0 +1,219 @@
+//! `drillcal apply CAL.json FILE.csv`: a calibration applied to later readings, with QC
+//! against the reference field, as a table, JSON or CSV.
+
+use super::io::{json, print, read_file, today};
+use drillcal::apply::{apply_csv, ApplyOptions, ApplyReport, Place, DEFAULT_LIMITS};
+use drillcal::{calfile, dip};
+use std::fmt::Write;
+
+/// Output format of `apply`.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ApplyFormat {
+    Table,
+    Json,
+    Csv,
+}
+
+#[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct Args {
+    /// Calibration file (the JSON of drillcal calibrate --format json)
+    calibration: String,
+    /// CSV of raw readings to correct (the same columns as for calibrate)
+    file: String,
+    /// Reference total field: a number in nT (in field units when the magnetometer's unit is unknown), or with a unit: 48500nT, 48.5uT [default: the World Magnetic Model with --lat/--lon, else the calibration's own field]
+    #[arg(long, allow_hyphen_values = true)]
+    reference_field: Option<String>,
+    /// Reference dip (degrees) [default: the World Magnetic Model with --lat/--lon, else the dip the calibration used]
+    #[arg(long, allow_hyphen_values = true)]
+    reference_dip: Option<String>,
+    /// Reference gravity, in the accelerometer calibration's units [default: its field]
+    #[arg(long)]
+    reference_g: Option<f64>,
+    /// Latitude (°N) of the survey, for the World Magnetic Model's field and dip
+    #[arg(long, allow_hyphen_values = true, requires = "lon")]
+    lat: Option<String>,
+    /// Longitude (°E)
+    #[arg(long, allow_hyphen_values = true, requires = "lat")]
+    lon: Option<String>,
+    /// Date of the survey, YYYY-MM-DD [default: today]
+    #[arg(long, requires = "lat")]
+    date: Option<String>,
+    /// Height above the WGS 84 ellipsoid (m)
+    #[arg(long, default_value_t = 0.0, requires = "lat")]
+    height: f64,
+    /// Acceptance limits: g as a fraction of G (or 3mg), b in nT (or 0.6% of the field), dip in degrees; off turns a check off
+    #[arg(long, default_value = DEFAULT_LIMITS)]
+    limits: String,
+    /// The magnetometer calibration's unit: nT, uT, gauss, or one unit of a normalized calibration, e.g. 48500nT [default: meta h_units, else nT for a field of 1000–100000, µT for 10–100]
+    #[arg(long)]
+    h_units: Option<String>,
+    /// The accelerometer calibration's unit: m/s2, g [default: meta g_units, else inferred from its field]
+    #[arg(long)]
+    g_units: Option<String>,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = ApplyFormat::Table)]
+    format: ApplyFormat,
+}
+
+pub fn run(a: Args) -> Result<(), String> {
+    let cal = calfile::load(&read_file(&a.calibration)?).map_err(|x| format!("{}: {x}", a.calibration))?;
+    let text = read_file(&a.file)?;
+    let place = match (&a.lat, &a.lon) {
+        (Some(lat), Some(lon)) => Some(Place {
+            lat_deg: dip::parse_angle(lat, "lat").map_err(|x| x.to_string())?,
+            lon_deg: dip::parse_angle(lon, "lon").map_err(|x| x.to_string())?,
+            height_m: a.height,
+            date: a.date.clone().unwrap_or_else(today),
+        }),
+        _ => None,
+    };
+    let o = ApplyOptions {
+        reference_field: a.reference_field,
+        reference_dip_deg: a
+            .reference_dip
+            .as_deref()
+            .map(|d| dip::parse_angle(d, "reference-dip"))
+            .transpose()
+            .map_err(|x| x.to_string())?,
+        reference_g: a.reference_g,
+        place,
+        limits: Some(a.limits),
+        h_units: a.h_units,
+        g_units: a.g_units,
+        ..Default::default()
+    };
+    let r = apply_csv(&cal, &text, &o).map_err(|x| match x {
+        drillcal::Error::Csv { .. } => format!("{}: {x}", a.file),
+        other => other.to_string(),
+    })?;
+    match a.format {
+        ApplyFormat::Json => print(&(json(&r)? + "\n")),
+        ApplyFormat::Csv => print(&r.csv()),
+        ApplyFormat::Table => print(&table(&r)),
+    }
+    Ok(())
+}
+
+fn f(x: Option<f64>, p: usize) -> String {
+    x.map(|v| format!("{v:.p$}")).unwrap_or_else(|| "—".into())
+}
+
+fn table(r: &ApplyReport) -> String {
+    let mut o = String::new();
+    if !r.meta.is_empty() {
+        let m: Vec<String> = r.meta.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        let _ = writeln!(o, "calibration: {}", m.join(", "));
+    }
+    let q = &r.qc;
+    let rf = &q.reference;
+    let hu = &r.units.h_output;
+    let nt = hu == "nT";
+    let bp = if nt { 0 } else { 5 };
+    let _ = writeln!(
+        o,
+        "reference: G {} ({}), field {} {hu} ({}), dip {}° ({})",
+        f(rf.g, 5),
+        rf.g_source,
+        f(rf.field, bp),
+        rf.field_source,
+        f(rf.dip_deg, 3),
+        rf.dip_source
+    );
+    if let Some(w) = &rf.wmm {
+        let _ = writeln!(
+            o,
+            "  {} at {:.4}°, {:.4}°, {} m, {}: {:.0} nT, dip {:.3}°, declination {:.3}°",
+            w.field.model,
+            w.place.lat_deg,
+            w.place.lon_deg,
+            w.place.height_m,
+            w.place.date,
+            w.field.total_field_nt,
+            w.field.dip_deg,
+            w.field.declination_deg
+        );
+    }
+    let l = &q.limits;
+    let _ = writeln!(
+        o,
+        "limits: |ΔG| ≤ {}, |ΔB| ≤ {} {hu}, |Δdip| ≤ {}°  ({})",
+        l.g.map_or("off".into(), |g| format!("{g:.5} ({:.1} mG)", l.g_fraction.unwrap_or(0.0) * 1e3)),
+        f(l.b, bp),
+        f(l.dip_deg, 3),
+        l.text
+    );
+    let _ = writeln!(
+        o,
+        "{:>6} {:>7} {:>8} {:>7} {:>7} {:>9} {:>11} {:>8} {:>9} {:>10} {:>7}  result",
+        "line",
+        "inc",
+        "azimuth",
+        "GTF",
+        "MTF",
+        "Gtotal",
+        format!("Btotal {}", if nt { "nT" } else { "" }).trim(),
+        "dip",
+        "ΔG",
+        "ΔB",
+        "Δdip"
+    );
+    for row in &r.rows {
+        let result = if row.pass { "pass".to_string() } else { format!("FAIL {}", row.failed.join(", ")) };
+        let _ = writeln!(
+            o,
+            "{:>6} {:>7} {:>8} {:>7} {:>7} {:>9} {:>11} {:>8} {:>9} {:>10} {:>7}  {result}",
+            row.line,
+            f(row.inclination_deg, 2),
+            f(row.azimuth_deg, 2),
+            f(row.toolface_gravity_deg, 1),
+            f(row.toolface_magnetic_deg, 1),
+            f(row.g_total, 5),
+            f(row.b_total, if nt { 0 } else { 5 }),
+            f(row.dip_deg, 3),
+            f(row.g_total_diff, 5),
+            f(row.b_total_diff, if nt { 0 } else { 5 }),
+            f(row.dip_diff_deg, 3),
+        );
+    }
+    if let Some(t) = &r.table_errors {
+        let _ = writeln!(
+            o,
+            "vs table: inclination rms {}° (max {}°), azimuth rms {}° (max {}°), tool face rms {}° (max {}°)",
+            f(t.inclination_rms_deg, 3),
+            f(t.inclination_max_deg, 3),
+            f(t.azimuth_rms_deg, 3),
+            f(t.azimuth_max_deg, 3),
+            f(t.toolface_rms_deg, 3),
+            f(t.toolface_max_deg, 3)
+        );
+    }
+    let fb = &q.failed_by;
+    let lines: Vec<String> = q.failed_lines.iter().take(30).map(usize::to_string).collect();
+    let _ = writeln!(
+        o,
+        "QC {}: {} of {} rows pass{}",
+        if q.pass { "PASS" } else { "FAIL" },
+        q.rows_passed,
+        q.rows_passed + q.rows_failed,
+        if q.pass {
+            String::new()
+        } else {
+            format!(
+                "; failed lines {}{} (Gtotal {}, Btotal {}, dip {})",
+                lines.join(", "),
+                if q.failed_lines.len() > 30 { " …" } else { "" },
+                fb.g_total,
+                fb.b_total,
+                fb.dip
+            )
+        }
+    );
+    for n in &r.notes {
+        let _ = writeln!(o, "note: {n}");
+    }
+    for w in &r.warnings {
+        let _ = writeln!(o, "warning: {w}");
+    }
+    o
+}
