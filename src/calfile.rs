@@ -289,7 +289,7 @@ fn triad_file(sensor: Sensor, r: RawTriad) -> Result<TriadFile> {
         let want = cal.a_matrix();
         let scale = want.abs().max();
         let worst = (0..9).map(|k| (a[k / 3][k % 3] - want[(k / 3, k % 3)]).abs()).fold(0.0, f64::max);
-        if !(worst <= 1e-9 * scale) {
+        if worst.is_nan() || worst > 1e-9 * scale {
             return Err(bad(format!("matrix differs from R·M of m and the angles by {worst:.1e}: the file was edited; {REGENERATE}")));
         }
     }

@@ -81,7 +81,7 @@ fn examples(sensor: Sensor) -> &'static str {
 
 /// SI value of a unit name (case matters only for `mT` vs `MT`, which nobody writes).
 fn unit_si(unit: &str, sensor: Sensor) -> Option<f64> {
-    let u = unit.replace(['²', '^'], "2").replace('µ', "u").replace('μ', "u");
+    let u = unit.replace(['²', '^'], "2").replace(['µ', 'μ'], "u");
     match sensor {
         Sensor::Magnetometer => match u.to_ascii_lowercase().as_str() {
             "nt" => Some(1.0),

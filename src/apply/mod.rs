@@ -152,12 +152,10 @@ pub fn apply_csv(cal: &Calibration, text: &str, o: &ApplyOptions) -> Result<Appl
     apply(cal, &crate::csv::parse(text)?, o)
 }
 
-fn triad<'a>(
-    s: &'a Samples,
-    cal: &'a Calibration,
-    sensor: Sensor,
-    notes: &mut Vec<String>,
-) -> Result<Option<(&'a [[f64; 3]], &'a TriadFile)>> {
+/// One triad's raw rows and its calibration.
+type Used<'a> = (&'a [[f64; 3]], &'a TriadFile);
+
+fn triad<'a>(s: &'a Samples, cal: &'a Calibration, sensor: Sensor, notes: &mut Vec<String>) -> Result<Option<Used<'a>>> {
     let l = sensor.letter();
     match (s.triad(sensor), cal.triad(sensor)) {
         (Some(r), Some(t)) => Ok(Some((r, t))),
@@ -171,7 +169,7 @@ fn triad<'a>(
 }
 
 /// Row `i` of a triad for the prediction.
-fn side<'a>(x: Option<(&[[f64; 3]], &'a TriadFile)>, i: usize, t_c: Option<f64>, noise: Option<f64>) -> Option<predict::Side<'a>> {
+fn side<'a>(x: Option<Used<'a>>, i: usize, t_c: Option<f64>, noise: Option<f64>) -> Option<predict::Side<'a>> {
     x.map(|(raw, t)| predict::Side {
         cal: t.cal_at(t_c),
         cov: t.covariance.as_ref(),
@@ -199,7 +197,7 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     if g.is_none() && h.is_none() {
         return Err(Error::input("file", "the file has no triad the calibration calibrates"));
     }
-    let unit = |t: Option<(&[[f64; 3]], &TriadFile)>, given: &Option<String>| -> Result<Option<FieldUnit>> {
+    let unit = |t: Option<Used>, given: &Option<String>| -> Result<Option<FieldUnit>> {
         t.map(|(_, t)| {
             let key = format!("{}_units", t.sensor.letter());
             units::resolve(t.sensor, t.field, given.as_deref(), cal.meta.get(&key).map(String::as_str), None)
@@ -207,9 +205,8 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
         .transpose()
     };
     let (g_unit, h_unit) = (unit(g, &o.g_units)?, unit(h, &o.h_units)?);
-    notes.extend(
-        h_unit.iter().chain(g_unit.iter()).filter(|u| u.source == "inferred" || u.source == "unknown").filter_map(|u| u.note.clone()),
-    );
+    // gravity is checked relative to G: only the magnetometer's unit changes a result
+    notes.extend(h_unit.iter().filter(|u| u.source == "inferred" || u.source == "unknown").filter_map(|u| u.note.clone()));
     // the calibration's triads used, for the reference
     let used = Calibration { accelerometer: g.map(|t| t.1.clone()), magnetometer: h.map(|t| t.1.clone()), ..cal.clone() };
     let reference = qc::reference(&used, o, h_unit.as_ref())?;
@@ -235,9 +232,7 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     if !predict {
         notes.push(format!("{} rows: predicted errors skipped above {MAX_PREDICTED_ROWS} rows", s.len()));
     }
-    let noise = |t: Option<(&[[f64; 3]], &TriadFile)>, given: Option<f64>| {
-        given.filter(|x| x.is_finite() && *x >= 0.0).or(t.and_then(|t| t.1.noise))
-    };
+    let noise = |t: Option<Used>, given: Option<f64>| given.filter(|x| x.is_finite() && *x >= 0.0).or(t.and_then(|t| t.1.noise));
     let (noise_g, noise_h) = (noise(g, o.shot_noise_g), noise(h, o.shot_noise_h));
     let (mut ie, mut ae, mut te) = (RmsMax::default(), RmsMax::default(), RmsMax::default());
     let mut outside: Vec<usize> = Vec::new();
