@@ -116,8 +116,9 @@ pub fn compare(old: &Calibration, new: &Calibration) -> Result<Comparison> {
             (Some(x), Some(y)) => {
                 for (k, name) in SF_NAMES.iter().enumerate() {
                     for j in 1..=x.order.min(y.order) {
-                        let se = (x.std_err[k][j], y.std_err[k][j]);
-                        parameters.push(parameter(sensor, format!("{name}_t{j}"), x.coefficients[k][j], y.coefficients[k][j], se, false));
+                        let (Some(&cx), Some(&cy)) = (x.coefficients[k].get(j), y.coefficients[k].get(j)) else { continue };
+                        let se = (x.std_err[k].get(j).copied().flatten(), y.std_err[k].get(j).copied().flatten());
+                        parameters.push(parameter(sensor, format!("{name}_t{j}"), cx, cy, se, false));
                     }
                 }
                 if x.order != y.order {

@@ -402,3 +402,57 @@ fn certificate_of_a_calibration_with_its_check_run() {
         assert!(v.get(k).is_some(), "{k}");
     }
 }
+
+fn leaves(v: &Value, path: String, out: &mut Vec<String>) {
+    match v {
+        Value::Object(m) => m.iter().for_each(|(k, x)| leaves(x, format!("{path}/{k}"), out)),
+        Value::Array(a) => a.iter().enumerate().for_each(|(i, x)| leaves(x, format!("{path}/{i}"), out)),
+        _ => out.push(path),
+    }
+}
+
+#[test]
+fn edited_files_never_panic() {
+    // every leaf of a calibration file (the hand-made one with temperature models, and a
+    // calibrated one's magnetometer) set to odd values: loaded, applied, compared and
+    // certified, each either works or says why
+    let (acc, mag, _, json) = calibrated(81, 73.0, 51000.0, 1e-3);
+    let sv = survey(&acc, &mag, &SurveyOptions { shots: 5, seed: 82, ..Default::default() }).expect("survey");
+    let s = sv.samples(true);
+    let s_temp = drillcal::samples::Samples { temp: Some(vec![-40.0, 25.0, 90.0, 200.0, 1e6]), ..s.clone() };
+    let base = calfile::load(TEMPERATURE).expect("loads");
+    let (mut cases, mut loaded) = (0, 0);
+    for text in [TEMPERATURE, json.as_str()] {
+        let doc: Value = serde_json::from_str(text).expect("json");
+        let mut paths = Vec::new();
+        for key in ["schema", "meta", "accelerometer", "magnetometer", "dip_used_deg"] {
+            if let Some(v) = doc.get(key) {
+                leaves(v, format!("/{key}"), &mut paths);
+            }
+        }
+        for p in &paths {
+            for odd in [Value::from(0.0), Value::from(-1.0), Value::from(1e300), Value::Null, Value::from("+X-Z+Y"), Value::from(7u64)] {
+                let mut d = doc.clone();
+                if let Some(slot) = d.pointer_mut(p) {
+                    *slot = odd;
+                }
+                cases += 1;
+                let Ok(cal) = calfile::load(&d.to_string()) else { continue };
+                loaded += 1;
+                for samples in [&s, &s_temp] {
+                    for o in [
+                        ApplyOptions::default(),
+                        ApplyOptions { limits: Some("b=0.6%".into()), h_units: Some("nT".into()), ..Default::default() },
+                    ] {
+                        let _ = apply(&cal, samples, &o);
+                    }
+                }
+                let _ = drillcal::compare::compare(&base, &cal);
+                let _ = certificate(&cal, None, &CertificateOptions::default());
+                let _ = calfile::coefficients_csv(&cal);
+            }
+        }
+    }
+    eprintln!("{cases} edited files, {loaded} loaded; none panicked");
+    assert!(cases > 1000 && loaded > 0);
+}

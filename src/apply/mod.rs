@@ -190,6 +190,14 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
 
 /// Applies a calibration to parsed readings (see the module docs).
 pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyReport> {
+    let n = s.len();
+    let lengths = [s.g.as_ref().map(Vec::len), s.h.as_ref().map(Vec::len), s.angles.as_ref().map(Vec::len), s.temp.as_ref().map(Vec::len)];
+    if lengths.iter().flatten().any(|&l| l != n) {
+        return Err(Error::input("samples", format!("{n} lines but columns of {lengths:?} rows")));
+    }
+    if n == 0 {
+        return Err(Error::input("file", "no rows to apply the calibration to"));
+    }
     let mut notes = Vec::new();
     let mut warnings = Vec::new();
     let g = triad(s, cal, Sensor::Accelerometer, &mut notes)?;
@@ -226,7 +234,15 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     let models: Vec<&crate::calfile::TemperatureModel> = g.iter().chain(h.iter()).filter_map(|t| t.1.temperature.as_ref()).collect();
     if !models.is_empty() && temps.is_none() {
         let refs: Vec<String> = models.iter().map(|m| format!("{} °C", m.ref_c)).collect();
-        notes.push(format!("the file has no temperature column: corrected at the temperature model's reference {}", refs.join(" / ")));
+        let unread =
+            s.ignored_columns.iter().find(|c| matches!(c.to_ascii_lowercase().as_str(), "temp" | "temperature" | "temp_c" | "t_c"));
+        notes.push(match unread {
+            Some(c) => format!(
+                "the file's {c:?} column was not read as temperatures: corrected at the temperature model's reference {}",
+                refs.join(" / ")
+            ),
+            None => format!("the file has no temperature column: corrected at the temperature model's reference {}", refs.join(" / ")),
+        });
     }
     let predict = s.len() <= MAX_PREDICTED_ROWS;
     if !predict {
