@@ -159,7 +159,10 @@ fn triad<'a>(s: &'a Samples, cal: &'a Calibration, sensor: Sensor, notes: &mut V
     let l = sensor.letter();
     match (s.triad(sensor), cal.triad(sensor)) {
         (Some(r), Some(t)) => Ok(Some((r, t))),
-        (Some(_), None) => Err(Error::input("file", format!("the file has {l}x, {l}y, {l}z but the calibration has no {sensor}"))),
+        (Some(_), None) => {
+            notes.push(format!("the file's {l}x, {l}y, {l}z are not used: the calibration has no {sensor}"));
+            Ok(None)
+        }
         (None, Some(_)) => {
             notes.push(format!("the calibration's {sensor} is not used: the file has no {l}x, {l}y, {l}z"));
             Ok(None)
@@ -203,7 +206,10 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     let g = triad(s, cal, Sensor::Accelerometer, &mut notes)?;
     let h = triad(s, cal, Sensor::Magnetometer, &mut notes)?;
     if g.is_none() && h.is_none() {
-        return Err(Error::input("file", "the file has no triad the calibration calibrates"));
+        return Err(Error::input(
+            "file",
+            "the file has no triad the calibration calibrates (gx, gy, gz for an accelerometer, hx, hy, hz for a magnetometer)",
+        ));
     }
     let unit = |t: Option<Used>, given: &Option<String>| -> Result<Option<FieldUnit>> {
         t.map(|(_, t)| {

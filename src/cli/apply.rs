@@ -99,6 +99,11 @@ fn f(x: Option<f64>, p: usize) -> String {
     x.map(|v| format!("{v:.p$}")).unwrap_or_else(|| "—".into())
 }
 
+/// An angle in degrees, or `—`.
+fn deg(x: Option<f64>, p: usize) -> String {
+    x.map(|v| format!("{v:.p$}°")).unwrap_or_else(|| "—".into())
+}
+
 fn table(r: &ApplyReport) -> String {
     let mut o = String::new();
     if !r.meta.is_empty() {
@@ -112,12 +117,12 @@ fn table(r: &ApplyReport) -> String {
     let bp = if nt { 0 } else { 5 };
     let _ = writeln!(
         o,
-        "reference: G {} ({}), field {} {hu} ({}), dip {}° ({})",
+        "reference: G {} ({}), field {} {hu} ({}), dip {} ({})",
         f(rf.g, 5),
         rf.g_source,
         f(rf.field, bp),
         rf.field_source,
-        f(rf.dip_deg, 3),
+        deg(rf.dip_deg, 3),
         rf.dip_source
     );
     if let Some(w) = &rf.wmm {
@@ -137,10 +142,10 @@ fn table(r: &ApplyReport) -> String {
     let l = &q.limits;
     let _ = writeln!(
         o,
-        "limits: |ΔG| ≤ {}, |ΔB| ≤ {} {hu}, |Δdip| ≤ {}°  ({})",
+        "limits: |ΔG| ≤ {}, |ΔB| ≤ {}, |Δdip| ≤ {}  ({})",
         l.g.map_or("off".into(), |g| format!("{g:.5} ({:.1} mG)", l.g_fraction.unwrap_or(0.0) * 1e3)),
-        f(l.b, bp),
-        f(l.dip_deg, 3),
+        l.b.map_or("off".into(), |b| format!("{b:.bp$} {hu}")),
+        l.dip_deg.map_or("off".into(), |d| format!("{d:.3}°")),
         l.text
     );
     let _ = writeln!(
@@ -179,13 +184,13 @@ fn table(r: &ApplyReport) -> String {
     if let Some(t) = &r.table_errors {
         let _ = writeln!(
             o,
-            "vs table: inclination rms {}° (max {}°), azimuth rms {}° (max {}°), tool face rms {}° (max {}°)",
-            f(t.inclination_rms_deg, 3),
-            f(t.inclination_max_deg, 3),
-            f(t.azimuth_rms_deg, 3),
-            f(t.azimuth_max_deg, 3),
-            f(t.toolface_rms_deg, 3),
-            f(t.toolface_max_deg, 3)
+            "vs table: inclination rms {} (max {}), azimuth rms {} (max {}), tool face rms {} (max {})",
+            deg(t.inclination_rms_deg, 3),
+            deg(t.inclination_max_deg, 3),
+            deg(t.azimuth_rms_deg, 3),
+            deg(t.azimuth_max_deg, 3),
+            deg(t.toolface_rms_deg, 3),
+            deg(t.toolface_max_deg, 3)
         );
     }
     let fb = &q.failed_by;
