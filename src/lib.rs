@@ -12,7 +12,7 @@
 //! - after the calibration: [`calfile`] reads a calibration file back, [`apply`] corrects
 //!   later readings and checks them against the reference field, [`compare`] shows a
 //!   module's drift between two calibrations, [`certificate`] computes what a
-//!   calibration certificate shows, [`survey_sim`] simulates survey shots.
+//!   calibration certificate shows, [`simulate::survey`] simulates survey shots.
 //!
 //! All user-facing angles are degrees. `docs/MODEL.md` states the model: frames, error
 //! model, the three steps, the profile rule; comments point to its sections (§n).
@@ -39,7 +39,7 @@ pub mod rng;
 pub mod samples;
 pub mod simulate;
 pub mod stats;
-pub mod survey_sim;
+pub mod tempmodel;
 pub mod units;
 pub mod validate;
 pub mod warning;

@@ -94,6 +94,10 @@ impl TriadCal {
     pub fn from_sf(p: &[f64; 9]) -> Self {
         TriadCal { m: [p[0], p[1], p[2], p[3], p[4], p[5]], b: [p[6], p[7], p[8]], phi: 0.0, theta: 0.0, psi: 0.0 }
     }
+    /// These m and b with the angles of `other`.
+    pub fn with_angles(self, other: &TriadCal) -> Self {
+        TriadCal { phi: other.phi, theta: other.theta, psi: other.psi, ..self }
+    }
     pub fn m_matrix(&self) -> Matrix3<f64> {
         let m = self.m;
         Matrix3::new(m[0], m[1], m[2], 0.0, m[3], m[4], 0.0, 0.0, m[5])

@@ -15,8 +15,8 @@ use drillcal::certificate::{certificate, CertificateOptions};
 use drillcal::geometry::{wrap_deg, Orientation};
 use drillcal::profile::{Profile, Timing};
 use drillcal::rng::Rng;
+use drillcal::simulate::survey::{survey, SurveyOptions};
 use drillcal::simulate::{read_module, ErrorSizes, SimOptions, TriadTruth};
-use drillcal::survey_sim::{survey, SurveyOptions};
 use drillcal::warning::Warning;
 use serde_json::Value;
 

@@ -23,31 +23,7 @@ pub use coefficients::coefficients_csv;
 /// 12×12 covariance in [`PARAM_NAMES`] order (angles in radians).
 pub type Cov12 = SMatrix<f64, 12, 12>;
 
-/// Sensor-frame parameters as polynomials in temperature.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TemperatureModel {
-    /// T_ref (°C).
-    pub ref_c: f64,
-    pub order: usize,
-    /// Temperatures the model was fitted over (°C).
-    pub range_c: [f64; 2],
-    /// Per sensor-frame parameter ([`SF_NAMES`] order): p_0, p_1, … (per °C^j).
-    pub coefficients: [Vec<f64>; 9],
-    /// Standard errors of the coefficients, same shape; `None` where not given.
-    pub std_err: [Vec<Option<f64>>; 9],
-}
-
-impl TemperatureModel {
-    /// The nine sensor-frame parameters at `t_c` (Horner).
-    pub fn sf_at(&self, t_c: f64) -> [f64; 9] {
-        let dt = t_c - self.ref_c;
-        std::array::from_fn(|k| self.coefficients[k].iter().rev().fold(0.0, |acc, p| acc * dt + p))
-    }
-    /// Whether `t_c` is inside the fitted range.
-    pub fn contains(&self, t_c: f64) -> bool {
-        (self.range_c[0]..=self.range_c[1]).contains(&t_c)
-    }
-}
+pub use crate::tempmodel::TemperatureModel;
 
 /// One triad of a calibration file.
 #[derive(Debug, Clone)]
@@ -75,9 +51,7 @@ impl TriadFile {
     /// The calibration at temperature `t_c` (at T_ref without a temperature or a model).
     pub fn cal_at(&self, t_c: Option<f64>) -> TriadCal {
         match (&self.temperature, t_c) {
-            (Some(tm), Some(t)) => {
-                TriadCal { phi: self.cal.phi, theta: self.cal.theta, psi: self.cal.psi, ..TriadCal::from_sf(&tm.sf_at(t)) }
-            }
+            (Some(tm), Some(t)) => TriadCal::from_sf(&tm.sf_at(t)).with_angles(&self.cal),
             _ => self.cal,
         }
     }

@@ -60,6 +60,16 @@ pub struct TriadReport {
     pub unit_covariance: Option<DMatrix<f64>>,
 }
 
+impl TriadReport {
+    /// The calibration at `t_c` °C (the one calibration without a temperature model).
+    pub fn cal_at(&self, t_c: f64) -> TriadCal {
+        match &self.temperature {
+            Some(tm) => TriadCal::from_sf(&tm.model().sf_at(t_c)).with_angles(&self.cal),
+            None => self.cal,
+        }
+    }
+}
+
 /// A covariance matrix with the name of each row (and column).
 #[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
 pub struct NamedCovariance {

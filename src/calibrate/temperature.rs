@@ -6,6 +6,7 @@ use super::sensor_frame::{self, SfFit};
 use crate::error::{Error, Result};
 use crate::information::Poly;
 use crate::params::SF_NAMES;
+use crate::tempmodel::TemperatureModel;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -187,6 +188,20 @@ pub struct TemperatureReport {
     pub std_err: std::collections::BTreeMap<&'static str, Vec<Option<f64>>>,
     /// Set-points with orientations enough for their own sensor-frame fit.
     pub setpoints: Vec<Setpoint>,
+}
+
+impl TemperatureReport {
+    /// The model as a calibration file carries it (what `apply` corrects with).
+    pub fn model(&self) -> TemperatureModel {
+        let get = |a: usize| self.coefficients.get(SF_NAMES[a]).cloned().unwrap_or_default();
+        TemperatureModel {
+            ref_c: self.ref_c,
+            order: self.order,
+            range_c: self.range_c,
+            coefficients: std::array::from_fn(get),
+            std_err: std::array::from_fn(|a| self.std_err.get(SF_NAMES[a]).cloned().unwrap_or_default()),
+        }
+    }
 }
 
 /// One set-point fitted alone: the points the polynomials should pass through.

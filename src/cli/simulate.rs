@@ -2,7 +2,25 @@
 
 use super::io::{json, print, write_file};
 use drillcal::dip;
-use drillcal::simulate::{simulate, SimOptions};
+use drillcal::simulate::{simulate, SimOptions, TempCo};
+
+fn tempco(s: &str) -> Result<TempCo, String> {
+    let mut c = TempCo::default();
+    for item in s.split(',').map(str::trim).filter(|x| !x.is_empty()) {
+        let (k, v) = item.split_once('=').ok_or_else(|| format!("{item:?} is not KEY=VALUE"))?;
+        let x: f64 = v.trim().parse().map_err(|_| format!("{k}: {v:?} is not a number"))?;
+        match k.trim() {
+            "scale" => c.scale = x,
+            "misalignment" => c.misalignment = x,
+            "bias" => c.bias = x,
+            "curvature" => c.curvature = x,
+            "order" if x.fract() == 0.0 && (0.0..=3.0).contains(&x) => c.order = x as usize,
+            "order" => return Err(format!("order: must be 0, 1, 2 or 3, got {v}")),
+            other => return Err(format!("unknown key {other:?} (keys: scale, misalignment, bias, order, curvature)")),
+        }
+    }
+    Ok(c)
+}
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -24,6 +42,18 @@ pub struct Args {
     /// Readings per orientation
     #[arg(long, default_value_t = 1)]
     repeats: usize,
+    /// Oven set-points (°C): the profile is read at each, e.g. 25,60,95,130,165
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    temps: Vec<f64>,
+    /// A continuous cooling record instead, from START to END °C over the rows (with --repeats passes)
+    #[arg(long, value_name = "START,END", value_delimiter = ',', num_args = 1, allow_negative_numbers = true)]
+    cooling: Vec<f64>,
+    /// Temperature coefficient sizes (1σ): scale=1e-4,misalignment=2e-5,bias=5e-5 per °C (bias as a fraction of the field), order=2, curvature=5e-3 (ratio of each higher power's coefficient, per °C)
+    #[arg(long, value_name = "KEY=VALUE,…", default_value = "scale=1e-4,misalignment=2e-5,bias=5e-5,order=2,curvature=5e-3", value_parser = tempco)]
+    tempco: TempCo,
+    /// Reference temperature of the coefficients (°C)
+    #[arg(long, default_value_t = 25.0, allow_negative_numbers = true)]
+    temp_ref: f64,
     /// Write the readings (CSV) here [default: standard output]
     #[arg(long, value_name = "FILE.csv")]
     out: Option<String>,
@@ -40,6 +70,14 @@ pub fn run(a: Args) -> Result<(), String> {
         noise_g: a.noise_g,
         noise_h: a.noise_h,
         repeats: a.repeats,
+        temps: a.temps,
+        cooling: match a.cooling.as_slice() {
+            [] => None,
+            [s, e] => Some([*s, *e]),
+            other => return Err(format!("--cooling: give START,END (two temperatures), got {} values", other.len())),
+        },
+        tempco: a.tempco,
+        temp_ref_c: a.temp_ref,
         ..Default::default()
     };
     let sim = simulate(&o).map_err(|x| x.to_string())?;

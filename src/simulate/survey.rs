@@ -8,11 +8,11 @@
 //! azimuth)` of [`crate::geometry`], so the shots can be written with the table columns
 //! and checked against them.
 
+use super::TriadTruth;
 use crate::error::{Error, Result};
 use crate::geometry::{dip, toolface, Orientation};
 use crate::rng::Rng;
 use crate::samples::Samples;
-use crate::simulate::TriadTruth;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
