@@ -188,8 +188,8 @@ fn help_version_and_negative_values() {
             "profile",
             &["--dip", "--lat", "--lon", "--date", "--height", "--dwell", "--move-rate", "--optimize", "--stations", "--rolls", "--format"],
         ),
-        ("calibrate", &["--dip", "--g", "--h", "--g-axes", "--h-axes", "--format", "--corrected", "--meta"]),
-        ("simulate", &["--dip", "--profile", "--seed", "--noise-g", "--noise-h", "--repeats", "--out", "--truth"]),
+        ("calibrate", &["--dip", "--g", "--h", "--g-axes", "--h-axes", "--format", "--corrected", "--meta", "--temp-order", "--temp-ref"]),
+        ("simulate", &["--dip", "--profile", "--seed", "--noise-g", "--noise-h", "--repeats", "--temps", "--cooling", "--tempco", "--temp-ref", "--out", "--truth"]),
         ("accuracy", &["--dip", "--runs", "--noise-g", "--noise-h", "--format"]),
     ];
     for (cmd, flags) in options {
@@ -199,7 +199,7 @@ fn help_version_and_negative_values() {
             assert!(out.contains(&format!("{f} ")), "{cmd} --help lacks {f}:\n{out}");
         }
         // every option with a value states its default, but for those that have none
-        let no_default = ["--dip <", "--lat <", "--lon <", "--out <", "--truth <", "--corrected <", "--meta <"];
+        let no_default = ["--dip <", "--lat <", "--lon <", "--out <", "--truth <", "--corrected <", "--meta <", "--temps <", "--cooling <"];
         for line in out.lines().map(str::trim_start).filter(|l| l.starts_with("--") && l.contains('<')) {
             assert!(line.contains("[default: ") || no_default.iter().any(|p| line.starts_with(p)), "{cmd}: no default in {line:?}");
         }
