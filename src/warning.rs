@@ -43,6 +43,18 @@ pub enum Warning {
     NoDegreesOfFreedom { sensor: Sensor, rows: usize },
     /// Only every `stride`-th row is listed in the per-row quality figures.
     RowsDecimated { rows: usize, stride: usize },
+    /// A row left out of the fit as a suspected gross error.
+    GrossError { line: usize, triad: String, residual_sigma: f64 },
+    /// More rows left out than are listed one by one (see `excluded_rows`).
+    MoreGrossErrors { count: usize },
+    /// Suspected gross errors the user kept in the fit.
+    GrossErrorsKept { lines: Vec<usize> },
+    /// So many rows are beyond the limit that the readings were not at rest.
+    NotStatic { rows_beyond: usize, rows: usize, limit_sigma: f64 },
+    /// Rows the fit rests on alone: a gross error there would be absorbed, not seen.
+    Untestable { lines: Vec<usize>, max_leverage: f64 },
+    /// Leaving the suspects out would make the fit impossible: they were kept.
+    ExclusionFailed { lines: Vec<usize>, reason: String },
     /// Columns the file has that the calibration does not use.
     IgnoredColumns { columns: Vec<String> },
     /// Rows (`lines`: the first 100 of `rows`) whose temperature is outside the range the
@@ -106,6 +118,31 @@ impl std::fmt::Display for Warning {
             Warning::RowsDecimated { rows, stride } => {
                 write!(f, "{rows} rows: the per-row quality figures list every {stride}-th row; the summary uses all rows")
             }
+            Warning::GrossError { line, triad, residual_sigma } => write!(
+                f,
+                "line {line}: left out as a suspected gross error (a bumped or disturbed reading): its {triad} residual is {residual_sigma:.1} robust σ (limit 5)"
+            ),
+            Warning::MoreGrossErrors { count } => write!(f, "{count} more rows left out as suspected gross errors (listed in excluded_rows)"),
+            Warning::GrossErrorsKept { lines } => write!(
+                f,
+                "suspected gross errors kept in the fit (residuals beyond 5 robust σ) at line{} {}",
+                if lines.len() == 1 { "" } else { "s" },
+                list(lines)
+            ),
+            Warning::NotStatic { rows_beyond, rows, limit_sigma } => write!(
+                f,
+                "the readings are not static: {rows_beyond} of {rows} rows ({:.0} %) lie beyond {limit_sigma} robust σ of the fit — the module was moving or vibrating; calibration needs readings at rest (nothing was left out)",
+                100.0 * *rows_beyond as f64 / (*rows).max(1) as f64
+            ),
+            Warning::Untestable { lines, max_leverage } => write!(
+                f,
+                "line{} {}: cannot be checked for gross errors — the fit rests on these readings alone (leverage above {max_leverage}), so an error there is absorbed instead of showing; more orientations or repeated readings give the check redundancy",
+                if lines.len() == 1 { "" } else { "s" },
+                list(lines)
+            ),
+            Warning::ExclusionFailed { lines, reason } => {
+                write!(f, "leaving out the suspected gross errors at lines {} would leave no fit ({reason}): they were kept", list(lines))
+            }
             Warning::IgnoredColumns { columns } => write!(f, "columns kept and ignored: {}", columns.join(", ")),
             Warning::TemperatureOutOfRange { range_c, rows, lines } => {
                 let list: Vec<String> = lines.iter().map(usize::to_string).collect();
@@ -125,6 +162,15 @@ impl std::fmt::Display for Warning {
             ),
         }
     }
+}
+
+/// Line numbers as `3, 7, 12` (the first 20, then how many more).
+fn list(lines: &[usize]) -> String {
+    let mut s: Vec<String> = lines.iter().take(20).map(|l| l.to_string()).collect();
+    if lines.len() > 20 {
+        s.push(format!("and {} more", lines.len() - 20));
+    }
+    s.join(", ")
 }
 
 /// Serializes warnings as objects: `code`, the warning's figures, and `message`.

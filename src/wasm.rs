@@ -74,6 +74,7 @@ struct CalibrateOptionsJs {
     meta: std::collections::BTreeMap<String, String>,
     temp_order: Option<usize>,
     temp_ref_c: Option<f64>,
+    outliers: crate::calibrate::outliers::OutlierMode,
 }
 
 fn from_js<T: serde::de::DeserializeOwned + Default>(v: JsValue, what: &str) -> Result<T, JsError> {
@@ -101,6 +102,7 @@ pub fn calibrate_csv(text: &str, options: JsValue) -> Result<JsValue, JsError> {
         meta: o.meta,
         temp_order: o.temp_order,
         temp_ref_c: o.temp_ref_c.unwrap_or(25.0),
+        outliers: o.outliers,
     };
     to_js(&crate::calibrate::calibrate_csv(text, &opts).map_err(err)?)
 }

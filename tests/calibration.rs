@@ -146,7 +146,8 @@ fn sap6_with_mappings() {
         let h = r.magnetometer.as_ref().expect("h");
         // field residual in µT: a real instrument, a few hundredths to a tenth of a µT
         assert!((0.005..0.2).contains(&h.residual_rms_raw), "h residual {} µT", h.residual_rms_raw);
-        assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+        // the 8 static shots leave two of them alone in their directions: said, not hidden
+        assert!(r.warnings.iter().all(|w| matches!(w, Warning::Untestable { .. })), "{:?}", r.warnings);
         assert_eq!(q.roll_groups.len(), 2);
         assert!(q.roll_inclination_spread_deg_max.expect("spread") < 1.5);
     }
@@ -171,7 +172,7 @@ fn sap6_without_mappings_warns_and_suggests() {
     assert!(h.len() == 2 && h[0] == h[1], "the magnetometer's warnings agree: {h:?}");
     let o = Options { g_axes: Some(g[0].clone()), h_axes: Some(h[0].clone()), ..Default::default() };
     let fixed = calibrate_csv(SAP6_BB, &o).expect("with the suggestions");
-    assert!(fixed.warnings.is_empty(), "{:?}", fixed.warnings);
+    assert!(fixed.warnings.iter().all(|w| matches!(w, Warning::Untestable { .. })), "{:?}", fixed.warnings);
     let dip = fixed.quality.dip_mean_deg.expect("dip");
     assert!((67.0..69.0).contains(&dip) && fixed.quality.dip_std_deg.expect("std") < 0.5, "dip {dip}");
 }

@@ -189,7 +189,23 @@ fn help_version_and_negative_values() {
             &["--dip", "--lat", "--lon", "--date", "--height", "--dwell", "--move-rate", "--optimize", "--stations", "--rolls", "--format"],
         ),
         ("calibrate", &["--dip", "--g", "--h", "--g-axes", "--h-axes", "--format", "--corrected", "--meta", "--temp-order", "--temp-ref"]),
-        ("simulate", &["--dip", "--profile", "--seed", "--noise-g", "--noise-h", "--repeats", "--temps", "--cooling", "--tempco", "--temp-ref", "--out", "--truth"]),
+        (
+            "simulate",
+            &[
+                "--dip",
+                "--profile",
+                "--seed",
+                "--noise-g",
+                "--noise-h",
+                "--repeats",
+                "--temps",
+                "--cooling",
+                "--tempco",
+                "--temp-ref",
+                "--out",
+                "--truth",
+            ],
+        ),
         ("accuracy", &["--dip", "--runs", "--noise-g", "--noise-h", "--format"]),
     ];
     for (cmd, flags) in options {

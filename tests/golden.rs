@@ -26,10 +26,12 @@ const FIXTURES: [Fixture; 4] = [
 fn values() -> BTreeMap<String, f64> {
     let mut v = BTreeMap::new();
     for (name, text, dip, axes) in FIXTURES {
+        // the numerics with every row kept: the same as before gross errors were looked for
         let o = Options {
             dip_deg: if dip.is_nan() { None } else { Some(dip) },
             g_axes: axes.map(|a| a.0.to_string()),
             h_axes: axes.map(|a| a.1.to_string()),
+            outliers: drillcal::calibrate::outliers::OutlierMode::Keep,
             ..Default::default()
         };
         let r = calibrate_csv(text, &o).expect("fixture calibrates");

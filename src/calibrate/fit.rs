@@ -17,6 +17,7 @@ use crate::samples::Samples;
 use crate::stats::Welford;
 use crate::warning::Warning;
 use nalgebra::{Matrix3, Vector3};
+use std::borrow::Cow;
 
 /// One triad through the steps.
 pub struct Triad {
@@ -52,10 +53,21 @@ impl Triad {
     }
     /// The calibration row by row, for the report.
     pub fn corrector<'a>(&'a self, x: Option<&'a [f64]>) -> Corrector<'a> {
+        self.corrector_of(Cow::Borrowed(&self.raw), x.map(Cow::Borrowed))
+    }
+    /// The calibration applied to other rows: raw file columns (mapped here) and, with a
+    /// temperature model, their temperatures.
+    pub fn corrector_for<'a>(&'a self, raw: &[[f64; 3]], temp: Option<&[f64]>, temps: Option<&Temps>) -> Corrector<'a> {
+        let mapped: Vec<[f64; 3]> = raw.iter().map(|r| self.axes.apply(r)).collect();
+        let x = temps.zip(temp).map(|(tp, t)| Cow::Owned(t.iter().map(|&v| tp.basis.x(v)).collect()));
+        self.corrector_of(Cow::Owned(mapped), x)
+    }
+    fn corrector_of<'a>(&'a self, raw: Cow<'a, [[f64; 3]]>, x: Option<Cow<'a, [f64]>>) -> Corrector<'a> {
         let cal = self.cal;
         Corrector {
-            raw: &self.raw,
-            poly: self.poly(x),
+            raw,
+            x,
+            order: self.sf.order,
             theta: &self.sf.theta,
             rot: cal.r_matrix(),
             a: cal.a_matrix(),
@@ -68,8 +80,9 @@ impl Triad {
 /// A triad's correction at every row, `c_i = R·M(T_i)·(r_i − b(T_i))`; without temperature
 /// terms `A = R·M` is formed once.
 pub struct Corrector<'a> {
-    raw: &'a [[f64; 3]],
-    poly: Poly<'a>,
+    raw: Cow<'a, [[f64; 3]]>,
+    x: Option<Cow<'a, [f64]>>,
+    order: usize,
     theta: &'a [f64],
     rot: Matrix3<f64>,
     a: Matrix3<f64>,
@@ -81,10 +94,11 @@ pub struct Corrector<'a> {
 impl Corrector<'_> {
     /// The corrected reading of row `i`.
     pub fn at(&self, i: usize) -> Vector3<f64> {
-        if self.poly.order == 0 {
+        if self.order == 0 {
             return self.a * (Vector3::from(self.raw[i]) - self.b);
         }
-        self.rot * Vector3::from(ortho(&self.poly.at(self.theta, i), &self.raw[i]))
+        let poly = Poly { order: self.order, x: self.x.as_deref() };
+        self.rot * Vector3::from(ortho(&poly.at(self.theta, i), &self.raw[i]))
     }
     /// The (mapped) raw reading of row `i`.
     pub fn raw(&self, i: usize) -> [f64; 3] {
@@ -115,7 +129,8 @@ pub const DIP_FROM_ROWS: &str = "mean of (24) over the rows";
 
 /// A calibration in progress.
 pub struct Fit<'a> {
-    pub samples: &'a Samples,
+    /// The rows fitted (all of the file's, or those left after excluding gross errors).
+    pub samples: Cow<'a, Samples>,
     pub options: &'a Options,
     /// The triads in the file, accelerometer first.
     pub triads: Vec<Triad>,
@@ -158,7 +173,8 @@ pub fn rotate(c: &[Vector3<f64>], phi: f64, theta: f64, psi: f64) -> Vec<Vector3
 impl<'a> Fit<'a> {
     /// Step 1 for every triad in the file; then the roll groups, the dip used by step 3
     /// and the fields the table angles say each row should see.
-    pub fn sensor_frames(s: &'a Samples, o: &'a Options) -> Result<Self> {
+    pub fn sensor_frames(samples: Cow<'a, Samples>, o: &'a Options) -> Result<Self> {
+        let s: &Samples = &samples;
         let inputs = [
             (Sensor::Accelerometer, mapped(s.triad(Sensor::Accelerometer), &o.g_axes, "g-axes")?, o.g),
             (Sensor::Magnetometer, mapped(s.triad(Sensor::Magnetometer), &o.h_axes, "h-axes")?, o.h),
@@ -213,7 +229,7 @@ impl<'a> Fit<'a> {
         }
         let expected = s.angles.as_ref().map(|a| Expected::new(a, dip_used));
         Ok(Fit {
-            samples: s,
+            samples,
             options: o,
             triads,
             groups,

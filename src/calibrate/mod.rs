@@ -14,6 +14,7 @@ pub mod corrected;
 pub mod ellipsoid;
 pub mod expected;
 pub mod fit;
+pub mod outliers;
 pub mod quality;
 pub mod relative;
 pub mod report;
@@ -49,6 +50,8 @@ pub struct Options {
     pub temp_order: Option<usize>,
     /// Reference temperature T_ref (°C) of the polynomials.
     pub temp_ref_c: f64,
+    /// Leave suspected gross errors out of the fit, or keep them.
+    pub outliers: outliers::OutlierMode,
 }
 
 impl Default for Options {
@@ -63,6 +66,7 @@ impl Default for Options {
             meta: Default::default(),
             temp_order: None,
             temp_ref_c: 25.0,
+            outliers: outliers::OutlierMode::Exclude,
         }
     }
 }
@@ -86,13 +90,10 @@ pub fn calibrate_csv(text: &str, o: &Options) -> Result<Report> {
     calibrate(&crate::csv::parse(text)?, o)
 }
 
-/// Calibrates parsed samples.
+/// Calibrates parsed samples: the steps, repeated without suspected gross errors, then
+/// the report over every row.
 pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
     o.validate()?;
-    let mut fit = fit::Fit::sensor_frames(s, o)?;
-    fit.align_z()?;
-    fit.align_x();
-    relative::check_and_align(&mut fit);
-    axis_check::check(&mut fit);
-    Ok(report::build(fit))
+    let (fit, outcome) = outliers::fit_robust(s, o)?;
+    Ok(report::build(fit, s, outcome))
 }

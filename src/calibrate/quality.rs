@@ -27,6 +27,12 @@ pub struct Row {
     pub inclination_error_deg: Option<f64>,
     pub toolface_error_deg: Option<f64>,
     pub azimuth_error_deg: Option<f64>,
+    /// Left out of the fit as a suspected gross error.
+    pub excluded: bool,
+    /// The row's largest residual in robust σ (the gross-error test; 5 is the limit).
+    pub residual_sigma: Option<f64>,
+    /// The share of the row's own reading the fit absorbs (above 0.9 it cannot be tested).
+    pub leverage: Option<f64>,
     /// Inclination from gravity (from the field) minus its roll group's mean: the roll test.
     pub roll_inclination_dev_deg: Option<f64>,
     pub roll_inclination_h_dev_deg: Option<f64>,
@@ -60,7 +66,7 @@ pub struct Quality {
     pub azimuth_error_rms_deg: Option<f64>,
     pub roll_groups: Vec<GroupSpread>,
     /// Per-row figures; above [`MAX_ROWS_REPORTED`] rows every `rows_stride`-th row only
-    /// (the summary figures always use every row).
+    /// and every row left out (the summary figures use every row the fit used).
     pub rows: Vec<Row>,
     pub rows_stride: usize,
 }
@@ -79,6 +85,10 @@ pub struct Inputs<'a> {
     pub expected: Option<&'a Expected>,
     pub dip_deg: Option<f64>,
     pub groups: &'a [RollGroup],
+    /// Rows the fit left out (empty: none): listed, marked, kept out of the summary.
+    pub excluded: &'a [bool],
+    /// Each row's gross-error test.
+    pub tested: &'a super::outliers::Tested,
 }
 
 fn mean_modulus(t: Option<TriadRows>) -> f64 {
@@ -131,6 +141,32 @@ impl Quality {
                 }
             }
             let (g_raw, h_raw) = (raw_err(q.g, i, mg), raw_err(q.h, i, mh));
+            let out = q.excluded.get(i).copied().unwrap_or(false);
+            if i % stride == 0 || out {
+                rows.push(Row {
+                    line: s.lines[i],
+                    group: s.group_of(i).map(str::to_string),
+                    g_modulus_error: g_err,
+                    h_modulus_error: h_err,
+                    g_modulus_error_raw: g_raw,
+                    h_modulus_error_raw: h_raw,
+                    dip_deg,
+                    inclination_deg: inc,
+                    inclination_h_deg: inc_h,
+                    inclination_error_deg: inc_e,
+                    toolface_error_deg: tf_e,
+                    azimuth_error_deg: az_e,
+                    excluded: out,
+                    residual_sigma: q.tested.stats.get(i).copied().flatten().map(|t| t.sigma),
+                    leverage: q.tested.leverage.get(i).copied(),
+                    roll_inclination_dev_deg: None,
+                    roll_inclination_h_dev_deg: None,
+                });
+                row_index.push(i);
+            }
+            if out {
+                continue; // listed, not summarized
+            }
             ge.add(g_err);
             he.add(h_err);
             ge_raw.add(g_raw);
@@ -146,25 +182,6 @@ impl Quality {
                     spreads[k as usize].0.add(inc);
                     spreads[k as usize].1.add(inc_h);
                 }
-            }
-            if i % stride == 0 {
-                rows.push(Row {
-                    line: s.lines[i],
-                    group: s.group_of(i).map(str::to_string),
-                    g_modulus_error: g_err,
-                    h_modulus_error: h_err,
-                    g_modulus_error_raw: g_raw,
-                    h_modulus_error_raw: h_raw,
-                    dip_deg,
-                    inclination_deg: inc,
-                    inclination_h_deg: inc_h,
-                    inclination_error_deg: inc_e,
-                    toolface_error_deg: tf_e,
-                    azimuth_error_deg: az_e,
-                    roll_inclination_dev_deg: None,
-                    roll_inclination_h_dev_deg: None,
-                });
-                row_index.push(i);
             }
         }
         // the roll test: each row's inclination minus its roll group's mean

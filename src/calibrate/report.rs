@@ -1,14 +1,19 @@
 //! The calibration report: per triad the parameters with standard errors
 //! (docs/MODEL.md §3.6), the steps that ran, the warnings, and the quality figures.
 
-use super::fit::{Fit, Triad};
+use super::expected::Expected;
+use super::fit::{Corrector, Fit, Triad};
+use super::outliers::{ExcludedRow, Outcome};
 use super::relative::Relative;
 use super::sensor_frame::Termination;
 use super::temperature::{self, TemperatureReport};
 use super::uncertainty;
+use super::z_align::{self, RollGroup};
 use super::{corrected, quality};
 use crate::model::TriadCal;
+use crate::params::Sensor;
 use crate::params::{Step, M_NAMES, PARAM_NAMES, SF_NAMES};
+use crate::samples::Samples;
 use crate::warning::{self, Warning};
 use nalgebra::{DMatrix, Vector3};
 use serde::Serialize;
@@ -113,7 +118,11 @@ pub struct Report {
     pub dip_used_deg: Option<f64>,
     pub dip_source: &'static str,
     pub has_angles: bool,
+    /// Rows in the file, and rows the fit used (the others: `excluded_rows`).
     pub rows: usize,
+    pub rows_used: usize,
+    /// Rows left out as suspected gross errors: line, the residual that flagged it, its size.
+    pub excluded_rows: Vec<ExcludedRow>,
     pub relative_alignment: Option<Relative>,
     pub quality: quality::Quality,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -224,40 +233,71 @@ fn sensor_frame_warnings(t: &Triad, warnings: &mut Vec<Warning>) {
     }
 }
 
-/// The report of a finished fit.
-pub fn build(mut fit: Fit) -> Report {
-    let s = fit.samples;
+/// Correctors of every row of the file (the fit's own when it used them all).
+fn correctors<'a>(fit: &'a Fit, all: &Samples) -> [Option<Corrector<'a>>; 2] {
+    Sensor::BOTH.map(|sensor| {
+        let t = fit.triad(sensor)?;
+        if fit.samples.len() == all.len() {
+            return Some(t.corrector(fit.x()));
+        }
+        Some(t.corrector_for(all.triad(sensor)?, all.temp.as_deref(), fit.temps.as_ref()))
+    })
+}
+
+/// The report of a finished fit over every row of the file `all` (the fit may have left
+/// some out as gross errors: `outcome`).
+pub fn build(mut fit: Fit, all: &Samples, outcome: Outcome) -> Report {
     let mut warnings = std::mem::take(&mut fit.warnings);
     let mut reports: Vec<TriadReport> = Vec::new();
     for t in &fit.triads {
         reports.push(triad_report(t, &fit));
         sensor_frame_warnings(t, &mut warnings);
     }
-    let gi = fit.triads.iter().position(|t| t.sensor == crate::params::Sensor::Accelerometer);
-    let hi = fit.triads.iter().position(|t| t.sensor == crate::params::Sensor::Magnetometer);
-    let (cg, ch) = (gi.map(|k| fit.triads[k].corrector(fit.x())), hi.map(|k| fit.triads[k].corrector(fit.x())));
+    let [cg, ch] = correctors(&fit, all);
+    let expected_all;
+    let (expected, groups_all);
+    let groups: &[RollGroup] = if fit.samples.len() == all.len() {
+        expected = fit.expected.as_ref();
+        &fit.groups
+    } else {
+        expected_all = all.angles.as_ref().map(|a| Expected::new(a, fit.dip_used));
+        expected = expected_all.as_ref();
+        groups_all = z_align::roll_groups(all).unwrap_or_default();
+        &groups_all
+    };
+    let excluded = outcome.mask(&all.lines);
     let q = quality::Quality::new(quality::Inputs {
-        samples: s,
+        samples: all,
         g: cg.as_ref(),
         h: ch.as_ref(),
-        expected: fit.expected.as_ref(),
+        expected,
         dip_deg: fit.dip_used,
-        groups: &fit.groups,
+        groups,
+        excluded: &excluded,
+        tested: &outcome.tested,
     });
-    let corrected_csv = fit.options.corrected_csv.then(|| corrected::csv(s, cg.as_ref(), ch.as_ref()));
+    let corrected_csv = fit.options.corrected_csv.then(|| corrected::csv(all, cg.as_ref(), ch.as_ref()));
+    for (k, e) in outcome.excluded.iter().enumerate() {
+        if k == 20 {
+            warnings.push(Warning::MoreGrossErrors { count: outcome.excluded.len() - 20 });
+            break;
+        }
+        warnings.push(Warning::GrossError { line: e.line, triad: e.triad.to_string(), residual_sigma: e.residual_sigma });
+    }
+    warnings.extend(outcome.warnings);
     if q.rows_stride > 1 {
-        warnings.push(Warning::RowsDecimated { rows: s.len(), stride: q.rows_stride });
+        warnings.push(Warning::RowsDecimated { rows: all.len(), stride: q.rows_stride });
     }
     let mut dip_used = fit.dip_used;
     if fit.dip_source != super::fit::DIP_FROM_USER && fit.expected.is_none() {
         dip_used = q.dip_mean_deg; // nothing used the estimate: report the final mean of (24)
     }
-    if !s.ignored_columns.is_empty() {
-        warnings.push(Warning::IgnoredColumns { columns: s.ignored_columns.clone() });
+    if !all.ignored_columns.is_empty() {
+        warnings.push(Warning::IgnoredColumns { columns: all.ignored_columns.clone() });
     }
     let mut it = reports.into_iter();
-    let accelerometer = if gi.is_some() { it.next() } else { None };
-    let magnetometer = if hi.is_some() { it.next() } else { None };
+    let accelerometer = if fit.triad(Sensor::Accelerometer).is_some() { it.next() } else { None };
+    let magnetometer = if fit.triad(Sensor::Magnetometer).is_some() { it.next() } else { None };
     Report {
         schema: SCHEMA,
         meta: fit.options.meta.clone(),
@@ -267,8 +307,10 @@ pub fn build(mut fit: Fit) -> Report {
         warnings,
         dip_used_deg: dip_used,
         dip_source: if dip_used.is_some() { fit.dip_source } else { "none" },
-        has_angles: s.angles.is_some(),
-        rows: s.len(),
+        has_angles: all.angles.is_some(),
+        rows: all.len(),
+        rows_used: fit.samples.len(),
+        excluded_rows: outcome.excluded,
         relative_alignment: fit.relative,
         quality: q,
         corrected_csv,

@@ -20,6 +20,7 @@ use crate::model::{ortho, sf_residual_grad, through_ortho, xa_residual_grad, za_
 use nalgebra::{DMatrix, DVector};
 
 /// What the steps estimated, for the propagation.
+#[derive(Clone, Copy)]
 pub struct Steps<'a> {
     pub raw: &'a [[f64; 3]],
     pub field: f64,
@@ -77,7 +78,7 @@ fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 }
 
 struct Ctx<'a> {
-    s: &'a Steps<'a>,
+    s: Steps<'a>,
     groups: Option<GroupMeans>,
     used: Vec<bool>,
     q: usize,
@@ -146,7 +147,7 @@ impl Ctx<'_> {
     }
 }
 
-fn group_means(s: &Steps) -> Option<GroupMeans> {
+fn group_means(s: &Steps<'_>) -> Option<GroupMeans> {
     let (groups, phi, theta) = s.za?;
     let q = s.poly.len();
     let w = s.poly.width();
@@ -291,7 +292,7 @@ impl Sums {
 }
 
 /// `P`: every row's influence is `L_i = P·m_i`.
-fn influence_matrix(s: &Steps, sums: &Sums, q: usize) -> DMatrix<f64> {
+fn influence_matrix(s: &Steps<'_>, sums: &Sums, q: usize) -> DMatrix<f64> {
     let n = q + 3;
     let mut p = DMatrix::zeros(n, n);
     let g = s.jtj_inv;
@@ -317,8 +318,27 @@ fn influence_matrix(s: &Steps, sums: &Sums, q: usize) -> DMatrix<f64> {
     p
 }
 
+/// The propagation of one fit: its covariance and noise, and each row's influence.
+pub struct Propagation<'a> {
+    ctx: Ctx<'a>,
+    p: DMatrix<f64>,
+    pub analysis: Analysis,
+}
+
+impl Propagation<'_> {
+    /// `L_i`: how row i's reading moves the estimate (coefficients, then φ, θ, ψ; n×3).
+    pub fn influence(&self, i: usize) -> DMatrix<f64> {
+        &self.p * self.ctx.m(&self.ctx.row(i))
+    }
+}
+
 /// Propagates reading noise through the three steps (see the module docs).
 pub fn analyze(s: &Steps) -> Analysis {
+    propagate(*s).analysis
+}
+
+/// [`analyze`], keeping what [`Propagation::influence`] needs.
+pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
     let n = s.raw.len();
     let q = s.poly.len();
     let mut used = vec![false; if s.xa.is_some() { n } else { 0 }];
@@ -327,7 +347,7 @@ pub fn analyze(s: &Steps) -> Analysis {
             used[i] = true;
         }
     }
-    let ctx = Ctx { s, groups: group_means(s), used, q };
+    let ctx = Ctx { s, groups: group_means(&s), used, q };
     let sums = blocks::fold(
         n,
         |rows| {
@@ -340,7 +360,7 @@ pub fn analyze(s: &Steps) -> Analysis {
         Sums::merge,
     )
     .unwrap_or_else(|| Sums::new(s.poly.order, q));
-    let p = influence_matrix(s, &sums, q);
+    let p = influence_matrix(&s, &sums, q);
     let mut mm = sums.mm.clone();
     mm.view_mut((0, 0), (q, q)).copy_from(&sums.aa.jtj());
     for a in 0..q + 3 {
@@ -350,14 +370,14 @@ pub fn analyze(s: &Steps) -> Analysis {
     }
     let cov = &p * &mm * p.transpose();
     let (sigma2, dof) = pooled_noise(&ctx, &p, &cov, &sums);
-    Analysis { unit_cov: cov, sigma2, dof }
+    Propagation { ctx, p, analysis: Analysis { unit_cov: cov, sigma2, dof } }
 }
 
 /// σ̂²: the residuals' sum of squares over all steps divided by its expected value
 /// `tr(U·Cov) + 2·cross + local` per unit σ², where the O(p) terms U and cross come from
 /// every k-th row with weight k (at most ~20,000 rows).
 fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) -> (f64, f64) {
-    let (s, q) = (ctx.s, ctx.q);
+    let (s, q) = (&ctx.s, ctx.q);
     let n = s.raw.len();
     let stride = n.div_ceil(20_000).max(1);
     let np = q + 3;

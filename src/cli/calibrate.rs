@@ -2,6 +2,7 @@
 
 use super::io::{json, print, read_file, warning_line, write_file};
 use super::Format;
+use drillcal::calibrate::outliers::OutlierMode;
 use drillcal::calibrate::{self, Options, Report};
 use drillcal::dip;
 use std::fmt::Write;
@@ -37,9 +38,18 @@ pub struct Args {
     /// Reference temperature T_ref (°C) of the polynomials
     #[arg(long, default_value_t = 25.0, allow_negative_numbers = true)]
     temp_ref: f64,
+    /// Suspected gross errors (residuals beyond 5 robust σ): leave them out of the fit, or keep them
+    #[arg(long, value_enum, default_value_t = Outliers::Exclude)]
+    outliers: Outliers,
     /// About the run, into the calibration file's `meta` (repeatable): module=SN123, operator=…, place=…, date=…, profile=…
     #[arg(long, value_name = "KEY=VALUE", value_parser = key_value)]
     meta: Vec<(String, String)>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Outliers {
+    Exclude,
+    Keep,
 }
 
 #[derive(Clone, Copy)]
@@ -76,6 +86,10 @@ pub fn run(a: Args) -> Result<(), String> {
         meta: a.meta.into_iter().collect(),
         temp_order: a.temp_order.0,
         temp_ref_c: a.temp_ref,
+        outliers: match a.outliers {
+            Outliers::Exclude => OutlierMode::Exclude,
+            Outliers::Keep => OutlierMode::Keep,
+        },
     };
     let mut r = calibrate::calibrate_csv(&text, &o).map_err(|x| format!("{}: {x}", a.file))?;
     if let (Some(path), Some(csv)) = (&a.corrected, r.corrected_csv.take()) {
