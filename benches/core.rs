@@ -78,11 +78,12 @@ fn profile(c: &mut Criterion) {
 
 fn calibrate_24(c: &mut Criterion) {
     let text = sim_csv(1);
-    let samples = drillcal::csv::parse(&text).expect("parse");
+    let samples = drillcal::intake::parse(&text).expect("parse").samples;
     assert_eq!(samples.len(), 24);
     let o = opts();
     let r = calibrate(&samples, &o).expect("calibrate");
-    assert_eq!(r.steps_run, ["sf", "za", "xa"], "the 24-row data must run all three steps");
+    use drillcal::params::Step;
+    assert_eq!(r.steps_run, [Step::Sf, Step::Za, Step::Xa], "the 24-row data must run all three steps");
     record("calibrate_24", report_json(&r));
     let g_raw = samples.g.clone().expect("g");
     record("sf_fit_24", sf_json(&fit(&g_raw, 1.0, "accelerometer").expect("fit"), g_raw.len()));
@@ -94,7 +95,7 @@ fn calibrate_24(c: &mut Criterion) {
         b.iter(|| serde_json::to_string(&calibrate_csv(black_box(&text), &o).expect("calibrate")).expect("json"))
     });
     g.bench_function("calibrate_parsed", |b| b.iter(|| calibrate(black_box(&samples), &o).expect("calibrate")));
-    g.bench_function("parse", |b| b.iter(|| drillcal::csv::parse(black_box(&text)).expect("parse")));
+    g.bench_function("parse", |b| b.iter(|| drillcal::intake::parse(black_box(&text)).expect("parse")));
     g.finish();
 }
 
@@ -106,7 +107,7 @@ fn rows_1m(c: &mut Criterion) {
     let text = sim_csv(REPEATS_1M);
     let rows = 24 * REPEATS_1M;
     let o = opts();
-    let samples = drillcal::csv::parse(&text).expect("parse");
+    let samples = drillcal::intake::parse(&text).expect("parse").samples;
     assert_eq!(samples.len(), rows);
     record("calibrate_1m", report_json(&calibrate(&samples, &o).expect("calibrate")));
     let g_raw = samples.g.clone().expect("g");
@@ -116,7 +117,7 @@ fn rows_1m(c: &mut Criterion) {
     g.sample_size(10).sampling_mode(SamplingMode::Flat).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(12));
     g.throughput(Throughput::Elements(rows as u64));
     g.bench_function("parse_calibrate", |b| b.iter(|| calibrate_csv(black_box(&text), &o).expect("calibrate")));
-    g.bench_function("parse", |b| b.iter(|| drillcal::csv::parse(black_box(&text)).expect("parse")));
+    g.bench_function("parse", |b| b.iter(|| drillcal::intake::parse(black_box(&text)).expect("parse")));
     g.bench_function("sf_fit", |b| b.iter(|| fit(black_box(&g_raw), 1.0, "accelerometer").expect("fit")));
     g.finish();
 }

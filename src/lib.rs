@@ -16,12 +16,12 @@
 pub mod accuracy;
 pub mod axes;
 pub mod calibrate;
-pub mod csv;
 pub mod dip;
 pub mod dual;
 pub mod error;
 pub mod geometry;
 pub mod information;
+pub mod intake;
 pub mod model;
 pub mod optimize;
 pub mod params;

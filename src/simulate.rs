@@ -212,8 +212,8 @@ impl Simulation {
         s
     }
     /// As parsed samples (no text round trip).
-    pub fn samples(&self) -> crate::csv::Samples {
-        crate::csv::Samples {
+    pub fn samples(&self) -> crate::samples::Samples {
+        crate::samples::Samples {
             lines: (1..=self.g.len()).collect(),
             g: Some(self.g.clone()),
             h: Some(self.h.clone()),

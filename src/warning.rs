@@ -44,6 +44,21 @@ pub enum Warning {
     RowsDecimated { rows: usize, stride: usize },
     /// Columns the file has that the calibration does not use.
     IgnoredColumns { columns: Vec<String> },
+    /// Lines above the header that are neither column names nor readings (an instrument's
+    /// preamble), skipped.
+    Preamble { lines: Vec<usize> },
+    /// A triad's columns have other names than `gx…`/`hx…` (`Bx`, `ax`, `mag_x` …) and were
+    /// read as that triad.
+    ColumnsReadAs { sensor: Sensor, line: usize, columns: Vec<String> },
+    /// Rows directly under a header whose cells are all non-numeric (units), skipped.
+    UnitsRow { lines: Vec<usize> },
+    /// Numbers written with a decimal comma, read as decimals; `line` is the first.
+    DecimalComma { separator: String, line: usize },
+    /// Lines that repeat the header (files joined one after the other), skipped.
+    RepeatedHeader { lines: Vec<usize> },
+    /// The last line has fewer fields than the header and no line end (logging stopped
+    /// mid-line), dropped.
+    TruncatedLastLine { line: usize, fields: usize, columns: usize },
 }
 
 impl Warning {
@@ -100,8 +115,40 @@ impl std::fmt::Display for Warning {
                 write!(f, "{rows} rows: the per-row quality figures list every {stride}-th row; the summary uses all rows")
             }
             Warning::IgnoredColumns { columns } => write!(f, "columns kept and ignored: {}", columns.join(", ")),
+            Warning::Preamble { lines } => {
+                write!(f, "{} above the header skipped: neither column names nor readings", line_list(lines))
+            }
+            Warning::ColumnsReadAs { sensor, line, columns } => {
+                let l = sensor.letter();
+                write!(f, "line {line}: {} read as the {sensor} ({l}x, {l}y, {l}z)", columns.join(", "))
+            }
+            Warning::UnitsRow { lines } => write!(f, "{} under the header skipped: every cell non-numeric (units)", line_list(lines)),
+            Warning::DecimalComma { separator, line } => {
+                let sep = if separator == "\t" { "tabs".to_string() } else { format!("'{separator}'") };
+                write!(f, "numbers with a decimal comma read as decimals (columns separated by {sep}), from line {line}")
+            }
+            Warning::RepeatedHeader { lines } => write!(f, "{} repeating the header skipped", line_list(lines)),
+            Warning::TruncatedLastLine { line, fields, columns } => write!(
+                f,
+                "line {line}, the last, dropped: {fields} of {columns} fields and no line end (logging stopped mid-line)"
+            ),
         }
     }
+}
+
+/// `line 4`, `lines 1–3, 7`: consecutive lines as ranges, at most eight ranges shown.
+fn line_list(lines: &[usize]) -> String {
+    let mut runs: Vec<(usize, usize)> = vec![];
+    for &n in lines {
+        match runs.last_mut() {
+            Some((_, end)) if *end + 1 == n => *end = n,
+            _ => runs.push((n, n)),
+        }
+    }
+    let shown: Vec<String> = runs.iter().take(8).map(|&(a, b)| if a == b { a.to_string() } else { format!("{a}–{b}") }).collect();
+    let more = if runs.len() > 8 { format!(" … ({} lines in all)", lines.len()) } else { String::new() };
+    let word = if lines.len() == 1 { "line" } else { "lines" };
+    format!("{word} {}{more}", shown.join(", "))
 }
 
 /// Serializes warnings as objects: `code`, the warning's figures, and `message`.

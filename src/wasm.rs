@@ -141,7 +141,7 @@ pub fn simulate(options: JsValue) -> Result<JsValue, JsError> {
 /// size before reading it.
 #[wasm_bindgen(js_name = limits)]
 pub fn limits() -> Result<JsValue, JsError> {
-    use crate::csv::limits::*;
+    use crate::intake::limits::*;
     #[derive(Serialize)]
     struct L {
         max_bytes: usize,
@@ -156,11 +156,11 @@ pub fn limits() -> Result<JsValue, JsError> {
 /// Refuses a file larger than the limit with a message that gives both sizes.
 #[wasm_bindgen(js_name = checkSize)]
 pub fn check_size(bytes: f64) -> Result<(), JsError> {
-    let max = crate::csv::limits::MAX_BYTES as f64;
+    let max = crate::intake::limits::MAX_BYTES as f64;
     if !(bytes <= max) {
         return Err(err(crate::Error::TooLarge {
             what: "the CSV file".into(),
-            limit: format!("{} MiB", crate::csv::limits::MAX_BYTES >> 20),
+            limit: format!("{} MiB", crate::intake::limits::MAX_BYTES >> 20),
             found: format!("{:.1} MiB", bytes / 1048576.0),
         }));
     }

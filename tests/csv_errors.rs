@@ -6,7 +6,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use drillcal::calibrate::{calibrate_csv, Options};
-use drillcal::csv::{parse, AxisMap};
+use drillcal::axes::AxisMap;
+use drillcal::intake::parse;
 use drillcal::simulate::{simulate, SimOptions};
 
 fn err(text: &str) -> String {
@@ -49,7 +50,10 @@ fn bad_cells_name_line_and_column() {
         ("gx,gy,gz\n1,2,NaN\n", "line 2, column 3 (gz): \"NaN\" is not a finite number"),
         ("gx,gy,gz\n1,inf,3\n", "line 2, column 2 (gy): \"inf\" is not a finite number"),
         ("gx,gy,gz\n1,-infinity,3\n", "line 2, column 2 (gy): \"-infinity\" is not a finite number"),
-        ("gx;gy;gz\n1;2,5;3\n", "line 2, column 2 (gy): \"2,5\" is not a number (decimal point '.')"),
+        (
+            "gx,gy,gz\n1,\"2,5\",3\n",
+            "line 2, column 2 (gy): \"2,5\" is not a number: write decimals with a point, or separate columns with ';' to use decimal commas",
+        ),
     ];
     for (text, want) in cases {
         assert_eq!(err(text), want);
@@ -64,14 +68,15 @@ fn ragged_rows() {
 
 #[test]
 fn accepted_dialects() {
-    let s = parse("\u{feff}# c\n\nGX;Gy;gz;Alpha_I;middle;AO;temp;group\r\n1;2;3;0;90;0;25.1;r1\r\n\n4;5;6;90;90;0;25.2;\n").expect("ok");
+    let s = parse("\u{feff}# c\n\nGX;Gy;gz;Alpha_I;middle;AO;temp;group\r\n1;2;3;0;90;0;25.1;r1\r\n\n4;5;6;90;90;0;25.2;\n").expect("ok").samples;
     assert_eq!(s.len(), 2);
     assert_eq!(s.lines, [4, 6]);
     assert_eq!(s.g.as_ref().map(|g| g[1]), Some([4.0, 5.0, 6.0]));
     assert_eq!(s.angles.as_ref().map(|a| a[0]), Some([0.0, 90.0, 0.0]));
-    assert_eq!(s.ignored_columns, ["temp"]);
+    assert_eq!(s.temp, Some(vec![25.1, 25.2])); // a column read since temperature is modelled
+    assert!(s.ignored_columns.is_empty());
     assert_eq!((s.group_of(0), s.group_of(1)), (Some("r1"), None));
-    let t = parse("hx\thy\thz\n1\t2\t3\n").expect("tab");
+    let t = parse("hx\thy\thz\n1\t2\t3\n").expect("tab").samples;
     assert!(t.h.is_some() && t.g.is_none());
 }
 

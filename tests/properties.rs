@@ -3,7 +3,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use drillcal::calibrate::{calibrate, Options};
-use drillcal::csv::Samples;
+use drillcal::samples::Samples;
 use drillcal::geometry::Orientation;
 use proptest::prelude::*;
 

@@ -6,13 +6,16 @@
 //! cheap invariants are asserted: they are part of the API's contract.
 
 use drillcal::calibrate::{calibrate_csv, Options};
-use drillcal::csv::{parse, AxisMap};
+use drillcal::axes::AxisMap;
+use drillcal::intake::parse;
 use drillcal::dip::{parse_angle, parse_dip};
 
-/// `csv_parse`: arbitrary bytes → UTF-8 (lossy) → `csv::parse`.
+/// `csv_parse`: arbitrary bytes → UTF-8 (lossy) → `intake::parse`; the raw bytes, pushed
+/// to an `intake::Stream` in two chunks, read the same as one.
 pub fn csv_parse(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
-    if let Ok(s) = parse(&text) {
+    if let Ok(p) = parse(&text) {
+        let s = &p.samples;
         let n = s.len();
         assert!(n > 0, "parse returned Ok with no rows");
         for (what, v) in [("g", &s.g), ("h", &s.h), ("angles", &s.angles)] {
@@ -21,6 +24,10 @@ pub fn csv_parse(data: &[u8]) {
                 assert!(v.iter().flatten().all(|x| x.is_finite()), "{what} has a non-finite value");
             }
         }
+        if let Some(t) = &s.temp {
+            assert_eq!(t.len(), n, "temp has {} rows, lines has {n}", t.len());
+            assert!(t.iter().all(|x| x.is_finite()), "temp has a non-finite value");
+        }
         assert!(s.g.is_some() || s.h.is_some(), "parse returned Ok without a triad");
         if let Some(g) = &s.group {
             assert_eq!(g.len(), n);
@@ -28,6 +35,22 @@ pub fn csv_parse(data: &[u8]) {
         }
         assert!(s.lines.windows(2).all(|w| w[0] < w[1]), "line numbers not increasing");
     }
+    let whole = pushed(data, &[data.len()]);
+    let split = pushed(data, &[data.len() / 3, data.len()]);
+    assert_eq!(whole, split, "chunked input reads differently");
+}
+
+/// `data` pushed to a `Stream` in chunks ending at `cuts`, as text.
+fn pushed(data: &[u8], cuts: &[usize]) -> String {
+    let mut s = drillcal::intake::Stream::new();
+    let mut start = 0;
+    for &end in cuts {
+        if let Err(e) = s.push(&data[start..end]) {
+            return format!("{e:?}");
+        }
+        start = end;
+    }
+    format!("{:?}", s.finish())
 }
 
 /// `dip_parse`: arbitrary bytes → UTF-8 (lossy) → `parse_dip`, `parse_angle`,
@@ -90,6 +113,7 @@ pub fn options(head: &[u8; HEADER]) -> Options {
         g_axes: if bit(1) { axes(head[3]) } else { None },
         h_axes: if bit(2) { axes(head[4]) } else { None },
         corrected_csv: bit(3),
+        meta: Default::default(),
     }
 }
 

@@ -62,9 +62,20 @@ impl Options {
     }
 }
 
-/// Parses CSV text and calibrates it.
+/// Parses CSV text and calibrates it; the intake's warnings come first.
 pub fn calibrate_csv(text: &str, o: &Options) -> Result<Report> {
-    calibrate(&crate::csv::parse(text)?, o)
+    calibrate_parsed(crate::intake::parse(text)?, o)
+}
+
+/// Reads CSV from `r` (a file, streamed) and calibrates it; the intake's warnings come first.
+pub fn calibrate_reader<R: std::io::Read>(r: R, o: &Options) -> Result<Report> {
+    calibrate_parsed(crate::intake::read(r)?, o)
+}
+
+fn calibrate_parsed(p: crate::intake::Parsed, o: &Options) -> Result<Report> {
+    let mut r = calibrate(&p.samples, o)?;
+    r.warnings.splice(0..0, p.warnings);
+    Ok(r)
 }
 
 /// Calibrates parsed samples.

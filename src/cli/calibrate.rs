@@ -1,6 +1,6 @@
 //! `drillcal calibrate FILE.csv`: the three steps, as a table or JSON.
 
-use super::io::{json, print, read_file, warning_line, write_file};
+use super::io::{json, open_file, print, warning_line, write_file};
 use super::Format;
 use drillcal::calibrate::{self, Options, Report};
 use drillcal::dip;
@@ -44,7 +44,7 @@ fn key_value(s: &str) -> Result<(String, String), String> {
 }
 
 pub fn run(a: Args) -> Result<(), String> {
-    let text = read_file(&a.file)?;
+    let file = open_file(&a.file)?;
     let o = Options {
         dip_deg: a.dip.as_deref().map(dip::parse_dip).transpose().map_err(|x| x.to_string())?,
         g: a.g,
@@ -54,7 +54,7 @@ pub fn run(a: Args) -> Result<(), String> {
         corrected_csv: a.corrected.is_some(),
         meta: a.meta.into_iter().collect(),
     };
-    let mut r = calibrate::calibrate_csv(&text, &o).map_err(|x| format!("{}: {x}", a.file))?;
+    let mut r = calibrate::calibrate_reader(file, &o).map_err(|x| format!("{}: {x}", a.file))?;
     if let (Some(path), Some(csv)) = (&a.corrected, r.corrected_csv.take()) {
         write_file(path, &csv)?;
     }

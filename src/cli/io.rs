@@ -3,15 +3,15 @@
 use drillcal::calibrate::Warning;
 use drillcal::params::Sensor;
 
-/// Reads a text file, refusing one larger than the CSV limit before reading it.
-pub fn read_file(path: &str) -> Result<String, String> {
-    let meta = std::fs::metadata(path).map_err(|x| format!("{path}: {x}"))?;
-    let max = drillcal::csv::limits::MAX_BYTES;
+/// Opens a file for reading in blocks, refusing one larger than the CSV limit before reading it.
+pub fn open_file(path: &str) -> Result<std::io::BufReader<std::fs::File>, String> {
+    let file = std::fs::File::open(path).map_err(|x| format!("{path}: {x}"))?;
+    let meta = file.metadata().map_err(|x| format!("{path}: {x}"))?;
+    let max = drillcal::intake::limits::MAX_BYTES;
     if meta.len() > max as u64 {
         return Err(format!("{path}: the file is too large: {:.1} MiB (limit {} MiB)", meta.len() as f64 / 1048576.0, max >> 20));
     }
-    let bytes = std::fs::read(path).map_err(|x| format!("{path}: {x}"))?;
-    String::from_utf8(bytes).map_err(|x| format!("{path}: not UTF-8 text (byte {})", x.utf8_error().valid_up_to()))
+    Ok(std::io::BufReader::with_capacity(1 << 16, file))
 }
 
 /// Writes to standard output; a closed pipe (`drillcal … | head`) ends the output quietly.

@@ -1,0 +1,81 @@
+//! The rows read so far, column by column, as [`Samples`] will hold them.
+
+use super::columns::Header;
+use crate::samples::Samples;
+use std::collections::HashMap;
+
+pub(super) struct Rows {
+    has: [bool; 4],
+    has_group: bool,
+    lines: Vec<usize>,
+    triads: [Vec<[f64; 3]>; 3],
+    temp: Vec<f64>,
+    group: Vec<u32>,
+    labels: Vec<String>,
+    ids: HashMap<String, u32>,
+}
+
+impl Rows {
+    pub(super) fn new(h: &Header) -> Rows {
+        Rows {
+            has: h.has,
+            has_group: h.has_group,
+            lines: vec![],
+            triads: [vec![], vec![], vec![]],
+            temp: vec![],
+            group: vec![],
+            labels: vec![],
+            ids: HashMap::new(),
+        }
+    }
+
+    pub(super) fn len(&self) -> usize {
+        self.lines.len()
+    }
+
+    pub(super) fn is_empty(&self) -> bool {
+        self.lines.is_empty()
+    }
+
+    /// Row of line `line`: values g 0–2, h 3–5, angles 6–8, temperature 9, and the group
+    /// label (empty: none).
+    #[inline]
+    pub(super) fn push(&mut self, line: usize, v: &[f64; 10], label: &str) {
+        self.lines.push(line);
+        for (t, col) in self.triads.iter_mut().enumerate() {
+            if self.has[t] {
+                col.push([v[3 * t], v[3 * t + 1], v[3 * t + 2]]);
+            }
+        }
+        if self.has[3] {
+            self.temp.push(v[9]);
+        }
+        if self.has_group {
+            let id = if label.is_empty() {
+                u32::MAX
+            } else if let Some(&k) = self.ids.get(label) {
+                k
+            } else {
+                let k = self.labels.len() as u32;
+                self.labels.push(label.to_string());
+                self.ids.insert(label.to_string(), k);
+                k
+            };
+            self.group.push(id);
+        }
+    }
+
+    pub(super) fn into_samples(self, h: &Header) -> Samples {
+        let [g, hh, a] = self.triads;
+        Samples {
+            lines: self.lines,
+            g: self.has[0].then_some(g),
+            h: self.has[1].then_some(hh),
+            angles: self.has[2].then_some(a),
+            temp: self.has[3].then_some(self.temp),
+            group: self.has_group.then_some(self.group),
+            group_labels: self.labels,
+            ignored_columns: h.ignored.clone(),
+        }
+    }
+}
