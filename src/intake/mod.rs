@@ -55,7 +55,7 @@ pub fn parse(text: &str) -> Result<Parsed> {
             found: format!("{:.1} MiB", text.len() as f64 / 1048576.0),
         });
     }
-    let mut s = Stream::new();
+    let mut s = Stream::with_len_hint(text.len());
     s.push(text.as_bytes())?;
     s.finish()
 }

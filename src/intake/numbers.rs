@@ -21,75 +21,101 @@ impl Decimals {
         Decimals { delimiter, sep: 0, first: None }
     }
 
-    /// The number in `cell` (column `col`, 0-based, named `name`) of line `line`.
-    #[inline]
-    pub(super) fn number(&mut self, cell: &[u8], line: usize, col: usize, name: &str) -> Result<f64> {
-        let c = trim(cell);
-        if let Some((x, sep)) = scan(c) {
-            if (sep == 0 || sep == self.sep) && c.len() <= limits::MAX_FIELD {
-                return Ok(x);
-            }
+    /// The number in `cell` when it is plainly written in the file's decimal style.
+    #[inline(always)]
+    pub(super) fn quick(&self, cell: &[u8]) -> Option<f64> {
+        match fast(trim(cell)) {
+            Some((x, sep)) if sep == 0 || sep == self.sep => Some(x),
+            _ => None,
         }
-        self.slow(c, line, col, name)
     }
 
-    /// Everything but a plain number in the file's decimal style: the first decimal
-    /// separator, the errors.
+    /// A cell before the decimal separator is decided, one with the other separator, or
+    /// not a number.
     #[cold]
-    fn slow(&mut self, c: &[u8], line: usize, col: usize, name: &str) -> Result<f64> {
+    pub(super) fn other(&mut self, c: &[u8], line: usize, col: usize, name: &str) -> Result<f64> {
         let e = |m: String| Error::csv(line, Some(col + 1), Some(name), m);
-        let text = String::from_utf8_lossy(c);
+        let text = || String::from_utf8_lossy(c);
         if c.is_empty() {
             return Err(e("empty cell: a number is required".into()));
         }
         if c.len() > limits::MAX_FIELD {
             return Err(e(format!("field is {} bytes long (limit {})", c.len(), limits::MAX_FIELD)));
         }
-        let Some((x, sep)) = scan(c) else {
+        let (point, comma) = (c.contains(&b'.'), c.contains(&b','));
+        let x = if comma && !point { with_comma(c) } else { std::str::from_utf8(c).ok().and_then(plain) };
+        let Some(x) = x else {
+            let text = text();
             if text.parse::<f64>().is_ok_and(|x| !x.is_finite()) {
                 return Err(e(format!("{text:?} is not a finite number")));
             }
-            if c.contains(&b'.') && c.contains(&b',') {
+            if point && comma {
                 return Err(e(format!("{text:?} is not a number: write it without a thousands separator")));
             }
             let style = if self.sep == b',' { "decimal comma ','" } else { "decimal point '.'" };
             return Err(e(format!("{text:?} is not a number ({style})")));
         };
-        if sep == b',' && !matches!(self.delimiter, b';' | b'\t') {
+        let sep = match (point, comma) {
+            (_, true) => b',',
+            (true, false) => b'.',
+            (false, false) => return Ok(x),
+        };
+        if sep == b',' && self.delimiter == b',' {
             return Err(e(format!(
-                "{text:?} is not a number: write decimals with a point, or separate columns with ';' to use decimal commas"
+                "{:?} is not a number: write decimals with a point, or separate columns with ';' to use decimal commas",
+                text()
             )));
         }
-        match &self.first {
-            None => {
-                self.sep = sep;
-                self.first = Some((line, text.into_owned()));
-                Ok(x)
-            }
-            Some((l, first)) => {
-                let (this, that) = if sep == b',' { ("a decimal comma", "a decimal point") } else { ("a decimal point", "a decimal comma") };
-                Err(e(format!(
-                    "{text:?} has {this}, but line {l} has {that} ({first:?}): write every number with the same decimal separator"
-                )))
-            }
+        if self.sep == 0 {
+            self.decide(sep, line, c);
+        } else if self.sep != sep {
+            let (this, that) = if sep == b',' { ("a decimal comma", "a decimal point") } else { ("a decimal point", "a decimal comma") };
+            let (l, first) = self.first.clone().unwrap_or_default();
+            return Err(e(format!(
+                "{:?} has {this}, but line {l} has {that} ({first:?}): write every number with the same decimal separator",
+                text()
+            )));
         }
+        Ok(x)
+    }
+
+    #[cold]
+    fn decide(&mut self, sep: u8, line: usize, c: &[u8]) {
+        self.sep = sep;
+        self.first = Some((line, String::from_utf8_lossy(c).into_owned()));
     }
 
     /// The warning that decimal commas were read, if they were.
     pub(super) fn warning(&self) -> Option<Warning> {
         match (&self.first, self.sep) {
-            (Some((line, _)), b',') => {
-                Some(Warning::DecimalComma { separator: (self.delimiter as char).to_string(), line: *line })
-            }
+            (Some((line, _)), b',') => Some(Warning::DecimalComma { separator: (self.delimiter as char).to_string(), line: *line }),
             _ => None,
         }
     }
 }
 
+/// A finite number written as Rust (and every spreadsheet) writes it with a decimal point.
+#[inline]
+fn plain(c: &str) -> Option<f64> {
+    let x: f64 = c.parse().ok()?;
+    (x.is_finite() && c.len() <= limits::MAX_FIELD).then_some(x)
+}
+
+/// A finite number written with a decimal comma.
+fn with_comma(c: &[u8]) -> Option<f64> {
+    let mut buf = [0u8; limits::MAX_FIELD];
+    let t = buf.get_mut(..c.len())?;
+    for (d, s) in t.iter_mut().zip(c) {
+        *d = if *s == b',' { b'.' } else { *s };
+    }
+    plain(std::str::from_utf8(t).ok()?)
+}
+
 /// Whether a cell reads as a number in either decimal style (a units row has none).
 pub(super) fn is_number(cell: &[u8]) -> bool {
     let c = trim(cell);
-    scan(c).is_some() || std::str::from_utf8(c).is_ok_and(|t| t.parse::<f64>().is_ok())
+    let t = String::from_utf8_lossy(c).replace(',', ".");
+    t.parse::<f64>().is_ok()
 }
 
 /// A cell without surrounding blanks (and without the quotes a blank before them leaves).
@@ -105,93 +131,70 @@ pub(super) fn trim(cell: &[u8]) -> &[u8] {
 const POW10: [f64; 23] =
     [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22];
 
-/// `[sign] digits [sep digits] [e [sign] digits]` (at least one digit, `sep` `.` or `,`)
-/// → its value, bit-identical to `str::parse::<f64>` (with `,` read as `.`), and the
-/// separator (0 if none). `None` for anything else (`nan`, `inf` and text included).
+/// `[sign] digits [sep digits]` (sep `.` or `,`, at most 19 digits, no exponent) → the
+/// value, bit-identical to `str::parse::<f64>` (the separator read as `.`), and the
+/// separator (0: none). `None` for anything else, which goes to the standard parser.
 #[inline]
-fn scan(b: &[u8]) -> Option<(f64, u8)> {
-    let (neg, mut i) = match b.first() {
-        Some(b'-') => (true, 1),
-        Some(b'+') => (false, 1),
-        _ => (false, 0),
+fn fast(c: &[u8]) -> Option<(f64, u8)> {
+    let (neg, s) = match c {
+        [b'-', rest @ ..] => (true, rest),
+        [b'+', rest @ ..] => (false, rest),
+        _ => (false, c),
     };
-    let (mut mant, mut sig, mut digits, mut exp) = (0u64, 0usize, 0usize, 0i64);
-    let mut sep = 0u8;
-    let mut frac = false;
-    while i < b.len() {
-        let c = b[i];
-        if c.is_ascii_digit() {
-            digits += 1;
-            if mant != 0 || c != b'0' {
-                sig += 1;
-                // past 19 digits the value only goes to the exact path below
-                mant = mant.wrapping_mul(10).wrapping_add((c - b'0') as u64);
-            }
-            exp -= frac as i64;
-        } else if (c == b'.' || c == b',') && !frac {
-            frac = true;
-            sep = c;
-        } else {
-            break;
-        }
+    let mut m = 0u64;
+    let mut i = 0;
+    while i < s.len() && s[i].wrapping_sub(b'0') < 10 {
+        m = m.wrapping_mul(10).wrapping_add((s[i] - b'0') as u64);
         i += 1;
     }
-    if digits == 0 {
-        return None;
-    }
-    if i < b.len() && (b[i] | 0x20) == b'e' {
+    let int_digits = i;
+    let mut sep = 0;
+    let mut frac = 0;
+    if i < s.len() && (s[i] == b'.' || s[i] == b',') {
+        sep = s[i];
         i += 1;
-        let eneg = match b.get(i) {
-            Some(b'-') => {
-                i += 1;
-                true
-            }
-            Some(b'+') => {
-                i += 1;
-                false
-            }
-            _ => false,
-        };
         let start = i;
-        let mut e = 0i64;
-        while i < b.len() && b[i].is_ascii_digit() {
-            e = (e * 10 + (b[i] - b'0') as i64).min(1 << 20);
+        while let Some(eight) = s.get(i..i + 8).and_then(|b| <[u8; 8]>::try_from(b).ok()) {
+            let v = u64::from_le_bytes(eight);
+            if !eight_digits(v) {
+                break;
+            }
+            m = m.wrapping_mul(100_000_000).wrapping_add(parse_eight(v));
+            i += 8;
+        }
+        while i < s.len() && s[i].wrapping_sub(b'0') < 10 {
+            m = m.wrapping_mul(10).wrapping_add((s[i] - b'0') as u64);
             i += 1;
         }
-        if i == start {
-            return None;
-        }
-        exp += if eneg { -e } else { e };
+        frac = i - start;
     }
-    if i != b.len() {
+    let digits = int_digits + frac;
+    // 19 digits cannot overflow; with a mantissa ≤ 2^53 and a power ≤ 10^22 both operands
+    // are exact and the one division rounds correctly (Clinger's fast path)
+    if i != s.len() || digits == 0 || digits > 19 || m > 1 << 53 || frac > 22 {
         return None;
     }
-    // exact operands, one correctly rounded operation (Clinger's fast path)
-    let x = if mant == 0 {
-        0.0
-    } else if sig <= 19 && mant <= 1 << 53 && (-22..=22).contains(&exp) {
-        let m = mant as f64;
-        if exp >= 0 {
-            m * POW10[exp as usize]
-        } else {
-            m / POW10[(-exp) as usize]
-        }
-    } else {
-        return exact(b, sep).map(|x| (x, sep));
-    };
+    let x = if frac == 0 { m as f64 } else { m as f64 / POW10[frac] };
     Some((if neg { -x } else { x }, sep))
 }
 
-/// The correctly rounded value by the standard library (the decimal comma as a point).
-#[cold]
-fn exact(b: &[u8], sep: u8) -> Option<f64> {
-    let mut buf = [0u8; limits::MAX_FIELD];
-    let t = buf.get_mut(..b.len())?;
-    t.copy_from_slice(b);
-    if sep == b',' {
-        t.iter_mut().filter(|c| **c == b',').for_each(|c| *c = b'.');
-    }
-    std::str::from_utf8(t).ok()?.parse().ok()
+/// Whether eight bytes (little endian) are all ASCII digits.
+#[inline]
+fn eight_digits(v: u64) -> bool {
+    let a = v.wrapping_add(0x4646_4646_4646_4646);
+    let b = v.wrapping_sub(0x3030_3030_3030_3030);
+    (a | b) & 0x8080_8080_8080_8080 == 0
+}
+
+/// The value of eight ASCII digits (little endian), in three multiplications.
+#[inline]
+fn parse_eight(v: u64) -> u64 {
+    const MASK: u64 = 0x0000_00FF_0000_00FF;
+    const MUL1: u64 = 0x000F_4240_0000_0064; // 100 + (1000000 << 32)
+    const MUL2: u64 = 0x0000_2710_0000_0001; // 1 + (10000 << 32)
+    let v = v.wrapping_sub(0x3030_3030_3030_3030);
+    let v = v.wrapping_mul(10).wrapping_add(v >> 8);
+    (v & MASK).wrapping_mul(MUL1).wrapping_add(((v >> 16) & MASK).wrapping_mul(MUL2)) >> 32
 }
 
 #[cfg(test)]
@@ -199,21 +202,27 @@ mod tests {
     use super::*;
 
     #[test]
-    fn scan_agrees_with_the_standard_library() {
+    fn fast_agrees_with_the_standard_library() {
         let cases = [
-            "0", "-0", "-0.0", "1", "+1", ".5", "5.", "-1.030000865", "0.000000001", "123456789012345678", "1234567890123456789012",
-            "9007199254740993", "1e5", "1E-5", "2.5e+300", "1e-400", "4.9e-324", "0.1", "0.30000000000000004", "17976931348623157e292",
-            "00000000000000000000000000001.5", "1.7976931348623157e308",
+            "0", "-0", "-0.0", "1", "+1", ".5", "5.", "-1.030000865", "0.000000001", "123456789012345678", "1234567890123456789",
+            "9007199254740993", "9007199254740992", "0.1", "0.30000000000000004", "12345678.12345678", "-0.976528403", "00000000001.5",
+            "0.0000000000000000000001", "3.14159265358979",
         ];
         for t in cases {
             let want: f64 = t.parse().expect(t);
-            let (got, _) = scan(t.as_bytes()).expect(t);
-            assert_eq!(got.to_bits(), want.to_bits(), "{t}");
+            if let Some((got, _)) = fast(t.as_bytes()) {
+                assert_eq!(got.to_bits(), want.to_bits(), "{t}");
+            }
             let comma = t.replace('.', ",");
-            assert_eq!(scan(comma.as_bytes()).map(|x| x.0.to_bits()), Some(want.to_bits()), "{comma}");
+            if let Some((got, _)) = fast(comma.as_bytes()) {
+                assert_eq!(got.to_bits(), want.to_bits(), "{comma}");
+            }
         }
-        for t in ["", "-", ".", "e5", "1e", "1.2.3", "1,2.3", "nan", "inf", "1 2", "0x10", "1_000"] {
-            assert_eq!(scan(t.as_bytes()), None, "{t}");
+        assert!(fast(b"-1.030000865").is_some() && fast(b"12345678.12345678").is_some());
+        for t in ["", "-", ".", "1e5", "1.2.3", "1,2.3", "nan", "inf", "1 2", "0x10", "1_000", "12345678901234567890"] {
+            assert_eq!(fast(t.as_bytes()), None, "{t}");
         }
+        assert_eq!(parse_eight(u64::from_le_bytes(*b"12345678")), 12345678);
+        assert!(!eight_digits(u64::from_le_bytes(*b"1234567.")));
     }
 }

@@ -15,6 +15,10 @@ use csv_core::ReadRecordResult;
 /// character or a quoted field); [`Stream::finish`] gives the samples.
 pub struct Stream {
     bytes: usize,
+    /// Bytes of the lines above the header, and of the header.
+    head_bytes: usize,
+    /// The length of the whole input, where known (to reserve room for the rows once).
+    len_hint: usize,
     /// Before the header: the line being collected, and its number.
     line: Vec<u8>,
     line_no: usize,
@@ -35,7 +39,12 @@ impl Default for Stream {
 
 impl Stream {
     pub fn new() -> Self {
-        Stream { bytes: 0, line: vec![], line_no: 1, first: None, preamble: vec![], data: None, failed: None }
+        Stream::with_len_hint(0)
+    }
+
+    /// A stream of `len` bytes in all.
+    pub(super) fn with_len_hint(len: usize) -> Self {
+        Stream { bytes: 0, head_bytes: 0, len_hint: len, line: vec![], line_no: 1, first: None, preamble: vec![], data: None, failed: None }
     }
 
     /// Reads the next bytes of the file.
@@ -91,6 +100,7 @@ impl Stream {
                 return Err(long_line(self.line_no));
             }
             self.line.extend_from_slice(part);
+            self.head_bytes += part.len() + done as usize;
             bytes = rest;
             if done {
                 self.end_line()?;
@@ -125,7 +135,8 @@ impl Stream {
         }
         match columns::detect(t) {
             Some((delimiter, names)) => {
-                self.data = Some(Box::new(Data::new(Header::new(n, names)?, delimiter)));
+                let rest = self.len_hint.saturating_sub(self.head_bytes);
+                self.data = Some(Box::new(Data::new(Header::new(n, names)?, delimiter, rest)));
             }
             None => {
                 if self.first.is_none() {
@@ -135,6 +146,16 @@ impl Stream {
             }
         }
         Ok(())
+    }
+}
+
+/// Line ends inside quoted fields (rare: a fast search first).
+#[inline]
+fn newlines(b: &[u8]) -> usize {
+    if b.contains(&b'\n') {
+        b.iter().filter(|&&c| c == b'\n').count()
+    } else {
+        0
     }
 }
 
@@ -162,10 +183,16 @@ struct Data {
     units: Vec<usize>,
     repeated: Vec<usize>,
     truncated: Option<Warning>,
+    /// Bytes read by csv-core, and those still expected (0: unknown).
+    read: usize,
+    rest: usize,
 }
 
+/// Rows read before the room for the rest is estimated.
+const SAMPLE_ROWS: usize = 1024;
+
 impl Data {
-    fn new(header: Header, delimiter: u8) -> Data {
+    fn new(header: Header, delimiter: u8, rest: usize) -> Data {
         let mut csv = csv_core::ReaderBuilder::new().delimiter(delimiter).comment(Some(b'#')).build();
         // an empty line first: csv-core strips a BOM only from its first input, which here is mid-file
         let _ = csv.read_record(b"\n", &mut [0u8; 1], &mut [0usize; 1]);
@@ -183,6 +210,8 @@ impl Data {
             units: vec![],
             repeated: vec![],
             truncated: None,
+            read: 0,
+            rest,
             header,
         }
     }
@@ -194,19 +223,20 @@ impl Data {
             let (res, nin, o, e) = self.csv.read_record(input, &mut self.out[self.nout..], &mut self.ends[self.nend..]);
             let last = if nin > 0 { input[nin - 1] } else { 0 };
             input = &input[nin..];
+            self.read += nin;
             self.nout += o;
             self.nend += e;
             match res {
                 ReadRecordResult::Record => {
                     // the line the record starts on: its end, less the line ends inside quotes
                     let end = (self.csv.line() as usize).saturating_sub((last == b'\n') as usize);
-                    let line = end.saturating_sub(self.out[..self.nout].iter().filter(|&&c| c == b'\n').count());
+                    let line = end.saturating_sub(newlines(&self.out[..self.nout]));
                     let r = self.record(line, !eof);
                     (self.nout, self.nend) = (0, 0);
                     r?;
                 }
                 ReadRecordResult::OutputFull | ReadRecordResult::OutputEndsFull => {
-                    let line = (self.csv.line() as usize).saturating_sub(self.out[..self.nout].iter().filter(|&&c| c == b'\n').count());
+                    let line = (self.csv.line() as usize).saturating_sub(newlines(&self.out[..self.nout]));
                     return Err(long_line(line));
                 }
                 ReadRecordResult::End => return Ok(()),
@@ -251,18 +281,23 @@ impl Data {
         }
         let mut v = [0.0f64; 10];
         let mut label = None;
-        for (j, slot) in self.header.slots.iter().enumerate() {
+        let mut start = 0;
+        for (j, (slot, &end)) in self.header.slots.iter().zip(&self.ends).enumerate() {
             match *slot {
                 Slot::Value(k) => {
-                    let start = if j == 0 { 0 } else { self.ends[j - 1] };
-                    match self.numbers.number(&self.out[start..self.ends[j]], line, j, &self.header.names[j]) {
-                        Ok(x) => v[k] = x,
-                        Err(e) => return self.not_a_row(line, n, e),
-                    }
+                    let cell = &self.out[start..end];
+                    v[k] = match self.numbers.quick(cell) {
+                        Some(x) => x,
+                        None => match self.numbers.other(numbers::trim(cell), line, j, &self.header.names[j]) {
+                            Ok(x) => x,
+                            Err(e) => return self.not_a_row(line, n, e),
+                        },
+                    };
                 }
                 Slot::Group => label = Some(j),
                 Slot::Skip => {}
             }
+            start = end;
         }
         if self.rows.len() >= limits::MAX_ROWS {
             return Err(Error::TooLarge {
@@ -278,7 +313,12 @@ impl Data {
             let m = format!("field is {} bytes long (limit {})", label.len(), limits::MAX_FIELD);
             return Err(Error::csv(line, Some(j + 1), Some(&self.header.names[j]), m));
         }
-        self.rows.push(line, &v, &String::from_utf8_lossy(label));
+        self.rows.push(line, &v, label);
+        if self.rows.len() == SAMPLE_ROWS && self.rest > self.read {
+            // the rest of a text of known length has about as many rows per byte as the first
+            let more = (self.rest - self.read) as f64 / self.read as f64 * 1.01 * SAMPLE_ROWS as f64;
+            self.rows.reserve((more as usize).min(limits::MAX_ROWS));
+        }
         Ok(())
     }
 

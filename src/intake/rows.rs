@@ -29,6 +29,22 @@ impl Rows {
         }
     }
 
+    /// Room for `n` more rows.
+    pub(super) fn reserve(&mut self, n: usize) {
+        self.lines.reserve(n);
+        for (t, col) in self.triads.iter_mut().enumerate() {
+            if self.has[t] {
+                col.reserve(n);
+            }
+        }
+        if self.has[3] {
+            self.temp.reserve(n);
+        }
+        if self.has_group {
+            self.group.reserve(n);
+        }
+    }
+
     pub(super) fn len(&self) -> usize {
         self.lines.len()
     }
@@ -40,7 +56,7 @@ impl Rows {
     /// Row of line `line`: values g 0–2, h 3–5, angles 6–8, temperature 9, and the group
     /// label (empty: none).
     #[inline]
-    pub(super) fn push(&mut self, line: usize, v: &[f64; 10], label: &str) {
+    pub(super) fn push(&mut self, line: usize, v: &[f64; 10], label: &[u8]) {
         self.lines.push(line);
         for (t, col) in self.triads.iter_mut().enumerate() {
             if self.has[t] {
@@ -51,6 +67,8 @@ impl Rows {
             self.temp.push(v[9]);
         }
         if self.has_group {
+            let label = String::from_utf8_lossy(label);
+            let label = label.as_ref();
             let id = if label.is_empty() {
                 u32::MAX
             } else if let Some(&k) = self.ids.get(label) {
