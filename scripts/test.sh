@@ -43,7 +43,7 @@ fi
 echo "== wasm tests in headless Chromium (wasm-pack test --chrome)"
 WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --headless --chrome --release 2>&1 | tee "$LOG/wasm.txt" | grep -E '^(test result|error)|Running tests/|panicked' || true
 [ "${PIPESTATUS[0]}" -eq 0 ] || status=1
-for t in accuracy calibration csv_errors dip golden model optimize paper web; do
+for t in accuracy calibration csv_errors dip golden intake model optimize paper web; do
   grep -q "Running tests/$t.rs" "$LOG/wasm.txt" || { echo "FAIL  wasm suite tests/$t.rs did not run"; status=1; }
 done
 suite "wasm (Chromium)" 30 "$(count "$LOG/wasm.txt" passed)" "$(count "$LOG/wasm.txt" failed)"

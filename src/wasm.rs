@@ -95,6 +95,7 @@ pub fn calibrate_csv(text: &str, options: JsValue) -> Result<JsValue, JsError> {
         g_axes: o.g_axes,
         h_axes: o.h_axes,
         corrected_csv: o.corrected_csv,
+        meta: Default::default(),
     };
     to_js(&crate::calibrate::calibrate_csv(text, &opts).map_err(err)?)
 }

@@ -5,8 +5,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::calibrate::{calibrate_csv, Options};
 use drillcal::axes::AxisMap;
+use drillcal::calibrate::{calibrate_csv, Options};
 use drillcal::intake::parse;
 use drillcal::simulate::{simulate, SimOptions};
 
@@ -68,7 +68,9 @@ fn ragged_rows() {
 
 #[test]
 fn accepted_dialects() {
-    let s = parse("\u{feff}# c\n\nGX;Gy;gz;Alpha_I;middle;AO;temp;group\r\n1;2;3;0;90;0;25.1;r1\r\n\n4;5;6;90;90;0;25.2;\n").expect("ok").samples;
+    let s = parse("\u{feff}# c\n\nGX;Gy;gz;Alpha_I;middle;AO;temp;group\r\n1;2;3;0;90;0;25.1;r1\r\n\n4;5;6;90;90;0;25.2;\n")
+        .expect("ok")
+        .samples;
     assert_eq!(s.len(), 2);
     assert_eq!(s.lines, [4, 6]);
     assert_eq!(s.g.as_ref().map(|g| g[1]), Some([4.0, 5.0, 6.0]));

@@ -3,8 +3,8 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use drillcal::calibrate::{calibrate, Options};
-use drillcal::samples::Samples;
 use drillcal::geometry::Orientation;
+use drillcal::samples::Samples;
 use proptest::prelude::*;
 
 proptest! {
@@ -55,5 +55,137 @@ proptest! {
             ..Default::default()
         };
         let _ = calibrate(&s, &Options { dip_deg: dip, ..Default::default() });
+    }
+}
+
+/// How a file is written: separator, decimal comma, BOM, line ends, quoting, blanks, names.
+#[derive(Debug, Clone)]
+struct Dialect {
+    sep: char,
+    comma: bool,
+    bom: bool,
+    crlf: bool,
+    final_newline: bool,
+    quote: Vec<bool>,
+    pad: bool,
+    names: usize,
+}
+
+fn dialect() -> impl Strategy<Value = Dialect> {
+    (
+        prop::sample::select(vec![',', ';', '\t']),
+        any::<bool>(),
+        any::<bool>(),
+        any::<bool>(),
+        any::<bool>(),
+        proptest::collection::vec(any::<bool>(), 1..40),
+        any::<bool>(),
+        0usize..4,
+    )
+        .prop_map(|(sep, comma, bom, crlf, final_newline, quote, pad, names)| Dialect {
+            sep,
+            comma: comma && sep != ',',
+            bom,
+            crlf,
+            final_newline,
+            quote,
+            pad,
+            names,
+        })
+}
+
+/// Any finite f64, from tiny subnormals to the largest.
+fn finite() -> impl Strategy<Value = f64> {
+    use proptest::num::f64::{NEGATIVE, NORMAL, POSITIVE, SUBNORMAL, ZERO};
+    prop_oneof![POSITIVE | NEGATIVE | NORMAL | SUBNORMAL | ZERO, -2.0f64..2.0, (-400i32..400).prop_map(f64::from)]
+}
+
+/// `rows` (angles, g, h) written in `d`: numbers in round-trip form (`{:?}`).
+fn write_csv(rows: &[[f64; 9]], d: &Dialect) -> String {
+    const NAMES: [[&str; 9]; 4] = [
+        ["ai", "am", "ao", "gx", "gy", "gz", "hx", "hy", "hz"],
+        ["alpha_i", "alpha_m", "alpha_o", "ax", "ay", "az", "Bx", "By", "Bz"],
+        ["inner", "middle", "outer", "accel_x", "accel_y", "accel_z", "mag_x", "mag_y", "mag_z"],
+        ["AI [deg]", "AM [deg]", "AO [deg]", "Gx [g]", "Gy [g]", "Gz [g]", "Mx [uT]", "My [uT]", "Mz [uT]"],
+    ];
+    let eol = if d.crlf { "\r\n" } else { "\n" };
+    let mut k = 0;
+    let mut cell = |s: String| {
+        k += 1;
+        let q = d.quote[k % d.quote.len()];
+        let s = if q { format!("\"{s}\"") } else { s };
+        if d.pad {
+            format!(" {s}")
+        } else {
+            s
+        }
+    };
+    let mut out = String::from(if d.bom { "\u{feff}" } else { "" });
+    let header: Vec<String> = NAMES[d.names].iter().map(|n| cell(n.to_string())).collect();
+    out += &header.join(&d.sep.to_string());
+    for r in rows {
+        out += eol;
+        let cells: Vec<String> = r
+            .iter()
+            .map(|x| {
+                let t = format!("{x:?}");
+                cell(if d.comma { t.replace('.', ",") } else { t })
+            })
+            .collect();
+        out += &cells.join(&d.sep.to_string());
+    }
+    if d.final_newline {
+        out += eol;
+    }
+    out
+}
+
+fn bits(v: &Option<Vec<[f64; 3]>>) -> Vec<[u64; 3]> {
+    v.iter().flatten().map(|t| t.map(f64::to_bits)).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, rng_seed: proptest::test_runner::RngSeed::Fixed(20261215), ..ProptestConfig::default() })]
+
+    /// Quoting, BOM, CRLF, separators, blanks, decimal commas and column aliases change
+    /// nothing: the same numbers, bit for bit, on the same lines.
+    #[test]
+    fn every_dialect_reads_the_same_samples(rows in proptest::collection::vec(proptest::array::uniform9(finite()), 1..20), d in dialect()) {
+        let text = write_csv(&rows, &d);
+        let p = drillcal::intake::parse(&text);
+        let p = match p { Ok(p) => p, Err(e) => { prop_assert!(false, "{e}\n{text}"); unreachable!() } };
+        let s = &p.samples;
+        let col = |t: usize| rows.iter().map(|r| [r[3 * t], r[3 * t + 1], r[3 * t + 2]].map(f64::to_bits)).collect::<Vec<_>>();
+        prop_assert_eq!(bits(&s.angles), col(0), "{}", text);
+        prop_assert_eq!(bits(&s.g), col(1), "{}", text);
+        prop_assert_eq!(bits(&s.h), col(2), "{}", text);
+        prop_assert_eq!(&s.lines, &(2..rows.len() + 2).collect::<Vec<_>>());
+        let decimal_comma = p.warnings.iter().any(|w| matches!(w, drillcal::warning::Warning::DecimalComma { .. }));
+        let has_comma = d.comma && text.lines().skip(1).any(|l| l.contains(','));
+        prop_assert_eq!(decimal_comma, has_comma);
+    }
+
+    /// A `Stream` given the same bytes in chunks of any sizes (cut inside characters,
+    /// quoted fields, line ends) reads exactly what `parse` reads, errors included.
+    #[test]
+    fn chunks_read_as_the_whole(rows in proptest::collection::vec(proptest::array::uniform9(finite()), 1..12), d in dialect(), cuts in proptest::collection::vec(0usize..64, 0..40), junk in proptest::option::of(any::<String>())) {
+        let mut text = write_csv(&rows, &d);
+        if let Some(j) = junk {
+            text.insert_str(text.len() / 2, &j); // errors and odd bytes must chunk the same too
+        }
+        let whole = format!("{:?}", drillcal::intake::parse(&text));
+        let bytes = text.as_bytes();
+        let mut s = drillcal::intake::Stream::new();
+        let (mut at, mut result): (usize, Option<String>) = (0, None);
+        for c in cuts.iter().chain(std::iter::once(&usize::MAX)) {
+            let end = at.saturating_add(*c).min(bytes.len());
+            if let Err(e) = s.push(&bytes[at..end]) {
+                result = Some(format!("{:?}", Err::<drillcal::intake::Parsed, _>(e)));
+                break;
+            }
+            at = end;
+        }
+        let chunked = result.unwrap_or_else(|| format!("{:?}", s.finish()));
+        prop_assert_eq!(chunked, whole);
     }
 }

@@ -5,10 +5,10 @@
 //! Every entry point must return (an `Ok` or an `Err`), never panic. Beyond that a few
 //! cheap invariants are asserted: they are part of the API's contract.
 
-use drillcal::calibrate::{calibrate_csv, Options};
 use drillcal::axes::AxisMap;
-use drillcal::intake::parse;
+use drillcal::calibrate::{calibrate_csv, Options};
 use drillcal::dip::{parse_angle, parse_dip};
+use drillcal::intake::parse;
 
 /// `csv_parse`: arbitrary bytes → UTF-8 (lossy) → `intake::parse`; the raw bytes, pushed
 /// to an `intake::Stream` in two chunks, read the same as one.

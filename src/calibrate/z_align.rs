@@ -4,9 +4,9 @@
 //! within-group scatter `Σ_g Σ_i (c_i − c̄_g)(c_i − c̄_g)ᵀ`; then `φ = atan2(u_y, u_z)`,
 //! `θ = atan2(−u'_x, u'_z)` with `u' = Rx(φ)·u`, so that `Ry(θ)·Rx(φ)·u = ẑ`.
 
-use crate::samples::Samples;
 use crate::error::{Error, Result};
 use crate::geometry::{rx, wrap_deg};
+use crate::samples::Samples;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 /// A roll group: row indices and a label.

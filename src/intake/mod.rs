@@ -20,8 +20,8 @@ mod reader;
 mod rows;
 
 use crate::error::{Error, Result};
-use crate::warning::Warning;
 pub use crate::samples::Samples;
+use crate::warning::Warning;
 pub use reader::Stream;
 
 /// Documented input limits (README "Limits").
