@@ -18,7 +18,7 @@ pub(super) enum Role {
 }
 
 impl Role {
-    fn is_triad(self) -> bool {
+    pub(super) fn is_triad(self) -> bool {
         matches!(self, Role::G(_) | Role::H(_))
     }
     /// In words, for the message about two columns with one role.
@@ -224,55 +224,4 @@ pub(super) fn no_triad(line: usize, names: &[String]) -> Error {
             names.join(", ")
         ),
     )
-}
-
-/// The fields of one line split at `delimiter`, quotes removed (RFC 4180), trimmed.
-pub(super) fn split(line: &[u8], delimiter: u8) -> Vec<String> {
-    let mut r = csv_core::ReaderBuilder::new().delimiter(delimiter).build();
-    let mut out = vec![0u8; line.len() + 1];
-    let mut ends = vec![0usize; line.len() + 2];
-    let (mut input, mut nout, mut nend) = (line, 0, 0);
-    // an empty input ends the record (the line has no terminator)
-    loop {
-        let (res, nin, o, e) = r.read_record(input, &mut out[nout..], &mut ends[nend..]);
-        input = &input[nin..];
-        nout += o;
-        nend += e;
-        if res != csv_core::ReadRecordResult::InputEmpty {
-            break;
-        }
-    }
-    let mut start = 0;
-    ends[..nend]
-        .iter()
-        .map(|&end| {
-            let f = String::from_utf8_lossy(out.get(start..end).unwrap_or_default()).trim().to_string();
-            start = end;
-            f
-        })
-        .collect()
-}
-
-/// The header a line is, if it names a triad: its delimiter (`,` `;` or tab, the one
-/// that finds the most triad columns) and names.
-pub(super) fn detect(line: &[u8]) -> Option<(u8, Vec<String>)> {
-    let mut best: Option<(usize, usize, u8, Vec<String>)> = None;
-    for d in [b',', b';', b'\t'] {
-        if d != b',' && !line.contains(&d) {
-            continue;
-        }
-        let names = split(line, d);
-        let triad = names.iter().filter(|n| role(&key(n)).is_triad()).count();
-        if triad > 0 && best.as_ref().is_none_or(|b| (triad, names.len()) > (b.0, b.1)) {
-            best = Some((triad, names.len(), d, names));
-        }
-    }
-    best.map(|(_, _, d, names)| (d, names))
-}
-
-/// The fields of a line that is not a header, split at its most frequent delimiter (for
-/// the message when no header is found).
-pub(super) fn guess_split(line: &[u8]) -> Vec<String> {
-    let d = [b',', b';', b'\t'].into_iter().max_by_key(|d| line.iter().filter(|c| *c == d).count()).unwrap_or(b',');
-    split(line, d)
 }

@@ -15,8 +15,10 @@
 //! ```
 
 mod columns;
+mod lines;
 mod numbers;
 mod reader;
+mod records;
 mod rows;
 
 use crate::error::{Error, Result};
