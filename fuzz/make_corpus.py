@@ -142,6 +142,10 @@ def main():
     write("csv_parse", planar, "coplanar")
     for f in real_sap6():
         write("csv_parse", f.read_bytes(), f"sap6-{f.stem}")
+    # files as field tools and spreadsheets write them (tests/data/intake/make.py)
+    for f in sorted((ROOT / "tests" / "data" / "intake").iterdir()):
+        if f.suffix != ".py":
+            write("csv_parse", f.read_bytes(), f"intake-{f.stem}")
 
     # dip_parse
     for t in ["73", "-35.5", "61°50'", "61d50m", "-35°30'15\"", "61 50 30", "12S", "12 n", "90", "-90", "90.0001", "1e3",

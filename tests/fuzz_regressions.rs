@@ -102,3 +102,14 @@ fn sap6_seeds_calibrate() {
         assert!((60.0..75.0).contains(&dip), "{}: mean dip {dip}", p.display());
     }
 }
+
+/// A lone carriage return is data, not a line end: two records never share a line
+/// number (found by mutating the intake fixtures).
+#[test]
+fn lone_carriage_return_is_not_a_line_end() {
+    harness::csv_parse(b"gx,gy,gz\n1,2,3\r4,5,6\n7,8,9\n");
+    let e = drillcal::intake::parse("gx,gy,gz\n1,2,3\r4,5,6\n").expect_err("one line of five fields");
+    assert_eq!(e.to_string(), "line 2: ragged row: 5 fields, the header has 3");
+    let p = drillcal::intake::parse("gx,gy,gz\r\n1,2,3\r\n\r\n4,5,6\r\n").expect("CRLF");
+    assert_eq!(p.samples.lines, [2, 4]);
+}

@@ -10,7 +10,8 @@ thread_local! {
     static READERS: RefCell<Vec<(u8, csv_core::Reader)>> = const { RefCell::new(Vec::new()) };
 }
 
-/// A csv-core reader for `delimiter` with `#` comments, as new; back to the pool when dropped.
+/// A csv-core reader for `delimiter` with `#` comments and `\n` line ends, as new; back to
+/// the pool when dropped.
 pub(super) struct Csv {
     delimiter: u8,
     reader: Option<csv_core::Reader>,
@@ -23,7 +24,8 @@ impl Csv {
             .ok()
             .flatten();
         let reader = pooled.map_or_else(
-            || csv_core::ReaderBuilder::new().delimiter(delimiter).comment(Some(b'#')).build(),
+            // records end at '\n' only, as lines are counted; the '\r' of CRLF is trimmed with the blanks
+            || csv_core::ReaderBuilder::new().delimiter(delimiter).comment(Some(b'#')).terminator(csv_core::Terminator::Any(b'\n')).build(),
             |mut r| {
                 r.reset();
                 r
