@@ -62,6 +62,21 @@ pub enum Warning {
     TemperatureOutOfRange { range_c: [f64; 2], rows: usize, lines: Vec<usize> },
     /// The median total field (or gravity) of the rows is far from the reference.
     FarFromReference { sensor: Sensor, median: f64, reference: f64, units: String },
+    /// Lines above the header that are neither column names nor readings (an instrument's
+    /// preamble), skipped.
+    Preamble { lines: Vec<usize> },
+    /// A triad's columns have other names than `gx…`/`hx…` (`Bx`, `ax`, `mag_x` …) and were
+    /// read as that triad.
+    ColumnsReadAs { sensor: Sensor, line: usize, columns: Vec<String> },
+    /// Rows directly under a header whose cells are all non-numeric (units), skipped.
+    UnitsRow { lines: Vec<usize> },
+    /// Numbers written with a decimal comma, read as decimals; `line` is the first.
+    DecimalComma { separator: String, line: usize },
+    /// Lines that repeat the header (files joined one after the other), skipped.
+    RepeatedHeader { lines: Vec<usize> },
+    /// The last line has fewer fields than the header and no line end (logging stopped
+    /// mid-line), dropped.
+    TruncatedLastLine { line: usize, fields: usize, columns: usize },
 }
 
 impl Warning {
@@ -125,9 +140,8 @@ impl std::fmt::Display for Warning {
             Warning::MoreGrossErrors { count } => write!(f, "{count} more rows left out as suspected gross errors (listed in excluded_rows)"),
             Warning::GrossErrorsKept { lines } => write!(
                 f,
-                "suspected gross errors kept in the fit (residuals beyond 5 robust σ) at line{} {}",
-                if lines.len() == 1 { "" } else { "s" },
-                list(lines)
+                "suspected gross errors kept in the fit (residuals beyond 5 robust σ) at {}",
+                line_list(lines)
             ),
             Warning::NotStatic { rows_beyond, rows, limit_sigma } => write!(
                 f,
@@ -136,41 +150,59 @@ impl std::fmt::Display for Warning {
             ),
             Warning::Untestable { lines, max_leverage } => write!(
                 f,
-                "line{} {}: cannot be checked for gross errors — the fit rests on these readings alone (leverage above {max_leverage}), so an error there is absorbed instead of showing; more orientations or repeated readings give the check redundancy",
-                if lines.len() == 1 { "" } else { "s" },
-                list(lines)
+                "{}: cannot be checked for gross errors — the fit rests on these readings alone (leverage above {max_leverage}), so an error there is absorbed instead of showing; more orientations or repeated readings give the check redundancy",
+                line_list(lines)
             ),
             Warning::ExclusionFailed { lines, reason } => {
-                write!(f, "leaving out the suspected gross errors at lines {} would leave no fit ({reason}): they were kept", list(lines))
+                write!(f, "leaving out the suspected gross error at {} would leave no usable fit ({reason}): kept", line_list(lines))
             }
             Warning::IgnoredColumns { columns } => write!(f, "columns kept and ignored: {}", columns.join(", ")),
-            Warning::TemperatureOutOfRange { range_c, rows, lines } => {
-                let list: Vec<String> = lines.iter().map(usize::to_string).collect();
-                let more = if *rows > lines.len() { format!(" and {} more", rows - lines.len()) } else { String::new() };
-                write!(
-                    f,
-                    "{rows} rows outside the calibration's temperature range {}–{} °C, corrected by extrapolating its model: lines {}{more}",
-                    range_c[0],
-                    range_c[1],
-                    list.join(", ")
-                )
-            }
+            Warning::TemperatureOutOfRange { range_c, rows, lines } => write!(
+                f,
+                "{rows} rows outside the calibration's temperature range {}–{} °C, corrected by extrapolating its model: {}",
+                range_c[0],
+                range_c[1],
+                line_list(lines)
+            ),
             Warning::FarFromReference { sensor, median, reference, units } => write!(
                 f,
                 "{sensor}: the rows' median total {median:.6} is {:.0} % from the reference {reference:.6} ({units}): the units of the calibration and the reference differ, or the reference is for another place",
                 100.0 * (median / reference - 1.0).abs()
             ),
+            Warning::Preamble { lines } => {
+                write!(f, "{} above the header skipped: neither column names nor readings", line_list(lines))
+            }
+            Warning::ColumnsReadAs { sensor, line, columns } => {
+                let l = sensor.letter();
+                write!(f, "line {line}: {} read as the {sensor} ({l}x, {l}y, {l}z)", columns.join(", "))
+            }
+            Warning::UnitsRow { lines } => write!(f, "{} under the header skipped: every cell non-numeric (units)", line_list(lines)),
+            Warning::DecimalComma { separator, line } => {
+                let sep = if separator == "\t" { "tabs".to_string() } else { format!("'{separator}'") };
+                write!(f, "numbers with a decimal comma read as decimals (columns separated by {sep}), from line {line}")
+            }
+            Warning::RepeatedHeader { lines } => write!(f, "{} repeating the header skipped", line_list(lines)),
+            Warning::TruncatedLastLine { line, fields, columns } => write!(
+                f,
+                "line {line}, the last, dropped: {fields} of {columns} fields and no line end (logging stopped mid-line)"
+            ),
         }
     }
 }
 
-/// Line numbers as `3, 7, 12` (the first 20, then how many more).
-fn list(lines: &[usize]) -> String {
-    let mut s: Vec<String> = lines.iter().take(20).map(|l| l.to_string()).collect();
-    if lines.len() > 20 {
-        s.push(format!("and {} more", lines.len() - 20));
+/// `line 4`, `lines 1–3, 7`: consecutive lines as ranges, at most eight ranges shown.
+fn line_list(lines: &[usize]) -> String {
+    let mut runs: Vec<(usize, usize)> = vec![];
+    for &n in lines {
+        match runs.last_mut() {
+            Some((_, end)) if *end + 1 == n => *end = n,
+            _ => runs.push((n, n)),
+        }
     }
-    s.join(", ")
+    let shown: Vec<String> = runs.iter().take(8).map(|&(a, b)| if a == b { a.to_string() } else { format!("{a}–{b}") }).collect();
+    let more = if runs.len() > 8 { format!(" … ({} lines in all)", lines.len()) } else { String::new() };
+    let word = if lines.len() == 1 { "line" } else { "lines" };
+    format!("{word} {}{more}", shown.join(", "))
 }
 
 /// Serializes warnings as objects: `code`, the warning's figures, and `message`.

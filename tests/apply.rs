@@ -291,7 +291,7 @@ fn hand_made_temperature_model() {
     assert!((t150.m[0] - (1.01 + 125.0 * 1.2e-4 - 125.0 * 125.0 * 3e-7)).abs() < 1e-15);
     let out: Vec<String> =
         r.warnings.iter().filter(|w| matches!(w, Warning::TemperatureOutOfRange { .. })).map(|w| w.to_string()).collect();
-    assert_eq!(out, ["2 rows outside the calibration's temperature range 20–150 °C, corrected by extrapolating its model: lines 13, 14"]);
+    assert_eq!(out, ["2 rows outside the calibration's temperature range 20–150 °C, corrected by extrapolating its model: lines 13–14"]);
     // without a temperature column: corrected at the reference temperature, with a note
     let s25 = drillcal::samples::Samples { temp: None, ..s };
     let r = apply(&cal, &s25, &ApplyOptions { limits: Some("g=off,b=off,dip=off".into()), ..Default::default() }).expect("applies");

@@ -16,11 +16,12 @@ use std::collections::BTreeMap;
 /// name, CSV text, dip (NaN: none), axis mappings (g, h).
 type Fixture = (&'static str, &'static str, f64, Option<(&'static str, &'static str)>);
 
-const FIXTURES: [Fixture; 4] = [
+const FIXTURES: [Fixture; 5] = [
     ("sim-73-dual", include_str!("data/sim-73-dual.csv"), 73.0, None),
     ("sim-73-common", include_str!("data/sim-73-common.csv"), 73.0, None),
     ("sim-m20-cross", include_str!("data/sim-m20-cross.csv"), -20.0, None),
     ("sap6-BB", include_str!("data/sap6/BB.csv"), f64::NAN, Some(("-Y+Z-X", "+X-Z+Y"))),
+    ("sim-73-temps", include_str!("data/sim-73-temps.csv"), 73.0, None),
 ];
 
 fn values() -> BTreeMap<String, f64> {
@@ -48,6 +49,24 @@ fn values() -> BTreeMap<String, f64> {
         }
         v.insert(format!("{name}/dip_mean"), r.quality.dip_mean_deg.unwrap_or(-1.0));
         v.insert(format!("{name}/dip_std"), r.quality.dip_std_deg.unwrap_or(-1.0));
+        for (s, t) in [("g", &r.accelerometer), ("h", &r.magnetometer)] {
+            let Some(tp) = t.as_ref().and_then(|t| t.temperature.as_ref()) else { continue };
+            for (k, c) in &tp.coefficients {
+                for (j, x) in c.iter().enumerate() {
+                    v.insert(format!("{name}/{s}/temp/{k}/{j}"), *x);
+                    v.insert(format!("{name}/{s}/temp/{k}/{j}/se"), tp.std_err[k][j].unwrap_or(-1.0));
+                }
+            }
+        }
+        // and as calibrated by default: suspected gross errors left out
+        let r = calibrate_csv(text, &Options { outliers: Default::default(), ..o }).expect("fixture calibrates");
+        v.insert(format!("{name}/default/rows_used"), r.rows_used as f64);
+        v.insert(format!("{name}/default/dip_mean"), r.quality.dip_mean_deg.unwrap_or(-1.0));
+        for (s, t) in [("g", &r.accelerometer), ("h", &r.magnetometer)] {
+            let t = t.as_ref().expect("triad");
+            v.insert(format!("{name}/default/{s}/rms"), t.residual_rms);
+            v.insert(format!("{name}/default/{s}/se_m_xx"), t.std_err["m_xx"].unwrap_or(-1.0));
+        }
     }
     for dip in [73.0, 61.0 + 50.0 / 60.0, 45.0, 0.0, -20.0] {
         let p = Profile::new(dip, &Timing::default()).expect("profile");

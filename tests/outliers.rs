@@ -167,7 +167,7 @@ fn without_angles_the_modulus_and_the_dip_catch_a_bump() {
     let o = Options { g_axes: Some("-Y+Z-X".into()), h_axes: Some("+X-Z+Y".into()), ..Default::default() };
     let clean = drillcal::calibrate::calibrate_csv(text, &o).expect("clean");
     assert!(clean.excluded_rows.is_empty(), "{:?}", clean.excluded_rows);
-    let mut s = drillcal::csv::parse(text).expect("parse");
+    let mut s = drillcal::intake::parse(text).expect("parse").samples;
     let h = s.h.as_mut().expect("h");
     h[4] = h[4].map(|v| v * 1.03);
     let r = calibrate(&s, &o).expect("bumped");

@@ -149,7 +149,14 @@ pub struct ApplyReport {
 
 /// Parses CSV text and applies the calibration to it.
 pub fn apply_csv(cal: &Calibration, text: &str, o: &ApplyOptions) -> Result<ApplyReport> {
-    apply(cal, &crate::csv::parse(text)?, o)
+    apply_parsed(cal, crate::intake::parse(text)?, o)
+}
+
+/// Applies the calibration to a file read by [`crate::intake`] (its warnings first).
+pub fn apply_parsed(cal: &Calibration, parsed: crate::intake::Parsed, o: &ApplyOptions) -> Result<ApplyReport> {
+    let mut r = apply(cal, &parsed.samples, o)?;
+    r.warnings.splice(0..0, parsed.warnings); // how the file was read comes first
+    Ok(r)
 }
 
 /// One triad's raw rows and its calibration.

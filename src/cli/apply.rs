@@ -1,8 +1,8 @@
 //! `drillcal apply CAL.json FILE.csv`: a calibration applied to later readings, with QC
 //! against the reference field, as a table, JSON or CSV.
 
-use super::io::{json, print, read_file, today};
-use drillcal::apply::{apply_csv, ApplyOptions, ApplyReport, Place, DEFAULT_LIMITS};
+use super::io::{json, open_file, print, read_text, today};
+use drillcal::apply::{apply_parsed, ApplyOptions, ApplyReport, Place, DEFAULT_LIMITS};
 use drillcal::{calfile, dip};
 use std::fmt::Write;
 
@@ -57,8 +57,8 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<(), String> {
-    let cal = calfile::load(&read_file(&a.calibration)?).map_err(|x| format!("{}: {x}", a.calibration))?;
-    let text = read_file(&a.file)?;
+    let cal = calfile::load(&read_text(&a.calibration)?).map_err(|x| format!("{}: {x}", a.calibration))?;
+    let parsed = drillcal::intake::read(open_file(&a.file)?).map_err(|x| format!("{}: {x}", a.file))?;
     let place = match (&a.lat, &a.lon) {
         (Some(lat), Some(lon)) => Some(Place {
             lat_deg: dip::parse_angle(lat, "lat").map_err(|x| x.to_string())?,
@@ -83,7 +83,7 @@ pub fn run(a: Args) -> Result<(), String> {
         g_units: a.g_units,
         ..Default::default()
     };
-    let r = apply_csv(&cal, &text, &o).map_err(|x| match x {
+    let r = apply_parsed(&cal, parsed, &o).map_err(|x| match x {
         drillcal::Error::Csv { .. } => format!("{}: {x}", a.file),
         other => other.to_string(),
     })?;

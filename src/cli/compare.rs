@@ -1,6 +1,6 @@
 //! `drillcal compare OLD.json NEW.json`: every parameter's change in its own uncertainty.
 
-use super::io::{json, print, read_file};
+use super::io::{json, print, read_text};
 use super::Format;
 use drillcal::calfile;
 use drillcal::compare::{compare, Comparison};
@@ -18,7 +18,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<(), String> {
-    let load = |p: &str| calfile::load(&read_file(p)?).map_err(|x| format!("{p}: {x}"));
+    let load = |p: &str| calfile::load(&read_text(p)?).map_err(|x| format!("{p}: {x}"));
     let (old, new) = (load(&a.old)?, load(&a.new)?);
     let c = compare(&old, &new).map_err(|x| x.to_string())?;
     match a.format {

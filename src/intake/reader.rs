@@ -1,0 +1,156 @@
+//! The reader behind [`parse`](super::parse), [`read`](super::read) and [`Stream`]:
+//! lines up to the header (comments, the preamble, which delimiter), then the records
+//! ([`super::records`]); docs/FORMATS.md "CSV input". Holds one line or record at a
+//! time, never the text.
+
+use super::columns::{self, Header};
+use super::records::Data;
+use super::{limits, lines, Parsed};
+use crate::error::{Error, Result};
+use crate::warning::Warning;
+
+/// CSV bytes in, pushed in chunks of any size (split anywhere, even inside a UTF-8
+/// character or a quoted field); [`Stream::finish`] gives the samples.
+pub struct Stream {
+    bytes: usize,
+    /// Bytes of the lines above the header, and of the header.
+    head_bytes: usize,
+    /// The length of the whole input, where known (to reserve room for the rows once).
+    len_hint: usize,
+    /// Before the header: the line being collected, and its number.
+    line: Vec<u8>,
+    line_no: usize,
+    /// The first line that is not a comment (for the message when no header is found).
+    first: Option<(usize, Vec<String>)>,
+    preamble: Vec<usize>,
+    /// After the header.
+    data: Option<Box<Data>>,
+    /// The first error: every later call returns it.
+    failed: Option<Error>,
+}
+
+impl Default for Stream {
+    fn default() -> Self {
+        Stream::new()
+    }
+}
+
+impl Stream {
+    pub fn new() -> Self {
+        Stream::with_len_hint(0)
+    }
+
+    /// A stream of `len` bytes in all.
+    pub(super) fn with_len_hint(len: usize) -> Self {
+        Stream { bytes: 0, head_bytes: 0, len_hint: len, line: vec![], line_no: 1, first: None, preamble: vec![], data: None, failed: None }
+    }
+
+    /// Reads the next bytes of the file.
+    pub fn push(&mut self, bytes: &[u8]) -> Result<()> {
+        if let Some(e) = &self.failed {
+            return Err(e.clone());
+        }
+        self.bytes += bytes.len();
+        let r = if self.bytes > limits::MAX_BYTES {
+            Err(Error::TooLarge {
+                what: "the CSV file".into(),
+                limit: format!("{} MiB", limits::MAX_BYTES >> 20),
+                found: format!("more than {} MiB", limits::MAX_BYTES >> 20),
+            })
+        } else {
+            self.take(bytes)
+        };
+        if let Err(e) = &r {
+            self.failed = Some(e.clone());
+        }
+        r
+    }
+
+    /// The end of the file: the samples and what was interpreted on the way.
+    pub fn finish(mut self) -> Result<Parsed> {
+        if let Some(e) = self.failed.take() {
+            return Err(e);
+        }
+        if self.data.is_none() && !self.line.is_empty() {
+            self.end_line()?; // a last line without a line end
+        }
+        let Some(mut d) = self.data.take() else {
+            return Err(match self.first {
+                None => Error::csv(1, None, None, "the file is empty: expected a header row such as gx,gy,gz,hx,hy,hz"),
+                Some((line, names)) => columns::no_triad(line, &names),
+            });
+        };
+        d.feed(&[])?;
+        let mut warnings = vec![];
+        if !self.preamble.is_empty() {
+            warnings.push(Warning::Preamble { lines: self.preamble });
+        }
+        d.finish(warnings)
+    }
+
+    fn take(&mut self, mut bytes: &[u8]) -> Result<()> {
+        while self.data.is_none() && !bytes.is_empty() {
+            let (part, rest, done) = match bytes.iter().position(|&c| c == b'\n') {
+                Some(i) => (&bytes[..i], &bytes[i + 1..], true),
+                None => (bytes, &[][..], false),
+            };
+            if self.line.len() + part.len() > limits::MAX_LINE {
+                return Err(long_line(self.line_no));
+            }
+            self.line.extend_from_slice(part);
+            self.head_bytes += part.len() + done as usize;
+            bytes = rest;
+            if done {
+                self.end_line()?;
+            }
+        }
+        match &mut self.data {
+            // an empty input would end the file
+            Some(d) if !bytes.is_empty() => d.feed(bytes),
+            _ => Ok(()),
+        }
+    }
+
+    /// One whole line before the header: a comment, a preamble line or the header.
+    fn end_line(&mut self) -> Result<()> {
+        let n = self.line_no;
+        self.line_no += 1;
+        let mut l = std::mem::take(&mut self.line);
+        if l.last() == Some(&b'\r') {
+            l.pop();
+        }
+        if n == 1 {
+            if l.starts_with(&[0xff, 0xfe]) || l.starts_with(&[0xfe, 0xff]) {
+                return Err(Error::csv(1, None, None, "the file is UTF-16 text: save it as CSV UTF-8"));
+            }
+            if l.starts_with("\u{feff}".as_bytes()) {
+                l.drain(..3);
+            }
+        }
+        let t = l.trim_ascii();
+        if t.is_empty() || t[0] == b'#' || t.iter().all(|c| b",;\t ".contains(c)) {
+            return Ok(());
+        }
+        match lines::detect(t) {
+            Some((delimiter, names)) => {
+                let rest = self.len_hint.saturating_sub(self.head_bytes);
+                self.data = Some(Box::new(Data::new(Header::new(n, names)?, delimiter, rest)));
+            }
+            None => {
+                if self.first.is_none() {
+                    self.first = Some((n, lines::guess_split(t)));
+                }
+                self.preamble.push(n);
+            }
+        }
+        Ok(())
+    }
+}
+
+pub(super) fn long_line(line: usize) -> Error {
+    Error::TooLarge {
+        what: format!("line {line}"),
+        limit: format!("{} bytes", limits::MAX_LINE),
+        found: format!("more than {} bytes", limits::MAX_LINE),
+    }
+}
