@@ -241,6 +241,7 @@ fn profile_time(cal: &Calibration, notes: &mut Vec<String>) -> ProfileTime {
         let timing = crate::profile::Timing {
             dwell_s: meta_number(cal, "dwell_s").unwrap_or(30.0),
             move_rate_deg_s: meta_number(cal, "move_rate_deg_s").unwrap_or(10.0),
+            ..Default::default()
         };
         match crate::profile::Profile::new(dip, &timing) {
             Ok(p) => {

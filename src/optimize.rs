@@ -280,6 +280,8 @@ pub struct Candidate {
     pub worst_equal_time: f64,
     /// Table time (s) at the given dwell and move rate.
     pub time_s: f64,
+    /// Table and oven time (s) at every set-point of the timing.
+    pub oven_s: f64,
     /// Table time (s) to reach the optimized profile's worst-case accuracy (dwell scaled
     /// by (worst/worst_optimized)²).
     pub time_to_match_s: f64,
@@ -323,6 +325,7 @@ fn candidate(
         worst_equal_dwell: w,
         worst_equal_time: w * scale,
         time_s,
+        oven_s: t.oven_s(time_s),
         time_to_match_s,
     })
 }

@@ -119,7 +119,7 @@ fn orientation_lists_at_73() {
     // time: 30 s dwell each plus moves at 10 °/s; common takes well under the dual
     assert!(p.times.common_s < 0.55 * p.times.dual_s);
     assert!((p.times.dual_s - 24.0 * 30.0) > 0.0 && (p.times.common_s - 12.0 * 30.0) > 0.0);
-    let t = Timing { dwell_s: 10.0, move_rate_deg_s: 1e9 };
+    let t = Timing { dwell_s: 10.0, move_rate_deg_s: 1e9, ..Default::default() };
     let total = t.stations_s(&p.profiles.common);
     assert!((total - 120.0).abs() < 1e-5, "{total}");
 }
@@ -144,7 +144,7 @@ fn bad_dips_are_errors() {
         let e = Profile::new(d, &Timing::default()).expect_err("out of range");
         assert!(e.to_string().starts_with("dip:"), "{e}");
     }
-    let e = Profile::new(73.0, &Timing { dwell_s: 30.0, move_rate_deg_s: 0.0 }).expect_err("zero rate");
+    let e = Profile::new(73.0, &Timing { dwell_s: 30.0, move_rate_deg_s: 0.0, ..Default::default() }).expect_err("zero rate");
     assert!(e.to_string().contains("move rate"), "{e}");
 }
 

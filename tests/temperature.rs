@@ -212,3 +212,30 @@ fn the_report_at_t_ref_is_the_polynomial_at_t_ref() {
     let (plain, _) = run(&sim(11, &[], None, 2, 1e-3), None);
     assert!(plain.accelerometer.as_ref().expect("g").temperature.is_none());
 }
+
+/// The calibration file carries the temperature model: loaded back and applied to fresh
+/// readings of the module between the set-points (with their temperatures), the field
+/// modulus is right to 0.6× the reading noise; a row outside the range is named.
+#[test]
+fn the_file_carries_the_model_to_apply() {
+    let (r, s) = run(&sim(13, &SETPOINTS, None, 2, 1e-3), None);
+    let cal = drillcal::calfile::load(&serde_json::to_string(&r).expect("json")).expect("loads");
+    let mut rng = Rng::new(3);
+    let mut text = String::from("gx,gy,gz,hx,hy,hz,temp\n");
+    let temps = [40.0, 75.0, 110.0, 150.0, 180.0];
+    for (k, &t_c) in temps.iter().cycle().take(40).enumerate() {
+        let o = Orientation::new(360.0 * rng.uniform(), 180.0 * rng.uniform(), 360.0 * rng.uniform());
+        let g = s.accelerometer.read_exact_at(&o.gravity(), Some(t_c));
+        let h = s.magnetometer.read_exact_at(&o.field(73.0), Some(t_c));
+        text.push_str(&format!("{},{},{},{},{},{},{t_c}\n", g[0], g[1], g[2], h[0], h[1], h[2]));
+        let _ = k;
+    }
+    let o = drillcal::apply::ApplyOptions { limits: Some("g=off,b=off,dip=off".into()), ..Default::default() };
+    let a = drillcal::apply::apply_csv(&cal, &text, &o).expect("applies");
+    let inside: Vec<f64> =
+        a.rows.iter().filter(|row| row.temp_c.is_some_and(|t| t <= 165.0)).map(|row| row.g_total.expect("g") - 1.0).collect();
+    let rms = (inside.iter().map(|e| e * e).sum::<f64>() / inside.len() as f64).sqrt();
+    assert!(rms < 0.6e-3, "|g| − 1 rms {rms:.2e} inside the range");
+    let out = a.warnings.iter().find(|w| matches!(w, drillcal::calibrate::Warning::TemperatureOutOfRange { .. })).expect("180 °C named");
+    assert!(out.to_string().contains("25–165 °C"), "{out}");
+}

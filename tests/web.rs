@@ -19,7 +19,7 @@ fn get(v: &JsValue, k: &str) -> JsValue {
 
 #[wasm_bindgen_test]
 fn profile_crosses_as_an_object() {
-    let p = wasm::profile_js("73", 30.0, 10.0, 361).expect("profile");
+    let p = wasm::profile_js("73", 30.0, 10.0, 361, JsValue::UNDEFINED).expect("profile");
     let max = get(&p, "dilution_pct_max");
     assert_eq!(format!("{:.1}", get(&max, "misalignment").as_f64().unwrap_or(0.0)), "4.4");
     let params = js_sys::Array::from(&get(&p, "parameters"));
@@ -50,7 +50,7 @@ fn bad_inputs_are_js_errors() {
     let one = "gx,gy,gz\n".to_string() + &"0.01,0.02,1.0\n".repeat(12);
     assert!(message(wasm::calibrate_csv(&one, JsValue::UNDEFINED).expect_err("one")).contains("all 12 rows are at one orientation"));
     assert!(message(wasm::parse_dip("abc").expect_err("dip")).starts_with("dip: cannot read"));
-    assert!(message(wasm::profile_js("95", 30.0, 10.0, 10).expect_err("dip")).starts_with("dip: must be between"));
+    assert!(message(wasm::profile_js("95", 30.0, 10.0, 10, JsValue::UNDEFINED).expect_err("dip")).starts_with("dip: must be between"));
     assert!(
         message(wasm::check_size(200.0 * 1048576.0).expect_err("size")).starts_with("the CSV file is too large: 200.0 MiB (limit 128 MiB)")
     );
@@ -75,4 +75,63 @@ fn simulate_and_calibrate_in_the_browser() {
     let dip = get(&get(&r, "quality"), "dip_mean_deg").as_f64().unwrap_or(0.0);
     assert!((dip - 73.0).abs() < 0.5, "{dip}");
     assert!(get(&r, "corrected_csv").as_string().unwrap_or_default().starts_with("line,ai,am,ao,gx"));
+}
+
+/// A file pushed in chunks of any size calibrates as its whole text does; a stream
+/// cannot be calibrated twice; a bad chunk is a JS Error.
+#[wasm_bindgen_test]
+fn a_file_streamed_in_chunks() {
+    let sim =
+        wasm::simulate(js_sys::JSON::parse("{\"dip\": \"73\", \"profile\": \"dual\", \"temps\": [25, 95, 165]}").unwrap_or(JsValue::NULL))
+            .expect("simulate");
+    let csv = get(&sim, "csv").as_string().unwrap_or_default();
+    let opts = || js_sys::JSON::parse("{\"dip\": \"73\"}").unwrap_or(JsValue::NULL);
+    let whole = wasm::calibrate_csv(&csv, opts()).expect("whole");
+    let mut s = wasm::CsvStream::new();
+    for chunk in csv.as_bytes().chunks(37) {
+        s.push(chunk).expect("push");
+    }
+    assert_eq!(s.bytes(), csv.len() as f64);
+    let streamed = s.calibrate(opts()).expect("streamed");
+    let m = |r: &JsValue| get(&get(&get(&get(r, "accelerometer"), "temperature"), "coefficients"), "m_xx");
+    assert_eq!(js_sys::JSON::stringify(&m(&whole)).ok(), js_sys::JSON::stringify(&m(&streamed)).ok());
+    assert!(message(s.calibrate(opts()).expect_err("twice")).contains("already calibrated"));
+    // a bad row is refused as soon as its chunk arrives
+    let mut bad = wasm::CsvStream::new();
+    assert!(message(bad.push(b"gx,gy,gz\n1,x,3\n").expect_err("bad")).contains("line 2, column 2 (gy)"));
+}
+
+/// The Check view's example through the exports: apply fails the three shots near a
+/// magnetized tool, compare flags the drifted bias, the certificate has both triads.
+#[wasm_bindgen_test]
+fn apply_compare_certificate() {
+    let ex = wasm::check::check_example(1.0).expect("example");
+    let (cal, prev) = (get(&ex, "calibration"), get(&ex, "previous"));
+    let csv = get(&ex, "survey_csv").as_string().unwrap_or_default();
+    let r = wasm::check::apply_csv(cal.clone(), &csv, JsValue::UNDEFINED).expect("apply");
+    let failed: Vec<f64> = js_sys::Array::from(&get(&get(&r, "qc"), "failed_lines")).iter().filter_map(|v| v.as_f64()).collect();
+    assert_eq!(failed, [10.0, 22.0, 36.0]);
+    let c = wasm::check::compare_calibrations(prev, cal.clone()).expect("compare");
+    let flagged: Vec<String> = js_sys::Array::from(&get(&c, "parameters"))
+        .iter()
+        .filter(|p| get(p, "flagged").as_bool() == Some(true))
+        .map(|p| format!("{}/{}", get(&p, "sensor").as_string().unwrap_or_default(), get(&p, "name").as_string().unwrap_or_default()))
+        .collect();
+    assert_eq!(flagged, ["magnetometer/b_x"]);
+    let cert = wasm::check::certificate_js(cal.clone(), Some(csv), JsValue::UNDEFINED, JsValue::UNDEFINED).expect("certificate");
+    assert_eq!(js_sys::Array::from(&get(&cert, "triads")).length(), 2);
+    assert!(wasm::check::coefficients_csv(cal).expect("csv").lines().count() > 18);
+    assert!(
+        message(wasm::check::apply_csv(JsValue::from_str("{}"), "gx,gy,gz\n", JsValue::UNDEFINED).expect_err("schema")).contains("schema")
+    );
+}
+
+/// Oven time in the profile: N set-points, each after the oven settles.
+#[wasm_bindgen_test]
+fn oven_time_in_the_profile() {
+    let oven = js_sys::JSON::parse("{\"setpoints\": 5, \"settle_min\": 45}").unwrap_or(JsValue::NULL);
+    let p = wasm::profile_js("73", 30.0, 10.0, 10, oven).expect("profile");
+    let t = get(&p, "times");
+    let (dual, oven) = (get(&t, "dual_s").as_f64().unwrap_or(0.0), get(&t, "oven"));
+    assert_eq!(get(&oven, "dual_s").as_f64(), Some(5.0 * (dual + 45.0 * 60.0)));
 }

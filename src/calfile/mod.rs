@@ -75,6 +75,28 @@ impl TriadFile {
     }
 }
 
+impl Calibration {
+    /// Per triad whose temperature model does not cover `low_c`…`high_c` °C, why (a
+    /// triad without a model covers nothing but its one calibration temperature).
+    pub fn temperature_coverage(&self, low_c: f64, high_c: f64) -> Vec<String> {
+        let mut out = Vec::new();
+        for t in [&self.accelerometer, &self.magnetometer].into_iter().flatten() {
+            match &t.temperature {
+                Some(m) if m.contains(low_c) && m.contains(high_c) => {}
+                Some(m) => out.push(format!(
+                    "{}: calibrated over {}–{} °C; the job's {}–{} °C is outside it, where the correction is extrapolated",
+                    t.sensor, m.range_c[0], m.range_c[1], low_c, high_c
+                )),
+                None => out.push(format!(
+                    "{}: calibrated at one temperature, with no temperature model: the job's {}–{} °C is not covered",
+                    t.sensor, low_c, high_c
+                )),
+            }
+        }
+        out
+    }
+}
+
 /// The figures of the calibration's own quality report that a certificate shows.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, serde::Serialize)]
 #[serde(default)]
@@ -292,29 +314,40 @@ fn triad_file(sensor: Sensor, r: RawTriad) -> Result<TriadFile> {
     })
 }
 
-/// The file's named covariance (angles in degrees) → [`PARAM_NAMES`] order, radians.
+/// The file's named covariance (angles in degrees) → [`PARAM_NAMES`] order, radians: the
+/// twelve parameters at T_ref; the temperature coefficients' rows (`m_xx*dT`, `m_xx*dT^2`
+/// …) are not needed to apply the calibration and are left out.
 fn covariance(c: RawCovariance) -> Result<Cov12> {
-    if c.names.len() != 12 || c.matrix.len() != 12 || c.matrix.iter().any(|r| r.len() != 12) {
-        return Err(bad("covariance must have 12 names and a 12×12 matrix"));
+    let n = c.names.len();
+    if c.matrix.len() != n || c.matrix.iter().any(|r| r.len() != n) {
+        return Err(bad(format!("covariance: {n} names need a {n}×{n} matrix")));
     }
-    let mut index = [0usize; 12];
-    for (i, n) in c.names.iter().enumerate() {
-        let base = n.strip_suffix("_deg").unwrap_or(n);
-        let k = PARAM_NAMES.iter().position(|p| *p == base).ok_or_else(|| bad(format!("covariance: unknown name {n:?}")))?;
-        if k >= 9 && !n.ends_with("_deg") {
-            return Err(bad(format!("covariance: the angle {n:?} must be named {n}_deg (degrees)")));
+    let mut index: [Option<usize>; 12] = [None; 12];
+    for (i, name) in c.names.iter().enumerate() {
+        if name.contains("*dT") {
+            continue;
         }
-        if index[..i].contains(&k) {
-            return Err(bad(format!("covariance: {n:?} appears twice")));
+        let base = name.strip_suffix("_deg").unwrap_or(name);
+        let k = PARAM_NAMES.iter().position(|p| *p == base).ok_or_else(|| bad(format!("covariance: unknown name {name:?}")))?;
+        if k >= 9 && !name.ends_with("_deg") {
+            return Err(bad(format!("covariance: the angle {name:?} must be named {name}_deg (degrees)")));
         }
-        index[i] = k;
+        if index[k].is_some() {
+            return Err(bad(format!("covariance: {name:?} appears twice")));
+        }
+        index[k] = Some(i);
     }
+    let Some(index) = index.iter().copied().collect::<Option<Vec<usize>>>() else {
+        return Err(bad("covariance: it must name all twelve parameters (m_xx … b_z, phi_deg, theta_deg, psi_deg)"));
+    };
     let to_rad = |k: usize| if k >= 9 { std::f64::consts::PI / 180.0 } else { 1.0 };
     let mut out = Cov12::zeros();
-    for i in 0..12 {
-        for j in 0..12 {
-            let x = c.matrix[i][j].filter(|x| x.is_finite()).ok_or_else(|| bad("covariance: every entry must be a finite number"))?;
-            out[(index[i], index[j])] = x * to_rad(index[i]) * to_rad(index[j]);
+    for a in 0..12 {
+        for b in 0..12 {
+            let x = c.matrix[index[a]][index[b]]
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| bad("covariance: every entry must be a finite number"))?;
+            out[(a, b)] = x * to_rad(a) * to_rad(b);
         }
     }
     if (0..12).any(|k| out[(k, k)] < 0.0) {

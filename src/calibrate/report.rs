@@ -183,6 +183,7 @@ fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
             coefficients: SF_NAMES.iter().enumerate().map(|(a, n)| (*n, (0..w).map(|j| coef[a * w + j]).collect())).collect(),
             std_err: SF_NAMES.iter().enumerate().map(|(a, n)| (*n, (0..w).map(|j| se(a * w + j)).collect())).collect(),
             setpoints: temperature::setpoint_fits(&t.raw, &tp.setpoints, t.field, t.sensor.name(), sigma2_field),
+            curves: temperature::curves(&coef, &(&jtj_inv * sigma2_field), tp.ref_c, tp.range_c, t.sf.order),
         }
     });
     let a = t.cal.a_matrix();

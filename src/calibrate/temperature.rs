@@ -188,6 +188,44 @@ pub struct TemperatureReport {
     pub std_err: std::collections::BTreeMap<&'static str, Vec<Option<f64>>>,
     /// Set-points with orientations enough for their own sensor-frame fit.
     pub setpoints: Vec<Setpoint>,
+    /// Each parameter over the calibrated range with its standard error, for the plots.
+    pub curves: Vec<Curve>,
+}
+
+/// One parameter's polynomial over the calibrated range.
+#[derive(Debug, Clone, Serialize)]
+pub struct Curve {
+    pub name: &'static str,
+    pub temp_c: Vec<f64>,
+    pub value: Vec<f64>,
+    /// Standard error of the value at each temperature (from the coefficients' covariance).
+    pub std_err: Vec<f64>,
+}
+
+/// Points per curve.
+const CURVE_POINTS: usize = 41;
+
+/// The nine parameters' polynomials over `range_c`, with `√(πᵀ·Σ·π)` as their standard
+/// error, π the powers of ΔT; `coef` and `cov` in the reported (ΔT) basis.
+pub fn curves(coef: &nalgebra::DVector<f64>, cov: &DMatrix<f64>, ref_c: f64, range_c: [f64; 2], order: usize) -> Vec<Curve> {
+    let w = order + 1;
+    let temps: Vec<f64> =
+        (0..CURVE_POINTS).map(|i| range_c[0] + (range_c[1] - range_c[0]) * i as f64 / (CURVE_POINTS - 1) as f64).collect();
+    SF_NAMES
+        .iter()
+        .enumerate()
+        .map(|(a, name)| {
+            let at = |t: f64| -> (f64, f64) {
+                let pw: Vec<f64> = (0..w).map(|j| (t - ref_c).powi(j as i32)).collect();
+                let v = (0..w).map(|j| coef[a * w + j] * pw[j]).sum();
+                let var: f64 =
+                    (0..w).flat_map(|j| (0..w).map(move |l| (j, l))).map(|(j, l)| pw[j] * cov[(a * w + j, a * w + l)] * pw[l]).sum();
+                (v, var.max(0.0).sqrt())
+            };
+            let (value, std_err) = temps.iter().map(|&t| at(t)).unzip();
+            Curve { name, temp_c: temps.clone(), value, std_err }
+        })
+        .collect()
 }
 
 impl TemperatureReport {

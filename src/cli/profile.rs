@@ -31,6 +31,12 @@ pub struct Args {
     /// Table move rate (°/s)
     #[arg(long, default_value_t = 10.0)]
     move_rate: f64,
+    /// Oven set-points of a temperature calibration (the lists are run at each)
+    #[arg(long, default_value_t = 1)]
+    setpoints: usize,
+    /// Oven settling time before each set-point (minutes)
+    #[arg(long, default_value_t = 45.0)]
+    settle: f64,
     /// Also design a common profile from the information: S stations × R rolls
     #[arg(long)]
     optimize: bool,
@@ -64,7 +70,7 @@ pub fn run(a: Args) -> Result<(), String> {
         }
         _ => return Err("profile needs --dip D, or --lat and --lon".into()),
     };
-    let t = Timing { dwell_s: a.dwell, move_rate_deg_s: a.move_rate };
+    let t = Timing { dwell_s: a.dwell, move_rate_deg_s: a.move_rate, setpoints: a.setpoints, settle_min: a.settle };
     let p = Profile::new(d, &t).map_err(e)?;
     let opt = if a.optimize {
         let o = OptimizeOptions { stations: a.stations, rolls: a.rolls, ..Default::default() };
@@ -96,6 +102,12 @@ pub fn run(a: Args) -> Result<(), String> {
         print(&optimized_table(c, &t));
     }
     Ok(())
+}
+
+/// Seconds as `h:mm` (oven times run to hours).
+fn hmm(s: f64) -> String {
+    let m = (s / 60.0).round() as i64;
+    format!("{}:{:02} h", m / 60, m % 60)
 }
 
 fn value<T: serde::Serialize>(x: &T) -> Result<serde_json::Value, String> {
@@ -198,6 +210,18 @@ fn profile_table(p: &Profile) -> String {
         p.timing.dwell_s,
         p.timing.move_rate_deg_s
     );
+    if t.oven.setpoints > 1 {
+        let ov = &t.oven;
+        let _ = writeln!(
+            o,
+            "at {} oven set-points ({} min settling each): dual {}, common {} (saves {})",
+            ov.setpoints,
+            ov.settle_min,
+            hmm(ov.dual_s),
+            hmm(ov.common_s),
+            hmm(ov.saving_s)
+        );
+    }
     for (name, list) in [("dual", &p.profiles.dual), ("common", &p.profiles.common)] {
         let _ = writeln!(o, "{name} orientations (α_I, α_M, α_O):");
         for (i, s) in list.iter().enumerate() {

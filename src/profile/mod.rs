@@ -109,6 +109,18 @@ pub struct Times {
     pub common_s: f64,
     pub saving_s: f64,
     pub saving_pct: f64,
+    /// The same at every oven set-point, settling included.
+    pub oven: OvenTimes,
+}
+
+/// Table and oven time of a temperature calibration: each list at every set-point.
+#[derive(Debug, Clone, Serialize)]
+pub struct OvenTimes {
+    pub setpoints: usize,
+    pub settle_min: f64,
+    pub dual_s: f64,
+    pub common_s: f64,
+    pub saving_s: f64,
 }
 
 /// The profile for one dip (docs/MODEL.md §4).
@@ -232,6 +244,13 @@ impl Profile {
                 common_s,
                 saving_s: dual_s - common_s,
                 saving_pct: 100.0 * (dual_s - common_s) / dual_s,
+                oven: OvenTimes {
+                    setpoints: timing.setpoints,
+                    settle_min: timing.settle_min,
+                    dual_s: timing.oven_s(dual_s),
+                    common_s: timing.oven_s(common_s),
+                    saving_s: timing.oven_s(dual_s) - timing.oven_s(common_s),
+                },
             },
             profiles: Profiles { accelerometer, magnetometer, dual, common, paper_common },
             parameters,

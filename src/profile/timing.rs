@@ -7,16 +7,28 @@ use serde::Serialize;
 
 /// How the orientation lists are timed.
 #[derive(Debug, Clone, Copy, Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct Timing {
     /// Dwell per orientation (s).
     pub dwell_s: f64,
     /// Table move rate (°/s); axes move together, so a move takes the largest axis change.
     pub move_rate_deg_s: f64,
+    /// Oven set-points the list is run at (docs/MODEL.md §6).
+    pub setpoints: usize,
+    /// Oven settling time before each set-point (minutes).
+    pub settle_min: f64,
 }
 
 impl Default for Timing {
     fn default() -> Self {
-        Timing { dwell_s: 30.0, move_rate_deg_s: 10.0 }
+        Timing { dwell_s: 30.0, move_rate_deg_s: 10.0, setpoints: 1, settle_min: 45.0 }
+    }
+}
+
+impl Timing {
+    /// Table and oven: the list once per set-point, each after the oven settles (s).
+    pub fn oven_s(&self, list_s: f64) -> f64 {
+        self.setpoints as f64 * (list_s + 60.0 * self.settle_min)
     }
 }
 
@@ -27,6 +39,12 @@ impl Timing {
         }
         if !(self.move_rate_deg_s.is_finite() && self.move_rate_deg_s > 0.0) {
             return Err(Error::input("move rate", format!("must be a finite rate > 0 °/s, got {}", self.move_rate_deg_s)));
+        }
+        if !(1..=100).contains(&self.setpoints) {
+            return Err(Error::input("set-points", format!("must be 1 to 100, got {}", self.setpoints)));
+        }
+        if !(self.settle_min.is_finite() && (0.0..=10_000.0).contains(&self.settle_min)) {
+            return Err(Error::input("settle", format!("must be 0 to 10000 minutes, got {}", self.settle_min)));
         }
         Ok(())
     }

@@ -6,6 +6,7 @@
 //! white Gaussian noise. The truth calibration is the [`TriadCal`] that inverts
 //! `K·Q_sᵀ`: `A = (K·Q_sᵀ)⁻¹ = R·M` by QR.
 
+pub mod examples;
 pub mod survey;
 pub mod truth;
 

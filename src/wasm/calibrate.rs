@@ -1,0 +1,138 @@
+//! Calibration: CSV text or a file streamed in chunks, and the simulated examples.
+
+use super::{err, from_js, to_js};
+use crate::calibrate::outliers::OutlierMode;
+use crate::calibrate::{calibrate, calibrate_csv as calibrate_text, Options};
+use crate::intake;
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+/// Options of a calibration as the page sends them (dip as text).
+#[derive(serde::Deserialize, Default)]
+#[serde(default)]
+struct CalibrateOptionsJs {
+    dip: Option<String>,
+    g: Option<f64>,
+    h: Option<f64>,
+    g_axes: Option<String>,
+    h_axes: Option<String>,
+    corrected_csv: bool,
+    meta: std::collections::BTreeMap<String, String>,
+    temp_order: Option<usize>,
+    temp_ref_c: Option<f64>,
+    outliers: OutlierMode,
+}
+
+fn options(v: JsValue) -> Result<Options, JsError> {
+    let o: CalibrateOptionsJs = from_js(v, "options")?;
+    let dip_deg = match o.dip.as_deref().map(str::trim) {
+        Some(d) if !d.is_empty() => Some(crate::dip::parse_dip(d).map_err(err)?),
+        _ => None,
+    };
+    let d = Options::default();
+    Ok(Options {
+        dip_deg,
+        g: o.g.unwrap_or(d.g),
+        h: o.h.unwrap_or(d.h),
+        g_axes: o.g_axes,
+        h_axes: o.h_axes,
+        corrected_csv: o.corrected_csv,
+        meta: o.meta,
+        temp_order: o.temp_order,
+        temp_ref_c: o.temp_ref_c.unwrap_or(d.temp_ref_c),
+        outliers: o.outliers,
+    })
+}
+
+/// Parses and calibrates a CSV text; options `{dip, g, h, g_axes, h_axes, corrected_csv,
+/// meta, temp_order, temp_ref_c, outliers}`.
+#[wasm_bindgen(js_name = calibrateCsv)]
+pub fn calibrate_csv(text: &str, options_js: JsValue) -> Result<JsValue, JsError> {
+    to_js(&calibrate_text(text, &options(options_js)?).map_err(err)?)
+}
+
+/// A CSV file read in chunks (the worker pushes `File.stream()`'s), so that its text is
+/// never one string; then calibrated.
+#[wasm_bindgen]
+pub struct CsvStream {
+    inner: Option<intake::Stream>,
+    bytes: f64,
+}
+
+#[wasm_bindgen]
+impl CsvStream {
+    #[wasm_bindgen(constructor)]
+    #[allow(clippy::new_without_default)] // a JS constructor
+    pub fn new() -> CsvStream {
+        CsvStream { inner: Some(intake::Stream::new()), bytes: 0.0 }
+    }
+    /// The next chunk of the file's bytes (any boundary).
+    pub fn push(&mut self, chunk: &[u8]) -> Result<(), JsError> {
+        let s = self.inner.as_mut().ok_or_else(|| JsError::new("the file was already calibrated"))?;
+        self.bytes += chunk.len() as f64;
+        s.push(chunk).map_err(err)
+    }
+    /// Bytes pushed so far.
+    pub fn bytes(&self) -> f64 {
+        self.bytes
+    }
+    /// Ends the file and calibrates it (options as [`calibrate_csv`]).
+    pub fn calibrate(&mut self, options_js: JsValue) -> Result<JsValue, JsError> {
+        let o = options(options_js)?;
+        let s = self.inner.take().ok_or_else(|| JsError::new("the file was already calibrated"))?;
+        let parsed = s.finish().map_err(err)?;
+        let mut r = calibrate(&parsed.samples, &o).map_err(err)?;
+        r.warnings.splice(0..0, parsed.warnings);
+        to_js(&r)
+    }
+}
+
+#[derive(serde::Deserialize, Default)]
+#[serde(default)]
+struct SimulateOptionsJs {
+    dip: Option<String>,
+    profile: Option<String>,
+    seed: Option<f64>,
+    noise_g: Option<f64>,
+    noise_h: Option<f64>,
+    repeats: Option<usize>,
+    temps: Vec<f64>,
+    cooling: Option<[f64; 2]>,
+    tempco: Option<crate::simulate::TempCo>,
+}
+
+#[derive(Serialize)]
+struct SimulationView<'a> {
+    csv: String,
+    truth: &'a crate::simulate::Simulation,
+}
+
+fn seed(x: Option<f64>) -> Result<u64, JsError> {
+    let s = x.unwrap_or(1.0);
+    if !(s.is_finite() && s >= 0.0 && s.fract() == 0.0 && s < 9.0e15) {
+        return Err(JsError::new(&format!("seed: must be a non-negative integer, got {s}")));
+    }
+    Ok(s as u64)
+}
+
+/// A simulated module's readings `{csv, truth}`; options `{dip, profile, seed, noise_g,
+/// noise_h, repeats, temps, cooling, tempco}`.
+#[wasm_bindgen(js_name = simulate)]
+pub fn simulate(options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: SimulateOptionsJs = from_js(options_js, "options")?;
+    let d = crate::simulate::SimOptions::default();
+    let so = crate::simulate::SimOptions {
+        dip_deg: crate::dip::parse_dip(o.dip.as_deref().unwrap_or("73")).map_err(err)?,
+        profile: o.profile.unwrap_or_else(|| d.profile.clone()),
+        seed: seed(o.seed)?,
+        noise_g: o.noise_g.unwrap_or(d.noise_g),
+        noise_h: o.noise_h.unwrap_or(d.noise_h),
+        repeats: o.repeats.unwrap_or(d.repeats),
+        temps: o.temps,
+        cooling: o.cooling,
+        tempco: o.tempco.unwrap_or(d.tempco),
+        ..d
+    };
+    let sim = crate::simulate::simulate(&so).map_err(err)?;
+    to_js(&SimulationView { csv: sim.csv(), truth: &sim })
+}

@@ -1,0 +1,63 @@
+//! After the calibration: apply it to a survey, compare two calibrations, the numbers of
+//! a certificate, the coefficient CSV, and the Check view's example. Calibrations cross
+//! as the JS object of a calibration report (or a loaded calibration file).
+
+use super::{err, from_js, to_js};
+use crate::{apply, calfile, certificate, compare};
+use wasm_bindgen::prelude::*;
+
+/// A calibration object from the page → the core's calibration file.
+fn calibration(v: &JsValue, what: &str) -> Result<calfile::Calibration, JsError> {
+    let text = match v.as_string() {
+        Some(t) => t,
+        None => js_sys::JSON::stringify(v).map_err(|_| JsError::new(&format!("{what}: not a calibration")))?.into(),
+    };
+    calfile::load(&text).map_err(|e| JsError::new(&format!("{what}: {e}")))
+}
+
+/// Applies a calibration to a survey or acceptance run (CSV text); options as
+/// `drillcal apply` (`{reference_field, reference_dip_deg, place, limits, …}`).
+#[wasm_bindgen(js_name = applyCsv)]
+pub fn apply_csv(cal: JsValue, csv: &str, options: JsValue) -> Result<JsValue, JsError> {
+    let o: apply::ApplyOptions = from_js(options, "options")?;
+    to_js(&apply::apply_csv(&calibration(&cal, "calibration")?, csv, &o).map_err(err)?)
+}
+
+/// Every parameter's change from `old` to `new` in its own uncertainty.
+#[wasm_bindgen(js_name = compareCalibrations)]
+pub fn compare_calibrations(old: JsValue, new: JsValue) -> Result<JsValue, JsError> {
+    to_js(&compare::compare(&calibration(&old, "previous calibration")?, &calibration(&new, "calibration")?).map_err(err)?)
+}
+
+/// What the certificate shows; with a survey (CSV text and apply options) its QC too.
+#[wasm_bindgen(js_name = certificate)]
+pub fn certificate_js(cal: JsValue, survey_csv: Option<String>, apply_options: JsValue, options: JsValue) -> Result<JsValue, JsError> {
+    let c = calibration(&cal, "calibration")?;
+    let ao: apply::ApplyOptions = from_js(apply_options, "apply options")?;
+    let applied = survey_csv.map(|t| apply::apply_csv(&c, &t, &ao)).transpose().map_err(err)?;
+    let o: certificate::CertificateOptions = from_js(options, "options")?;
+    to_js(&certificate::certificate(&c, applied.as_ref(), &o).map_err(err)?)
+}
+
+/// The coefficients as CSV (one row per sensor and parameter).
+#[wasm_bindgen(js_name = coefficientsCsv)]
+pub fn coefficients_csv(cal: JsValue) -> Result<String, JsError> {
+    Ok(calfile::coefficients_csv(&calibration(&cal, "calibration")?))
+}
+
+/// The Check view's example: `{calibration, previous, survey_csv, interference_shots}`.
+#[wasm_bindgen(js_name = checkExample)]
+pub fn check_example(seed: f64) -> Result<JsValue, JsError> {
+    if !(seed.is_finite() && seed >= 0.0 && seed.fract() == 0.0 && seed < 9.0e15) {
+        return Err(JsError::new(&format!("seed: must be a non-negative integer, got {seed}")));
+    }
+    to_js(&crate::simulate::examples::check_example(seed as u64).map_err(err)?)
+}
+
+/// Where a job's temperatures (°C, lowest and highest) leave a calibration's temperature
+/// range: one sentence per triad whose model does not cover them (none: covered).
+#[wasm_bindgen(js_name = temperatureCoverage)]
+pub fn temperature_coverage(cal: JsValue, low_c: f64, high_c: f64) -> Result<JsValue, JsError> {
+    let c = calibration(&cal, "calibration")?;
+    to_js(&c.temperature_coverage(low_c, high_c))
+}
