@@ -30,7 +30,7 @@ async function start() {
   const shown = (name) => () => !document.getElementById(`view-${name}`).hidden;
   const views = {
     profile: profileView({ state }),
-    calibrate: calibrateView(),
+    calibrate: calibrateView({ state }),
     accuracy: accuracyView({ state, isShown: shown('accuracy') }),
   };
   const optimize = optimizeView({ state });

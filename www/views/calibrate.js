@@ -30,8 +30,9 @@ function options() {
   return { dip: text('#c-dip'), g: num('#c-g'), h: num('#c-h'), g_axes: text('#c-g-axes'), h_axes: text('#c-h-axes'), corrected_csv: true };
 }
 
-/** Mounts the view; calibrations run in `start`'s worker client. */
-export function calibrateView() {
+/** Mounts the view; calibrations run in `start`'s worker client. Each report is published
+ * as the shared `calibration` (the Check view applies it). */
+export function calibrateView({ state } = {}) {
   const view = {
     worker: null,
     job: null, // { promise, source, t0 } of the running calibration
@@ -108,6 +109,7 @@ export function calibrateView() {
 
   function renderReport(r, source, ms) {
     view.lastReport = r;
+    state?.set('calibration', r, 'calibrate');
     $('#calib-results').hidden = false;
     const steps = (r.steps_run ?? []).map((s) => `<span class="badge">${esc(s)}</span>`).join(' ');
     const exampleLink = source.exampleCsv ? ' <button type="button" class="linkish" id="download-example">download the example input</button>' : '';
