@@ -44,11 +44,11 @@ pub enum Warning {
     /// Only every `stride`-th row is listed in the per-row quality figures.
     RowsDecimated { rows: usize, stride: usize },
     /// A row left out of the fit as a suspected gross error.
-    GrossError { line: usize, triad: String, residual_sigma: f64 },
+    GrossError { line: usize, triad: String, residual_sigma: f64, limit_sigma: f64 },
     /// More rows left out than are listed one by one (see `excluded_rows`).
     MoreGrossErrors { count: usize },
     /// Suspected gross errors the user kept in the fit.
-    GrossErrorsKept { lines: Vec<usize> },
+    GrossErrorsKept { lines: Vec<usize>, limit_sigma: f64 },
     /// So many rows are beyond the limit that the readings were not at rest.
     NotStatic { rows_beyond: usize, rows: usize, limit_sigma: f64 },
     /// Rows the fit rests on alone: a gross error there would be absorbed, not seen.
@@ -133,14 +133,14 @@ impl std::fmt::Display for Warning {
             Warning::RowsDecimated { rows, stride } => {
                 write!(f, "{rows} rows: the per-row quality figures list every {stride}-th row; the summary uses all rows")
             }
-            Warning::GrossError { line, triad, residual_sigma } => write!(
+            Warning::GrossError { line, triad, residual_sigma, limit_sigma } => write!(
                 f,
-                "line {line}: left out as a suspected gross error (a bumped or disturbed reading): its {triad} residual is {residual_sigma:.1} robust σ (limit 5)"
+                "line {line}: left out as a suspected gross error (a bumped or disturbed reading): its {triad} residual is {residual_sigma:.1} robust σ (limit {limit_sigma:.1})"
             ),
             Warning::MoreGrossErrors { count } => write!(f, "{count} more rows left out as suspected gross errors (listed in excluded_rows)"),
-            Warning::GrossErrorsKept { lines } => write!(
+            Warning::GrossErrorsKept { lines, limit_sigma } => write!(
                 f,
-                "suspected gross errors kept in the fit (residuals beyond 5 robust σ) at {}",
+                "suspected gross errors kept in the fit (residuals beyond {limit_sigma:.1} robust σ) at {}",
                 line_list(lines)
             ),
             Warning::NotStatic { rows_beyond, rows, limit_sigma } => write!(

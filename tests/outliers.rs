@@ -154,7 +154,7 @@ fn kept_when_the_user_says_so() {
     let r = run(&s, 73.0, OutlierMode::Keep);
     assert!(r.excluded_rows.is_empty());
     assert_eq!(r.rows_used, 24);
-    assert!(r.warnings.iter().any(|w| matches!(w, Warning::GrossErrorsKept { lines } if lines == &[s.lines[row]])), "{:?}", r.warnings);
+    assert!(r.warnings.iter().any(|w| matches!(w, Warning::GrossErrorsKept { lines, .. } if lines == &[s.lines[row]])), "{:?}", r.warnings);
     let q = r.quality.rows.iter().find(|q| q.line == s.lines[row]).expect("row");
     assert!(!q.excluded && q.residual_sigma.expect("tested") > 5.0);
 }
@@ -172,4 +172,21 @@ fn without_angles_the_modulus_and_the_dip_catch_a_bump() {
     h[4] = h[4].map(|v| v * 1.03);
     let r = calibrate(&s, &o).expect("bumped");
     assert!(r.excluded_rows.iter().any(|e| e.line == s.lines[4]), "{:?} {:?}", r.excluded_rows, r.warnings);
+}
+
+/// The limit stays 5 σ for the files of a table calibration and rises for large ones so
+/// that a clean file of any size has at most a 1 % chance of a false alarm: a clean
+/// 100,008-row run loses nothing.
+#[test]
+fn the_limit_keeps_large_clean_files_clean() {
+    use drillcal::calibrate::outliers::limit_for;
+    assert_eq!(limit_for(48, 3), 5.0);
+    assert_eq!(limit_for(2_000, 1), 5.0);
+    let big = limit_for(2_000_016, 3);
+    assert!((6.3..6.6).contains(&big), "{big}");
+    let repeats = if cfg!(target_arch = "wasm32") { 400 } else { 4167 };
+    let sim = simulate(&SimOptions { dip_deg: 73.0, profile: "dual".into(), seed: 9, repeats, ..Default::default() }).expect("simulate");
+    let r = run(&sim.samples(), 73.0, OutlierMode::Exclude);
+    assert!(r.excluded_rows.is_empty(), "{} rows lost", r.excluded_rows.len());
+    assert!(r.warnings.iter().all(|w| !matches!(w, Warning::GrossErrorsKept { .. } | Warning::NotStatic { .. })));
 }

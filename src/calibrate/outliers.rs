@@ -29,8 +29,55 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use serde::Serialize;
 use std::borrow::Cow;
 
-/// A row's residual beyond this many robust σ is a suspected gross error.
+/// A row's residual beyond this many robust σ is a suspected gross error — or beyond the
+/// limit that keeps the chance of any false alarm in a clean file at [`FALSE_ALARM`],
+/// where that is higher (large files: 6.4 σ for a million rows with table angles).
 pub const LIMIT_SIGMA: f64 = 5.0;
+/// Chance that a clean file has a row beyond the limit, above 5 σ.
+pub const FALSE_ALARM: f64 = 0.01;
+
+/// `erfc(x)` (Numerical Recipes' Chebyshev fit, relative error below 1.2e-7).
+fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let c = [-1.26551223, 1.00002368, 0.37409196, 0.09678418, -0.18628806, 0.27886807, -1.13520398, 1.48851587, -0.82215223, 0.17087277];
+    let poly = c.iter().rev().fold(0.0, |acc, k| acc * t + k);
+    let r = t * (-z * z + poly).exp();
+    if x >= 0.0 {
+        r
+    } else {
+        2.0 - r
+    }
+}
+
+/// P(|w| > x) for a whitened residual of `dims` (1 or 3) unit normal components.
+fn tail(x: f64, dims: usize) -> f64 {
+    let one = erfc(x / std::f64::consts::SQRT_2);
+    if dims == 1 {
+        one
+    } else {
+        one + (2.0 / std::f64::consts::PI).sqrt() * x * (-0.5 * x * x).exp()
+    }
+}
+
+/// The limit for `tests` residuals of `dims` components: the larger of [`LIMIT_SIGMA`] and
+/// the level a clean file exceeds with probability [`FALSE_ALARM`] (Bonferroni).
+pub fn limit_for(tests: usize, dims: usize) -> f64 {
+    let p = FALSE_ALARM / tests.max(1) as f64;
+    let (mut lo, mut hi) = (LIMIT_SIGMA, 40.0);
+    if tail(lo, dims) <= p {
+        return LIMIT_SIGMA;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if tail(mid, dims) > p {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    hi
+}
 /// More than this share of rows beyond the limit: the readings are not static.
 pub const NOT_STATIC_SHARE: f64 = 0.2;
 /// Above this many rows the leverage terms (O(p/N)) are left out.
@@ -44,15 +91,19 @@ pub const MAX_LEVERAGE: f64 = 0.9;
 #[derive(Debug, Clone, Default)]
 pub struct Tested {
     pub stats: Vec<Option<RowTest>>,
-    pub leverage: Vec<f64>,
+    /// Empty where the leverage terms were left out (above 20,000 rows: all about 0).
+    pub leverage: Vec<f32>,
+    /// The limit in robust σ for this file (see [`limit_for`]).
+    pub limit: f64,
     triads: Vec<TriadTerms>,
 }
 
 /// What the test said of one row (the largest over what was tested).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RowTest {
-    /// Residual in robust σ.
-    pub sigma: f64,
+    /// Residual in robust σ (a test statistic: single precision is plenty, and a million
+    /// rows take 8 MB).
+    pub sigma: f32,
     /// Which residual: a triad, or the dip of the pair.
     pub by: Suspect,
 }
@@ -97,13 +148,16 @@ pub struct ExcludedRow {
 /// `all`): each row's largest residual in robust σ (none where its leverage is beyond
 /// [`MAX_LEVERAGE`]).
 pub fn test(fit: &Fit, all: &Samples, used: &[usize]) -> Tested {
+    if used.len() > LEVERAGE_ROWS {
+        return test_large(fit, all, used);
+    }
     let n = all.len();
     let mut fitted = vec![u32::MAX; n];
     for (k, &i) in used.iter().enumerate() {
         fitted[i] = k as u32;
     }
     let expected = all.angles.as_ref().map(|a| Expected::new(a, fit.dip_used));
-    let mut out = Tested { stats: vec![None; n], leverage: vec![0.0; n], triads: vec![] };
+    let mut out = Tested { stats: vec![None; n], leverage: vec![0.0; n], limit: file_limit(fit, all), triads: vec![] };
     let mut corrected: Vec<Option<Vec<Vector3<f64>>>> = vec![None, None];
     for t in &fit.triads {
         let Some(raw) = all.triad(t.sensor) else { continue };
@@ -115,7 +169,7 @@ pub fn test(fit: &Fit, all: &Samples, used: &[usize]) -> Tested {
         let w: Vec<Option<DVector<f64>>> = (0..n).map(|i| terms.whitened(i)).collect();
         terms.sigma = robust_sigma(used.iter().filter_map(|&i| w[i].as_ref()).flat_map(|w| w.iter().copied()), terms.floor);
         for (i, wi) in w.iter().enumerate() {
-            out.leverage[i] = out.leverage[i].max(terms.rows[i].leverage());
+            out.leverage[i] = out.leverage[i].max(terms.rows[i].leverage() as f32);
             if let Some(wi) = wi {
                 merge(&mut out.stats[i], wi.norm() / terms.sigma, t.sensor.into());
             }
@@ -124,13 +178,58 @@ pub fn test(fit: &Fit, all: &Samples, used: &[usize]) -> Tested {
         out.triads.push(terms);
     }
     if let (None, [Some(g), Some(h)]) = (&expected, corrected.as_slice()) {
-        // without angles the pair's dip is a residual too: the row's dip minus the mean
         let d: Vec<f64> = g.iter().zip(h).map(|(a, b)| dip(a, b).to_degrees()).collect();
-        let centre = median(used.iter().map(|&i| d[i]).collect());
-        let sigma = robust_sigma(used.iter().map(|&i| d[i] - centre), 1e-6);
-        for (i, di) in d.iter().enumerate() {
-            merge(&mut out.stats[i], (di - centre).abs() / sigma, Suspect::Dip);
+        dip_test(&mut out, &d, used);
+    }
+    out
+}
+
+/// The limit for a file: a residual per triad per row (3 components with table angles,
+/// else 1, and the dip of the pair).
+fn file_limit(fit: &Fit, all: &Samples) -> f64 {
+    let triads = fit.triads.len();
+    let per_row = if all.angles.is_some() { triads } else { triads + (triads == 2) as usize };
+    limit_for(all.len() * per_row, if all.angles.is_some() { 3 } else { 1 })
+}
+
+/// Without angles the pair's dip is a residual too: the row's dip minus the median.
+fn dip_test(out: &mut Tested, d: &[f64], used: &[usize]) {
+    let centre = median(used.iter().map(|&i| d[i]).collect());
+    let sigma = robust_sigma(used.iter().map(|&i| d[i] - centre), 1e-6);
+    for (i, di) in d.iter().enumerate() {
+        merge(&mut out.stats[i], (di - centre).abs() / sigma, Suspect::Dip);
+    }
+}
+
+/// [`test`] for many rows: the leverage terms are O(p/N) and left out, so each row's
+/// residual is whitened by `D·Dᵀ` alone (`|A⁻¹·ρ|` with table angles, `ρ/|D|` for the
+/// modulus); σ from at most ~100,000 rows; in blocks, nothing stored per row but the result.
+fn test_large(fit: &Fit, all: &Samples, used: &[usize]) -> Tested {
+    let n = all.len();
+    let expected = all.angles.as_ref().map(|a| Expected::new(a, fit.dip_used));
+    let mut out = Tested { stats: vec![None; n], leverage: vec![], limit: file_limit(fit, all), triads: vec![] };
+    let mut dips: Option<Vec<f64>> = None;
+    let testers: Vec<TriadTest> =
+        fit.triads.iter().filter_map(|t| Some(TriadTest::new(fit, t, all.triad(t.sensor)?, all.temp.as_deref(), used.len()))).collect();
+    for tt in &testers {
+        let v = |i: usize| expected.as_ref().and_then(|e| e.of(tt.t.sensor, i));
+        let stride = used.len().div_ceil(100_000).max(1);
+        let sigma = robust_sigma(used.iter().step_by(stride).flat_map(|&i| tt.whitened_plain(i, v(i))), 1e-6 * tt.raw_scale());
+        let norms = crate::blocks::fold(
+            n,
+            |rows| rows.map(|i| tt.whitened_plain(i, v(i)).iter().map(|x| x * x).sum::<f64>().sqrt() / sigma).collect::<Vec<f64>>(),
+            |a, b| a.extend(b),
+        )
+        .unwrap_or_default();
+        for (i, z) in norms.into_iter().enumerate() {
+            merge(&mut out.stats[i], z, tt.t.sensor.into());
         }
+    }
+    if expected.is_none() && testers.len() == 2 {
+        dips = Some((0..n).map(|i| dip(&testers[0].corrected(i), &testers[1].corrected(i)).to_degrees()).collect());
+    }
+    if let Some(d) = dips {
+        dip_test(&mut out, &d, used);
     }
     out
 }
@@ -144,7 +243,7 @@ impl Tested {
 }
 
 fn merge(slot: &mut Option<RowTest>, sigma: f64, by: Suspect) {
-    let sigma = if sigma.is_finite() { sigma } else { f64::INFINITY };
+    let sigma = if sigma.is_finite() { sigma as f32 } else { f32::INFINITY };
     if slot.is_none_or(|r| sigma > r.sigma) {
         *slot = Some(RowTest { sigma, by });
     }
@@ -275,6 +374,27 @@ impl<'a> TriadTest<'a> {
         let b = Vector3::from(self.t.cal.b);
         self.raw.iter().map(|r| (Vector3::from(*r) - b).norm()).sum::<f64>() / self.raw.len().max(1) as f64
     }
+    /// The row's residual whitened by `D·Dᵀ` alone (no leverage terms): `A⁻¹·ρ` with table
+    /// angles (`v` the expected unit field), `ρ/|D|` for the modulus.
+    fn whitened_plain(&self, i: usize, v: Option<Vector3<f64>>) -> Vec<f64> {
+        let (p, r) = (self.p(i), self.raw[i]);
+        let y = Vector3::from(ortho(&p, &r));
+        let c = self.rot * y;
+        let m = crate::model::TriadCal::from_sf(&p).m_matrix();
+        match v {
+            Some(v) => {
+                let rho = c - v * self.t.field;
+                // A = R·M: A⁻¹·ρ = M⁻¹·Rᵀ·ρ, M upper triangular
+                let w = m.solve_upper_triangular(&(self.rot.transpose() * rho)).unwrap_or(rho);
+                vec![w.x, w.y, w.z]
+            }
+            None => {
+                let u = c / c.norm().max(1e-300);
+                let d = (self.rot * m).transpose() * u;
+                vec![(c.norm() - self.t.field) / d.norm().max(1e-300)]
+            }
+        }
+    }
     /// The row's residual ρ with what its test needs: D = ∂ρ/∂r and, where the leverage
     /// terms are kept, C = ∂ρ/∂θ and (a row the fit used, `fitted` its index there) its
     /// influence L. `v`: the expected unit field (table angles), else the modulus residual.
@@ -382,7 +502,7 @@ impl Outcome {
 
 /// Rows beyond the limit, ascending.
 fn beyond(tested: &Tested) -> Vec<usize> {
-    tested.stats.iter().enumerate().filter(|(_, t)| t.is_some_and(|t| t.sigma > LIMIT_SIGMA)).map(|(i, _)| i).collect()
+    tested.stats.iter().enumerate().filter(|(_, t)| t.is_some_and(|t| f64::from(t.sigma) > tested.limit)).map(|(i, _)| i).collect()
 }
 
 /// The rows to leave out next: those beyond the limit within a factor 2 of the worst. A
@@ -390,8 +510,8 @@ fn beyond(tested: &Tested) -> Vec<usize> {
 /// back once the worst is out. Errors of like size go together (a million rows need not
 /// be refitted once per bumped reading).
 fn worst_of(tested: &Tested, rows: &[usize]) -> Vec<usize> {
-    let top = rows.iter().filter_map(|&i| tested.stats[i]).map(|t| t.sigma).fold(0.0, f64::max);
-    rows.iter().copied().filter(|&i| tested.stats[i].is_some_and(|t| t.sigma >= (0.5 * top).max(LIMIT_SIGMA))).collect()
+    let top = rows.iter().filter_map(|&i| tested.stats[i]).map(|t| f64::from(t.sigma)).fold(0.0, f64::max);
+    rows.iter().copied().filter(|&i| tested.stats[i].is_some_and(|t| f64::from(t.sigma) >= (0.5 * top).max(tested.limit))).collect()
 }
 
 /// The steps of docs/MODEL.md §3.1–3.5 on some rows.
@@ -421,8 +541,8 @@ const CANDIDATES: usize = 5;
 
 /// The next rows to leave out, and whether the plain test already flagged them.
 fn candidates(tested: &Tested, used: &[usize], n: usize) -> Option<(Vec<usize>, bool)> {
-    let stat = |i: usize| tested.stats[i].map_or(0.0, |t| t.sigma);
-    let suspects: Vec<usize> = used.iter().copied().filter(|&i| stat(i) > LIMIT_SIGMA).collect();
+    let stat = |i: usize| tested.stats[i].map_or(0.0, |t| f64::from(t.sigma));
+    let suspects: Vec<usize> = used.iter().copied().filter(|&i| stat(i) > tested.limit).collect();
     if n > TRY_WORST_ROWS || tested.triads.iter().all(|t| t.unit.is_none()) {
         return (!suspects.is_empty()).then(|| (worst_of(tested, &suspects), true));
     }
@@ -432,7 +552,7 @@ fn candidates(tested: &Tested, used: &[usize], n: usize) -> Option<(Vec<usize>, 
     let score = |i: usize| tested.left_out(i, used).unwrap_or(0.0).max(stat(i));
     let best = top.into_iter().max_by(|&a, &b| score(a).total_cmp(&score(b)))?;
     // close calls are settled by a real refit
-    (score(best) > 0.8 * LIMIT_SIGMA).then(|| (vec![best], stat(best) > LIMIT_SIGMA))
+    (score(best) > 0.8 * tested.limit).then(|| (vec![best], stat(best) > tested.limit))
 }
 
 /// What the search found: the rows to leave out, the fit and the test without them, and
@@ -458,7 +578,7 @@ fn search<'a>(s: &'a Samples, o: &'a Options, tested0: &Tested) -> std::result::
             if !flagged {
                 break;
             }
-            return Err(Warning::NotStatic { rows_beyond: out.len(), rows: n, limit_sigma: LIMIT_SIGMA });
+            return Err(Warning::NotStatic { rows_beyond: out.len(), rows: n, limit_sigma: tested.limit });
         }
         let used = rows_of(&out, n);
         let refit = match fit_steps(Cow::Owned(s.subset(&used)), o) {
@@ -485,7 +605,7 @@ fn search<'a>(s: &'a Samples, o: &'a Options, tested0: &Tested) -> std::result::
             break;
         }
         let retested = test(&refit, s, &used);
-        if next.iter().all(|&i| retested.stats[i].is_none_or(|t| t.sigma <= LIMIT_SIGMA)) {
+        if next.iter().all(|&i| retested.stats[i].is_none_or(|t| f64::from(t.sigma) <= retested.limit)) {
             break; // predicted by the fit without them, they are fine
         }
         excluded = out;
@@ -503,14 +623,14 @@ pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options) -> Result<(Fit<'a>, Outcom
     let fit0 = fit_steps(Cow::Borrowed(s), o)?;
     let tested0 = test(&fit0, s, &all);
     let lines = |rows: &[usize]| rows.iter().map(|&i| s.lines[i]).collect::<Vec<_>>();
-    let untestable: Vec<usize> = (0..n).filter(|&i| tested0.leverage[i] > MAX_LEVERAGE).collect();
+    let untestable: Vec<usize> = (0..n).filter(|&i| tested0.leverage.get(i).is_some_and(|&h| f64::from(h) > MAX_LEVERAGE)).collect();
     let mut outcome = Outcome { tested: tested0.clone(), ..Default::default() };
     if !untestable.is_empty() {
         outcome.warnings.push(Warning::Untestable { lines: lines(&untestable), max_leverage: MAX_LEVERAGE });
     }
     // most rows beyond the limit: not a few bumps (those are searched for below)
     if beyond(&tested0).len() as f64 > 0.5 * n as f64 {
-        outcome.warnings.push(Warning::NotStatic { rows_beyond: beyond(&tested0).len(), rows: n, limit_sigma: LIMIT_SIGMA });
+        outcome.warnings.push(Warning::NotStatic { rows_beyond: beyond(&tested0).len(), rows: n, limit_sigma: tested0.limit });
         return Ok((fit0, outcome));
     }
     // a nearly unobservable fit cannot tell a bad reading from a weak direction: its
@@ -518,7 +638,7 @@ pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options) -> Result<(Fit<'a>, Outcom
     if fit0.triads.iter().any(|t| !t.sf.weak.is_empty()) {
         let suspects = beyond(&tested0);
         if !suspects.is_empty() {
-            outcome.warnings.push(Warning::GrossErrorsKept { lines: lines(&suspects) });
+            outcome.warnings.push(Warning::GrossErrorsKept { lines: lines(&suspects), limit_sigma: tested0.limit });
         }
         return Ok((fit0, outcome));
     }
@@ -534,13 +654,13 @@ pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options) -> Result<(Fit<'a>, Outcom
         }
     };
     if o.outliers == OutlierMode::Keep {
-        outcome.warnings.push(Warning::GrossErrorsKept { lines: lines(&excluded) });
+        outcome.warnings.push(Warning::GrossErrorsKept { lines: lines(&excluded), limit_sigma: tested.limit });
         outcome.tested = tested; // each row against the fit without the suspects
         return Ok((fit0, outcome));
     }
     for &i in &excluded {
-        let t = tested.stats[i].unwrap_or(RowTest { sigma: f64::NAN, by: Suspect::Dip });
-        outcome.excluded.push(ExcludedRow { line: s.lines[i], triad: t.by, residual_sigma: t.sigma });
+        let t = tested.stats[i].unwrap_or(RowTest { sigma: f32::NAN, by: Suspect::Dip });
+        outcome.excluded.push(ExcludedRow { line: s.lines[i], triad: t.by, residual_sigma: f64::from(t.sigma) });
     }
     outcome.tested = tested;
     Ok((fit, outcome))

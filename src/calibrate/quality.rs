@@ -157,8 +157,8 @@ impl Quality {
                     toolface_error_deg: tf_e,
                     azimuth_error_deg: az_e,
                     excluded: out,
-                    residual_sigma: q.tested.stats.get(i).copied().flatten().map(|t| t.sigma),
-                    leverage: q.tested.leverage.get(i).copied(),
+                    residual_sigma: q.tested.stats.get(i).copied().flatten().map(|t| t.sigma as f64),
+                    leverage: q.tested.leverage.get(i).map(|&h| h as f64),
                     roll_inclination_dev_deg: None,
                     roll_inclination_h_dev_deg: None,
                 });

@@ -283,7 +283,12 @@ pub fn build(mut fit: Fit, all: &Samples, outcome: Outcome) -> Report {
             warnings.push(Warning::MoreGrossErrors { count: outcome.excluded.len() - 20 });
             break;
         }
-        warnings.push(Warning::GrossError { line: e.line, triad: e.triad.to_string(), residual_sigma: e.residual_sigma });
+        warnings.push(Warning::GrossError {
+            line: e.line,
+            triad: e.triad.to_string(),
+            residual_sigma: e.residual_sigma,
+            limit_sigma: outcome.tested.limit,
+        });
     }
     warnings.extend(outcome.warnings);
     if q.rows_stride > 1 {
