@@ -1,9 +1,9 @@
 // Long work off the main thread, driven by lib/worker-client.js. Messages in:
 // {type: 'init', wasm} (the single file's bytes), {type: 'task', task, id, ...args},
 // {type: 'cancel', id}; out: progress {fraction, stage}, result {result, ms}, cancelled,
-// error {message, fatal}. Chunked tasks stop at a cancel between chunks; calibration is one
-// call into the core (the page restarts the worker to cancel it) and reads the File here,
-// so that large files never cross as text.
+// error {message, fatal}. Chunked tasks stop at a cancel between chunks; calibration reads
+// the File here, streamed into the core's reader, so that a large file is never one text,
+// then is one call into the core (the page restarts the worker to cancel it).
 import * as core from './pkg/drillcal.js';
 
 let ready;
@@ -14,24 +14,21 @@ function need(name) {
   return core[name];
 }
 
-async function readText(file, onProgress) {
+// The file into the core's reader chunk by chunk: its text is never one JS string.
+async function readInto(stream, file, onProgress) {
   const reader = file.stream().getReader();
-  const decoder = new TextDecoder(); // UTF-8; a BOM is dropped
-  const parts = [];
-  let done = 0, reported = 0;
+  let reported = 0;
   for (;;) {
-    const { value, done: end } = await reader.read();
-    if (end) break;
-    parts.push(decoder.decode(value, { stream: true }));
-    done += value.byteLength;
-    if (done - reported > file.size / 50) {
-      reported = done;
-      onProgress(done / file.size);
+    const { value, done } = await reader.read();
+    if (done) break;
+    stream.push(value); // parses as it goes: a bad row throws here, naming its line
+    const read = stream.bytes();
+    if (read - reported > file.size / 50) {
+      reported = read;
+      onProgress(read / file.size);
     }
   }
-  parts.push(decoder.decode());
   onProgress(1);
-  return parts.join('');
 }
 
 const cancelled = new Set();
@@ -66,16 +63,25 @@ const TASKS = {
   },
   // a CSV (m.file, a File, or m.text), or the example m.simulate describes; csv: the example's input
   async calibrate(m, progress) {
-    let text, csv;
     if (m.simulate) {
       progress(undefined, 'calibrating');
-      text = csv = need('simulate')(m.simulate).csv;
-    } else {
-      if (m.file && typeof core.checkSize === 'function') core.checkSize(m.file.size); // before reading it all
-      text = m.file ? await readText(m.file, (fraction) => progress(fraction, 'reading')) : m.text;
-      progress(undefined, 'calibrating');
+      const csv = need('simulate')(m.simulate).csv;
+      return { report: need('calibrateCsv')(csv, m.options), csv };
     }
-    return { report: need('calibrateCsv')(text, m.options), csv };
+    if (!m.file) {
+      progress(undefined, 'calibrating');
+      return { report: need('calibrateCsv')(m.text, m.options) };
+    }
+    if (typeof core.checkSize === 'function') core.checkSize(m.file.size); // before reading any of it
+    if (typeof core.CsvStream !== 'function') throw new Error('this build of the core has no CsvStream yet');
+    const stream = new core.CsvStream();
+    try {
+      await readInto(stream, m.file, (fraction) => progress(fraction, 'reading'));
+      progress(undefined, 'calibrating');
+      return { report: stream.calibrate(m.options) };
+    } finally {
+      stream.free(); // the reader's buffers go back to the wasm heap at once
+    }
   },
 };
 

@@ -17,7 +17,8 @@ function chartWidth(el) {
   return Math.max(280, Math.floor(el.clientWidth || el.parentElement.clientWidth || 560));
 }
 
-// marks: { vlines:[{x,color,dash,label}], hlines:[{y,color,dash,label}], points:[{x,y,color,shape}] }
+// marks: { vlines:[{x,color,dash,label}], hlines:[{y,color,dash,label}], points:[{x,y,color,shape}],
+//   errorBars:[{series, lo, hi, color}] (at every x where data[series] has a value, a bar from data[lo] to data[hi]) }
 function markHook(marks) {
   return (u) => {
     const { ctx, bbox } = u;
@@ -54,8 +55,28 @@ function markHook(marks) {
       ctx.moveTo(bbox.left, y);
       ctx.lineTo(bbox.left + bbox.width, y);
       ctx.stroke();
+      if (l.label) {
+        ctx.fillStyle = l.color;
+        ctx.textAlign = 'right';
+        ctx.fillText(l.label, bbox.left + bbox.width - 4 * px, y + 13 * px); // under the line: the top may clip above it
+      }
     }
     ctx.setLineDash([]);
+    for (const b of marks.errorBars ?? []) {
+      const [xs, ys, lo, hi] = [u.data[0], u.data[b.series], u.data[b.lo], u.data[b.hi]];
+      ctx.strokeStyle = b.color;
+      ctx.lineWidth = 1.5 * px;
+      const cap = 4 * px;
+      ctx.beginPath();
+      for (let i = 0; i < xs.length; i++) {
+        if (ys[i] == null || lo[i] == null || hi[i] == null || xs[i] < x0 || xs[i] > x1) continue;
+        const x = u.valToPos(xs[i], 'x', true), y0 = u.valToPos(lo[i], 'y', true), y1 = u.valToPos(hi[i], 'y', true);
+        ctx.moveTo(x, y0); ctx.lineTo(x, y1);
+        ctx.moveTo(x - cap, y0); ctx.lineTo(x + cap, y0);
+        ctx.moveTo(x - cap, y1); ctx.lineTo(x + cap, y1);
+      }
+      ctx.stroke();
+    }
     for (const p of marks.points ?? []) {
       if (p.x < x0 || p.x > x1 || p.y == null) continue;
       const x = u.valToPos(p.x, 'x', true), y = u.valToPos(p.y, 'y', true), r = 4 * px;
@@ -77,8 +98,11 @@ function markHook(marks) {
   };
 }
 
-/** Draws (or redraws) the chart in element `id`; x / y: { label, name, range, incrs, fmt, scale }. */
-export function drawChart(id, { series, data, x, y, marks = {}, height = 240 }) {
+/**
+ * Draws (or redraws) the chart in element `id`; x / y: { label, name, range, incrs, fmt, scale, size };
+ * bands: uPlot's ([{series: [upper, lower], fill}]); legend: false hides it (the page gives a key).
+ */
+export function drawChart(id, { series, data, x, y, marks = {}, height = 240, bands, legend = true }) {
   const el = document.getElementById(id);
   charts.get(id)?.destroy();
   el.replaceChildren();
@@ -89,11 +113,12 @@ export function drawChart(id, { series, data, x, y, marks = {}, height = 240 }) 
     scales: { x: { time: false, ...(x.range ? { range: x.range } : {}) }, y: { ...(y.range ? { range: y.range } : {}), ...(y.scale ?? {}) } },
     axes: [
       { ...axis, label: x.label, ...(x.incrs ? { incrs: x.incrs } : {}), values: (u, vals) => vals.map((v) => x.fmt ? x.fmt(v) : v) },
-      { ...axis, label: y.label, size: 56, ...(y.incrs ? { incrs: y.incrs } : {}), values: (u, vals) => vals.map((v) => (y.fmt ? y.fmt(v) : v)) },
+      { ...axis, label: y.label, size: y.size ?? 56, ...(y.incrs ? { incrs: y.incrs } : {}), values: (u, vals) => vals.map((v) => (y.fmt ? y.fmt(v) : v)) },
     ],
     series: [{ label: x.name ?? 'x', value: (u, v) => (v == null ? '—' : x.fmt ? x.fmt(v) : v) }, ...series],
     cursor: { drag: { x: false, y: false } },
-    legend: { live: false },
+    legend: { live: false, show: legend },
+    ...(bands ? { bands } : {}),
     hooks: { draw: [markHook(marks)] },
   };
   const u = new uPlot(opts, data, el);
@@ -101,6 +126,9 @@ export function drawChart(id, { series, data, x, y, marks = {}, height = 240 }) 
   resizer.observe(el);
   return u;
 }
+
+/** The uPlot drawn in element `id` (its data and series: what the tests check). */
+export const chartOf = (id) => charts.get(id);
 
 /** Replaces the chart in element `id` by a one-line message. */
 export function emptyChart(id, message) {

@@ -8,7 +8,8 @@ const MAX_LINES = 8;
 
 function item(w) {
   if (typeof w === 'string') return `<li>${esc(w)}</li>`;
-  const lines = Array.isArray(w.lines) && w.lines.length
+  // the core's newer messages name their lines already: no second list
+  const lines = Array.isArray(w.lines) && w.lines.length && !/\blines? \d/.test(w.message ?? '')
     ? ` <span class="muted small">(CSV ${w.lines.length === 1 ? 'line' : 'lines'} ${w.lines.slice(0, MAX_LINES).join(', ')}${w.lines.length > MAX_LINES ? ', …' : ''})</span>` : '';
   const s = sensorKey(w.sensor);
   const fix = s && w.mapping

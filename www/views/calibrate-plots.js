@@ -1,15 +1,24 @@
-// The Calibrate view's checks: field modulus error per row, the roll tests, dip per row.
+// The Calibrate view's checks: field modulus error per row, the residual per row in robust
+// σ, the roll tests, dip per row. Rows left out of the fit get a ring (a series of its own,
+// in the legend) and are named under the chart.
 import { COLORS, drawChart, emptyChart } from '../lib/chart.js';
-import { $$ } from '../lib/dom.js';
-import { deg, sig } from '../lib/format.js';
+import { $, $$ } from '../lib/dom.js';
+import { NB, deg, esc, fixed, sig } from '../lib/format.js';
 
 const ROLL_COLORS = [COLORS[0], COLORS[1], COLORS[2], '#8a5ac2', '#d08a1e', '#3a9ca6'];
 const LINE_INCRS = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5, 2e5, 5e5, 1e6];
+// the core's gross-error limit (robust σ): said in its messages, not a report key
+const LIMIT_SIGMA = 5;
+const OUT = { label: 'left out of the fit ○', stroke: '#111', fill: 'rgba(255,255,255,0)' };
+const KEPT = { label: 'suspect kept in the fit ◆', stroke: '#111', fill: '#e0a800' };
 
-// TODO(core): until the report has quality.g_modulus_error_raw_rms / h_modulus_error_raw_rms
-const rmsOf = (v) => Math.sqrt(v.reduce((a, x) => a + x * x, 0) / Math.max(1, v.length));
+// a points-only series (no line) for the marked rows
+const markers = (m, size, format) => ({
+  label: m.label, stroke: m.stroke, width: 0, paths: () => null, value: format,
+  points: { show: true, size, width: 2.5, stroke: m.stroke, fill: m.fill },
+});
 
-/** Draws the three check charts of report `r`. */
+/** Draws the check charts of report `r`. */
 export function drawQuality(r) {
   const q = r.quality ?? {};
   const rows = q.rows ?? [];
@@ -19,46 +28,101 @@ export function drawQuality(r) {
   const has = (k) => rows.some((w) => w[k] != null);
   const xRow = { label: 'CSV line', name: 'line', incrs: LINE_INCRS, fmt: (v) => `${v}` };
   const val = (d) => (u, v) => (v == null ? '—' : sig(v, d));
+  const triadOf = new Map((r.excluded_rows ?? []).map((e) => [e.line, e]));
+  const out = rows.some((w) => w.excluded);
+  // at a left-out row, the value of column k (else nothing): the ring's place
+  const atOut = (k) => rows.map((w) => (w.excluded ? w[k] ?? null : null));
 
   // field modulus error, raw vs corrected, on one linear scale (hide "before" in the legend to zoom)
   const s = [], d = [lines];
   const add = (k, label, color, width, dash) => {
     if (!has(k)) return;
-    const v = col(k);
-    const rms = q[`${k}_rms`] ?? rmsOf(v.filter((x) => x != null)); // the core's: over every row, not only those listed
-    s.push({ label: `${label} (RMS ${sig(rms, 2)})`, stroke: color, width, dash, points: dots(4), value: val(3) });
-    d.push(v);
+    s.push({ label: `${label} (RMS ${sig(q[`${k}_rms`], 2)})`, stroke: color, width, dash, points: dots(4), value: val(3) });
+    d.push(col(k));
   };
   add('g_modulus_error_raw', 'g before', '#8fb5da', 1.2, [4, 3]);
   add('g_modulus_error', 'g after', COLORS[0], 2.2);
   add('h_modulus_error_raw', 'h before', '#efb27f', 1.2, [4, 3]);
   add('h_modulus_error', 'h after', COLORS[1], 2.2);
   if (s.length && rows.length) {
+    if (out) {
+      // the ring sits on the corrected modulus of the triad the row was left out for
+      s.push(markers(OUT, 13, val(3)));
+      d.push(rows.map((w) => {
+        if (!w.excluded) return null;
+        const h = triadOf.get(w.line)?.triad === 'magnetometer';
+        return (h ? w.h_modulus_error : w.g_modulus_error) ?? w.g_modulus_error ?? w.h_modulus_error ?? null;
+      }));
+    }
     drawChart('chart-modulus', {
       series: s, data: d, marks: { hlines: [{ y: 0, color: '#888' }] },
       x: xRow, y: { label: '|field| − modulus (file units)', fmt: (v) => sig(v, 2) },
     });
   } else emptyChart('chart-modulus', 'No modulus errors in the report.');
+  note('#note-modulus', r, 'ring on the corrected modulus error of the triad it was left out for');
 
+  drawResidual(r, q, rows, lines, dots, xRow);
   drawRoll(q, rows, lines, dots);
 
   if (has('dip_deg')) {
     const hl = [];
     if (q.dip_mean_deg != null) hl.push({ y: q.dip_mean_deg, color: COLORS[2], dash: [6, 4], width: 1.5 });
     if (r.dip_used_deg != null) hl.push({ y: r.dip_used_deg, color: '#555', width: 1 });
-    drawChart('chart-dip', {
-      series: [{ label: 'dip per row', stroke: COLORS[2], width: 2, points: dots(5), value: (u, v) => (v == null ? '—' : deg(v, 3)) }],
-      data: [lines, col('dip_deg')], marks: { hlines: hl },
-      x: xRow, y: { label: 'dip (°)', fmt: (v) => sig(v, 3) },
-    });
+    const dipText = (u, v) => (v == null ? '—' : deg(v, 3));
+    const series = [{ label: 'dip per row', stroke: COLORS[2], width: 2, points: dots(5), value: dipText }];
+    const data = [lines, col('dip_deg')];
+    if (out) {
+      series.push(markers(OUT, 13, dipText));
+      data.push(atOut('dip_deg'));
+    }
+    drawChart('chart-dip', { series, data, marks: { hlines: hl }, x: xRow, y: { label: 'dip (°)', fmt: (v) => sig(v, 3) } });
     document.getElementById('chart-dip').insertAdjacentHTML('beforeend', `<p class="chart-note"><span class="key-line dashed"></span>mean ${deg(q.dip_mean_deg, 2)} <span class="key-line"></span>used ${deg(r.dip_used_deg, 2)}</p>`);
     const [mean, used] = $$('#chart-dip .key-line');
     mean.style.borderColor = COLORS[2]; // CSSOM, not a style attribute: the CSP allows no inline styles
     used.style.borderColor = '#555';
   } else emptyChart('chart-dip', 'The dip needs both sensors in the file.');
+  note('#note-dip', r);
 }
 
-// roll tests: inclination minus each group's mean, per shot of the group
+// the rows left out, in words: the chart's marks are not the only carrier
+function note(sel, r, how = '') {
+  const out = r.excluded_rows ?? [];
+  const list = out.slice(0, 8).map((e) => `line ${e.line} (${esc(e.triad)}, ${fixed(e.residual_sigma, 1)}${NB}σ)`).join(', ');
+  $(sel).innerHTML = out.length
+    ? `○ left out of the fit: ${list}${out.length > 8 ? `, and ${out.length - 8} more` : ''}${how ? ` — ${how}` : ''}.` : '';
+}
+
+// every row's largest residual in robust σ against the limit the core tests with
+function drawResidual(r, q, rows, lines, dots, xRow) {
+  if (!rows.some((w) => w.residual_sigma != null)) {
+    emptyChart('chart-residual', 'The report has no per-row residuals.');
+    $('#note-residual').textContent = '';
+    return;
+  }
+  const sigmaText = (u, v) => (v == null ? '—' : `${fixed(v, 1)}${NB}σ`);
+  const kept = new Set((r.warnings ?? []).filter((w) => w.code === 'gross_errors_kept').flatMap((w) => w.lines ?? []));
+  const series = [{ label: 'largest residual of the row', stroke: '#4a5868', width: 1.5, points: dots(5), value: sigmaText }];
+  const data = [lines, rows.map((w) => w.residual_sigma ?? null)];
+  if (rows.some((w) => w.excluded)) {
+    series.push(markers(OUT, 13, sigmaText));
+    data.push(rows.map((w) => (w.excluded ? w.residual_sigma ?? null : null)));
+  }
+  if (kept.size) {
+    series.push(markers(KEPT, 10, sigmaText));
+    data.push(rows.map((w) => (kept.has(w.line) ? w.residual_sigma ?? null : null)));
+  }
+  drawChart('chart-residual', {
+    series, data,
+    marks: { hlines: [{ y: LIMIT_SIGMA, color: '#a4262c', dash: [6, 4], width: 1.5, label: `limit ${LIMIT_SIGMA}${NB}σ` }] },
+    x: xRow, y: { label: 'residual (robust σ)', range: (u, lo, hi) => [0, Math.max(hi, LIMIT_SIGMA) * 1.08], fmt: (v) => sig(v, 2) },
+  });
+  const untested = rows.filter((w) => w.residual_sigma == null).length;
+  const keptText = kept.size ? ` ◆ beyond the limit but kept (“Leave suspected gross errors out” unchecked): line${kept.size > 1 ? 's' : ''} ${[...kept].slice(0, 8).join(', ')}.` : '';
+  note('#note-residual', r);
+  $('#note-residual').insertAdjacentHTML('beforeend', `${keptText}${untested ? ` ${untested} row${untested > 1 ? 's' : ''} without a residual (the fit rests on ${untested > 1 ? 'them' : 'it'} alone: untestable).` : ''} Dashed red: the ${LIMIT_SIGMA}${NB}σ limit.`);
+}
+
+// roll tests: inclination minus each group's mean (the core's), per shot of the group
 function drawRoll(q, rows, lines, dots) {
   const byLine = new Map(rows.map((w, i) => [lines[i], w]));
   const groups = q.roll_groups ?? [];
@@ -66,21 +130,13 @@ function drawRoll(q, rows, lines, dots) {
   const n = Math.max(...groups.map((g) => g.lines.length));
   const rs = [], rd = [Array.from({ length: n }, (_, i) => i + 1)];
   const sensors = [
-    ['roll_inclination_dev_deg', 'inclination_deg', 'G', 'g_inclination_spread_deg', undefined],
-    ['roll_inclination_h_dev_deg', 'inclination_h_deg', 'H', 'h_inclination_spread_deg', [6, 4]],
+    ['roll_inclination_dev_deg', 'G', 'g_inclination_spread_deg', undefined],
+    ['roll_inclination_h_dev_deg', 'H', 'h_inclination_spread_deg', [6, 4]],
   ];
   groups.forEach((g, gi) => {
     const color = ROLL_COLORS[gi % ROLL_COLORS.length];
-    for (const [devKey, incKey, sensor, spreadKey, dash] of sensors) {
-      const shots = g.lines.map((l) => byLine.get(l));
-      let dev = shots.map((w) => w?.[devKey] ?? null);
-      if (!shots.some((w) => w?.[devKey] !== undefined)) {
-        // TODO(core): until the report has roll_inclination_dev_deg / roll_inclination_h_dev_deg
-        const v = shots.map((w) => w?.[incKey] ?? null);
-        const ok = v.filter((x) => x != null);
-        const mean = ok.reduce((a, b) => a + b, 0) / ok.length;
-        dev = v.map((x) => (x == null ? null : x - mean));
-      }
+    for (const [devKey, sensor, spreadKey, dash] of sensors) {
+      const dev = g.lines.map((l) => byLine.get(l)?.[devKey] ?? null);
       if (!dev.some((x) => x != null)) continue;
       rs.push({ label: `${g.label} ${sensor} (spread ${deg(g[spreadKey], 2)})`, stroke: color, width: 2, dash, points: dots(5), value: (u, x) => (x == null ? '—' : deg(x, 3)) });
       rd.push(Array.from({ length: n }, (_, i) => dev[i] ?? null));

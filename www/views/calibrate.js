@@ -1,33 +1,42 @@
-// Calibrate view: a CSV (chosen, dropped, or the simulated example) → the calibration in
-// its worker (progress through reading / calibrating / drawing, Cancel) → the report:
-// parameters ± standard error, quality figures, warnings, downloads and the check charts.
+// Calibrate view: a CSV (chosen, dropped, or a simulated example) → the calibration in
+// its worker (progress through reading + parsing / calibrating / drawing, Cancel) → the
+// report (calibrate-report.js), its check charts (calibrate-plots.js) and, when the file
+// has temperatures, the temperature panel (temperature.js). Every number is the core's.
 import { $, $$, showAlert } from '../lib/dom.js';
 import { download } from '../lib/download.js';
-import { NB, deg, esc, fixed, paramHtml, sig, withErr } from '../lib/format.js';
-import { renderWarnings } from '../lib/warnings.js';
+import { NB } from '../lib/format.js';
 import { drawQuality } from './calibrate-plots.js';
+import { renderReport } from './calibrate-report.js';
+import { coefficientsCsvOf, temperaturePanel } from './temperature.js';
 
-const EXAMPLE = { dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001 };
+const NOISE = { dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001 };
+const EXAMPLES = {
+  table: { simulate: NOISE, name: 'example (simulated)', file: 'drillcal-example', hint: 'simulated module, common profile at δ = 73°, noise 0.001' },
+  oven: {
+    simulate: { ...NOISE, temps: [25, 60, 95, 130, 165] },
+    name: 'oven example (simulated, 5 set-points)',
+    file: 'drillcal-oven-example',
+    hint: 'simulated module, common profile at δ = 73° at 25, 60, 95, 130 and 165 °C, noise 0.001',
+  },
+};
 const STAGES = ['reading', 'calibrating', 'drawing'];
-const SENSORS = ['accelerometer', 'magnetometer'];
-const M_NAMES = ['m_xx', 'm_xy', 'm_xz', 'm_yy', 'm_yz', 'm_zz'];
 
-function triadCell(t, name) {
-  if (!t) return '<td class="muted">—</td>';
-  const se = t.std_err ?? {};
-  let v, s, unit = '';
-  if (name.startsWith('m_')) [v, s] = [t.m?.[name], se[name]];
-  else if (name.startsWith('b_')) [v, s] = [t.bias?.['xyz'.indexOf(name[2])], se[name]];
-  else [v, s, unit] = [t[`${name}_deg`], se[`${name}_deg`], '°'];
-  const unobs = (t.unobservable ?? []).some((u) => u === name || u === `${name}_deg`);
-  const tag = unobs ? ' <span class="badge warn">unobservable</span>' : s == null ? ' <span class="muted small">not estimated</span>' : '';
-  return `<td data-param="${name}">${withErr(v, s, unit)}${tag}</td>`;
-}
+// today in the user's time zone, as the date input wants it (YYYY-MM-DD)
+const today = () => new Date().toLocaleDateString('en-CA');
 
 function options() {
   const text = (id) => $(id).value.trim() || undefined;
   const num = (id) => ($(id).value.trim() === '' ? 1 : Number($(id).value));
-  return { dip: text('#c-dip'), g: num('#c-g'), h: num('#c-h'), g_axes: text('#c-g-axes'), h_axes: text('#c-h-axes'), corrected_csv: true };
+  const meta = Object.fromEntries(['module', 'operator', 'place', 'date', 'profile']
+    .map((k) => [k, $(`#c-${k}`).value.trim()]).filter(([, v]) => v));
+  const order = $('#c-temp-order').value;
+  return {
+    dip: text('#c-dip'), g: num('#c-g'), h: num('#c-h'), g_axes: text('#c-g-axes'), h_axes: text('#c-h-axes'),
+    corrected_csv: true, meta,
+    temp_order: order === '' ? null : Number(order), // null: the core chooses
+    temp_ref_c: $('#c-temp-ref').value.trim() === '' ? undefined : Number($('#c-temp-ref').value),
+    outliers: $('#c-outliers').checked ? 'exclude' : 'keep',
+  };
 }
 
 /** Mounts the view; calibrations run in `start`'s worker client. Each report is published
@@ -38,7 +47,9 @@ export function calibrateView({ state } = {}) {
     job: null, // { promise, source, t0 } of the running calibration
     lastSource: null,
     lastReport: null,
+    temperature: {}, // the temperature panel's (temperature.js)
   };
+  const temperature = temperaturePanel(view);
 
   function setProgress(stage, fraction) {
     $('#progress').hidden = false;
@@ -51,10 +62,10 @@ export function calibrateView({ state } = {}) {
     const name = view.job?.source.name ?? '';
     if (stage === 'reading') {
       bar.value = 0.4 * (fraction ?? 0);
-      $('#progress-label').textContent = `Reading ${name}… ${Math.round(100 * (fraction ?? 0))}${NB}%`;
+      $('#progress-label').textContent = `Reading + parsing ${name}… ${Math.round(100 * (fraction ?? 0))}${NB}%`;
     } else if (stage === 'calibrating') {
       bar.removeAttribute('value'); // indeterminate: one call into the core
-      $('#progress-label').textContent = view.job?.source.kind === 'example' ? 'Simulating and calibrating…' : 'Parsing + calibrating…';
+      $('#progress-label').textContent = view.job?.source.kind === 'example' ? 'Simulating and calibrating…' : 'Calibrating…';
     } else {
       bar.value = 0.9;
       $('#progress-label').textContent = 'Drawing…';
@@ -69,7 +80,7 @@ export function calibrateView({ state } = {}) {
     view.lastSource = source;
     showAlert($('#calib-error'), '');
     setProgress('reading', 0);
-    const args = { options: options(), ...(source.kind === 'example' ? { simulate: EXAMPLE } : { file: source.file, text: source.text }) };
+    const args = { options: options(), ...(source.kind === 'example' ? { simulate: EXAMPLES[source.example].simulate } : { file: source.file }) };
     job.promise = view.worker.run('calibrate', args, {
       cancel: 'terminate', // one long call into the core: only a new worker stops it
       progress: (fraction, stage) => view.job === job && setProgress(stage, fraction),
@@ -81,7 +92,7 @@ export function calibrateView({ state } = {}) {
       await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
       if (view.job !== job) return;
       try {
-        renderReport(result.report, source, performance.now() - job.t0);
+        show(result.report, source, performance.now() - job.t0);
       } catch (err) {
         return fail(`Cannot show the report: ${err.message}`);
       }
@@ -107,55 +118,21 @@ export function calibrateView({ state } = {}) {
     if (view.lastSource) run(view.lastSource);
   }
 
-  function renderReport(r, source, ms) {
+  function show(r, source, ms) {
     view.lastReport = r;
     state?.set('calibration', r, 'calibrate');
     $('#calib-results').hidden = false;
-    const steps = (r.steps_run ?? []).map((s) => `<span class="badge">${esc(s)}</span>`).join(' ');
-    const exampleLink = source.exampleCsv ? ' <button type="button" class="linkish" id="download-example">download the example input</button>' : '';
-    $('#calib-source').innerHTML = `<strong>${esc(source.name)}</strong> — ${r.rows} rows${r.has_angles ? ' with table angles' : ', no table angles'}; steps run ${steps || '<span class="muted">none</span>'}; dip used ${deg(r.dip_used_deg, 2)}; ${(ms / 1000).toFixed(2)}${NB}s.${exampleLink}`;
-    $('#download-example')?.addEventListener('click', () => download('drillcal-example.csv', source.exampleCsv));
+    renderReport(r, source, ms, { onApply: applyMapping });
+    $('#download-example')?.addEventListener('click', () => download(`${baseName()}.csv`, source.exampleCsv));
     $('#download-corrected').disabled = typeof r.corrected_csv !== 'string';
-    renderWarnings($('#calib-warnings'), r.warnings ?? [], { onApply: applyMapping });
-
-    const [acc, mag] = [r.accelerometer, r.magnetometer];
-    const row = (label, name) => `<tr><th scope="row">${label}</th>${triadCell(acc, name)}${triadCell(mag, name)}</tr>`;
-    const stat = (label, f) => `<tr class="stat"><th scope="row">${label}</th>${[acc, mag].map((t) => `<td>${t ? f(t) : '—'}</td>`).join('')}</tr>`;
-    $('#calib-table tbody').innerHTML =
-      `<tr class="sub"><th colspan="3">scale and misalignment M</th></tr>` + M_NAMES.map((n) => row(paramHtml(n), n)).join('') +
-      `<tr class="sub"><th colspan="3">bias b (file units)</th></tr>` + ['b_x', 'b_y', 'b_z'].map((n) => row(paramHtml(n), n)).join('') +
-      `<tr class="sub"><th colspan="3">alignment angles</th></tr>` + ['phi', 'theta', 'psi'].map((n) => row(paramHtml(n), n)).join('') +
-      `<tr class="sub"><th colspan="3">fit</th></tr>` +
-      stat('residual RMS', (t) => sig(t.residual_rms, 3)) + stat('residual max', (t) => sig(t.residual_max, 3)) +
-      stat('condition number', (t) => sig(t.condition_number, 3)) +
-      stat('solver', (t) => (t.termination ? `${esc(t.termination.replace(/_/g, ' '))}${t.iterations != null ? `, ${t.iterations} it.` : ''}` : '—')) +
-      stat('axes', (t) => esc(t.axes ?? '—')) +
-      stat('unobservable', (t) => (t.unobservable?.length ? t.unobservable.map(esc).join(', ') : 'none'));
-
-    const q = r.quality ?? {};
-    const kv = [
-      ['Rows', r.rows],
-      ['Dip used', deg(r.dip_used_deg, 2)],
-      ['Dip from data', q.dip_mean_deg == null ? '—' : `${deg(q.dip_mean_deg, 2)} ± ${fixed(q.dip_std_deg, 2)}° (1σ)`],
-      ['|g| error RMS', sig(q.g_modulus_error_rms, 3)],
-      ['|h| error RMS', sig(q.h_modulus_error_rms, 3)],
-      ['Roll-test inclination spread, max', deg(q.roll_inclination_spread_deg_max, 2)],
-      ['Roll groups', String((q.roll_groups ?? []).length || 'none')],
-    ];
-    if (r.dip_source) kv.splice(2, 0, ['Dip source', esc(r.dip_source)]);
-    if (r.has_angles) {
-      kv.push(['Inclination error RMS', deg(q.inclination_error_rms_deg, 3)], ['Tool-face error RMS', deg(q.toolface_error_rms_deg, 3)], ['Azimuth error RMS', deg(q.azimuth_error_rms_deg, 3)]);
-    }
-    $('#quality').innerHTML = kv.map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`).join('');
-    const groups = q.roll_groups ?? [];
-    $('#roll-groups').innerHTML = groups.length ? `<thead><tr><th scope="col">Roll group</th><th scope="col">rows</th><th scope="col">G spread</th><th scope="col">H spread</th></tr></thead><tbody>${groups.map((g) =>
-      `<tr><td>${esc(g.label)}</td><td>${g.lines.length}</td><td>${deg(g.g_inclination_spread_deg, 2)}</td><td>${deg(g.h_inclination_spread_deg, 2)}</td></tr>`).join('')}</tbody>` : '';
-    $('#matrices').innerHTML = SENSORS.map((s) => r[s]?.matrix ? `<p>${s}</p><table class="data matrix">${r[s].matrix.map((rw) => `<tr>${rw.map((v) => `<td>${sig(v, 6)}</td>`).join('')}</tr>`).join('')}</table>` : '').join('');
-
     drawQuality(r);
+    temperature.show(r);
   }
 
-  const baseName = () => (view.lastSource?.kind === 'file' ? view.lastSource.name.replace(/\.[^.]*$/, '') : 'drillcal-example');
+  const baseName = () => {
+    const s = view.lastSource;
+    return s?.kind === 'file' ? s.name.replace(/\.[^.]*$/, '') : EXAMPLES[s?.example ?? 'table'].file;
+  };
   const input = $('#file');
   input.addEventListener('change', () => {
     const file = input.files[0];
@@ -174,8 +151,14 @@ export function calibrateView({ state } = {}) {
   // a file dropped elsewhere must not navigate away (and lose the inputs)
   window.addEventListener('dragover', (e) => e.preventDefault());
   window.addEventListener('drop', (e) => e.preventDefault());
-  $('#load-example').addEventListener('click', () => run({ kind: 'example', name: 'example (simulated)' }));
+  $('#example-kind').addEventListener('change', () => { $('#example-hint').textContent = EXAMPLES[$('#example-kind').value].hint; });
+  $('#load-example').addEventListener('click', () => {
+    const example = $('#example-kind').value;
+    run({ kind: 'example', example, name: EXAMPLES[example].name });
+  });
   $('#recalibrate').addEventListener('click', () => view.lastSource && run(view.lastSource));
+  // a choice (not a typed number) takes effect at once on the last file
+  for (const id of ['#c-outliers', '#c-temp-order']) $(id).addEventListener('change', () => view.lastSource && run(view.lastSource));
   $('#cancel').addEventListener('click', () => {
     const job = view.job;
     view.job = null;
@@ -188,7 +171,18 @@ export function calibrateView({ state } = {}) {
     const { corrected_csv, ...report } = view.lastReport;
     download(`${baseName()}-calibration.json`, JSON.stringify(report, null, 2) + '\n', 'application/json');
   });
+  const coefficients = () => {
+    if (!view.lastReport) return;
+    try {
+      download(`${baseName()}-coefficients.csv`, coefficientsCsvOf(view.lastReport));
+    } catch (err) {
+      showAlert($('#calib-error'), `Cannot write the coefficients: ${err.message}`);
+    }
+  };
+  $('#download-coefficients').addEventListener('click', coefficients);
+  $('#download-temp-coefficients').addEventListener('click', coefficients);
   $('#download-corrected').addEventListener('click', () => view.lastReport?.corrected_csv && download(`${baseName()}-corrected.csv`, view.lastReport.corrected_csv));
+  $('#c-date').value = today();
 
   return {
     /** The core is loaded: `worker` (a WorkerClient of its own) runs the calibrations; `limits` for the hint. */
