@@ -29,12 +29,20 @@ async function setOptions({ dip = '', g = '1', h = '1', gAxes = '', hAxes = '' }
   await page.fill('#c-g-axes', gAxes);
   await page.fill('#c-h-axes', hAxes);
 }
+// a download the click starts: { name, text }
+async function read(sel) {
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click(sel)]);
+  const chunks = [];
+  for await (const c of await dl.createReadStream()) chunks.push(c);
+  return { name: dl.suggestedFilename(), text: Buffer.concat(chunks).toString('utf8') };
+}
+const warningCodes = (p) => p.$$eval('#calib-warnings li', (li) => li.map((x) => x.dataset.code ?? ''));
 const cell = (sensor, name) => page.textContent(`#calib-table tbody tr:has([data-param="${name}"]) td:nth-child(${sensor === 'g' ? 2 : 3})`);
 const num = (s) => parseFloat(String(s).replace('\u2212', '-'));
 
 async function assertPlotsDrew() {
   const stats = await canvasStats(page, '#view-calibrate');
-  assert.deepEqual(stats.map((s) => s.id).sort(), ['chart-dip', 'chart-modulus', 'chart-roll']);
+  assert.deepEqual(stats.map((s) => s.id).sort(), ['chart-dip', 'chart-modulus', 'chart-residual', 'chart-roll']);
   for (const s of stats) {
     assert.ok(s.width > 200 && s.height > 100, `${s.id} has size ${s.width}x${s.height}`);
     assert.ok(s.painted > 300 && s.colours > 5, `${s.id} looks blank: ${JSON.stringify(s)}`);
@@ -57,12 +65,6 @@ describe('calibrate view', () => {
   });
 
   it('downloads the calibration JSON and the corrected CSV', async () => {
-    const read = async (sel) => {
-      const [dl] = await Promise.all([page.waitForEvent('download'), page.click(sel)]);
-      const chunks = [];
-      for await (const c of await dl.createReadStream()) chunks.push(c);
-      return { name: dl.suggestedFilename(), text: Buffer.concat(chunks).toString('utf8') };
-    };
     const json = await read('#download-json');
     assert.equal(json.name, 'drillcal-example-calibration.json');
     const report = JSON.parse(json.text);
@@ -73,6 +75,24 @@ describe('calibrate view', () => {
     assert.equal(csv.name, 'drillcal-example-corrected.csv');
     assert.match(csv.text.split('\n')[0], /gx,gy,gz,hx,hy,hz/);
     assert.equal(csv.text.trim().split('\n').length, 13);
+  });
+
+  it('sends the calibration file fields as meta: in the JSON and the coefficients CSV', async () => {
+    assert.match(await page.inputValue('#c-date'), /^\d{4}-\d\d-\d\d$/, 'the date defaults to today');
+    const meta = { module: 'SN-4711', operator: 'A. Driller', place: 'Bay 3', date: '2025-03-14', profile: 'common' };
+    for (const k of ['module', 'operator', 'place', 'date']) await page.fill(`#c-${k}`, meta[k]);
+    await page.selectOption('#c-profile', 'common');
+    await page.click('#load-example');
+    await done();
+    assert.deepEqual(JSON.parse((await read('#download-json')).text).meta, meta);
+    const coef = await read('#download-coefficients');
+    assert.equal(coef.name, 'drillcal-example-coefficients.csv');
+    const lines = coef.text.split('\n');
+    assert.match(lines[0], /^# drillcal calibration coefficients/);
+    for (const [k, v] of Object.entries(meta)) assert.ok(lines.includes(`# meta ${k}: ${v}`), `${k} in ${lines.slice(0, 8)}`);
+    assert.ok(lines.some((l) => l.startsWith('accelerometer,m_xx,')) && lines.some((l) => l.startsWith('magnetometer,b_z,')));
+    for (const k of ['module', 'operator', 'place']) await page.fill(`#c-${k}`, '');
+    await page.selectOption('#c-profile', '');
   });
 
   it('calibrates a real file uploaded through the file input (SAP6, axis mappings)', async () => {
@@ -158,7 +178,8 @@ describe('calibrate view', () => {
       await p.click('#calib-warnings button[data-apply="h"]');
       await settled();
       assert.equal(await p.inputValue('#c-h-axes'), h[0]);
-      assert.equal(await p.textContent('#calib-warnings'), '');
+      // no axis warning left; the core says that two shots cannot be tested for gross errors
+      assert.deepEqual(await warningCodes(p), ['untestable']);
       assert.match(await p.textContent('#calib-source'), /^sap6-BB\.csv — 24 rows, no table angles; steps run sf za relative/);
       assert.deepEqual(pp, []);
     } finally {
@@ -176,7 +197,7 @@ describe('calibrate view', () => {
     }, text);
     await done();
     assert.match(await page.textContent('#calib-source'), /^dropped\.csv — 24 rows/);
-    assert.equal(await page.textContent('#calib-warnings'), '');
+    assert.deepEqual(await warningCodes(page), ['untestable']);
   });
 
   it('shows err.message for a malformed CSV, keeping the inputs and the previous results', async () => {
@@ -232,7 +253,7 @@ describe('calibrate view', () => {
       tick();
     });
     await page.setInputFiles('#file', file);
-    await page.waitForFunction(() => document.querySelector('#progress-label').textContent.startsWith('Parsing'), null, { timeout: 30000 });
+    await page.waitForFunction(() => document.querySelector('#progress-label').textContent.startsWith('Calibrating'), null, { timeout: 30000 });
     await page.screenshot({ path: screenshotPath('calibrate-progress'), clip: { x: 0, y: 0, width: 1360, height: 420 } });
     // while the worker parses and calibrates, the page answers and still computes a profile
     const t0 = Date.now();

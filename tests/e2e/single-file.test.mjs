@@ -45,7 +45,7 @@ describe('single-file build from file://', () => {
     await page.setInputFiles('#file', `${FIXTURES}/sap6-BB.csv`);
     await page.waitForFunction(() => document.querySelector('#calib-source').textContent.startsWith('sap6-BB.csv'), null, { timeout: 30000 });
     const stats = await canvasStats(page, '#view-calibrate');
-    assert.equal(stats.length, 3);
+    assert.equal(stats.length, 4, 'modulus, residual, roll and dip');
     for (const s of stats) assert.ok(s.width > 200 && s.painted > 300 && s.colours > 5, JSON.stringify(s));
     await page.screenshot({ path: screenshotPath('single-file-calibrate'), fullPage: true });
   });

@@ -58,7 +58,8 @@ function markHook(marks) {
       if (l.label) {
         ctx.fillStyle = l.color;
         ctx.textAlign = 'right';
-        ctx.fillText(l.label, bbox.left + bbox.width - 4 * px, y + 13 * px); // under the line: the top may clip above it
+        const above = y - 16 * px > bbox.top; // under the line only where the top would clip it
+        ctx.fillText(l.label, bbox.left + bbox.width - 4 * px, y + (above ? -4 : 13) * px);
       }
     }
     ctx.setLineDash([]);

@@ -24,7 +24,7 @@ function sourceLine(r, source, ms) {
   const exampleLink = source.exampleCsv ? ' <button type="button" class="linkish" id="download-example">download the example input</button>' : '';
   const out = r.excluded_rows?.length ?? 0;
   const used = r.rows_used != null && r.rows_used !== r.rows
-    ? `, ${r.rows_used} used in the fit (${out} left out${out ? ` as suspected gross error${out > 1 ? 's' : ''}` : ''})` : '';
+    ? `, ${r.rows_used} used in the fit (${out} left out${out > 1 ? ' as suspected gross errors' : out ? ' as a suspected gross error' : ''})` : '';
   $('#calib-source').innerHTML = `<strong>${esc(source.name)}</strong> — ${r.rows} rows${used}${r.has_angles ? ' with table angles' : ', no table angles'}; steps run ${steps || '<span class="muted">none</span>'}; dip used ${deg(r.dip_used_deg, 2)}; ${(ms / 1000).toFixed(2)}${NB}s.${exampleLink}`;
 }
 

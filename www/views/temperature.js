@@ -116,7 +116,7 @@ export function temperaturePanel(view) {
     const fmt = (u, v) => (v == null ? '—' : sig(v, 6));
     const edge = { stroke: 'rgba(0,0,0,0)', width: 0, points: { show: false }, spanGaps: true, value: fmt };
     drawChart(id, {
-      height: 190, legend: false,
+      height: 210, legend: false,
       series: [
         { label: `${paramText(name)} polynomial`, stroke: color, width: 2, spanGaps: true, points: { show: false }, value: fmt },
         { ...edge, label: '+1σ' }, { ...edge, label: '−1σ' },
