@@ -8,6 +8,7 @@ import { setupTabs } from './lib/tabs.js';
 import { WorkerClient } from './lib/worker-client.js';
 import { accuracyView } from './views/accuracy.js';
 import { calibrateView } from './views/calibrate.js';
+import { checkView } from './views/check.js';
 import { optimizeView } from './views/optimize.js';
 import { profileView } from './views/profile.js';
 
@@ -31,6 +32,7 @@ async function start() {
   const views = {
     profile: profileView({ state }),
     calibrate: calibrateView({ state }),
+    check: checkView({ state }),
     accuracy: accuracyView({ state, isShown: shown('accuracy') }),
   };
   const optimize = optimizeView({ state });
@@ -48,6 +50,7 @@ async function start() {
   optimize.start(tasks);
   views.accuracy.start(core, tasks);
   views.calibrate.start(new WorkerClient(core, 'calibration worker'), optional(() => core.wasm.limits?.()));
+  views.check.start(core, new WorkerClient(core, 'check worker')); // started at its first task
   const build = optional(() => core.wasm.buildInfo?.());
   if (build) $('#build-info').textContent = `drillcal ${build.version} (${build.commit})`;
   registerServiceWorker(core);

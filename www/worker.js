@@ -34,6 +34,13 @@ async function readText(file, onProgress) {
   return parts.join('');
 }
 
+// a survey's text: the File read here (its size checked first), or the text sent
+async function surveyText(m, progress) {
+  if (!m.file) return m.text;
+  if (typeof core.checkSize === 'function') core.checkSize(m.file.size);
+  return readText(m.file, (fraction) => progress(fraction, 'reading'));
+}
+
 const cancelled = new Set();
 class Cancelled extends Error {}
 // between chunks: lets a cancel message (or a short task) in, then checks for it
@@ -42,7 +49,7 @@ const breathe = (id) => new Promise((ok) => setTimeout(ok, 0)).then(() => { if (
 const TASKS = {
   accuracy: (m) => need('accuracy')(m.dip, m.options),
   accuracySweep: (m) => need('accuracySweep')(m.n, m.options),
-  optimize: (m) => need('optimize')(m.dip, m.options, m.dwell_s, m.move_rate_deg_s),
+  optimize: (m) => need('optimize')(m.dip, m.options, m.dwell_s, m.move_rate_deg_s, m.oven),
   async monteCarlo(m, progress) {
     const chunk = need('monteCarloChunk');
     const merge = need('monteCarloMerge');
@@ -76,6 +83,18 @@ const TASKS = {
       progress(undefined, 'calibrating');
     }
     return { report: need('calibrateCsv')(text, m.options), csv };
+  },
+  // the Check view: calibrations as objects or JSON text, a survey as m.file (read here) or m.text
+  checkExample: (m) => need('checkExample')(m.seed),
+  async apply(m, progress) {
+    const text = await surveyText(m, progress);
+    progress(undefined, 'applying');
+    return need('applyCsv')(m.calibration, text, m.options);
+  },
+  compare: (m) => need('compareCalibrations')(m.previous, m.calibration),
+  async certificate(m, progress) {
+    const text = m.file || typeof m.text === 'string' ? await surveyText(m, progress) : null;
+    return need('certificate')(m.calibration, text, m.options, m.certificate);
   },
 };
 

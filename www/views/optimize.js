@@ -5,6 +5,7 @@ import { COLORS, drawChart, emptyChart } from '../lib/chart.js';
 import { $, debounce, showAlert } from '../lib/dom.js';
 import { listButtons } from '../lib/download.js';
 import { deg, esc, minSec, plain, seconds, sentence, sig } from '../lib/format.js';
+import { duration } from './profile.js';
 
 const WORST_DIPS = Array.from({ length: 37 }, (_, i) => -90 + 5 * i);
 
@@ -39,6 +40,7 @@ export function optimizeView({ state }) {
     $('#opt-section').hidden = !on;
     $('.list[data-profile="optimized"]').hidden = !on;
     $('#profile-results').classList.toggle('with-optimized', on);
+    if (!on) $('#oven-optimized-item').hidden = true;
   }
 
   async function compute() {
@@ -57,9 +59,9 @@ export function optimizeView({ state }) {
       return;
     }
     const req = ++view.req;
-    const { dwell_s, move_rate_deg_s } = p.timing;
+    const { dwell_s, move_rate_deg_s, setpoints, settle_min } = p.timing;
     try {
-      const { result, ms } = await view.tasks.run('optimize', { dip: String(p.dip_deg), options, dwell_s, move_rate_deg_s });
+      const { result, ms } = await view.tasks.run('optimize', { dip: String(p.dip_deg), options, dwell_s, move_rate_deg_s, oven: { setpoints, settle_min } });
       if (req !== view.req) return;
       view.last = { c: result, ms, options };
       showAlert($('#opt-error'), '');
@@ -91,6 +93,9 @@ export function optimizeView({ state }) {
     $('#count-optimized').textContent = `${o.orientations.length} orientations · ${minSec(cand.optimized?.time_s)} (min:s) at ${plain(p.timing.dwell_s)} s dwell, ${plain(p.timing.move_rate_deg_s)} °/s`;
     // TODO(core): the roll spacing 360°/R
     $('#optimized-hint').textContent = `${o.stations} roll stations × ${o.rolls} rolls, α_I spaced ${plain(360 / o.rolls)}°; every orientation serves all steps`;
+    const oven = p.timing.setpoints > 1 && cand.optimized?.oven_s != null;
+    $('#oven-optimized-item').hidden = !oven;
+    if (oven) $('#oven-optimized').textContent = duration(cand.optimized.oven_s);
     $('#opt-worst').innerHTML = `Worst σ at equal total time, per unit reading noise: sensor frame <strong data-worst="g">${sig(o.worst_sf_std_g, 3)}</strong> (accelerometer), <strong data-worst="h">${sig(o.worst_sf_std_h, 3)}</strong> (magnetometer); alignment <strong>${sig(o.worst_alignment_std_deg, 3)}°</strong>.`;
     $('#list-optimized tbody').innerHTML = o.orientations.map((s, i) =>
       `<tr class="${i > 0 && s.station !== o.orientations[i - 1].station ? 'new-station' : ''}"><td>${i + 1}</td><td>${s.station}</td><td>${deg(s.alpha_i_deg, 2)}</td><td>${deg(s.alpha_m_deg, 2)}</td><td>${deg(s.alpha_o_deg, 2)}</td></tr>`).join('');

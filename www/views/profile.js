@@ -8,6 +8,17 @@ import { MINUS, NB, deg, esc, fixed, minSec, paramHtml, paramText, pct, plain, s
 const GROUPS = ['scale', 'misalignment', 'bias', 'alignment'];
 const GROUP_NAMES = { scale: 'scale factors', misalignment: 'misalignments', bias: 'biases', alignment: 'alignment' };
 
+// the oven inputs as the core takes them; a fractional set-point count is refused here in words
+function ovenOptions() {
+  const raw = $('#setpoints').value.trim();
+  const setpoints = raw === '' ? NaN : Number(raw);
+  if (!Number.isInteger(setpoints)) throw new Error(`oven set-points: must be a whole number, got "${raw}"`);
+  return { setpoints, settle_min: numberIn('#settle') };
+}
+
+// a duration with its unit: h:mm:ss from an hour on, min:s below
+export const duration = (s) => `${minSec(s)}${NB}${s >= 3599.5 ? 'h:mm:ss' : 'min:s'}`;
+
 function stationsCsv(list) {
   const n = (v) => String(+v.toFixed(4));
   return 'ai,am,ao,steps\n' + list.map((s) => `${n(s.alpha_i_deg)},${n(s.alpha_m_deg)},${n(s.alpha_o_deg)},${s.steps.join(' ')}`).join('\n') + '\n';
@@ -21,7 +32,7 @@ export function profileView({ state }) {
     if (!view.core) return; // still loading
     let p;
     try {
-      p = view.core.wasm.profile($('#dip').value, numberIn('#dwell'), numberIn('#rate'), 361);
+      p = view.core.wasm.profile($('#dip').value, numberIn('#dwell'), numberIn('#rate'), 361, ovenOptions());
     } catch (err) {
       const keep = view.last ? ` The results below are still for δ = ${deg(view.last.dip_deg, 2)}.` : '';
       showAlert($('#profile-error'), sentence(err.message) + keep);
@@ -61,6 +72,14 @@ export function profileView({ state }) {
     $('#time-dual').textContent = `${p.times.dual_count} orientations · ${minSec(p.times.dual_s)}`;
     $('#time-common').textContent = `${p.times.common_count} orientations · ${minSec(p.times.common_s)}`;
     $('#time-saving').textContent = `${minSec(p.times.saving_s)} (${pct(p.times.saving_pct)})`;
+    const oven = p.times.oven;
+    $('#oven-times').hidden = !(oven?.setpoints > 1);
+    if (oven?.setpoints > 1) {
+      $('#oven-title').textContent = `Table + oven time: ${oven.setpoints} set-points × ${plain(oven.settle_min)} min settling`;
+      $('#oven-dual').textContent = duration(oven.dual_s);
+      $('#oven-common').textContent = duration(oven.common_s);
+      $('#oven-saving').textContent = duration(oven.saving_s);
+    }
 
     $$('.paired-col').forEach((th) => (th.hidden = !paired));
     $('#params-table tbody').innerHTML = p.parameters.map((q) => {
@@ -166,7 +185,7 @@ export function profileView({ state }) {
   $('#date').value = `${today.getFullYear()}-${String(today.getMonth() + 1).padStart(2, '0')}-${String(today.getDate()).padStart(2, '0')}`;
   const later = debounce(compute, 300);
   $('#profile-form').addEventListener('submit', (e) => { e.preventDefault(); compute(); });
-  for (const id of ['#dwell', '#rate']) $(id).addEventListener('input', later);
+  for (const id of ['#dwell', '#rate', '#setpoints', '#settle']) $(id).addEventListener('input', later);
   $('#dip').addEventListener('input', () => {
     state.set('dip', $('#dip').value, 'profile');
     later();
