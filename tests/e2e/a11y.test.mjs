@@ -39,6 +39,19 @@ describe('accessibility', () => {
     assert.deepEqual(await axe('body'), []);
   });
 
+  it('Check view with results, comparison and each reference kind has no serious or critical axe violations', async () => {
+    await page.click('#tab-check');
+    await page.click('#chk-example');
+    await page.waitForFunction(() => !document.querySelector('#chk-results').hidden && !document.querySelector('#chk-compare').hidden
+      && document.querySelector('#chk-progress').hidden, null, { timeout: 60000 });
+    assert.deepEqual(await axe('body'), []);
+    for (const ref of ['#chk-ref-typed', '#chk-ref-wmm']) {
+      await page.check(ref);
+      assert.deepEqual(await axe('#view-check'), [], ref);
+    }
+    await page.check('#chk-ref-cal');
+  });
+
   it('Accuracy view with Monte Carlo results has no serious or critical axe violations', async () => {
     await page.click('#tab-accuracy');
     await page.waitForSelector('#chart-ratio .uplot');

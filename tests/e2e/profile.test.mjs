@@ -96,6 +96,39 @@ describe('profile view', () => {
     await page.waitForFunction(() => document.querySelector('#count-common').textContent.includes('30 s dwell'));
   });
 
+  it('shows table + oven time for 5 set-points × 45 min at 73° (dual, common, optimized, saving: the core\'s figures)', async () => {
+    assert.ok(await page.isHidden('#oven-times'), 'one set-point: no oven line');
+    await page.fill('#setpoints', '5');
+    await page.fill('#settle', '45');
+    await page.press('#settle', 'Enter');
+    await page.waitForFunction(() => !document.querySelector('#oven-times').hidden);
+    const core = (fn, ...args) => page.evaluate(async ({ fn, args }) => (await import('./pkg/drillcal.js'))[fn](...args), { fn, args });
+    const oven = { setpoints: 5, settle_min: 45 };
+    const { times } = await core('profile', '73', 30, 10, 2, oven);
+    const hms = (s) => { const t = Math.round(s), h = Math.floor(t / 3600), m = Math.floor((t % 3600) / 60), x = String(t % 60).padStart(2, '0');
+      return h ? `${h}:${String(m).padStart(2, '0')}:${x}\u00a0h:mm:ss` : `${m}:${x}\u00a0min:s`; };
+    assert.equal(times.oven.dual_s, 5 * 1069.3 + 5 * 45 * 60); // the core's sum, read back
+    assert.equal(await page.textContent('#oven-title'), 'Table + oven time: 5 set-points × 45 min settling');
+    assert.equal(await page.textContent('#oven-dual'), hms(times.oven.dual_s));
+    assert.equal(await page.textContent('#oven-common'), hms(times.oven.common_s));
+    assert.equal(await page.textContent('#oven-saving'), hms(times.oven.saving_s));
+    assert.equal(await page.textContent('#oven-dual'), '5:14:07\u00a0h:mm:ss');
+    assert.ok(await page.isHidden('#oven-optimized-item'), 'the optimizer is off');
+    await page.check('#opt-on');
+    await page.waitForFunction(() => !document.querySelector('#oven-optimized-item').hidden, null, { timeout: 30000 });
+    const o = await core('optimize', '73', { stations: 3, rolls: 4 }, 30, 10, oven);
+    assert.equal(await page.textContent('#oven-optimized'), hms(o.candidates.find((c) => c.name === 'optimized').oven_s));
+    await page.uncheck('#opt-on');
+    assert.ok(await page.isHidden('#oven-optimized-item'));
+    await page.fill('#setpoints', '2.5');
+    await page.press('#setpoints', 'Enter');
+    await page.waitForFunction(() => document.querySelector('#profile-error').textContent !== '');
+    assert.match(await page.textContent('#profile-error'), /^oven set-points: must be a whole number, got "2\.5"\. The results below are still for δ = 73\.00°\.$/);
+    await page.fill('#setpoints', '1');
+    await page.press('#setpoints', 'Enter');
+    await page.waitForFunction(() => document.querySelector('#oven-times').hidden && document.querySelector('#profile-error').textContent === '');
+  });
+
   it('draws every plot (canvases with size and non-blank pixels)', async () => {
     const stats = await canvasStats(page, '#view-profile');
     assert.deepEqual(stats.map((s) => s.id).sort(), ['chart-alignment', 'chart-bias', 'chart-misalignment', 'chart-scale', 'chart-sweep']);

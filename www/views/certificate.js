@@ -3,7 +3,7 @@
 // applied run's QC, the ISCWSA error-model ratios in words). Shown in print media only.
 import { $ } from '../lib/dom.js';
 import { NB, deg, esc, fixed, minSec, paramHtml, plain, sig, withErr } from '../lib/format.js';
-import { field, limitsText, referenceText, source, tableErrorsText, wmmText } from './check-text.js';
+import { limitsText, referenceText, source, tableErrorsText, wmmText } from './check-text.js';
 
 const SENSOR = { accelerometer: 'Accelerometer', magnetometer: 'Magnetometer' };
 const META = [['module', 'Module'], ['operator', 'Operator'], ['place', 'Place'], ['date', 'Date']];
@@ -78,7 +78,7 @@ export function fillCertificate(c, names) {
   const p = c.profile ?? {};
   const other = Object.entries(m).filter(([k]) => !NOT_SHOWN.has(k)).map(([k, v]) => `${esc(k)} ${esc(v)}`).join(', ');
   const lab = c.lab_field ? wmmText(c.lab_field) : null;
-  const profile = p.table_time_s == null ? `${p.profile ? esc(p.profile) : notRecorded} <span class="muted">(${esc(p.source)})</span>`
+  const profile = p.table_time_s == null ? (p.profile ? `${esc(p.profile)} <span class="muted">(${esc(p.source)})</span>` : `<span class="muted">${esc(p.source)}</span>`)
     : `${esc(p.profile ?? '—')}, ${p.orientations ?? '—'} orientations, table time ${minSec(p.table_time_s)}${NB}min:s <span class="muted">(${esc(p.source)})</span>`;
   $('#certificate').innerHTML = `
     <header class="cert-head">
@@ -99,7 +99,7 @@ export function fillCertificate(c, names) {
       <section><h2>Quality of the fit</h2>${kv([
         ['Dip from data', q.dip_mean_deg == null ? null : `${deg(q.dip_mean_deg, 2)} ± ${fixed(q.dip_std_deg, 2)}° (1σ)`],
         ['|g| error RMS', q.g_modulus_error_rms == null ? null : `${sig(q.g_modulus_error_rms, 3)}${NB}${esc(gUnit)}`],
-        ['|h| error RMS', q.h_modulus_error_rms == null ? null : field(q.h_modulus_error_rms, c.triads.find((t) => t.sensor === 'magnetometer')?.unit?.name ?? 'field units')],
+        ['|h| error RMS', q.h_modulus_error_rms == null ? null : `${sig(q.h_modulus_error_rms, 3)}${NB}${esc(c.triads.find((t) => t.sensor === 'magnetometer')?.unit?.name ?? 'field units')}`],
         ['Roll-test spread, max', q.roll_inclination_spread_deg_max == null ? null : deg(q.roll_inclination_spread_deg_max, 3)],
         ['Inclination error RMS', q.inclination_error_rms_deg == null ? null : deg(q.inclination_error_rms_deg, 3)],
         ['Tool-face error RMS', q.toolface_error_rms_deg == null ? null : deg(q.toolface_error_rms_deg, 3)],

@@ -257,7 +257,7 @@ export function checkView({ state }) {
       const { result: ex } = await view.worker.run('checkExample', { seed: EXAMPLE_SEED });
       view.loaded = { calibration: ex.calibration, name: `example calibration (${ex.calibration.meta?.module ?? 'simulated'})` };
       view.previous = { calibration: ex.previous, name: 'the same module a year earlier' };
-      view.survey = { text: ex.survey_csv, name: `example survey (${ex.interference_shots.length} shots near a magnetized tool)` };
+      view.survey = { text: ex.survey_csv, name: `example survey (${ex.interference_shots.length} of its shots near a magnetized tool)` };
       $('#chk-prev-info').textContent = `Previous: ${view.previous.name}`;
       $('#chk-survey-info').textContent = `Survey: ${view.survey.name}`;
       $('#chk-cal-loaded').disabled = false;
