@@ -95,8 +95,26 @@ impl Moments {
     #[inline]
     pub fn add(&mut self, e: f64, g: &[f64; 9], x: f64, d2: f64) {
         let mut gg = [0.0; 45];
-        for (k, &(a, b)) in PAIRS.iter().enumerate() {
-            gg[k] = g[a as usize] * g[b as usize];
+        let mut k = 0;
+        for a in 0..9 {
+            for b in a..9 {
+                gg[k] = g[a] * g[b];
+                k += 1;
+            }
+        }
+        self.cost += e * e;
+        self.max_abs = self.max_abs.max(e.abs());
+        self.d2 += d2;
+        self.rows += 1;
+        if self.order == 0 {
+            // the plain frame: no powers of x
+            for (s, v) in self.s[0].iter_mut().zip(gg) {
+                *s += v;
+            }
+            for (s, v) in self.t[0].iter_mut().zip(g) {
+                *s += e * v;
+            }
+            return;
         }
         let mut xs = 1.0;
         for (s, row) in self.s.iter_mut().enumerate() {
@@ -116,10 +134,6 @@ impl Moments {
                 row[a] += e * g[a] * xj;
             }
         }
-        self.cost += e * e;
-        self.max_abs = self.max_abs.max(e.abs());
-        self.d2 += d2;
-        self.rows += 1;
     }
     /// Adds another block's sums.
     pub fn merge(&mut self, o: Moments) {

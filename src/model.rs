@@ -158,20 +158,32 @@ pub fn sf_residual_grad(p: &[f64; 9], r: &[f64; 3], field: f64) -> (f64, [f64; 9
     (n - field, dp, dr)
 }
 
+/// Sines and cosines of the alignment angles (φ, θ, ψ), once for many rows.
+#[derive(Debug, Clone, Copy)]
+pub struct Angles {
+    pub phi: (f64, f64),
+    pub theta: (f64, f64),
+    pub psi: (f64, f64),
+}
+
+impl Angles {
+    pub fn new(phi: f64, theta: f64, psi: f64) -> Self {
+        Angles { phi: phi.sin_cos(), theta: theta.sin_cos(), psi: psi.sin_cos() }
+    }
+}
+
 /// [`za_residual`] with its exact derivatives: `(z, ∂z/∂(φ, θ), ∂z/∂c)`.
-pub fn za_residual_grad(phi: f64, theta: f64, c: &[f64; 3]) -> (f64, [f64; 2], [f64; 3]) {
-    let (sp, cp) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
+pub fn za_residual_grad(a: &Angles, c: &[f64; 3]) -> (f64, [f64; 2], [f64; 3]) {
+    let ((sp, cp), (st, ct)) = (a.phi, a.theta);
     let (x, y, zz) = (c[0], cp * c[1] - sp * c[2], sp * c[1] + cp * c[2]);
     (ct * zz - st * x, [ct * y, -st * zz - ct * x], [-st, ct * sp, ct * cp])
 }
 
 /// [`xa_residual`] of the Z-aligned reading with its exact derivatives:
-/// `(w, ∂w/∂ψ, ∂w/∂(φ, θ), ∂w/∂c)`, where `w = xa_residual(ψ, z_align(φ, θ, c), t)`.
-pub fn xa_residual_grad(psi: f64, phi: f64, theta: f64, c: &[f64; 3], expected_toolface: f64) -> (f64, f64, [f64; 2], [f64; 3]) {
-    let (sp, cp) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let (s, k) = psi.sin_cos();
+/// `(w, ∂w/∂ψ, ∂w/∂(φ, θ), ∂w/∂c)`, where `w = xa_residual(ψ, z_align(φ, θ, c), t)`
+/// and `an` holds (φ, θ, ψ).
+pub fn xa_residual_grad(an: &Angles, c: &[f64; 3], expected_toolface: f64) -> (f64, f64, [f64; 2], [f64; 3]) {
+    let ((sp, cp), (st, ct), (s, k)) = (an.phi, an.theta, an.psi);
     let (ux, uy) = (-expected_toolface.cos(), expected_toolface.sin());
     let (x, y, zz) = (c[0], cp * c[1] - sp * c[2], sp * c[1] + cp * c[2]);
     let a = [ct * x + st * zz, y, ct * zz - st * x];

@@ -147,14 +147,15 @@ fn analytic_derivatives_equal_the_dual_numbers() {
         }
         let c = ortho(&p, &r);
         let (z, g) = gradient(&[phi, theta, c[0], c[1], c[2]], |v| za_residual(v[0], v[1], &[v[2], v[3], v[4]]));
-        let (z2, ga, gc) = za_residual_grad(phi, theta, &c);
+        let an = drillcal::model::Angles::new(phi, theta, psi);
+        let (z2, ga, gc) = za_residual_grad(&an, &c);
         assert!((z - z2).abs() < 1e-15);
         for k in 0..5 {
             let a = if k < 2 { ga[k] } else { gc[k - 2] };
             assert!((a - g[k]).abs() < 1e-13, "za {k}: {a} vs {}", g[k]);
         }
         let (w, g) = gradient(&[psi, phi, theta, c[0], c[1], c[2]], |v| xa_residual(v[0], &z_align(v[1], v[2], &[v[3], v[4], v[5]]), tf));
-        let (w2, gpsi, ga, gc) = xa_residual_grad(psi, phi, theta, &c, tf);
+        let (w2, gpsi, ga, gc) = xa_residual_grad(&an, &c, tf);
         assert!((w - w2).abs() < 1e-15);
         let all = [gpsi, ga[0], ga[1], gc[0], gc[1], gc[2]];
         for k in 0..6 {

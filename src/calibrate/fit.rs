@@ -11,7 +11,7 @@ use crate::axes::AxisMap;
 use crate::error::{Error, Result};
 use crate::geometry::{dip, toolface};
 use crate::information::Poly;
-use crate::model::{ortho, x_align as rot_z, z_align as rot_zy, TriadCal};
+use crate::model::{ortho, TriadCal};
 use crate::params::{Sensor, Step};
 use crate::samples::Samples;
 use crate::stats::Welford;
@@ -165,9 +165,10 @@ pub fn dip_stats(g: &[Vector3<f64>], h: &[Vector3<f64>], stride: usize) -> (f64,
     }
 }
 
-/// Applies (φ, θ, ψ) to sensor-frame outputs.
+/// Applies (φ, θ, ψ) to sensor-frame outputs: `Rz(ψ)·Ry(θ)·Rx(φ)·c`, the matrix formed once.
 pub fn rotate(c: &[Vector3<f64>], phi: f64, theta: f64, psi: f64) -> Vec<Vector3<f64>> {
-    c.iter().map(|v| Vector3::from(rot_z(psi, &rot_zy(phi, theta, &[v.x, v.y, v.z])))).collect()
+    let r = TriadCal { phi, theta, psi, ..TriadCal::default() }.r_matrix();
+    c.iter().map(|v| r * v).collect()
 }
 
 impl<'a> Fit<'a> {

@@ -16,7 +16,7 @@
 use super::z_align::RollGroup;
 use crate::blocks;
 use crate::information::{Moments, Poly};
-use crate::model::{ortho, sf_residual_grad, through_ortho, xa_residual_grad, za_residual_grad};
+use crate::model::{ortho, sf_residual_grad, through_ortho, xa_residual_grad, za_residual_grad, Angles};
 use nalgebra::{DMatrix, DVector};
 
 /// What the steps estimated, for the propagation.
@@ -79,6 +79,8 @@ fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 
 struct Ctx<'a> {
     s: Steps<'a>,
+    /// φ, θ (0 without step 2) and ψ (0 without step 3).
+    angles: Angles,
     groups: Option<GroupMeans>,
     used: Vec<bool>,
     q: usize,
@@ -95,18 +97,17 @@ impl Ctx<'_> {
         let u = [r[0] - p[6], r[1] - p[7], r[2] - p[8]];
         let c = ortho(&p, r);
         let za = match (&self.groups, s.za) {
-            (Some(gm), Some((_, phi, theta))) if gm.of_row[i] != u32::MAX => {
+            (Some(gm), Some(_)) if gm.of_row[i] != u32::MAX => {
                 let k = gm.of_row[i] as usize;
-                let (z, jz, wc) = za_residual_grad(phi, theta, &c);
+                let (z, jz, wc) = za_residual_grad(&self.angles, &c);
                 let (zp, zr) = through_ortho(&p, &u, &wc);
                 Some((z - gm.e[k], [jz[0] - gm.j[k][0], jz[1] - gm.j[k][1]], zp, zr, gm.n[k]))
             }
             _ => None,
         };
         let xa = match s.xa {
-            Some((_, tf, psi)) if self.used[i] => {
-                let (phi, theta) = s.za.map_or((0.0, 0.0), |z| (z.1, z.2));
-                let (w, wpsi, wa, wc) = xa_residual_grad(psi, phi, theta, &c, tf[i]);
+            Some((_, tf, _)) if self.used[i] => {
+                let (w, wpsi, wa, wc) = xa_residual_grad(&self.angles, &c, tf[i]);
                 let (wp, wr) = through_ortho(&p, &u, &wc);
                 Some((w, wpsi, wa, wp, wr))
             }
@@ -147,8 +148,8 @@ impl Ctx<'_> {
     }
 }
 
-fn group_means(s: &Steps<'_>) -> Option<GroupMeans> {
-    let (groups, phi, theta) = s.za?;
+fn group_means(s: &Steps<'_>, angles: &Angles) -> Option<GroupMeans> {
+    let (groups, _, _) = s.za?;
     let q = s.poly.len();
     let w = s.poly.width();
     let mut gm = GroupMeans { of_row: vec![u32::MAX; s.raw.len()], e: vec![], j: vec![], c: vec![], n: vec![] };
@@ -159,7 +160,7 @@ fn group_means(s: &Steps<'_>) -> Option<GroupMeans> {
             let r = &s.raw[i];
             let p = s.poly.at(s.theta, i);
             let x = s.poly.x(i);
-            let (z, jz, wc) = za_residual_grad(phi, theta, &ortho(&p, r));
+            let (z, jz, wc) = za_residual_grad(angles, &ortho(&p, r));
             let (zp, _) = through_ortho(&p, &[r[0] - p[6], r[1] - p[7], r[2] - p[8]], &wc);
             e += z;
             j[0] += jz[0];
@@ -347,7 +348,9 @@ pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
             used[i] = true;
         }
     }
-    let ctx = Ctx { s, groups: group_means(&s), used, q };
+    let (phi, theta) = s.za.map_or((0.0, 0.0), |z| (z.1, z.2));
+    let angles = Angles::new(phi, theta, s.xa.map_or(0.0, |x| x.2));
+    let ctx = Ctx { s, angles, groups: group_means(&s, &angles), used, q };
     let sums = blocks::fold(
         n,
         |rows| {
