@@ -288,3 +288,34 @@ fn warnings_name_the_flag() {
     assert!(!w["message"].as_str().unwrap_or("--").contains("--"), "the core's message names no flag: {w}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The table of a temperature calibration prints the polynomials: the order and why, one
+/// row per parameter with p_0 … p_k each ± its standard error, and the same figures as the
+/// JSON (4 significant digits).
+#[test]
+fn calibrate_table_shows_the_temperature_polynomials() {
+    let dir = std::env::temp_dir().join(format!("drillcal-cli-temp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let csv = dir.join("oven.csv");
+    let csv = csv.to_str().expect("path");
+    let (code, _, err) = drillcal(&["simulate", "--dip", "73", "--seed", "1", "--temps", "25,60,95,130,165", "--out", csv]);
+    assert_eq!(code, 0, "{err}");
+    let (code, table, err) = drillcal(&["calibrate", csv, "--dip", "73", "--temp-order", "2"]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&["calibrate", csv, "--dip", "73", "--temp-order", "2", "--format", "json"]);
+    assert_eq!(table.matches("  temperature: 25.0–165.0 °C, T_ref 25 °C; order 2 as requested").count(), 2, "{table}");
+    for sensor in ["accelerometer", "magnetometer"] {
+        let t = &v[sensor]["temperature"];
+        let c = t["coefficients"]["m_zz"].as_array().expect("m_zz");
+        let e = t["std_err"]["m_zz"].as_array().expect("m_zz se");
+        let row = format!(
+            "  m_zz  {:>22}{:>22}{:>22}",
+            format!("{:+.3e} ± {:.1e}", c[0].as_f64().expect("p0"), e[0].as_f64().expect("se0")),
+            format!("{:+.3e} ± {:.1e}", c[1].as_f64().expect("p1"), e[1].as_f64().expect("se1")),
+            format!("{:+.3e} ± {:.1e}", c[2].as_f64().expect("p2"), e[2].as_f64().expect("se2"))
+        );
+        assert!(table.contains(&row), "{sensor}: {row:?} not in\n{table}");
+    }
+    assert_eq!(table.matches("set-points fitted alone: 25.0 °C (12 rows), 60.0 °C (12 rows)").count(), 2, "the common profile: 12 rows each");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -53,7 +53,7 @@ fn bump(s: &mut Samples, rng: &mut Rng, sensor: usize, size: f64) -> usize {
 #[test]
 fn one_bumped_reading_is_named_and_left_out() {
     for size_sigma in [10.0, 30.0, 100.0] {
-        let (mut named, mut within, mut worst, mut n) = (0, 0, 0.0f64, 0);
+        let (mut named, mut within, mut worst, mut n) = (0, 0, 0.0f64, 0usize);
         for seed in 0..SEEDS {
             let sim = simulate(&SimOptions { dip_deg: 73.0, profile: "dual".into(), seed, ..Default::default() }).expect("simulate");
             let clean = run(&sim.samples(), 73.0, OutlierMode::Keep);
@@ -79,7 +79,7 @@ fn one_bumped_reading_is_named_and_left_out() {
         }
         eprintln!("{size_sigma} σ: named {named}/{n}; within 1 SE {within}/{n}; worst {worst:.2} SE");
         assert_eq!(named, n, "{size_sigma} σ: every bumped row named");
-        let allowed = (n as usize).div_ceil(20);
+        let allowed = n.div_ceil(20);
         assert!(n - within <= allowed && worst <= 1.5, "{size_sigma} σ: {within}/{n} within 1 SE, worst {worst:.2}");
     }
 }

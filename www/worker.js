@@ -31,6 +31,28 @@ async function readInto(stream, file, onProgress) {
   onProgress(1);
 }
 
+// A File's text, decoded as it streams in (UTF-8; a BOM is dropped). Surveys are read
+// whole (shots, not cooling records), since the certificate needs the same text again.
+async function readText(file, onProgress) {
+  const reader = file.stream().getReader();
+  const decoder = new TextDecoder();
+  const parts = [];
+  let read = 0, reported = 0;
+  for (;;) {
+    const { value, done } = await reader.read();
+    if (done) break;
+    parts.push(decoder.decode(value, { stream: true }));
+    read += value.byteLength;
+    if (read - reported > file.size / 50) {
+      reported = read;
+      onProgress(read / file.size);
+    }
+  }
+  parts.push(decoder.decode());
+  onProgress(1);
+  return parts.join('');
+}
+
 // a survey's text: the File read here (its size checked first), or the text sent
 async function surveyText(m, progress) {
   if (!m.file) return m.text;

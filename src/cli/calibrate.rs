@@ -102,6 +102,30 @@ pub fn run(a: Args) -> Result<(), String> {
     Ok(())
 }
 
+/// A triad's temperature polynomials: `p(T) = p_0 + p_1·ΔT + …`, each ± its standard error.
+fn temperature_table(o: &mut String, tm: &drillcal::calibrate::temperature::TemperatureReport) {
+    let _ = writeln!(o, "  temperature: {:.1}–{:.1} °C, T_ref {} °C; {}", tm.range_c[0], tm.range_c[1], tm.ref_c, tm.order_reason);
+    let head: Vec<String> = (0..=tm.order).map(|j| format!("{:>22}", ["p_0", "p_1 /°C", "p_2 /°C²", "p_3 /°C³"][j])).collect();
+    let _ = writeln!(o, "  {:<6}{}", "", head.join(""));
+    for k in drillcal::params::SF_NAMES {
+        let Some(c) = tm.coefficients.get(k) else { continue };
+        let se = tm.std_err.get(k);
+        let cells: Vec<String> = c
+            .iter()
+            .enumerate()
+            .map(|(j, v)| {
+                let e = se.and_then(|s| s.get(j).copied().flatten()).map(|e| format!("{e:.1e}")).unwrap_or_else(|| "—".into());
+                format!("{:>22}", format!("{v:+.3e} ± {e}"))
+            })
+            .collect();
+        let _ = writeln!(o, "  {k:<6}{}", cells.join(""));
+    }
+    if !tm.setpoints.is_empty() {
+        let sp: Vec<String> = tm.setpoints.iter().map(|s| format!("{:.1} °C ({} rows)", s.temp_c, s.rows)).collect();
+        let _ = writeln!(o, "  set-points fitted alone: {}", sp.join(", "));
+    }
+}
+
 fn table(r: &Report) -> String {
     let mut o = String::new();
     let steps: Vec<String> = r.steps_run.iter().map(|s| s.to_string()).collect();
@@ -128,6 +152,9 @@ fn table(r: &Report) -> String {
         }
         if !t.unobservable.is_empty() {
             let _ = writeln!(o, "  not observable: {}", t.unobservable.join(", "));
+        }
+        if let Some(tm) = &t.temperature {
+            temperature_table(&mut o, tm);
         }
     }
     let q = &r.quality;

@@ -40,7 +40,7 @@ describe('gross errors', () => {
     assert.match(rows[0][2], /^\d+\.\d\sσ$/);
     assert.ok(parseFloat(rows[0][2]) > 5, rows[0][2]);
     assert.deepEqual(await warningCodes(page), ['gross_error']);
-    assert.match(await page.textContent('#calib-warnings'), /line 10: left out as a suspected gross error .* accelerometer residual is \d+\.\d robust σ \(limit 5\)/);
+    assert.match(await page.textContent('#calib-warnings'), /line 10: left out as a suspected gross error .* accelerometer residual is \d+\.\d robust σ \(limit 5\.0\)/);
     assert.match(await page.textContent('#quality'), /Rows used in the fit23 of 24 \(1 left out\)/);
   });
 
@@ -80,7 +80,7 @@ describe('gross errors', () => {
     await settled(page);
     assert.match(await page.textContent('#calib-source'), /^bumped-gx\.csv — 24 rows with table angles/);
     assert.ok(await page.isHidden('#excluded'));
-    assert.match(await page.textContent('#calib-warnings'), /suspected gross errors kept in the fit \(residuals beyond 5 robust σ\) at line 10/);
+    assert.match(await page.textContent('#calib-warnings'), /suspected gross errors kept in the fit \(residuals beyond 5\.0 robust σ\) at line 10/);
     assert.match(await page.textContent('#quality'), /Rows used in the fit24 of 24/);
     const residual = await chartData(page, 'chart-residual');
     assert.deepEqual(labels(residual), ['largest residual of the row', KEPT]);
