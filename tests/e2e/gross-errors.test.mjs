@@ -6,22 +6,15 @@ import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
 import { assertDrew, axe, chartData, pointsOf, settled, warningCodes } from './calibrate-helpers.mjs';
-import { browser, FIXTURES, foreignRequests, openPage, screenshotPath, serve } from './helpers.mjs';
+import { FIXTURES, foreignRequests, screenshotPath, startPage, stopPage } from './helpers.mjs';
 
 const BUMPED = join(FIXTURES, 'bumped-gx.csv');
 const RING = 'left out of the fit ○';
 const KEPT = 'suspect kept in the fit ◆';
 let server, chrome, page, problems;
 
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-  ({ page, problems } = await openPage(chrome.context, `${server.url}#calibrate`));
-});
-after(async () => {
-  await chrome?.close();
-  server?.close();
-});
+before(async () => ({ server, chrome, page, problems } = await startPage('#calibrate')));
+after(() => stopPage({ server, chrome }));
 
 const excludedTable = () => page.$$eval('#excluded-rows tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
 const labels = (c) => c.series.map((s) => s.label);

@@ -156,10 +156,10 @@ export const EXPECTED_73 = {
 };
 
 /** Serves www/, starts Chromium and opens the page: `{ server, chrome, page, problems }`. */
-export async function startPage() {
+export async function startPage(hash = '') {
   const server = await serve();
   const chrome = await browser();
-  const { page, problems } = await openPage(chrome.context, server.url);
+  const { page, problems } = await openPage(chrome.context, `${server.url}${hash}`);
   return { server, chrome, page, problems };
 }
 

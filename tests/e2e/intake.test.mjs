@@ -7,7 +7,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
 import { assertDrew, cell, dropFile, settled, warningCodes } from './calibrate-helpers.mjs';
-import { browser, FIXTURES, foreignRequests, openPage, screenshotPath, serve } from './helpers.mjs';
+import { FIXTURES, foreignRequests, screenshotPath, startPage, stopPage } from './helpers.mjs';
 
 const LOGGER = join(FIXTURES, 'logger-Bx.csv');
 const EXCEL = join(FIXTURES, 'excel-decimal-comma.csv');
@@ -15,13 +15,10 @@ let server, chrome, page, problems, scratch;
 
 before(async () => {
   scratch = mkdtempSync(join(tmpdir(), 'drillcal-e2e-intake-'));
-  server = await serve();
-  chrome = await browser();
-  ({ page, problems } = await openPage(chrome.context, `${server.url}#calibrate`));
+  ({ server, chrome, page, problems } = await startPage('#calibrate'));
 });
 after(async () => {
-  await chrome?.close();
-  server?.close();
+  await stopPage({ server, chrome });
   rmSync(scratch, { recursive: true, force: true });
 });
 
