@@ -316,6 +316,10 @@ fn calibrate_table_shows_the_temperature_polynomials() {
         );
         assert!(table.contains(&row), "{sensor}: {row:?} not in\n{table}");
     }
-    assert_eq!(table.matches("set-points fitted alone: 25.0 °C (12 rows), 60.0 °C (12 rows)").count(), 2, "the common profile: 12 rows each");
+    assert_eq!(
+        table.matches("set-points fitted alone: 25.0 °C (12 rows), 60.0 °C (12 rows)").count(),
+        2,
+        "the common profile: 12 rows each"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
