@@ -15,6 +15,21 @@ impl Welford {
         self.mean += d / self.n;
         self.m2 += d * (x - self.mean);
     }
+    /// Adds another's values (Chan et al.'s pairwise update).
+    pub fn merge(&mut self, o: Welford) {
+        if o.n == 0.0 {
+            return;
+        }
+        if self.n == 0.0 {
+            *self = o;
+            return;
+        }
+        let n = self.n + o.n;
+        let d = o.mean - self.mean;
+        self.mean += d * o.n / n;
+        self.m2 += o.m2 + d * d * self.n * o.n / n;
+        self.n = n;
+    }
     pub fn std(&self) -> f64 {
         if self.n > 1.0 {
             (self.m2.max(0.0) / (self.n - 1.0)).sqrt()
@@ -39,6 +54,12 @@ impl RmsMax {
             self.s2 += x * x;
             self.max = self.max.max(x.abs());
         }
+    }
+    /// Adds another's values.
+    pub fn merge(&mut self, o: RmsMax) {
+        self.n += o.n;
+        self.s2 += o.s2;
+        self.max = self.max.max(o.max);
     }
     pub fn rms(&self) -> Option<f64> {
         if self.n > 0.0 {
@@ -74,6 +95,13 @@ impl Range {
             self.lo = self.lo.min(x);
             self.hi = self.hi.max(x);
         }
+    }
+    /// Adds another's values.
+    pub fn merge(&mut self, o: Range) {
+        self.n += o.n;
+        self.sum += o.sum;
+        self.lo = self.lo.min(o.lo);
+        self.hi = self.hi.max(o.hi);
     }
     pub fn spread(&self) -> Option<f64> {
         if self.n > 0.0 {

@@ -2,7 +2,7 @@
 //! (docs/MODEL.md §1), computed once per distinct orientation: a run repeats few
 //! orientations, and rows index into the distinct list.
 
-use crate::geometry::Orientation;
+use crate::geometry::{toolface, Orientation};
 use crate::params::Sensor;
 use nalgebra::Vector3;
 use std::collections::HashMap;
@@ -12,23 +12,67 @@ pub struct Expected {
     index: Vec<u32>,
     g: Vec<Vector3<f64>>,
     h: Vec<Option<Vector3<f64>>>,
+    /// Per distinct orientation and sensor: the expected tool face, its sine and cosine.
+    tf: [Vec<Option<[f64; 3]>>; 2],
+    /// The first row of each distinct orientation.
+    first: Vec<usize>,
+}
+
+/// The tool face of `v` with its sine and cosine.
+fn tool_face(v: &Vector3<f64>) -> [f64; 3] {
+    let t = toolface(v);
+    [t, t.sin(), t.cos()]
 }
 
 impl Expected {
     /// From table angles (degrees) and, for the Earth field, the dip.
     pub fn new(angles: &[[f64; 3]], dip_deg: Option<f64>) -> Self {
         let mut map: HashMap<[u64; 3], u32> = HashMap::new();
-        let mut e = Expected { index: Vec::with_capacity(angles.len()), g: vec![], h: vec![] };
-        for a in angles {
-            let k = *map.entry(a.map(f64::to_bits)).or_insert_with(|| {
+        // a table repeats a few orientations: the recent ones are found without hashing
+        let mut recent: Vec<([u64; 3], u32)> = Vec::new();
+        let mut e = Expected { index: Vec::with_capacity(angles.len()), g: vec![], h: vec![], tf: [vec![], vec![]], first: vec![] };
+        for (i, a) in angles.iter().enumerate() {
+            let key = a.map(f64::to_bits);
+            if let Some(&(_, k)) = recent.iter().find(|r| r.0 == key) {
+                e.index.push(k);
+                continue;
+            }
+            let k = *map.entry(key).or_insert_with(|| {
                 let o = Orientation::new(a[0], a[1], a[2]);
-                e.g.push(o.gravity());
-                e.h.push(dip_deg.map(|d| o.field(d)));
+                let (g, h) = (o.gravity(), dip_deg.map(|d| o.field(d)));
+                e.tf[0].push(Some(tool_face(&g)));
+                e.tf[1].push(h.as_ref().map(tool_face));
+                e.g.push(g);
+                e.h.push(h);
+                e.first.push(i);
                 (e.g.len() - 1) as u32
             });
+            if recent.len() < 64 {
+                recent.push((key, k));
+            }
             e.index.push(k);
         }
         e
+    }
+    /// Row `i`'s distinct orientation, `0..distinct()`.
+    pub fn index(&self, i: usize) -> usize {
+        self.index[i] as usize
+    }
+    /// The number of distinct orientations.
+    pub fn distinct(&self) -> usize {
+        self.g.len()
+    }
+    /// The first row at distinct orientation `k`.
+    pub fn first_row(&self, k: usize) -> usize {
+        self.first[k]
+    }
+    /// The tool face `sensor` should show at row `i` (radians) with its sine and cosine.
+    pub fn toolface(&self, sensor: Sensor, i: usize) -> Option<[f64; 3]> {
+        let k = match sensor {
+            Sensor::Accelerometer => 0,
+            Sensor::Magnetometer => 1,
+        };
+        self.tf[k][self.index[i] as usize]
     }
     /// Expected unit gravity at row `i`.
     pub fn g(&self, i: usize) -> Vector3<f64> {

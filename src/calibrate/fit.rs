@@ -9,7 +9,7 @@ use super::z_align::{self, RollGroup};
 use super::{x_align, Options};
 use crate::axes::AxisMap;
 use crate::error::{Error, Result};
-use crate::geometry::{dip, toolface};
+use crate::geometry::dip;
 use crate::information::Poly;
 use crate::model::{ortho, TriadCal};
 use crate::params::{Sensor, Step};
@@ -282,17 +282,18 @@ impl<'a> Fit<'a> {
         let Some(x) = &self.expected else { return };
         let n = self.samples.len();
         for t in &mut self.triads {
-            let tf: Vec<f64> = match t.sensor {
-                Sensor::Accelerometer => (0..n).map(|i| toolface(&x.g(i))).collect(),
-                Sensor::Magnetometer if self.dip_used.is_some() => (0..n).map(|i| x.h(i).map_or(0.0, |h| toolface(&h))).collect(),
-                Sensor::Magnetometer => {
-                    self.warnings.push(Warning::XAlignNeedsDip { sensor: t.sensor });
-                    t.unobservable.push("psi".into());
-                    continue;
-                }
-            };
+            if t.sensor == Sensor::Magnetometer && self.dip_used.is_none() {
+                self.warnings.push(Warning::XAlignNeedsDip { sensor: t.sensor });
+                t.unobservable.push("psi".into());
+                continue;
+            }
+            let at = |i: usize| x.toolface(t.sensor, i).unwrap_or([0.0, 0.0, 1.0]);
+            let tf: Vec<f64> = (0..n).map(|i| at(i)[0]).collect();
             let cz = rotate(&t.ortho, t.cal.phi, t.cal.theta, 0.0);
-            match x_align::solve(&cz, &tf) {
+            match x_align::solve(&cz, |i| {
+                let [_, s, c] = at(i);
+                (s, c)
+            }) {
                 Some((psi, used)) => {
                     t.cal.psi = psi;
                     t.xa = Some((used, tf));

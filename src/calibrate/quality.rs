@@ -95,6 +95,68 @@ fn mean_modulus(t: Option<TriadRows>) -> f64 {
     t.map_or(1.0, |c| (0..c.len()).map(|i| Vector3::from(c.raw(i)).norm()).sum::<f64>() / c.len().max(1) as f64)
 }
 
+/// The sums over a block of rows, and the rows listed from it.
+struct Sums {
+    ge: RmsMax,
+    he: RmsMax,
+    ge_raw: RmsMax,
+    he_raw: RmsMax,
+    ie: RmsMax,
+    te: RmsMax,
+    ae: RmsMax,
+    dips: Welford,
+    /// Per roll group: inclination from gravity and from the field.
+    spreads: Vec<(Range, Range)>,
+    rows: Vec<Row>,
+    row_index: Vec<usize>,
+}
+
+impl Sums {
+    fn new(groups: usize) -> Self {
+        let z = RmsMax::default();
+        Sums {
+            ge: z,
+            he: z,
+            ge_raw: z,
+            he_raw: z,
+            ie: z,
+            te: z,
+            ae: z,
+            dips: Welford::default(),
+            spreads: vec![(Range::EMPTY, Range::EMPTY); groups],
+            rows: Vec::new(),
+            row_index: Vec::new(),
+        }
+    }
+    fn merge(&mut self, o: Sums) {
+        for (a, b) in [(&mut self.ge, o.ge), (&mut self.he, o.he), (&mut self.ge_raw, o.ge_raw), (&mut self.he_raw, o.he_raw)] {
+            a.merge(b);
+        }
+        for (a, b) in [(&mut self.ie, o.ie), (&mut self.te, o.te), (&mut self.ae, o.ae)] {
+            a.merge(b);
+        }
+        self.dips.merge(o.dips);
+        for (a, b) in self.spreads.iter_mut().zip(o.spreads) {
+            a.0.merge(b.0);
+            a.1.merge(b.1);
+        }
+        self.rows.extend(o.rows);
+        self.row_index.extend(o.row_index);
+    }
+}
+
+/// What a perfect module shows at one orientation: inclination (degrees), tool face and
+/// azimuth (radians; `None` where undefined), computed once per distinct orientation.
+type Reference = (f64, Option<f64>, Option<f64>);
+
+fn reference(x: &Expected, i: usize) -> Reference {
+    let gx = x.g(i);
+    let inc = inclination(&gx).to_degrees();
+    let tf = (gx.x.hypot(gx.y) > 0.1).then(|| toolface(&gx));
+    let az = x.h(i).filter(|_| (1.0..179.0).contains(&inc)).and_then(|hx| azimuth(&gx, &hx));
+    (inc, tf, az)
+}
+
 impl Quality {
     pub fn new(q: Inputs) -> Self {
         let s = q.samples;
@@ -107,83 +169,77 @@ impl Quality {
                 group_of[i] = k as u32;
             }
         }
-        let mut spreads = vec![(Range::EMPTY, Range::EMPTY); q.groups.len()];
-        let (mut ge, mut he, mut ie, mut te, mut ae) =
-            (RmsMax::default(), RmsMax::default(), RmsMax::default(), RmsMax::default(), RmsMax::default());
-        let mut dips = Welford::default();
-        let (mut ge_raw, mut he_raw) = (RmsMax::default(), RmsMax::default());
-        let mut rows = Vec::with_capacity(n.min(MAX_ROWS_REPORTED));
-        let mut row_index = Vec::with_capacity(n.min(MAX_ROWS_REPORTED));
+        let references: Vec<Reference> =
+            q.expected.map_or_else(Vec::new, |x| (0..x.distinct()).map(|k| reference(x, x.first_row(k))).collect());
         let apply_g = |i: usize| q.g.map(|c| c.at(i));
         let apply_h = |i: usize| q.h.map(|c| c.at(i));
         let raw_err = |t: Option<TriadRows>, i: usize, mean: f64| t.map(|c| Vector3::from(c.raw(i)).norm() * c.field / mean - c.field);
-        for i in 0..n {
-            let (g, h) = (apply_g(i), apply_h(i));
-            let g_err = g.zip(q.g).map(|(v, t)| v.norm() - t.field);
-            let h_err = h.zip(q.h).map(|(v, t)| v.norm() - t.field);
-            let inc = g.map(|g| inclination(&g).to_degrees());
-            let inc_h = h.map(|h| inclination(&h).to_degrees());
-            let dip_deg = g.zip(h).map(|(g, h)| dip(&g, &h).to_degrees());
-            let (mut inc_e, mut tf_e, mut az_e) = (None, None, None);
-            if let (Some(x), Some(g)) = (q.expected, g) {
-                let gx = x.g(i);
-                let ie0 = inclination(&gx).to_degrees();
-                inc_e = Some(inclination(&g).to_degrees() - ie0);
-                if gx.x.hypot(gx.y) > 0.1 {
-                    tf_e = Some(wrap_deg((toolface(&g) - toolface(&gx)).to_degrees(), 360.0));
+        let block = |range: std::ops::Range<usize>| {
+            let mut b = Sums::new(q.groups.len());
+            for i in range {
+                let (g, h) = (apply_g(i), apply_h(i));
+                let g_err = g.zip(q.g).map(|(v, t)| v.norm() - t.field);
+                let h_err = h.zip(q.h).map(|(v, t)| v.norm() - t.field);
+                let inc = g.map(|g| inclination(&g).to_degrees());
+                let inc_h = h.map(|h| inclination(&h).to_degrees());
+                let dip_deg = g.zip(h).map(|(g, h)| dip(&g, &h).to_degrees());
+                let (mut inc_e, mut tf_e, mut az_e) = (None, None, None);
+                if let (Some(x), Some(g)) = (q.expected, g) {
+                    let (ie0, tf0, az0) = references[x.index(i)];
+                    inc_e = inc.map(|a| a - ie0);
+                    tf_e = tf0.map(|t| wrap_deg((toolface(&g) - t).to_degrees(), 360.0));
+                    if let (Some(h), Some(b)) = (h, az0) {
+                        az_e = azimuth(&g, &h).map(|a| wrap_deg((a - b).to_degrees(), 360.0));
+                    }
                 }
-                if let (Some(h), Some(hx)) = (h, x.h(i)) {
-                    if (1.0..179.0).contains(&ie0) {
-                        if let (Some(a), Some(b)) = (azimuth(&g, &h), azimuth(&gx, &hx)) {
-                            az_e = Some(wrap_deg((a - b).to_degrees(), 360.0));
-                        }
+                let (g_raw, h_raw) = (raw_err(q.g, i, mg), raw_err(q.h, i, mh));
+                let out = q.excluded.get(i).copied().unwrap_or(false);
+                if i % stride == 0 || out {
+                    b.rows.push(Row {
+                        line: s.lines[i],
+                        group: s.group_of(i).map(str::to_string),
+                        g_modulus_error: g_err,
+                        h_modulus_error: h_err,
+                        g_modulus_error_raw: g_raw,
+                        h_modulus_error_raw: h_raw,
+                        dip_deg,
+                        inclination_deg: inc,
+                        inclination_h_deg: inc_h,
+                        inclination_error_deg: inc_e,
+                        toolface_error_deg: tf_e,
+                        azimuth_error_deg: az_e,
+                        excluded: out,
+                        residual_sigma: q.tested.stats.get(i).copied().flatten().map(|t| t.sigma as f64),
+                        leverage: q.tested.leverage.get(i).map(|&h| h as f64),
+                        roll_inclination_dev_deg: None,
+                        roll_inclination_h_dev_deg: None,
+                    });
+                    b.row_index.push(i);
+                }
+                if out {
+                    continue; // listed, not summarized
+                }
+                b.ge.add(g_err);
+                b.he.add(h_err);
+                b.ge_raw.add(g_raw);
+                b.he_raw.add(h_raw);
+                b.ie.add(inc_e);
+                b.te.add(tf_e);
+                b.ae.add(az_e);
+                if let Some(d) = dip_deg {
+                    b.dips.add(d);
+                }
+                if let Some(&k) = group_of.get(i) {
+                    if k != u32::MAX {
+                        b.spreads[k as usize].0.add(inc);
+                        b.spreads[k as usize].1.add(inc_h);
                     }
                 }
             }
-            let (g_raw, h_raw) = (raw_err(q.g, i, mg), raw_err(q.h, i, mh));
-            let out = q.excluded.get(i).copied().unwrap_or(false);
-            if i % stride == 0 || out {
-                rows.push(Row {
-                    line: s.lines[i],
-                    group: s.group_of(i).map(str::to_string),
-                    g_modulus_error: g_err,
-                    h_modulus_error: h_err,
-                    g_modulus_error_raw: g_raw,
-                    h_modulus_error_raw: h_raw,
-                    dip_deg,
-                    inclination_deg: inc,
-                    inclination_h_deg: inc_h,
-                    inclination_error_deg: inc_e,
-                    toolface_error_deg: tf_e,
-                    azimuth_error_deg: az_e,
-                    excluded: out,
-                    residual_sigma: q.tested.stats.get(i).copied().flatten().map(|t| t.sigma as f64),
-                    leverage: q.tested.leverage.get(i).map(|&h| h as f64),
-                    roll_inclination_dev_deg: None,
-                    roll_inclination_h_dev_deg: None,
-                });
-                row_index.push(i);
-            }
-            if out {
-                continue; // listed, not summarized
-            }
-            ge.add(g_err);
-            he.add(h_err);
-            ge_raw.add(g_raw);
-            he_raw.add(h_raw);
-            ie.add(inc_e);
-            te.add(tf_e);
-            ae.add(az_e);
-            if let Some(d) = dip_deg {
-                dips.add(d);
-            }
-            if let Some(&k) = group_of.get(i) {
-                if k != u32::MAX {
-                    spreads[k as usize].0.add(inc);
-                    spreads[k as usize].1.add(inc_h);
-                }
-            }
-        }
+            b
+        };
+        let Sums { ge, he, ge_raw, he_raw, ie, te, ae, dips, spreads, mut rows, row_index } =
+            crate::blocks::fold(n, block, Sums::merge).unwrap_or_else(|| Sums::new(q.groups.len()));
         // the roll test: each row's inclination minus its roll group's mean
         for (row, &i) in rows.iter_mut().zip(&row_index) {
             if let Some(&k) = group_of.get(i).filter(|&&k| k != u32::MAX) {

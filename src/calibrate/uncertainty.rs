@@ -235,10 +235,14 @@ impl Sums {
         self.ssr[0][1] += d2;
         self.ssr[0][2] += d2;
         self.ssr[0][3] += 1.0;
+        // column c, rows r.. of `out` += (J ⊗ powers)·scale, on the column's slice
         let jv = |out: &mut DMatrix<f64>, r: usize, c: usize, scale: f64| {
-            for a in 0..9 {
-                for j in 0..w {
-                    out[(r + a * w + j, c)] += row.g[a] * row.pw[j] * scale;
+            let rows = out.nrows();
+            let col = &mut out.as_mut_slice()[c * rows + r..c * rows + r + 9 * w];
+            for (a, chunk) in col.chunks_exact_mut(w).enumerate() {
+                let ga = row.g[a] * scale;
+                for (x, p) in chunk.iter_mut().zip(&row.pw) {
+                    *x += ga * p;
                 }
             }
         };

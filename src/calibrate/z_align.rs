@@ -69,7 +69,14 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
     let mut clusters: Vec<(f64, f64, Vec<usize>)> = Vec::new();
     let mut cells: std::collections::HashMap<(i64, i64), Vec<usize>> = std::collections::HashMap::new();
     let cell = |x: f64| x.rem_euclid(360.0).floor() as i64;
+    // the clusters of recent exact (α_M, α_O): a table repeats its orientations exactly
+    let mut seen: Vec<(u64, u64, usize)> = Vec::new();
     for (i, ang) in a.iter().enumerate() {
+        let key = (ang[1].to_bits(), ang[2].to_bits());
+        if let Some(&(_, _, k)) = seen.iter().find(|m| (m.0, m.1) == key) {
+            clusters[k].2.push(i);
+            continue;
+        }
         let (cm, co) = (cell(ang[1]), cell(ang[2]));
         let near = |c: &(f64, f64, Vec<usize>)| wrap_deg(c.0 - ang[1], 360.0).abs() <= 0.5 && wrap_deg(c.1 - ang[2], 360.0).abs() <= 0.5;
         let mut found = None;
@@ -83,12 +90,17 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
                 }
             }
         }
-        match found {
-            Some(k) => clusters[k].2.push(i),
+        let k = match found {
+            Some(k) => k,
             None => {
                 cells.entry((cm, co)).or_default().push(clusters.len());
-                clusters.push((ang[1], ang[2], vec![i]));
+                clusters.push((ang[1], ang[2], Vec::new()));
+                clusters.len() - 1
             }
+        };
+        clusters[k].2.push(i);
+        if seen.len() < 64 {
+            seen.push((key.0, key.1, k));
         }
     }
     let groups: Vec<RollGroup> = clusters

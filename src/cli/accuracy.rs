@@ -1,7 +1,7 @@
 //! `drillcal accuracy`: predicted standard deviations of the dual and common profiles,
 //! and a Monte Carlo check through the calibrator.
 
-use super::io::{json, print};
+use super::io::{print, print_json};
 use super::Format;
 use drillcal::accuracy::{compare, monte_carlo, summarize, AccuracyOptions, ATTITUDES};
 use drillcal::dip;
@@ -39,7 +39,7 @@ pub fn run(a: Args) -> Result<(), String> {
             c: &'a drillcal::accuracy::Comparison,
             monte_carlo: Option<drillcal::accuracy::MonteCarlo>,
         }
-        print(&(json(&Out { c: &c, monte_carlo: mc })? + "\n"));
+        print_json(&Out { c: &c, monte_carlo: mc })?;
         return Ok(());
     }
     use std::fmt::Write;

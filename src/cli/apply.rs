@@ -1,7 +1,7 @@
 //! `drillcal apply CAL.json FILE.csv`: a calibration applied to later readings, with QC
 //! against the reference field, as a table, JSON or CSV.
 
-use super::io::{json, open_file, print, read_text, today};
+use super::io::{open_file, print, print_json, read_text, today};
 use drillcal::apply::{apply_parsed, ApplyOptions, ApplyReport, Place, DEFAULT_LIMITS};
 use drillcal::{calfile, dip};
 use std::fmt::Write;
@@ -88,7 +88,7 @@ pub fn run(a: Args) -> Result<(), String> {
         other => other.to_string(),
     })?;
     match a.format {
-        ApplyFormat::Json => print(&(json(&r)? + "\n")),
+        ApplyFormat::Json => print_json(&r)?,
         ApplyFormat::Csv => print(&r.csv()),
         ApplyFormat::Table => print(&table(&r)),
     }

@@ -1,6 +1,6 @@
 //! `drillcal calibrate FILE.csv`: the three steps, as a table or JSON.
 
-use super::io::{json, open_file, print, warning_line, write_file};
+use super::io::{open_file, print, print_json, warning_line, write_file};
 use super::Format;
 use drillcal::calibrate::outliers::OutlierMode;
 use drillcal::calibrate::{self, Options, Report};
@@ -96,7 +96,7 @@ pub fn run(a: Args) -> Result<(), String> {
         write_file(path, &csv)?;
     }
     match a.format {
-        Format::Json => print(&(json(&r)? + "\n")),
+        Format::Json => print_json(&r)?,
         Format::Table => print(&table(&r)),
     }
     Ok(())

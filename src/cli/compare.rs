@@ -1,6 +1,6 @@
 //! `drillcal compare OLD.json NEW.json`: every parameter's change in its own uncertainty.
 
-use super::io::{json, print, read_text};
+use super::io::{print, print_json, read_text};
 use super::Format;
 use drillcal::calfile;
 use drillcal::compare::{compare, Comparison};
@@ -22,7 +22,7 @@ pub fn run(a: Args) -> Result<(), String> {
     let (old, new) = (load(&a.old)?, load(&a.new)?);
     let c = compare(&old, &new).map_err(|x| x.to_string())?;
     match a.format {
-        Format::Json => print(&(json(&c)? + "\n")),
+        Format::Json => print_json(&c)?,
         Format::Table => print(&table(&c, &a.old, &a.new)),
     }
     Ok(())

@@ -33,6 +33,19 @@ pub fn write_file(path: &str, text: &str) -> Result<(), String> {
     std::fs::write(path, text).map_err(|x| format!("{path}: {x}"))
 }
 
+/// Writes `v` as pretty JSON and a newline to standard output, streamed (a large report is
+/// never one string); a closed pipe ends the output quietly.
+pub fn print_json<T: serde::Serialize>(v: &T) -> Result<(), String> {
+    use std::io::Write;
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    match serde_json::to_writer_pretty(&mut out, v) {
+        Err(e) if !e.is_io() => return Err(format!("internal: {e}")),
+        _ => {}
+    }
+    let _ = out.write_all(b"\n").and_then(|()| out.flush());
+    Ok(())
+}
+
 pub fn json<T: serde::Serialize>(v: &T) -> Result<String, String> {
     serde_json::to_string_pretty(v).map_err(|x| format!("internal: {x}"))
 }

@@ -1,6 +1,6 @@
 //! `drillcal profile`: the orientations for a dip, as a table or JSON.
 
-use super::io::{json, mmss, print, today};
+use super::io::{mmss, print, print_json, today};
 use super::Format;
 use drillcal::optimize::{compare, Comparison, OptimizeOptions};
 use drillcal::profile::{Pairing, Profile, Timing};
@@ -88,7 +88,7 @@ pub fn run(a: Args) -> Result<(), String> {
             v["optimized"] = value(c)?;
             v["optimized"]["std"] = value(&c.optimized.std)?;
         }
-        print(&(json(&v)? + "\n"));
+        print_json(&v)?;
         return Ok(());
     }
     if let Some(f) = &location {

@@ -82,10 +82,22 @@ fn test_large(fit: &Fit, all: &Samples, used: &[usize]) -> Tested {
     for tt in &testers {
         let v = |i: usize| expected.as_ref().and_then(|e| e.of(tt.t.sensor, i));
         let stride = used.len().div_ceil(100_000).max(1);
-        let sigma = robust_sigma(used.iter().step_by(stride).flat_map(|&i| tt.whitened_plain(i, v(i))), 1e-6 * tt.raw_scale());
+        let sigma = robust_sigma(
+            used.iter().step_by(stride).flat_map(|&i| {
+                let (w, k) = tt.whitened_plain(i, v(i));
+                w.into_iter().take(k)
+            }),
+            1e-6 * tt.raw_scale(),
+        );
         let norms = crate::blocks::fold(
             n,
-            |rows| rows.map(|i| tt.whitened_plain(i, v(i)).iter().map(|x| x * x).sum::<f64>().sqrt() / sigma).collect::<Vec<f64>>(),
+            |rows| {
+                rows.map(|i| {
+                    let (w, k) = tt.whitened_plain(i, v(i));
+                    w[..k].iter().map(|x| x * x).sum::<f64>().sqrt() / sigma
+                })
+                .collect::<Vec<f64>>()
+            },
             |a, b| a.extend(b),
         )
         .unwrap_or_default();
@@ -248,7 +260,8 @@ impl<'a> TriadTest<'a> {
     }
     /// The row's residual whitened by `D·Dᵀ` alone (no leverage terms): `A⁻¹·ρ` with table
     /// angles (`v` the expected unit field), `ρ/|D|` for the modulus.
-    fn whitened_plain(&self, i: usize, v: Option<Vector3<f64>>) -> Vec<f64> {
+    /// Its components: the first 3 (table angles) or 1 (the modulus).
+    fn whitened_plain(&self, i: usize, v: Option<Vector3<f64>>) -> ([f64; 3], usize) {
         let (p, r) = (self.p(i), self.raw[i]);
         let y = Vector3::from(ortho(&p, &r));
         let c = self.rot * y;
@@ -258,12 +271,12 @@ impl<'a> TriadTest<'a> {
                 let rho = c - v * self.t.field;
                 // A = R·M: A⁻¹·ρ = M⁻¹·Rᵀ·ρ, M upper triangular
                 let w = m.solve_upper_triangular(&(self.rot.transpose() * rho)).unwrap_or(rho);
-                vec![w.x, w.y, w.z]
+                ([w.x, w.y, w.z], 3)
             }
             None => {
                 let u = c / c.norm().max(1e-300);
                 let d = (self.rot * m).transpose() * u;
-                vec![(c.norm() - self.t.field) / d.norm().max(1e-300)]
+                ([(c.norm() - self.t.field) / d.norm().max(1e-300), 0.0, 0.0], 1)
             }
         }
     }
