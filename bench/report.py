@@ -16,7 +16,7 @@ DEST = pathlib.Path(sys.argv[2] if len(sys.argv) > 2 else "BENCHMARKS.md")
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CRIT = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "criterion"
 
-TARGETS = {"native_24_ms": 0.1, "wasm_24_ms": 0.3, "native_1m_s": 1.5, "wasm_native_ratio": 1.6, "scipy_speedup": 20.0}
+TARGETS = {"native_24_ms": 0.1, "wasm_24_ms": 0.3, "native_1m_s": 0.6, "whole_path_speedup": 3.5, "wasm_native_ratio": 1.6, "scipy_speedup": 25.0}
 
 
 def load(name, default=None):
@@ -94,7 +94,7 @@ def main():
 
     n = {k: crit_ms(k) for k in ["profile/73", "profile/73_curves361", "dilution_sweep/181", "sf_fit/24", "calibrate_24/parse_calibrate",
                                  "calibrate_24/calibrate_parsed", "calibrate_24/parse", "calibrate_24/parse_calibrate_json", "rows_1m/parse_calibrate", "rows_1m/parse", "rows_1m/sf_fit",
-                                 "accuracy/compare_73", "monte_carlo/100_runs_73"]}
+                                 "temperature/5x24_order2", "temperature_1m/cooling_order3", "accuracy/compare_73", "monte_carlo/100_runs_73"]}
     w = lambda key: (wn.get(key) or {}).get("median_ms")
     rows_1m = res.get("calibrate_1m", {}).get("rows") or wn.get("calibrate_1m_rows") or 1000008
 
@@ -152,6 +152,8 @@ def main():
         ("dilution sweep, 181 dips — JS `dilutionSweep(181)`", n["dilution_sweep/181"], w("dilution_sweep_181"), chrom("dilution_sweep_181_ms_median10")),
         ("parse + calibrate, 24 rows — JS `calibrateCsv(text, {dip: '73'})`", n["calibrate_24/parse_calibrate"], w("calibrate_24"), None),
         (f"parse + calibrate, {rows_1m:,} rows — same call", n["rows_1m/parse_calibrate"], w("calibrate_1m"), None),
+        ("temperature: 5 set-points × 24 rows, order 2, parse + calibrate — JS `calibrateCsv(text, {dip: '73', temp_order: 2})`", n["temperature/5x24_order2"], w("temperature_5x24"), None),
+        (f"temperature: {rows_1m:,}-row cooling record, order 3 — same call with `temp_order: 3`", n["temperature_1m/cooling_order3"], w("temperature_1m"), None),
         ("accuracy prediction, dual vs common at 73° — JS `accuracy('73', {})`", n["accuracy/compare_73"], w("accuracy_73"), None),
         ("Monte Carlo, 100 runs at 73° (200 calibrations) — JS `monteCarloChunk('73', {}, 0, 100)`", n["monte_carlo/100_runs_73"], w("monte_carlo_100"), None),
     ]
@@ -197,6 +199,7 @@ def main():
     a("| data | drillcal step 1 | SciPy, ellipsoid start | speed-up | SciPy, identity start | speed-up | residual RMS drillcal | residual RMS SciPy | iterations drillcal / SciPy nfev |")
     a("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     speedups, resid_ok = [], []
+    whole = None
     for key, label, nat_key, res_key in [("24", "24 rows", "sf_fit/24", "sf_fit_24"), ("1m", f"{rows_1m:,} rows", "rows_1m/sf_fit", "sf_fit_1m")]:
         e, i = sp.get((key, "ellipsoid")), sp.get((key, "identity"))
         nat = n[nat_key]
@@ -221,6 +224,8 @@ def main():
         pp = e["parse_s"] * 1000
         tot = pp + e["fit_s_median"] * 1000
         a(f"| {label} | {fmt_t(n[p_key])} | {fmt_t(pp)} | {ratio(pp, n[p_key], 1)}× | {fmt_t(n[c_key])} | {fmt_t(tot)} | {ratio(tot, n[c_key], 1)}× |")
+        if key == "1m" and n[c_key]:
+            whole = (tot / n[c_key], label)
     a("")
     a("## Targets")
     a("")
@@ -238,6 +243,25 @@ def main():
     v = w("calibrate_1m")
     if v is not None:
         a(f"| (the same in wasm, node: for information, no separate target) | {v / 1000:.2f} s | — |")
+    if whole:
+        a(f"| whole path ≥ {TARGETS['whole_path_speedup']}× faster than SciPy's (parse + one-triad fit), {whole[1]} | {whole[0]:.1f}× | {mark(whole[0] >= TARGETS['whole_path_speedup'])} |")
+    cli = load("cli-1m.json")
+    if cli:
+        ratio_mem = cli["peak_rss_kb_max"] * 1024 / cli["file_bytes"]
+        a(f"| CLI `drillcal calibrate` of the {cli['file_bytes'] / 1e6:.1f} MB file, end to end (read, calibrate, write JSON): peak memory ≤ 1.5× the file | "
+          f"{cli['wall_s']:.2f} s, {cli['peak_rss_kb_max'] / 1024:.0f} MB = {ratio_mem:.1f}× | {mark(ratio_mem <= 1.5)} |")
+    v = n["temperature/5x24_order2"]
+    if v is not None:
+        a(f"| temperature, 5 set-points × 24 rows, order 2, native ≤ 1 ms | {v:.3f} ms | {mark(v <= 1.0)} |")
+    v = w("temperature_5x24")
+    if v is not None:
+        a(f"| the same in wasm (node) ≤ 3 ms | {v:.3f} ms | {mark(v <= 3.0)} |")
+    v = n["temperature_1m/cooling_order3"]
+    if v is not None:
+        a(f"| temperature, {rows_1m:,}-row cooling record, order 3, native ≤ 2.5 s | {v / 1000:.2f} s | {mark(v / 1000 <= 2.5)} |")
+    v = w("temperature_1m")
+    if v is not None:
+        a(f"| the same in wasm (node) ≤ 2.5 s | {v / 1000:.2f} s | {mark(v / 1000 <= 2.5)} |")
     for name, r in ratios:
         short = name.split(" — ")[0]
         a(f"| wasm (node) / native ≤ {TARGETS['wasm_native_ratio']}: {short} | {r:.2f} | {mark(r <= TARGETS['wasm_native_ratio'])} |")

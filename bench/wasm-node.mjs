@@ -49,6 +49,12 @@ if (core.accuracy && core.monteCarloChunk) {
   out.monte_carlo_100 = time(20, () => core.monteCarloChunk('73', {}, 0, 100), 2);
 }
 
+// temperature: 5 set-points × 24 rows, order 2 (the core's own simulator writes the text)
+const oven = core.simulate({ dip: '73', profile: 'dual', seed: 1, temps: [25, 60, 95, 130, 165] }).csv;
+const ro = core.calibrateCsv(oven, { ...opts, temp_order: 2 });
+if (ro.rows !== 120 || ro.accelerometer.temperature?.order !== 2) throw new Error(`unexpected oven result: ${ro.rows} rows`);
+out.temperature_5x24 = time(200, () => core.calibrateCsv(oven, { ...opts, temp_order: 2 }), 20);
+
 // 1,000,008 rows: the file is read once (not timed); each call passes the text to wasm,
 // parses, calibrates and converts the report to JS objects (as the page does)
 if (!process.env.SKIP_1M) {
@@ -67,6 +73,17 @@ if (!process.env.SKIP_1M) {
   out.calibrate_1m = { median_ms: median(samples), min_ms: Math.min(...samples), n: 3, samples_ms: samples };
   out.calibrate_1m_rows = r.rows;
   out.calibrate_1m_residual_rms = { g: r.accelerometer.residual_rms, h: r.magnetometer.residual_rms };
+  r = null;
+  // a 1,000,008-row cooling record (175 → 20 °C), order 3
+  const cool = core.simulate({ dip: '73', profile: 'dual', seed: 1, cooling: [175, 20], repeats: 41667 }).csv;
+  const cs = [];
+  for (let i = 0; i < 2; i++) {
+    const t1 = performance.now();
+    const rc = core.calibrateCsv(cool, { ...opts, temp_order: 3 });
+    cs.push(performance.now() - t1);
+    if (rc.rows !== 1000008 || rc.accelerometer.temperature?.order !== 3) throw new Error('unexpected cooling result');
+  }
+  out.temperature_1m = { median_ms: median(cs), min_ms: Math.min(...cs), n: 2, samples_ms: cs };
 }
 out.heap_used_mb = Math.round(process.memoryUsage().heapUsed / 1048576);
 out.rss_mb = Math.round(process.memoryUsage().rss / 1048576);

@@ -134,9 +134,32 @@ fn accuracy(c: &mut Criterion) {
     g.finish();
 }
 
+/// Temperature calibrations: 5 set-points × the 24-row dual profile (25–165 °C, both
+/// triads, order 2), and a continuous cooling record of 1,000,008 rows (175 → 20 °C,
+/// order 3) — `drillcal simulate --temps 25,60,95,130,165` / `--cooling 175,20 --repeats
+/// 41667` with `calibrate --temp-order 2|3`.
+fn temperature(c: &mut Criterion) {
+    let sim = |temps: Vec<f64>, cooling: Option<[f64; 2]>, repeats: usize| {
+        let o = SimOptions { dip_deg: 73.0, profile: "dual".into(), seed: 1, repeats, temps, cooling, ..Default::default() };
+        simulate(&o).expect("simulate").csv()
+    };
+    let oven = sim(vec![25.0, 60.0, 95.0, 130.0, 165.0], None, 1);
+    let o2 = Options { temp_order: Some(2), ..opts() };
+    c.bench_function("temperature/5x24_order2", |b| b.iter(|| calibrate_csv(black_box(&oven), &o2).expect("calibrate")));
+    if !std::env::args().any(|a| a == "--bench") {
+        return; // the 1M-row record only under cargo bench
+    }
+    let text = sim(vec![], Some([175.0, 20.0]), REPEATS_1M);
+    let o3 = Options { temp_order: Some(3), ..opts() };
+    let mut g = c.benchmark_group("temperature_1m");
+    g.sample_size(10).sampling_mode(SamplingMode::Flat).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(20));
+    g.bench_function("cooling_order3", |b| b.iter(|| calibrate_csv(black_box(&text), &o3).expect("calibrate")));
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
-    targets = profile, calibrate_24, accuracy, rows_1m
+    targets = profile, calibrate_24, accuracy, temperature, rows_1m
 }
 criterion_main!(benches);

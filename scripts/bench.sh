@@ -58,6 +58,18 @@ say "data: dual profile at 73°, 24 rows and 1,000,008 rows"
 "$PKG/drillcal-cli" simulate --dip 73 --profile dual --seed 1 --out "$OUT/dual24.csv"
 "$PKG/drillcal-cli" simulate --dip 73 --profile dual --seed 1 --repeats 41667 --out "$OUT/dual1m.csv"
 
+say "CLI end to end, 1,000,008 rows (wall time, peak memory): best of 3"
+for i in 1 2 3; do
+  /usr/bin/time -f '{"wall_s": %e, "peak_rss_kb": %M}' -o "$OUT/cli-1m-$i.json" \
+    "$PKG/drillcal-cli" calibrate "$OUT/dual1m.csv" --dip 73 --format json >/dev/null
+done
+python3 -c 'import json, os, sys
+runs = [json.load(open(f"{sys.argv[1]}/cli-1m-{i}.json")) for i in (1, 2, 3)]
+best = min(runs, key=lambda r: r["wall_s"])
+best["file_bytes"] = os.path.getsize(f"{sys.argv[1]}/dual1m.csv")
+best["peak_rss_kb_max"] = max(r["peak_rss_kb"] for r in runs)
+json.dump(best, open(f"{sys.argv[1]}/cli-1m.json", "w"))' "$OUT"
+
 say "criterion (benches/core.rs)"
 rm -rf "${CARGO_TARGET_DIR:-target}/criterion" # no stale estimates in the report
 DRILLCAL_BENCH_DATA="$ROOT/$OUT" "$BENCH_EXE" --bench 2>&1 | tee "$OUT/criterion.txt" | grep -E '^[a-z_0-9]+/[a-z_0-9/]+|time:' || true

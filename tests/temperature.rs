@@ -62,7 +62,7 @@ fn both<'a>(r: &'a Report, s: &'a Simulation) -> [(&'a TriadReport, &'a TriadTru
 
 /// Set-points, a cooling record and a cubic truth: every coefficient within 4 standard
 /// errors of the truth, over several seeds; the order chosen is the truth's in at least
-/// 80 % of the triads (SPEC's rule raises the order when any of nine new coefficients
+/// 80 % of the triads (the rule of docs/MODEL.md §6 raises the order when any of nine new coefficients
 /// exceeds 3σ: a false raise about 2.5 % of the time per step).
 #[test]
 fn coefficients_recovered_and_order_chosen() {
