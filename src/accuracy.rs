@@ -110,7 +110,7 @@ fn unit_cov(t: &Option<TriadReport>) -> Result<SMatrix<f64, 12, 12>> {
 pub fn predict(stations: &[Orientation], dip: f64, noise_g: f64, noise_h: f64) -> Result<Prediction> {
     crate::validate::noise(noise_g, "noise-g")?;
     crate::validate::noise(noise_h, "noise-h")?;
-    let o = Options { dip_deg: Some(dip), outliers: crate::calibrate::outliers::OutlierMode::Keep, ..Default::default() };
+    let o = Options { dip_deg: Some(dip), outliers: crate::calibrate::outliers::OutlierMode::Off, ..Default::default() };
     let r = calibrate(&nominal_samples(stations, dip), &o)?;
     let not_run: Vec<String> = [Step::Za, Step::Xa].into_iter().filter(|s| !r.steps_run.contains(s)).map(|s| s.to_string()).collect();
     if !not_run.is_empty() {
@@ -324,7 +324,7 @@ pub fn monte_carlo_over(lists: &[Vec<Orientation>], dip: f64, o: &AccuracyOption
     }
     let sim = SimOptions { dip_deg: dip, noise_g: o.noise_g, noise_h: o.noise_h, ..Default::default() };
     // the estimator the prediction describes: every reading kept
-    let copts = Options { dip_deg: Some(dip), outliers: crate::calibrate::outliers::OutlierMode::Keep, ..Default::default() };
+    let copts = Options { dip_deg: Some(dip), outliers: crate::calibrate::outliers::OutlierMode::Off, ..Default::default() };
     let mut sums = McSums { runs: count, param_sq: vec![[[0.0; 12]; 2]; lists.len()], survey_sq: vec![[[0.0; 3]; 7]; lists.len()] };
     for run in first..first + count as u64 {
         let mut rng = Rng::new(0x5eed_0000 + run);

@@ -161,6 +161,27 @@ fn kept_when_the_user_says_so() {
     assert!(!q.excluded && q.residual_sigma.expect("tested") > 5.0);
 }
 
+/// `--outliers off`: no row is tested or left out, no warning about them, and the
+/// estimates are exactly those of `keep` (the same fit of every row).
+#[test]
+fn off_tests_nothing_and_fits_every_row() {
+    let sim = simulate(&SimOptions { dip_deg: 73.0, profile: "dual".into(), seed: 5, ..Default::default() }).expect("simulate");
+    let mut s = sim.samples();
+    bump(&mut s, &mut Rng::new(5), 0, 0.05);
+    let (off, keep) = (run(&s, 73.0, OutlierMode::Off), run(&s, 73.0, OutlierMode::Keep));
+    assert!(off.excluded_rows.is_empty() && off.rows_used == 24);
+    assert!(off.quality.rows.iter().all(|q| q.residual_sigma.is_none() && !q.excluded));
+    assert!(!off
+        .warnings
+        .iter()
+        .any(|w| matches!(w, Warning::GrossErrorsKept { .. } | Warning::GrossError { .. } | Warning::Untestable { .. })));
+    for (a, b) in both(&off).iter().zip(both(&keep)) {
+        assert_eq!(a.m, b.m);
+        assert_eq!(a.bias, b.bias);
+        assert_eq!((a.phi_deg, a.theta_deg, a.psi_deg), (b.phi_deg, b.theta_deg, b.psi_deg));
+    }
+}
+
 /// Without table angles (the real SAP6 shots): the modulus and the dip are the residuals; a
 /// bumped magnetometer reading (3 % of the field) is named, the clean file loses nothing.
 #[test]

@@ -38,7 +38,7 @@ pub struct Args {
     /// Reference temperature T_ref (°C) of the polynomials
     #[arg(long, default_value_t = 25.0, allow_negative_numbers = true)]
     temp_ref: f64,
-    /// Suspected gross errors (residuals beyond 5 robust σ): leave them out of the fit, or keep them
+    /// Suspected gross errors (residuals beyond 5 robust σ, more in long files): leave them out of the fit, keep them (named), or do not test the rows (off)
     #[arg(long, value_enum, default_value_t = Outliers::Exclude)]
     outliers: Outliers,
     /// About the run, into the calibration file's `meta` (repeatable): module=SN123, operator=…, place=…, date=…, profile=…
@@ -50,6 +50,7 @@ pub struct Args {
 enum Outliers {
     Exclude,
     Keep,
+    Off,
 }
 
 #[derive(Clone, Copy)]
@@ -89,6 +90,7 @@ pub fn run(a: Args) -> Result<(), String> {
         outliers: match a.outliers {
             Outliers::Exclude => OutlierMode::Exclude,
             Outliers::Keep => OutlierMode::Keep,
+            Outliers::Off => OutlierMode::Off,
         },
     };
     let mut r = calibrate::calibrate_reader(file, &o).map_err(|x| format!("{}: {x}", a.file))?;

@@ -141,13 +141,16 @@ pub struct ExcludedRow {
     pub residual_sigma: f64,
 }
 
-/// Keep suspected gross errors in the fit (`--outliers keep`) or leave them out.
+/// Keep suspected gross errors in the fit (`--outliers keep`) or leave them out; or do
+/// not test the rows at all (`off`: simulated modules of the accuracy prediction, where
+/// every reading is good by construction and the test would only cost time).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum OutlierMode {
     #[default]
     Exclude,
     Keep,
+    Off,
 }
 
 /// What the gross-error test did.
@@ -221,10 +224,10 @@ fn candidates(tested: &Tested, used: &[usize], n: usize) -> Option<(Vec<usize>, 
     let mut top: Vec<usize> = used.iter().copied().filter(|&i| tested.stats[i].is_some()).collect();
     top.sort_by(|&a, &b| stat(b).total_cmp(&stat(a)));
     top.truncate(CANDIDATES);
-    let score = |i: usize| tested.left_out(i, used).unwrap_or(0.0).max(stat(i));
-    let best = top.into_iter().max_by(|&a, &b| score(a).total_cmp(&score(b)))?;
+    let scored = top.into_iter().map(|i| (i, tested.left_out(i, used).unwrap_or(0.0).max(stat(i))));
+    let (best, score) = scored.max_by(|a, b| a.1.total_cmp(&b.1))?;
     // close calls are settled by a real refit
-    (score(best) > 0.8 * tested.limit).then(|| (vec![best], stat(best) > tested.limit))
+    (score > 0.8 * tested.limit).then(|| (vec![best], stat(best) > tested.limit))
 }
 
 /// What the search found: the rows to leave out, the fit and the test without them, and
@@ -293,6 +296,9 @@ pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options) -> Result<(Fit<'a>, Outcom
     let n = s.len();
     let all: Vec<usize> = (0..n).collect();
     let fit0 = fit_steps(Cow::Borrowed(s), o)?;
+    if o.outliers == OutlierMode::Off {
+        return Ok((fit0, Outcome::default()));
+    }
     let tested0 = test(&fit0, s, &all);
     let lines = |rows: &[usize]| rows.iter().map(|&i| s.lines[i]).collect::<Vec<_>>();
     let untestable: Vec<usize> = (0..n).filter(|&i| tested0.leverage.get(i).is_some_and(|&h| f64::from(h) > MAX_LEVERAGE)).collect();

@@ -34,6 +34,7 @@ pub fn test(fit: &Fit, all: &Samples, used: &[usize]) -> Tested {
         let rows: Vec<Terms> = (0..n).map(|i| tt.terms(i, fitted[i], v.as_ref().map(|v| v[i]))).collect();
         let mut terms =
             TriadTerms { rows, unit: tt.prop.as_ref().map(|p| p.analysis.unit_cov.clone()), sigma: 1.0, floor: 1e-6 * tt.raw_scale() };
+        terms.prepare();
         let w: Vec<Option<DVector<f64>>> = (0..n).map(|i| terms.whitened(i)).collect();
         terms.sigma = robust_sigma(used.iter().filter_map(|&i| w[i].as_ref()).flat_map(|w| w.iter().copied()), terms.floor);
         for (i, wi) in w.iter().enumerate() {
@@ -169,6 +170,9 @@ struct Terms {
     d: DMatrix<f64>,
     c: Option<DMatrix<f64>>,
     l: Option<DMatrix<f64>>,
+    /// The leverage and the Cholesky factor of the covariance ([`TriadTerms::prepare`]).
+    lev: f64,
+    factor: Option<DMatrix<f64>>,
 }
 
 impl Terms {
@@ -187,6 +191,9 @@ impl Terms {
     }
     /// The share of an error in the row's own reading the fit absorbs, `1 − ‖D + C·L‖/‖D‖`.
     fn leverage(&self) -> f64 {
+        self.lev
+    }
+    fn compute_leverage(&self) -> f64 {
         match (&self.c, &self.l) {
             (Some(c), Some(l)) => (1.0 - ((&self.d + c * l).norm() / self.d.norm())).clamp(0.0, 1.0),
             _ => 0.0,
@@ -208,9 +215,16 @@ impl TriadTerms {
     pub fn has_leverage(&self) -> bool {
         self.unit.is_some()
     }
+    /// Each row's leverage and whitening factor, once (the leave-one-out test reuses them).
+    fn prepare(&mut self) {
+        for t in &mut self.rows {
+            t.lev = t.compute_leverage();
+            t.factor = t.var(self.unit.as_ref()).cholesky().map(|ch| ch.l());
+        }
+    }
     fn whitened(&self, i: usize) -> Option<DVector<f64>> {
         let t = &self.rows[i];
-        (t.leverage() <= MAX_LEVERAGE).then(|| whiten(&t.rho, &t.var(self.unit.as_ref())))
+        (t.leverage() <= MAX_LEVERAGE).then(|| whiten_by(&t.rho, t.factor.as_ref()))
     }
     /// Row `k`'s residual as a fit without it would give it, to first order: the estimate
     /// moves by `−L_k·n_k` with `n_k` the reading error that explains `ρ_k`; every other
@@ -223,8 +237,9 @@ impl TriadTerms {
         let shift = -(l * n_k);
         let moved = |t: &Terms| t.c.as_ref().map_or(t.rho.clone(), |c| &t.rho + c * &shift);
         let others = used.iter().filter(|&&j| j != k).filter(|&&j| self.rows[j].leverage() <= MAX_LEVERAGE);
-        let w: Vec<f64> =
-            others.flat_map(|&j| whiten(&moved(&self.rows[j]), &self.rows[j].var(Some(u))).iter().copied().collect::<Vec<_>>()).collect();
+        let w: Vec<f64> = others
+            .flat_map(|&j| whiten_by(&moved(&self.rows[j]), self.rows[j].factor.as_ref()).iter().copied().collect::<Vec<_>>())
+            .collect();
         let sigma = robust_sigma(w.into_iter(), self.floor);
         let var = &tk.d * tk.d.transpose() + c * (u - l * l.transpose()) * c.transpose();
         Some(whiten(&moved(tk), &var).norm() / sigma)
@@ -294,10 +309,10 @@ impl<'a> TriadTest<'a> {
                 (DVector::from_element(1, c.norm() - self.t.field), DMatrix::from_row_slice(1, 3, (u.transpose() * a).as_slice()))
             }
         };
-        let Some(prop) = &self.prop else { return Terms { rho, d, c: None, l: None } };
+        let Some(prop) = &self.prop else { return Terms { rho, d, c: None, l: None, lev: 0.0, factor: None } };
         let cj = self.jacobian(i, &p, &r, v.is_none().then_some(c));
         let l = (fitted != u32::MAX).then(|| prop.influence(fitted as usize));
-        Terms { rho, d, c: Some(cj), l }
+        Terms { rho, d, c: Some(cj), l, lev: 0.0, factor: None }
     }
     /// `∂ρ/∂θ` over the fit's coefficients and the three angles: the corrected reading's
     /// derivatives by dual numbers of the residual code, projected on `c` for the modulus.
@@ -334,10 +349,12 @@ impl<'a> TriadTest<'a> {
 
 /// `L⁻¹·ρ` with `S = L·Lᵀ` (Cholesky); `ρ` unchanged when S is not positive definite.
 fn whiten(rho: &DVector<f64>, s: &DMatrix<f64>) -> DVector<f64> {
-    match s.clone().cholesky() {
-        Some(ch) => ch.l().solve_lower_triangular(rho).unwrap_or_else(|| rho.clone()),
-        None => rho.clone(),
-    }
+    whiten_by(rho, s.clone().cholesky().map(|ch| ch.l()).as_ref())
+}
+
+/// `L⁻¹·ρ` with `L` a lower Cholesky factor; `ρ` unchanged without one.
+fn whiten_by(rho: &DVector<f64>, l: Option<&DMatrix<f64>>) -> DVector<f64> {
+    l.and_then(|l| l.solve_lower_triangular(rho)).unwrap_or_else(|| rho.clone())
 }
 
 /// The uncertainty inputs of one triad of a fit.
