@@ -231,15 +231,16 @@ def main():
     a("")
     a("| target | measured | |")
     a("|---|---:|---|")
-    v = n["calibrate_24/parse_calibrate"]
-    if v is not None:
-        a(f"| 24-row two-triad three-step calibration (parse + calibrate), native ≤ {TARGETS['native_24_ms']} ms | {v:.4f} ms | {mark(v <= TARGETS['native_24_ms'])} |")
-    v = w("calibrate_24")
-    if v is not None:
-        a(f"| the same in wasm (node, `calibrateCsv`) ≤ {TARGETS['wasm_24_ms']} ms | {v:.4f} ms | {mark(v <= TARGETS['wasm_24_ms'])} |")
-    v = n["rows_1m/parse_calibrate"]
-    if v is not None:
-        a(f"| {rows_1m:,}-row parse + calibrate, native ≤ {TARGETS['native_1m_s']} s | {v / 1000:.2f} s | {mark(v / 1000 <= TARGETS['native_1m_s'])} |")
+    def at_most(label, ms, limit, unit):
+        """A row 'label ≤ limit unit', the measured time `ms` shown in `unit` (ms or s)."""
+        if ms is None:
+            return
+        v = ms if unit == "ms" else ms / 1000
+        a(f"| {label} ≤ {limit} {unit} | {v:.4g} {unit} | {mark(v <= limit)} |")
+
+    at_most("24-row two-triad three-step calibration (parse + calibrate), native", n["calibrate_24/parse_calibrate"], TARGETS["native_24_ms"], "ms")
+    at_most("the same in wasm (node, `calibrateCsv`)", w("calibrate_24"), TARGETS["wasm_24_ms"], "ms")
+    at_most(f"{rows_1m:,}-row parse + calibrate, native", n["rows_1m/parse_calibrate"], TARGETS["native_1m_s"], "s")
     v = w("calibrate_1m")
     if v is not None:
         a(f"| (the same in wasm, node: for information, no separate target) | {v / 1000:.2f} s | — |")
@@ -250,18 +251,10 @@ def main():
         ratio_mem = cli["peak_rss_kb_max"] * 1024 / cli["file_bytes"]
         a(f"| CLI `drillcal calibrate` of the {cli['file_bytes'] / 1e6:.1f} MB file, end to end (read, calibrate, write JSON): peak memory ≤ 1.5× the file | "
           f"{cli['wall_s']:.2f} s, {cli['peak_rss_kb_max'] / 1024:.0f} MB = {ratio_mem:.1f}× | {mark(ratio_mem <= 1.5)} |")
-    v = n["temperature/5x24_order2"]
-    if v is not None:
-        a(f"| temperature, 5 set-points × 24 rows, order 2, native ≤ 1 ms | {v:.3f} ms | {mark(v <= 1.0)} |")
-    v = w("temperature_5x24")
-    if v is not None:
-        a(f"| the same in wasm (node) ≤ 3 ms | {v:.3f} ms | {mark(v <= 3.0)} |")
-    v = n["temperature_1m/cooling_order3"]
-    if v is not None:
-        a(f"| temperature, {rows_1m:,}-row cooling record, order 3, native ≤ 2.5 s | {v / 1000:.2f} s | {mark(v / 1000 <= 2.5)} |")
-    v = w("temperature_1m")
-    if v is not None:
-        a(f"| the same in wasm (node) ≤ 2.5 s | {v / 1000:.2f} s | {mark(v / 1000 <= 2.5)} |")
+    at_most("temperature, 5 set-points × 24 rows, order 2, native", n["temperature/5x24_order2"], 1, "ms")
+    at_most("the same in wasm (node)", w("temperature_5x24"), 3, "ms")
+    at_most(f"temperature, {rows_1m:,}-row cooling record, order 3, native", n["temperature_1m/cooling_order3"], 2.5, "s")
+    at_most("the same in wasm (node)", w("temperature_1m"), 2.5, "s")
     for name, r in ratios:
         short = name.split(" — ")[0]
         a(f"| wasm (node) / native ≤ {TARGETS['wasm_native_ratio']}: {short} | {r:.2f} | {mark(r <= TARGETS['wasm_native_ratio'])} |")
