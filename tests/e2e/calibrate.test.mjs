@@ -239,29 +239,34 @@ describe('calibrate view', () => {
     writeFileSync(file, `${lines[0]}\n${rows.join('\n')}\n`);
     await setOptions();
 
-    // watch the main thread (longest gap between 10 ms timers) and the stages it shows
+    // watch the main thread (longest gap between 10 ms timers) while the worker reads and
+    // calibrates — not while the test itself takes a screenshot or switches tabs (which
+    // redraws the profile's plots), nor once the results are drawn — and the stages shown
     await page.evaluate(() => {
-      const w = (window.__watch = { maxGap: 0, stages: new Set(), last: performance.now(), on: true });
+      const w = (window.__watch = { maxGap: 0, stages: new Set(), last: performance.now(), on: true, paused: false });
       const tick = () => {
         const now = performance.now();
-        w.maxGap = Math.max(w.maxGap, now - w.last);
-        w.last = now;
         const active = document.querySelector('#progress:not([hidden]) .stages .active');
         if (active) w.stages.add(active.dataset.stage);
+        if (!w.paused && active?.dataset.stage !== 'drawing') w.maxGap = Math.max(w.maxGap, now - w.last);
+        w.last = now;
         if (w.on) setTimeout(tick, 10);
       };
       tick();
     });
+    const pause = (paused) => page.evaluate((p) => { window.__watch.paused = p; window.__watch.last = performance.now(); }, paused);
     await page.setInputFiles('#file', file);
     await page.waitForFunction(() => document.querySelector('#progress-label').textContent.startsWith('Calibrating'), null, { timeout: 30000 });
+    await pause(true);
     await page.screenshot({ path: screenshotPath('calibrate-progress'), clip: { x: 0, y: 0, width: 1360, height: 420 } });
     // while the worker parses and calibrates, the page answers and still computes a profile
     const t0 = Date.now();
     await page.evaluate(() => document.querySelector('#tab-profile').click());
     assert.ok(Date.now() - t0 < 500, 'the page answered a click while calibrating');
     await page.evaluate(() => document.querySelector('#tab-calibrate').click());
-    const calibratingGap = await page.evaluate(() => window.__watch.maxGap);
+    await pause(false);
     await done();
+    const calibratingGap = await page.evaluate(() => window.__watch.maxGap);
     const watch = await page.evaluate(() => { window.__watch.on = false; return { maxGap: window.__watch.maxGap, stages: [...window.__watch.stages] }; });
     assert.equal(await page.textContent('#calib-error'), '');
     assert.match(await page.textContent('#calib-source'), /large\.csv — 150000 rows/);
