@@ -170,6 +170,7 @@ fn off_tests_nothing_and_fits_every_row() {
     bump(&mut s, &mut Rng::new(5), 0, 0.05);
     let (off, keep) = (run(&s, 73.0, OutlierMode::Off), run(&s, 73.0, OutlierMode::Keep));
     assert!(off.excluded_rows.is_empty() && off.rows_used == 24);
+    assert_eq!((off.gross_error_limit_sigma, keep.gross_error_limit_sigma), (None, Some(5.0)), "the limit the rows were tested against");
     assert!(off.quality.rows.iter().all(|q| q.residual_sigma.is_none() && !q.excluded));
     assert!(!off
         .warnings

@@ -123,6 +123,9 @@ pub struct Report {
     pub rows_used: usize,
     /// Rows left out as suspected gross errors: line, the residual that flagged it, its size.
     pub excluded_rows: Vec<ExcludedRow>,
+    /// The gross-error limit for this file in robust σ (5, higher in long files); `None`
+    /// when the rows were not tested (`--outliers off`).
+    pub gross_error_limit_sigma: Option<f64>,
     pub relative_alignment: Option<Relative>,
     pub quality: quality::Quality,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -316,6 +319,7 @@ pub fn build(mut fit: Fit, all: &Samples, outcome: Outcome) -> Report {
         has_angles: all.angles.is_some(),
         rows: all.len(),
         rows_used: fit.samples.len(),
+        gross_error_limit_sigma: (outcome.tested.limit > 0.0).then_some(outcome.tested.limit),
         excluded_rows: outcome.excluded,
         relative_alignment: fit.relative,
         quality: q,

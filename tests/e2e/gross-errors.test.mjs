@@ -58,7 +58,7 @@ describe('gross errors', () => {
     for (const id of ['note-modulus', 'note-residual', 'note-dip']) {
       assert.match(await page.textContent(`#${id}`), /○ left out of the fit: line 10 \(accelerometer, \d+\.\d\sσ\)/, id);
     }
-    assert.match(await page.textContent('#note-residual'), /Dashed red: the 5\sσ limit/);
+    assert.match(await page.textContent('#note-residual'), /Dashed red: the 5\.0\sσ limit/);
     assert.deepEqual(await assertDrew(page, '#view-calibrate'), ['chart-dip', 'chart-modulus', 'chart-residual', 'chart-roll']);
     await page.screenshot({ path: screenshotPath('gross-errors-left-out'), fullPage: true });
   });

@@ -8,7 +8,6 @@ import { NB, deg, esc, fixed, sig } from '../lib/format.js';
 const ROLL_COLORS = [COLORS[0], COLORS[1], COLORS[2], '#8a5ac2', '#d08a1e', '#3a9ca6'];
 const LINE_INCRS = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5, 2e5, 5e5, 1e6];
 // the core's gross-error limit (robust σ): said in its messages, not a report key
-const LIMIT_SIGMA = 5;
 const OUT = { label: 'left out of the fit ○', stroke: '#111', fill: 'rgba(255,255,255,0)' };
 const KEPT = { label: 'suspect kept in the fit ◆', stroke: '#111', fill: '#e0a800' };
 
@@ -99,6 +98,7 @@ function drawResidual(r, q, rows, lines, dots, xRow) {
     $('#note-residual').textContent = '';
     return;
   }
+  const limit = r.gross_error_limit_sigma; // the core's limit for this file (5, higher in long files)
   const sigmaText = (u, v) => (v == null ? '—' : `${fixed(v, 1)}${NB}σ`);
   const kept = new Set((r.warnings ?? []).filter((w) => w.code === 'gross_errors_kept').flatMap((w) => w.lines ?? []));
   const series = [{ label: 'largest residual of the row', stroke: '#4a5868', width: 1.5, points: dots(5), value: sigmaText }];
@@ -113,13 +113,13 @@ function drawResidual(r, q, rows, lines, dots, xRow) {
   }
   drawChart('chart-residual', {
     series, data,
-    marks: { hlines: [{ y: LIMIT_SIGMA, color: '#a4262c', dash: [6, 4], width: 1.5, label: `limit ${LIMIT_SIGMA}${NB}σ` }] },
-    x: xRow, y: { label: 'residual (robust σ)', range: (u, lo, hi) => [0, Math.max(hi, LIMIT_SIGMA) * 1.08], fmt: (v) => sig(v, 2) },
+    marks: { hlines: limit == null ? [] : [{ y: limit, color: '#a4262c', dash: [6, 4], width: 1.5, label: `limit ${fixed(limit, 1)}${NB}σ` }] },
+    x: xRow, y: { label: 'residual (robust σ)', range: (u, lo, hi) => [0, Math.max(hi, limit ?? 0) * 1.08], fmt: (v) => sig(v, 2) },
   });
   const untested = rows.filter((w) => w.residual_sigma == null).length;
   const keptText = kept.size ? ` ◆ beyond the limit but kept (“Leave suspected gross errors out” unchecked): line${kept.size > 1 ? 's' : ''} ${[...kept].slice(0, 8).join(', ')}.` : '';
   note('#note-residual', r);
-  $('#note-residual').insertAdjacentHTML('beforeend', `${keptText}${untested ? ` ${untested} row${untested > 1 ? 's' : ''} without a residual (the fit rests on ${untested > 1 ? 'them' : 'it'} alone: untestable).` : ''} Dashed red: the ${LIMIT_SIGMA}${NB}σ limit.`);
+  $('#note-residual').insertAdjacentHTML('beforeend', `${keptText}${untested ? ` ${untested} row${untested > 1 ? 's' : ''} without a residual (the fit rests on ${untested > 1 ? 'them' : 'it'} alone: untestable).` : ''}${limit == null ? '' : ` Dashed red: the ${fixed(limit, 1)}${NB}σ limit.`}`);
 }
 
 // roll tests: inclination minus each group's mean (the core's), per shot of the group
