@@ -243,12 +243,16 @@ describe('calibrate view', () => {
     // calibrates — not while the test itself takes a screenshot or switches tabs (which
     // redraws the profile's plots), nor once the results are drawn — and the stages shown
     await page.evaluate(() => {
-      const w = (window.__watch = { maxGap: 0, stages: new Set(), last: performance.now(), on: true, paused: false });
+      const w = (window.__watch = { maxGap: 0, stages: new Set(), last: performance.now(), on: true, paused: false, wasBusy: false });
       const tick = () => {
         const now = performance.now();
         const active = document.querySelector('#progress:not([hidden]) .stages .active');
         if (active) w.stages.add(active.dataset.stage);
-        if (!w.paused && active?.dataset.stage !== 'drawing') w.maxGap = Math.max(w.maxGap, now - w.last);
+        // a gap counts when it began and ended while the worker was reading or calibrating
+        // (not the one that ends with the result received and drawn)
+        const busy = ['reading', 'calibrating'].includes(active?.dataset.stage);
+        if (!w.paused && busy && w.wasBusy) w.maxGap = Math.max(w.maxGap, now - w.last);
+        w.wasBusy = busy;
         w.last = now;
         if (w.on) setTimeout(tick, 10);
       };
