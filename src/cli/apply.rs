@@ -1,8 +1,8 @@
 //! `drillcal apply CAL.json FILE.csv`: a calibration applied to later readings, with QC
 //! against the reference field, as a table, JSON or CSV.
 
-use super::io::{open_file, print, print_json, read_text, today};
-use drillcal::apply::{apply_parsed, ApplyOptions, ApplyReport, Place, DEFAULT_LIMITS};
+use super::io::{open_file, print, print_json, read_text, PlaceArgs};
+use drillcal::apply::{apply_parsed, ApplyOptions, ApplyReport, DEFAULT_LIMITS};
 use drillcal::{calfile, dip};
 use std::fmt::Write;
 
@@ -30,18 +30,8 @@ pub struct Args {
     /// Reference gravity, in the accelerometer calibration's units [default: its field]
     #[arg(long)]
     reference_g: Option<f64>,
-    /// Latitude (°N) of the survey, for the World Magnetic Model's field and dip
-    #[arg(long, allow_hyphen_values = true, requires = "lon")]
-    lat: Option<String>,
-    /// Longitude (°E)
-    #[arg(long, allow_hyphen_values = true, requires = "lat")]
-    lon: Option<String>,
-    /// Date of the survey, YYYY-MM-DD [default: today]
-    #[arg(long, requires = "lat")]
-    date: Option<String>,
-    /// Height above the WGS 84 ellipsoid (m)
-    #[arg(long, default_value_t = 0.0, requires = "lat")]
-    height: f64,
+    #[command(flatten)]
+    place: PlaceArgs,
     /// Acceptance limits: g as a fraction of G (or 3mg), b in nT (or 0.6% of the field), dip in degrees; off turns a check off
     #[arg(long, default_value = DEFAULT_LIMITS)]
     limits: String,
@@ -59,15 +49,7 @@ pub struct Args {
 pub fn run(a: Args) -> Result<(), String> {
     let cal = calfile::load(&read_text(&a.calibration)?).map_err(|x| format!("{}: {x}", a.calibration))?;
     let parsed = drillcal::intake::read(open_file(&a.file)?).map_err(|x| format!("{}: {x}", a.file))?;
-    let place = match (&a.lat, &a.lon) {
-        (Some(lat), Some(lon)) => Some(Place {
-            lat_deg: dip::parse_angle(lat, "lat").map_err(|x| x.to_string())?,
-            lon_deg: dip::parse_angle(lon, "lon").map_err(|x| x.to_string())?,
-            height_m: a.height,
-            date: a.date.clone().unwrap_or_else(today),
-        }),
-        _ => None,
-    };
+    let place = a.place.place()?;
     let o = ApplyOptions {
         reference_field: a.reference_field,
         reference_dip_deg: a

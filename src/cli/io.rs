@@ -91,3 +91,33 @@ pub fn warning_line(w: &Warning) -> String {
     };
     format!("warning: {w}{hint}")
 }
+
+/// Where and when, for the World Magnetic Model: `--lat --lon [--date] [--height]`.
+#[derive(clap::Args)]
+pub struct PlaceArgs {
+    /// Latitude (°N), for the World Magnetic Model's field and dip
+    #[arg(long, allow_hyphen_values = true, requires = "lon")]
+    pub lat: Option<String>,
+    /// Longitude (°E)
+    #[arg(long, allow_hyphen_values = true, requires = "lat")]
+    pub lon: Option<String>,
+    /// Date, YYYY-MM-DD [default: today]
+    #[arg(long, requires = "lat")]
+    pub date: Option<String>,
+    /// Height above the WGS 84 ellipsoid (m)
+    #[arg(long, default_value_t = 0.0, requires = "lat")]
+    pub height: f64,
+}
+
+impl PlaceArgs {
+    /// The place, where latitude and longitude are given (the date today unless given).
+    pub fn place(&self) -> Result<Option<drillcal::apply::Place>, String> {
+        let (Some(lat), Some(lon)) = (&self.lat, &self.lon) else { return Ok(None) };
+        Ok(Some(drillcal::apply::Place {
+            lat_deg: drillcal::dip::parse_angle(lat, "lat").map_err(|x| x.to_string())?,
+            lon_deg: drillcal::dip::parse_angle(lon, "lon").map_err(|x| x.to_string())?,
+            height_m: self.height,
+            date: self.date.clone().unwrap_or_else(today),
+        }))
+    }
+}

@@ -1,6 +1,6 @@
 //! `drillcal profile`: the orientations for a dip, as a table or JSON.
 
-use super::io::{mmss, print, print_json, today};
+use super::io::{mmss, print, print_json, PlaceArgs};
 use super::Format;
 use drillcal::optimize::{compare, Comparison, OptimizeOptions};
 use drillcal::profile::{Pairing, Profile, Timing};
@@ -13,18 +13,8 @@ pub struct Args {
     /// Magnetic dip δ, degrees, down positive (73, -35.5, 61°50', 61d50m)
     #[arg(long, allow_hyphen_values = true, required_unless_present = "lat", conflicts_with_all = ["lat", "lon"])]
     dip: Option<String>,
-    /// Latitude (°N) for the dip from the World Magnetic Model
-    #[arg(long, allow_hyphen_values = true, requires = "lon")]
-    lat: Option<String>,
-    /// Longitude (°E)
-    #[arg(long, allow_hyphen_values = true, requires = "lat")]
-    lon: Option<String>,
-    /// Date for the World Magnetic Model, YYYY-MM-DD [default: today]
-    #[arg(long, requires = "lat")]
-    date: Option<String>,
-    /// Height above the WGS 84 ellipsoid (m)
-    #[arg(long, default_value_t = 0.0, requires = "lat")]
-    height: f64,
+    #[command(flatten)]
+    place: PlaceArgs,
     /// Dwell per orientation (s)
     #[arg(long, default_value_t = 30.0)]
     dwell: f64,
@@ -57,13 +47,11 @@ fn e(x: Error) -> String {
 
 pub fn run(a: Args) -> Result<(), String> {
     let mut location = None;
-    let d = match (&a.dip, &a.lat, &a.lon) {
-        (Some(d), _, _) => dip::parse_dip(d).map_err(e)?,
-        (None, Some(lat), Some(lon)) => {
-            let lat = dip::parse_angle(lat, "lat").map_err(e)?;
-            let lon = dip::parse_angle(lon, "lon").map_err(e)?;
-            let date = a.date.clone().unwrap_or_else(today);
-            let f = dip::field_at(lat, lon, a.height, &date).map_err(e)?;
+    let place = if a.dip.is_none() { a.place.place()? } else { None };
+    let d = match (&a.dip, place) {
+        (Some(d), _) => dip::parse_dip(d).map_err(e)?,
+        (None, Some(p)) => {
+            let f = dip::field_at(p.lat_deg, p.lon_deg, p.height_m, &p.date).map_err(e)?;
             let d = f.dip_deg;
             location = Some(f);
             d
