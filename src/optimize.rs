@@ -24,9 +24,10 @@ use serde::Serialize;
 fn triad_cov(fields: &[[f64; 3]], groups: &[RollGroup]) -> Option<DMatrix<f64>> {
     let (jtj, _, _) = normal_equations(&NOMINAL_SF, fields, 1.0);
     let jtj_inv = jtj.try_inverse()?;
-    let tf: Vec<f64> = fields.iter().map(|f| toolface(&nalgebra::Vector3::from(*f))).collect();
-    let used: Vec<usize> = (0..fields.len()).filter(|&i| fields[i][0].powi(2) + fields[i][1].powi(2) >= MIN_WEIGHT).collect();
-    if used.len() < 2 {
+    // the expected tool face of each orientation step 3 uses (NaN: one it leaves out)
+    let used = |f: &[f64; 3]| f[0].powi(2) + f[1].powi(2) >= MIN_WEIGHT;
+    let tf: Vec<f64> = fields.iter().map(|f| if used(f) { toolface(&nalgebra::Vector3::from(*f)) } else { f64::NAN }).collect();
+    if fields.iter().filter(|f| used(f)).count() < 2 {
         return None;
     }
     let st = Steps {
@@ -36,7 +37,7 @@ fn triad_cov(fields: &[[f64; 3]], groups: &[RollGroup]) -> Option<DMatrix<f64>> 
         theta: &NOMINAL_SF,
         jtj_inv: &jtj_inv,
         za: Some((groups, 0.0, 0.0)),
-        xa: Some((&used, &tf, 0.0)),
+        xa: Some((&tf, 0.0)),
     };
     let c = analyze(&st).unit_cov;
     let ok = (0..12).all(|k| c[(k, k)].is_finite() && c[(k, k)] > 0.0);

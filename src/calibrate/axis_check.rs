@@ -20,9 +20,12 @@ pub fn check(fit: &mut Fit) {
         }
         // best orthogonal map (proper or not) from the readings to the expected fields
         let mut w = Matrix3::zeros();
-        for (i, ci) in t.ortho.iter().enumerate() {
-            w += x.of(t.sensor, i).unwrap_or_else(Vector3::zeros) * ci.normalize().transpose();
-        }
+        let ortho = t.ortho_at(fit.temps.as_ref().map(|t| t.x.as_slice()));
+        crate::blocks::each(t.raw.len(), |rows| {
+            for i in rows {
+                w += x.of(t.sensor, i).unwrap_or_else(Vector3::zeros) * ortho(i).normalize().transpose();
+            }
+        });
         let svd = w.svd(true, true);
         let (Some(u), Some(vt)) = (svd.u, svd.v_t) else { continue };
         let q = u * vt;

@@ -31,27 +31,30 @@ impl Expected {
         // a table repeats a few orientations: the recent ones are found without hashing
         let mut recent: Vec<([u64; 3], u32)> = Vec::new();
         let mut e = Expected { index: Vec::with_capacity(angles.len()), g: vec![], h: vec![], tf: [vec![], vec![]], first: vec![] };
-        for (i, a) in angles.iter().enumerate() {
-            let key = a.map(f64::to_bits);
-            if let Some(&(_, k)) = recent.iter().find(|r| r.0 == key) {
+        crate::blocks::each(angles.len(), |rows| {
+            for i in rows {
+                let a = &angles[i];
+                let key = a.map(f64::to_bits);
+                if let Some(&(_, k)) = recent.iter().find(|r| r.0 == key) {
+                    e.index.push(k);
+                    continue;
+                }
+                let k = *map.entry(key).or_insert_with(|| {
+                    let o = Orientation::new(a[0], a[1], a[2]);
+                    let (g, h) = (o.gravity(), dip_deg.map(|d| o.field(d)));
+                    e.tf[0].push(Some(tool_face(&g)));
+                    e.tf[1].push(h.as_ref().map(tool_face));
+                    e.g.push(g);
+                    e.h.push(h);
+                    e.first.push(i);
+                    (e.g.len() - 1) as u32
+                });
+                if recent.len() < 64 {
+                    recent.push((key, k));
+                }
                 e.index.push(k);
-                continue;
             }
-            let k = *map.entry(key).or_insert_with(|| {
-                let o = Orientation::new(a[0], a[1], a[2]);
-                let (g, h) = (o.gravity(), dip_deg.map(|d| o.field(d)));
-                e.tf[0].push(Some(tool_face(&g)));
-                e.tf[1].push(h.as_ref().map(tool_face));
-                e.g.push(g);
-                e.h.push(h);
-                e.first.push(i);
-                (e.g.len() - 1) as u32
-            });
-            if recent.len() < 64 {
-                recent.push((key, k));
-            }
-            e.index.push(k);
-        }
+        });
         e
     }
     /// Row `i`'s distinct orientation, `0..distinct()`.

@@ -20,10 +20,11 @@ use nalgebra::{Matrix3, Vector3};
 use std::borrow::Cow;
 
 /// One triad through the steps.
-pub struct Triad {
+pub struct Triad<'a> {
     pub sensor: Sensor,
-    /// Raw readings with the axis mapping applied.
-    pub raw: Vec<[f64; 3]>,
+    /// Raw readings with the axis mapping applied (the file's own column, borrowed, where
+    /// the mapping is the identity).
+    pub raw: Cow<'a, [[f64; 3]]>,
     pub field: f64,
     pub axes: AxisMap,
     pub sf: SfFit,
@@ -31,38 +32,55 @@ pub struct Triad {
     pub order_choice: Option<OrderChoice>,
     /// The angles, and M and b at the reference temperature (or the only ones).
     pub cal: TriadCal,
-    /// Sensor-frame output `M(T_i)(r_i − b(T_i))` per row.
-    pub ortho: Vec<Vector3<f64>>,
     pub za_ok: bool,
     /// Where the roll axis is far from z: the mapping of the current (mapped) axes that
     /// puts it there.
     pub roll_fix: Option<AxisMap>,
-    /// Rows used by step 3 and the expected tool face of every row.
-    pub xa: Option<(Vec<usize>, Vec<f64>)>,
+    /// Step 3: the expected tool face (radians) of every row it used, NaN for the others.
+    pub xa: Option<Vec<f64>>,
     pub unobservable: Vec<String>,
 }
 
-impl Triad {
+impl Triad<'_> {
+    /// The sensor-frame output `M(T_i)(r_i − b(T_i))` of every row (computed when asked,
+    /// not stored: it is as long as the file); `x` the rows' temperature coordinates.
+    pub fn ortho(&self, x: Option<&[f64]>) -> Vec<Vector3<f64>> {
+        let f = self.ortho_at(x);
+        (0..self.raw.len()).map(f).collect()
+    }
+    /// The sensor-frame output of row `i`, as a function of `i`.
+    pub fn ortho_at<'c>(&'c self, x: Option<&'c [f64]>) -> impl Fn(usize) -> Vector3<f64> + 'c {
+        let poly = self.poly(x);
+        let m = TriadCal::from_sf(&poly.at(&self.sf.theta, 0));
+        let (a, b, order) = (m.m_matrix(), Vector3::from(m.b), self.sf.order);
+        move |i| {
+            if order == 0 {
+                a * (Vector3::from(self.raw[i]) - b)
+            } else {
+                Vector3::from(ortho(&poly.at(&self.sf.theta, i), &self.raw[i]))
+            }
+        }
+    }
     /// The readings corrected by the calibration as it stands.
-    pub fn corrected(&self) -> Vec<Vector3<f64>> {
-        rotate(&self.ortho, self.cal.phi, self.cal.theta, self.cal.psi)
+    pub fn corrected(&self, x: Option<&[f64]>) -> Vec<Vector3<f64>> {
+        rotate(&self.ortho(x), self.cal.phi, self.cal.theta, self.cal.psi)
     }
     /// The sensor-frame polynomials over the rows' temperature coordinates.
     pub fn poly<'a>(&self, x: Option<&'a [f64]>) -> Poly<'a> {
         Poly { order: self.sf.order, x }
     }
     /// The calibration row by row, for the report.
-    pub fn corrector<'a>(&'a self, x: Option<&'a [f64]>) -> Corrector<'a> {
+    pub fn corrector<'c>(&'c self, x: Option<&'c [f64]>) -> Corrector<'c> {
         self.corrector_of(Cow::Borrowed(&self.raw), x.map(Cow::Borrowed))
     }
     /// The calibration applied to other rows: raw file columns (mapped here) and, with a
     /// temperature model, their temperatures.
-    pub fn corrector_for<'a>(&'a self, raw: &[[f64; 3]], temp: Option<&[f64]>, temps: Option<&Temps>) -> Corrector<'a> {
+    pub fn corrector_for<'c>(&'c self, raw: &[[f64; 3]], temp: Option<&[f64]>, temps: Option<&Temps>) -> Corrector<'c> {
         let mapped: Vec<[f64; 3]> = raw.iter().map(|r| self.axes.apply(r)).collect();
         let x = temps.zip(temp).map(|(tp, t)| Cow::Owned(t.iter().map(|&v| tp.basis.x(v)).collect()));
         self.corrector_of(Cow::Owned(mapped), x)
     }
-    fn corrector_of<'a>(&'a self, raw: Cow<'a, [[f64; 3]]>, x: Option<Cow<'a, [f64]>>) -> Corrector<'a> {
+    fn corrector_of<'c>(&'c self, raw: Cow<'c, [[f64; 3]]>, x: Option<Cow<'c, [f64]>>) -> Corrector<'c> {
         let cal = self.cal;
         Corrector {
             raw,
@@ -133,7 +151,7 @@ pub struct Fit<'a> {
     pub samples: Cow<'a, Samples>,
     pub options: &'a Options,
     /// The triads in the file, accelerometer first.
-    pub triads: Vec<Triad>,
+    pub triads: Vec<Triad<'a>>,
     pub groups: Vec<RollGroup>,
     pub expected: Option<Expected>,
     pub temps: Option<Temps>,
@@ -144,20 +162,42 @@ pub struct Fit<'a> {
     pub relative: Option<Relative>,
 }
 
-fn mapped(raw: Option<&[[f64; 3]]>, axes: &Option<String>, what: &str) -> Result<Option<(Vec<[f64; 3]>, AxisMap)>> {
+/// A triad's readings, borrowed from the file or mapped into a copy.
+type Readings<'a> = Cow<'a, [[f64; 3]]>;
+
+/// A triad's readings with its axis mapping applied: `borrowed`, the file's own column
+/// where the mapping is the identity, else `raw` mapped into a copy.
+fn mapped<'a>(
+    raw: Option<&[[f64; 3]]>,
+    borrowed: Option<&'a [[f64; 3]]>,
+    axes: &Option<String>,
+    what: &str,
+) -> Result<Option<(Readings<'a>, AxisMap)>> {
     let map = match axes {
         Some(t) if !t.trim().is_empty() => AxisMap::parse(t, what)?,
         _ => AxisMap::IDENTITY,
     };
-    Ok(raw.map(|r| (r.iter().map(|x| map.apply(x)).collect(), map)))
+    Ok(raw.map(|r| match borrowed {
+        Some(b) if map == AxisMap::IDENTITY => (Cow::Borrowed(b), map),
+        _ => (Cow::Owned(r.iter().map(|x| map.apply(x)).collect()), map),
+    }))
 }
 
 /// Mean and standard deviation of the dip (24) over the rows (every `stride`-th).
 pub fn dip_stats(g: &[Vector3<f64>], h: &[Vector3<f64>], stride: usize) -> (f64, f64) {
+    dip_stats_of(g.len().min(h.len()), stride, |i| (g[i], h[i]))
+}
+
+/// [`dip_stats`] of `n` rows whose pair of readings `pair(i)` gives.
+pub fn dip_stats_of(n: usize, stride: usize, pair: impl Fn(usize) -> (Vector3<f64>, Vector3<f64>)) -> (f64, f64) {
     let mut w = Welford::default();
-    for i in (0..g.len().min(h.len())).step_by(stride.max(1)) {
-        w.add(dip(&g[i], &h[i]).to_degrees());
-    }
+    let stride = stride.max(1);
+    crate::blocks::each(n.div_ceil(stride), |rows| {
+        for i in rows {
+            let (g, h) = pair(i * stride);
+            w.add(dip(&g, &h).to_degrees());
+        }
+    });
     if w.n == 0.0 {
         (f64::NAN, f64::NAN)
     } else {
@@ -176,9 +216,14 @@ impl<'a> Fit<'a> {
     /// and the fields the table angles say each row should see.
     pub fn sensor_frames(samples: Cow<'a, Samples>, o: &'a Options) -> Result<Self> {
         let s: &Samples = &samples;
+        let file: Option<&'a Samples> = match &samples {
+            Cow::Borrowed(b) => Some(b),
+            Cow::Owned(_) => None,
+        };
+        let column = |sensor| file.and_then(|f| f.triad(sensor));
         let inputs = [
-            (Sensor::Accelerometer, mapped(s.triad(Sensor::Accelerometer), &o.g_axes, "g-axes")?, o.g),
-            (Sensor::Magnetometer, mapped(s.triad(Sensor::Magnetometer), &o.h_axes, "h-axes")?, o.h),
+            (Sensor::Accelerometer, mapped(s.triad(Sensor::Accelerometer), column(Sensor::Accelerometer), &o.g_axes, "g-axes")?, o.g),
+            (Sensor::Magnetometer, mapped(s.triad(Sensor::Magnetometer), column(Sensor::Magnetometer), &o.h_axes, "h-axes")?, o.h),
         ];
         let temps = s.temp.as_ref().map(|t| {
             let basis = Basis::of(t);
@@ -203,8 +248,6 @@ impl<'a> Fit<'a> {
                 let (fit, choice) = temperature::fit_order(&raw, field, sensor.name(), sf, &inputs)?;
                 (sf, order_choice, x_ref) = (fit, Some(choice), tp.basis.x(tp.ref_c));
             }
-            let poly = Poly { order: sf.order, x: temps.as_ref().map(|t| t.x.as_slice()) };
-            let ortho = (0..raw.len()).map(|i| Vector3::from(ortho(&poly.at(&sf.theta, i), &raw[i]))).collect();
             let at_ref = Poly { order: sf.order, x: Some(std::slice::from_ref(&x_ref)) }.at(&sf.theta, 0);
             let cal = TriadCal::from_sf(&at_ref);
             triads.push(Triad {
@@ -215,7 +258,6 @@ impl<'a> Fit<'a> {
                 sf,
                 order_choice,
                 cal,
-                ortho,
                 za_ok: false,
                 roll_fix: None,
                 xa: None,
@@ -225,7 +267,9 @@ impl<'a> Fit<'a> {
         let groups = z_align::roll_groups(s)?;
         let (mut dip_used, mut dip_source) = (o.dip_deg, DIP_FROM_USER);
         if dip_used.is_none() && triads.len() == 2 {
-            dip_used = Some(dip_stats(&triads[0].ortho, &triads[1].ortho, 1).0);
+            let x = temps.as_ref().map(|t| t.x.as_slice());
+            let (g, h) = (triads[0].ortho_at(x), triads[1].ortho_at(x));
+            dip_used = Some(dip_stats_of(s.len(), 1, |i| (g(i), h(i))).0);
             dip_source = DIP_FROM_ROWS;
         }
         let expected = s.angles.as_ref().map(|a| Expected::new(a, dip_used));
@@ -250,10 +294,11 @@ impl<'a> Fit<'a> {
             return Ok(());
         }
         let n = self.samples.len();
+        let x = self.temps.as_ref().map(|t| t.x.as_slice());
         for t in &mut self.triads {
             let expected_z: Option<Vec<f64>> =
                 self.expected.as_ref().and_then(|x| (0..n).map(|i| x.of(t.sensor, i).map(|v| v.z)).collect());
-            match z_align::solve(&t.ortho, &self.groups, expected_z.as_deref(), t.sensor.name()) {
+            match z_align::solve(t.ortho_at(x), n, &self.groups, expected_z.as_deref(), t.sensor.name()) {
                 Ok((phi, theta, u)) => {
                     (t.cal.phi, t.cal.theta, t.za_ok) = (phi, theta, true);
                     let tilt_deg = u.z.clamp(-1.0, 1.0).acos().to_degrees();
@@ -281,6 +326,7 @@ impl<'a> Fit<'a> {
     pub fn align_x(&mut self) {
         let Some(x) = &self.expected else { return };
         let n = self.samples.len();
+        let temps = self.temps.as_ref().map(|t| t.x.as_slice());
         for t in &mut self.triads {
             if t.sensor == Sensor::Magnetometer && self.dip_used.is_none() {
                 self.warnings.push(Warning::XAlignNeedsDip { sensor: t.sensor });
@@ -288,15 +334,22 @@ impl<'a> Fit<'a> {
                 continue;
             }
             let at = |i: usize| x.toolface(t.sensor, i).unwrap_or([0.0, 0.0, 1.0]);
-            let tf: Vec<f64> = (0..n).map(|i| at(i)[0]).collect();
-            let cz = rotate(&t.ortho, t.cal.phi, t.cal.theta, 0.0);
-            match x_align::solve(&cz, |i| {
-                let [_, s, c] = at(i);
-                (s, c)
-            }) {
+            let rz = TriadCal { phi: t.cal.phi, theta: t.cal.theta, psi: 0.0, ..TriadCal::default() }.r_matrix();
+            let solved = {
+                let ortho = t.ortho_at(temps);
+                x_align::solve(
+                    n,
+                    |i| rz * ortho(i),
+                    |i| {
+                        let [_, s, c] = at(i);
+                        (s, c)
+                    },
+                )
+            };
+            match solved {
                 Some((psi, used)) => {
                     t.cal.psi = psi;
-                    t.xa = Some((used, tf));
+                    t.xa = Some(used.iter().enumerate().map(|(i, &u)| if u { at(i)[0] } else { f64::NAN }).collect());
                 }
                 None => {
                     self.warnings.push(Warning::XAlignSkipped { sensor: t.sensor });
@@ -310,7 +363,7 @@ impl<'a> Fit<'a> {
     }
 
     /// The triad of `sensor`, if the file has it.
-    pub fn triad(&self, sensor: Sensor) -> Option<&Triad> {
+    pub fn triad(&self, sensor: Sensor) -> Option<&Triad<'a>> {
         self.triads.iter().find(|t| t.sensor == sensor)
     }
     /// The rows' temperature coordinates, if any.

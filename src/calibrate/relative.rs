@@ -3,7 +3,7 @@
 //! magnetometer to the accelerometer so that the dip is as constant as possible
 //! (docs/MODEL.md §3.4).
 
-use super::fit::{dip_stats, Fit};
+use super::fit::{dip_stats, dip_stats_of, Fit};
 use crate::axes::AxisMap;
 use crate::dual::{gradient, Dual};
 use crate::geometry::{rx, ry, rz, zyx_angles};
@@ -31,17 +31,20 @@ pub fn check_and_align(fit: &mut Fit) {
         [g, h] => [g, h],
         _ => return,
     };
-    let (cg, ch) = (g.corrected(), h.corrected());
-    let n = cg.len();
-    let (mean, std) = dip_stats(&cg, &ch, 1);
+    let x = fit.temps.as_ref().map(|t| t.x.as_slice());
+    let n = g.raw.len();
+    let (mean, std) = {
+        let (cg, ch) = (g.corrector(x), h.corrector(x));
+        dip_stats_of(n, 1, |i| (cg.at(i), ch.at(i)))
+    };
     let user_dip = fit.options.dip_deg;
     let reversed = user_dip.is_some_and(|d| d != 0.0 && mean.signum() != d.signum() && std <= SHARED_AXES_MAX_DIP_STD);
     if std > SHARED_AXES_MAX_DIP_STD || reversed {
         // the search works on the sensor-frame output, before any rotation, against the
         // accelerometer with its roll axis on z (as its own warning suggests)
         let fix_g = g.roll_fix.unwrap_or(AxisMap::IDENTITY).matrix();
-        let g_fixed: Vec<Vector3<f64>> = g.ortho.iter().map(|v| fix_g * v).collect();
-        let (map, std_best, mean_best) = best_relative_mapping(&g_fixed, &h.ortho, user_dip);
+        let g_fixed: Vec<Vector3<f64>> = g.ortho(x).iter().map(|v| fix_g * v).collect();
+        let (map, std_best, mean_best) = best_relative_mapping(&g_fixed, &h.ortho(x), user_dip);
         let mapping = AxisMap::nearest(&(map.matrix() * h.axes.matrix())).to_string();
         if std > SHARED_AXES_MAX_DIP_STD && std_best < 0.5 * std {
             // the magnetometer's own roll-axis warning then suggests the same mapping
@@ -71,6 +74,7 @@ pub fn check_and_align(fit: &mut Fit) {
         }
     }
     if fit.expected.is_none() && std <= SHARED_AXES_MAX_DIP_STD {
+        let (cg, ch) = (g.corrected(x), h.corrected(x));
         let rel = relative_alignment(&cg, &ch, g.za_ok && h.za_ok);
         if rel.dip_std_after_deg < rel.dip_std_before_deg {
             let r = rel.rotation_deg.map(f64::to_radians);

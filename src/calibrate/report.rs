@@ -154,7 +154,7 @@ fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
         theta: &t.sf.theta,
         jtj_inv: &t.sf.jtj_inv,
         za: if t.za_ok { Some((&fit.groups, t.cal.phi, t.cal.theta)) } else { None },
-        xa: t.xa.as_ref().map(|(u, tf)| (u.as_slice(), tf.as_slice(), t.cal.psi)),
+        xa: t.xa.as_deref().map(|tf| (tf, t.cal.psi)),
     };
     let an = uncertainty::analyze(&st);
     let (q, w) = (poly.len(), poly.width());

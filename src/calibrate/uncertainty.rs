@@ -30,8 +30,9 @@ pub struct Steps<'a> {
     pub jtj_inv: &'a DMatrix<f64>,
     /// Roll groups and (φ, θ), if step 2 ran.
     pub za: Option<(&'a [RollGroup], f64, f64)>,
-    /// Rows used, expected tool face per row (all rows), ψ — if step 3 ran.
-    pub xa: Option<(&'a [usize], &'a [f64], f64)>,
+    /// The expected tool face of every row step 3 used (NaN: a row it did not use), and ψ
+    /// — if step 3 ran.
+    pub xa: Option<(&'a [f64], f64)>,
 }
 
 /// Covariance and noise estimate of the three-step estimator.
@@ -82,7 +83,6 @@ struct Ctx<'a> {
     /// φ, θ (0 without step 2) and ψ (0 without step 3).
     angles: Angles,
     groups: Option<GroupMeans>,
-    used: Vec<bool>,
     q: usize,
 }
 
@@ -106,7 +106,7 @@ impl Ctx<'_> {
             _ => None,
         };
         let xa = match s.xa {
-            Some((_, tf, _)) if self.used[i] => {
+            Some((tf, _)) if !tf[i].is_nan() => {
                 let (w, wpsi, wa, wc) = xa_residual_grad(&self.angles, &c, tf[i]);
                 let (wp, wr) = through_ortho(&p, &u, &wc);
                 Some((w, wpsi, wa, wp, wr))
@@ -346,15 +346,9 @@ pub fn analyze(s: &Steps) -> Analysis {
 pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
     let n = s.raw.len();
     let q = s.poly.len();
-    let mut used = vec![false; if s.xa.is_some() { n } else { 0 }];
-    if let Some((rows, _, _)) = s.xa {
-        for &i in rows {
-            used[i] = true;
-        }
-    }
     let (phi, theta) = s.za.map_or((0.0, 0.0), |z| (z.1, z.2));
-    let angles = Angles::new(phi, theta, s.xa.map_or(0.0, |x| x.2));
-    let ctx = Ctx { s, angles, groups: group_means(&s, &angles), used, q };
+    let angles = Angles::new(phi, theta, s.xa.map_or(0.0, |x| x.1));
+    let ctx = Ctx { s, angles, groups: group_means(&s, &angles), q };
     let sums = blocks::fold(
         n,
         |rows| {

@@ -8,27 +8,32 @@ use nalgebra::Vector3;
 /// Smallest in-plane weight that counts.
 pub const MIN_WEIGHT: f64 = 0.01;
 
-/// ψ (radians) and the rows used, from z-aligned readings and the expected tool faces
+/// ψ (radians) and which rows it used, from z-aligned readings and the expected tool faces
 /// (their sines and cosines, `expected(i)`): `w·sin(τ_i − τ̂_i)` with τ_i = atan2(v_y, −v_x)
 /// is `(v_y cos τ̂ + v_x sin τ̂)·|v_xy|/|v|²`, and likewise the cosine, so no angle is
 /// taken per row.
-pub fn solve(c: &[Vector3<f64>], expected: impl Fn(usize) -> (f64, f64)) -> Option<(f64, Vec<usize>)> {
+pub fn solve(n: usize, c: impl Fn(usize) -> Vector3<f64>, expected: impl Fn(usize) -> (f64, f64)) -> Option<(f64, Vec<bool>)> {
     let (mut s, mut k) = (0.0, 0.0);
-    let mut used = Vec::new();
-    for (i, v) in c.iter().enumerate() {
-        let r2 = v.x * v.x + v.y * v.y;
-        let n2 = v.norm_squared();
-        let w = r2 / n2;
-        if w.is_nan() || w < MIN_WEIGHT {
-            continue;
+    let mut used = vec![false; n];
+    let mut count = 0;
+    crate::blocks::each(n, |rows| {
+        for i in rows {
+            let v = &c(i);
+            let r2 = v.x * v.x + v.y * v.y;
+            let n2 = v.norm_squared();
+            let w = r2 / n2;
+            if w.is_nan() || w < MIN_WEIGHT {
+                continue;
+            }
+            let (se, ce) = expected(i);
+            let f = r2.sqrt() / n2;
+            s += f * (v.y * ce + v.x * se);
+            k += f * (v.y * se - v.x * ce);
+            used[i] = true;
+            count += 1;
         }
-        let (se, ce) = expected(i);
-        let f = r2.sqrt() / n2;
-        s += f * (v.y * ce + v.x * se);
-        k += f * (v.y * se - v.x * ce);
-        used.push(i);
-    }
-    if used.len() < 2 || s.hypot(k) == 0.0 {
+    });
+    if count < 2 || s.hypot(k) == 0.0 {
         return None;
     }
     Some((s.atan2(k), used))

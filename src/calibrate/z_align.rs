@@ -131,14 +131,24 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
 /// Closed-form roll axis and (φ, θ) in radians. `expected_z[i]`, where known, is the
 /// body-z component the field should have at row i (fixes the sign of the axis);
 /// otherwise the axis is taken with u_z ≥ 0.
-pub fn solve(c: &[Vector3<f64>], groups: &[RollGroup], expected_z: Option<&[f64]>, sensor: &str) -> Result<(f64, f64, Vector3<f64>)> {
+pub fn solve(
+    c: impl Fn(usize) -> Vector3<f64>,
+    n: usize,
+    groups: &[RollGroup],
+    expected_z: Option<&[f64]>,
+    sensor: &str,
+) -> Result<(f64, f64, Vector3<f64>)> {
     let mut scatter = Matrix3::zeros();
     for g in groups {
-        let mean = g.rows.iter().fold(Vector3::zeros(), |a, &i| a + c[i]) / g.rows.len() as f64;
-        for &i in &g.rows {
-            let d = c[i] - mean;
-            scatter += d * d.transpose();
-        }
+        let mut sum = Vector3::zeros();
+        crate::blocks::each(g.rows.len(), |k| sum = g.rows[k].iter().fold(sum, |a, &i| a + c(i)));
+        let mean = sum / g.rows.len() as f64;
+        crate::blocks::each(g.rows.len(), |k| {
+            for &i in &g.rows[k] {
+                let d = c(i) - mean;
+                scatter += d * d.transpose();
+            }
+        });
     }
     let eig = SymmetricEigen::new(scatter);
     let mut order = [0, 1, 2];
@@ -155,7 +165,11 @@ pub fn solve(c: &[Vector3<f64>], groups: &[RollGroup], expected_z: Option<&[f64]
     }
     let mut u: Vector3<f64> = eig.eigenvectors.column(order[0]).into_owned();
     let score = match expected_z {
-        Some(ez) => (0..c.len()).map(|i| c[i].dot(&u) * ez[i]).sum::<f64>(),
+        Some(ez) => {
+            let mut score = 0.0;
+            crate::blocks::each(n, |rows| score = rows.fold(score, |a, i| a + c(i).dot(&u) * ez[i]));
+            score
+        }
         None => 0.0,
     };
     if score < 0.0 || (score.abs() < 1e-9 && u.z < 0.0) {

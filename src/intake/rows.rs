@@ -83,15 +83,21 @@ impl Rows {
         }
     }
 
+    /// The columns as read, trimmed to their length (a vector grown row by row holds up to
+    /// twice its rows; for a long file that is most of the memory).
     pub(super) fn into_samples(self, h: &Header) -> Samples {
-        let [g, hh, a] = self.triads;
+        fn fit<T>(mut v: Vec<T>) -> Vec<T> {
+            v.shrink_to_fit();
+            v
+        }
+        let [g, hh, a] = self.triads.map(fit);
         Samples {
-            lines: self.lines,
+            lines: fit(self.lines),
             g: self.has[0].then_some(g),
             h: self.has[1].then_some(hh),
             angles: self.has[2].then_some(a),
-            temp: self.has[3].then_some(self.temp),
-            group: self.has_group.then_some(self.group),
+            temp: self.has[3].then_some(fit(self.temp)),
+            group: self.has_group.then_some(fit(self.group)),
             group_labels: self.labels,
             ignored_columns: h.ignored.clone(),
         }

@@ -277,6 +277,16 @@ describe('calibrate view', () => {
     assert.deepEqual(watch.stages.filter((s) => s !== 'reading'), ['calibrating', 'drawing']);
     assert.ok(calibratingGap < 250, `main thread blocked ${calibratingGap.toFixed(0)} ms while reading/calibrating`);
     await assertPlotsDrew();
+    // a file this long comes without its corrected CSV; the button writes it when asked
+    const report = await read('#download-json');
+    assert.equal(JSON.parse(report.text).corrected_csv, undefined);
+    const csv = await read('#download-corrected');
+    assert.equal(csv.name, 'large-corrected.csv');
+    const out = csv.text.trim().split('\n');
+    assert.match(out[0], /^line,ai,am,ao,gx,gy,gz,hx,hy,hz$/);
+    assert.equal(out.length, 150001);
+    assert.equal(out[150000].split(',')[0], '150001'); // the file's last line
+    assert.equal(await page.textContent('#download-corrected'), 'Download corrected CSV');
   });
 
   it('cancels a running calibration and keeps working', async () => {

@@ -24,6 +24,11 @@ const STAGES = ['reading', 'calibrating', 'drawing'];
 // today in the user's time zone, as the date input wants it (YYYY-MM-DD)
 const today = () => new Date().toLocaleDateString('en-CA');
 
+// Up to this size the corrected CSV comes with the calibration; for a longer file it is
+// written only when asked for (a second pass over the file: for a million rows it is a
+// 100 MB text that would otherwise double the time and the memory of every calibration).
+const INLINE_CORRECTED_BYTES = 4 * 1048576;
+
 function options() {
   const text = (id) => $(id).value.trim() || undefined;
   const num = (id) => ($(id).value.trim() === '' ? 1 : Number($(id).value));
@@ -80,7 +85,9 @@ export function calibrateView({ state } = {}) {
     view.lastSource = source;
     showAlert($('#calib-error'), '');
     setProgress('reading', 0);
-    const args = { options: options(), ...(source.kind === 'example' ? { simulate: EXAMPLES[source.example].simulate } : { file: source.file }) };
+    const opts = { ...options(), corrected_csv: source.kind === 'example' || source.file.size <= INLINE_CORRECTED_BYTES };
+    const args = { options: opts, ...(source.kind === 'example' ? { simulate: EXAMPLES[source.example].simulate } : { file: source.file }) };
+    job.options = opts;
     job.promise = view.worker.run('calibrate', args, {
       cancel: 'terminate', // one long call into the core: only a new worker stops it
       progress: (fraction, stage) => view.job === job && setProgress(stage, fraction),
@@ -88,6 +95,7 @@ export function calibrateView({ state } = {}) {
     job.promise.then(async ({ result }) => {
       if (view.job !== job) return;
       if (result.csv) source.exampleCsv = result.csv;
+      [view.reportOptions, view.reportSource] = [job.options, source]; // what the report shown came from
       setProgress('drawing');
       await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
       if (view.job !== job) return;
@@ -124,7 +132,7 @@ export function calibrateView({ state } = {}) {
     $('#calib-results').hidden = false;
     renderReport(r, source, ms, { onApply: applyMapping });
     $('#download-example')?.addEventListener('click', () => download(`${baseName()}.csv`, source.exampleCsv));
-    $('#download-corrected').disabled = typeof r.corrected_csv !== 'string';
+    $('#download-corrected').disabled = typeof r.corrected_csv !== 'string' && source.kind !== 'file';
     drawQuality(r);
     temperature.show(r);
   }
@@ -181,7 +189,24 @@ export function calibrateView({ state } = {}) {
   };
   $('#download-coefficients').addEventListener('click', coefficients);
   $('#download-temp-coefficients').addEventListener('click', coefficients);
-  $('#download-corrected').addEventListener('click', () => view.lastReport?.corrected_csv && download(`${baseName()}-corrected.csv`, view.lastReport.corrected_csv));
+  // the corrected CSV of a long file: the same file and options once more, with the CSV
+  $('#download-corrected').addEventListener('click', async () => {
+    const [report, source, button] = [view.lastReport, view.reportSource, $('#download-corrected')];
+    if (typeof report?.corrected_csv === 'string') return download(`${baseName()}-corrected.csv`, report.corrected_csv);
+    if (source?.kind !== 'file' || !view.worker) return;
+    const label = button.textContent;
+    button.disabled = true;
+    button.textContent = 'Writing the corrected CSV…';
+    try {
+      const { result } = await view.worker.run('calibrate', { file: source.file, options: { ...view.reportOptions, corrected_csv: true } }, { cancel: 'terminate' });
+      if (view.lastReport === report) download(`${baseName()}-corrected.csv`, result.report.corrected_csv);
+    } catch (err) {
+      if (!err.cancelled) showAlert($('#calib-error'), `Cannot write the corrected CSV: ${err.message}`);
+    } finally {
+      button.textContent = label;
+      button.disabled = false;
+    }
+  });
   $('#c-date').value = today();
 
   return {

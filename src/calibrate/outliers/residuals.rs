@@ -2,6 +2,7 @@
 //! that whitens it, the row's leverage, the robust σ, and the first-order leave-one-out test.
 
 use super::{limit_for, RowTest, Suspect, Tested, LEVERAGE_ROWS, MAX_LEVERAGE};
+use crate::axes::AxisMap;
 use crate::calibrate::expected::Expected;
 use crate::calibrate::fit::{Fit, Triad};
 use crate::calibrate::uncertainty::{self, Propagation};
@@ -11,6 +12,7 @@ use crate::geometry::dip;
 use crate::model::{ortho, x_align, z_align};
 use crate::samples::Samples;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use std::borrow::Cow;
 
 /// Tests every row of `all` against a fit made on the rows `used` (ascending indices into
 /// `all`): each row's largest residual in robust σ (none where its leverage is beyond
@@ -248,8 +250,9 @@ impl TriadTerms {
 
 /// One triad's residuals on any row of the file.
 struct TriadTest<'a> {
-    t: &'a Triad,
-    raw: Vec<[f64; 3]>,
+    t: &'a Triad<'a>,
+    /// The file's readings with the triad's axis mapping (borrowed where it is the identity).
+    raw: Cow<'a, [[f64; 3]]>,
     x: Option<Vec<f64>>,
     rot: Matrix3<f64>,
     /// The influence of the fitted rows, where the leverage terms are kept.
@@ -257,10 +260,11 @@ struct TriadTest<'a> {
 }
 
 impl<'a> TriadTest<'a> {
-    fn new(fit: &'a Fit, t: &'a Triad, raw: &[[f64; 3]], temp: Option<&[f64]>, used: usize) -> Self {
+    fn new(fit: &'a Fit, t: &'a Triad<'a>, raw: &'a [[f64; 3]], temp: Option<&[f64]>, used: usize) -> Self {
         let x = fit.temps.as_ref().zip(temp).map(|(tp, temp)| temp.iter().map(|&v| tp.basis.x(v)).collect());
         let prop = (used <= LEVERAGE_ROWS).then(|| uncertainty::propagate(steps(fit, t)));
-        TriadTest { t, raw: raw.iter().map(|r| t.axes.apply(r)).collect(), x, rot: t.cal.r_matrix(), prop }
+        let raw = if t.axes == AxisMap::IDENTITY { Cow::Borrowed(raw) } else { Cow::Owned(raw.iter().map(|r| t.axes.apply(r)).collect()) };
+        TriadTest { t, raw, x, rot: t.cal.r_matrix(), prop }
     }
     fn p(&self, i: usize) -> [f64; 9] {
         self.t.poly(self.x.as_deref()).at(&self.t.sf.theta, i)
@@ -358,7 +362,7 @@ fn whiten_by(rho: &DVector<f64>, l: Option<&DMatrix<f64>>) -> DVector<f64> {
 }
 
 /// The uncertainty inputs of one triad of a fit.
-fn steps<'a>(fit: &'a Fit, t: &'a Triad) -> uncertainty::Steps<'a> {
+fn steps<'a>(fit: &'a Fit, t: &'a Triad<'_>) -> uncertainty::Steps<'a> {
     let groups: &'a [RollGroup] = &fit.groups;
     uncertainty::Steps {
         raw: &t.raw,
@@ -367,6 +371,6 @@ fn steps<'a>(fit: &'a Fit, t: &'a Triad) -> uncertainty::Steps<'a> {
         theta: &t.sf.theta,
         jtj_inv: &t.sf.jtj_inv,
         za: if t.za_ok { Some((groups, t.cal.phi, t.cal.theta)) } else { None },
-        xa: t.xa.as_ref().map(|(u, tf)| (u.as_slice(), tf.as_slice(), t.cal.psi)),
+        xa: t.xa.as_deref().map(|tf| (tf, t.cal.psi)),
     }
 }
