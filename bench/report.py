@@ -251,6 +251,10 @@ def main():
         ratio_mem = cli["peak_rss_kb_max"] * 1024 / cli["file_bytes"]
         a(f"| CLI `drillcal calibrate` of the {cli['file_bytes'] / 1e6:.1f} MB file, end to end (read, calibrate, write JSON): peak memory ≤ 1.5× the file | "
           f"{cli['wall_s']:.2f} s, {cli['peak_rss_kb_max'] / 1024:.0f} MB = {ratio_mem:.1f}× | {mark(ratio_mem <= 1.5)} |")
+    if wc and wc.get("page_calibrate_1m_rows_ms_median3") is not None:
+        at_most(f"the page in Chromium: the {rows_1m:,}-row file chosen, read, parsed, calibrated and drawn (a fresh worker)",
+                wc["page_calibrate_1m_rows_ms_median3"], 1.5, "s")
+        at_most("the page: cached, first table after load", wc.get("first_table_ms_median5_cached"), 250, "ms")
     at_most("temperature, 5 set-points × 24 rows, order 2, native", n["temperature/5x24_order2"], 1, "ms")
     at_most("the same in wasm (node)", w("temperature_5x24"), 3, "ms")
     at_most(f"temperature, {rows_1m:,}-row cooling record, order 3, native", n["temperature_1m/cooling_order3"], 2.5, "s")

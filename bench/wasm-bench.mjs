@@ -2,7 +2,7 @@
 // Serves www/, opens it in headless Chromium and times the wasm core in the page.
 // Prints one JSON line. Needs www/pkg built (bash scripts/build-web.sh).
 //   node bench/wasm-bench.mjs
-import { readFileSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { gzipSync } from 'node:zlib';
 import { browser, openPage, serve, WWW } from '../tests/e2e/helpers.mjs';
@@ -78,6 +78,30 @@ try {
     return out;
   });
 
+  // the benchmark's 1,000,008-row file (scripts/bench.sh writes it) dropped into the page, in
+  // a fresh page each time (a fresh worker: its first calibration): from the file chosen to
+  // the results drawn, and when the calibration stage began (the file read and parsed)
+  const big = join(WWW, '..', 'bench', 'out', 'dual1m.csv');
+  const page1m = [];
+  for (let i = 0; existsSync(big) && i < 3; i++) {
+    const { page: p } = await openPage(chrome.context, server.url);
+    await p.click('#tab-calibrate');
+    await p.evaluate(() => {
+      const log = (window.__stages = []);
+      new MutationObserver(() => {
+        const label = document.querySelector('#progress-label').textContent.replace(/[\d\s]+%$/, '');
+        if (log.at(-1)?.[0] !== label) log.push([label, performance.now()]);
+      }).observe(document.querySelector('#progress'), { subtree: true, childList: true, characterData: true, attributes: true });
+    });
+    await p.setInputFiles('#file', big);
+    await p.waitForFunction(() => document.querySelector('#progress').hidden && window.__stages.length > 0, null, { timeout: 120000, polling: 10 });
+    page1m.push(await p.evaluate(() => {
+      const [t0, calibrating] = [window.__stages[0][1], window.__stages.find(([l]) => l.startsWith('Calibrating'))?.[1]];
+      return { total: performance.now() - t0, read: calibrating - t0, rows: document.querySelector('#calib-source').textContent };
+    }));
+    await p.close();
+  }
+
   const result = {
     bench: 'drillcal-wasm',
     chromium: chrome.context.browser()?.version() ?? null,
@@ -94,6 +118,13 @@ try {
       calibrate_100k_rows_ms_median3: round(median(inPage.calibrate100k), 1),
       calibrate_100k_rows_bytes: inPage.bigBytes,
       page_calibrate_100k_rows_ms_median3: round(median(inPage.pageCalibrate100k), 1),
+    });
+  }
+  if (page1m.length) {
+    if (!/1000008 rows/.test(page1m[0].rows)) throw new Error(`the 1M-row page run did not calibrate: ${page1m[0].rows}`);
+    Object.assign(result, {
+      page_calibrate_1m_rows_ms_median3: round(median(page1m.map((r) => r.total)), 1),
+      page_calibrate_1m_rows_read_parse_ms_median3: round(median(page1m.map((r) => r.read)), 1),
     });
   }
   console.log(JSON.stringify(result));
