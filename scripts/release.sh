@@ -57,7 +57,8 @@ CARGO_HOME_DIR=${CARGO_HOME:-$HOME/.cargo}
 export CARGO_TARGET_DIR=$TARGET DRILLCAL_COMMIT=$STAMP
 # The crate's own sources are passed to rustc relative to $SRC; dependencies and
 # generated code would name these directories, so they get fixed names.
-export RUSTFLAGS="--remap-path-prefix=$CARGO_HOME_DIR=/cargo --remap-path-prefix=$TARGET=/target"
+# RUSTFLAGS replaces .cargo/config.toml's target flags, so wasm SIMD is named here too.
+export RUSTFLAGS="--remap-path-prefix=$CARGO_HOME_DIR=/cargo --remap-path-prefix=$TARGET=/target -C target-feature=+simd128"
 unset CARGO_ENCODED_RUSTFLAGS CARGO_BUILD_RUSTFLAGS
 export PATH="$HOME/.cargo/bin:$PATH"
 

@@ -89,7 +89,7 @@ pub struct Prediction {
 
 fn nominal_samples(stations: &[Orientation], dip: f64) -> Samples {
     Samples {
-        lines: (1..=stations.len()).collect(),
+        lines: (1..=stations.len()).map(|l| l as u32).collect(),
         g: Some(stations.iter().map(|o| o.gravity().into()).collect()),
         h: Some(stations.iter().map(|o| o.field(dip).into()).collect()),
         angles: Some(stations.iter().map(|o| [o.alpha_i_deg, o.alpha_m_deg, o.alpha_o_deg]).collect()),

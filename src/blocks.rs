@@ -22,12 +22,15 @@ pub fn each(n: usize, mut f: impl FnMut(Range<usize>)) {
     }
 }
 
+/// `f` over the blocks of `0..n`, their results in block order.
+pub fn results<T: Send>(n: usize, f: impl Fn(Range<usize>) -> T + Sync + Send) -> Vec<T> {
+    let range = move |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n);
+    map(n.div_ceil(BLOCK), |b| f(range(b)))
+}
+
 /// `f` over the blocks of `0..n`, then the blocks' results merged in order.
 pub fn fold<T: Send>(n: usize, f: impl Fn(Range<usize>) -> T + Sync + Send, mut merge: impl FnMut(&mut T, T)) -> Option<T> {
-    let blocks = n.div_ceil(BLOCK);
-    let range = move |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n);
-    let results: Vec<T> = map(blocks, |b| f(range(b)));
-    let mut it = results.into_iter();
+    let mut it = results(n, f).into_iter();
     let mut acc = it.next()?;
     for r in it {
         merge(&mut acc, r);

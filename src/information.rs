@@ -181,6 +181,10 @@ pub fn accumulate(theta: &[f64], poly: Poly, r: &[[f64; 3]], field: f64) -> Mome
         r.len(),
         |rows| {
             let mut m = Moments::new(poly.order);
+            if poly.order == 0 {
+                plain_block(&mut m, &poly.at(theta, 0), &r[rows], field);
+                return m;
+            }
             for i in rows {
                 let p = poly.at(theta, i);
                 m.valid &= p[0] > 0.0 && p[3] > 0.0 && p[5] > 0.0;
@@ -192,6 +196,29 @@ pub fn accumulate(theta: &[f64], poly: Poly, r: &[[f64; 3]], field: f64) -> Mome
         Moments::merge,
     )
     .unwrap_or_else(|| Moments::new(poly.order))
+}
+
+/// [`accumulate`]'s block for the plain frame (no temperature terms): the same sums in the
+/// same order as [`Moments::add`], kept in locals for the block.
+fn plain_block(m: &mut Moments, p: &[f64; 9], r: &[[f64; 3]], field: f64) {
+    let (mut s, mut t) = ([0.0; 45], [0.0; 9]);
+    let (mut cost, mut max_abs, mut d2) = (0.0, 0.0_f64, 0.0);
+    for ri in r {
+        let (e, g, d) = sf_residual_grad(p, ri, field);
+        let mut k = 0;
+        for a in 0..9 {
+            for b in a..9 {
+                s[k] += g[a] * g[b];
+                k += 1;
+            }
+            t[a] += e * g[a];
+        }
+        cost += e * e;
+        max_abs = max_abs.max(e.abs());
+        d2 += d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    }
+    (m.s[0], m.t[0], m.cost, m.max_abs, m.d2, m.rows) = (s, t, cost, max_abs, d2, r.len());
+    m.valid = r.is_empty() || (p[0] > 0.0 && p[3] > 0.0 && p[5] > 0.0);
 }
 
 /// Normal equations `JᵀJ`, `Jᵀe` and the cost `Σe²` of the nine-parameter residual at `p`.

@@ -6,7 +6,7 @@
 //! ([`crate::calibrate::uncertainty::analyze`]) on a nominal module. Deterministic:
 //! seeded multi-start Nelder–Mead.
 
-use crate::calibrate::uncertainty::{analyze, Steps};
+use crate::calibrate::uncertainty::{analyze, Steps, ToolFaces, XaInputs};
 use crate::calibrate::x_align::MIN_WEIGHT;
 use crate::calibrate::z_align::RollGroup;
 use crate::error::{Error, Result};
@@ -24,10 +24,11 @@ use serde::Serialize;
 fn triad_cov(fields: &[[f64; 3]], groups: &[RollGroup]) -> Option<DMatrix<f64>> {
     let (jtj, _, _) = normal_equations(&NOMINAL_SF, fields, 1.0);
     let jtj_inv = jtj.try_inverse()?;
-    // the expected tool face of each orientation step 3 uses (NaN: one it leaves out)
+    // the orientations step 3 uses, and their expected tool faces
     let used = |f: &[f64; 3]| f[0].powi(2) + f[1].powi(2) >= MIN_WEIGHT;
-    let tf: Vec<f64> = fields.iter().map(|f| if used(f) { toolface(&nalgebra::Vector3::from(*f)) } else { f64::NAN }).collect();
-    if fields.iter().filter(|f| used(f)).count() < 2 {
+    let tf: Vec<f64> = fields.iter().map(|f| toolface(&nalgebra::Vector3::from(*f))).collect();
+    let used: Vec<bool> = fields.iter().map(used).collect();
+    if used.iter().filter(|&&u| u).count() < 2 {
         return None;
     }
     let st = Steps {
@@ -37,7 +38,7 @@ fn triad_cov(fields: &[[f64; 3]], groups: &[RollGroup]) -> Option<DMatrix<f64>> 
         theta: &NOMINAL_SF,
         jtj_inv: &jtj_inv,
         za: Some((groups, 0.0, 0.0)),
-        xa: Some((&tf, 0.0)),
+        xa: Some(XaInputs { used: &used, toolface: ToolFaces::Rows(&tf), psi: 0.0 }),
     };
     let c = analyze(&st).unit_cov;
     let ok = (0..12).all(|k| c[(k, k)].is_finite() && c[(k, k)] > 0.0);

@@ -7,8 +7,9 @@ use serde::Serialize;
 /// Parsed readings. Raw triads as read (axis mappings are applied later).
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct Samples {
-    /// 1-based source line of each row.
-    pub lines: Vec<usize>,
+    /// 1-based source line of each row (a file is at most 128 MiB: its lines fit 32 bits,
+    /// and a million rows take 4 MB less).
+    pub lines: Vec<u32>,
     pub g: Option<Vec<[f64; 3]>>,
     pub h: Option<Vec<[f64; 3]>>,
     /// Table angles (α_I, α_M, α_O) in degrees.
@@ -25,6 +26,10 @@ pub struct Samples {
 impl Samples {
     pub fn len(&self) -> usize {
         self.lines.len()
+    }
+    /// The source line of row `i`.
+    pub fn line(&self, i: usize) -> usize {
+        self.lines[i] as usize
     }
     pub fn is_empty(&self) -> bool {
         self.lines.is_empty()

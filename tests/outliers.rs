@@ -63,7 +63,7 @@ fn one_bumped_reading_is_named_and_left_out() {
                 let row = bump(&mut s, &mut rng, sensor, size_sigma * 1e-3);
                 let r = run(&s, 73.0, OutlierMode::Exclude);
                 n += 1;
-                let line = s.lines[row];
+                let line = s.line(row);
                 if r.excluded_rows.iter().any(|e| e.line == line)
                     && r.warnings.iter().any(|w| matches!(w, Warning::GrossError { line: l, .. } if *l == line))
                 {
@@ -95,7 +95,7 @@ fn in_a_minimal_profile_a_bump_is_never_silent() {
         let mut s = sim.samples();
         let row = bump(&mut s, &mut rng, (seed % 2) as usize, 0.1);
         let r = run(&s, 73.0, OutlierMode::Exclude);
-        let line = s.lines[row];
+        let line = s.line(row);
         let said = r.excluded_rows.iter().any(|e| e.line == line)
             || r.warnings
                 .iter()
@@ -156,8 +156,8 @@ fn kept_when_the_user_says_so() {
     let r = run(&s, 73.0, OutlierMode::Keep);
     assert!(r.excluded_rows.is_empty());
     assert_eq!(r.rows_used, 24);
-    assert!(r.warnings.iter().any(|w| matches!(w, Warning::GrossErrorsKept { lines, .. } if lines == &[s.lines[row]])), "{:?}", r.warnings);
-    let q = r.quality.rows.iter().find(|q| q.line == s.lines[row]).expect("row");
+    assert!(r.warnings.iter().any(|w| matches!(w, Warning::GrossErrorsKept { lines, .. } if lines == &[s.line(row)])), "{:?}", r.warnings);
+    let q = r.quality.rows.iter().find(|q| q.line == s.line(row)).expect("row");
     assert!(!q.excluded && q.residual_sigma.expect("tested") > 5.0);
 }
 
@@ -195,7 +195,7 @@ fn without_angles_the_modulus_and_the_dip_catch_a_bump() {
     let h = s.h.as_mut().expect("h");
     h[4] = h[4].map(|v| v * 1.03);
     let r = calibrate(&s, &o).expect("bumped");
-    assert!(r.excluded_rows.iter().any(|e| e.line == s.lines[4]), "{:?} {:?}", r.excluded_rows, r.warnings);
+    assert!(r.excluded_rows.iter().any(|e| e.line == s.line(4)), "{:?} {:?}", r.excluded_rows, r.warnings);
 }
 
 /// The limit stays 5 σ for the files of a table calibration and rises for large ones so

@@ -48,7 +48,7 @@ proptest! {
         dip in proptest::option::of(-90.0f64..=90.0),
     ) {
         let s = Samples {
-            lines: (2..rows.len() + 2).collect(),
+            lines: (2..rows.len() as u32 + 2).collect(),
             g: Some(rows.iter().map(|r| r.0).collect()),
             h: Some(rows.iter().map(|r| r.1).collect()),
             angles: if angles { Some(rows.iter().map(|r| r.2).collect()) } else { None },
@@ -159,7 +159,7 @@ proptest! {
         prop_assert_eq!(bits(&s.angles), col(0), "{}", text);
         prop_assert_eq!(bits(&s.g), col(1), "{}", text);
         prop_assert_eq!(bits(&s.h), col(2), "{}", text);
-        prop_assert_eq!(&s.lines, &(2..rows.len() + 2).collect::<Vec<_>>());
+        prop_assert_eq!(&s.lines, &(2..rows.len() as u32 + 2).collect::<Vec<_>>());
         let decimal_comma = p.warnings.iter().any(|w| matches!(w, drillcal::warning::Warning::DecimalComma { .. }));
         let has_comma = d.comma && text.lines().skip(1).any(|l| l.contains(','));
         prop_assert_eq!(decimal_comma, has_comma);

@@ -314,7 +314,7 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
             te.add(tf_e);
         }
         rows.push(Row {
-            line: s.lines[i],
+            line: s.line(i),
             temp_c: t_c,
             g: cg.map(Into::into),
             h: ch.map(Into::into),
@@ -348,7 +348,7 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
         warnings.push(Warning::TemperatureOutOfRange {
             range_c: [lo, hi],
             rows: outside.len(),
-            lines: outside.iter().take(100).map(|&i| s.lines[i]).collect(),
+            lines: outside.iter().take(100).map(|&i| s.line(i)).collect(),
         });
     }
     for (sensor, total, r, u) in [

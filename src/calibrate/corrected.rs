@@ -23,7 +23,7 @@ pub fn csv(s: &Samples, g: Option<TriadRows>, h: Option<TriadRows>) -> String {
     out.push('\n');
     use std::fmt::Write;
     for i in 0..s.len() {
-        let _ = write!(out, "{}", s.lines[i]);
+        let _ = write!(out, "{}", s.line(i));
         if let Some(a) = &s.angles {
             let _ = write!(out, ",{},{},{}", a[i][0], a[i][1], a[i][2]);
         }

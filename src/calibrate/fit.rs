@@ -36,8 +36,8 @@ pub struct Triad<'a> {
     /// Where the roll axis is far from z: the mapping of the current (mapped) axes that
     /// puts it there.
     pub roll_fix: Option<AxisMap>,
-    /// Step 3: the expected tool face (radians) of every row it used, NaN for the others.
-    pub xa: Option<Vec<f64>>,
+    /// Step 3 ran: the rows it used.
+    pub xa: Option<Vec<bool>>,
     pub unobservable: Vec<String>,
 }
 
@@ -349,7 +349,7 @@ impl<'a> Fit<'a> {
             match solved {
                 Some((psi, used)) => {
                     t.cal.psi = psi;
-                    t.xa = Some(used.iter().enumerate().map(|(i, &u)| if u { at(i)[0] } else { f64::NAN }).collect());
+                    t.xa = Some(used);
                 }
                 None => {
                     self.warnings.push(Warning::XAlignSkipped { sensor: t.sensor });

@@ -196,7 +196,7 @@ impl Quality {
                 let out = q.excluded.get(i).copied().unwrap_or(false);
                 if i % stride == 0 || out {
                     b.rows.push(Row {
-                        line: s.lines[i],
+                        line: s.line(i),
                         group: s.group_of(i).map(str::to_string),
                         g_modulus_error: g_err,
                         h_modulus_error: h_err,
@@ -238,8 +238,15 @@ impl Quality {
             }
             b
         };
-        let Sums { ge, he, ge_raw, he_raw, ie, te, ae, dips, spreads, mut rows, row_index } =
-            crate::blocks::fold(n, block, Sums::merge).unwrap_or_else(|| Sums::new(q.groups.len()));
+        // merged in block order, the rows listed reserved at once (20,000 of them are 6 MB)
+        let parts = crate::blocks::results(n, block);
+        let listed: usize = parts.iter().map(|p| p.rows.len()).sum();
+        let mut parts = parts.into_iter();
+        let mut sums = parts.next().unwrap_or_else(|| Sums::new(q.groups.len()));
+        sums.rows.reserve_exact(listed - sums.rows.len());
+        sums.row_index.reserve_exact(listed - sums.row_index.len());
+        parts.for_each(|p| sums.merge(p));
+        let Sums { ge, he, ge_raw, he_raw, ie, te, ae, dips, spreads, mut rows, row_index } = sums;
         // the roll test: each row's inclination minus its roll group's mean
         for (row, &i) in rows.iter_mut().zip(&row_index) {
             if let Some(&k) = group_of.get(i).filter(|&&k| k != u32::MAX) {
@@ -254,7 +261,7 @@ impl Quality {
             .zip(&spreads)
             .map(|(g, (rg, rh))| GroupSpread {
                 label: g.label.clone(),
-                lines: g.rows.iter().take(1000).map(|&i| s.lines[i]).collect(),
+                lines: g.rows.iter().take(1000).map(|&i| s.line(i)).collect(),
                 g_inclination_mean_deg: rg.mean(),
                 g_inclination_spread_deg: rg.spread(),
                 h_inclination_spread_deg: rh.spread(),

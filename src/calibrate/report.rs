@@ -154,7 +154,11 @@ fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
         theta: &t.sf.theta,
         jtj_inv: &t.sf.jtj_inv,
         za: if t.za_ok { Some((&fit.groups, t.cal.phi, t.cal.theta)) } else { None },
-        xa: t.xa.as_deref().map(|tf| (tf, t.cal.psi)),
+        xa: t.xa.as_deref().zip(fit.expected.as_ref()).map(|(used, x)| uncertainty::XaInputs {
+            used,
+            toolface: uncertainty::ToolFaces::Table(x, t.sensor),
+            psi: t.cal.psi,
+        }),
     };
     let an = uncertainty::analyze(&st);
     let (q, w) = (poly.len(), poly.width());

@@ -13,10 +13,12 @@
 //! Parameter order: the sensor-frame coefficients ([`Poly`] order), then φ, θ, ψ. The
 //! derivatives are the exact ones of [`crate::model`] (checked against its dual numbers).
 
+use super::expected::Expected;
 use super::z_align::RollGroup;
 use crate::blocks;
 use crate::information::{Moments, Poly};
 use crate::model::{ortho, sf_residual_grad, through_ortho, xa_residual_grad, za_residual_grad, Angles};
+use crate::params::Sensor;
 use nalgebra::{DMatrix, DVector};
 
 /// What the steps estimated, for the propagation.
@@ -30,9 +32,34 @@ pub struct Steps<'a> {
     pub jtj_inv: &'a DMatrix<f64>,
     /// Roll groups and (φ, θ), if step 2 ran.
     pub za: Option<(&'a [RollGroup], f64, f64)>,
-    /// The expected tool face of every row step 3 used (NaN: a row it did not use), and ψ
-    /// — if step 3 ran.
-    pub xa: Option<(&'a [f64], f64)>,
+    /// Step 3, if it ran.
+    pub xa: Option<XaInputs<'a>>,
+}
+
+/// What step 3 used: its rows, the expected tool faces, and ψ.
+#[derive(Clone, Copy)]
+pub struct XaInputs<'a> {
+    pub used: &'a [bool],
+    pub toolface: ToolFaces<'a>,
+    pub psi: f64,
+}
+
+/// The tool face (radians) each row should show.
+#[derive(Clone, Copy)]
+pub enum ToolFaces<'a> {
+    /// One per row.
+    Rows(&'a [f64]),
+    /// From the rows' table angles, for a sensor.
+    Table(&'a Expected, Sensor),
+}
+
+impl ToolFaces<'_> {
+    fn at(&self, i: usize) -> f64 {
+        match self {
+            ToolFaces::Rows(t) => t[i],
+            ToolFaces::Table(x, sensor) => x.toolface(*sensor, i).map_or(0.0, |t| t[0]),
+        }
+    }
 }
 
 /// Covariance and noise estimate of the three-step estimator.
@@ -106,8 +133,8 @@ impl Ctx<'_> {
             _ => None,
         };
         let xa = match s.xa {
-            Some((tf, _)) if !tf[i].is_nan() => {
-                let (w, wpsi, wa, wc) = xa_residual_grad(&self.angles, &c, tf[i]);
+            Some(x) if x.used[i] => {
+                let (w, wpsi, wa, wc) = xa_residual_grad(&self.angles, &c, x.toolface.at(i));
                 let (wp, wr) = through_ortho(&p, &u, &wc);
                 Some((w, wpsi, wa, wp, wr))
             }
@@ -347,7 +374,7 @@ pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
     let n = s.raw.len();
     let q = s.poly.len();
     let (phi, theta) = s.za.map_or((0.0, 0.0), |z| (z.1, z.2));
-    let angles = Angles::new(phi, theta, s.xa.map_or(0.0, |x| x.1));
+    let angles = Angles::new(phi, theta, s.xa.map_or(0.0, |x| x.psi));
     let ctx = Ctx { s, angles, groups: group_means(&s, &angles), q };
     let sums = blocks::fold(
         n,

@@ -38,7 +38,7 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
             }
         }
         for (label, rows) in s.group_labels.iter().zip(members) {
-            let lines = || rows.iter().map(|&i| s.lines[i].to_string()).collect::<Vec<_>>().join(", ");
+            let lines = || rows.iter().map(|&i| s.line(i).to_string()).collect::<Vec<_>>().join(", ");
             if rows.len() < 3 {
                 return Err(Error::input(
                     "group",
@@ -115,7 +115,7 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
                 "the best candidate, α_M {:.1}°, α_O {:.1}° (lines {}), has {} distinct α_I",
                 c.0,
                 c.1,
-                c.2.iter().map(|&i| s.lines[i].to_string()).collect::<Vec<_>>().join(", "),
+                c.2.iter().map(|&i| s.line(i).to_string()).collect::<Vec<_>>().join(", "),
                 distinct_ai(&c.2, a)
             ),
             None => "there are no rows".into(),

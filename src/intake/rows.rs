@@ -7,7 +7,7 @@ use std::collections::HashMap;
 pub(super) struct Rows {
     has: [bool; 4],
     has_group: bool,
-    lines: Vec<usize>,
+    lines: Vec<u32>,
     triads: [Vec<[f64; 3]>; 3],
     temp: Vec<f64>,
     group: Vec<u32>,
@@ -57,7 +57,7 @@ impl Rows {
     /// label (empty: none).
     #[inline]
     pub(super) fn push(&mut self, line: usize, v: &[f64; 10], label: &[u8]) {
-        self.lines.push(line);
+        self.lines.push(line as u32); // a file of at most 128 MiB has fewer lines
         for (t, col) in self.triads.iter_mut().enumerate() {
             if self.has[t] {
                 col.push([v[3 * t], v[3 * t + 1], v[3 * t + 2]]);

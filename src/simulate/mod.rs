@@ -223,7 +223,7 @@ impl Simulation {
     /// As parsed samples (no text round trip).
     pub fn samples(&self) -> crate::samples::Samples {
         crate::samples::Samples {
-            lines: (1..=self.g.len()).collect(),
+            lines: (1..=self.g.len()).map(|l| l as u32).collect(),
             g: Some(self.g.clone()),
             h: Some(self.h.clone()),
             angles: Some(self.stations.iter().map(|o| [o.alpha_i_deg, o.alpha_m_deg, o.alpha_o_deg]).collect()),

@@ -151,7 +151,7 @@ impl Survey {
     /// As parsed samples; `with_angles` adds the attitudes as table angles.
     pub fn samples(&self, with_angles: bool) -> Samples {
         Samples {
-            lines: (1..=self.shots.len()).collect(),
+            lines: (1..=self.shots.len()).map(|l| l as u32).collect(),
             g: Some(self.shots.iter().map(|s| s.g_raw).collect()),
             h: Some(self.shots.iter().map(|s| s.h_raw).collect()),
             angles: with_angles.then(|| self.shots.iter().map(|s| [s.toolface_deg, s.inclination_deg, s.azimuth_deg]).collect()),

@@ -165,13 +165,17 @@ pub struct Outcome {
 }
 
 impl Outcome {
+    fn with(mut self, tested: Tested) -> Self {
+        self.tested = tested;
+        self
+    }
     /// Whether row `i` was left out.
-    pub fn mask(&self, lines: &[usize]) -> Vec<bool> {
+    pub fn mask(&self, lines: &[u32]) -> Vec<bool> {
         if self.excluded.is_empty() {
             return vec![];
         }
         let out: std::collections::HashSet<usize> = self.excluded.iter().map(|e| e.line).collect();
-        lines.iter().map(|l| out.contains(l)).collect()
+        lines.iter().map(|&l| out.contains(&(l as usize))).collect()
     }
 }
 
@@ -240,7 +244,7 @@ type Found<'a> = (Vec<usize>, Fit<'a>, Tested, Option<Warning>);
 /// fit and the test without them, or why nothing is left out.
 fn search<'a>(s: &'a Samples, o: &'a Options, tested0: &Tested) -> std::result::Result<Option<Found<'a>>, Warning> {
     let n = s.len();
-    let lines = |rows: &[usize]| rows.iter().map(|&i| s.lines[i]).collect::<Vec<_>>();
+    let lines = |rows: &[usize]| rows.iter().map(|&i| s.line(i)).collect::<Vec<_>>();
     let (mut excluded, mut found): (Vec<usize>, Option<(Fit, Tested)>) = (Vec::new(), None);
     let mut failed = None;
     for _ in 0..n {
@@ -279,7 +283,7 @@ fn search<'a>(s: &'a Samples, o: &'a Options, tested0: &Tested) -> std::result::
             }
             break;
         }
-        let retested = test(&refit, s, &used);
+        let retested = test(&refit, s, Some(&used));
         if next.iter().all(|&i| retested.stats[i].is_none_or(|t| f64::from(t.sigma) <= retested.limit)) {
             break; // predicted by the fit without them, they are fine
         }
@@ -294,22 +298,21 @@ fn search<'a>(s: &'a Samples, o: &'a Options, tested0: &Tested) -> std::result::
 /// 20 % would have to go).
 pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options) -> Result<(Fit<'a>, Outcome)> {
     let n = s.len();
-    let all: Vec<usize> = (0..n).collect();
     let fit0 = fit_steps(Cow::Borrowed(s), o)?;
     if o.outliers == OutlierMode::Off {
         return Ok((fit0, Outcome::default()));
     }
-    let tested0 = test(&fit0, s, &all);
-    let lines = |rows: &[usize]| rows.iter().map(|&i| s.lines[i]).collect::<Vec<_>>();
+    let tested0 = test(&fit0, s, None);
+    let lines = |rows: &[usize]| rows.iter().map(|&i| s.line(i)).collect::<Vec<_>>();
     let untestable: Vec<usize> = (0..n).filter(|&i| tested0.leverage.get(i).is_some_and(|&h| f64::from(h) > MAX_LEVERAGE)).collect();
-    let mut outcome = Outcome { tested: tested0.clone(), ..Default::default() };
+    let mut outcome = Outcome::default(); // its test: tested0, or the one without the suspects
     if !untestable.is_empty() {
         outcome.warnings.push(Warning::Untestable { lines: lines(&untestable), max_leverage: MAX_LEVERAGE });
     }
     // most rows beyond the limit: not a few bumps (those are searched for below)
     if beyond(&tested0).len() as f64 > 0.5 * n as f64 {
         outcome.warnings.push(Warning::NotStatic { rows_beyond: beyond(&tested0).len(), rows: n, limit_sigma: tested0.limit });
-        return Ok((fit0, outcome));
+        return Ok((fit0, outcome.with(tested0)));
     }
     // a nearly unobservable fit cannot tell a bad reading from a weak direction: its
     // suspects are named, not left out
@@ -318,17 +321,17 @@ pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options) -> Result<(Fit<'a>, Outcom
         if !suspects.is_empty() {
             outcome.warnings.push(Warning::GrossErrorsKept { lines: lines(&suspects), limit_sigma: tested0.limit });
         }
-        return Ok((fit0, outcome));
+        return Ok((fit0, outcome.with(tested0)));
     }
     let (excluded, fit, tested) = match search(s, o, &tested0) {
         Ok(Some((excluded, fit, tested, failed))) => {
             outcome.warnings.extend(failed);
             (excluded, fit, tested)
         }
-        Ok(None) => return Ok((fit0, outcome)),
+        Ok(None) => return Ok((fit0, outcome.with(tested0))),
         Err(w) => {
             outcome.warnings.push(w);
-            return Ok((fit0, outcome));
+            return Ok((fit0, outcome.with(tested0)));
         }
     };
     if o.outliers == OutlierMode::Keep {
@@ -338,7 +341,7 @@ pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options) -> Result<(Fit<'a>, Outcom
     }
     for &i in &excluded {
         let t = tested.stats[i].unwrap_or(RowTest { sigma: f32::NAN, by: Suspect::Dip });
-        outcome.excluded.push(ExcludedRow { line: s.lines[i], triad: t.by, residual_sigma: f64::from(t.sigma) });
+        outcome.excluded.push(ExcludedRow { line: s.line(i), triad: t.by, residual_sigma: f64::from(t.sigma) });
     }
     outcome.tested = tested;
     Ok((fit, outcome))

@@ -15,11 +15,20 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::borrow::Cow;
 
 /// Tests every row of `all` against a fit made on the rows `used` (ascending indices into
-/// `all`): each row's largest residual in robust σ (none where its leverage is beyond
+/// `all`; `None`: all of them)/// `all`): each row's largest residual in robust σ (none where its leverage is beyond
 /// [`MAX_LEVERAGE`]).
-pub fn test(fit: &Fit, all: &Samples, used: &[usize]) -> Tested {
+pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
+    let every: Vec<usize>;
+    let used = match used {
+        Some(u) => u,
+        None if all.len() > LEVERAGE_ROWS => return test_large(fit, all, &Used::All(all.len())),
+        None => {
+            every = (0..all.len()).collect();
+            &every
+        }
+    };
     if used.len() > LEVERAGE_ROWS {
-        return test_large(fit, all, used);
+        return test_large(fit, all, &Used::Rows(used));
     }
     let n = all.len();
     let mut fitted = vec![u32::MAX; n];
@@ -50,9 +59,40 @@ pub fn test(fit: &Fit, all: &Samples, used: &[usize]) -> Tested {
     }
     if let (None, [Some(g), Some(h)]) = (&expected, corrected.as_slice()) {
         let d: Vec<f64> = g.iter().zip(h).map(|(a, b)| dip(a, b).to_degrees()).collect();
-        dip_test(&mut out, &d, used);
+        dip_test(&mut out, &d, &Used::Rows(used));
     }
     out
+}
+
+/// The fit's own expected fields, where `all` is the fit's file (then they are the same).
+fn expected_of<'a>(fit: &'a Fit, all: &Samples) -> Option<&'a Expected> {
+    std::ptr::eq(all, fit.samples.as_ref()).then_some(fit.expected.as_ref()).flatten()
+}
+
+/// The rows a fit used: all of the file's, or some.
+enum Used<'a> {
+    All(usize),
+    Rows(&'a [usize]),
+}
+
+impl Used<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Used::All(n) => *n,
+            Used::Rows(r) => r.len(),
+        }
+    }
+    /// The `k`-th row used.
+    fn at(&self, k: usize) -> usize {
+        match self {
+            Used::All(_) => k,
+            Used::Rows(r) => r[k],
+        }
+    }
+    /// Every `stride`-th row used.
+    fn every(&self, stride: usize) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).step_by(stride).map(|k| self.at(k))
+    }
 }
 
 /// The limit for a file: a residual per triad per row (3 components with table angles,
@@ -64,9 +104,9 @@ fn file_limit(fit: &Fit, all: &Samples) -> f64 {
 }
 
 /// Without angles the pair's dip is a residual too: the row's dip minus the median.
-fn dip_test(out: &mut Tested, d: &[f64], used: &[usize]) {
-    let centre = median(used.iter().map(|&i| d[i]).collect());
-    let sigma = robust_sigma(used.iter().map(|&i| d[i] - centre), 1e-6);
+fn dip_test(out: &mut Tested, d: &[f64], used: &Used) {
+    let centre = median(used.every(1).map(|i| d[i]).collect());
+    let sigma = robust_sigma(used.every(1).map(|i| d[i] - centre), 1e-6);
     for (i, di) in d.iter().enumerate() {
         merge(&mut out.stats[i], (di - centre).abs() / sigma, Suspect::Dip);
     }
@@ -75,9 +115,16 @@ fn dip_test(out: &mut Tested, d: &[f64], used: &[usize]) {
 /// [`test`] for many rows: the leverage terms are O(p/N) and left out, so each row's
 /// residual is whitened by `D·Dᵀ` alone (`|A⁻¹·ρ|` with table angles, `ρ/|D|` for the
 /// modulus); σ from at most ~100,000 rows; in blocks, nothing stored per row but the result.
-fn test_large(fit: &Fit, all: &Samples, used: &[usize]) -> Tested {
+fn test_large(fit: &Fit, all: &Samples, used: &Used) -> Tested {
     let n = all.len();
-    let expected = all.angles.as_ref().map(|a| Expected::new(a, fit.dip_used));
+    let own;
+    let expected = match expected_of(fit, all) {
+        Some(x) => Some(x),
+        None => {
+            own = all.angles.as_ref().map(|a| Expected::new(a, fit.dip_used));
+            own.as_ref()
+        }
+    };
     let mut out = Tested { stats: vec![None; n], leverage: vec![], limit: file_limit(fit, all), triads: vec![] };
     let mut dips: Option<Vec<f64>> = None;
     let testers: Vec<TriadTest> =
@@ -86,26 +133,22 @@ fn test_large(fit: &Fit, all: &Samples, used: &[usize]) -> Tested {
         let v = |i: usize| expected.as_ref().and_then(|e| e.of(tt.t.sensor, i));
         let stride = used.len().div_ceil(100_000).max(1);
         let sigma = robust_sigma(
-            used.iter().step_by(stride).flat_map(|&i| {
+            used.every(stride).flat_map(|i| {
                 let (w, k) = tt.whitened_plain(i, v(i));
                 w.into_iter().take(k)
             }),
             1e-6 * tt.raw_scale(),
         );
-        let norms = crate::blocks::fold(
-            n,
-            |rows| {
-                rows.map(|i| {
-                    let (w, k) = tt.whitened_plain(i, v(i));
-                    w[..k].iter().map(|x| x * x).sum::<f64>().sqrt() / sigma
-                })
-                .collect::<Vec<f64>>()
-            },
-            |a, b| a.extend(b),
-        )
-        .unwrap_or_default();
-        for (i, z) in norms.into_iter().enumerate() {
-            merge(&mut out.stats[i], z, tt.t.sensor.into());
+        // in single precision, as the result keeps them
+        let norms = crate::blocks::results(n, |rows| {
+            rows.map(|i| {
+                let (w, k) = tt.whitened_plain(i, v(i));
+                (w[..k].iter().map(|x| x * x).sum::<f64>().sqrt() / sigma) as f32
+            })
+            .collect::<Vec<f32>>()
+        });
+        for (i, z) in norms.into_iter().flatten().enumerate() {
+            merge(&mut out.stats[i], z.into(), tt.t.sensor.into());
         }
     }
     if expected.is_none() && testers.len() == 2 {
@@ -371,6 +414,10 @@ fn steps<'a>(fit: &'a Fit, t: &'a Triad<'_>) -> uncertainty::Steps<'a> {
         theta: &t.sf.theta,
         jtj_inv: &t.sf.jtj_inv,
         za: if t.za_ok { Some((groups, t.cal.phi, t.cal.theta)) } else { None },
-        xa: t.xa.as_deref().map(|tf| (tf, t.cal.psi)),
+        xa: t.xa.as_deref().zip(fit.expected.as_ref()).map(|(used, x)| uncertainty::XaInputs {
+            used,
+            toolface: uncertainty::ToolFaces::Table(x, t.sensor),
+            psi: t.cal.psi,
+        }),
     }
 }
