@@ -58,8 +58,28 @@ impl Poly<'_> {
             return std::array::from_fn(|a| theta[a]);
         }
         let x = self.x(i);
-        std::array::from_fn(|a| theta[a * w..(a + 1) * w].iter().rev().fold(0.0, |s, c| s * x + c))
+        match w {
+            2 => horner::<2>(theta, x),
+            3 => horner::<3>(theta, x),
+            4 => horner::<4>(theta, x),
+            _ => std::array::from_fn(|a| theta[a * w..(a + 1) * w].iter().rev().fold(0.0, |s, c| s * x + c)),
+        }
     }
+}
+
+/// [`Poly::at`] for `W` coefficients per parameter, unrolled (the same operations in the
+/// same order: Horner from the highest power).
+#[inline]
+fn horner<const W: usize>(theta: &[f64], x: f64) -> [f64; 9] {
+    let t = &theta[..9 * W];
+    std::array::from_fn(|a| {
+        let c = &t[a * W..a * W + W];
+        let mut s = 0.0;
+        for j in (0..W).rev() {
+            s = s * x + c[j];
+        }
+        s
+    })
 }
 
 /// Sums of one pass over the rows: the normal equations `JᵀJ`, `Jᵀe` (through the
