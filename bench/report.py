@@ -250,7 +250,7 @@ def main():
     if cli:
         ratio_mem = cli["peak_rss_kb_max"] * 1024 / cli["file_bytes"]
         a(f"| CLI `drillcal calibrate` of the {cli['file_bytes'] / 1e6:.1f} MB file, end to end (read, calibrate, write JSON): peak memory ≤ 1.5× the file | "
-          f"{cli['wall_s']:.2f} s, {cli['peak_rss_kb_max'] / 1024:.0f} MB = {ratio_mem:.1f}× | {mark(ratio_mem <= 1.5)} |")
+          f"{cli['wall_s']:.2f} s, {cli['peak_rss_kb_max'] / 1024:.0f} MB = {ratio_mem:.2f}× | {mark(ratio_mem <= 1.5)} |")
     if wc and wc.get("page_calibrate_1m_rows_ms_median3") is not None:
         at_most(f"the page in Chromium: the {rows_1m:,}-row file chosen, read, parsed, calibrated and drawn (a fresh worker)",
                 wc["page_calibrate_1m_rows_ms_median3"], 1.5, "s")
