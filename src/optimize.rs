@@ -54,7 +54,7 @@ fn triad_cov(fields: &[[f64; 3]], groups: &[RollGroup]) -> Option<DMatrix<f64>> 
 /// groups of `rolls` (G then H, [`PARAM_NAMES`] order, angles in radians).
 pub fn stds(stations: &[Orientation], rolls: usize, dip: f64) -> Option<[[f64; 12]; 2]> {
     let groups: Vec<RollGroup> = (0..stations.len() / rolls.max(1))
-        .map(|s| RollGroup { label: format!("station {}", s + 1), rows: (s * rolls..(s + 1) * rolls).collect() })
+        .map(|s| RollGroup { label: format!("station {}", s + 1), rows: (s * rolls..(s + 1) * rolls).map(|i| i as u32).collect() })
         .collect();
     let g: Vec<[f64; 3]> = stations.iter().map(|o| o.gravity().into()).collect();
     let h: Vec<[f64; 3]> = stations.iter().map(|o| o.field(dip).into()).collect();

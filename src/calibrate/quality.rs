@@ -165,7 +165,7 @@ impl Quality {
         let (mg, mh) = (mean_modulus(q.g), mean_modulus(q.h));
         let mut group_of = vec![u32::MAX; if q.groups.is_empty() { 0 } else { n }];
         for (k, g) in q.groups.iter().enumerate() {
-            for &i in &g.rows {
+            for i in g.iter() {
                 group_of[i] = k as u32;
             }
         }
@@ -261,7 +261,7 @@ impl Quality {
             .zip(&spreads)
             .map(|(g, (rg, rh))| GroupSpread {
                 label: g.label.clone(),
-                lines: g.rows.iter().take(1000).map(|&i| s.line(i)).collect(),
+                lines: g.iter().take(1000).map(|i| s.line(i)).collect(),
                 g_inclination_mean_deg: rg.mean(),
                 g_inclination_spread_deg: rg.spread(),
                 h_inclination_spread_deg: rh.spread(),

@@ -182,7 +182,7 @@ fn group_means(s: &Steps<'_>, angles: &Angles) -> Option<GroupMeans> {
     let mut gm = GroupMeans { of_row: vec![u32::MAX; s.raw.len()], e: vec![], j: vec![], c: vec![], n: vec![] };
     for (k, g) in groups.iter().enumerate() {
         let (mut e, mut j, mut c) = (0.0, [0.0; 2], DVector::zeros(q));
-        for &i in &g.rows {
+        for i in g.iter() {
             gm.of_row[i] = k as u32;
             let r = &s.raw[i];
             let p = s.poly.at(s.theta, i);

@@ -13,7 +13,19 @@ use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 #[derive(Debug, Clone)]
 pub struct RollGroup {
     pub label: String,
-    pub rows: Vec<usize>,
+    /// Its rows (32-bit: a file has at most 2,000,000).
+    pub rows: Vec<u32>,
+}
+
+impl RollGroup {
+    /// Its rows as indices.
+    pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
+        self.rows.iter().map(|&i| i as usize)
+    }
+}
+
+fn rows32(rows: &[usize]) -> Vec<u32> {
+    rows.iter().map(|&i| i as u32).collect()
 }
 
 /// Roll groups (docs/MODEL.md §3.2): rows sharing a non-empty `group` label (≥ 3 rows, and with
@@ -58,7 +70,7 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
                     ));
                 }
             }
-            out.push(RollGroup { label: label.clone(), rows });
+            out.push(RollGroup { label: label.clone(), rows: rows32(&rows) });
         }
         if !out.is_empty() {
             return Ok(out);
@@ -106,7 +118,7 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
     let groups: Vec<RollGroup> = clusters
         .iter()
         .filter(|c| distinct_ai(&c.2, a) >= 3)
-        .map(|c| RollGroup { label: format!("α_M {:.1}°, α_O {:.1}°", c.0, c.1), rows: c.2.clone() })
+        .map(|c| RollGroup { label: format!("α_M {:.1}°, α_O {:.1}°", c.0, c.1), rows: rows32(&c.2) })
         .collect();
     if groups.is_empty() {
         let best = clusters.iter().rev().max_by_key(|c| distinct_ai(&c.2, a)); // the first of equals
@@ -141,11 +153,11 @@ pub fn solve(
     let mut scatter = Matrix3::zeros();
     for g in groups {
         let mut sum = Vector3::zeros();
-        crate::blocks::each(g.rows.len(), |k| sum = g.rows[k].iter().fold(sum, |a, &i| a + c(i)));
+        crate::blocks::each(g.rows.len(), |k| sum = g.rows[k].iter().fold(sum, |a, &i| a + c(i as usize)));
         let mean = sum / g.rows.len() as f64;
         crate::blocks::each(g.rows.len(), |k| {
             for &i in &g.rows[k] {
-                let d = c(i) - mean;
+                let d = c(i as usize) - mean;
                 scatter += d * d.transpose();
             }
         });
