@@ -56,9 +56,13 @@ const page = await bundle('main.js', 'esm');
 const worker = await bundle('worker.js', 'iife', { 'import.meta.url': 'self.location.href' });
 const wasm = readFileSync(www('pkg/drillcal_bg.wasm'));
 let html = read(www('index.html'));
+// the served page's preloads name files this one carries inside
+const preloads = /^<!-- fetched at once[^\n]*-->\n|^<link rel="(module)?preload"[^\n]*>\n/gm;
+if (!preloads.test(html)) throw new Error('single-file: expected the preload links in www/index.html');
+html = html.replace(preloads, '');
 html = replaceOnce(html, '<link rel="stylesheet" href="vendor/uPlot.min.css">', inline('style', read(uplot('uPlot.min.css'))));
 html = replaceOnce(html, '<link rel="stylesheet" href="style.css">', inline('style', `\n${read(www('style.css'))}`));
-html = replaceOnce(html, '<script src="vendor/uPlot.iife.min.js"></script>', inline('script', read(uplot('uPlot.iife.min.js'))));
+html = replaceOnce(html, '<script src="vendor/uPlot.iife.min.js" defer></script>', inline('script', read(uplot('uPlot.iife.min.js'))));
 html = replaceOnce(html, '<script type="module" src="main.js"></script>', [
   inline('script', `\n${worker}`, ' type="text/plain" id="drillcal-worker"'),
   `<script type="application/octet-stream" id="drillcal-wasm">${wasm.toString('base64')}</script>`,

@@ -13,9 +13,15 @@ import { optimizeView } from './views/optimize.js';
 import { profileView } from './views/profile.js';
 
 // Offline after the first visit (sw.js precaches the page); not for file:// or the single file.
+// A page served from an older copy hears when the new build's worker takes over.
 function registerServiceWorker(core) {
   if (!('serviceWorker' in navigator) || location.protocol === 'file:' || core.singleFile) return;
-  navigator.serviceWorker.register('sw.js').catch((err) => console.warn(`drillcal: no offline copy: ${err.message}`));
+  const sw = navigator.serviceWorker;
+  if (sw.controller) {
+    sw.addEventListener('controllerchange', () => ($('#update-note').hidden = false), { once: true });
+    $('#update-reload').addEventListener('click', () => location.reload());
+  }
+  sw.register('sw.js').catch((err) => console.warn(`drillcal: no offline copy: ${err.message}`));
 }
 
 function optional(f) {

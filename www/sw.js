@@ -1,6 +1,8 @@
-// Offline copy of the page: precaches its files at install; then network first (so a new
-// build shows at once when online), the cached copy when the network fails. The file list
-// and the cache name come from the build (sw-files.js); old caches go on activation.
+// Offline copy of the page: precaches its files at install and serves them from that copy
+// (a revisit starts without waiting for the server); what is not in it comes from the
+// network. The file list and the cache name come from the build (sw-files.js), so a new
+// build is a new worker: the browser installs it beside the page, it takes over and drops
+// the old copy, and the page offers a reload (main.js).
 importScripts('sw-files.js');
 const VERSION = self.DRILLCAL_CACHE;
 const FILES = ['./', ...self.DRILLCAL_FILES];
@@ -20,14 +22,10 @@ self.addEventListener('fetch', (e) => {
   if (e.request.method !== 'GET' || url.origin !== self.location.origin) return; // nothing else is ours
   e.respondWith((async () => {
     const cache = await caches.open(VERSION);
-    try {
-      const fresh = await fetch(e.request);
-      if (fresh.ok && fresh.type === 'basic') cache.put(e.request, fresh.clone());
-      return fresh;
-    } catch (err) {
-      const hit = await cache.match(e.request, { ignoreSearch: true });
-      if (hit) return hit;
-      throw err;
-    }
+    const hit = await cache.match(e.request, { ignoreSearch: true });
+    if (hit) return hit;
+    const fresh = await fetch(e.request);
+    if (fresh.ok && fresh.type === 'basic') cache.put(e.request, fresh.clone());
+    return fresh;
   })());
 });

@@ -1,10 +1,11 @@
 // Offline and locked down: the service worker's copy serves the page with no
 // network after the first visit; the CSP lets the page talk to nothing but its own origin.
 import assert from 'node:assert/strict';
-import { readdirSync } from 'node:fs';
+import { readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { EXPECTED_73, WWW, fetchBlocked, foreignRequests, readProfile, screenshotPath, startPage, stopPage } from './helpers.mjs';
+import { build } from 'esbuild';
+import { EXPECTED_73, ROOT, WWW, fetchBlocked, foreignRequests, readProfile, screenshotPath, startPage, stopPage } from './helpers.mjs';
 
 let server, chrome, page, problems;
 
@@ -59,6 +60,26 @@ describe('offline and CSP', () => {
     assert.ok(modules.length >= 10, modules.join(' '));
     assert.deepEqual(modules.filter((m) => !cached.includes(m)), []);
     assert.equal((await page.evaluate(() => caches.keys())).length, 1, "one cache: an older build's is dropped");
+  });
+
+  it('preloads exactly the modules main.js imports, and the wasm', async () => {
+    const html = readFileSync(join(WWW, 'index.html'), 'utf8');
+    const preloaded = [...html.matchAll(/<link rel="modulepreload" href="([^"]+)">/g)].map((m) => m[1]).sort();
+    const { metafile } = await build({ entryPoints: [join(WWW, 'main.js')], absWorkingDir: ROOT, bundle: true, write: false, metafile: true, format: 'esm', logLevel: 'silent' });
+    const imported = Object.keys(metafile.inputs).map((f) => f.replace(/^www\//, '')).sort();
+    assert.ok(imported.length >= 10, imported.join(' '));
+    assert.deepEqual(preloaded, imported);
+    assert.match(html, /<link rel="preload" href="pkg\/drillcal_bg.wasm" as="fetch" type="application\/wasm" crossorigin>/);
+    // the core's own fetch is the preloaded one (a mismatch would fetch it twice)
+    const fetched = await page.evaluate(() => performance.getEntriesByType('resource').filter((e) => e.name.endsWith('/pkg/drillcal_bg.wasm')).length);
+    assert.equal(fetched, 1);
+  });
+
+  it('a page from an older copy offers a reload when the new build takes over', async () => {
+    assert.ok(await page.isHidden('#update-note'));
+    await page.evaluate(() => navigator.serviceWorker.dispatchEvent(new Event('controllerchange')));
+    assert.ok(await page.isVisible('#update-note'), 'the note shows');
+    assert.match(await page.textContent('#update-note'), /newer drillcal was installed/);
   });
 
   it('requested nothing outside its own origin and logged no errors', async () => {

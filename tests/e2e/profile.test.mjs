@@ -130,6 +130,7 @@ describe('profile view', () => {
   });
 
   it('draws every plot (canvases with size and non-blank pixels)', async () => {
+    await page.waitForSelector('#chart-sweep canvas'); // drawn after the first table
     const stats = await canvasStats(page, '#view-profile');
     assert.deepEqual(stats.map((s) => s.id).sort(), ['chart-alignment', 'chart-bias', 'chart-misalignment', 'chart-scale', 'chart-sweep']);
     for (const s of stats) {
@@ -232,6 +233,7 @@ describe('profile view, pairing of the two orientation sets', () => {
     // the paper's rule dilutes the scale factors by 50 % at the equator; the cross-axis pairing by 0
     assert.match(await page2.textContent('#max-scale'), /^50\.0\s%paired 0\.0\s%$/);
     assert.equal(await page2.textContent('tr[data-param="m_xx"] [data-col="paired-dilution"]'), '0.0\u00a0%');
+    await page2.waitForSelector('#chart-sweep .u-legend .u-series');
     const legend = await page2.$$eval('#chart-sweep .u-legend .u-series', (s) => s.map((x) => x.textContent.trim()));
     assert.ok(legend.some((l) => l.includes('(cross-axis pairing)')), legend.join(' | '));
     assert.ok(legend.some((l) => l.includes('(paper)')), legend.join(' | '));

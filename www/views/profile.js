@@ -107,7 +107,7 @@ export function profileView({ state }) {
     $('#print-title').textContent = `drillcal calibration profile — δ = ${deg(p.dip_deg, 2)} — dwell ${plain(p.timing.dwell_s)} s, move rate ${plain(p.timing.move_rate_deg_s)} °/s — ${new Date().toISOString().slice(0, 10)}`;
 
     for (const g of GROUPS) drawCurves(g, p);
-    drawSweep(p);
+    if (view.sweep) drawSweep(p);
   }
 
   function drawCurves(group, p) {
@@ -207,8 +207,17 @@ export function profileView({ state }) {
     /** The core is loaded: compute the profile for the dip in the field. */
     start(core) {
       view.core = core;
-      view.sweep = core.wasm.dilutionSweep(181);
       compute();
+      // the sweep (the same for every dip, ~50 ms) is drawn once the first table shows
+      setTimeout(() => {
+        try {
+          view.sweep = core.wasm.dilutionSweep(181);
+        } catch (err) {
+          showAlert($('#profile-error'), `Cannot compute the dilution sweep: ${err.message}`);
+          return;
+        }
+        if (view.last) drawSweep(view.last);
+      });
     },
   };
 }
