@@ -5,6 +5,7 @@ use super::expected::Expected;
 use super::relative::Relative;
 use super::sensor_frame::{self, SfFit};
 use super::temperature::{self, Basis, OrderChoice};
+use super::uncertainty::{self, Analysis};
 use super::z_align::{self, RollGroup};
 use super::{x_align, Options};
 use crate::axes::AxisMap;
@@ -18,6 +19,7 @@ use crate::stats::Welford;
 use crate::warning::Warning;
 use nalgebra::{Matrix3, Vector3};
 use std::borrow::Cow;
+use std::sync::OnceLock;
 
 /// One triad through the steps.
 pub struct Triad<'a> {
@@ -39,9 +41,32 @@ pub struct Triad<'a> {
     /// Step 3 ran: the rows it used.
     pub xa: Option<Vec<bool>>,
     pub unobservable: Vec<String>,
+    /// The propagation of reading noise through the steps (docs/MODEL.md §3.6), once the
+    /// steps are done: the gross-error test computes it, the report reuses it.
+    pub analysis: OnceLock<Analysis>,
 }
 
 impl Triad<'_> {
+    /// What the steps estimated on this triad of `fit`, for the uncertainty propagation.
+    pub fn steps<'s>(&'s self, fit: &'s Fit) -> uncertainty::Steps<'s> {
+        uncertainty::Steps {
+            raw: &self.raw,
+            field: self.field,
+            poly: self.poly(fit.x()),
+            theta: &self.sf.theta,
+            jtj_inv: &self.sf.jtj_inv,
+            za: if self.za_ok { Some((&fit.groups, self.cal.phi, self.cal.theta)) } else { None },
+            xa: self.xa.as_deref().zip(fit.expected.as_ref()).map(|(used, x)| uncertainty::XaInputs {
+                used,
+                toolface: uncertainty::ToolFaces::Table(x, self.sensor),
+                psi: self.cal.psi,
+            }),
+        }
+    }
+    /// The triad's [`Analysis`] in `fit` (the fit it belongs to), computed once.
+    pub fn analysis<'s>(&'s self, fit: &'s Fit) -> &'s Analysis {
+        self.analysis.get_or_init(|| uncertainty::analyze(&self.steps(fit)))
+    }
     /// The sensor-frame output `M(T_i)(r_i − b(T_i))` of every row (computed when asked,
     /// not stored: it is as long as the file); `x` the rows' temperature coordinates.
     pub fn ortho(&self, x: Option<&[f64]>) -> Vec<Vector3<f64>> {
@@ -262,6 +287,7 @@ impl<'a> Fit<'a> {
                 roll_fix: None,
                 xa: None,
                 unobservable: vec![],
+                analysis: OnceLock::new(),
             });
         }
         let groups = z_align::roll_groups(s)?;

@@ -7,7 +7,6 @@ use super::outliers::{ExcludedRow, Outcome};
 use super::relative::Relative;
 use super::sensor_frame::Termination;
 use super::temperature::{self, TemperatureReport};
-use super::uncertainty;
 use super::z_align::{self, RollGroup};
 use super::{corrected, quality};
 use crate::model::TriadCal;
@@ -147,20 +146,7 @@ fn with_angles(map: &DMatrix<f64>) -> DMatrix<f64> {
 /// Parameters, standard errors and fit figures of one triad.
 fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
     let poly = t.poly(fit.x());
-    let st = uncertainty::Steps {
-        raw: &t.raw,
-        field: t.field,
-        poly,
-        theta: &t.sf.theta,
-        jtj_inv: &t.sf.jtj_inv,
-        za: if t.za_ok { Some((&fit.groups, t.cal.phi, t.cal.theta)) } else { None },
-        xa: t.xa.as_deref().zip(fit.expected.as_ref()).map(|(used, x)| uncertainty::XaInputs {
-            used,
-            toolface: uncertainty::ToolFaces::Table(x, t.sensor),
-            psi: t.cal.psi,
-        }),
-    };
-    let an = uncertainty::analyze(&st);
+    let an = t.analysis(fit);
     let (q, w) = (poly.len(), poly.width());
     // the fit's coefficients (temperature coordinate x) → the reported ones (ΔT = T − T_ref)
     let map = fit.temps.as_ref().map(|tp| temperature::coefficient_map(&tp.basis, tp.ref_c, t.sf.order));

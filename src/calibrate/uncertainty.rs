@@ -152,27 +152,6 @@ impl Ctx<'_> {
             }
         }
     }
-
-    /// The row's own terms `m_i` (n×3), n = q + 3.
-    fn m(&self, row: &Row) -> DMatrix<f64> {
-        let q = self.q;
-        let mut m = DMatrix::zeros(q + 3, 3);
-        let mut jv = DVector::zeros(q);
-        self.spread(&row.g, &row.pw, &mut jv, 0);
-        for c in 0..3 {
-            for k in 0..q {
-                m[(k, c)] = jv[k] * row.d[c];
-            }
-            if let Some((_, jt, _, zr, _)) = &row.za {
-                m[(q, c)] = jt[0] * zr[c];
-                m[(q + 1, c)] = jt[1] * zr[c];
-            }
-            if let Some((_, wpsi, _, _, wr)) = &row.xa {
-                m[(q + 2, c)] = wpsi * wr[c];
-            }
-        }
-        m
-    }
 }
 
 fn group_means(s: &Steps<'_>, angles: &Angles) -> Option<GroupMeans> {
@@ -360,7 +339,22 @@ pub struct Propagation<'a> {
 impl Propagation<'_> {
     /// `L_i`: how row i's reading moves the estimate (coefficients, then φ, θ, ψ; n×3).
     pub fn influence(&self, i: usize) -> DMatrix<f64> {
-        &self.p * self.ctx.m(&self.ctx.row(i))
+        // m_i's columns combine J ⊗ powers and the three angle unit vectors, so
+        // P·m_i = (P·(J ⊗ powers))·dᵀ + P's last three columns times the angle terms
+        let (row, q, p) = (self.ctx.row(i), self.ctx.q, &self.p);
+        let mut a = DVector::zeros(q + 3);
+        self.ctx.spread(&row.g, &row.pw, &mut a, 0);
+        let pa = p.columns(0, q) * a.rows(0, q);
+        DMatrix::from_fn(q + 3, 3, |k, c| {
+            let mut v = pa[k] * row.d[c];
+            if let Some((_, jt, _, zr, _)) = &row.za {
+                v += p[(k, q)] * (jt[0] * zr[c]) + p[(k, q + 1)] * (jt[1] * zr[c]);
+            }
+            if let Some((_, wpsi, _, _, wr)) = &row.xa {
+                v += p[(k, q + 2)] * (wpsi * wr[c]);
+            }
+            v
+        })
     }
 }
 
@@ -403,7 +397,10 @@ pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
 
 /// σ̂²: the residuals' sum of squares over all steps divided by its expected value
 /// `tr(U·Cov) + 2·cross + local` per unit σ², where the O(p) terms U and cross come from
-/// every k-th row with weight k (at most ~20,000 rows).
+/// every k-th row with weight k (at most ~20,000 rows). Per row and step, with g the
+/// residual's gradient in the estimate and v its derivative in the reading: U gains
+/// `g·gᵀ` and `cross` gains `gᵀ·L_i·v`, where `L_i·v = P·(m_i·v)` and m_i·v combines
+/// `J ⊗ powers` and the three angle unit vectors (so P·m_i needs one product per row).
 fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) -> (f64, f64) {
     let (s, q) = (&ctx.s, ctx.q);
     let n = s.raw.len();
@@ -411,41 +408,57 @@ fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) ->
     let np = q + 3;
     let mut u = [DMatrix::zeros(np, np), DMatrix::zeros(np, np), DMatrix::zeros(np, np)];
     let mut cross = [0.0; 3];
+    let (mut g, mut a, mut pa) = (DVector::zeros(np), DVector::zeros(q), DVector::zeros(np));
     for i in (0..n).step_by(stride) {
         let weight = stride as f64;
         let row = ctx.row(i);
-        let l = p * ctx.m(&row);
-        let mut grad = DVector::zeros(np);
-        ctx.spread(&row.g, &row.pw, &mut grad, 0);
-        let terms = |grad: &DVector<f64>, d: &[f64; 3]| (l.transpose() * grad).dot(&DVector::from_column_slice(d));
-        u[0].ger(weight, &grad, &grad, 1.0);
-        cross[0] += weight * terms(&grad, &row.d);
+        ctx.spread(&row.g, &row.pw, &mut a, 0);
+        pa.gemv(1.0, &p.columns(0, q), &a, 0.0);
+        // gᵀ·L_i·v for step k
+        let mut add = |k: usize, g: &DVector<f64>, v: &[f64; 3]| {
+            let mut t = g.dot(&pa) * dot3(&row.d, v);
+            if let Some((_, jt, _, zr, _)) = &row.za {
+                t += (jt[0] * g.dot(&p.column(q)) + jt[1] * g.dot(&p.column(q + 1))) * dot3(zr, v);
+            }
+            if let Some((_, wpsi, _, _, wr)) = &row.xa {
+                t += wpsi * g.dot(&p.column(q + 2)) * dot3(wr, v);
+            }
+            cross[k] += weight * t;
+            u[k].syger(weight, g, g, 1.0);
+        };
+        g.rows_mut(0, q).copy_from(&a);
+        (g[q], g[q + 1], g[q + 2]) = (0.0, 0.0, 0.0);
+        add(0, &g, &row.d);
         if let (Some((_, jt, zp, zr, _)), Some(gm)) = (&row.za, &ctx.groups) {
-            let mut gz = DVector::zeros(np);
-            ctx.spread(zp, &row.pw, &mut gz, 0);
-            gz.rows_mut(0, q).axpy(-1.0, &gm.c[gm.of_row[i] as usize], 1.0);
-            gz[q] = jt[0];
-            gz[q + 1] = jt[1];
-            u[1].ger(weight, &gz, &gz, 1.0);
-            cross[1] += weight * terms(&gz, zr);
+            ctx.spread(zp, &row.pw, &mut g, 0);
+            g.rows_mut(0, q).axpy(-1.0, &gm.c[gm.of_row[i] as usize], 1.0);
+            (g[q], g[q + 1], g[q + 2]) = (jt[0], jt[1], 0.0);
+            add(1, &g, zr);
         }
         if let Some((_, wpsi, wa, wp, wr)) = &row.xa {
-            let mut gx = DVector::zeros(np);
-            ctx.spread(wp, &row.pw, &mut gx, 0);
-            gx[q] = wa[0];
-            gx[q + 1] = wa[1];
-            gx[q + 2] = *wpsi;
-            u[2].ger(weight, &gx, &gx, 1.0);
-            cross[2] += weight * terms(&gx, wr);
+            ctx.spread(wp, &row.pw, &mut g, 0);
+            (g[q], g[q + 1], g[q + 2]) = (wa[0], wa[1], *wpsi);
+            add(2, &g, wr);
         }
     }
+    // tr(U·Cov) from U's lower triangle (syger fills only that)
+    let trace = |u: &DMatrix<f64>| {
+        let mut t = 0.0;
+        for c in 0..np {
+            t += u[(c, c)] * cov[(c, c)];
+            for r in c + 1..np {
+                t += 2.0 * u[(r, c)] * cov[(r, c)];
+            }
+        }
+        t
+    };
     let (mut ssr, mut expected, mut dof) = (0.0, 0.0, 0.0);
     for k in 0..3 {
         let [e2, local, d2, rows] = sums.ssr[k];
         if rows == 0.0 {
             continue;
         }
-        let ex = (&u[k] * cov).trace() + 2.0 * cross[k] + local;
+        let ex = trace(&u[k]) + 2.0 * cross[k] + local;
         if ex > 1e-9 * d2 {
             ssr += e2;
             expected += ex;

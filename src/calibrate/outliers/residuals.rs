@@ -6,7 +6,6 @@ use crate::axes::AxisMap;
 use crate::calibrate::expected::Expected;
 use crate::calibrate::fit::{Fit, Triad};
 use crate::calibrate::uncertainty::{self, Propagation};
-use crate::calibrate::z_align::RollGroup;
 use crate::dual::Dual;
 use crate::geometry::dip;
 use crate::model::{ortho, x_align, z_align};
@@ -224,14 +223,15 @@ impl Terms {
     /// The covariance of ρ for unit noise: `(D + C·L)(D + C·L)ᵀ + C(U − L·Lᵀ)Cᵀ` for a row
     /// the fit used, `D·Dᵀ + C·U·Cᵀ` for another, `D·Dᵀ` without the leverage terms.
     fn var(&self, unit: Option<&DMatrix<f64>>) -> DMatrix<f64> {
-        let dd = &self.d * self.d.transpose();
         match (&self.c, &self.l, unit) {
             (Some(c), Some(l), Some(u)) => {
-                let own = &self.d + c * l;
-                &own * own.transpose() + c * (u - l * l.transpose()) * c.transpose()
+                let cl = c * l;
+                let own = &self.d + &cl;
+                // C(U − L·Lᵀ)Cᵀ as C·U·Cᵀ − (C·L)(C·L)ᵀ: no (q+3)² temporaries
+                &own * own.transpose() + c * u * c.transpose() - &cl * cl.transpose()
             }
-            (Some(c), None, Some(u)) => dd + c * u * c.transpose(),
-            _ => dd,
+            (Some(c), None, Some(u)) => &self.d * self.d.transpose() + c * u * c.transpose(),
+            _ => &self.d * self.d.transpose(),
         }
     }
     /// The share of an error in the row's own reading the fit absorbs, `1 − ‖D + C·L‖/‖D‖`.
@@ -286,7 +286,8 @@ impl TriadTerms {
             .flat_map(|&j| whiten_by(&moved(&self.rows[j]), self.rows[j].factor.as_ref()).iter().copied().collect::<Vec<_>>())
             .collect();
         let sigma = robust_sigma(w.into_iter(), self.floor);
-        let var = &tk.d * tk.d.transpose() + c * (u - l * l.transpose()) * c.transpose();
+        let cl = c * l;
+        let var = &tk.d * tk.d.transpose() + c * u * c.transpose() - &cl * cl.transpose();
         Some(whiten(&moved(tk), &var).norm() / sigma)
     }
 }
@@ -305,7 +306,10 @@ struct TriadTest<'a> {
 impl<'a> TriadTest<'a> {
     fn new(fit: &'a Fit, t: &'a Triad<'a>, raw: &'a [[f64; 3]], temp: Option<&[f64]>, used: usize) -> Self {
         let x = fit.temps.as_ref().zip(temp).map(|(tp, temp)| temp.iter().map(|&v| tp.basis.x(v)).collect());
-        let prop = (used <= LEVERAGE_ROWS).then(|| uncertainty::propagate(steps(fit, t)));
+        let prop = (used <= LEVERAGE_ROWS).then(|| uncertainty::propagate(t.steps(fit)));
+        if let Some(p) = &prop {
+            let _ = t.analysis.set(p.analysis.clone()); // the report's, unless it has it already
+        }
         let raw = if t.axes == AxisMap::IDENTITY { Cow::Borrowed(raw) } else { Cow::Owned(raw.iter().map(|r| t.axes.apply(r)).collect()) };
         TriadTest { t, raw, x, rot: t.cal.r_matrix(), prop }
     }
@@ -402,22 +406,4 @@ fn whiten(rho: &DVector<f64>, s: &DMatrix<f64>) -> DVector<f64> {
 /// `L⁻¹·ρ` with `L` a lower Cholesky factor; `ρ` unchanged without one.
 fn whiten_by(rho: &DVector<f64>, l: Option<&DMatrix<f64>>) -> DVector<f64> {
     l.and_then(|l| l.solve_lower_triangular(rho)).unwrap_or_else(|| rho.clone())
-}
-
-/// The uncertainty inputs of one triad of a fit.
-fn steps<'a>(fit: &'a Fit, t: &'a Triad<'_>) -> uncertainty::Steps<'a> {
-    let groups: &'a [RollGroup] = &fit.groups;
-    uncertainty::Steps {
-        raw: &t.raw,
-        field: t.field,
-        poly: t.poly(fit.x()),
-        theta: &t.sf.theta,
-        jtj_inv: &t.sf.jtj_inv,
-        za: if t.za_ok { Some((groups, t.cal.phi, t.cal.theta)) } else { None },
-        xa: t.xa.as_deref().zip(fit.expected.as_ref()).map(|(used, x)| uncertainty::XaInputs {
-            used,
-            toolface: uncertainty::ToolFaces::Table(x, t.sensor),
-            psi: t.cal.psi,
-        }),
-    }
 }
