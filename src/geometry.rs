@@ -16,14 +16,28 @@ pub fn rx(a: f64) -> Matrix3<f64> {
 
 /// Active right-handed rotation about y.
 pub fn ry(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+    ry_sc(a.sin_cos())
 }
 
 /// Active right-handed rotation about z.
 pub fn rz(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
+    rz_sc(a.sin_cos())
+}
+
+/// [`ry`] from the angle's (sine, cosine).
+pub fn ry_sc((s, c): (f64, f64)) -> Matrix3<f64> {
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+/// [`rz`] from the angle's (sine, cosine).
+pub fn rz_sc((s, c): (f64, f64)) -> Matrix3<f64> {
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// `R_LB` from the (sine, cosine) of α_I, α_M, α_O (radians): the same products as
+/// [`Orientation::rotation`], for callers that reuse some of the three.
+pub fn rotation_sc(i: (f64, f64), m: (f64, f64), o: (f64, f64)) -> Matrix3<f64> {
+    rz_sc(o) * ry_sc(m) * rz_sc(i)
 }
 
 /// A table orientation in degrees: inner (roll), middle (inclination), outer (azimuth).
@@ -40,7 +54,8 @@ impl Orientation {
     }
     /// `R_LB = Rz(α_O)·Ry(α_M)·Rz(α_I)`.
     pub fn rotation(&self) -> Matrix3<f64> {
-        rz(self.alpha_o_deg.to_radians()) * ry(self.alpha_m_deg.to_radians()) * rz(self.alpha_i_deg.to_radians())
+        let sc = |deg: f64| deg.to_radians().sin_cos();
+        rotation_sc(sc(self.alpha_i_deg), sc(self.alpha_m_deg), sc(self.alpha_o_deg))
     }
     /// Unit gravity in the body frame, `R_LBᵀ·(0, 0, 1)`.
     pub fn gravity(&self) -> Vector3<f64> {

@@ -161,8 +161,9 @@ fn parameter_profile(k: usize, a: &AccelOptimum, dip: f64) -> ParameterProfile {
     let w = wrap_deg(hm - gm, p);
     let tie = (w.abs() - p / 2.0).abs() < 1e-6;
     let common = snap_mod(gm + w / 2.0, 180.0);
-    let gn = |x: f64| g.at(x) / a.top_g;
-    let hn = |x: f64| h.at(x) / top_h;
+    let (gp, hp) = (g.prepared(), h.prepared());
+    let gn = |x: f64| gp.at(x) / a.top_g;
+    let hn = |x: f64| hp.at(x) / top_h;
     // numeric crossover: root of Gn − Hn on the arc from the G peak towards the H peak
     let (mut lo, mut hi) = (gm, gm + w);
     for _ in 0..200 {

@@ -7,7 +7,7 @@
 //! closed form. With α_O = 0 and α_I at the accelerometer optimum, each curve is
 //! periodic in α_M with period P (90° or 180°, found numerically).
 
-use crate::geometry::{toolface, wrap_deg, Orientation};
+use crate::geometry::{field_lab, gravity_lab, rotation_sc, toolface, wrap_deg, Orientation};
 use crate::model::{sf_residual, xa_residual, za_residual, Dual, NOMINAL_SF};
 pub use crate::params::Sensor;
 use nalgebra::Vector3;
@@ -49,11 +49,20 @@ pub struct Curve {
 
 impl Curve {
     pub fn at(&self, am: f64) -> f64 {
-        sensitivity(self.k, &field_at(self.sensor, self.alpha_i, am, self.dip))
+        self.prepared().at(am)
+    }
+    /// The curve with what does not depend on α_M computed once.
+    pub fn prepared(&self) -> PreparedCurve {
+        let lab = match self.sensor {
+            Sensor::Accelerometer => gravity_lab(),
+            Sensor::Magnetometer => field_lab(self.dip.to_radians()),
+        };
+        PreparedCurve { k: self.k, inner: self.alpha_i.to_radians().sin_cos(), outer: 0f64.sin_cos(), lab }
     }
     /// All global maxima over [0°, 360°) (equal within 1e-9 relative), ascending.
     pub fn peaks(&self) -> (f64, Vec<f64>) {
-        let f = |x: f64| self.at(x);
+        let c = self.prepared();
+        let f = |x: f64| c.at(x);
         let peaks = local_maxima(&f);
         let top = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
         let at: Vec<f64> = peaks.iter().filter(|p| p.1 >= top * (1.0 - 1e-9)).map(|p| p.0).collect();
@@ -61,10 +70,11 @@ impl Curve {
     }
     /// Period in α_M: the smaller of 90° and 180° under which the curve repeats.
     pub fn period(&self) -> f64 {
+        let c = self.prepared();
         let repeats = |p: f64| {
             (0..24).all(|i| {
                 let x = 7.3 + 15.0 * i as f64;
-                (self.at(x) - self.at(x + p)).abs() < 1e-12
+                (c.at(x) - c.at(x + p)).abs() < 1e-12
             })
         };
         if repeats(90.0) {
@@ -72,6 +82,28 @@ impl Curve {
         } else {
             180.0
         }
+    }
+}
+
+/// A [`Curve`] with the sines and cosines of α_I and α_O and the lab field computed: its
+/// values are the same bits as [`field_at`] and [`sensitivity`] give.
+#[derive(Debug, Clone, Copy)]
+pub struct PreparedCurve {
+    k: usize,
+    inner: (f64, f64),
+    outer: (f64, f64),
+    lab: Vector3<f64>,
+}
+
+impl PreparedCurve {
+    /// The sensitivity at α_M = `am` degrees.
+    pub fn at(&self, am: f64) -> f64 {
+        self.at_sc(am.to_radians().sin_cos())
+    }
+    /// The sensitivity at the α_M whose (sine, cosine) is `middle` (for many curves over
+    /// one grid).
+    pub fn at_sc(&self, middle: (f64, f64)) -> f64 {
+        sensitivity(self.k, &(rotation_sc(self.inner, middle, self.outer).transpose() * self.lab))
     }
 }
 

@@ -78,18 +78,20 @@ pub fn curves(dip_deg: f64, n: usize) -> Result<Vec<CurveSet>> {
         return Err(Error::input("points", format!("must be between 2 and 100000, got {n}")));
     }
     let optima = accel_optima();
+    let xs: Vec<f64> = (0..n).map(|i| 360.0 * i as f64 / (n - 1) as f64).collect();
+    let turns: Vec<(f64, f64)> = xs.iter().map(|x| x.to_radians().sin_cos()).collect(); // shared by the 24 curves
     Ok((0..12)
         .map(|k| {
             let ai = optima[k].alpha_i.unwrap_or(0.0);
-            let g = Curve { k, sensor: Sensor::Accelerometer, alpha_i: ai, dip: dip_deg };
+            let g = Curve { k, sensor: Sensor::Accelerometer, alpha_i: ai, dip: dip_deg }.prepared();
             let h = Curve { k, sensor: Sensor::Magnetometer, alpha_i: ai, dip: dip_deg };
             let top_h = h.peaks().0;
-            let xs: Vec<f64> = (0..n).map(|i| 360.0 * i as f64 / (n - 1) as f64).collect();
+            let h = h.prepared();
             CurveSet {
                 name: PARAM_NAMES[k],
-                g_norm: xs.iter().map(|&x| g.at(x) / optima[k].top_g).collect(),
-                h_norm: xs.iter().map(|&x| h.at(x) / top_h).collect(),
-                alpha_m_deg: xs,
+                g_norm: turns.iter().map(|&t| g.at_sc(t) / optima[k].top_g).collect(),
+                h_norm: turns.iter().map(|&t| h.at_sc(t) / top_h).collect(),
+                alpha_m_deg: xs.clone(),
             }
         })
         .collect())

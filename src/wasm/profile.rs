@@ -2,14 +2,23 @@
 
 use super::{err, from_js, to_js};
 use crate::profile::{self, Profile, Timing};
-use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-#[derive(Serialize)]
-struct ProfileView<'a> {
-    #[serde(flatten)]
-    profile: &'a Profile,
-    curves: Vec<profile::CurveSet>,
+/// The curves as `[{name, alpha_m_deg, g_norm, h_norm}]` with Float64Arrays: 12 × 3 × 361
+/// numbers, which as JS arrays of numbers took half the call.
+fn curves_js(curves: &[profile::CurveSet]) -> Result<JsValue, JsError> {
+    let list = js_sys::Array::new();
+    for c in curves {
+        let o = js_sys::Object::new();
+        let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&o, &k.into(), v).map(|_| ());
+        set("name", &c.name.into())
+            .and_then(|_| set("alpha_m_deg", &js_sys::Float64Array::from(&c.alpha_m_deg[..]).into()))
+            .and_then(|_| set("g_norm", &js_sys::Float64Array::from(&c.g_norm[..]).into()))
+            .and_then(|_| set("h_norm", &js_sys::Float64Array::from(&c.h_norm[..]).into()))
+            .map_err(|_| JsError::new("internal: cannot convert the curves"))?;
+        list.push(&o);
+    }
+    Ok(list.into())
 }
 
 /// Oven set-points of a temperature calibration, as the page sends them.
@@ -38,7 +47,9 @@ pub fn profile_js(dip: &str, dwell_s: f64, move_rate_deg_s: f64, curve_points: u
     let d = crate::dip::parse_dip(dip).map_err(err)?;
     let p = Profile::new(d, &timing(dwell_s, move_rate_deg_s, oven)?).map_err(err)?;
     let curves = profile::curves(d, curve_points).map_err(err)?;
-    to_js(&ProfileView { profile: &p, curves })
+    let out = to_js(&p)?;
+    js_sys::Reflect::set(&out, &"curves".into(), &curves_js(&curves)?).map_err(|_| JsError::new("internal: cannot convert the curves"))?;
+    Ok(out)
 }
 
 /// Worst dilution per group at `n` dips over [−90°, 90°].
