@@ -176,6 +176,16 @@ impl Moments {
     /// `JᵀJ` (coefficients in [`Poly`] order).
     pub fn jtj(&self) -> DMatrix<f64> {
         let w = self.order + 1;
+        if w == 1 {
+            // the plain frame: the 45 sums into both triangles
+            let mut m = [0.0; 81];
+            for (k, &(a, b)) in PAIRS.iter().enumerate() {
+                let v = self.s[0][k];
+                m[a as usize * 9 + b as usize] = v;
+                m[b as usize * 9 + a as usize] = v;
+            }
+            return DMatrix::from_column_slice(9, 9, &m);
+        }
         let mut m = DMatrix::zeros(9 * w, 9 * w);
         for (k, &(a, b)) in PAIRS.iter().enumerate() {
             for j in 0..w {

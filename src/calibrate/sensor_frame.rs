@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 pub use crate::information::Poly;
 use crate::information::{accumulate, normal_equations, Moments};
 use crate::model::SF_NAMES;
-use nalgebra::{DMatrix, DVector, SymmetricEigen, Vector3};
+use nalgebra::{DMatrix, DVector, SMatrix, SymmetricEigen, Vector3};
 
 /// Why the solver stopped (a non-converging solve is reported, not an error).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -169,23 +169,22 @@ pub fn fit(r: &[[f64; 3]], poly: Poly, field: f64, sensor: &str, start: Option<&
             None => return Err(not_an_ellipsoid(r, field, sensor, k)),
         },
     };
-    let names = coefficient_names(poly.order);
+    let names = || coefficient_names(poly.order); // for the messages only
     let (theta, m, iterations, termination) = levenberg_marquardt(theta0, poly, r, field);
     let jtj = m.jtj();
-    let ev = jtj.symmetric_eigenvalues();
-    let (lmin, lmax) = (ev.min(), ev.max());
+    let (lmin, lmax) = eigen_range(&jtj);
     let condition_number = if lmin > 0.0 { lmax / lmin } else { f64::INFINITY };
     let dsc: Vec<f64> = (0..q).map(|k| 1.0 / jtj[(k, k)].max(1e-300).sqrt()).collect();
-    let es = DMatrix::from_fn(q, q, |i, j| jtj[(i, j)] * dsc[i] * dsc[j]).symmetric_eigenvalues();
-    let condition_number_scaled = if es.min() > 0.0 { es.max() / es.min() } else { f64::INFINITY };
-    let unobservable = if condition_number_scaled > 1e9 { null_space_names(&jtj, &names, 1e-9) } else { vec![] };
+    let (smin, smax) = eigen_range(&DMatrix::from_fn(q, q, |i, j| jtj[(i, j)] * dsc[i] * dsc[j]));
+    let condition_number_scaled = if smin > 0.0 { smax / smin } else { f64::INFINITY };
+    let unobservable = if condition_number_scaled > 1e9 { null_space_names(&jtj, &names(), 1e-9) } else { vec![] };
     // nearly unobservable: fitted, but said
-    let weak = if condition_number_scaled > 1e6 { null_space_names(&jtj, &names, 1e-6) } else { vec![] };
-    let jtj_inv = jtj.clone().try_inverse();
+    let weak = if condition_number_scaled > 1e6 { null_space_names(&jtj, &names(), 1e-6) } else { vec![] };
+    let jtj_inv = inverse(&jtj);
     let Some(jtj_inv) = jtj_inv.filter(|_| unobservable.is_empty()) else {
         return Err(Error::Unobservable {
             sensor: sensor.into(),
-            parameters: if unobservable.is_empty() { names } else { unobservable },
+            parameters: if unobservable.is_empty() { names() } else { unobservable },
             reason: format!("the information matrix JᵀJ is singular (condition number {condition_number:.1e}): the orientations do not separate these parameters"),
         });
     };
@@ -204,6 +203,26 @@ pub fn fit(r: &[[f64; 3]], poly: Poly, field: f64, sensor: &str, start: Option<&
         termination,
         weak,
     })
+}
+
+/// The smallest and largest eigenvalue of a symmetric matrix (nine parameters: in a
+/// fixed-size matrix, the same algorithm without the heap).
+fn eigen_range(m: &DMatrix<f64>) -> (f64, f64) {
+    if m.nrows() == 9 {
+        let ev = SMatrix::<f64, 9, 9>::from_iterator(m.iter().copied()).symmetric_eigenvalues();
+        return (ev.min(), ev.max());
+    }
+    let ev = m.symmetric_eigenvalues();
+    (ev.min(), ev.max())
+}
+
+/// `m⁻¹` (nine parameters: fixed size).
+fn inverse(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    if m.nrows() == 9 {
+        let inv = SMatrix::<f64, 9, 9>::from_iterator(m.iter().copied()).try_inverse()?;
+        return Some(DMatrix::from_iterator(9, 9, inv.iter().copied()));
+    }
+    m.clone().try_inverse()
 }
 
 /// Levenberg–Marquardt on the normal equations; each trial's pass over the rows also
