@@ -34,12 +34,13 @@ pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
     for (k, &i) in used.iter().enumerate() {
         fitted[i] = k as u32;
     }
-    let expected = all.angles.as_ref().map(|a| Expected::new(a, fit.dip_used));
+    let mut own = None;
+    let expected = expected_for(fit, all, &mut own);
     let mut out = Tested { stats: vec![None; n], leverage: vec![0.0; n], limit: file_limit(fit, all), triads: vec![] };
     let mut corrected: Vec<Option<Vec<Vector3<f64>>>> = vec![None, None];
     for t in &fit.triads {
         let Some(raw) = all.triad(t.sensor) else { continue };
-        let v = expected.as_ref().and_then(|e| (0..n).map(|i| e.of(t.sensor, i)).collect::<Option<Vec<_>>>());
+        let v = expected.and_then(|e| (0..n).map(|i| e.of(t.sensor, i)).collect::<Option<Vec<_>>>());
         let tt = TriadTest::new(fit, t, raw, all.temp.as_deref(), used.len());
         let rows: Vec<Terms> = (0..n).map(|i| tt.terms(i, fitted[i], v.as_ref().map(|v| v[i]))).collect();
         let mut terms =
@@ -63,9 +64,14 @@ pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
     out
 }
 
-/// The fit's own expected fields, where `all` is the fit's file (then they are the same).
-fn expected_of<'a>(fit: &'a Fit, all: &Samples) -> Option<&'a Expected> {
-    std::ptr::eq(all, fit.samples.as_ref()).then_some(fit.expected.as_ref()).flatten()
+/// The expected fields of `all`'s rows: the fit's own where `all` is the fit's file (then
+/// they are the same), else computed into `own`.
+fn expected_for<'a>(fit: &'a Fit, all: &Samples, own: &'a mut Option<Expected>) -> Option<&'a Expected> {
+    if std::ptr::eq(all, fit.samples.as_ref()) {
+        return fit.expected.as_ref();
+    }
+    *own = all.angles.as_ref().map(|a| Expected::new(a, fit.dip_used));
+    own.as_ref()
 }
 
 /// The rows a fit used: all of the file's, or some.
@@ -116,20 +122,14 @@ fn dip_test(out: &mut Tested, d: &[f64], used: &Used) {
 /// modulus); σ from at most ~100,000 rows; in blocks, nothing stored per row but the result.
 fn test_large(fit: &Fit, all: &Samples, used: &Used) -> Tested {
     let n = all.len();
-    let own;
-    let expected = match expected_of(fit, all) {
-        Some(x) => Some(x),
-        None => {
-            own = all.angles.as_ref().map(|a| Expected::new(a, fit.dip_used));
-            own.as_ref()
-        }
-    };
+    let mut own = None;
+    let expected = expected_for(fit, all, &mut own);
     let mut out = Tested { stats: vec![None; n], leverage: vec![], limit: file_limit(fit, all), triads: vec![] };
     let mut dips: Option<Vec<f64>> = None;
     let testers: Vec<TriadTest> =
         fit.triads.iter().filter_map(|t| Some(TriadTest::new(fit, t, all.triad(t.sensor)?, all.temp.as_deref(), used.len()))).collect();
     for tt in &testers {
-        let v = |i: usize| expected.as_ref().and_then(|e| e.of(tt.t.sensor, i));
+        let v = |i: usize| expected.and_then(|e| e.of(tt.t.sensor, i));
         let stride = used.len().div_ceil(100_000).max(1);
         let sigma = robust_sigma(
             used.every(stride).flat_map(|i| {
@@ -281,10 +281,28 @@ impl TriadTerms {
         let n_k = own.transpose() * (&own * own.transpose()).try_inverse()? * &tk.rho;
         let shift = -(l * n_k);
         let moved = |t: &Terms| t.c.as_ref().map_or(t.rho.clone(), |c| &t.rho + c * &shift);
-        let others = used.iter().filter(|&&j| j != k).filter(|&&j| self.rows[j].leverage() <= MAX_LEVERAGE);
-        let w: Vec<f64> = others
-            .flat_map(|&j| whiten_by(&moved(&self.rows[j]), self.rows[j].factor.as_ref()).iter().copied().collect::<Vec<_>>())
-            .collect();
+        // every other row's residual moved, whitened in place: one buffer for them all
+        let mut w = Vec::with_capacity(3 * used.len());
+        let mut v = DVector::zeros(3);
+        for &j in used.iter().filter(|&&j| j != k) {
+            let t = &self.rows[j];
+            if t.leverage() > MAX_LEVERAGE {
+                continue;
+            }
+            let r = t.rho.len();
+            v.resize_vertically_mut(r, 0.0);
+            v.copy_from(&t.rho);
+            if let Some(c) = &t.c {
+                v.gemv(1.0, c, &shift, 1.0);
+            }
+            let at = w.len();
+            w.extend(v.iter());
+            if let Some(f) = &t.factor {
+                if f.solve_lower_triangular_mut(&mut v) {
+                    w[at..].copy_from_slice(v.as_slice());
+                }
+            }
+        }
         let sigma = robust_sigma(w.into_iter(), self.floor);
         let cl = c * l;
         let var = &tk.d * tk.d.transpose() + c * u * c.transpose() - &cl * cl.transpose();
