@@ -19,13 +19,11 @@ pub fn check(fit: &mut Fit) {
             continue; // the magnetometer without a dip
         }
         // best orthogonal map (proper or not) from the readings to the expected fields
-        let mut w = Matrix3::zeros();
         let ortho = t.ortho_at(fit.temps.as_ref().map(|t| t.x.as_slice()));
-        crate::blocks::each(t.raw.len(), |rows| {
-            for i in rows {
-                w += x.of(t.sensor, i).unwrap_or_else(Vector3::zeros) * ortho(i).normalize().transpose();
-            }
-        });
+        let block = |rows: std::ops::Range<usize>| {
+            rows.fold(Matrix3::zeros(), |w, i| w + x.of(t.sensor, i).unwrap_or_else(Vector3::zeros) * ortho(i).normalize().transpose())
+        };
+        let w = crate::blocks::fold(t.raw.len(), block, |a, b| *a += b).unwrap_or_else(Matrix3::zeros);
         let svd = w.svd(true, true);
         let (Some(u), Some(vt)) = (svd.u, svd.v_t) else { continue };
         let q = u * vt;

@@ -214,15 +214,17 @@ pub fn dip_stats(g: &[Vector3<f64>], h: &[Vector3<f64>], stride: usize) -> (f64,
 }
 
 /// [`dip_stats`] of `n` rows whose pair of readings `pair(i)` gives.
-pub fn dip_stats_of(n: usize, stride: usize, pair: impl Fn(usize) -> (Vector3<f64>, Vector3<f64>)) -> (f64, f64) {
-    let mut w = Welford::default();
+pub fn dip_stats_of(n: usize, stride: usize, pair: impl Fn(usize) -> (Vector3<f64>, Vector3<f64>) + Sync) -> (f64, f64) {
     let stride = stride.max(1);
-    crate::blocks::each(n.div_ceil(stride), |rows| {
+    let block = |rows: std::ops::Range<usize>| {
+        let mut w = Welford::default();
         for i in rows {
             let (g, h) = pair(i * stride);
             w.add(dip(&g, &h).to_degrees());
         }
-    });
+        w
+    };
+    let w = crate::blocks::fold(n.div_ceil(stride), block, |a, b| a.merge(b)).unwrap_or_default();
     if w.n == 0.0 {
         (f64::NAN, f64::NAN)
     } else {

@@ -12,12 +12,15 @@ pub const MIN_WEIGHT: f64 = 0.01;
 /// (their sines and cosines, `expected(i)`): `w·sin(τ_i − τ̂_i)` with τ_i = atan2(v_y, −v_x)
 /// is `(v_y cos τ̂ + v_x sin τ̂)·|v_xy|/|v|²`, and likewise the cosine, so no angle is
 /// taken per row.
-pub fn solve(n: usize, c: impl Fn(usize) -> Vector3<f64>, expected: impl Fn(usize) -> (f64, f64)) -> Option<(f64, Vec<bool>)> {
-    let (mut s, mut k) = (0.0, 0.0);
-    let mut used = vec![false; n];
-    let mut count = 0;
-    crate::blocks::each(n, |rows| {
-        for i in rows {
+pub fn solve(
+    n: usize,
+    c: impl Fn(usize) -> Vector3<f64> + Sync,
+    expected: impl Fn(usize) -> (f64, f64) + Sync,
+) -> Option<(f64, Vec<bool>)> {
+    let blocks = crate::blocks::results(n, |rows| {
+        let (mut s, mut k) = (0.0, 0.0);
+        let mut used = vec![false; rows.len()];
+        for (u, i) in used.iter_mut().zip(rows) {
             let v = &c(i);
             let r2 = v.x * v.x + v.y * v.y;
             let n2 = v.norm_squared();
@@ -29,10 +32,17 @@ pub fn solve(n: usize, c: impl Fn(usize) -> Vector3<f64>, expected: impl Fn(usiz
             let f = r2.sqrt() / n2;
             s += f * (v.y * ce + v.x * se);
             k += f * (v.y * se - v.x * ce);
-            used[i] = true;
-            count += 1;
+            *u = true;
         }
+        (s, k, used)
     });
+    let (mut s, mut k) = (0.0, 0.0);
+    let mut used = Vec::with_capacity(n);
+    for (bs, bk, bu) in blocks {
+        (s, k) = (s + bs, k + bk);
+        used.extend(bu);
+    }
+    let count = used.iter().filter(|&&u| u).count();
     if count < 2 || s.hypot(k) == 0.0 {
         return None;
     }

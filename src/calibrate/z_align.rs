@@ -140,11 +140,16 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
     Ok(groups)
 }
 
+/// The sum of a vector or matrix over blocks of `0..n` (in parallel natively; zero for none).
+fn sum_over<T: std::ops::AddAssign + Send>(n: usize, zero: T, f: impl Fn(std::ops::Range<usize>) -> T + Sync + Send) -> T {
+    crate::blocks::fold(n, f, |a, b| *a += b).unwrap_or(zero)
+}
+
 /// Closed-form roll axis and (φ, θ) in radians. `expected_z[i]`, where known, is the
 /// body-z component the field should have at row i (fixes the sign of the axis);
 /// otherwise the axis is taken with u_z ≥ 0.
 pub fn solve(
-    c: impl Fn(usize) -> Vector3<f64>,
+    c: impl Fn(usize) -> Vector3<f64> + Sync,
     n: usize,
     groups: &[RollGroup],
     expected_z: Option<&[f64]>,
@@ -152,14 +157,16 @@ pub fn solve(
 ) -> Result<(f64, f64, Vector3<f64>)> {
     let mut scatter = Matrix3::zeros();
     for g in groups {
-        let mut sum = Vector3::zeros();
-        crate::blocks::each(g.rows.len(), |k| sum = g.rows[k].iter().fold(sum, |a, &i| a + c(i as usize)));
+        let sum = sum_over(g.rows.len(), Vector3::zeros(), |k| g.rows[k].iter().fold(Vector3::zeros(), |a, &i| a + c(i as usize)));
         let mean = sum / g.rows.len() as f64;
-        crate::blocks::each(g.rows.len(), |k| {
-            for &i in &g.rows[k] {
+        // the first block goes on from the groups before (one block: one running sum, as a loop)
+        let before = scatter;
+        scatter = sum_over(g.rows.len(), before, |k| {
+            let start = if k.start == 0 { before } else { Matrix3::zeros() };
+            g.rows[k].iter().fold(start, |s, &i| {
                 let d = c(i as usize) - mean;
-                scatter += d * d.transpose();
-            }
+                s + d * d.transpose()
+            })
         });
     }
     let eig = SymmetricEigen::new(scatter);
@@ -177,11 +184,7 @@ pub fn solve(
     }
     let mut u: Vector3<f64> = eig.eigenvectors.column(order[0]).into_owned();
     let score = match expected_z {
-        Some(ez) => {
-            let mut score = 0.0;
-            crate::blocks::each(n, |rows| score = rows.fold(score, |a, i| a + c(i).dot(&u) * ez[i]));
-            score
-        }
+        Some(ez) => crate::blocks::fold(n, |rows| rows.fold(0.0, |a, i| a + c(i).dot(&u) * ez[i]), |a, b| *a += b).unwrap_or(0.0),
         None => 0.0,
     };
     if score < 0.0 || (score.abs() < 1e-9 && u.z < 0.0) {
