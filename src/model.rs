@@ -181,10 +181,10 @@ pub fn za_residual_grad(a: &Angles, c: &[f64; 3]) -> (f64, [f64; 2], [f64; 3]) {
 
 /// [`xa_residual`] of the Z-aligned reading with its exact derivatives:
 /// `(w, ∂w/∂ψ, ∂w/∂(φ, θ), ∂w/∂c)`, where `w = xa_residual(ψ, z_align(φ, θ, c), t)`
-/// and `an` holds (φ, θ, ψ).
-pub fn xa_residual_grad(an: &Angles, c: &[f64; 3], expected_toolface: f64) -> (f64, f64, [f64; 2], [f64; 3]) {
+/// and `an` holds (φ, θ, ψ); `(sin, cos)` of the expected tool face t.
+pub fn xa_residual_grad(an: &Angles, c: &[f64; 3], (t_sin, t_cos): (f64, f64)) -> (f64, f64, [f64; 2], [f64; 3]) {
     let ((sp, cp), (st, ct), (s, k)) = (an.phi, an.theta, an.psi);
-    let (ux, uy) = (-expected_toolface.cos(), expected_toolface.sin());
+    let (ux, uy) = (-t_cos, t_sin);
     let (x, y, zz) = (c[0], cp * c[1] - sp * c[2], sp * c[1] + cp * c[2]);
     let a = [ct * x + st * zz, y, ct * zz - st * x];
     let v = [k * a[0] - s * a[1], s * a[0] + k * a[1]];

@@ -155,7 +155,7 @@ fn analytic_derivatives_equal_the_dual_numbers() {
             assert!((a - g[k]).abs() < 1e-13, "za {k}: {a} vs {}", g[k]);
         }
         let (w, g) = gradient(&[psi, phi, theta, c[0], c[1], c[2]], |v| xa_residual(v[0], &z_align(v[1], v[2], &[v[3], v[4], v[5]]), tf));
-        let (w2, gpsi, ga, gc) = xa_residual_grad(&an, &c, tf);
+        let (w2, gpsi, ga, gc) = xa_residual_grad(&an, &c, (tf.sin(), tf.cos()));
         assert!((w - w2).abs() < 1e-15);
         let all = [gpsi, ga[0], ga[1], gc[0], gc[1], gc[2]];
         for k in 0..6 {

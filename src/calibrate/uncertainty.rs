@@ -54,10 +54,11 @@ pub enum ToolFaces<'a> {
 }
 
 impl ToolFaces<'_> {
-    fn at(&self, i: usize) -> f64 {
+    /// Its sine and cosine (the table's are computed once per orientation).
+    fn sin_cos(&self, i: usize) -> (f64, f64) {
         match self {
-            ToolFaces::Rows(t) => t[i],
-            ToolFaces::Table(x, sensor) => x.toolface(*sensor, i).map_or(0.0, |t| t[0]),
+            ToolFaces::Rows(t) => (t[i].sin(), t[i].cos()),
+            ToolFaces::Table(x, sensor) => x.toolface(*sensor, i).map_or((0.0, 1.0), |t| (t[1], t[2])),
         }
     }
 }
@@ -134,7 +135,7 @@ impl Ctx<'_> {
         };
         let xa = match s.xa {
             Some(x) if x.used[i] => {
-                let (w, wpsi, wa, wc) = xa_residual_grad(&self.angles, &c, x.toolface.at(i));
+                let (w, wpsi, wa, wc) = xa_residual_grad(&self.angles, &c, x.toolface.sin_cos(i));
                 let (wp, wr) = through_ortho(&p, &u, &wc);
                 Some((w, wpsi, wa, wp, wr))
             }
