@@ -257,6 +257,9 @@ fn stream_and_read_agree_with_parse() {
             None => format!("{:?}", s.finish()),
         };
         assert_eq!(bytewise, whole);
-        assert_eq!(format!("{:?}", read(text.as_bytes())), whole);
+        // with the length unknown, known, or wrong: the room for the rows only
+        for len in [0, text.len(), 7] {
+            assert_eq!(format!("{:?}", read(text.as_bytes(), len)), whole);
+        }
     }
 }

@@ -87,7 +87,7 @@ fn a_file_streamed_in_chunks() {
     let csv = get(&sim, "csv").as_string().unwrap_or_default();
     let opts = || js_sys::JSON::parse("{\"dip\": \"73\"}").unwrap_or(JsValue::NULL);
     let whole = wasm::calibrate_csv(&csv, opts()).expect("whole");
-    let mut s = wasm::CsvStream::new();
+    let mut s = wasm::CsvStream::new(Some(csv.len() as f64));
     for chunk in csv.as_bytes().chunks(37) {
         s.push(chunk).expect("push");
     }
@@ -97,7 +97,7 @@ fn a_file_streamed_in_chunks() {
     assert_eq!(js_sys::JSON::stringify(&m(&whole)).ok(), js_sys::JSON::stringify(&m(&streamed)).ok());
     assert!(message(s.calibrate(opts()).expect_err("twice")).contains("already calibrated"));
     // a bad row is refused as soon as its chunk arrives
-    let mut bad = wasm::CsvStream::new();
+    let mut bad = wasm::CsvStream::new(None);
     assert!(message(bad.push(b"gx,gy,gz\n1,x,3\n").expect_err("bad")).contains("line 2, column 2 (gy)"));
 }
 

@@ -103,7 +103,7 @@ const TASKS = {
     }
     if (typeof core.checkSize === 'function') core.checkSize(m.file.size); // before reading any of it
     if (typeof core.CsvStream !== 'function') throw new Error('this build of the core has no CsvStream yet');
-    const stream = new core.CsvStream();
+    const stream = new core.CsvStream(m.file.size);
     try {
       await readInto(stream, m.file, (fraction) => progress(fraction, 'reading'));
       progress(undefined, 'calibrating');

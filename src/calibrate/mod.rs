@@ -90,9 +90,10 @@ pub fn calibrate_csv(text: &str, o: &Options) -> Result<Report> {
     calibrate_parsed(crate::intake::parse(text)?, o)
 }
 
-/// Reads CSV from `r` (a file, streamed) and calibrates it; the intake's warnings come first.
-pub fn calibrate_reader<R: std::io::Read>(r: R, o: &Options) -> Result<Report> {
-    calibrate_parsed(crate::intake::read(r)?, o)
+/// Reads CSV from `r` (a file of `len` bytes, 0 if unknown, streamed) and calibrates it;
+/// the intake's warnings come first.
+pub fn calibrate_reader<R: std::io::Read>(r: R, len: usize, o: &Options) -> Result<Report> {
+    calibrate_parsed(crate::intake::read(r, len)?, o)
 }
 
 fn calibrate_parsed(p: crate::intake::Parsed, o: &Options) -> Result<Report> {

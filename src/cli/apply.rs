@@ -48,7 +48,9 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<(), String> {
     let cal = calfile::load(&read_text(&a.calibration)?).map_err(|x| format!("{}: {x}", a.calibration))?;
-    let parsed = drillcal::intake::read(open_file(&a.file)?).map_err(|x| format!("{}: {x}", a.file))?;
+    let file = open_file(&a.file)?;
+    let len = super::io::file_len(&file);
+    let parsed = drillcal::intake::read(file, len).map_err(|x| format!("{}: {x}", a.file))?;
     let place = a.place.place()?;
     let o = ApplyOptions {
         reference_field: a.reference_field,

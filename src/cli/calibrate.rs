@@ -93,7 +93,8 @@ pub fn run(a: Args) -> Result<(), String> {
             Outliers::Off => OutlierMode::Off,
         },
     };
-    let mut r = calibrate::calibrate_reader(file, &o).map_err(|x| format!("{}: {x}", a.file))?;
+    let len = super::io::file_len(&file);
+    let mut r = calibrate::calibrate_reader(file, len, &o).map_err(|x| format!("{}: {x}", a.file))?;
     if let (Some(path), Some(csv)) = (&a.corrected, r.corrected_csv.take()) {
         write_file(path, &csv)?;
     }

@@ -4,6 +4,11 @@ use drillcal::calibrate::Warning;
 use drillcal::params::Sensor;
 
 /// Opens a file for reading in blocks, refusing one larger than the CSV limit before reading it.
+/// The length of an opened file (0 if the system cannot say).
+pub fn file_len(f: &std::io::BufReader<std::fs::File>) -> usize {
+    f.get_ref().metadata().map_or(0, |m| m.len() as usize)
+}
+
 pub fn open_file(path: &str) -> Result<std::io::BufReader<std::fs::File>, String> {
     let file = std::fs::File::open(path).map_err(|x| format!("{path}: {x}"))?;
     let meta = file.metadata().map_err(|x| format!("{path}: {x}"))?;

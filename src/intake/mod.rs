@@ -62,9 +62,10 @@ pub fn parse(text: &str) -> Result<Parsed> {
     s.finish()
 }
 
-/// Reads CSV from `r` in blocks (a file: never the whole text in memory).
-pub fn read<R: std::io::Read>(mut r: R) -> Result<Parsed> {
-    let mut s = Stream::new();
+/// Reads CSV from `r` in blocks (a file: never the whole text in memory); `len`: its
+/// length in bytes where known (0: unknown), to make room for the rows once.
+pub fn read<R: std::io::Read>(mut r: R, len: usize) -> Result<Parsed> {
+    let mut s = Stream::with_len_hint(len);
     let mut buf = vec![0u8; 1 << 16];
     loop {
         match r.read(&mut buf) {

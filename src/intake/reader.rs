@@ -40,8 +40,8 @@ impl Stream {
         Stream::with_len_hint(0)
     }
 
-    /// A stream of `len` bytes in all.
-    pub(super) fn with_len_hint(len: usize) -> Self {
+    /// A stream of `len` bytes in all (0: unknown), to make room for the rows once.
+    pub fn with_len_hint(len: usize) -> Self {
         Stream { bytes: 0, head_bytes: 0, len_hint: len, line: vec![], line_no: 1, first: None, preamble: vec![], data: None, failed: None }
     }
 

@@ -61,10 +61,13 @@ pub struct CsvStream {
 
 #[wasm_bindgen]
 impl CsvStream {
+    /// A reader for a file of `size` bytes (a File's `size`; leave it out if unknown): the
+    /// rows get their room once instead of growing.
     #[wasm_bindgen(constructor)]
     #[allow(clippy::new_without_default)] // a JS constructor
-    pub fn new() -> CsvStream {
-        CsvStream { inner: Some(intake::Stream::new()), bytes: 0.0 }
+    pub fn new(size: Option<f64>) -> CsvStream {
+        let len = size.filter(|s| s.is_finite() && *s > 0.0).map_or(0, |s| s.min(usize::MAX as f64) as usize);
+        CsvStream { inner: Some(intake::Stream::with_len_hint(len)), bytes: 0.0 }
     }
     /// The next chunk of the file's bytes (any boundary).
     pub fn push(&mut self, chunk: &[u8]) -> Result<(), JsError> {
