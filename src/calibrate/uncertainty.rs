@@ -144,6 +144,26 @@ impl Ctx<'_> {
         Row { e, g, d, pw, za, xa }
     }
 
+    /// `L = P·m_i` of a row. m_i's columns combine `J ⊗ powers` and the three angle unit
+    /// vectors, so `P·m_i = (P·(J ⊗ powers))·dᵀ` plus P's last three columns times the
+    /// angle terms: one product per row.
+    fn influence(&self, p: &DMatrix<f64>, row: &Row) -> DMatrix<f64> {
+        let q = self.q;
+        let mut a = DVector::zeros(q);
+        self.spread(&row.g, &row.pw, &mut a, 0);
+        let pa = p.columns(0, q) * a;
+        DMatrix::from_fn(q + 3, 3, |k, c| {
+            let mut v = pa[k] * row.d[c];
+            if let Some((_, jt, _, zr, _)) = &row.za {
+                v += p[(k, q)] * (jt[0] * zr[c]) + p[(k, q + 1)] * (jt[1] * zr[c]);
+            }
+            if let Some((_, wpsi, _, _, wr)) = &row.xa {
+                v += p[(k, q + 2)] * (wpsi * wr[c]);
+            }
+            v
+        })
+    }
+
     /// `J ⊗ powers`: a gradient in the nine parameters spread over the coefficients.
     fn spread(&self, g: &[f64; 9], pw: &[f64; 4], out: &mut DVector<f64>, at: usize) {
         let w = self.s.poly.width();
@@ -340,22 +360,7 @@ pub struct Propagation<'a> {
 impl Propagation<'_> {
     /// `L_i`: how row i's reading moves the estimate (coefficients, then φ, θ, ψ; n×3).
     pub fn influence(&self, i: usize) -> DMatrix<f64> {
-        // m_i's columns combine J ⊗ powers and the three angle unit vectors, so
-        // P·m_i = (P·(J ⊗ powers))·dᵀ + P's last three columns times the angle terms
-        let (row, q, p) = (self.ctx.row(i), self.ctx.q, &self.p);
-        let mut a = DVector::zeros(q + 3);
-        self.ctx.spread(&row.g, &row.pw, &mut a, 0);
-        let pa = p.columns(0, q) * a.rows(0, q);
-        DMatrix::from_fn(q + 3, 3, |k, c| {
-            let mut v = pa[k] * row.d[c];
-            if let Some((_, jt, _, zr, _)) = &row.za {
-                v += p[(k, q)] * (jt[0] * zr[c]) + p[(k, q + 1)] * (jt[1] * zr[c]);
-            }
-            if let Some((_, wpsi, _, _, wr)) = &row.xa {
-                v += p[(k, q + 2)] * (wpsi * wr[c]);
-            }
-            v
-        })
+        self.ctx.influence(&self.p, &self.ctx.row(i))
     }
 }
 
@@ -400,8 +405,7 @@ pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
 /// `tr(U·Cov) + 2·cross + local` per unit σ², where the O(p) terms U and cross come from
 /// every k-th row with weight k (at most ~20,000 rows). Per row and step, with g the
 /// residual's gradient in the estimate and v its derivative in the reading: U gains
-/// `g·gᵀ` and `cross` gains `gᵀ·L_i·v`, where `L_i·v = P·(m_i·v)` and m_i·v combines
-/// `J ⊗ powers` and the three angle unit vectors (so P·m_i needs one product per row).
+/// `g·gᵀ` and `cross` gains `gᵀ·L_i·v`.
 fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) -> (f64, f64) {
     let (s, q) = (&ctx.s, ctx.q);
     let n = s.raw.len();
@@ -409,26 +413,17 @@ fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) ->
     let np = q + 3;
     let mut u = [DMatrix::zeros(np, np), DMatrix::zeros(np, np), DMatrix::zeros(np, np)];
     let mut cross = [0.0; 3];
-    let (mut g, mut a, mut pa) = (DVector::zeros(np), DVector::zeros(q), DVector::zeros(np));
+    let mut g = DVector::zeros(np);
     for i in (0..n).step_by(stride) {
         let weight = stride as f64;
         let row = ctx.row(i);
-        ctx.spread(&row.g, &row.pw, &mut a, 0);
-        pa.gemv(1.0, &p.columns(0, q), &a, 0.0);
-        // gᵀ·L_i·v for step k
+        let l = ctx.influence(p, &row);
         let mut add = |k: usize, g: &DVector<f64>, v: &[f64; 3]| {
-            let mut t = g.dot(&pa) * dot3(&row.d, v);
-            if let Some((_, jt, _, zr, _)) = &row.za {
-                t += (jt[0] * g.dot(&p.column(q)) + jt[1] * g.dot(&p.column(q + 1))) * dot3(zr, v);
-            }
-            if let Some((_, wpsi, _, _, wr)) = &row.xa {
-                t += wpsi * g.dot(&p.column(q + 2)) * dot3(wr, v);
-            }
-            cross[k] += weight * t;
+            cross[k] += weight * g.dot(&(&l * DVector::from_row_slice(v)));
             u[k].syger(weight, g, g, 1.0);
         };
-        g.rows_mut(0, q).copy_from(&a);
-        (g[q], g[q + 1], g[q + 2]) = (0.0, 0.0, 0.0);
+        g.fill(0.0);
+        ctx.spread(&row.g, &row.pw, &mut g, 0);
         add(0, &g, &row.d);
         if let (Some((_, jt, zp, zr, _)), Some(gm)) = (&row.za, &ctx.groups) {
             ctx.spread(zp, &row.pw, &mut g, 0);

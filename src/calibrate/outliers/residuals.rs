@@ -14,8 +14,8 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::borrow::Cow;
 
 /// Tests every row of `all` against a fit made on the rows `used` (ascending indices into
-/// `all`; `None`: all of them)/// `all`): each row's largest residual in robust σ (none where its leverage is beyond
-/// [`MAX_LEVERAGE`]).
+/// `all`; `None`: all of them): each row's largest residual in robust σ (none where its
+/// leverage is beyond [`MAX_LEVERAGE`]).
 pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
     let every: Vec<usize>;
     let used = match used {
@@ -283,15 +283,12 @@ impl TriadTerms {
         let moved = |t: &Terms| t.c.as_ref().map_or(t.rho.clone(), |c| &t.rho + c * &shift);
         // every other row's residual moved, whitened in place: one buffer for them all
         let mut w = Vec::with_capacity(3 * used.len());
-        let mut v = DVector::zeros(3);
         for &j in used.iter().filter(|&&j| j != k) {
             let t = &self.rows[j];
             if t.leverage() > MAX_LEVERAGE {
                 continue;
             }
-            let r = t.rho.len();
-            v.resize_vertically_mut(r, 0.0);
-            v.copy_from(&t.rho);
+            let mut v = t.rho.clone();
             if let Some(c) = &t.c {
                 v.gemv(1.0, c, &shift, 1.0);
             }
