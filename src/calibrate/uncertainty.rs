@@ -148,20 +148,38 @@ impl Ctx<'_> {
     /// vectors, so `P·m_i = (P·(J ⊗ powers))·dᵀ` plus P's last three columns times the
     /// angle terms: one product per row.
     fn influence(&self, p: &DMatrix<f64>, row: &Row) -> DMatrix<f64> {
-        let q = self.q;
-        let mut a = DVector::zeros(q);
-        self.spread(&row.g, &row.pw, &mut a, 0);
-        let pa = p.columns(0, q) * a;
-        DMatrix::from_fn(q + 3, 3, |k, c| {
-            let mut v = pa[k] * row.d[c];
+        let (q, w) = (self.q, self.s.poly.width());
+        let n = q + 3;
+        let col = |j: usize| &p.as_slice()[j * n..(j + 1) * n];
+        // P·(J ⊗ powers), column by column of P
+        let mut pa = vec![0.0; n];
+        for a in 0..9 {
+            for j in 0..w {
+                let s = row.g[a] * row.pw[j];
+                for (o, x) in pa.iter_mut().zip(col(a * w + j)) {
+                    *o += x * s;
+                }
+            }
+        }
+        let mut out = DMatrix::zeros(n, 3);
+        for (c, o) in out.as_mut_slice().chunks_exact_mut(n).enumerate() {
+            for (o, x) in o.iter_mut().zip(&pa) {
+                *o = x * row.d[c];
+            }
             if let Some((_, jt, _, zr, _)) = &row.za {
-                v += p[(k, q)] * (jt[0] * zr[c]) + p[(k, q + 1)] * (jt[1] * zr[c]);
+                let (a, b) = (jt[0] * zr[c], jt[1] * zr[c]);
+                for ((o, x), y) in o.iter_mut().zip(col(q)).zip(col(q + 1)) {
+                    *o += x * a + y * b;
+                }
             }
             if let Some((_, wpsi, _, _, wr)) = &row.xa {
-                v += p[(k, q + 2)] * (wpsi * wr[c]);
+                let a = wpsi * wr[c];
+                for (o, x) in o.iter_mut().zip(col(q + 2)) {
+                    *o += x * a;
+                }
             }
-            v
-        })
+        }
+        out
     }
 
     /// `J ⊗ powers`: a gradient in the nine parameters spread over the coefficients.
@@ -419,7 +437,7 @@ fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) ->
         let row = ctx.row(i);
         let l = ctx.influence(p, &row);
         let mut add = |k: usize, g: &DVector<f64>, v: &[f64; 3]| {
-            cross[k] += weight * g.dot(&(&l * DVector::from_row_slice(v)));
+            cross[k] += weight * (0..3).map(|c| v[c] * g.dot(&l.column(c))).sum::<f64>();
             u[k].syger(weight, g, g, 1.0);
         };
         g.fill(0.0);

@@ -15,6 +15,7 @@
 //! 10⁻⁶ of the field.
 
 mod residuals;
+mod terms;
 
 use super::fit::Fit;
 use super::Options;
@@ -22,9 +23,10 @@ use crate::error::Result;
 use crate::params::Sensor;
 use crate::samples::Samples;
 use crate::warning::Warning;
-pub use residuals::{test, TriadTerms};
+pub use residuals::test;
 use serde::Serialize;
 use std::borrow::Cow;
+pub use terms::TriadTerms;
 
 /// A row's residual beyond this many robust σ is a suspected gross error — or beyond the
 /// limit that keeps the chance of any false alarm in a clean file at [`FALSE_ALARM`],

@@ -1,7 +1,8 @@
 //! Every row's residual studentized (docs/MODEL.md §3.8): its derivatives, the covariance
 //! that whitens it, the row's leverage, the robust σ, and the first-order leave-one-out test.
 
-use super::{limit_for, RowTest, Suspect, Tested, LEVERAGE_ROWS, MAX_LEVERAGE};
+use super::terms::{Terms, TriadTerms};
+use super::{limit_for, RowTest, Suspect, Tested, LEVERAGE_ROWS};
 use crate::axes::AxisMap;
 use crate::calibrate::expected::Expected;
 use crate::calibrate::fit::{Fit, Triad};
@@ -10,7 +11,7 @@ use crate::dual::Dual;
 use crate::geometry::dip;
 use crate::model::{ortho, x_align, z_align};
 use crate::samples::Samples;
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use std::borrow::Cow;
 
 /// Tests every row of `all` against a fit made on the rows `used` (ascending indices into
@@ -43,11 +44,11 @@ pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
         let v = expected.and_then(|e| (0..n).map(|i| e.of(t.sensor, i)).collect::<Option<Vec<_>>>());
         let tt = TriadTest::new(fit, t, raw, all.temp.as_deref(), used.len());
         let rows: Vec<Terms> = (0..n).map(|i| tt.terms(i, fitted[i], v.as_ref().map(|v| v[i]))).collect();
-        let mut terms =
-            TriadTerms { rows, unit: tt.prop.as_ref().map(|p| p.analysis.unit_cov.clone()), sigma: 1.0, floor: 1e-6 * tt.raw_scale() };
-        terms.prepare();
-        let w: Vec<Option<DVector<f64>>> = (0..n).map(|i| terms.whitened(i)).collect();
-        terms.sigma = robust_sigma(used.iter().filter_map(|&i| w[i].as_ref()).flat_map(|w| w.iter().copied()), terms.floor);
+        let mut terms = TriadTerms::new(rows, tt.prop.as_ref().map(|p| &p.analysis.unit_cov), 1e-6 * tt.raw_scale());
+        let w: Vec<Option<Vector3<f64>>> = (0..n).map(|i| terms.whitened(i)).collect();
+        let k = |i: usize| terms.rows[i].k;
+        terms.sigma =
+            robust_sigma(used.iter().filter_map(|&i| Some((w[i]?, k(i)))).flat_map(|(w, k)| (0..k).map(move |c| w[c])), terms.floor);
         for (i, wi) in w.iter().enumerate() {
             out.leverage[i] = out.leverage[i].max(terms.rows[i].leverage() as f32);
             if let Some(wi) = wi {
@@ -188,7 +189,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// value beyond 3σ does not enter — but with a few dozen residuals far less scattered
 /// than the MAD (±14 % at 72 values, which would move a 5σ limit to 4.3σ now and then).
 /// At least `floor`; from at most ~300,000 values.
-fn robust_sigma(values: impl Iterator<Item = f64>, floor: f64) -> f64 {
+pub(super) fn robust_sigma(values: impl Iterator<Item = f64>, floor: f64) -> f64 {
     let all: Vec<f64> = values.collect();
     let stride = all.len().div_ceil(300_000).max(1);
     let v: Vec<f64> = all.iter().step_by(stride).copied().collect();
@@ -204,106 +205,6 @@ fn robust_sigma(values: impl Iterator<Item = f64>, floor: f64) -> f64 {
         (s2 / (n * 0.973_33)).sqrt().max(floor)
     } else {
         mad
-    }
-}
-
-/// One row's residual and its derivatives (see [`TriadTest::terms`]).
-#[derive(Debug, Clone)]
-struct Terms {
-    rho: DVector<f64>,
-    d: DMatrix<f64>,
-    c: Option<DMatrix<f64>>,
-    l: Option<DMatrix<f64>>,
-    /// The leverage and the Cholesky factor of the covariance ([`TriadTerms::prepare`]).
-    lev: f64,
-    factor: Option<DMatrix<f64>>,
-}
-
-impl Terms {
-    /// The covariance of ρ for unit noise: `(D + C·L)(D + C·L)ᵀ + C(U − L·Lᵀ)Cᵀ` for a row
-    /// the fit used, `D·Dᵀ + C·U·Cᵀ` for another, `D·Dᵀ` without the leverage terms.
-    fn var(&self, unit: Option<&DMatrix<f64>>) -> DMatrix<f64> {
-        match (&self.c, &self.l, unit) {
-            (Some(c), Some(l), Some(u)) => {
-                let cl = c * l;
-                let own = &self.d + &cl;
-                // C(U − L·Lᵀ)Cᵀ as C·U·Cᵀ − (C·L)(C·L)ᵀ: no (q+3)² temporaries
-                &own * own.transpose() + c * u * c.transpose() - &cl * cl.transpose()
-            }
-            (Some(c), None, Some(u)) => &self.d * self.d.transpose() + c * u * c.transpose(),
-            _ => &self.d * self.d.transpose(),
-        }
-    }
-    /// The share of an error in the row's own reading the fit absorbs, `1 − ‖D + C·L‖/‖D‖`.
-    fn leverage(&self) -> f64 {
-        self.lev
-    }
-    fn compute_leverage(&self) -> f64 {
-        match (&self.c, &self.l) {
-            (Some(c), Some(l)) => (1.0 - ((&self.d + c * l).norm() / self.d.norm())).clamp(0.0, 1.0),
-            _ => 0.0,
-        }
-    }
-}
-
-/// One triad's test over the rows: their terms, the unit covariance and the robust σ.
-#[derive(Debug, Clone)]
-pub struct TriadTerms {
-    rows: Vec<Terms>,
-    unit: Option<DMatrix<f64>>,
-    sigma: f64,
-    floor: f64,
-}
-
-impl TriadTerms {
-    /// Whether the leverage terms were kept (up to 20,000 rows).
-    pub fn has_leverage(&self) -> bool {
-        self.unit.is_some()
-    }
-    /// Each row's leverage and whitening factor, once (the leave-one-out test reuses them).
-    fn prepare(&mut self) {
-        for t in &mut self.rows {
-            t.lev = t.compute_leverage();
-            t.factor = t.var(self.unit.as_ref()).cholesky().map(|ch| ch.l());
-        }
-    }
-    fn whitened(&self, i: usize) -> Option<DVector<f64>> {
-        let t = &self.rows[i];
-        (t.leverage() <= MAX_LEVERAGE).then(|| whiten_by(&t.rho, t.factor.as_ref()))
-    }
-    /// Row `k`'s residual as a fit without it would give it, to first order: the estimate
-    /// moves by `−L_k·n_k` with `n_k` the reading error that explains `ρ_k`; every other
-    /// row's residual moves with it, and so does the robust σ. In robust σ.
-    fn left_out(&self, k: usize, used: &[usize]) -> Option<f64> {
-        let (tk, u) = (&self.rows[k], self.unit.as_ref()?);
-        let (c, l) = (tk.c.as_ref()?, tk.l.as_ref()?);
-        let own = &tk.d + c * l;
-        let n_k = own.transpose() * (&own * own.transpose()).try_inverse()? * &tk.rho;
-        let shift = -(l * n_k);
-        let moved = |t: &Terms| t.c.as_ref().map_or(t.rho.clone(), |c| &t.rho + c * &shift);
-        // every other row's residual moved, whitened in place: one buffer for them all
-        let mut w = Vec::with_capacity(3 * used.len());
-        for &j in used.iter().filter(|&&j| j != k) {
-            let t = &self.rows[j];
-            if t.leverage() > MAX_LEVERAGE {
-                continue;
-            }
-            let mut v = t.rho.clone();
-            if let Some(c) = &t.c {
-                v.gemv(1.0, c, &shift, 1.0);
-            }
-            let at = w.len();
-            w.extend(v.iter());
-            if let Some(f) = &t.factor {
-                if f.solve_lower_triangular_mut(&mut v) {
-                    w[at..].copy_from_slice(v.as_slice());
-                }
-            }
-        }
-        let sigma = robust_sigma(w.into_iter(), self.floor);
-        let cl = c * l;
-        let var = &tk.d * tk.d.transpose() + c * u * c.transpose() - &cl * cl.transpose();
-        Some(whiten(&moved(tk), &var).norm() / sigma)
     }
 }
 
@@ -368,21 +269,23 @@ impl<'a> TriadTest<'a> {
         let (p, r) = (self.p(i), self.raw[i]);
         let c = self.rot * Vector3::from(ortho(&p, &r));
         let a = self.rot * crate::model::TriadCal::from_sf(&p).m_matrix(); // ∂c/∂r
-        let (rho, d): (DVector<f64>, DMatrix<f64>) = match v {
-            Some(v) => (DVector::from_column_slice((c - v * self.t.field).as_slice()), DMatrix::from_fn(3, 3, |k, l| a[(k, l)])),
+        let (k, rho, d) = match v {
+            Some(v) => (3, c - v * self.t.field, a),
             None => {
                 let u = c / c.norm().max(1e-300);
-                (DVector::from_element(1, c.norm() - self.t.field), DMatrix::from_row_slice(1, 3, (u.transpose() * a).as_slice()))
+                let du = u.transpose() * a;
+                (1, Vector3::new(c.norm() - self.t.field, 0.0, 0.0), Matrix3::from_fn(|k, l| if k == 0 { du[l] } else { 0.0 }))
             }
         };
-        let Some(prop) = &self.prop else { return Terms { rho, d, c: None, l: None, lev: 0.0, factor: None } };
+        let Some(prop) = &self.prop else { return Terms::new(k, rho, d, vec![], None) };
         let cj = self.jacobian(i, &p, &r, v.is_none().then_some(c));
         let l = (fitted != u32::MAX).then(|| prop.influence(fitted as usize));
-        Terms { rho, d, c: Some(cj), l, lev: 0.0, factor: None }
+        Terms::new(k, rho, d, cj, l)
     }
-    /// `∂ρ/∂θ` over the fit's coefficients and the three angles: the corrected reading's
-    /// derivatives by dual numbers of the residual code, projected on `c` for the modulus.
-    fn jacobian(&self, i: usize, p: &[f64; 9], r: &[f64; 3], modulus_of: Option<Vector3<f64>>) -> DMatrix<f64> {
+    /// `∂ρ/∂θ` over the fit's coefficients and the three angles, row after row: the
+    /// corrected reading's derivatives by dual numbers of the residual code, projected on
+    /// `c` for the modulus.
+    fn jacobian(&self, i: usize, p: &[f64; 9], r: &[f64; 3], modulus_of: Option<Vector3<f64>>) -> Vec<f64> {
         let cal = &self.t.cal;
         let vars: [Dual<12>; 12] = std::array::from_fn(|k| Dual::var(if k < 9 { p[k] } else { [cal.phi, cal.theta, cal.psi][k - 9] }, k));
         let pd: [Dual<12>; 9] = std::array::from_fn(|k| vars[k]);
@@ -390,35 +293,25 @@ impl<'a> TriadTest<'a> {
         let poly = self.t.poly(self.x.as_deref());
         let (q, w) = (poly.len(), poly.width());
         let xi = poly.x(i);
-        let row = |dc: [f64; 12]| -> Vec<f64> {
-            let mut out = vec![0.0; q + 3];
+        let mut rows = vec![0.0; 3 * (q + 3)];
+        for (out, ck) in rows.chunks_exact_mut(q + 3).zip(&c) {
             for a in 0..9 {
                 let mut xs = 1.0;
                 for j in 0..w {
-                    out[a * w + j] = dc[a] * xs;
+                    out[a * w + j] = ck.eps[a] * xs;
                     xs *= xi;
                 }
             }
-            out[q..].copy_from_slice(&dc[9..]);
-            out
-        };
-        let rows: Vec<Vec<f64>> = c.iter().map(|ck| row(ck.eps)).collect();
+            out[q..].copy_from_slice(&ck.eps[9..]);
+        }
         match modulus_of {
             Some(c) => {
                 let u = c / c.norm().max(1e-300);
-                DMatrix::from_fn(1, q + 3, |_, k| u.x * rows[0][k] + u.y * rows[1][k] + u.z * rows[2][k])
+                let (r0, rest) = rows.split_at(q + 3);
+                let (r1, r2) = rest.split_at(q + 3);
+                (0..q + 3).map(|k| u.x * r0[k] + u.y * r1[k] + u.z * r2[k]).collect()
             }
-            None => DMatrix::from_fn(3, q + 3, |j, k| rows[j][k]),
+            None => rows,
         }
     }
-}
-
-/// `L⁻¹·ρ` with `S = L·Lᵀ` (Cholesky); `ρ` unchanged when S is not positive definite.
-fn whiten(rho: &DVector<f64>, s: &DMatrix<f64>) -> DVector<f64> {
-    whiten_by(rho, s.clone().cholesky().map(|ch| ch.l()).as_ref())
-}
-
-/// `L⁻¹·ρ` with `L` a lower Cholesky factor; `ρ` unchanged without one.
-fn whiten_by(rho: &DVector<f64>, l: Option<&DMatrix<f64>>) -> DVector<f64> {
-    l.and_then(|l| l.solve_lower_triangular(rho)).unwrap_or_else(|| rho.clone())
 }
