@@ -263,3 +263,60 @@ fn stream_and_read_agree_with_parse() {
         }
     }
 }
+
+/// A long file (natively read on two threads in blocks of lines, src/intake/halves.rs)
+/// reads as it does in order — pushed in pieces too short to be split — with what depends
+/// on earlier lines placed all through it: the decimal separator decided late, a repeated
+/// header with a units row, roll-group labels first seen late, comments, blank and CRLF
+/// lines, a quote, and errors whose messages name their lines.
+#[test]
+fn long_files_read_on_two_threads_as_in_order() {
+    let row = |i: usize, comma: bool| {
+        let (a, b) = (i % 997, (i * 7) % 1013);
+        let num = |x: usize| if comma { format!("{},{:03}", x / 1000, x % 1000) } else { x.to_string() };
+        format!("{};-{};{};{};{};-{};G{}\n", num(a * 1000 + b), b, a, num(b * 1000 + a), a + b, a, (i / 5000) % 40)
+    };
+    let base = |special: &dyn Fn(usize) -> Option<String>| {
+        let mut t = String::from("gx;gy;gz;hx;hy;hz;group\n");
+        for i in 0..70_000 {
+            match special(i) {
+                Some(s) => t.push_str(&s),
+                None => t.push_str(&row(i, false)),
+            }
+        }
+        t
+    };
+    let header_again = "gx;gy;gz;hx;hy;hz;group\n[g];[g];[g];[nT];[nT];[nT];\n".to_string();
+    let variants: Vec<(&str, String)> = vec![
+        ("plain", base(&|_| None)),
+        ("late decimal commas", base(&|i| (i >= 21_000).then(|| row(i, true)))),
+        ("repeated header, units", base(&|i| (i % 21_000 == 20_000).then(|| header_again.clone() + &row(i, false)))),
+        (
+            "comments, blanks, CRLF",
+            base(&|i| (i % 9_001 == 0).then(|| format!("# note {i}\n\n;;;;;;\n{}", row(i, false).replace('\n', "\r\n")))),
+        ),
+        ("a quote", base(&|i| (i == 30_000).then(|| format!("\"1\";2;3;4;5;6;\"G{i}\"\n")))),
+        ("a bad cell", base(&|i| (i == 45_000).then(|| "1;2;x;4;5;6;G\n".into()))),
+        ("a ragged row", base(&|i| (i == 52_345).then(|| "1;2;3;4;5;6;G;7;8\n".into()))),
+        (
+            "a late comma, points before",
+            base(&|i| if i < 100 { Some(row(i, false).replacen(';', ".5;", 1)) } else { (i == 40_000).then(|| row(i, true)) }),
+        ),
+    ];
+    for (what, text) in &variants {
+        assert!(text.len() > 2 << 20, "{what}: long enough for blocks");
+        let whole = format!("{:?}", parse(text));
+        let mut s = Stream::new();
+        let in_order = match text.as_bytes().chunks(4096).try_for_each(|c| s.push(c)) {
+            Err(e) => format!("{:?}", Err::<Parsed, _>(e)),
+            Ok(()) => format!("{:?}", s.finish()),
+        };
+        assert_eq!(whole, in_order, "{what}");
+        assert_eq!(format!("{:?}", read(text.as_bytes(), text.len())), in_order, "{what}: read");
+    }
+    // the errors are the ones of their lines
+    let e = |k: usize| parse(&variants[k].1).expect_err(variants[k].0).to_string();
+    assert!(e(5).starts_with("line 45002, column 3 (gz): \"x\""), "{}", e(5));
+    assert!(e(6).starts_with("line 52347: ragged row"), "{}", e(6));
+    assert!(e(7).starts_with("line 40002, column 1 (gx)"), "{}", e(7));
+}
