@@ -264,13 +264,12 @@ fn stream_and_read_agree_with_parse() {
     }
 }
 
-/// A long file (natively read on two threads in blocks of lines, src/intake/halves.rs)
-/// reads as it does in order — pushed in pieces too short to be split — with what depends
-/// on earlier lines placed all through it: the decimal separator decided late, a repeated
+/// A long file reads the same whole, pushed in 4 KiB pieces and from an `io::Read`, with
+/// what depends on earlier lines placed all through it: the decimal separator decided late, a repeated
 /// header with a units row, roll-group labels first seen late, comments, blank and CRLF
 /// lines, a quote, and errors whose messages name their lines.
 #[test]
-fn long_files_read_on_two_threads_as_in_order() {
+fn long_files_read_the_same_in_any_pieces() {
     let row = |i: usize, comma: bool| {
         let (a, b) = (i % 997, (i * 7) % 1013);
         let num = |x: usize| if comma { format!("{},{:03}", x / 1000, x % 1000) } else { x.to_string() };
@@ -304,15 +303,15 @@ fn long_files_read_on_two_threads_as_in_order() {
         ),
     ];
     for (what, text) in &variants {
-        assert!(text.len() > 2 << 20, "{what}: long enough for blocks");
+        assert!(text.len() > 2 << 20, "{what}: longer than the readers' buffers");
         let whole = format!("{:?}", parse(text));
         let mut s = Stream::new();
-        let in_order = match text.as_bytes().chunks(4096).try_for_each(|c| s.push(c)) {
+        let pieces = match text.as_bytes().chunks(4096).try_for_each(|c| s.push(c)) {
             Err(e) => format!("{:?}", Err::<Parsed, _>(e)),
             Ok(()) => format!("{:?}", s.finish()),
         };
-        assert_eq!(whole, in_order, "{what}");
-        assert_eq!(format!("{:?}", read(text.as_bytes(), text.len())), in_order, "{what}: read");
+        assert_eq!(whole, pieces, "{what}");
+        assert_eq!(format!("{:?}", read(text.as_bytes(), text.len())), pieces, "{what}: read");
     }
     // the errors are the ones of their lines
     let e = |k: usize| parse(&variants[k].1).expect_err(variants[k].0).to_string();

@@ -97,7 +97,6 @@ pub(super) enum Slot {
 }
 
 /// A checked header.
-#[derive(Clone)]
 pub(super) struct Header {
     pub line: usize,
     /// As written (trimmed), trailing empty names dropped.

@@ -15,8 +15,6 @@
 //! ```
 
 mod columns;
-#[cfg(not(target_arch = "wasm32"))]
-mod halves;
 mod lines;
 mod numbers;
 mod reader;
@@ -68,7 +66,7 @@ pub fn parse(text: &str) -> Result<Parsed> {
 /// length in bytes where known (0: unknown), to make room for the rows once.
 pub fn read<R: std::io::Read>(mut r: R, len: usize) -> Result<Parsed> {
     let mut s = Stream::with_len_hint(len);
-    let mut buf = vec![0u8; 1 << 20]; // blocks long enough to read on two threads
+    let mut buf = vec![0u8; 1 << 16];
     loop {
         match r.read(&mut buf) {
             Ok(0) => return s.finish(),

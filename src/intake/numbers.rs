@@ -8,7 +8,6 @@ use crate::warning::Warning;
 
 /// The decimal separator of a file: decided by the first number that has one, then the
 /// same for every number.
-#[derive(Clone)]
 pub(super) struct Decimals {
     delimiter: u8,
     /// `.` or `,` once decided (0: not yet).
@@ -20,16 +19,6 @@ pub(super) struct Decimals {
 impl Decimals {
     pub(super) fn new(delimiter: u8) -> Self {
         Decimals { delimiter, sep: 0, first: None }
-    }
-
-    pub(super) fn delimiter(&self) -> u8 {
-        self.delimiter
-    }
-
-    /// The separator once decided (0: not yet).
-    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
-    pub(super) fn sep(&self) -> u8 {
-        self.sep
     }
 
     /// The number in `cell` when it is plainly written in the file's decimal style.

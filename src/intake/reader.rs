@@ -106,7 +106,7 @@ impl Stream {
         }
         match &mut self.data {
             // an empty input would end the file
-            Some(d) if !bytes.is_empty() => d.feed_lines(bytes),
+            Some(d) if !bytes.is_empty() => d.feed(bytes),
             _ => Ok(()),
         }
     }

@@ -31,10 +31,6 @@ pub(super) struct Data {
     /// Bytes read by csv-core, and those still expected (0: unknown).
     read: usize,
     rest: usize,
-    /// A quote character was read: a line end may be inside quotes, so the lines are read
-    /// in order (natively: [`super::halves`]).
-    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
-    pub quoted: bool,
 }
 
 /// Most fields a record may have (more is refused as a ragged row).
@@ -45,15 +41,10 @@ const SAMPLE_ROWS: usize = 1024;
 
 impl Data {
     pub(super) fn new(header: Header, delimiter: u8, rest: usize) -> Data {
-        let line = header.line + 1;
-        Data::at(header, Decimals::new(delimiter), line, rest)
-    }
-
-    fn at(header: Header, numbers: Decimals, line: usize, rest: usize) -> Data {
-        let mut csv = Csv::new(numbers.delimiter());
+        let mut csv = Csv::new(delimiter);
         // an empty line first: csv-core strips a BOM only from its first input, which here is mid-file
         let _ = csv.read_record(b"\n", &mut [0u8; 1], &mut [0usize; 1]);
-        csv.set_line(line as u64);
+        csv.set_line(header.line as u64 + 1);
         let rows = Rows::new(&header);
         Data {
             csv,
@@ -61,7 +52,7 @@ impl Data {
             ends: vec![0; MAX_FIELDS],
             nout: 0,
             nend: 0,
-            numbers,
+            numbers: Decimals::new(delimiter),
             rows,
             after_header: true,
             units: vec![],
@@ -70,16 +61,7 @@ impl Data {
             read: 0,
             rest,
             header,
-            quoted: false,
         }
-    }
-
-    /// Reads `input`, not the end of the file: natively, long runs of lines on two threads.
-    pub(super) fn feed_lines(&mut self, input: &[u8]) -> Result<()> {
-        #[cfg(not(target_arch = "wasm32"))]
-        return super::halves::feed(self, input);
-        #[cfg(target_arch = "wasm32")]
-        self.feed(input)
     }
 
     /// Reads `input`; an empty `input` is the end of the file.
@@ -250,47 +232,6 @@ impl Data {
         }
         warnings.extend(self.truncated);
         Ok(Parsed { samples: self.rows.into_samples(&self.header), warnings })
-    }
-}
-
-/// What the reader of a block's second half needs ([`super::halves`], native only).
-#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
-impl Data {
-    /// A reader of the lines from `line` on, the record before them read (its header,
-    /// and decimal separator as decided so far).
-    pub(super) fn continuation(&self, line: usize) -> Data {
-        let mut d = Data::at(self.header.clone(), self.numbers.clone(), line, 0);
-        d.after_header = false;
-        d
-    }
-
-    /// The line the next record starts on.
-    pub(super) fn next_line(&self) -> usize {
-        self.csv.line() as usize
-    }
-
-    /// The decimal separator decided so far (0: not yet).
-    pub(super) fn separator(&self) -> u8 {
-        self.numbers.sep()
-    }
-
-    /// Takes the rows `next` read from the lines after this reader's, where reading them
-    /// here would have given the same (`sep`: the decimal separator when `next` began):
-    /// nothing in them depended on the lines before. Whether it did.
-    pub(super) fn absorb(&mut self, next: Data, sep: u8, bytes: usize) -> bool {
-        let alone = !self.after_header
-            && next.units.is_empty()
-            && next.repeated.is_empty()
-            && next.truncated.is_none()
-            && next.numbers.sep() == sep
-            && (next.nout, next.nend) == (0, 0)
-            && self.rows.len() + next.rows.len() <= limits::MAX_ROWS;
-        if alone {
-            self.csv.set_line(next.csv.line());
-            self.read += bytes;
-            self.rows.append(next.rows);
-        }
-        alone
     }
 }
 

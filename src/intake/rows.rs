@@ -67,36 +67,19 @@ impl Rows {
             self.temp.push(v[9]);
         }
         if self.has_group {
-            let id = self.id_of(&String::from_utf8_lossy(label));
+            let label = String::from_utf8_lossy(label);
+            let label = label.as_ref();
+            let id = if label.is_empty() {
+                u32::MAX
+            } else if let Some(&k) = self.ids.get(label) {
+                k
+            } else {
+                let k = self.labels.len() as u32;
+                self.labels.push(label.to_string());
+                self.ids.insert(label.to_string(), k);
+                k
+            };
             self.group.push(id);
-        }
-    }
-
-    /// The group number of `label`, a new one for a label not seen yet (none: empty).
-    fn id_of(&mut self, label: &str) -> u32 {
-        if label.is_empty() {
-            u32::MAX
-        } else if let Some(&k) = self.ids.get(label) {
-            k
-        } else {
-            let k = self.labels.len() as u32;
-            self.labels.push(label.to_string());
-            self.ids.insert(label.to_string(), k);
-            k
-        }
-    }
-
-    /// The rows of the lines after these, read by another reader: as if pushed here (the
-    /// groups numbered by first appearance, as they would have been).
-    pub(super) fn append(&mut self, o: Rows) {
-        self.lines.extend_from_slice(&o.lines);
-        for (col, more) in self.triads.iter_mut().zip(&o.triads) {
-            col.extend_from_slice(more);
-        }
-        self.temp.extend_from_slice(&o.temp);
-        if self.has_group {
-            let ids: Vec<u32> = o.labels.iter().map(|l| self.id_of(l)).collect();
-            self.group.extend(o.group.iter().map(|&g| if g == u32::MAX { g } else { ids[g as usize] }));
         }
     }
 
