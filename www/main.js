@@ -47,6 +47,7 @@ async function start() {
   let core;
   try {
     core = await loadCore();
+    performance.mark('drillcal:core-ready'); // the bench's breakdown of the first table
     views.profile.start(core);
   } catch (err) {
     showAlert($('#profile-error'), `Cannot start the calculation core: ${err.message}`);

@@ -63,10 +63,17 @@ impl Curve {
     pub fn peaks(&self) -> (f64, Vec<f64>) {
         let c = self.prepared();
         let f = |x: f64| c.at(x);
-        let peaks = local_maxima(&f);
+        let peaks = local_maxima(&f, PEAK_STEPS);
         let top = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
         let at: Vec<f64> = peaks.iter().filter(|p| p.1 >= top * (1.0 - 1e-9)).map(|p| p.0).collect();
         (top, at)
+    }
+    /// The value of the highest peak, [`Curve::peaks`]'s first, with the peaks located to
+    /// ~1e-7° only: a smooth curve is flat to second order at its peak, so the value is
+    /// the same to ~1e-16 relative, for less than half the evaluations.
+    pub fn top(&self) -> f64 {
+        let c = self.prepared();
+        local_maxima(&|x: f64| c.at(x), TOP_STEPS).iter().map(|p| p.1).fold(0.0, f64::max)
     }
     /// Period in α_M: the smaller of 90° and 180° under which the curve repeats.
     pub fn period(&self) -> f64 {
@@ -108,9 +115,13 @@ impl PreparedCurve {
 }
 
 const GRID_DEG: f64 = 15.0;
+/// Bisection steps locating a peak in its 30° bracket: to ~1e-14°.
+const PEAK_STEPS: usize = 52;
+/// The same for a peak's value only ([`Curve::top`]): to ~1e-7°.
+const TOP_STEPS: usize = 28;
 
-/// Local maxima of a 360°-periodic function: a grid, then golden-section refinement.
-fn local_maxima(f: &impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+/// Local maxima of a 360°-periodic function: a grid, then `steps` of bisection.
+fn local_maxima(f: &impl Fn(f64) -> f64, steps: usize) -> Vec<(f64, f64)> {
     let n = (360.0 / GRID_DEG) as usize;
     let ys: Vec<f64> = (0..n).map(|i| f(i as f64 * GRID_DEG)).collect();
     let mut out: Vec<(f64, f64)> = Vec::new();
@@ -119,7 +130,7 @@ fn local_maxima(f: &impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
         let (yl, y, yr) = (ys[(i + n - 1) % n], ys[i], ys[(i + 1) % n]);
         // curves are trigonometric of period ≥ 90°: a global peak's grid neighbour is ≥ 0.8 of it
         if (y >= yl && y > yr || (y > yl && y >= yr)) && y >= 0.8 * top {
-            let x = golden_max(f, i as f64 * GRID_DEG - GRID_DEG, i as f64 * GRID_DEG + GRID_DEG);
+            let x = golden_max(f, i as f64 * GRID_DEG - GRID_DEG, i as f64 * GRID_DEG + GRID_DEG, steps);
             let x = snap(x.rem_euclid(360.0));
             if !out.iter().any(|p| (wrap_deg(p.0 - x, 360.0)).abs() < 1e-6) {
                 out.push((x, f(x)));
@@ -150,8 +161,8 @@ pub(super) fn snap_mod(x: f64, period: f64) -> f64 {
 /// Peak of `f` inside the bracket [a, b] around a grid maximum: the zero of the
 /// symmetric difference `f(x + h) − f(x − h)`, by bisection. The curves are harmonics in
 /// α_M, symmetric about their peaks, so a wide h (0.5°) is exact and keeps rounding out:
-/// peaks located to ~1e-12°.
-fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+/// peaks located to ~1e-12° in 52 steps.
+fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64, steps: usize) -> f64 {
     const H: f64 = 0.5;
     let slope = |x: f64| f(x + H) - f(x - H);
     if slope(a) <= 0.0 {
@@ -160,7 +171,7 @@ fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     if slope(b) >= 0.0 {
         return b;
     }
-    for _ in 0..52 {
+    for _ in 0..steps {
         let m = 0.5 * (a + b);
         if slope(m) > 0.0 {
             a = m
@@ -174,14 +185,15 @@ fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 /// Accelerometer-optimal α_I of parameter `k` in [0°, 180°), or `None` when the
 /// sensitivity does not depend on α_I (roll-invariant: m_zz, b_z, ψ).
 pub fn optimal_alpha_i(k: usize) -> Option<f64> {
-    let best = |ai: f64| Curve { k, sensor: Sensor::Accelerometer, alpha_i: ai, dip: 0.0 }.peaks().0;
+    let best = |ai: f64| Curve { k, sensor: Sensor::Accelerometer, alpha_i: ai, dip: 0.0 }.top();
     let vals: Vec<f64> = (0..36).map(|i| best(i as f64 * 5.0)).collect();
     let (lo, hi) = vals.iter().fold((f64::MAX, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
     if hi - lo < 1e-9 * hi {
         return None;
     }
     let i = vals.iter().position(|&v| v >= hi * (1.0 - 1e-12)).unwrap_or(0);
-    let x = golden_max(&best, i as f64 * 5.0 - 5.0, i as f64 * 5.0 + 5.0);
+    // 40 steps: the 10° bracket to ~1e-11°, as precise as the peaks it compares
+    let x = golden_max(&best, i as f64 * 5.0 - 5.0, i as f64 * 5.0 + 5.0, 40);
     Some(snap_mod(x, 180.0))
 }
 

@@ -85,7 +85,7 @@ pub fn curves(dip_deg: f64, n: usize) -> Result<Vec<CurveSet>> {
             let ai = optima[k].alpha_i.unwrap_or(0.0);
             let g = Curve { k, sensor: Sensor::Accelerometer, alpha_i: ai, dip: dip_deg }.prepared();
             let h = Curve { k, sensor: Sensor::Magnetometer, alpha_i: ai, dip: dip_deg };
-            let top_h = h.peaks().0;
+            let top_h = h.top();
             let h = h.prepared();
             CurveSet {
                 name: PARAM_NAMES[k],
