@@ -26,7 +26,7 @@ try {
       await cdp.send('Network.setCacheDisabled', { cacheDisabled: !cache });
       await page.goto(server.url);
       await page.waitForSelector('html[data-ready="true"]');
-      times.push(await page.evaluate(() => performance.getEntriesByName('drillcal:first-table')[0].startTime));
+      times.push(await page.evaluate(() => ['drillcal:core-ready', 'drillcal:first-table'].map((m) => performance.getEntriesByName(m)[0].startTime)));
       await page.close();
     }
     return times;
@@ -109,8 +109,10 @@ try {
     wasm_gzip_bytes: gzipSync(wasm, { level: 9 }).length,
     profile_73_361_ms_median50: round(median(inPage.profile)),
     dilution_sweep_181_ms_median10: round(median(inPage.sweep)),
-    first_table_ms_median5_no_cache: round(median(cold), 1),
-    first_table_ms_median5_cached: round(median(warm), 1),
+    first_table_ms_median5_no_cache: round(median(cold.map((t) => t[1])), 1),
+    first_table_ms_median5_cached: round(median(warm.map((t) => t[1])), 1),
+    // of which: until the core is loaded (modules, wasm compiled and instantiated)
+    first_table_core_ready_ms_median5_cached: round(median(warm.map((t) => t[0])), 1),
   };
   if (inPage.calibrateExample) {
     Object.assign(result, {
