@@ -51,6 +51,18 @@ impl Poly<'_> {
     pub fn x(&self, i: usize) -> f64 {
         self.x.map_or(0.0, |x| x[i])
     }
+    /// A gradient in the nine parameters at temperature coordinate `x`, spread over the
+    /// coefficients (`J ⊗ (1, x, x², …)`) into `out`'s first [`Poly::len`] entries.
+    pub fn spread(&self, g: &[f64; 9], x: f64, out: &mut [f64]) {
+        let w = self.width();
+        for (chunk, ga) in out[..9 * w].chunks_exact_mut(w).zip(g) {
+            let mut xs = 1.0;
+            for o in chunk {
+                *o = ga * xs;
+                xs *= x;
+            }
+        }
+    }
     /// The nine parameters at row `i`.
     pub fn at(&self, theta: &[f64], i: usize) -> [f64; 9] {
         let w = self.width();

@@ -184,12 +184,7 @@ impl Ctx<'_> {
 
     /// `J ⊗ powers`: a gradient in the nine parameters spread over the coefficients.
     fn spread(&self, g: &[f64; 9], pw: &[f64; 4], out: &mut DVector<f64>, at: usize) {
-        let w = self.s.poly.width();
-        for a in 0..9 {
-            for j in 0..w {
-                out[at + a * w + j] = g[a] * pw[j];
-            }
-        }
+        self.s.poly.spread(g, pw[1], &mut out.as_mut_slice()[at..]);
     }
 }
 

@@ -291,17 +291,10 @@ impl<'a> TriadTest<'a> {
         let pd: [Dual<12>; 9] = std::array::from_fn(|k| vars[k]);
         let c = x_align(vars[11], &z_align(vars[9], vars[10], &ortho(&pd, &r.map(Dual::from))));
         let poly = self.t.poly(self.x.as_deref());
-        let (q, w) = (poly.len(), poly.width());
-        let xi = poly.x(i);
+        let q = poly.len();
         let mut rows = vec![0.0; 3 * (q + 3)];
         for (out, ck) in rows.chunks_exact_mut(q + 3).zip(&c) {
-            for a in 0..9 {
-                let mut xs = 1.0;
-                for j in 0..w {
-                    out[a * w + j] = ck.eps[a] * xs;
-                    xs *= xi;
-                }
-            }
+            poly.spread(&std::array::from_fn(|a| ck.eps[a]), poly.x(i), out);
             out[q..].copy_from_slice(&ck.eps[9..]);
         }
         match modulus_of {

@@ -101,10 +101,7 @@ impl TriadTerms {
     /// row's residual moves with it, and so does the robust σ. In robust σ.
     pub(super) fn left_out(&self, k: usize, used: &[usize]) -> Option<f64> {
         let tk = &self.rows[k];
-        let (l, _) = (tk.l.as_ref()?, self.unit.as_ref()?);
-        if tk.c.is_empty() {
-            return None;
-        }
+        let l = tk.l.as_ref().filter(|_| self.has_leverage() && !tk.c.is_empty())?;
         let own = tk.d + tk.cl;
         let n_k = own.transpose() * pad(own * own.transpose(), tk.k).try_inverse()? * tk.rho;
         let m = l.nrows();
