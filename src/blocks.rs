@@ -1,6 +1,7 @@
 //! Sums over rows in fixed blocks of [`BLOCK`] rows, added in block order: natively the
 //! blocks run on all cores (rayon), in wasm one after another — the same blocks and the
-//! same order of addition, so both give the same bits.
+//! same order of addition, so both give the same bits. Also independent pieces of work
+//! side by side ([`both`], [`each_of`]): the same results whichever thread runs them.
 
 use std::ops::Range;
 
@@ -19,6 +20,35 @@ pub fn each(n: usize, mut f: impl FnMut(Range<usize>)) {
     }
     for b in 0..n.div_ceil(BLOCK) {
         one(&mut f, b * BLOCK..((b + 1) * BLOCK).min(n));
+    }
+}
+
+/// Rows below which [`both`] and [`each_of`] stay on the calling thread: handing work to
+/// another thread and waiting for it costs tens of µs on a shared machine (all of 24 rows'
+/// calibration is ~150 µs natively, and went to ~290 µs with its triads on two threads).
+pub const CONCURRENT_ROWS: usize = 100;
+
+/// `a()` and `b()`, for independent work on `rows` rows (such as the two triads of a
+/// calibration): natively at the same time (rayon) from [`CONCURRENT_ROWS`] rows, else and
+/// in wasm one after the other.
+pub fn both<A: Send, B: Send>(rows: usize, a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+    #[cfg(not(target_arch = "wasm32"))]
+    if rows >= CONCURRENT_ROWS {
+        return rayon::join(a, b);
+    }
+    let _ = rows;
+    (a(), b())
+}
+
+/// `f` of every item (work on `rows` rows each), natively at the same time as [`both`], the
+/// results in order.
+pub fn each_of<T: Sync, R: Send>(rows: usize, items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+    match items {
+        [a, b] => {
+            let (x, y) = both(rows, || f(a), || f(b));
+            vec![x, y]
+        }
+        _ => items.iter().map(f).collect(),
     }
 }
 

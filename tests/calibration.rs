@@ -188,3 +188,43 @@ fn common_profile_of_the_paper_is_degenerate_near_the_equator() {
     let e = calibrate(&sim.samples(), &Options::default()).expect_err("8 orientations").to_string();
     assert!(e.starts_with("accelerometer readings: fewer rows than parameters: 8 rows"), "{e}");
 }
+
+/// Natively the triads, the roll groups and the quality figures run side by side and the
+/// row sums in blocks on every core: the report is the same, to the bit, as on one thread
+/// (what the page's single worker computes). Files past the side-by-side threshold: a bumped
+/// reading in 120 rows (the leave-one-out search), five oven set-points, and 24,000 rows
+/// (the large-file test without leverage terms).
+#[cfg(not(target_arch = "wasm32"))]
+#[test]
+fn same_report_on_one_thread_as_on_many() {
+    let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
+    let cases: [(SimOptions, bool); 3] = [
+        (SimOptions { dip_deg: 73.0, profile: "dual".into(), seed: 3, repeats: 5, ..Default::default() }, true),
+        (
+            SimOptions {
+                dip_deg: 73.0,
+                profile: "dual".into(),
+                seed: 4,
+                temps: vec![25.0, 60.0, 95.0, 130.0, 165.0],
+                ..Default::default()
+            },
+            false,
+        ),
+        (SimOptions { dip_deg: 60.0, profile: "dual".into(), seed: 5, repeats: 1000, ..Default::default() }, false),
+    ];
+    for (o, bump) in cases {
+        let mut s = simulate(&o).expect("simulate").samples();
+        assert!(s.len() >= drillcal::blocks::CONCURRENT_ROWS, "{} rows: below the threshold", s.len());
+        if bump {
+            s.g.as_mut().expect("g")[17][1] += 0.05;
+        }
+        let opts = Options { dip_deg: Some(o.dip_deg), ..Default::default() };
+        let many = calibrate(&s, &opts).expect("calibrate");
+        let one = one_thread.install(|| calibrate(&s, &opts)).expect("calibrate");
+        if bump {
+            assert_eq!(many.warnings.iter().filter(|w| matches!(w, Warning::GrossError { .. })).count(), 1, "{:?}", many.warnings);
+        }
+        let (a, b) = (serde_json::to_string(&many).expect("json"), serde_json::to_string(&one).expect("json"));
+        assert!(a == b, "{} rows: the reports differ", s.len());
+    }
+}

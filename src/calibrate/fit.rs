@@ -263,9 +263,8 @@ impl<'a> Fit<'a> {
                 setpoints: temperature::setpoints(t),
             }
         });
-        let mut triads = Vec::new();
-        for (sensor, input, field) in inputs {
-            let Some((raw, axes)) = input else { continue };
+        let one = |(sensor, input, field): (Sensor, Option<(Readings<'a>, AxisMap)>, f64)| -> Result<Option<Triad<'a>>> {
+            let Some((raw, axes)) = input else { return Ok(None) };
             let mut sf = sensor_frame::fit(&raw, Poly { order: 0, x: None }, field, sensor.name(), None)?;
             let mut order_choice = None;
             let mut x_ref = 0.0;
@@ -277,7 +276,7 @@ impl<'a> Fit<'a> {
             }
             let at_ref = Poly { order: sf.order, x: Some(std::slice::from_ref(&x_ref)) }.at(&sf.theta, 0);
             let cal = TriadCal::from_sf(&at_ref);
-            triads.push(Triad {
+            Ok(Some(Triad {
                 sensor,
                 raw,
                 field,
@@ -290,9 +289,14 @@ impl<'a> Fit<'a> {
                 xa: None,
                 unobservable: vec![],
                 analysis: OnceLock::new(),
-            });
-        }
-        let groups = z_align::roll_groups(s)?;
+            }))
+        };
+        // the two triads and the roll groups on their own (natively at the same time)
+        let [g, h] = inputs;
+        let ((g, h), groups) =
+            crate::blocks::both(s.len(), || crate::blocks::both(s.len(), || one(g), || one(h)), || z_align::roll_groups(s));
+        let triads: Vec<Triad<'a>> = [g?, h?].into_iter().flatten().collect();
+        let groups = groups?;
         let (mut dip_used, mut dip_source) = (o.dip_deg, DIP_FROM_USER);
         if dip_used.is_none() && triads.len() == 2 {
             let x = temps.as_ref().map(|t| t.x.as_slice());

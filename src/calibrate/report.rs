@@ -242,9 +242,7 @@ fn correctors<'a>(fit: &'a Fit, all: &Samples) -> [Option<Corrector<'a>>; 2] {
 /// some out as gross errors: `outcome`).
 pub fn build(mut fit: Fit, all: &Samples, outcome: Outcome) -> Report {
     let mut warnings = std::mem::take(&mut fit.warnings);
-    let mut reports: Vec<TriadReport> = Vec::new();
     for t in &fit.triads {
-        reports.push(triad_report(t, &fit));
         sensor_frame_warnings(t, &mut warnings);
     }
     let [cg, ch] = correctors(&fit, all);
@@ -260,16 +258,23 @@ pub fn build(mut fit: Fit, all: &Samples, outcome: Outcome) -> Report {
         &groups_all
     };
     let excluded = outcome.mask(&all.lines);
-    let q = quality::Quality::new(quality::Inputs {
-        samples: all,
-        g: cg.as_ref(),
-        h: ch.as_ref(),
-        expected,
-        dip_deg: fit.dip_used,
-        groups,
-        excluded: &excluded,
-        tested: &outcome.tested,
-    });
+    // the triads' uncertainties and the quality figures on their own (natively at the same time)
+    let (reports, q) = crate::blocks::both(
+        all.len(),
+        || crate::blocks::each_of(all.len(), &fit.triads, |t| triad_report(t, &fit)),
+        || {
+            quality::Quality::new(quality::Inputs {
+                samples: all,
+                g: cg.as_ref(),
+                h: ch.as_ref(),
+                expected,
+                dip_deg: fit.dip_used,
+                groups,
+                excluded: &excluded,
+                tested: &outcome.tested,
+            })
+        },
+    );
     let corrected_csv = fit.options.corrected_csv.then(|| corrected::csv(all, cg.as_ref(), ch.as_ref()));
     for (k, e) in outcome.excluded.iter().enumerate() {
         if k == 20 {

@@ -54,7 +54,22 @@ pub enum Format {
 }
 
 /// Runs the command line; the error of any step is one line on stderr and exit 2.
+/// glibc maps a buffer of at least `M_MMAP_THRESHOLD` bytes on its own and unmaps it when
+/// freed, but by default raises that threshold each time such a buffer is freed (up to
+/// 32 MiB), after which the large buffers of a long file come from the heap, per thread,
+/// and stay with the process when freed: the triads' work side by side then peaked at
+/// 126 MiB for a 79 MiB file instead of 113 MiB live. A fixed 1 MiB threshold keeps the
+/// peak at what is live (docs/DECISIONS.md, Throughput).
+fn large_buffers_unmapped() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets a parameter of glibc's allocator; called before any thread starts.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 20);
+    }
+}
+
 pub fn main() -> ExitCode {
+    large_buffers_unmapped();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {

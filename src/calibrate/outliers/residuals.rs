@@ -39,8 +39,9 @@ pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
     let expected = expected_for(fit, all, &mut own);
     let mut out = Tested { stats: vec![None; n], leverage: vec![0.0; n], limit: file_limit(fit, all), triads: vec![] };
     let mut corrected: Vec<Option<Vec<Vector3<f64>>>> = vec![None, None];
-    for t in &fit.triads {
-        let Some(raw) = all.triad(t.sensor) else { continue };
+    // each triad on its own (natively at the same time), then merged in order
+    let one = |t: &Triad| {
+        let raw = all.triad(t.sensor)?;
         let v = expected.and_then(|e| (0..n).map(|i| e.of(t.sensor, i)).collect::<Option<Vec<_>>>());
         let tt = TriadTest::new(fit, t, raw, all.temp.as_deref(), used.len());
         let rows: Vec<Terms> = (0..n).map(|i| tt.terms(i, fitted[i], v.as_ref().map(|v| v[i]))).collect();
@@ -49,13 +50,17 @@ pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
         let k = |i: usize| terms.rows[i].k;
         terms.sigma =
             robust_sigma(used.iter().filter_map(|&i| Some((w[i]?, k(i)))).flat_map(|(w, k)| (0..k).map(move |c| w[c])), terms.floor);
-        for (i, wi) in w.iter().enumerate() {
+        let norms: Vec<Option<f64>> = w.iter().map(|wi| wi.map(|wi| wi.norm() / terms.sigma)).collect();
+        Some((t.sensor, terms, norms, (0..n).map(|i| tt.corrected(i)).collect::<Vec<_>>()))
+    };
+    for (sensor, terms, norms, c) in crate::blocks::each_of(n, &fit.triads, one).into_iter().flatten() {
+        for (i, z) in norms.into_iter().enumerate() {
             out.leverage[i] = out.leverage[i].max(terms.rows[i].leverage() as f32);
-            if let Some(wi) = wi {
-                merge(&mut out.stats[i], wi.norm() / terms.sigma, t.sensor.into());
+            if let Some(z) = z {
+                merge(&mut out.stats[i], z, sensor.into());
             }
         }
-        corrected[t.sensor as usize] = Some((0..n).map(|i| tt.corrected(i)).collect());
+        corrected[sensor as usize] = Some(c);
         out.triads.push(terms);
     }
     if let (None, [Some(g), Some(h)]) = (&expected, corrected.as_slice()) {
@@ -129,7 +134,8 @@ fn test_large(fit: &Fit, all: &Samples, used: &Used) -> Tested {
     let mut dips: Option<Vec<f64>> = None;
     let testers: Vec<TriadTest> =
         fit.triads.iter().filter_map(|t| Some(TriadTest::new(fit, t, all.triad(t.sensor)?, all.temp.as_deref(), used.len()))).collect();
-    for tt in &testers {
+    // each triad on its own (natively at the same time), then merged in order
+    let one = |tt: &TriadTest| {
         let v = |i: usize| expected.and_then(|e| e.of(tt.t.sensor, i));
         let stride = used.len().div_ceil(100_000).max(1);
         let sigma = robust_sigma(
@@ -147,8 +153,11 @@ fn test_large(fit: &Fit, all: &Samples, used: &Used) -> Tested {
             })
             .collect::<Vec<f32>>()
         });
+        (tt.t.sensor, norms)
+    };
+    for (sensor, norms) in crate::blocks::each_of(n, &testers, one) {
         for (i, z) in norms.into_iter().flatten().enumerate() {
-            merge(&mut out.stats[i], z.into(), tt.t.sensor.into());
+            merge(&mut out.stats[i], z.into(), sensor.into());
         }
     }
     if expected.is_none() && testers.len() == 2 {
