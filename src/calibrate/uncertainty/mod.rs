@@ -13,13 +13,16 @@
 //! Parameter order: the sensor-frame coefficients ([`Poly`] order), then φ, θ, ψ. The
 //! derivatives are the exact ones of [`crate::model`] (checked against its dual numbers).
 
+mod sums;
+
 use super::expected::Expected;
 use super::z_align::RollGroup;
 use crate::blocks;
-use crate::information::{Moments, Poly};
+use crate::information::Poly;
 use crate::model::{ortho, sf_residual_grad, through_ortho, xa_residual_grad, za_residual_grad, Angles};
 use crate::params::Sensor;
 use nalgebra::{DMatrix, DVector};
+use sums::Sums;
 
 /// What the steps estimated, for the propagation.
 #[derive(Clone, Copy)]
@@ -222,120 +225,6 @@ fn group_means(s: &Steps<'_>, angles: &Angles) -> Option<GroupMeans> {
     Some(gm)
 }
 
-/// Sums of the pass over every row.
-struct Sums {
-    /// `Σ |d|² J Jᵀ` through moments, and the rest of `Σ m mᵀ` (its sf-sf block left zero).
-    aa: Moments,
-    mm: DMatrix<f64>,
-    h_za: [[f64; 2]; 2],
-    c_za: DMatrix<f64>,
-    h_xa: f64,
-    c_xa: DVector<f64>,
-    /// Per step: Σ e², Σ |d|²·(1 − 1/n_group), Σ |d|², rows.
-    ssr: [[f64; 4]; 3],
-}
-
-impl Sums {
-    fn new(order: usize, q: usize) -> Self {
-        Sums {
-            aa: Moments::new(order),
-            mm: DMatrix::zeros(q + 3, q + 3),
-            h_za: [[0.0; 2]; 2],
-            c_za: DMatrix::zeros(2, q),
-            h_xa: 0.0,
-            c_xa: DVector::zeros(q + 2),
-            ssr: [[0.0; 4]; 3],
-        }
-    }
-    fn merge(&mut self, o: Sums) {
-        self.aa.merge(o.aa);
-        self.mm += o.mm;
-        for a in 0..2 {
-            for b in 0..2 {
-                self.h_za[a][b] += o.h_za[a][b];
-            }
-        }
-        self.c_za += o.c_za;
-        self.h_xa += o.h_xa;
-        self.c_xa += o.c_xa;
-        for s in 0..3 {
-            for k in 0..4 {
-                self.ssr[s][k] += o.ssr[s][k];
-            }
-        }
-    }
-    fn add(&mut self, ctx: &Ctx, row: &Row) {
-        let q = ctx.q;
-        let w = ctx.s.poly.width();
-        let d2 = dot3(&row.d, &row.d);
-        // the sf-sf block Σ |d|² J Jᵀ: moments of the gradient scaled by |d|
-        let sq = d2.sqrt();
-        self.aa.add(0.0, &std::array::from_fn(|a| row.g[a] * sq), row.pw[1], 0.0);
-        self.ssr[0][0] += row.e * row.e;
-        self.ssr[0][1] += d2;
-        self.ssr[0][2] += d2;
-        self.ssr[0][3] += 1.0;
-        // column c, rows r.. of `out` += (J ⊗ powers)·scale, on the column's slice
-        let jv = |out: &mut DMatrix<f64>, r: usize, c: usize, scale: f64| {
-            let rows = out.nrows();
-            let col = &mut out.as_mut_slice()[c * rows + r..c * rows + r + 9 * w];
-            for (a, chunk) in col.chunks_exact_mut(w).enumerate() {
-                let ga = row.g[a] * scale;
-                for (x, p) in chunk.iter_mut().zip(&row.pw) {
-                    *x += ga * p;
-                }
-            }
-        };
-        if let Some((e, jt, zp, zr, n)) = &row.za {
-            for a in 0..2 {
-                for b in 0..2 {
-                    self.h_za[a][b] += jt[a] * jt[b];
-                }
-                for p in 0..9 {
-                    for j in 0..w {
-                        self.c_za[(a, p * w + j)] += jt[a] * zp[p] * row.pw[j];
-                    }
-                }
-            }
-            let dz = dot3(&row.d, zr);
-            jv(&mut self.mm, 0, q, jt[0] * dz);
-            jv(&mut self.mm, 0, q + 1, jt[1] * dz);
-            let zz = dot3(zr, zr);
-            for a in 0..2 {
-                for b in 0..2 {
-                    self.mm[(q + a, q + b)] += zz * jt[a] * jt[b];
-                }
-            }
-            self.ssr[1][0] += e * e;
-            self.ssr[1][1] += zz * (1.0 - 1.0 / *n as f64);
-            self.ssr[1][2] += zz;
-            self.ssr[1][3] += 1.0;
-        }
-        if let Some((e, wpsi, wa, wp, wr)) = &row.xa {
-            self.h_xa += wpsi * wpsi;
-            for p in 0..9 {
-                for j in 0..w {
-                    self.c_xa[p * w + j] += wpsi * wp[p] * row.pw[j];
-                }
-            }
-            self.c_xa[q] += wpsi * wa[0];
-            self.c_xa[q + 1] += wpsi * wa[1];
-            jv(&mut self.mm, 0, q + 2, wpsi * dot3(&row.d, wr));
-            if let Some((_, jt, _, zr, _)) = &row.za {
-                let zw = dot3(zr, wr) * wpsi;
-                self.mm[(q, q + 2)] += jt[0] * zw;
-                self.mm[(q + 1, q + 2)] += jt[1] * zw;
-            }
-            let ww = dot3(wr, wr);
-            self.mm[(q + 2, q + 2)] += ww * wpsi * wpsi;
-            self.ssr[2][0] += e * e;
-            self.ssr[2][1] += ww;
-            self.ssr[2][2] += ww;
-            self.ssr[2][3] += 1.0;
-        }
-    }
-}
-
 /// `P`: every row's influence is `L_i = P·m_i`.
 fn influence_matrix(s: &Steps<'_>, sums: &Sums, q: usize) -> DMatrix<f64> {
     let n = q + 3;
@@ -346,13 +235,13 @@ fn influence_matrix(s: &Steps<'_>, sums: &Sums, q: usize) -> DMatrix<f64> {
     let h_inv = if s.za.is_some() { h.try_inverse().unwrap_or_else(nalgebra::Matrix2::zeros) } else { nalgebra::Matrix2::zeros() };
     let hi = DMatrix::from_fn(2, 2, |a, b| h_inv[(a, b)]);
     // za rows: H⁻¹ C G (sf part), −H⁻¹ (own part)
-    let za_sf = &hi * &sums.c_za * g;
+    let za_sf = &hi * &sums.c_za() * g;
     p.view_mut((q, 0), (2, q)).copy_from(&za_sf);
     p.view_mut((q, q), (2, 2)).copy_from(&(-&hi));
     if s.xa.is_some() && sums.h_xa > 0.0 {
         let hx = 1.0 / sums.h_xa;
-        let c_sf = sums.c_xa.rows(0, q).transpose();
-        let c_za = sums.c_xa.rows(q, 2).transpose();
+        let c_sf = DMatrix::from_row_slice(1, q, &sums.c_xa[..q]);
+        let c_za = DMatrix::from_row_slice(1, 2, &sums.c_xa_za);
         // l_xa = −h⁻¹ (C_sf l_sf + C_za l_za + own): l_sf = −G a, l_za = H⁻¹CG a − H⁻¹ b
         let sf = (&c_sf * g - &c_za * &za_sf) * hx;
         let za = &c_za * &hi * hx;
@@ -402,14 +291,7 @@ pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
     )
     .unwrap_or_else(|| Sums::new(s.poly.order, q));
     let p = influence_matrix(&s, &sums, q);
-    let mut mm = sums.mm.clone();
-    mm.view_mut((0, 0), (q, q)).copy_from(&sums.aa.jtj());
-    for a in 0..q + 3 {
-        for b in 0..a {
-            mm[(a, b)] = mm[(b, a)]; // the pass filled the upper triangle
-        }
-    }
-    let cov = &p * &mm * p.transpose();
+    let cov = &p * &sums.mm() * p.transpose();
     let (sigma2, dof) = pooled_noise(&ctx, &p, &cov, &sums);
     Propagation { ctx, p, analysis: Analysis { unit_cov: cov, sigma2, dof } }
 }
