@@ -93,8 +93,8 @@ def main():
     sp = {(r["rows"] < 1000 and "24" or "1m", r["start"]): r for r in scipy}
 
     n = {k: crit_ms(k) for k in ["profile/73", "profile/73_curves361", "dilution_sweep/181", "sf_fit/24", "calibrate_24/parse_calibrate",
-                                 "calibrate_24/calibrate_parsed", "calibrate_24/parse", "calibrate_24/parse_calibrate_json", "rows_1m/parse_calibrate", "rows_1m/parse", "rows_1m/sf_fit",
-                                 "temperature/5x24_order2", "temperature_1m/cooling_order3", "accuracy/compare_73", "monte_carlo/100_runs_73"]}
+                                 "calibrate_24/calibrate_parsed", "calibrate_24/parse", "calibrate_24/parse_calibrate_json", "rows_1m/parse_calibrate", "rows_1m/parse_calibrate_1thread", "rows_1m/parse", "rows_1m/sf_fit",
+                                 "temperature/5x24_order2", "temperature_1m/cooling_order3", "temperature_1m/cooling_order3_1thread", "accuracy/compare_73", "monte_carlo/100_runs_73"]}
     w = lambda key: (wn.get(key) or {}).get("median_ms")
     rows_1m = res.get("calibrate_1m", {}).get("rows") or wn.get("calibrate_1m_rows") or 1000008
 
@@ -176,6 +176,15 @@ def main():
                     ("rows_1m/parse", f"parse {rows_1m:,} rows"), ("rows_1m/sf_fit", f"sensor-frame step, accelerometer, {rows_1m:,} rows")]:
         ci = crit_ci_ms(k)
         a(f"| {name} | {fmt_t(n[k])}" + (f" ({fmt_t(ci[0])} – {fmt_t(ci[1])})" if ci else "") + " |")
+    a("")
+    a("Natively the triads run side by side and long passes in parallel blocks on both cores; the page's worker is one")
+    a("thread. The same calls natively on a one-thread pool, and wasm against that:")
+    a("")
+    a("| operation | native, one thread | native, every core | wasm (node) / one thread |")
+    a("|---|---:|---:|---:|")
+    for k1, k, wk, name in [("rows_1m/parse_calibrate_1thread", "rows_1m/parse_calibrate", "calibrate_1m", f"parse + calibrate, {rows_1m:,} rows"),
+                            ("temperature_1m/cooling_order3_1thread", "temperature_1m/cooling_order3", "temperature_1m", f"temperature: {rows_1m:,}-row cooling record, order 3")]:
+        a(f"| {name} | {fmt_t(n[k1])} | {fmt_t(n[k])} | {ratio(w(wk), n[k1])} |")
     if wc:
         a("")
         a("Page bench in Chromium (bench/wasm-bench.mjs; its own data sets, so not in the ratio table):")

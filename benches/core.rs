@@ -100,6 +100,12 @@ fn calibrate_24(c: &mut Criterion) {
     g.finish();
 }
 
+/// A pool of one thread: everything the calibration runs side by side or in parallel
+/// blocks, one after the other (as in the page's single worker).
+fn one_thread() -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool")
+}
+
 fn rows_1m(c: &mut Criterion) {
     if !std::env::args().any(|a| a == "--bench") {
         eprintln!("rows_1m: skipped in test mode (run cargo bench)");
@@ -118,6 +124,9 @@ fn rows_1m(c: &mut Criterion) {
     g.sample_size(10).sampling_mode(SamplingMode::Flat).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(12));
     g.throughput(Throughput::Elements(rows as u64));
     g.bench_function("parse_calibrate", |b| b.iter(|| calibrate_csv(black_box(&text), &o).expect("calibrate")));
+    // natively the work runs on every core, the page's worker on one: the like-for-like time
+    let one = one_thread();
+    g.bench_function("parse_calibrate_1thread", |b| b.iter(|| one.install(|| calibrate_csv(black_box(&text), &o)).expect("calibrate")));
     g.bench_function("parse", |b| b.iter(|| drillcal::intake::parse(black_box(&text)).expect("parse")));
     g.bench_function("sf_fit", |b| b.iter(|| fit(black_box(&g_raw), Poly { order: 0, x: None }, 1.0, "accelerometer", None).expect("fit")));
     g.finish();
@@ -154,6 +163,8 @@ fn temperature(c: &mut Criterion) {
     let mut g = c.benchmark_group("temperature_1m");
     g.sample_size(10).sampling_mode(SamplingMode::Flat).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(20));
     g.bench_function("cooling_order3", |b| b.iter(|| calibrate_csv(black_box(&text), &o3).expect("calibrate")));
+    let one = one_thread();
+    g.bench_function("cooling_order3_1thread", |b| b.iter(|| one.install(|| calibrate_csv(black_box(&text), &o3)).expect("calibrate")));
     g.finish();
 }
 
