@@ -53,7 +53,6 @@ pub enum Format {
     Json,
 }
 
-/// Runs the command line; the error of any step is one line on stderr and exit 2.
 /// glibc maps a buffer of at least `M_MMAP_THRESHOLD` bytes on its own and unmaps it when
 /// freed, but by default raises that threshold each time such a buffer is freed (up to
 /// 32 MiB), after which the large buffers of a long file come from the heap, per thread,
@@ -68,6 +67,7 @@ fn large_buffers_unmapped() {
     }
 }
 
+/// Runs the command line; the error of any step is one line on stderr and exit 2.
 pub fn main() -> ExitCode {
     large_buffers_unmapped();
     let cli = match Cli::try_parse() {

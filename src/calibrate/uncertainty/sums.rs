@@ -149,11 +149,7 @@ impl Sums {
                 mm[(q + r, q + c)] = self.ang[r][c];
             }
         }
-        for a in 0..q + 3 {
-            for b in 0..a {
-                mm[(a, b)] = mm[(b, a)]; // the pass filled the upper triangle
-            }
-        }
+        mm.fill_lower_triangle_with_upper_triangle(); // the pass filled the upper triangle
         mm
     }
     /// Step 2's coupling to the coefficients (2 × q).
