@@ -108,12 +108,25 @@ pub fn azimuth(g: &Vector3<f64>, h: &Vector3<f64>) -> Option<f64> {
     if (e.z * e.z + n.z * n.z).sqrt() < 1e-6 {
         return None;
     }
-    Some(e.z.atan2(n.z).rem_euclid(std::f64::consts::TAU))
+    Some(modulo(e.z.atan2(n.z), std::f64::consts::TAU))
 }
 
 /// Wraps an angle in degrees to [−period/2, period/2).
 pub fn wrap_deg(x: f64, period: f64) -> f64 {
-    (x + period / 2.0).rem_euclid(period) - period / 2.0
+    modulo(x + period / 2.0, period) - period / 2.0
+}
+
+/// `x.rem_euclid(period)` (period > 0), bit for bit, without its `fmod` call where
+/// |x| < period (every angle here): there `x % period` is x itself, exactly.
+#[inline]
+pub fn modulo(x: f64, period: f64) -> f64 {
+    if (0.0..period).contains(&x) {
+        x
+    } else if x < 0.0 && x > -period {
+        x + period
+    } else {
+        x.rem_euclid(period)
+    }
 }
 
 /// Angle of a rotation matrix about each ZYX axis, for `R = Rz(ψ)·Ry(θ)·Rx(φ)`:

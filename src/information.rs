@@ -167,6 +167,32 @@ impl Moments {
             }
         }
     }
+    /// [`Moments::add`] of two rows `(e, g, x, d2)`, the first before the second; without
+    /// temperature terms each sum is loaded once for both (the same bits as two adds).
+    #[inline]
+    pub fn add_pair(&mut self, a: (f64, &[f64; 9], f64, f64), b: Option<(f64, &[f64; 9], f64, f64)>) {
+        let Some(b) = b.filter(|_| self.order == 0) else {
+            self.add(a.0, a.1, a.2, a.3);
+            if let Some(b) = b {
+                self.add(b.0, b.1, b.2, b.3);
+            }
+            return;
+        };
+        let ((e0, g0, _, d0), (e1, g1, _, d1)) = (a, b);
+        let (s, t) = (&mut self.s[0], &mut self.t[0]);
+        let mut k = 0;
+        for a in 0..9 {
+            for b in a..9 {
+                s[k] = s[k] + g0[a] * g0[b] + g1[a] * g1[b];
+                k += 1;
+            }
+            t[a] = t[a] + e0 * g0[a] + e1 * g1[a];
+        }
+        self.cost = self.cost + e0 * e0 + e1 * e1;
+        self.max_abs = self.max_abs.max(e0.abs()).max(e1.abs());
+        self.d2 = self.d2 + d0 + d1;
+        self.rows += 2;
+    }
     /// Adds another block's sums.
     pub fn merge(&mut self, o: Moments) {
         for (a, b) in self.s.iter_mut().zip(&o.s) {
@@ -241,23 +267,27 @@ pub fn accumulate(theta: &[f64], poly: Poly, r: &[[f64; 3]], field: f64) -> Mome
 }
 
 /// [`accumulate`]'s block for the plain frame (no temperature terms): the same sums in the
-/// same order as [`Moments::add`], kept in locals for the block.
+/// same order as [`Moments::add`], kept in locals for the block, two rows per turn so that
+/// each sum is loaded once for both (it still adds row i before row i + 1: the same bits;
+/// an odd last row is paired with zeros, which change no sum).
 fn plain_block(m: &mut Moments, p: &[f64; 9], r: &[[f64; 3]], field: f64) {
     let (mut s, mut t) = ([0.0; 45], [0.0; 9]);
     let (mut cost, mut max_abs, mut d2) = (0.0, 0.0_f64, 0.0);
-    for ri in r {
-        let (e, g, d) = sf_residual_grad(p, ri, field);
+    let row = |ri: &[f64; 3]| sf_residual_grad(p, ri, field);
+    for pair in r.chunks(2) {
+        let (e0, g0, d0) = row(&pair[0]);
+        let (e1, g1, d1) = pair.get(1).map_or((0.0, [0.0; 9], [0.0; 3]), row);
         let mut k = 0;
         for a in 0..9 {
             for b in a..9 {
-                s[k] += g[a] * g[b];
+                s[k] = s[k] + g0[a] * g0[b] + g1[a] * g1[b];
                 k += 1;
             }
-            t[a] += e * g[a];
+            t[a] = t[a] + e0 * g0[a] + e1 * g1[a];
         }
-        cost += e * e;
-        max_abs = max_abs.max(e.abs());
-        d2 += d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        cost = cost + e0 * e0 + e1 * e1;
+        max_abs = max_abs.max(e0.abs()).max(e1.abs());
+        d2 = d2 + (d0[0] * d0[0] + d0[1] * d0[1] + d0[2] * d0[2]) + (d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2]);
     }
     (m.s[0], m.t[0], m.cost, m.max_abs, m.d2, m.rows) = (s, t, cost, max_abs, d2, r.len());
     m.valid = r.is_empty() || (p[0] > 0.0 && p[3] > 0.0 && p[5] > 0.0);

@@ -42,6 +42,23 @@ fn duplicate_columns() {
     assert!(err("gx,gy,gz,ai,am,ao,inner\n1,2,3,4,5,6,7\n").contains("\"inner\" means the same as \"ai\" (column 4)"));
 }
 
+/// A line break inside a quoted field, blank lines and comments: errors still name the line
+/// their record starts on (the row's own, and every row's after it).
+#[test]
+fn lines_counted_past_quoted_line_breaks() {
+    let cases = [
+        ("group,gx,gy,gz\n\"roll\nrun 1\",1,x,3\n", "line 2, column 3 (gy)"),
+        ("gx,gy,gz,group\n1,2,3,\"a\nb\nc\"\n\n# note\n1,x,3,d\n", "line 7, column 2 (gy)"),
+        ("gx,gy,gz,group\n\n\n1,2,3,\"a\nb\"\n1,2,3,e\n1,2,x,f\n", "line 7, column 3 (gz)"),
+    ];
+    for (text, want) in cases {
+        let e = err(text);
+        assert!(e.starts_with(want), "{e:?} should start with {want:?}");
+    }
+    let p = parse("gx,gy,gz,group\n1,0,0,\"a\nb\"\n\n0,1,0,c\n").expect("parses");
+    assert_eq!((p.samples.line(0), p.samples.line(1)), (2, 5));
+}
+
 #[test]
 fn bad_cells_name_line_and_column() {
     let cases = [

@@ -7,7 +7,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::geometry::{azimuth, inclination, toolface, wrap_deg, Orientation};
+use drillcal::geometry::{azimuth, inclination, modulo, toolface, wrap_deg, Orientation};
 use drillcal::model::{gradient, ortho, sf_residual, xa_residual, z_align, za_residual, TriadCal};
 use drillcal::profile::sensitivity;
 use drillcal::simulate::Rng;
@@ -102,6 +102,21 @@ fn geometry_identities() {
         let shifted = Orientation::new(ai, am + dip - 90.0, 0.0).gravity();
         assert!((h - shifted).norm() < 1e-14, "the §1 identity");
         assert!((drillcal::geometry::dip(&g, &o.field(dip)).to_degrees() - dip).abs() < 1e-9);
+    }
+}
+
+/// The angle modulo without `fmod` is `rem_euclid` bit for bit, at the edges too.
+#[test]
+fn modulo_is_rem_euclid_bit_for_bit() {
+    let mut rng = Rng::new(4);
+    for period in [360.0, 180.0, std::f64::consts::TAU, 1e-3] {
+        let mut xs = vec![0.0, -0.0, period, -period, 2.0 * period, -2.0 * period, f64::MIN_POSITIVE, -f64::MIN_POSITIVE, 1e300, -1e300];
+        xs.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, period * (1.0 - f64::EPSILON), -period * (1.0 - f64::EPSILON)]);
+        xs.extend((0..2000).map(|_| rand_in(&mut rng, -3.0 * period, 3.0 * period)));
+        for x in xs {
+            let (got, want) = (modulo(x, period), x.rem_euclid(period));
+            assert!(got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()), "{x} mod {period}: {got} vs {want}");
+        }
     }
 }
 

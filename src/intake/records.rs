@@ -30,6 +30,9 @@ pub(super) struct Data {
     truncated: Option<Warning>,
     /// Bytes read by csv-core, and those still expected (0: unknown).
     read: usize,
+    /// csv-core's line count when the record being read began (line ends inside quotes
+    /// are looked for only when a record took more than its own).
+    start_line: u64,
     rest: usize,
 }
 
@@ -59,6 +62,7 @@ impl Data {
             repeated: vec![],
             truncated: None,
             read: 0,
+            start_line: header.line as u64 + 1,
             rest,
             header,
         }
@@ -77,8 +81,11 @@ impl Data {
             match res {
                 ReadRecordResult::Record => {
                     // the line the record starts on: its end, less the line ends inside quotes
-                    let end = (self.csv.line() as usize).saturating_sub((last == b'\n') as usize);
-                    let line = end.saturating_sub(newlines(&self.out[..self.nout]));
+                    let (now, ended) = (self.csv.line(), (last == b'\n') as u64);
+                    let end = (now - ended) as usize;
+                    let inside = if now - self.start_line > ended { newlines(&self.out[..self.nout]) } else { 0 };
+                    let line = end.saturating_sub(inside);
+                    self.start_line = now;
                     let r = self.record(line, !eof);
                     (self.nout, self.nend) = (0, 0);
                     r?;

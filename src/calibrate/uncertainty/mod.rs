@@ -282,8 +282,9 @@ pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
         n,
         |rows| {
             let mut sum = Sums::new(s.poly.order, q);
-            for i in rows {
-                sum.add(&ctx, &ctx.row(i));
+            let end = rows.end;
+            for i in rows.step_by(2) {
+                sum.add_pair(&ctx, &ctx.row(i), (i + 1 < end).then(|| ctx.row(i + 1)).as_ref());
             }
             sum
         },

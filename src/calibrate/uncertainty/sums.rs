@@ -85,12 +85,24 @@ impl Sums {
         add_to(&mut self.c_xa, &o.c_xa);
         add_to(&mut self.c_xa_za, &o.c_xa_za);
     }
-    pub(super) fn add(&mut self, ctx: &Ctx, row: &Row) {
+    /// Adds row `a`, then row `b` if there is one.
+    pub(super) fn add_pair(&mut self, ctx: &Ctx, a: &Row, b: Option<&Row>) {
+        // the sf-sf block Σ |d|² J Jᵀ: moments of the gradient scaled by |d|
+        let scaled = |row: &Row| -> [f64; 9] {
+            let sq = dot3(&row.d, &row.d).sqrt();
+            std::array::from_fn(|k| row.g[k] * sq)
+        };
+        let (ga, gb) = (scaled(a), b.map(scaled));
+        self.aa.add_pair((0.0, &ga, a.pw[1], 0.0), b.zip(gb.as_ref()).map(|(b, g)| (0.0, g, b.pw[1], 0.0)));
+        self.add_rest(ctx, a);
+        if let Some(b) = b {
+            self.add_rest(ctx, b);
+        }
+    }
+    /// Every sum of a row but the sf-sf block.
+    fn add_rest(&mut self, ctx: &Ctx, row: &Row) {
         let w = ctx.s.poly.width();
         let d2 = dot3(&row.d, &row.d);
-        // the sf-sf block Σ |d|² J Jᵀ: moments of the gradient scaled by |d|
-        let sq = d2.sqrt();
-        self.aa.add(0.0, &std::array::from_fn(|a| row.g[a] * sq), row.pw[1], 0.0);
         self.ssr[0][0] += row.e * row.e;
         self.ssr[0][1] += d2;
         self.ssr[0][2] += d2;
