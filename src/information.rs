@@ -8,7 +8,8 @@ use crate::blocks;
 use crate::geometry::Orientation;
 use crate::model::sf_residual_grad;
 use crate::params::NOMINAL_SF;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::allocator::Allocator;
+use nalgebra::{DMatrix, DVector, DefaultAllocator, Dim, Dyn, OMatrix, OVector, U1};
 
 /// The 45 products `g_a·g_b`, a ≤ b, of the nine-parameter gradient.
 const PAIRS: [(u8, u8); 45] = {
@@ -24,6 +25,19 @@ const PAIRS: [(u8, u8); 45] = {
         a += 1;
     }
     p
+};
+
+/// The index in [`PAIRS`] of the product of gradient entries a and b (either order).
+const PAIR_OF: [[u8; 9]; 9] = {
+    let mut m = [[0u8; 9]; 9];
+    let mut k = 0;
+    while k < 45 {
+        let (a, b) = PAIRS[k];
+        m[a as usize][b as usize] = k as u8;
+        m[b as usize][a as usize] = k as u8;
+        k += 1;
+    }
+    m
 };
 
 /// Sensor-frame parameters as polynomials of order `order` in a temperature coordinate x
@@ -211,35 +225,32 @@ impl Moments {
         self.rows += o.rows;
         self.valid &= o.valid;
     }
-    /// `JᵀJ` (coefficients in [`Poly`] order).
-    pub fn jtj(&self) -> DMatrix<f64> {
+    /// `JᵀJ` and `Jᵀe` in matrices of dimension `d` (the number of coefficients: fixed for the
+    /// plain frame, where the solver then works without the heap).
+    pub fn normal_in<D: Dim>(&self, d: D) -> (OMatrix<f64, D, D>, OVector<f64, D>)
+    where
+        DefaultAllocator: Allocator<D, D> + Allocator<D>,
+    {
         let w = self.order + 1;
         if w == 1 {
             // the plain frame: the 45 sums into both triangles
-            let mut m = [0.0; 81];
-            for (k, &(a, b)) in PAIRS.iter().enumerate() {
-                let v = self.s[0][k];
-                m[a as usize * 9 + b as usize] = v;
-                m[b as usize * 9 + a as usize] = v;
-            }
-            return DMatrix::from_column_slice(9, 9, &m);
+            let s = &self.s[0];
+            return (
+                OMatrix::from_fn_generic(d, d, |a, b| s[PAIR_OF[a][b] as usize]),
+                OVector::from_fn_generic(d, U1, |a, _| self.t[0][a]),
+            );
         }
-        let mut m = DMatrix::zeros(9 * w, 9 * w);
-        for (k, &(a, b)) in PAIRS.iter().enumerate() {
-            for j in 0..w {
-                for l in 0..w {
-                    let v = self.s[j + l][k];
-                    m[(a as usize * w + j, b as usize * w + l)] = v;
-                    m[(b as usize * w + l, a as usize * w + j)] = v;
-                }
-            }
-        }
-        m
+        let jtj = OMatrix::<f64, D, D>::from_fn_generic(d, d, |i, j| self.s[i % w + j % w][PAIR_OF[i / w][j / w] as usize]);
+        let jte = OVector::<f64, D>::from_fn_generic(d, U1, |i, _| self.t[i % w][i / w]);
+        (jtj, jte)
+    }
+    /// `JᵀJ` (coefficients in [`Poly`] order).
+    pub fn jtj(&self) -> DMatrix<f64> {
+        self.normal_in(Dyn(9 * (self.order + 1))).0
     }
     /// `Jᵀe`.
     pub fn jte(&self) -> DVector<f64> {
-        let w = self.order + 1;
-        DVector::from_fn(9 * w, |i, _| self.t[i % w][i / w])
+        self.normal_in(Dyn(9 * (self.order + 1))).1
     }
 }
 

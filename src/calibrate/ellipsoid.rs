@@ -3,7 +3,7 @@
 //! the upper-triangular M and its centre as b.
 
 use crate::blocks;
-use nalgebra::{Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, SMatrix, SymmetricEigen, Vector3};
 
 type Mat10 = SMatrix<f64, 10, 10>;
 
@@ -26,13 +26,22 @@ pub fn start(r: &[[f64; 3]], field: f64) -> Option<[f64; 9]> {
     let mut dtd = blocks::fold(
         r.len(),
         |rows| {
+            // the lower triangle of Σ d dᵀ, two rows per turn (each sum adds row i before
+            // i + 1, as a rank-one update per row would)
             let mut m = Mat10::zeros();
-            for i in rows {
+            let d = |i: usize| {
                 let v = (Vector3::from(r[i]) - c0) / s0;
                 let (x, y, z) = (v.x, v.y, v.z);
-                let d =
-                    SVector::<f64, 10>::from([x * x, y * y, z * z, 2.0 * x * y, 2.0 * x * z, 2.0 * y * z, 2.0 * x, 2.0 * y, 2.0 * z, 1.0]);
-                m.syger(1.0, &d, &d, 1.0);
+                [x * x, y * y, z * z, 2.0 * x * y, 2.0 * x * z, 2.0 * y * z, 2.0 * x, 2.0 * y, 2.0 * z, 1.0]
+            };
+            let end = rows.end;
+            for i in rows.step_by(2) {
+                let (a, b) = (d(i), if i + 1 < end { d(i + 1) } else { [0.0; 10] });
+                for c in 0..10 {
+                    for k in c..10 {
+                        m[(k, c)] = m[(k, c)] + a[c] * a[k] + b[c] * b[k];
+                    }
+                }
             }
             m
         },

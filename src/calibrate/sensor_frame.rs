@@ -13,7 +13,8 @@ use crate::error::{Error, Result};
 pub use crate::information::Poly;
 use crate::information::{accumulate, normal_equations, Moments};
 use crate::model::SF_NAMES;
-use nalgebra::{DMatrix, DVector, SMatrix, SymmetricEigen, Vector3};
+use nalgebra::allocator::Allocator;
+use nalgebra::{Const, DMatrix, DVectorView, DefaultAllocator, Dim, Dyn, OVector, SMatrix, SymmetricEigen, Vector3};
 
 /// Why the solver stopped (a non-converging solve is reported, not an error).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -227,12 +228,23 @@ fn inverse(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
 
 /// Levenberg–Marquardt on the normal equations; each trial's pass over the rows also
 /// gives the next normal equations. Returns the coefficients, the sums at them, the
-/// iterations and why it stopped.
-fn levenberg_marquardt(mut theta: Vec<f64>, poly: Poly, r: &[[f64; 3]], field: f64) -> (Vec<f64>, Moments, usize, Termination) {
+/// iterations and why it stopped. The plain frame's nine parameters are solved in fixed-size
+/// matrices (no heap), the temperature polynomials' in dynamic ones: the same algorithm.
+fn levenberg_marquardt(theta: Vec<f64>, poly: Poly, r: &[[f64; 3]], field: f64) -> (Vec<f64>, Moments, usize, Termination) {
+    match theta.len() {
+        9 => lm_in(Const::<9>, theta, poly, r, field),
+        q => lm_in(Dyn(q), theta, poly, r, field),
+    }
+}
+
+fn lm_in<D: Dim>(d: D, mut theta: Vec<f64>, poly: Poly, r: &[[f64; 3]], field: f64) -> (Vec<f64>, Moments, usize, Termination)
+where
+    DefaultAllocator: Allocator<D, D> + Allocator<D>,
+{
     let n = r.len();
     let q = theta.len();
     let mut m = accumulate(&theta, poly, r, field);
-    let (mut jtj, mut jte, mut c) = (m.jtj(), m.jte(), m.cost);
+    let ((mut jtj, mut jte), mut c) = (m.normal_in(d), m.cost);
     let mut lambda = 1e-6;
     let mut termination = Termination::MaxIterations;
     let mut iterations = 0;
@@ -242,7 +254,7 @@ fn levenberg_marquardt(mut theta: Vec<f64>, poly: Poly, r: &[[f64; 3]], field: f
         for k in 0..q {
             a[(k, k)] += lambda * jtj[(k, k)].max(1e-300);
         }
-        let Some(step) = a.cholesky().map(|ch| ch.solve(&(-&jte))) else {
+        let Some(step): Option<OVector<f64, D>> = a.cholesky().map(|ch| ch.solve(&(-&jte))) else {
             lambda *= 10.0;
             if lambda > 1e10 {
                 break;
@@ -255,14 +267,14 @@ fn levenberg_marquardt(mut theta: Vec<f64>, poly: Poly, r: &[[f64; 3]], field: f
         // the Gauss–Newton decrease δᵀJᵀJδ of this step
         let decrease = step.dot(&(&jtj * &step));
         if ct <= c {
-            let small = step.norm() <= 1e-12 * (DVector::from_column_slice(&theta).norm() + 1e-12);
+            let small = step.norm() <= 1e-12 * (DVectorView::from_slice(&theta, q).norm() + 1e-12);
             // converged: the cost no longer changes, or (above 10,000 rows, where the
             // cost's own rounding is larger) the decrease is below 1e-12 of the cost: a
             // step ~1e-6 of the standard errors
             let converged = c - ct <= 1e-14 * c.max(1e-300) || (n > 10_000 && decrease <= 1e-12 * ct);
             theta = trial;
             m = mt;
-            (jtj, jte, c) = (m.jtj(), m.jte(), m.cost);
+            ((jtj, jte), c) = (m.normal_in(d), m.cost);
             lambda = (lambda * 0.1).max(1e-12);
             if converged {
                 termination = Termination::Converged;
