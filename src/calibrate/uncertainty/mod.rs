@@ -256,13 +256,15 @@ fn influence_matrix(s: &Steps<'_>, sums: &Sums, q: usize) -> DMatrix<f64> {
 pub struct Propagation<'a> {
     ctx: Ctx<'a>,
     p: DMatrix<f64>,
+    /// Every row's influence, kept from the noise estimate when it took every row.
+    influences: Vec<DMatrix<f64>>,
     pub analysis: Analysis,
 }
 
 impl Propagation<'_> {
     /// `L_i`: how row i's reading moves the estimate (coefficients, then φ, θ, ψ; n×3).
     pub fn influence(&self, i: usize) -> DMatrix<f64> {
-        self.ctx.influence(&self.p, &self.ctx.row(i))
+        self.influences.get(i).cloned().unwrap_or_else(|| self.ctx.influence(&self.p, &self.ctx.row(i)))
     }
 }
 
@@ -293,16 +295,17 @@ pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
     .unwrap_or_else(|| Sums::new(s.poly.order, q));
     let p = influence_matrix(&s, &sums, q);
     let cov = &p * &sums.mm() * p.transpose();
-    let (sigma2, dof) = pooled_noise(&ctx, &p, &cov, &sums);
-    Propagation { ctx, p, analysis: Analysis { unit_cov: cov, sigma2, dof } }
+    let (sigma2, dof, influences) = pooled_noise(&ctx, &p, &cov, &sums);
+    Propagation { ctx, p, influences, analysis: Analysis { unit_cov: cov, sigma2, dof } }
 }
 
 /// σ̂²: the residuals' sum of squares over all steps divided by its expected value
 /// `tr(U·Cov) + 2·cross + local` per unit σ², where the O(p) terms U and cross come from
 /// every k-th row with weight k (at most ~20,000 rows). Per row and step, with g the
 /// residual's gradient in the estimate and v its derivative in the reading: U gains
-/// `g·gᵀ` and `cross` gains `gᵀ·L_i·v`.
-fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) -> (f64, f64) {
+/// `g·gᵀ` and `cross` gains `gᵀ·L_i·v`. Also returns the rows' influences L_i when it took
+/// every row (the gross-error test needs them again).
+fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) -> (f64, f64, Vec<DMatrix<f64>>) {
     let (s, q) = (&ctx.s, ctx.q);
     let n = s.raw.len();
     let stride = n.div_ceil(20_000).max(1);
@@ -310,6 +313,7 @@ fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) ->
     let mut u = [DMatrix::zeros(np, np), DMatrix::zeros(np, np), DMatrix::zeros(np, np)];
     let mut cross = [0.0; 3];
     let mut g = DVector::zeros(np);
+    let mut kept = Vec::with_capacity(if stride == 1 { n } else { 0 });
     for i in (0..n).step_by(stride) {
         let weight = stride as f64;
         let row = ctx.row(i);
@@ -331,6 +335,9 @@ fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) ->
             ctx.spread(wp, &row.pw, &mut g, 0);
             (g[q], g[q + 1], g[q + 2]) = (wa[0], wa[1], *wpsi);
             add(2, &g, wr);
+        }
+        if stride == 1 {
+            kept.push(l);
         }
     }
     // tr(U·Cov) from U's lower triangle (syger fills only that)
@@ -357,5 +364,5 @@ fn pooled_noise(ctx: &Ctx, p: &DMatrix<f64>, cov: &DMatrix<f64>, sums: &Sums) ->
             dof += ex / (d2 / rows);
         }
     }
-    (if expected > 0.0 { ssr / expected } else { f64::NAN }, dof)
+    (if expected > 0.0 { ssr / expected } else { f64::NAN }, dof, kept)
 }
