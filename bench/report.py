@@ -238,6 +238,8 @@ def main():
     a("")
     a("## Targets")
     a("")
+    a("Where the time of the targets not met goes, and what meeting them would take: docs/PROFILE.md.")
+    a("")
     a("| target | measured | |")
     a("|---|---:|---|")
     def at_most(label, ms, limit, unit):
