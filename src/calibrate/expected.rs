@@ -35,6 +35,11 @@ impl Expected {
             for i in rows {
                 let a = &angles[i];
                 let key = a.map(f64::to_bits);
+                // a row at the orientation of the row before it (a table holds each one a while)
+                if let Some(&k) = e.index.last().filter(|_| i > 0 && angles[i - 1].map(f64::to_bits) == key) {
+                    e.index.push(k);
+                    continue;
+                }
                 if let Some(&(_, k)) = recent.iter().find(|r| r.0 == key) {
                     e.index.push(k);
                     continue;
