@@ -280,7 +280,8 @@ pub fn accumulate(theta: &[f64], poly: Poly, r: &[[f64; 3]], field: f64) -> Mome
 /// [`accumulate`]'s block for the plain frame (no temperature terms): the same sums in the
 /// same order as [`Moments::add`], kept in locals for the block, two rows per turn so that
 /// each sum is loaded once for both (it still adds row i before row i + 1: the same bits;
-/// an odd last row is paired with zeros, which change no sum).
+/// an odd last row is paired with zeros, which change no sum). Not [`Moments::add_pair`]:
+/// with the sums behind `&mut self` the pass took ~30 % longer (100k rows, one thread).
 fn plain_block(m: &mut Moments, p: &[f64; 9], r: &[[f64; 3]], field: f64) {
     let (mut s, mut t) = ([0.0; 45], [0.0; 9]);
     let (mut cost, mut max_abs, mut d2) = (0.0, 0.0_f64, 0.0);
