@@ -277,10 +277,10 @@ pub fn ratio_sweep(n: usize, o: &AccuracyOptions) -> Result<RatioSweep> {
 #[derive(Debug, Clone, Serialize, serde::Deserialize, Default)]
 pub struct McSums {
     pub runs: usize,
-    /// [profile][sensor][parameter] (for [`monte_carlo`] profile 0 is the dual, 1 the
+    /// `[profile][sensor][parameter]` (for [`monte_carlo`] profile 0 is the dual, 1 the
     /// common; angles in degrees).
     pub param_sq: Vec<[[f64; 12]; 2]>,
-    /// [profile][attitude][inclination, azimuth, tool face] (degrees²).
+    /// `[profile][attitude][inclination, azimuth, tool face]` (degrees²).
     pub survey_sq: Vec<[[f64; 3]; 7]>,
 }
 
