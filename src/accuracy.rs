@@ -361,10 +361,10 @@ pub fn monte_carlo_over(lists: &[Vec<Orientation>], dip: f64, o: &AccuracyOption
 #[derive(Debug, Clone, Serialize)]
 pub struct MonteCarlo {
     pub runs: usize,
-    /// [profile: dual, common][sensor: g, h][parameter]: observed RMS / predicted std.
+    /// `[profile: dual, common][sensor: g, h][parameter]`: observed RMS / predicted std.
     pub observed_rms: [[Vec<f64>; 2]; 2],
     pub predicted_std: [[Vec<f64>; 2]; 2],
-    /// [profile][attitude][inclination, azimuth, tool face] observed RMS (degrees).
+    /// `[profile][attitude][inclination, azimuth, tool face]` observed RMS (degrees).
     pub survey_observed_rms_deg: [Vec<[f64; 3]>; 2],
     pub survey_predicted_std_deg: [Vec<[f64; 3]>; 2],
     /// Largest |observed/predicted − 1| over all parameters of both profiles.

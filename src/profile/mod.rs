@@ -1,6 +1,6 @@
 //! Optimal and common table orientations, dilution and profiles (docs/MODEL.md §4).
 //!
-//! [`sensitivity`] gives each parameter's sensitivity curve and its peaks; the common
+//! [`sensitivity`](mod@sensitivity) gives each parameter's sensitivity curve and its peaks; the common
 //! angle is the periodic midpoint rule `α_M = α_M,G + wrap_P(α_M,H − α_M,G)/2`;
 //! [`stations`] builds the orientation lists and picks the pairing; [`timing`] says
 //! how long a list takes; [`sweep`] is dilution versus dip for the plots.

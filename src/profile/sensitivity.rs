@@ -12,7 +12,7 @@ use crate::model::{sf_residual, xa_residual, za_residual, Dual, NOMINAL_SF};
 pub use crate::params::Sensor;
 use nalgebra::Vector3;
 
-/// Sensitivity of parameter `k` ([`PARAM_NAMES`] order) for the unit field `r` in the
+/// Sensitivity of parameter `k` ([`PARAM_NAMES`](crate::params::PARAM_NAMES) order) for the unit field `r` in the
 /// body frame: the absolute derivative of the step's residual at the nominal
 /// calibration (M = I, b = 0, R = I, F = 1).
 pub fn sensitivity(k: usize, r: &Vector3<f64>) -> f64 {

@@ -3,7 +3,7 @@
 //!
 //! Per triad: `raw = K·Q_sᵀ·v_B + b + n` (docs/MODEL.md §2), with K = diag(1 + s) + a strictly
 //! upper/lower non-orthogonality part, Q_s a small mounting rotation, b a bias and n
-//! white Gaussian noise. The truth calibration is the [`TriadCal`] that inverts
+//! white Gaussian noise. The truth calibration is the [`TriadCal`](crate::model::TriadCal) that inverts
 //! `K·Q_sᵀ`: `A = (K·Q_sᵀ)⁻¹ = R·M` by QR.
 
 pub mod examples;

@@ -11,7 +11,7 @@
 //! influence on the estimate (§3.6) and U = Σ_j L_j L_jᵀ,
 //! `ρ_i ≈ (D + C·L_i)·n_i + C·Σ_{j≠i} L_j·n_j`, whose covariance whitens it (a row the fit
 //! did not use: `D·Dᵀ + C·U·Cᵀ`). Above 20,000 rows the terms in C are O(p/N) and left out.
-//! σ is robust ([`robust_sigma`]) over the whitened residuals of the rows fitted, floored at
+//! σ is robust (`robust_sigma`) over the whitened residuals of the rows fitted, floored at
 //! 10⁻⁶ of the field.
 
 mod residuals;
@@ -295,7 +295,7 @@ fn search<'a>(s: &'a Samples, o: &'a Options, tested0: &Tested) -> std::result::
     Ok(found.map(|(f, t)| (excluded, f, t, failed)))
 }
 
-/// Fits, finds the gross errors ([`search`]) and refits without them — unless the user
+/// Fits, finds the gross errors (`search`) and refits without them — unless the user
 /// keeps them, or so many rows fail that the readings cannot have been static (more than
 /// 20 % would have to go).
 pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options) -> Result<(Fit<'a>, Outcome)> {

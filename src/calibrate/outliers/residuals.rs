@@ -16,7 +16,7 @@ use std::borrow::Cow;
 
 /// Tests every row of `all` against a fit made on the rows `used` (ascending indices into
 /// `all`; `None`: all of them): each row's largest residual in robust σ (none where its
-/// leverage is beyond [`MAX_LEVERAGE`]).
+/// leverage is beyond [`MAX_LEVERAGE`](super::MAX_LEVERAGE)).
 pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
     let every: Vec<usize>;
     let used = match used {
