@@ -193,15 +193,7 @@ impl Moments {
             return;
         };
         let ((e0, g0, _, d0), (e1, g1, _, d1)) = (a, b);
-        let (s, t) = (&mut self.s[0], &mut self.t[0]);
-        let mut k = 0;
-        for a in 0..9 {
-            for b in a..9 {
-                s[k] = s[k] + g0[a] * g0[b] + g1[a] * g1[b];
-                k += 1;
-            }
-            t[a] = t[a] + e0 * g0[a] + e1 * g1[a];
-        }
+        pair_sums(&mut self.s[0], &mut self.t[0], (e0, g0), (e1, g1));
         self.cost = self.cost + e0 * e0 + e1 * e1;
         self.max_abs = self.max_abs.max(e0.abs()).max(e1.abs());
         self.d2 = self.d2 + d0 + d1;
@@ -248,10 +240,6 @@ impl Moments {
     pub fn jtj(&self) -> DMatrix<f64> {
         self.normal_in(Dyn(9 * (self.order + 1))).0
     }
-    /// `Jᵀe`.
-    pub fn jte(&self) -> DVector<f64> {
-        self.normal_in(Dyn(9 * (self.order + 1))).1
-    }
 }
 
 /// One pass over the rows at coefficients `theta`: the sums of [`Moments`].
@@ -277,11 +265,25 @@ pub fn accumulate(theta: &[f64], poly: Poly, r: &[[f64; 3]], field: f64) -> Mome
     .unwrap_or_else(|| Moments::new(poly.order))
 }
 
+/// `JᵀJ`'s 45 sums and `Jᵀe`'s 9 gaining two rows `(e, g)`, the first before the second:
+/// each sum is loaded once for both, and still adds row i before row i + 1 (the same bits).
+#[inline(always)]
+fn pair_sums(s: &mut [f64; 45], t: &mut [f64; 9], (e0, g0): (f64, &[f64; 9]), (e1, g1): (f64, &[f64; 9])) {
+    let mut k = 0;
+    for a in 0..9 {
+        for b in a..9 {
+            s[k] = s[k] + g0[a] * g0[b] + g1[a] * g1[b];
+            k += 1;
+        }
+        t[a] = t[a] + e0 * g0[a] + e1 * g1[a];
+    }
+}
+
 /// [`accumulate`]'s block for the plain frame (no temperature terms): the same sums in the
-/// same order as [`Moments::add`], kept in locals for the block, two rows per turn so that
-/// each sum is loaded once for both (it still adds row i before row i + 1: the same bits;
-/// an odd last row is paired with zeros, which change no sum). Not [`Moments::add_pair`]:
-/// with the sums behind `&mut self` the pass took ~30 % longer (100k rows, one thread).
+/// same order as [`Moments::add`], kept in locals for the block, two rows per turn
+/// ([`pair_sums`]; an odd last row is paired with zeros, which change no sum). Not through
+/// [`Moments::add_pair`]: with the sums behind `&mut self` the pass took ~30 % longer (100k
+/// rows, one thread).
 fn plain_block(m: &mut Moments, p: &[f64; 9], r: &[[f64; 3]], field: f64) {
     let (mut s, mut t) = ([0.0; 45], [0.0; 9]);
     let (mut cost, mut max_abs, mut d2) = (0.0, 0.0_f64, 0.0);
@@ -289,14 +291,7 @@ fn plain_block(m: &mut Moments, p: &[f64; 9], r: &[[f64; 3]], field: f64) {
     for pair in r.chunks(2) {
         let (e0, g0, d0) = row(&pair[0]);
         let (e1, g1, d1) = pair.get(1).map_or((0.0, [0.0; 9], [0.0; 3]), row);
-        let mut k = 0;
-        for a in 0..9 {
-            for b in a..9 {
-                s[k] = s[k] + g0[a] * g0[b] + g1[a] * g1[b];
-                k += 1;
-            }
-            t[a] = t[a] + e0 * g0[a] + e1 * g1[a];
-        }
+        pair_sums(&mut s, &mut t, (e0, &g0), (e1, &g1));
         cost = cost + e0 * e0 + e1 * e1;
         max_abs = max_abs.max(e0.abs()).max(e1.abs());
         d2 = d2 + (d0[0] * d0[0] + d0[1] * d0[1] + d0[2] * d0[2]) + (d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2]);
@@ -308,7 +303,8 @@ fn plain_block(m: &mut Moments, p: &[f64; 9], r: &[[f64; 3]], field: f64) {
 /// Normal equations `JᵀJ`, `Jᵀe` and the cost `Σe²` of the nine-parameter residual at `p`.
 pub fn normal_equations(p: &[f64; 9], r: &[[f64; 3]], field: f64) -> (DMatrix<f64>, DVector<f64>, f64) {
     let m = accumulate(p, Poly { order: 0, x: None }, r, field);
-    (m.jtj(), m.jte(), m.cost)
+    let (jtj, jte) = m.normal_in(Dyn(9));
+    (jtj, jte, m.cost)
 }
 
 /// Worst sensor-frame standard deviation over both triads, per unit reading noise, of a

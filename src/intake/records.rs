@@ -82,8 +82,8 @@ impl Data {
                 ReadRecordResult::Record => {
                     // the line the record starts on: its end, less the line ends inside quotes
                     let (now, ended) = (self.csv.line(), (last == b'\n') as u64);
-                    let end = (now - ended) as usize;
-                    let inside = if now - self.start_line > ended { newlines(&self.out[..self.nout]) } else { 0 };
+                    let end = now.saturating_sub(ended) as usize;
+                    let inside = if now.saturating_sub(self.start_line) > ended { newlines(&self.out[..self.nout]) } else { 0 };
                     let line = end.saturating_sub(inside);
                     self.start_line = now;
                     let r = self.record(line, !eof);
