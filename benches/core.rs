@@ -135,11 +135,13 @@ fn rows_1m(c: &mut Criterion) {
 /// Accuracy prediction (dual vs common at 73°) and 100 Monte Carlo runs (each: a random
 /// module read over both profiles and calibrated twice), as the page's accuracy tab.
 fn accuracy(c: &mut Criterion) {
-    let o = drillcal::accuracy::AccuracyOptions::default();
-    c.bench_function("accuracy/compare_73", |b| b.iter(|| drillcal::accuracy::compare(black_box(73.0), &o).expect("compare")));
+    let o = drillcal::design::accuracy::AccuracyOptions::default();
+    c.bench_function("accuracy/compare_73", |b| b.iter(|| drillcal::design::accuracy::compare(black_box(73.0), &o).expect("compare")));
     let mut g = c.benchmark_group("monte_carlo");
     g.sample_size(20);
-    g.bench_function("100_runs_73", |b| b.iter(|| drillcal::accuracy::monte_carlo(black_box(73.0), &o, 0, 100).expect("monte carlo")));
+    g.bench_function("100_runs_73", |b| {
+        b.iter(|| drillcal::design::accuracy::monte_carlo(black_box(73.0), &o, 0, 100).expect("monte carlo"))
+    });
     g.finish();
 }
 

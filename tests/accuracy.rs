@@ -7,14 +7,14 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::accuracy::{compare, monte_carlo, predict, summarize, AccuracyOptions};
+use drillcal::design::accuracy::{compare, monte_carlo, predict, summarize, AccuracyOptions};
 use drillcal::profile::{Profile, Station, Timing};
 
 fn worst_sf(v: &[f64]) -> f64 {
     v[..9].iter().cloned().fold(0.0, f64::max)
 }
 
-fn list(l: &[Station]) -> Vec<drillcal::geometry::Orientation> {
+fn list(l: &[Station]) -> Vec<drillcal::base::geometry::Orientation> {
     l.iter().map(Station::orientation).collect()
 }
 

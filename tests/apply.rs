@@ -8,16 +8,16 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::apply::{apply, parse_limits, ApplyOptions, ApplyReport, BLimit, Place};
-use drillcal::calfile::{self, Calibration};
+use drillcal::base::geometry::{wrap_deg, Orientation};
+use drillcal::base::rng::Rng;
+use drillcal::base::warning::Warning;
 use drillcal::calibrate::{calibrate, Options};
-use drillcal::certificate::{certificate, CertificateOptions};
-use drillcal::geometry::{wrap_deg, Orientation};
+use drillcal::field::apply::{apply, parse_limits, ApplyOptions, ApplyReport, BLimit, Place};
+use drillcal::field::calfile::{self, Calibration};
+use drillcal::field::certificate::{certificate, CertificateOptions};
 use drillcal::profile::{Profile, Timing};
-use drillcal::rng::Rng;
 use drillcal::simulate::survey::{survey, SurveyOptions};
 use drillcal::simulate::{read_module, ErrorSizes, SimOptions, TriadTruth};
-use drillcal::warning::Warning;
 use serde_json::Value;
 
 const TEMPERATURE: &str = include_str!("data/cal-temperature.json");
@@ -104,7 +104,7 @@ fn interference_fails_qc_and_clean_shots_pass() {
 #[test]
 fn reference_and_limits_from_the_world_magnetic_model() {
     let place = Place { lat_deg: 44.43, lon_deg: 26.10, height_m: 0.0, date: "2026-06-01".into() };
-    let f = drillcal::dip::field_at(44.43, 26.10, 0.0, "2026-06-01").expect("wmm");
+    let f = drillcal::base::dip::field_at(44.43, 26.10, 0.0, "2026-06-01").expect("wmm");
     let (acc, mag, cal, _) = calibrated(21, f.dip_deg, f.total_field_nt, 5e-4);
     let sv = survey(&acc, &mag, &SurveyOptions { shots: 40, seed: 22, dip_deg: f.dip_deg, ..Default::default() }).expect("survey");
     let o = ApplyOptions { place: Some(place), ..Default::default() };
@@ -116,7 +116,7 @@ fn reference_and_limits_from_the_world_magnetic_model() {
     assert_eq!((q.limits.g, q.limits.b, q.limits.dip_deg), (Some(0.003), Some(300.0), Some(0.25)));
     assert!(q.pass, "failed {:?}", q.failed_lines);
     // the same shots checked against Houston's field fail on Btotal and dip
-    let houston = drillcal::dip::field_at(29.76, -95.37, 0.0, "2026-06-01").expect("wmm");
+    let houston = drillcal::base::dip::field_at(29.76, -95.37, 0.0, "2026-06-01").expect("wmm");
     let o = ApplyOptions {
         place: Some(Place { lat_deg: 29.76, lon_deg: -95.37, height_m: 0.0, date: "2026-06-01".into() }),
         ..Default::default()
@@ -264,7 +264,7 @@ fn hand_made_temperature_model() {
     let temps = vec![25.0, 90.0, 150.0, 170.0, 10.0, 60.0];
     let g: Vec<[f64; 3]> = vec![[0.1, 0.2, 0.98], [-0.5, 0.3, 0.8], [0.7, -0.7, 0.1], [0.0, 0.0, 1.0], [0.3, 0.9, -0.3], [1.0, 0.0, 0.0]];
     let h: Vec<[f64; 3]> = g.iter().map(|r| [r[2] * 21000.0 + 300.0, r[0] * 40000.0, r[1] * 30000.0 - 100.0]).collect();
-    let s = drillcal::samples::Samples {
+    let s = drillcal::base::samples::Samples {
         lines: (10..16).collect(),
         g: Some(g.clone()),
         h: Some(h.clone()),
@@ -293,7 +293,7 @@ fn hand_made_temperature_model() {
         r.warnings.iter().filter(|w| matches!(w, Warning::TemperatureOutOfRange { .. })).map(|w| w.to_string()).collect();
     assert_eq!(out, ["2 rows outside the calibration's temperature range 20–150 °C, corrected by extrapolating its model: lines 13–14"]);
     // without a temperature column: corrected at the reference temperature, with a note
-    let s25 = drillcal::samples::Samples { temp: None, ..s };
+    let s25 = drillcal::base::samples::Samples { temp: None, ..s };
     let r = apply(&cal, &s25, &ApplyOptions { limits: Some("g=off,b=off,dip=off".into()), ..Default::default() }).expect("applies");
     assert!(r.notes.iter().any(|n| n.contains("no temperature column")), "{:?}", r.notes);
     let at_ref: [f64; 3] = cal.accelerometer.as_ref().expect("g").correct(&g[0], None).into();
@@ -419,7 +419,7 @@ fn edited_files_never_panic() {
     let (acc, mag, _, json) = calibrated(81, 73.0, 51000.0, 1e-3);
     let sv = survey(&acc, &mag, &SurveyOptions { shots: 5, seed: 82, ..Default::default() }).expect("survey");
     let s = sv.samples(true);
-    let s_temp = drillcal::samples::Samples { temp: Some(vec![-40.0, 25.0, 90.0, 200.0, 1e6]), ..s.clone() };
+    let s_temp = drillcal::base::samples::Samples { temp: Some(vec![-40.0, 25.0, 90.0, 200.0, 1e6]), ..s.clone() };
     let base = calfile::load(TEMPERATURE).expect("loads");
     let (mut cases, mut loaded) = (0, 0);
     for text in [TEMPERATURE, json.as_str()] {
@@ -447,7 +447,7 @@ fn edited_files_never_panic() {
                         let _ = apply(&cal, samples, &o);
                     }
                 }
-                let _ = drillcal::compare::compare(&base, &cal);
+                let _ = drillcal::field::compare::compare(&base, &cal);
                 let _ = certificate(&cal, None, &CertificateOptions::default());
                 let _ = calfile::coefficients_csv(&cal);
             }

@@ -6,9 +6,9 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
+use drillcal::base::params::{Sensor, Step, PARAM_NAMES};
 use drillcal::calibrate::Warning;
 use drillcal::calibrate::{calibrate, calibrate_csv, Options, Report, TriadReport};
-use drillcal::params::{Sensor, Step, PARAM_NAMES};
 use drillcal::simulate::{simulate, SimOptions, TriadTruth};
 
 /// Normalized errors (estimate − truth)/σ̂ of the twelve parameters of a triad.
@@ -18,7 +18,8 @@ fn z_scores(t: &TriadReport, truth: &TriadTruth) -> Vec<f64> {
     (0..12)
         .map(|k| {
             let se = if k < 9 { t.std_err[PARAM_NAMES[k]].expect("std err") } else { cov[(k, k)].sqrt() };
-            let d = if k < 9 { est[k] - tr[k] } else { drillcal::geometry::wrap_deg((est[k] - tr[k]).to_degrees(), 360.0).to_radians() };
+            let d =
+                if k < 9 { est[k] - tr[k] } else { drillcal::base::geometry::wrap_deg((est[k] - tr[k]).to_degrees(), 360.0).to_radians() };
             d / se
         })
         .collect()
@@ -214,7 +215,7 @@ fn same_report_on_one_thread_as_on_many() {
     ];
     for (o, bump) in cases {
         let mut s = simulate(&o).expect("simulate").samples();
-        assert!(s.len() >= drillcal::blocks::CONCURRENT_ROWS, "{} rows: below the threshold", s.len());
+        assert!(s.len() >= drillcal::base::blocks::CONCURRENT_ROWS, "{} rows: below the threshold", s.len());
         if bump {
             s.g.as_mut().expect("g")[17][1] += 0.05;
         }

@@ -6,13 +6,13 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::calfile::{self, Calibration};
+use drillcal::base::geometry::Orientation;
+use drillcal::base::params::Sensor;
+use drillcal::base::rng::Rng;
 use drillcal::calibrate::{calibrate, Options};
-use drillcal::compare::compare;
-use drillcal::geometry::Orientation;
-use drillcal::params::Sensor;
+use drillcal::field::calfile::{self, Calibration};
+use drillcal::field::compare::compare;
 use drillcal::profile::{Profile, Timing};
-use drillcal::rng::Rng;
 use drillcal::simulate::{read_module, ErrorSizes, SimOptions, TriadTruth};
 use nalgebra::Matrix3;
 use serde_json::Value;

@@ -5,7 +5,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::axes::AxisMap;
+use drillcal::base::axes::AxisMap;
 use drillcal::calibrate::{calibrate_csv, Options};
 use drillcal::intake::parse;
 use drillcal::simulate::{simulate, SimOptions};

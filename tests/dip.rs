@@ -5,7 +5,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::dip::{field_at, parse_dip};
+use drillcal::base::dip::{field_at, parse_dip};
 
 #[test]
 fn angle_forms() {

@@ -97,7 +97,7 @@ fn sap6_seeds_calibrate() {
     for (p, data) in seeds {
         let (o, text) = harness::calibrate_input(&data).expect("header");
         let r = drillcal::calibrate::calibrate_csv(&text, &o).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-        assert!(r.steps_run.contains(&drillcal::params::Step::Za), "{}: steps {:?}", p.display(), r.steps_run);
+        assert!(r.steps_run.contains(&drillcal::base::params::Step::Za), "{}: steps {:?}", p.display(), r.steps_run);
         let dip = r.quality.dip_mean_deg.unwrap_or(f64::NAN);
         assert!((60.0..75.0).contains(&dip), "{}: mean dip {dip}", p.display());
     }

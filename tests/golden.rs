@@ -84,7 +84,7 @@ fn values() -> BTreeMap<String, f64> {
         }
         v.insert(format!("profile/{dip:.4}/time_common"), p.times.common_s);
     }
-    let c = drillcal::accuracy::compare(73.0, &Default::default()).expect("accuracy");
+    let c = drillcal::design::accuracy::compare(73.0, &Default::default()).expect("accuracy");
     for k in 0..12 {
         v.insert(format!("accuracy/dual/g/{k:02}"), c.dual.std_g[k]);
         v.insert(format!("accuracy/dual/h/{k:02}"), c.dual.std_h[k]);

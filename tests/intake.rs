@@ -8,10 +8,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
+use drillcal::base::params::Sensor;
+use drillcal::base::warning::Warning;
 use drillcal::calibrate::{calibrate, calibrate_csv, Options};
 use drillcal::intake::{parse, read, Parsed, Samples, Stream};
-use drillcal::params::Sensor;
-use drillcal::warning::Warning;
 
 const REFERENCE: &str = include_str!("data/intake/reference.csv");
 

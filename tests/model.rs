@@ -7,8 +7,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::geometry::{azimuth, inclination, modulo, toolface, wrap_deg, Orientation};
-use drillcal::model::{gradient, ortho, sf_residual, xa_residual, z_align, za_residual, TriadCal};
+use drillcal::base::geometry::{azimuth, inclination, modulo, toolface, wrap_deg, Orientation};
+use drillcal::base::model::{gradient, ortho, sf_residual, xa_residual, z_align, za_residual, TriadCal};
 use drillcal::profile::sensitivity;
 use drillcal::simulate::Rng;
 use nalgebra::{Matrix3, Vector3};
@@ -101,7 +101,7 @@ fn geometry_identities() {
         let h = Orientation::new(ai, am, 0.0).field(dip);
         let shifted = Orientation::new(ai, am + dip - 90.0, 0.0).gravity();
         assert!((h - shifted).norm() < 1e-14, "the §1 identity");
-        assert!((drillcal::geometry::dip(&g, &o.field(dip)).to_degrees() - dip).abs() < 1e-9);
+        assert!((drillcal::base::geometry::dip(&g, &o.field(dip)).to_degrees() - dip).abs() < 1e-9);
     }
 }
 
@@ -135,7 +135,7 @@ fn calibration_matrix_round_trip() {
         assert!((cal.corrector()(&raw) - cal.apply(&raw)).norm() < 1e-14);
         let c = ortho(&cal.sf(), &[raw.x, raw.y, raw.z]);
         let zc = z_align(cal.phi, cal.theta, &c);
-        assert!((Vector3::from(drillcal::model::x_align(cal.psi, &zc)) - cal.apply(&raw)).norm() < 1e-12);
+        assert!((Vector3::from(drillcal::base::model::x_align(cal.psi, &zc)) - cal.apply(&raw)).norm() < 1e-12);
     }
     assert!(TriadCal::from_matrix(&Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0)), [0.0; 3]).is_none());
 }
@@ -144,8 +144,8 @@ fn calibration_matrix_round_trip() {
 /// residual code, to 1e-13, at random parameters, readings and angles (seeded).
 #[test]
 fn analytic_derivatives_equal_the_dual_numbers() {
-    use drillcal::model::{sf_residual_grad, xa_residual_grad, za_residual_grad};
-    let mut rng = drillcal::rng::Rng::new(7);
+    use drillcal::base::model::{sf_residual_grad, xa_residual_grad, za_residual_grad};
+    let mut rng = drillcal::base::rng::Rng::new(7);
     let mut u = || rng.uniform() * 2.0 - 1.0;
     for _ in 0..200 {
         let p: [f64; 9] =
@@ -162,7 +162,7 @@ fn analytic_derivatives_equal_the_dual_numbers() {
         }
         let c = ortho(&p, &r);
         let (z, g) = gradient(&[phi, theta, c[0], c[1], c[2]], |v| za_residual(v[0], v[1], &[v[2], v[3], v[4]]));
-        let an = drillcal::model::Angles::new(phi, theta, psi);
+        let an = drillcal::base::model::Angles::new(phi, theta, psi);
         let (z2, ga, gc) = za_residual_grad(&an, &c);
         assert!((z - z2).abs() < 1e-15);
         for k in 0..5 {

@@ -7,11 +7,11 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::accuracy::{monte_carlo_over, predict, summarize_over, AccuracyOptions};
+use drillcal::base::geometry::Orientation;
+use drillcal::base::model::PARAM_NAMES;
 use drillcal::calibrate::{calibrate, Options};
-use drillcal::geometry::Orientation;
-use drillcal::model::PARAM_NAMES;
-use drillcal::optimize::{compare, optimize, OptimizeOptions, Optimized};
+use drillcal::design::accuracy::{monte_carlo_over, predict, summarize_over, AccuracyOptions};
+use drillcal::design::optimize::{compare, optimize, OptimizeOptions, Optimized};
 use drillcal::simulate::{read_module, ErrorSizes, Rng, SimOptions, TriadTruth};
 
 fn list(o: &Optimized) -> Vec<Orientation> {
@@ -97,7 +97,7 @@ fn optimized_profile_passes_recovery() {
             let mag = TriadTruth::random(&mut rng, &ErrorSizes::default(), 1e-3, 1.0);
             let s = read_module(&SimOptions { dip_deg: dip, ..Default::default() }, acc, mag, &opt, &mut rng);
             let r = calibrate(&s.samples(), &Options { dip_deg: Some(dip), ..Default::default() }).expect("calibrate");
-            assert_eq!(r.steps_run, [drillcal::params::Step::Sf, drillcal::params::Step::Za, drillcal::params::Step::Xa]);
+            assert_eq!(r.steps_run, [drillcal::base::params::Step::Sf, drillcal::base::params::Step::Za, drillcal::base::params::Step::Xa]);
             for (t, truth) in
                 [(r.accelerometer.as_ref().expect("g"), &s.accelerometer), (r.magnetometer.as_ref().expect("h"), &s.magnetometer)]
             {

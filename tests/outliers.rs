@@ -8,10 +8,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
+use drillcal::base::rng::Rng;
+use drillcal::base::samples::Samples;
 use drillcal::calibrate::outliers::OutlierMode;
 use drillcal::calibrate::{calibrate, Options, Report, TriadReport, Warning};
-use drillcal::rng::Rng;
-use drillcal::samples::Samples;
 use drillcal::simulate::{simulate, SimOptions};
 
 const SEEDS: u64 = if cfg!(target_arch = "wasm32") { 8 } else { 40 };

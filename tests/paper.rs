@@ -6,7 +6,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::geometry::wrap_deg;
+use drillcal::base::geometry::wrap_deg;
 use drillcal::profile::{dilution_sweep, Profile, Timing};
 
 fn profile(dip: f64) -> Profile {

@@ -2,9 +2,9 @@
 //! calibrator's totality (any finite input gives Ok or a typed error, never a panic).
 #![cfg(not(target_arch = "wasm32"))]
 
+use drillcal::base::geometry::Orientation;
+use drillcal::base::samples::Samples;
 use drillcal::calibrate::{calibrate, Options};
-use drillcal::geometry::Orientation;
-use drillcal::samples::Samples;
 use proptest::prelude::*;
 
 proptest! {
@@ -29,7 +29,7 @@ proptest! {
         let sim = drillcal::simulate::simulate(&o).expect("simulate");
         let r = calibrate(&sim.samples(), &Options { dip_deg: Some(dip), ..Default::default() });
         let r = match r { Ok(r) => r, Err(e) => { prop_assert!(false, "dip {dip} {}: {e}", o.profile); unreachable!() } };
-        prop_assert_eq!(&r.steps_run, &vec![drillcal::params::Step::Sf, drillcal::params::Step::Za, drillcal::params::Step::Xa]);
+        prop_assert_eq!(&r.steps_run, &vec![drillcal::base::params::Step::Sf, drillcal::base::params::Step::Za, drillcal::base::params::Step::Xa]);
         for (t, truth) in [(r.accelerometer.as_ref(), &sim.accelerometer), (r.magnetometer.as_ref(), &sim.magnetometer)] {
             let t = t.expect("triad");
             let (e, w, cov) = (t.cal.params(), truth.cal.params(), t.unit_covariance.clone().expect("cov"));
@@ -160,7 +160,7 @@ proptest! {
         prop_assert_eq!(bits(&s.g), col(1), "{}", text);
         prop_assert_eq!(bits(&s.h), col(2), "{}", text);
         prop_assert_eq!(&s.lines, &(2..rows.len() as u32 + 2).collect::<Vec<_>>());
-        let decimal_comma = p.warnings.iter().any(|w| matches!(w, drillcal::warning::Warning::DecimalComma { .. }));
+        let decimal_comma = p.warnings.iter().any(|w| matches!(w, drillcal::base::warning::Warning::DecimalComma { .. }));
         let has_comma = d.comma && text.lines().skip(1).any(|l| l.contains(','));
         prop_assert_eq!(decimal_comma, has_comma);
     }

@@ -9,10 +9,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
+use drillcal::base::geometry::{inclination, Orientation};
+use drillcal::base::params::SF_NAMES;
+use drillcal::base::rng::Rng;
 use drillcal::calibrate::{calibrate, Options, Report, TriadReport};
-use drillcal::geometry::{inclination, Orientation};
-use drillcal::params::SF_NAMES;
-use drillcal::rng::Rng;
 use drillcal::simulate::{simulate, SimOptions, Simulation, TriadTruth};
 use nalgebra::Vector3;
 
@@ -101,9 +101,11 @@ fn coefficients_recovered_and_order_chosen() {
 fn correction_between_the_setpoints() {
     for (noise, limit) in [(1e-3, 0.6e-3), (1e-4, 0.6e-4)] {
         let (r, s) = run(&sim(7, &SETPOINTS, None, 2, noise), Some(2));
-        let flat =
-            calibrate(&drillcal::samples::Samples { temp: None, ..s.samples() }, &Options { dip_deg: Some(73.0), ..Default::default() })
-                .expect("flat");
+        let flat = calibrate(
+            &drillcal::base::samples::Samples { temp: None, ..s.samples() },
+            &Options { dip_deg: Some(73.0), ..Default::default() },
+        )
+        .expect("flat");
         let mut rng = Rng::new(9);
         for (k, (t, truth)) in both(&r, &s).into_iter().enumerate() {
             let flat_t = if k == 0 { flat.accelerometer.as_ref() } else { flat.magnetometer.as_ref() }.expect("flat triad");
@@ -219,7 +221,7 @@ fn the_report_at_t_ref_is_the_polynomial_at_t_ref() {
 #[test]
 fn the_file_carries_the_model_to_apply() {
     let (r, s) = run(&sim(13, &SETPOINTS, None, 2, 1e-3), None);
-    let cal = drillcal::calfile::load(&serde_json::to_string(&r).expect("json")).expect("loads");
+    let cal = drillcal::field::calfile::load(&serde_json::to_string(&r).expect("json")).expect("loads");
     let mut rng = Rng::new(3);
     let mut text = String::from("gx,gy,gz,hx,hy,hz,temp\n");
     let temps = [40.0, 75.0, 110.0, 150.0, 180.0];
@@ -230,8 +232,8 @@ fn the_file_carries_the_model_to_apply() {
         text.push_str(&format!("{},{},{},{},{},{},{t_c}\n", g[0], g[1], g[2], h[0], h[1], h[2]));
         let _ = k;
     }
-    let o = drillcal::apply::ApplyOptions { limits: Some("g=off,b=off,dip=off".into()), ..Default::default() };
-    let a = drillcal::apply::apply_csv(&cal, &text, &o).expect("applies");
+    let o = drillcal::field::apply::ApplyOptions { limits: Some("g=off,b=off,dip=off".into()), ..Default::default() };
+    let a = drillcal::field::apply::apply_csv(&cal, &text, &o).expect("applies");
     let inside: Vec<f64> =
         a.rows.iter().filter(|row| row.temp_c.is_some_and(|t| t <= 165.0)).map(|row| row.g_total.expect("g") - 1.0).collect();
     let rms = (inside.iter().map(|e| e * e).sum::<f64>() / inside.len() as f64).sqrt();

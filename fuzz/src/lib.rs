@@ -5,9 +5,9 @@
 //! Every entry point must return (an `Ok` or an `Err`), never panic. Beyond that a few
 //! cheap invariants are asserted: they are part of the API's contract.
 
-use drillcal::axes::AxisMap;
+use drillcal::base::axes::AxisMap;
+use drillcal::base::dip::{parse_angle, parse_dip};
 use drillcal::calibrate::{calibrate_csv, Options};
-use drillcal::dip::{parse_angle, parse_dip};
 use drillcal::intake::parse;
 
 /// `csv_parse`: arbitrary bytes → UTF-8 (lossy) → `intake::parse`; the raw bytes, pushed
@@ -133,7 +133,7 @@ pub fn calibrate(data: &[u8]) {
         assert!(r.rows > 0);
         assert!(r.accelerometer.is_some() || r.magnetometer.is_some(), "Ok without a triad");
         assert_eq!(r.corrected_csv.is_some(), o.corrected_csv);
-        assert!(r.steps_run.contains(&drillcal::params::Step::Sf));
+        assert!(r.steps_run.contains(&drillcal::base::params::Step::Sf));
     }
 }
 

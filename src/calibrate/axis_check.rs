@@ -3,8 +3,8 @@
 //! not show in step 1, so it is found here and reported with the mapping that fixes it.
 
 use super::fit::Fit;
-use crate::axes::AxisMap;
-use crate::warning::Warning;
+use crate::base::axes::AxisMap;
+use crate::base::warning::Warning;
 use nalgebra::{Matrix3, Vector3};
 
 /// Above this angle (degrees) between a triad's frame and the body frame, the triad's
@@ -23,7 +23,7 @@ pub fn check(fit: &mut Fit) {
         let block = |rows: std::ops::Range<usize>| {
             rows.fold(Matrix3::zeros(), |w, i| w + x.of(t.sensor, i).unwrap_or_else(Vector3::zeros) * ortho(i).normalize().transpose())
         };
-        let w = crate::blocks::fold(t.raw.len(), block, |a, b| *a += b).unwrap_or_else(Matrix3::zeros);
+        let w = crate::base::blocks::fold(t.raw.len(), block, |a, b| *a += b).unwrap_or_else(Matrix3::zeros);
         let svd = w.svd(true, true);
         let (Some(u), Some(vt)) = (svd.u, svd.v_t) else { continue };
         let q = u * vt;

@@ -1,7 +1,7 @@
 //! The corrected readings as CSV (`calibrate --corrected`, the page's download).
 
 use super::quality::TriadRows;
-use crate::samples::Samples;
+use crate::base::samples::Samples;
 
 /// The rows as CSV, the triads replaced by their corrected readings: `line`, the table
 /// angles, `gx gy gz`, `hx hy hz` (corrected), `group`.

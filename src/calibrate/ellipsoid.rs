@@ -2,7 +2,7 @@
 //! least squares (the smallest eigenvector of DᵀD), its shape matrix's Cholesky factor as
 //! the upper-triangular M and its centre as b.
 
-use crate::blocks;
+use crate::base::blocks;
 use nalgebra::{Matrix3, SMatrix, SymmetricEigen, Vector3};
 
 type Mat10 = SMatrix<f64, 10, 10>;

@@ -2,8 +2,8 @@
 //! (docs/MODEL.md §1), computed once per distinct orientation: a run repeats few
 //! orientations, and rows index into the distinct list.
 
-use crate::geometry::{toolface, Orientation};
-use crate::params::Sensor;
+use crate::base::geometry::{toolface, Orientation};
+use crate::base::params::Sensor;
 use nalgebra::Vector3;
 use std::collections::HashMap;
 
@@ -31,7 +31,7 @@ impl Expected {
         // a table repeats a few orientations: the recent ones are found without hashing
         let mut recent: Vec<([u64; 3], u32)> = Vec::new();
         let mut e = Expected { index: Vec::with_capacity(angles.len()), g: vec![], h: vec![], tf: [vec![], vec![]], first: vec![] };
-        crate::blocks::each(angles.len(), |rows| {
+        crate::base::blocks::each(angles.len(), |rows| {
             for i in rows {
                 let a = &angles[i];
                 let key = a.map(f64::to_bits);

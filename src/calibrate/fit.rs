@@ -8,15 +8,15 @@ use super::temperature::{self, Basis, OrderChoice};
 use super::uncertainty::{self, Analysis};
 use super::z_align::{self, RollGroup};
 use super::{x_align, Options};
-use crate::axes::AxisMap;
-use crate::error::{Error, Result};
-use crate::geometry::dip;
-use crate::information::Poly;
-use crate::model::{ortho, TriadCal};
-use crate::params::{Sensor, Step};
-use crate::samples::Samples;
-use crate::stats::Welford;
-use crate::warning::Warning;
+use crate::base::axes::AxisMap;
+use crate::base::error::{Error, Result};
+use crate::base::geometry::dip;
+use crate::base::information::Poly;
+use crate::base::model::{ortho, TriadCal};
+use crate::base::params::{Sensor, Step};
+use crate::base::samples::Samples;
+use crate::base::stats::Welford;
+use crate::base::warning::Warning;
 use nalgebra::{Matrix3, Vector3};
 use std::borrow::Cow;
 use std::sync::OnceLock;
@@ -224,7 +224,7 @@ pub fn dip_stats_of(n: usize, stride: usize, pair: impl Fn(usize) -> (Vector3<f6
         }
         w
     };
-    let w = crate::blocks::fold(n.div_ceil(stride), block, |a, b| a.merge(b)).unwrap_or_default();
+    let w = crate::base::blocks::fold(n.div_ceil(stride), block, |a, b| a.merge(b)).unwrap_or_default();
     if w.n == 0.0 {
         (f64::NAN, f64::NAN)
     } else {
@@ -294,7 +294,7 @@ impl<'a> Fit<'a> {
         // the two triads and the roll groups on their own (natively at the same time)
         let [g, h] = inputs;
         let ((g, h), groups) =
-            crate::blocks::both(s.len(), || crate::blocks::both(s.len(), || one(g), || one(h)), || z_align::roll_groups(s));
+            crate::base::blocks::both(s.len(), || crate::base::blocks::both(s.len(), || one(g), || one(h)), || z_align::roll_groups(s));
         let triads: Vec<Triad<'a>> = [g?, h?].into_iter().flatten().collect();
         let groups = groups?;
         let (mut dip_used, mut dip_source) = (o.dip_deg, DIP_FROM_USER);

@@ -24,9 +24,9 @@ pub mod uncertainty;
 pub mod x_align;
 pub mod z_align;
 
-use crate::error::Result;
-use crate::samples::Samples;
-pub use crate::warning::Warning;
+use crate::base::error::Result;
+use crate::base::samples::Samples;
+pub use crate::base::warning::Warning;
 pub use relative::Relative;
 pub use report::{NamedCovariance, Report, TriadReport, SCHEMA};
 
@@ -73,10 +73,10 @@ impl Default for Options {
 
 impl Options {
     fn validate(&self) -> Result<()> {
-        crate::validate::field_modulus(self.g, "g")?;
-        crate::validate::field_modulus(self.h, "h")?;
+        crate::base::validate::field_modulus(self.g, "g")?;
+        crate::base::validate::field_modulus(self.h, "h")?;
         if let Some(d) = self.dip_deg {
-            crate::validate::dip(d)?;
+            crate::base::validate::dip(d)?;
         }
         if !self.temp_ref_c.is_finite() || self.temp_ref_c.abs() > 1000.0 {
             return Err(crate::Error::input("temperature reference", format!("must be a temperature in °C, got {}", self.temp_ref_c)));

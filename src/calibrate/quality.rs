@@ -5,9 +5,9 @@
 use super::expected::Expected;
 use super::fit::Corrector;
 use super::z_align::RollGroup;
-use crate::geometry::{azimuth, dip, inclination, toolface, wrap_deg};
-use crate::samples::Samples;
-use crate::stats::{Range, RmsMax, Welford};
+use crate::base::geometry::{azimuth, dip, inclination, toolface, wrap_deg};
+use crate::base::samples::Samples;
+use crate::base::stats::{Range, RmsMax, Welford};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -239,7 +239,7 @@ impl Quality {
             b
         };
         // merged in block order, the rows listed reserved at once (20,000 of them are 6 MB)
-        let parts = crate::blocks::results(n, block);
+        let parts = crate::base::blocks::results(n, block);
         let listed: usize = parts.iter().map(|p| p.rows.len()).sum();
         let mut parts = parts.into_iter();
         let mut sums = parts.next().unwrap_or_else(|| Sums::new(q.groups.len()));

@@ -4,12 +4,12 @@
 //! (docs/MODEL.md §3.4).
 
 use super::fit::{dip_stats, dip_stats_of, Fit};
-use crate::axes::AxisMap;
-use crate::dual::{gradient, Dual};
-use crate::geometry::{rx, ry, rz, zyx_angles};
-use crate::model::{x_align as rot_z, z_align as rot_zy};
-use crate::params::{Sensor, Step};
-use crate::warning::Warning;
+use crate::base::axes::AxisMap;
+use crate::base::dual::{gradient, Dual};
+use crate::base::geometry::{rx, ry, rz, zyx_angles};
+use crate::base::model::{x_align as rot_z, z_align as rot_zy};
+use crate::base::params::{Sensor, Step};
+use crate::base::warning::Warning;
 use nalgebra::{SMatrix, Vector3};
 use serde::Serialize;
 

@@ -9,11 +9,11 @@ use super::sensor_frame::Termination;
 use super::temperature::{self, TemperatureReport};
 use super::z_align::{self, RollGroup};
 use super::{corrected, quality};
-use crate::model::TriadCal;
-use crate::params::Sensor;
-use crate::params::{Step, M_NAMES, PARAM_NAMES, SF_NAMES};
-use crate::samples::Samples;
-use crate::warning::{self, Warning};
+use crate::base::model::TriadCal;
+use crate::base::params::Sensor;
+use crate::base::params::{Step, M_NAMES, PARAM_NAMES, SF_NAMES};
+use crate::base::samples::Samples;
+use crate::base::warning::{self, Warning};
 use nalgebra::{DMatrix, Vector3};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -259,9 +259,9 @@ pub fn build(mut fit: Fit, all: &Samples, outcome: Outcome) -> Report {
     };
     let excluded = outcome.mask(&all.lines);
     // the triads' uncertainties and the quality figures on their own (natively at the same time)
-    let (reports, q) = crate::blocks::both(
+    let (reports, q) = crate::base::blocks::both(
         all.len(),
-        || crate::blocks::each_of(all.len(), &fit.triads, |t| triad_report(t, &fit)),
+        || crate::base::blocks::each_of(all.len(), &fit.triads, |t| triad_report(t, &fit)),
         || {
             quality::Quality::new(quality::Inputs {
                 samples: all,

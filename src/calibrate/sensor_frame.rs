@@ -2,17 +2,17 @@
 //! over the nine parameters — or over their temperature polynomials (§6) — from an
 //! algebraic ellipsoid start, by Levenberg–Marquardt.
 //!
-//! The solver accumulates the normal equations row by row ([`crate::information`])
+//! The solver accumulates the normal equations row by row ([`crate::base::information`])
 //! instead of forming the N×9 Jacobian: memory stays O(1) in the number of rows (a
 //! million-row file would otherwise need a 72 MB Jacobian and its QR), and with
 //! unit-scale fields the normal equations are well conditioned (the condition number is
 //! reported and checked).
 
 use super::ellipsoid;
-use crate::error::{Error, Result};
-pub use crate::information::Poly;
-use crate::information::{accumulate, normal_equations, Moments};
-use crate::model::SF_NAMES;
+use crate::base::error::{Error, Result};
+pub use crate::base::information::Poly;
+use crate::base::information::{accumulate, normal_equations, Moments};
+use crate::base::model::SF_NAMES;
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DMatrix, DVectorView, DefaultAllocator, Dim, Dyn, OVector, SMatrix, SymmetricEigen, Vector3};
 

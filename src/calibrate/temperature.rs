@@ -3,10 +3,10 @@
 //! and the coefficients in the reported form `p(T) = Σ_j p_j (T − T_ref)^j`.
 
 use super::sensor_frame::{self, SfFit};
-use crate::error::{Error, Result};
-use crate::information::Poly;
-use crate::params::SF_NAMES;
-use crate::tempmodel::TemperatureModel;
+use crate::base::error::{Error, Result};
+use crate::base::information::Poly;
+use crate::base::params::SF_NAMES;
+use crate::base::tempmodel::TemperatureModel;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -275,7 +275,7 @@ pub fn setpoint_fits(raw: &[[f64; 3]], setpoints: &[(f64, Vec<usize>)], field: f
         out.push(Setpoint {
             temp_c: *temp_c,
             rows: rows.len(),
-            m: crate::params::M_NAMES.iter().enumerate().map(|(k, n)| (*n, fit.theta[k])).collect(),
+            m: crate::base::params::M_NAMES.iter().enumerate().map(|(k, n)| (*n, fit.theta[k])).collect(),
             bias: [fit.theta[6], fit.theta[7], fit.theta[8]],
             std_err: SF_NAMES.iter().enumerate().map(|(k, n)| (*n, se(k))).collect(),
         });

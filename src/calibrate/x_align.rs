@@ -17,7 +17,7 @@ pub fn solve(
     c: impl Fn(usize) -> Vector3<f64> + Sync,
     expected: impl Fn(usize) -> (f64, f64) + Sync,
 ) -> Option<(f64, Vec<bool>)> {
-    let blocks = crate::blocks::results(n, |rows| {
+    let blocks = crate::base::blocks::results(n, |rows| {
         let (mut s, mut k) = (0.0, 0.0);
         let mut used = vec![false; rows.len()];
         for (u, i) in used.iter_mut().zip(rows) {

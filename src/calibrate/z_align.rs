@@ -4,9 +4,9 @@
 //! within-group scatter `Σ_g Σ_i (c_i − c̄_g)(c_i − c̄_g)ᵀ`; then `φ = atan2(u_y, u_z)`,
 //! `θ = atan2(−u'_x, u'_z)` with `u' = Rx(φ)·u`, so that `Ry(θ)·Rx(φ)·u = ẑ`.
 
-use crate::error::{Error, Result};
-use crate::geometry::{rx, wrap_deg};
-use crate::samples::Samples;
+use crate::base::error::{Error, Result};
+use crate::base::geometry::{rx, wrap_deg};
+use crate::base::samples::Samples;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 /// A roll group: row indices and a label.
@@ -142,7 +142,7 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
 
 /// The sum of a vector or matrix over blocks of `0..n` (in parallel natively; zero for none).
 fn sum_over<T: std::ops::AddAssign + Send>(n: usize, zero: T, f: impl Fn(std::ops::Range<usize>) -> T + Sync + Send) -> T {
-    crate::blocks::fold(n, f, |a, b| *a += b).unwrap_or(zero)
+    crate::base::blocks::fold(n, f, |a, b| *a += b).unwrap_or(zero)
 }
 
 /// Closed-form roll axis and (φ, θ) in radians. `expected_z[i]`, where known, is the
@@ -184,7 +184,7 @@ pub fn solve(
     }
     let mut u: Vector3<f64> = eig.eigenvectors.column(order[0]).into_owned();
     let score = match expected_z {
-        Some(ez) => crate::blocks::fold(n, |rows| rows.fold(0.0, |a, i| a + c(i).dot(&u) * ez[i]), |a, b| *a += b).unwrap_or(0.0),
+        Some(ez) => crate::base::blocks::fold(n, |rows| rows.fold(0.0, |a, i| a + c(i).dot(&u) * ez[i]), |a, b| *a += b).unwrap_or(0.0),
         None => 0.0,
     };
     if score < 0.0 || (score.abs() < 1e-9 && u.z < 0.0) {

@@ -3,9 +3,9 @@
 
 use super::io::{print, print_json};
 use super::Format;
-use drillcal::accuracy::{compare, monte_carlo, summarize, AccuracyOptions, ATTITUDES};
-use drillcal::dip;
-use drillcal::params::PARAM_NAMES;
+use drillcal::base::dip;
+use drillcal::base::params::PARAM_NAMES;
+use drillcal::design::accuracy::{compare, monte_carlo, summarize, AccuracyOptions, ATTITUDES};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -36,8 +36,8 @@ pub fn run(a: Args) -> Result<(), String> {
         #[derive(serde::Serialize)]
         struct Out<'a> {
             #[serde(flatten)]
-            c: &'a drillcal::accuracy::Comparison,
-            monte_carlo: Option<drillcal::accuracy::MonteCarlo>,
+            c: &'a drillcal::design::accuracy::Comparison,
+            monte_carlo: Option<drillcal::design::accuracy::MonteCarlo>,
         }
         print_json(&Out { c: &c, monte_carlo: mc })?;
         return Ok(());

@@ -2,8 +2,8 @@
 //! against the reference field, as a table, JSON or CSV.
 
 use super::io::{open_file, print, print_json, read_text, PlaceArgs};
-use drillcal::apply::{apply_parsed, ApplyOptions, ApplyReport, DEFAULT_LIMITS};
-use drillcal::{calfile, dip};
+use drillcal::field::apply::{apply_parsed, ApplyOptions, ApplyReport, DEFAULT_LIMITS};
+use drillcal::{base::dip, field::calfile};
 use std::fmt::Write;
 
 /// Output format of `apply`.

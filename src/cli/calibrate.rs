@@ -2,9 +2,9 @@
 
 use super::io::{open_file, print, print_json, warning_line, write_file};
 use super::Format;
+use drillcal::base::dip;
 use drillcal::calibrate::outliers::OutlierMode;
 use drillcal::calibrate::{self, Options, Report};
-use drillcal::dip;
 use std::fmt::Write;
 
 #[derive(clap::Args)]
@@ -110,7 +110,7 @@ fn temperature_table(o: &mut String, tm: &drillcal::calibrate::temperature::Temp
     let _ = writeln!(o, "  temperature: {:.1}–{:.1} °C, T_ref {} °C; {}", tm.range_c[0], tm.range_c[1], tm.ref_c, tm.order_reason);
     let head: Vec<String> = (0..=tm.order).map(|j| format!("{:>22}", ["p_0", "p_1 /°C", "p_2 /°C²", "p_3 /°C³"][j])).collect();
     let _ = writeln!(o, "  {:<6}{}", "", head.join(""));
-    for k in drillcal::params::SF_NAMES {
+    for k in drillcal::base::params::SF_NAMES {
         let Some(c) = tm.coefficients.get(k) else { continue };
         let se = tm.std_err.get(k);
         let cells: Vec<String> = c

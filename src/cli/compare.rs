@@ -2,8 +2,8 @@
 
 use super::io::{print, print_json, read_text};
 use super::Format;
-use drillcal::calfile;
-use drillcal::compare::{compare, Comparison};
+use drillcal::field::calfile;
+use drillcal::field::compare::{compare, Comparison};
 use std::fmt::Write;
 
 #[derive(clap::Args)]

@@ -1,7 +1,7 @@
 //! Files, JSON and the small text formats the commands share.
 
+use drillcal::base::params::Sensor;
 use drillcal::calibrate::Warning;
-use drillcal::params::Sensor;
 
 /// Opens a file for reading in blocks, refusing one larger than the CSV limit before reading it.
 /// The length of an opened file (0 if the system cannot say).
@@ -116,11 +116,11 @@ pub struct PlaceArgs {
 
 impl PlaceArgs {
     /// The place, where latitude and longitude are given (the date today unless given).
-    pub fn place(&self) -> Result<Option<drillcal::apply::Place>, String> {
+    pub fn place(&self) -> Result<Option<drillcal::field::apply::Place>, String> {
         let (Some(lat), Some(lon)) = (&self.lat, &self.lon) else { return Ok(None) };
-        Ok(Some(drillcal::apply::Place {
-            lat_deg: drillcal::dip::parse_angle(lat, "lat").map_err(|x| x.to_string())?,
-            lon_deg: drillcal::dip::parse_angle(lon, "lon").map_err(|x| x.to_string())?,
+        Ok(Some(drillcal::field::apply::Place {
+            lat_deg: drillcal::base::dip::parse_angle(lat, "lat").map_err(|x| x.to_string())?,
+            lon_deg: drillcal::base::dip::parse_angle(lon, "lon").map_err(|x| x.to_string())?,
             height_m: self.height,
             date: self.date.clone().unwrap_or_else(today),
         }))

@@ -2,9 +2,9 @@
 
 use super::io::{mmss, print, print_json, PlaceArgs};
 use super::Format;
-use drillcal::optimize::{compare, Comparison, OptimizeOptions};
+use drillcal::design::optimize::{compare, Comparison, OptimizeOptions};
 use drillcal::profile::{Pairing, Profile, Timing};
-use drillcal::{dip, Error};
+use drillcal::{base::dip, Error};
 use std::fmt::Write;
 
 #[derive(clap::Args)]

@@ -1,7 +1,7 @@
 //! `drillcal simulate`: readings of a module with known errors, and its truth as JSON.
 
 use super::io::{json, print, write_file};
-use drillcal::dip;
+use drillcal::base::dip;
 use drillcal::simulate::{simulate, SimOptions, TempCo};
 
 fn tempco(s: &str) -> Result<TempCo, String> {

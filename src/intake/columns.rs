@@ -2,9 +2,9 @@
 //! header (docs/FORMATS.md "CSV input").
 
 use super::limits;
-use crate::error::{Error, Result};
-use crate::params::Sensor;
-use crate::warning::Warning;
+use crate::base::error::{Error, Result};
+use crate::base::params::Sensor;
+use crate::base::warning::Warning;
 
 /// What a column holds.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]

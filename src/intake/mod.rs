@@ -21,9 +21,9 @@ mod reader;
 mod records;
 mod rows;
 
-use crate::error::{Error, Result};
-pub use crate::samples::Samples;
-use crate::warning::Warning;
+use crate::base::error::{Error, Result};
+pub use crate::base::samples::Samples;
+use crate::base::warning::Warning;
 pub use reader::Stream;
 
 /// Documented input limits (README "Limits").

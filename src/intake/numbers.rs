@@ -3,8 +3,8 @@
 //! (docs/FORMATS.md "CSV input").
 
 use super::limits;
-use crate::error::{Error, Result};
-use crate::warning::Warning;
+use crate::base::error::{Error, Result};
+use crate::base::warning::Warning;
 
 /// The decimal separator of a file: decided by the first number that has one, then the
 /// same for every number.

@@ -6,8 +6,8 @@
 use super::columns::{self, Header};
 use super::records::Data;
 use super::{limits, lines, Parsed};
-use crate::error::{Error, Result};
-use crate::warning::Warning;
+use crate::base::error::{Error, Result};
+use crate::base::warning::Warning;
 
 /// CSV bytes in, pushed in chunks of any size (split anywhere, even inside a UTF-8
 /// character or a quoted field); [`Stream::finish`] gives the samples.

@@ -8,8 +8,8 @@ use super::numbers::{self, Decimals};
 use super::reader::long_line;
 use super::rows::Rows;
 use super::{limits, Parsed};
-use crate::error::{Error, Result};
-use crate::warning::Warning;
+use crate::base::error::{Error, Result};
+use crate::base::warning::Warning;
 use csv_core::ReadRecordResult;
 
 /// The rows under the header.

@@ -1,7 +1,7 @@
 //! The rows read so far, column by column, as [`Samples`] will hold them.
 
 use super::columns::Header;
-use crate::samples::Samples;
+use crate::base::samples::Samples;
 use std::collections::HashMap;
 
 pub(super) struct Rows {

@@ -18,9 +18,9 @@ pub mod stations;
 pub mod sweep;
 pub mod timing;
 
-use crate::error::Result;
-use crate::geometry::wrap_deg;
-use crate::params::{group_of, step_of, ParamGroup, Step, PARAM_NAMES};
+use crate::base::error::Result;
+use crate::base::geometry::wrap_deg;
+use crate::base::params::{group_of, step_of, ParamGroup, Step, PARAM_NAMES};
 use sensitivity::{accel_optima, snap_mod, AccelOptimum, Curve};
 pub use sensitivity::{field_at, optimal_alpha_i, sensitivity, Sensor};
 use serde::Serialize;
@@ -218,7 +218,7 @@ impl Profile {
     }
 
     fn with_optima(dip_deg: f64, timing: &Timing, optima: &[AccelOptimum; 12]) -> Result<Self> {
-        crate::validate::dip(dip_deg)?;
+        crate::base::validate::dip(dip_deg)?;
         timing.validate()?;
         let mut parameters: Vec<ParameterProfile> = (0..12).map(|k| parameter_profile(k, &optima[k], dip_deg)).collect();
         let accelerometer = station_list(&parameters, |p| vec![p.alpha_m_g_deg]);

@@ -1,18 +1,18 @@
 //! Sensitivity curves and their peaks (docs/MODEL.md §4.1).
 //!
 //! The sensitivity of a parameter for a sensor at a table orientation is the absolute
-//! partial derivative of that step's residual ([`crate::model`]) at the nominal
+//! partial derivative of that step's residual ([`crate::base::model`]) at the nominal
 //! calibration, for the unit field the sensor sees there. It is obtained by
 //! differentiating the residual code with dual numbers, never from a typed copy of its
 //! closed form. With α_O = 0 and α_I at the accelerometer optimum, each curve is
 //! periodic in α_M with period P (90° or 180°, found numerically).
 
-use crate::geometry::{field_lab, gravity_lab, rotation_sc, toolface, wrap_deg, Orientation};
-use crate::model::{sf_residual, xa_residual, za_residual, Dual, NOMINAL_SF};
-pub use crate::params::Sensor;
+use crate::base::geometry::{field_lab, gravity_lab, rotation_sc, toolface, wrap_deg, Orientation};
+use crate::base::model::{sf_residual, xa_residual, za_residual, Dual, NOMINAL_SF};
+pub use crate::base::params::Sensor;
 use nalgebra::Vector3;
 
-/// Sensitivity of parameter `k` ([`PARAM_NAMES`](crate::params::PARAM_NAMES) order) for the unit field `r` in the
+/// Sensitivity of parameter `k` ([`PARAM_NAMES`](crate::base::params::PARAM_NAMES) order) for the unit field `r` in the
 /// body frame: the absolute derivative of the step's residual at the nominal
 /// calibration (M = I, b = 0, R = I, F = 1).
 pub fn sensitivity(k: usize, r: &Vector3<f64>) -> f64 {

@@ -3,9 +3,9 @@
 
 use super::sensitivity::{field_at, sensitivity, snap, AccelOptimum, Sensor};
 use super::{GroupMax, ParameterProfile};
-use crate::geometry::{wrap_deg, Orientation};
-use crate::information::worst_sf_std;
-use crate::params::Step;
+use crate::base::geometry::{wrap_deg, Orientation};
+use crate::base::information::worst_sf_std;
+use crate::base::params::Step;
 use serde::Serialize;
 
 /// One orientation of a profile, with the parameters it serves.

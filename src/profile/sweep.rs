@@ -3,8 +3,8 @@
 use super::sensitivity::{accel_optima, Curve, Sensor};
 use super::stations::{best_over, group_max_of, paired_stations, pairings, Pairing};
 use super::{parameter_profile, GroupMax, ParameterProfile};
-use crate::error::{Error, Result};
-use crate::params::PARAM_NAMES;
+use crate::base::error::{Error, Result};
+use crate::base::params::PARAM_NAMES;
 use serde::Serialize;
 
 /// Worst dilution per group versus dip.
@@ -73,7 +73,7 @@ pub struct CurveSet {
 
 /// The twelve parameters' normalized curves at `n` points over [0°, 360°].
 pub fn curves(dip_deg: f64, n: usize) -> Result<Vec<CurveSet>> {
-    crate::validate::dip(dip_deg)?;
+    crate::base::validate::dip(dip_deg)?;
     if !(2..=100_000).contains(&n) {
         return Err(Error::input("points", format!("must be between 2 and 100000, got {n}")));
     }

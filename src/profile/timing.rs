@@ -1,8 +1,8 @@
 //! How long a list of orientations takes on the table (docs/MODEL.md §4.4).
 
 use super::Station;
-use crate::error::{Error, Result};
-use crate::geometry::{wrap_deg, Orientation};
+use crate::base::error::{Error, Result};
+use crate::base::geometry::{wrap_deg, Orientation};
 use serde::Serialize;
 
 /// How the orientation lists are timed.

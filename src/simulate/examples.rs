@@ -2,10 +2,10 @@
 
 use super::survey::{survey, SurveyOptions};
 use super::{read_module, SimOptions, TriadTruth};
+use crate::base::error::Result;
+use crate::base::geometry::Orientation;
+use crate::base::rng::Rng;
 use crate::calibrate::{calibrate, Options, Report};
-use crate::error::Result;
-use crate::geometry::Orientation;
-use crate::rng::Rng;
 use nalgebra::Matrix3;
 use serde::Serialize;
 

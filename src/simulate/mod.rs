@@ -3,16 +3,16 @@
 //!
 //! Per triad: `raw = K·Q_sᵀ·v_B + b + n` (docs/MODEL.md §2), with K = diag(1 + s) + a strictly
 //! upper/lower non-orthogonality part, Q_s a small mounting rotation, b a bias and n
-//! white Gaussian noise. The truth calibration is the [`TriadCal`](crate::model::TriadCal) that inverts
+//! white Gaussian noise. The truth calibration is the [`TriadCal`](crate::base::model::TriadCal) that inverts
 //! `K·Q_sᵀ`: `A = (K·Q_sᵀ)⁻¹ = R·M` by QR.
 
 pub mod examples;
 pub mod survey;
 pub mod truth;
 
-use crate::error::{Error, Result};
-use crate::geometry::Orientation;
-pub use crate::rng::Rng;
+use crate::base::error::{Error, Result};
+use crate::base::geometry::Orientation;
+pub use crate::base::rng::Rng;
 use serde::{Deserialize, Serialize};
 pub use truth::{ErrorSizes, TempCo, TriadTruth};
 
@@ -145,7 +145,7 @@ pub fn read_module(o: &SimOptions, acc: TriadTruth, mag: TriadTruth, stations: &
 
 /// Checks the options of a simulation.
 pub fn check(o: &SimOptions) -> Result<()> {
-    crate::validate::dip(o.dip_deg)?;
+    crate::base::validate::dip(o.dip_deg)?;
     for (v, what) in [(o.noise_g, "noise-g"), (o.noise_h, "noise-h")] {
         if !(v.is_finite() && v >= 0.0) {
             return Err(Error::input(what, format!("must be a finite number ≥ 0, got {v}")));
@@ -221,8 +221,8 @@ impl Simulation {
         s
     }
     /// As parsed samples (no text round trip).
-    pub fn samples(&self) -> crate::samples::Samples {
-        crate::samples::Samples {
+    pub fn samples(&self) -> crate::base::samples::Samples {
+        crate::base::samples::Samples {
             lines: (1..=self.g.len()).map(|l| l as u32).collect(),
             g: Some(self.g.clone()),
             h: Some(self.h.clone()),

@@ -5,14 +5,14 @@
 //! magnetization), and keeps its truth.
 //!
 //! An attitude is the table orientation `(α_I, α_M, α_O) = (tool face, inclination,
-//! azimuth)` of [`crate::geometry`], so the shots can be written with the table columns
+//! azimuth)` of [`crate::base::geometry`], so the shots can be written with the table columns
 //! and checked against them.
 
 use super::TriadTruth;
-use crate::error::{Error, Result};
-use crate::geometry::{dip, toolface, Orientation};
-use crate::rng::Rng;
-use crate::samples::Samples;
+use crate::base::error::{Error, Result};
+use crate::base::geometry::{dip, toolface, Orientation};
+use crate::base::rng::Rng;
+use crate::base::samples::Samples;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -87,13 +87,13 @@ pub struct Survey {
 }
 
 fn check(o: &SurveyOptions) -> Result<()> {
-    crate::validate::dip(o.dip_deg)?;
+    crate::base::validate::dip(o.dip_deg)?;
     if !(1..=1_000_000).contains(&o.shots) {
         return Err(Error::input("shots", format!("must be between 1 and 1000000, got {}", o.shots)));
     }
     for (v, what) in [(o.g, "g"), (o.h, "h")] {
         if let Some(v) = v {
-            crate::validate::field_modulus(v, what)?;
+            crate::base::validate::field_modulus(v, what)?;
         }
     }
     for (v, what) in [(o.noise_g, "noise-g"), (o.noise_h, "noise-h"), (Some(o.interference), "interference")] {

@@ -1,10 +1,10 @@
 //! A simulated triad: its forward model, `raw = K·Q_sᵀ·v_B + b + n` (docs/MODEL.md §2),
 //! and the calibration that inverts it.
 
-use crate::geometry::{rx, ry, rz};
-use crate::model::TriadCal;
-use crate::rng::Rng;
-use crate::tempmodel::TemperatureModel;
+use crate::base::geometry::{rx, ry, rz};
+use crate::base::model::TriadCal;
+use crate::base::rng::Rng;
+use crate::base::tempmodel::TemperatureModel;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -128,7 +128,7 @@ impl TriadTruth {
                 _ => 0.0,
             })
         });
-        let names = crate::params::SF_NAMES;
+        let names = crate::base::params::SF_NAMES;
         let coefficients = names.iter().enumerate().map(|(a, n)| (*n, coef[a][..=order].to_vec())).collect();
         let model = TemperatureModel {
             ref_c,

@@ -26,7 +26,7 @@ struct CalibrateOptionsJs {
 fn options(v: JsValue) -> Result<Options, JsError> {
     let o: CalibrateOptionsJs = from_js(v, "options")?;
     let dip_deg = match o.dip.as_deref().map(str::trim) {
-        Some(d) if !d.is_empty() => Some(crate::dip::parse_dip(d).map_err(err)?),
+        Some(d) if !d.is_empty() => Some(crate::base::dip::parse_dip(d).map_err(err)?),
         _ => None,
     };
     let d = Options::default();
@@ -125,7 +125,7 @@ pub fn simulate(options_js: JsValue) -> Result<JsValue, JsError> {
     let o: SimulateOptionsJs = from_js(options_js, "options")?;
     let d = crate::simulate::SimOptions::default();
     let so = crate::simulate::SimOptions {
-        dip_deg: crate::dip::parse_dip(o.dip.as_deref().unwrap_or("73")).map_err(err)?,
+        dip_deg: crate::base::dip::parse_dip(o.dip.as_deref().unwrap_or("73")).map_err(err)?,
         profile: o.profile.unwrap_or_else(|| d.profile.clone()),
         seed: seed(o.seed)?,
         noise_g: o.noise_g.unwrap_or(d.noise_g),

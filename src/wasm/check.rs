@@ -3,7 +3,7 @@
 //! as the JS object of a calibration report (or a loaded calibration file).
 
 use super::{err, from_js, to_js};
-use crate::{apply, calfile, certificate, compare};
+use crate::field::{apply, calfile, certificate, compare};
 use wasm_bindgen::prelude::*;
 
 /// A calibration object from the page → the core's calibration file.

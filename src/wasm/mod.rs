@@ -43,13 +43,13 @@ pub fn build_info() -> Result<JsValue, JsError> {
 /// Parses a dip (`73`, `61°50'`, `61d50m`, `-35.5`) to degrees.
 #[wasm_bindgen(js_name = parseDip)]
 pub fn parse_dip(text: &str) -> Result<f64, JsError> {
-    crate::dip::parse_dip(text).map_err(err)
+    crate::base::dip::parse_dip(text).map_err(err)
 }
 
 /// Dip and field at a place and date (`YYYY-MM-DD`) from the World Magnetic Model.
 #[wasm_bindgen(js_name = fieldAt)]
 pub fn field_at(lat_deg: f64, lon_deg: f64, height_m: f64, date: &str) -> Result<JsValue, JsError> {
-    to_js(&crate::dip::field_at(lat_deg, lon_deg, height_m, date).map_err(err)?)
+    to_js(&crate::base::dip::field_at(lat_deg, lon_deg, height_m, date).map_err(err)?)
 }
 
 /// The input limits (bytes, rows, line and field length), for the page to check a file's

@@ -35,7 +35,7 @@ fn timing(dwell_s: f64, move_rate_deg_s: f64, oven: JsValue) -> Result<Timing, J
     Ok(Timing { dwell_s, move_rate_deg_s, setpoints: o.setpoints.unwrap_or(d.setpoints), settle_min: o.settle_min.unwrap_or(d.settle_min) })
 }
 
-fn accuracy_options(v: JsValue) -> Result<crate::accuracy::AccuracyOptions, JsError> {
+fn accuracy_options(v: JsValue) -> Result<crate::design::accuracy::AccuracyOptions, JsError> {
     from_js(v, "options")
 }
 
@@ -44,7 +44,7 @@ fn accuracy_options(v: JsValue) -> Result<crate::accuracy::AccuracyOptions, JsEr
 /// times a temperature calibration.
 #[wasm_bindgen(js_name = profile)]
 pub fn profile_js(dip: &str, dwell_s: f64, move_rate_deg_s: f64, curve_points: usize, oven: JsValue) -> Result<JsValue, JsError> {
-    let d = crate::dip::parse_dip(dip).map_err(err)?;
+    let d = crate::base::dip::parse_dip(dip).map_err(err)?;
     let p = Profile::new(d, &timing(dwell_s, move_rate_deg_s, oven)?).map_err(err)?;
     let curves = profile::curves(d, curve_points).map_err(err)?;
     let out = to_js(&p)?;
@@ -61,60 +61,60 @@ pub fn dilution_sweep(n: usize) -> Result<JsValue, JsError> {
 /// Predicted accuracy, dual vs common at `dip`; options `{noise_g, noise_h}`.
 #[wasm_bindgen(js_name = accuracy)]
 pub fn accuracy(dip: &str, options: JsValue) -> Result<JsValue, JsError> {
-    let d = crate::dip::parse_dip(dip).map_err(err)?;
-    to_js(&crate::accuracy::compare(d, &accuracy_options(options)?).map_err(err)?)
+    let d = crate::base::dip::parse_dip(dip).map_err(err)?;
+    to_js(&crate::design::accuracy::compare(d, &accuracy_options(options)?).map_err(err)?)
 }
 
 /// Common/dual error ratios at `n` dips over [−90°, 90°].
 #[wasm_bindgen(js_name = accuracySweep)]
 pub fn accuracy_sweep(n: usize, options: JsValue) -> Result<JsValue, JsError> {
-    to_js(&crate::accuracy::ratio_sweep(n, &accuracy_options(options)?).map_err(err)?)
+    to_js(&crate::design::accuracy::ratio_sweep(n, &accuracy_options(options)?).map_err(err)?)
 }
 
 /// Monte Carlo runs `first .. first + count` (sums, to merge in the worker for progress).
 #[wasm_bindgen(js_name = monteCarloChunk)]
 pub fn monte_carlo_chunk(dip: &str, options: JsValue, first: f64, count: usize) -> Result<JsValue, JsError> {
-    let d = crate::dip::parse_dip(dip).map_err(err)?;
+    let d = crate::base::dip::parse_dip(dip).map_err(err)?;
     if !(first.is_finite() && first >= 0.0 && first.fract() == 0.0) {
         return Err(JsError::new(&format!("first: must be a non-negative integer, got {first}")));
     }
-    to_js(&crate::accuracy::monte_carlo(d, &accuracy_options(options)?, first as u64, count).map_err(err)?)
+    to_js(&crate::design::accuracy::monte_carlo(d, &accuracy_options(options)?, first as u64, count).map_err(err)?)
 }
 
 /// Merged Monte Carlo sums → observed RMS next to the prediction.
 #[wasm_bindgen(js_name = monteCarloSummary)]
 pub fn monte_carlo_summary(dip: &str, options: JsValue, sums: JsValue) -> Result<JsValue, JsError> {
-    let d = crate::dip::parse_dip(dip).map_err(err)?;
+    let d = crate::base::dip::parse_dip(dip).map_err(err)?;
     let o = accuracy_options(options)?;
-    let s: crate::accuracy::McSums = serde_wasm_bindgen::from_value(sums).map_err(|e| JsError::new(&format!("sums: {e}")))?;
-    let c = crate::accuracy::compare(d, &o).map_err(err)?;
-    to_js(&crate::accuracy::summarize(&s, &c))
+    let s: crate::design::accuracy::McSums = serde_wasm_bindgen::from_value(sums).map_err(|e| JsError::new(&format!("sums: {e}")))?;
+    let c = crate::design::accuracy::compare(d, &o).map_err(err)?;
+    to_js(&crate::design::accuracy::summarize(&s, &c))
 }
 
 /// Optimized common profile next to the dual and common ones; options
 /// `{stations, rolls, starts, seed}`, timing as in [`profile_js`].
 #[wasm_bindgen(js_name = optimize)]
 pub fn optimize(dip: &str, options: JsValue, dwell_s: f64, move_rate_deg_s: f64, oven: JsValue) -> Result<JsValue, JsError> {
-    let d = crate::dip::parse_dip(dip).map_err(err)?;
-    let o: crate::optimize::OptimizeOptions = from_js(options, "options")?;
+    let d = crate::base::dip::parse_dip(dip).map_err(err)?;
+    let o: crate::design::optimize::OptimizeOptions = from_js(options, "options")?;
     let t = timing(dwell_s, move_rate_deg_s, oven)?;
     t.validate().map_err(err)?;
-    to_js(&crate::optimize::compare(d, &o, &t).map_err(err)?)
+    to_js(&crate::design::optimize::compare(d, &o, &t).map_err(err)?)
 }
 
 /// Worst-case std (equal total time) of the optimized, dual and common profiles at one
 /// dip: `[optimized, dual, common]` (null where not observable).
 #[wasm_bindgen(js_name = optimizeWorstAt)]
 pub fn optimize_worst_at(dip: f64, options: JsValue) -> Result<JsValue, JsError> {
-    let o: crate::optimize::OptimizeOptions = from_js(options, "options")?;
-    to_js(&crate::optimize::worst_at(dip, &o).map_err(err)?)
+    let o: crate::design::optimize::OptimizeOptions = from_js(options, "options")?;
+    to_js(&crate::design::optimize::worst_at(dip, &o).map_err(err)?)
 }
 
 /// Merges two Monte Carlo chunks' sums (`a` may be null).
 #[wasm_bindgen(js_name = monteCarloMerge)]
 pub fn monte_carlo_merge(a: JsValue, b: JsValue) -> Result<JsValue, JsError> {
-    let mut a: crate::accuracy::McSums = from_js(a, "a")?;
-    let b: crate::accuracy::McSums = from_js(b, "b")?;
+    let mut a: crate::design::accuracy::McSums = from_js(a, "a")?;
+    let b: crate::design::accuracy::McSums = from_js(b, "b")?;
     a.merge(&b);
     to_js(&a)
 }

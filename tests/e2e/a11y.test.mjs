@@ -15,8 +15,15 @@ after(() => stopPage({ server, chrome }));
 async function axe(selector) {
   if (!(await page.evaluate(() => !!window.axe))) await page.evaluate(axeSource);
   const result = await page.evaluate((sel) => window.axe.run(sel, { resultTypes: ['violations'] }), selector);
-  return result.violations.filter((v) => ['serious', 'critical'].includes(v.impact))
-    .map((v) => `${v.id}: ${v.help} — ${v.nodes.map((n) => n.target.join(' ')).slice(0, 3).join(', ')}`);
+  return result.violations
+    .filter((v) => ['serious', 'critical'].includes(v.impact))
+    .map(
+      (v) =>
+        `${v.id}: ${v.help} — ${v.nodes
+          .map((n) => n.target.join(' '))
+          .slice(0, 3)
+          .join(', ')}`,
+    );
 }
 
 describe('accessibility', () => {
@@ -35,15 +42,25 @@ describe('accessibility', () => {
   it('Calibrate view with a report has no serious or critical axe violations', async () => {
     await page.click('#tab-calibrate');
     await page.click('#load-example');
-    await page.waitForFunction(() => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden, null, { timeout: 30000 });
+    await page.waitForFunction(
+      () => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden,
+      null,
+      { timeout: 30000 },
+    );
     assert.deepEqual(await axe('body'), []);
   });
 
   it('Check view with results, comparison and each reference kind has no serious or critical axe violations', async () => {
     await page.click('#tab-check');
     await page.click('#chk-example');
-    await page.waitForFunction(() => !document.querySelector('#chk-results').hidden && !document.querySelector('#chk-compare').hidden
-      && document.querySelector('#chk-progress').hidden, null, { timeout: 60000 });
+    await page.waitForFunction(
+      () =>
+        !document.querySelector('#chk-results').hidden &&
+        !document.querySelector('#chk-compare').hidden &&
+        document.querySelector('#chk-progress').hidden,
+      null,
+      { timeout: 60000 },
+    );
     assert.deepEqual(await axe('body'), []);
     for (const ref of ['#chk-ref-typed', '#chk-ref-wmm']) {
       await page.check(ref);

@@ -24,12 +24,36 @@ describe('accuracy view', () => {
     assert.equal(await page.$$eval('#pred-table tbody tr[data-param]', (r) => r.length), 12);
     // the fairness modes are spelled out, with this dip's counts
     const fair = await page.textContent('.fair');
-    assert.match(fair, /Equal dwell\s*The same time per orientation: the common profile \(same-axis pairing\) takes 12 readings, the dual 24/);
-    assert.match(fair, /Equal total time\s*The same total dwell: the common profile dwells 2× longer per orientation, so its reading noise is σ·√\(12\/24\)/);
+    assert.match(
+      fair,
+      /Equal dwell\s*The same time per orientation: the common profile \(same-axis pairing\) takes 12 readings, the dual 24/,
+    );
+    assert.match(
+      fair,
+      /Equal total time\s*The same total dwell: the common profile dwells 2× longer per orientation, so its reading noise is σ·√\(12\/24\)/,
+    );
     // survey angles: seven stated attitudes, RMS and ratio rows
-    const attitudes = await page.$$eval('#survey-table tbody tr', (rows) => rows.map((r) => [...r.cells].slice(0, 3).map((c) => c.textContent).join(' ')));
-    assert.deepEqual(attitudes, ['5° 45° 30°', '30° 0° 90°', '60° 135° 200°', '85° 80° 300°', '90° 0° 60°', '90° 90° 0°', '90° 270° 135°']);
-    assert.match(await page.textContent('#survey-table tfoot'), /RMS over the attitudes.*Ratio common \/ dual \(RMS\)/s);
+    const attitudes = await page.$$eval('#survey-table tbody tr', (rows) =>
+      rows.map((r) =>
+        [...r.cells]
+          .slice(0, 3)
+          .map((c) => c.textContent)
+          .join(' '),
+      ),
+    );
+    assert.deepEqual(attitudes, [
+      '5° 45° 30°',
+      '30° 0° 90°',
+      '60° 135° 200°',
+      '85° 80° 300°',
+      '90° 0° 60°',
+      '90° 90° 0°',
+      '90° 270° 135°',
+    ]);
+    assert.match(
+      await page.textContent('#survey-table tfoot'),
+      /RMS over the attitudes.*Ratio common \/ dual \(RMS\)/s,
+    );
     t.diagnostic(`accuracy: ${await page.textContent('#acc-meta')}`);
   });
 
@@ -37,8 +61,15 @@ describe('accuracy view', () => {
     await page.waitForSelector('#chart-ratio .uplot canvas');
     const [s] = await canvasStats(page, '#chart-ratio');
     assert.ok(s.width > 300 && s.height > 150 && s.painted > 500 && s.colours > 5, JSON.stringify(s));
-    const legend = await page.$$eval('#chart-ratio .u-legend .u-series', (x) => x.map((e) => e.textContent.trim()).filter(Boolean));
-    assert.deepEqual(legend, ['accelerometer, worst sensor-frame σ', 'magnetometer, worst sensor-frame σ', 'azimuth', 'inclination']);
+    const legend = await page.$$eval('#chart-ratio .u-legend .u-series', (x) =>
+      x.map((e) => e.textContent.trim()).filter(Boolean),
+    );
+    assert.deepEqual(legend, [
+      'accelerometer, worst sensor-frame σ',
+      'magnetometer, worst sensor-frame σ',
+      'azimuth',
+      'inclination',
+    ]);
   });
 
   it('follows a dip typed here in the Profile view too, and says what is wrong with bad input', async () => {
@@ -50,12 +81,19 @@ describe('accuracy view', () => {
     await page.fill('#noise-g', '0');
     await page.press('#noise-g', 'Enter');
     await page.waitForFunction(() => document.querySelector('#acc-error').textContent !== '');
-    assert.match(await page.textContent('#acc-error'), /noise-g: the noise must be a finite number > 0, got 0\. The results below are still for δ = 45\.00°/);
+    assert.match(
+      await page.textContent('#acc-error'),
+      /noise-g: the noise must be a finite number > 0, got 0\. The results below are still for δ = 45\.00°/,
+    );
     assert.equal(await shownDip(), '45.00°');
     await page.fill('#noise-g', '0.001');
     await page.fill('#a-dip', '73');
     await page.press('#a-dip', 'Enter');
-    await page.waitForFunction(() => document.querySelector('#acc-dip').textContent === '73.00°' && document.querySelector('#acc-error').textContent === '');
+    await page.waitForFunction(
+      () =>
+        document.querySelector('#acc-dip').textContent === '73.00°' &&
+        document.querySelector('#acc-error').textContent === '',
+    );
   });
 
   it('runs a Monte Carlo of 100 modules in the worker, observed next to predicted', async (t) => {
@@ -69,7 +107,9 @@ describe('accuracy view', () => {
     assert.equal(await page.$$eval('#mc-table tbody tr[data-param]', (r) => r.length), 24);
     assert.equal(await page.$$eval('#mc-survey-table tbody tr', (r) => r.length), 7);
     // every |ratio − 1| > 10 % is marked, and nothing else
-    const marks = await page.$$eval('#mc-table [data-col^="ratio"]', (cells) => cells.map((c) => [parseFloat(c.textContent), c.classList.contains('off-cell')]));
+    const marks = await page.$$eval('#mc-table [data-col^="ratio"]', (cells) =>
+      cells.map((c) => [parseFloat(c.textContent), c.classList.contains('off-cell')]),
+    );
     for (const [r, off] of marks) {
       if (Math.abs(r - 1) > 0.105) assert.ok(off, `ratio ${r} is not marked`); // shown to two decimals
       if (Math.abs(r - 1) < 0.095) assert.ok(!off, `ratio ${r} is marked`);
@@ -84,7 +124,10 @@ describe('accuracy view', () => {
     await page.click('#mc-run');
     await page.waitForFunction(() => document.querySelector('#mc-progress-bar').value > 0);
     assert.match(await page.textContent('#mc-progress-label'), /^\d+ of 200000 runs…$/);
-    await page.screenshot({ path: screenshotPath('accuracy-mc-progress'), clip: { x: 0, y: 0, width: 1360, height: 900 } });
+    await page.screenshot({
+      path: screenshotPath('accuracy-mc-progress'),
+      clip: { x: 0, y: 0, width: 1360, height: 900 },
+    });
     await page.click('#mc-cancel');
     assert.ok(await page.isHidden('#mc-progress'));
     assert.equal(await page.textContent('#mc-error'), 'Cancelled.');
@@ -109,9 +152,13 @@ describe('accuracy view', () => {
       await page.keyboard.press('Tab');
       seen.add(await page.evaluate(() => document.activeElement.id || document.activeElement.textContent));
     }
-    for (const id of ['a-dip', 'noise-g', 'noise-h', 'Compute', 'mc-runs', 'mc-run']) assert.ok(seen.has(id), `Tab reaches ${id}: ${[...seen]}`);
-    const unlabelled = await page.$$eval('#view-accuracy input, #view-accuracy button', (els) => els
-      .filter((e) => !(e.labels?.length || e.getAttribute('aria-label') || e.textContent.trim())).map((e) => e.id || e.outerHTML));
+    for (const id of ['a-dip', 'noise-g', 'noise-h', 'Compute', 'mc-runs', 'mc-run'])
+      assert.ok(seen.has(id), `Tab reaches ${id}: ${[...seen]}`);
+    const unlabelled = await page.$$eval('#view-accuracy input, #view-accuracy button', (els) =>
+      els
+        .filter((e) => !(e.labels?.length || e.getAttribute('aria-label') || e.textContent.trim()))
+        .map((e) => e.id || e.outerHTML),
+    );
     assert.deepEqual(unlabelled, []);
   });
 

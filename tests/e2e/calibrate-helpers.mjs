@@ -9,7 +9,8 @@ import { canvasStats } from './helpers.mjs';
 const axeSource = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
 
 /** Waits until the running calibration is done (its progress box hidden). */
-export const settled = (page) => page.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
+export const settled = (page) =>
+  page.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
 
 /** The download a click on `sel` starts: { name, text }. */
 export async function readDownload(page, sel) {
@@ -22,18 +23,24 @@ export async function readDownload(page, sel) {
 /** Drops the file at `path` (its bytes as they are) on the drop zone. */
 export async function dropFile(page, path, name = basename(path)) {
   const bytes = [...readFileSync(path)];
-  await page.evaluate(({ bytes, name }) => {
-    const dt = new DataTransfer();
-    dt.items.add(new File([new Uint8Array(bytes)], name, { type: 'text/csv' }));
-    document.querySelector('#drop').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
-  }, { bytes, name });
+  await page.evaluate(
+    ({ bytes, name }) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([new Uint8Array(bytes)], name, { type: 'text/csv' }));
+      document
+        .querySelector('#drop')
+        .dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    },
+    { bytes, name },
+  );
 }
 
 /** The codes of the warnings shown, in order. */
 export const warningCodes = (page) => page.$$eval('#calib-warnings li', (li) => li.map((x) => x.dataset.code ?? ''));
 
 /** A parameter's cell of the parameters table: sensor 'g' or 'h'. */
-export const cell = (page, sensor, name) => page.textContent(`#calib-table tbody tr:has([data-param="${name}"]) td:nth-child(${sensor === 'g' ? 2 : 3})`);
+export const cell = (page, sensor, name) =>
+  page.textContent(`#calib-table tbody tr:has([data-param="${name}"]) td:nth-child(${sensor === 'g' ? 2 : 3})`);
 
 /** What uPlot in element `id` was given: x, and per series its label and values. */
 export function chartData(page, id) {
@@ -70,6 +77,13 @@ export async function assertDrew(page, selector) {
 export async function axe(page, selector = 'body') {
   if (!(await page.evaluate(() => !!window.axe))) await page.evaluate(axeSource);
   const result = await page.evaluate((sel) => window.axe.run(sel, { resultTypes: ['violations'] }), selector);
-  return result.violations.filter((v) => ['serious', 'critical'].includes(v.impact))
-    .map((v) => `${v.id}: ${v.help} — ${v.nodes.map((n) => n.target.join(' ')).slice(0, 3).join(', ')}`);
+  return result.violations
+    .filter((v) => ['serious', 'critical'].includes(v.impact))
+    .map(
+      (v) =>
+        `${v.id}: ${v.help} — ${v.nodes
+          .map((n) => n.target.join(' '))
+          .slice(0, 3)
+          .join(', ')}`,
+    );
 }

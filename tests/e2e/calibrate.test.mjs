@@ -4,7 +4,7 @@ import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { browser, foreignRequests, canvasStats, FIXTURES, openPage, screenshotPath, serve } from './helpers.mjs';
+import { browser, canvasStats, FIXTURES, foreignRequests, openPage, screenshotPath, serve } from './helpers.mjs';
 
 const BB = join(FIXTURES, 'sap6-BB.csv');
 let server, chrome, page, requests, problems, scratch;
@@ -37,7 +37,8 @@ async function read(sel) {
   return { name: dl.suggestedFilename(), text: Buffer.concat(chunks).toString('utf8') };
 }
 const warningCodes = (p) => p.$$eval('#calib-warnings li', (li) => li.map((x) => x.dataset.code ?? ''));
-const cell = (sensor, name) => page.textContent(`#calib-table tbody tr:has([data-param="${name}"]) td:nth-child(${sensor === 'g' ? 2 : 3})`);
+const cell = (sensor, name) =>
+  page.textContent(`#calib-table tbody tr:has([data-param="${name}"]) td:nth-child(${sensor === 'g' ? 2 : 3})`);
 const num = (s) => parseFloat(String(s).replace('\u2212', '-'));
 
 async function assertPlotsDrew() {
@@ -54,9 +55,13 @@ describe('calibrate view', () => {
     await page.click('#load-example');
     await done();
     assert.equal(await page.textContent('#calib-error'), '');
-    assert.match(await page.textContent('#calib-source'), /example \(simulated\) — 12 rows with table angles; steps run sf za xa; dip used 72\.\d\d°/);
+    assert.match(
+      await page.textContent('#calib-source'),
+      /example \(simulated\) — 12 rows with table angles; steps run sf za xa; dip used 72\.\d\d°/,
+    );
     for (const s of ['g', 'h']) {
-      for (const name of ['m_xx', 'm_yz', 'b_x', 'phi', 'psi']) assert.match(await cell(s, name), /^−?\d+\.\d+°? ± \d+\.\d+°?/, `${s} ${name}`);
+      for (const name of ['m_xx', 'm_yz', 'b_x', 'phi', 'psi'])
+        assert.match(await cell(s, name), /^−?\d+\.\d+°? ± \d+\.\d+°?/, `${s} ${name}`);
     }
     assert.ok(Math.abs(num(await cell('g', 'm_xx')) - 1.017) < 0.003);
     assert.match(await page.textContent('#quality'), /Dip from data73\.0\d° ± 0\.\d\d° \(1σ\)/);
@@ -89,8 +94,11 @@ describe('calibrate view', () => {
     assert.equal(coef.name, 'drillcal-example-coefficients.csv');
     const lines = coef.text.split('\n');
     assert.match(lines[0], /^# drillcal calibration coefficients/);
-    for (const [k, v] of Object.entries(meta)) assert.ok(lines.includes(`# meta ${k}: ${v}`), `${k} in ${lines.slice(0, 8)}`);
-    assert.ok(lines.some((l) => l.startsWith('accelerometer,m_xx,')) && lines.some((l) => l.startsWith('magnetometer,b_z,')));
+    for (const [k, v] of Object.entries(meta))
+      assert.ok(lines.includes(`# meta ${k}: ${v}`), `${k} in ${lines.slice(0, 8)}`);
+    assert.ok(
+      lines.some((l) => l.startsWith('accelerometer,m_xx,')) && lines.some((l) => l.startsWith('magnetometer,b_z,')),
+    );
     for (const k of ['module', 'operator', 'place']) await page.fill(`#c-${k}`, '');
     await page.selectOption('#c-profile', '');
   });
@@ -106,8 +114,16 @@ describe('calibrate view', () => {
     assert.ok(dip > 66 && dip < 70, `SAP6 dip ${dip}`);
     assert.ok(Math.abs(num(await cell('g', 'm_xx')) - 1) < 0.05);
     assert.match(await cell('g', 'psi'), /not estimated/);
-    const groups = await page.$$eval('#roll-groups tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
-    assert.deepEqual(groups.map((g) => g.slice(0, 2)), [['roll1', '8'], ['roll2', '8']]);
+    const groups = await page.$$eval('#roll-groups tbody tr', (trs) =>
+      trs.map((tr) => [...tr.cells].map((c) => c.textContent)),
+    );
+    assert.deepEqual(
+      groups.map((g) => g.slice(0, 2)),
+      [
+        ['roll1', '8'],
+        ['roll2', '8'],
+      ],
+    );
     for (const g of groups) for (const spread of g.slice(2)) assert.match(spread, /^0\.\d\d°$/);
     assert.equal(await page.$$eval('#chart-roll .u-legend .u-series', (s) => s.length), 4, 'roll1 and roll2, G and H');
     await assertPlotsDrew();
@@ -125,24 +141,46 @@ describe('calibrate view', () => {
     await page.locator('#calib-warnings').screenshot({ path: screenshotPath('calibrate-warnings') });
   });
 
-  it('renders structured warnings: the page\'s words for a suggested mapping, and Apply', async () => {
+  it("renders structured warnings: the page's words for a suggested mapping, and Apply", async () => {
     const r = await page.evaluate(async () => {
       const { renderWarnings } = await import('./lib/warnings.js');
       const el = document.createElement('div');
       const applied = [];
-      renderWarnings(el, [
-        'accelerometer: check the axis mapping (--g-axes)',
-        { code: 'axes_mirrored', message: 'accelerometer: the triad is mirrored', sensor: 'accelerometer', mapping: '-X-Y-Z', lines: [4, 5] },
-        { code: 'ignored_columns', message: 'columns ignored: temp' },
-      ], { onApply: (a) => applied.push(a) });
+      renderWarnings(
+        el,
+        [
+          'accelerometer: check the axis mapping (--g-axes)',
+          {
+            code: 'axes_mirrored',
+            message: 'accelerometer: the triad is mirrored',
+            sensor: 'accelerometer',
+            mapping: '-X-Y-Z',
+            lines: [4, 5],
+          },
+          { code: 'ignored_columns', message: 'columns ignored: temp' },
+        ],
+        { onApply: (a) => applied.push(a) },
+      );
       el.querySelector('button[data-apply]').click();
-      return { text: el.textContent, items: el.querySelectorAll('li').length, buttons: el.querySelectorAll('button').length, applied };
+      return {
+        text: el.textContent,
+        items: el.querySelectorAll('li').length,
+        buttons: el.querySelectorAll('button').length,
+        applied,
+      };
     });
     assert.equal(r.items, 3);
     assert.equal(r.buttons, 1, 'Apply only where the core suggests a mapping');
     assert.match(r.text, /^⚠ 3 warnings/);
-    assert.match(r.text, /accelerometer: the triad is mirrored \(CSV lines 4, 5\) — set Accelerometer axes to -X-Y-Z\. Apply/);
-    assert.match(r.text, /--g-axes and --h-axes are the Accelerometer axes and Magnetometer axes fields above/, 'strings still get the footnote');
+    assert.match(
+      r.text,
+      /accelerometer: the triad is mirrored \(CSV lines 4, 5\) — set Accelerometer axes to -X-Y-Z\. Apply/,
+    );
+    assert.match(
+      r.text,
+      /--g-axes and --h-axes are the Accelerometer axes and Magnetometer axes fields above/,
+      'strings still get the footnote',
+    );
     assert.deepEqual(r.applied, [{ sensor: 'g', mapping: '-X-Y-Z' }]);
   });
 
@@ -157,30 +195,42 @@ describe('calibrate view', () => {
     assert.match(await page.textContent('#calib-source'), /^sap6-BB\.csv — 24 rows/);
   });
 
-  it('follows the core\'s suggested mappings, one Apply at a time, to a calibration without warnings', async () => {
+  it("follows the core's suggested mappings, one Apply at a time, to a calibration without warnings", async () => {
     const other = await browser({ serviceWorkers: 'block' });
     try {
       const { page: p, problems: pp } = await openPage(other.context, `${server.url}#calibrate`);
       await p.fill('#c-g', '9.80665');
       await p.setInputFiles('#file', BB);
-      const settled = () => p.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
+      const settled = () =>
+        p.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
       await settled();
       // both triads roll about an axis that is not their z: each warning has its own Apply
-      assert.deepEqual(await p.$$eval('#calib-warnings button[data-apply]', (b) => b.map((x) => x.dataset.apply).sort()), ['g', 'h', 'h']);
-      assert.match(await p.textContent('#calib-warnings'), /check the axis mapping — set Accelerometer axes to [+-][XYZ][+-][XYZ][+-][XYZ]\. Apply/);
+      assert.deepEqual(
+        await p.$$eval('#calib-warnings button[data-apply]', (b) => b.map((x) => x.dataset.apply).sort()),
+        ['g', 'h', 'h'],
+      );
+      assert.match(
+        await p.textContent('#calib-warnings'),
+        /check the axis mapping — set Accelerometer axes to [+-][XYZ][+-][XYZ][+-][XYZ]\. Apply/,
+      );
       const g = await p.$eval('#calib-warnings button[data-apply="g"]', (b) => b.dataset.mapping);
       await p.click('#calib-warnings button[data-apply="g"]');
       await settled();
       assert.equal(await p.inputValue('#c-g-axes'), g);
       // the magnetometer's two warnings now agree on one mapping
-      const h = await p.$$eval('#calib-warnings button[data-apply="h"]', (b) => [...new Set(b.map((x) => x.dataset.mapping))]);
+      const h = await p.$$eval('#calib-warnings button[data-apply="h"]', (b) => [
+        ...new Set(b.map((x) => x.dataset.mapping)),
+      ]);
       assert.equal(h.length, 1, `one magnetometer mapping, got ${h}`);
       await p.click('#calib-warnings button[data-apply="h"]');
       await settled();
       assert.equal(await p.inputValue('#c-h-axes'), h[0]);
       // no axis warning left; the core says that two shots cannot be tested for gross errors
       assert.deepEqual(await warningCodes(p), ['untestable']);
-      assert.match(await p.textContent('#calib-source'), /^sap6-BB\.csv — 24 rows, no table angles; steps run sf za relative/);
+      assert.match(
+        await p.textContent('#calib-source'),
+        /^sap6-BB\.csv — 24 rows, no table angles; steps run sf za relative/,
+      );
       assert.deepEqual(pp, []);
     } finally {
       await other.close();
@@ -193,7 +243,9 @@ describe('calibrate view', () => {
     await page.evaluate((t) => {
       const dt = new DataTransfer();
       dt.items.add(new File([t], 'dropped.csv', { type: 'text/csv' }));
-      document.querySelector('#drop').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+      document
+        .querySelector('#drop')
+        .dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
     }, text);
     await done();
     assert.match(await page.textContent('#calib-source'), /^dropped\.csv — 24 rows/);
@@ -202,7 +254,11 @@ describe('calibrate view', () => {
 
   it('shows err.message for a malformed CSV, keeping the inputs and the previous results', async () => {
     const before = await page.textContent('#calib-table tbody');
-    await page.setInputFiles('#file', { name: 'broken.csv', mimeType: 'text/csv', buffer: Buffer.from('gx,gy,gz\n0.1,0.2,0.9\n0.1,oops,0.9\n') });
+    await page.setInputFiles('#file', {
+      name: 'broken.csv',
+      mimeType: 'text/csv',
+      buffer: Buffer.from('gx,gy,gz\n0.1,0.2,0.9\n0.1,oops,0.9\n'),
+    });
     await done();
     const msg = await page.textContent('#calib-error');
     assert.match(msg, /^line 3, column 2 \(gy\): "oops" is not a number/);
@@ -231,7 +287,16 @@ describe('calibrate view', () => {
 
   it('stays responsive on a large file, with progress through the stages', async () => {
     // 150 000 rows of the example, repeated: about 12 MB
-    const example = await page.evaluate(async () => (await import('./pkg/drillcal.js')).simulate({ dip: '73', profile: 'dual', seed: 3, noise_g: 0.001, noise_h: 0.001 }).csv);
+    const example = await page.evaluate(
+      async () =>
+        (await import('./pkg/drillcal.js')).simulate({
+          dip: '73',
+          profile: 'dual',
+          seed: 3,
+          noise_g: 0.001,
+          noise_h: 0.001,
+        }).csv,
+    );
     const lines = example.split('\n').filter((l) => l && !l.startsWith('#'));
     const rows = [];
     for (let i = 0; rows.length < 150000; i++) rows.push(lines[1 + (i % (lines.length - 1))]);
@@ -243,7 +308,15 @@ describe('calibrate view', () => {
     // calibrates — not while the test itself takes a screenshot or switches tabs (which
     // redraws the profile's plots), nor once the results are drawn — and the stages shown
     await page.evaluate(() => {
-      const w = (window.__watch = { maxGap: 0, stages: new Set(), last: performance.now(), on: true, paused: false, wasBusy: false });
+      const w = {
+        maxGap: 0,
+        stages: new Set(),
+        last: performance.now(),
+        on: true,
+        paused: false,
+        wasBusy: false,
+      };
+      window.__watch = w;
       const tick = () => {
         const now = performance.now();
         const active = document.querySelector('#progress:not([hidden]) .stages .active');
@@ -258,11 +331,22 @@ describe('calibrate view', () => {
       };
       tick();
     });
-    const pause = (paused) => page.evaluate((p) => { window.__watch.paused = p; window.__watch.last = performance.now(); }, paused);
+    const pause = (paused) =>
+      page.evaluate((p) => {
+        window.__watch.paused = p;
+        window.__watch.last = performance.now();
+      }, paused);
     await page.setInputFiles('#file', file);
-    await page.waitForFunction(() => document.querySelector('#progress-label').textContent.startsWith('Calibrating'), null, { timeout: 30000 });
+    await page.waitForFunction(
+      () => document.querySelector('#progress-label').textContent.startsWith('Calibrating'),
+      null,
+      { timeout: 30000 },
+    );
     await pause(true);
-    await page.screenshot({ path: screenshotPath('calibrate-progress'), clip: { x: 0, y: 0, width: 1360, height: 420 } });
+    await page.screenshot({
+      path: screenshotPath('calibrate-progress'),
+      clip: { x: 0, y: 0, width: 1360, height: 420 },
+    });
     // while the worker parses and calibrates, the page answers and still computes a profile
     const t0 = Date.now();
     await page.evaluate(() => document.querySelector('#tab-profile').click());
@@ -271,10 +355,16 @@ describe('calibrate view', () => {
     await pause(false);
     await done();
     const calibratingGap = await page.evaluate(() => window.__watch.maxGap);
-    const watch = await page.evaluate(() => { window.__watch.on = false; return { maxGap: window.__watch.maxGap, stages: [...window.__watch.stages] }; });
+    const watch = await page.evaluate(() => {
+      window.__watch.on = false;
+      return { maxGap: window.__watch.maxGap, stages: [...window.__watch.stages] };
+    });
     assert.equal(await page.textContent('#calib-error'), '');
     assert.match(await page.textContent('#calib-source'), /large\.csv — 150000 rows/);
-    assert.deepEqual(watch.stages.filter((s) => s !== 'reading'), ['calibrating', 'drawing']);
+    assert.deepEqual(
+      watch.stages.filter((s) => s !== 'reading'),
+      ['calibrating', 'drawing'],
+    );
     assert.ok(calibratingGap < 250, `main thread blocked ${calibratingGap.toFixed(0)} ms while reading/calibrating`);
     await assertPlotsDrew();
     // a file this long comes without its corrected CSV; the button writes it when asked

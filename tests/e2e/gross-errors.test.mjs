@@ -16,7 +16,8 @@ let server, chrome, page, problems;
 before(async () => ({ server, chrome, page, problems } = await startPage('#calibrate')));
 after(() => stopPage({ server, chrome }));
 
-const excludedTable = () => page.$$eval('#excluded-rows tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+const excludedTable = () =>
+  page.$$eval('#excluded-rows tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
 const labels = (c) => c.series.map((s) => s.label);
 
 describe('gross errors', () => {
@@ -25,7 +26,10 @@ describe('gross errors', () => {
     await page.setInputFiles('#file', BUMPED);
     await settled(page);
     assert.equal(await page.textContent('#calib-error'), '');
-    assert.match(await page.textContent('#calib-source'), /^bumped-gx\.csv — 24 rows, 23 used in the fit \(1 left out as a suspected gross error\) with table angles/);
+    assert.match(
+      await page.textContent('#calib-source'),
+      /^bumped-gx\.csv — 24 rows, 23 used in the fit \(1 left out as a suspected gross error\) with table angles/,
+    );
     assert.ok(await page.isVisible('#excluded-rows'));
     const rows = await excludedTable();
     assert.equal(rows.length, 1);
@@ -33,7 +37,10 @@ describe('gross errors', () => {
     assert.match(rows[0][2], /^\d+\.\d\sσ$/);
     assert.ok(parseFloat(rows[0][2]) > 5, rows[0][2]);
     assert.deepEqual(await warningCodes(page), ['gross_error']);
-    assert.match(await page.textContent('#calib-warnings'), /line 10: left out as a suspected gross error .* accelerometer residual is \d+\.\d robust σ \(limit 5\.0\)/);
+    assert.match(
+      await page.textContent('#calib-warnings'),
+      /line 10: left out as a suspected gross error .* accelerometer residual is \d+\.\d robust σ \(limit 5\.0\)/,
+    );
     assert.match(await page.textContent('#quality'), /Rows used in the fit23 of 24 \(1 left out\)/);
   });
 
@@ -43,23 +50,43 @@ describe('gross errors', () => {
     const all = pointsOf(residual, 'largest residual of the row');
     assert.equal(all.length, 24, 'every row has a residual');
     const ring = pointsOf(residual, RING);
-    assert.deepEqual(ring.map(([x]) => x), [10]);
-    assert.deepEqual(all.filter(([, v]) => v > 5).map(([x]) => x), [10], 'only line 10 beyond 5 σ');
+    assert.deepEqual(
+      ring.map(([x]) => x),
+      [10],
+    );
+    assert.deepEqual(
+      all.filter(([, v]) => v > 5).map(([x]) => x),
+      [10],
+      'only line 10 beyond 5 σ',
+    );
     assert.equal(ring[0][1], all.find(([x]) => x === 10)[1]);
     for (const id of ['chart-modulus', 'chart-dip']) {
       const c = await chartData(page, id);
       assert.ok(labels(c).includes(RING), `${id}: ${labels(c)}`);
-      assert.deepEqual(pointsOf(c, RING).map(([x]) => x), [10], id);
+      assert.deepEqual(
+        pointsOf(c, RING).map(([x]) => x),
+        [10],
+        id,
+      );
     }
     // the legends show the ring's entry; the notes name the row (colour is not the only carrier)
     for (const id of ['chart-modulus', 'chart-residual', 'chart-dip']) {
       assert.match(await page.textContent(`#${id} .u-legend`), /left out of the fit ○/, id);
     }
     for (const id of ['note-modulus', 'note-residual', 'note-dip']) {
-      assert.match(await page.textContent(`#${id}`), /○ left out of the fit: line 10 \(accelerometer, \d+\.\d\sσ\)/, id);
+      assert.match(
+        await page.textContent(`#${id}`),
+        /○ left out of the fit: line 10 \(accelerometer, \d+\.\d\sσ\)/,
+        id,
+      );
     }
     assert.match(await page.textContent('#note-residual'), /Dashed red: the 5\.0\sσ limit/);
-    assert.deepEqual(await assertDrew(page, '#view-calibrate'), ['chart-dip', 'chart-modulus', 'chart-residual', 'chart-roll']);
+    assert.deepEqual(await assertDrew(page, '#view-calibrate'), [
+      'chart-dip',
+      'chart-modulus',
+      'chart-residual',
+      'chart-roll',
+    ]);
     await page.screenshot({ path: screenshotPath('gross-errors-left-out'), fullPage: true });
   });
 
@@ -67,17 +94,23 @@ describe('gross errors', () => {
     assert.deepEqual(await axe(page), []);
   });
 
-  it('keeps every row when the toggle is unchecked: runs again, with the core\'s gross_errors_kept warning', async () => {
+  it("keeps every row when the toggle is unchecked: runs again, with the core's gross_errors_kept warning", async () => {
     await page.uncheck('#c-outliers');
     await page.waitForSelector('#calib-warnings [data-code="gross_errors_kept"]', { timeout: 30000 });
     await settled(page);
     assert.match(await page.textContent('#calib-source'), /^bumped-gx\.csv — 24 rows with table angles/);
     assert.ok(await page.isHidden('#excluded'));
-    assert.match(await page.textContent('#calib-warnings'), /suspected gross errors kept in the fit \(residuals beyond 5\.0 robust σ\) at line 10/);
+    assert.match(
+      await page.textContent('#calib-warnings'),
+      /suspected gross errors kept in the fit \(residuals beyond 5\.0 robust σ\) at line 10/,
+    );
     assert.match(await page.textContent('#quality'), /Rows used in the fit24 of 24/);
     const residual = await chartData(page, 'chart-residual');
     assert.deepEqual(labels(residual), ['largest residual of the row', KEPT]);
-    assert.deepEqual(pointsOf(residual, KEPT).map(([x]) => x), [10]);
+    assert.deepEqual(
+      pointsOf(residual, KEPT).map(([x]) => x),
+      [10],
+    );
     assert.ok(!labels(await chartData(page, 'chart-modulus')).includes(RING));
     assert.match(await page.textContent('#note-residual'), /◆ beyond the limit but kept .*: line 10\./);
     await page.locator('#view-calibrate .plots').screenshot({ path: screenshotPath('gross-errors-kept') });

@@ -1,6 +1,6 @@
 // Shared e2e plumbing: a static server for www/, headless Chromium, DOM readers.
 import { spawn } from 'node:child_process';
-import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -34,8 +34,16 @@ export function serve(dir = WWW) {
   });
 }
 
-export const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+export const CHROMIUM_ARGS = [
+  '--headless',
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-quic',
+  '--no-first-run',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+];
 
 /**
  * A persistent headless Chromium context in a fresh profile; close() also removes the profile.
@@ -44,12 +52,23 @@ export const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--
 export async function browser(options = {}) {
   const profile = mkdtempSync(join(tmpdir(), 'drillcal-e2e-'));
   const context = await chromium.launchPersistentContext(profile, {
-    executablePath: '/usr/bin/chromium', headless: true, args: CHROMIUM_ARGS,
-    viewport: { width: 1360, height: 900 }, acceptDownloads: true, ...options,
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport: { width: 1360, height: 900 },
+    acceptDownloads: true,
+    ...options,
   });
   const requests = [];
   context.on('request', (r) => requests.push(r.url()));
-  return { context, requests, close: async () => { await context.close(); rmSync(profile, { recursive: true, force: true }); } };
+  return {
+    context,
+    requests,
+    close: async () => {
+      await context.close();
+      rmSync(profile, { recursive: true, force: true });
+    },
+  };
 }
 
 /** The requests that left `origin` (a page's own blob: and data: URLs stay inside). */
@@ -65,7 +84,9 @@ export async function openPage(context, url) {
   const problems = [];
   page.on('request', (r) => requests.push(r.url()));
   page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push(`console: ${m.text()}`);
+  });
   await page.goto(url);
   await page.waitForSelector('html[data-ready="true"]', { timeout: 20000 });
   return { page, requests, problems };
@@ -88,7 +109,12 @@ export async function readProfile(page) {
       dilution: tr.querySelector('[data-col="dilution"]').textContent,
       tie: !!tr.querySelector('.tie-mark'),
     })),
-    maxima: Object.fromEntries(['scale', 'misalignment', 'bias', 'alignment'].map((g) => [g, document.querySelector(`#max-${g}`).firstChild.textContent])),
+    maxima: Object.fromEntries(
+      ['scale', 'misalignment', 'bias', 'alignment'].map((g) => [
+        g,
+        document.querySelector(`#max-${g}`).firstChild.textContent,
+      ]),
+    ),
   }));
   return {
     dip: num(raw.dip),
@@ -104,7 +130,9 @@ export async function readProfile(page) {
 export function fetchBlocked(page, url) {
   return page.evaluate(async (u) => {
     const violations = [];
-    document.addEventListener('securitypolicyviolation', (e) => violations.push({ directive: e.effectiveDirective, blocked: e.blockedURI }));
+    document.addEventListener('securitypolicyviolation', (e) =>
+      violations.push({ directive: e.effectiveDirective, blocked: e.blockedURI }),
+    );
     let outcome;
     try {
       await fetch(u);
@@ -126,8 +154,15 @@ export async function enterDip(page, text) {
   const before = await page.textContent('#params-table tbody');
   await page.fill('#dip', text);
   await page.press('#dip', 'Enter');
-  await page.waitForFunction((b) => document.querySelector('#params-table tbody').textContent !== b
-    || document.querySelector('#profile-error').textContent !== '', before, { timeout: 5000 }).catch(() => {});
+  await page
+    .waitForFunction(
+      (b) =>
+        document.querySelector('#params-table tbody').textContent !== b ||
+        document.querySelector('#profile-error').textContent !== '',
+      before,
+      { timeout: 5000 },
+    )
+    .catch(() => {});
 }
 
 /**
@@ -135,23 +170,40 @@ export async function enterDip(page, text) {
  * (more than a few distinct colours, not a blank or single-colour canvas).
  */
 export function canvasStats(page, selector) {
-  return page.evaluate((sel) => [...document.querySelectorAll(`${sel} .uplot canvas`)].map((c) => {
-    const ctx = c.getContext('2d');
-    const { data } = ctx.getImageData(0, 0, c.width, c.height);
-    let painted = 0;
-    const colours = new Set();
-    for (let i = 0; i < data.length; i += 16) {
-      if (data[i + 3] > 0) {
-        painted++;
-        if (colours.size < 50) colours.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
-      }
-    }
-    return { id: c.closest('.chart')?.id, width: c.width, height: c.height, painted, colours: colours.size };
-  }), selector);
+  return page.evaluate(
+    (sel) =>
+      [...document.querySelectorAll(`${sel} .uplot canvas`)].map((c) => {
+        const ctx = c.getContext('2d');
+        const { data } = ctx.getImageData(0, 0, c.width, c.height);
+        let painted = 0;
+        const colours = new Set();
+        for (let i = 0; i < data.length; i += 16) {
+          if (data[i + 3] > 0) {
+            painted++;
+            if (colours.size < 50) colours.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
+          }
+        }
+        return { id: c.closest('.chart')?.id, width: c.width, height: c.height, painted, colours: colours.size };
+      }),
+    selector,
+  );
 }
 
 export const EXPECTED_73 = {
-  common: { m_xx: 98.5, m_xy: 98.5, m_yy: 98.5, b_x: 98.5, b_y: 98.5, phi: 98.5, theta: 98.5, psi: 98.5, m_xz: 53.5, m_yz: 53.5, m_zz: 8.5, b_z: 8.5 },
+  common: {
+    m_xx: 98.5,
+    m_xy: 98.5,
+    m_yy: 98.5,
+    b_x: 98.5,
+    b_y: 98.5,
+    phi: 98.5,
+    theta: 98.5,
+    psi: 98.5,
+    m_xz: 53.5,
+    m_yz: 53.5,
+    m_zz: 8.5,
+    b_z: 8.5,
+  },
   maxima: { scale: 2.2, misalignment: 4.4, bias: 1.1, alignment: 1.1 },
 };
 

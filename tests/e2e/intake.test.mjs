@@ -24,7 +24,9 @@ after(async () => {
 
 const VALUE = /^−?\d+\.\d+ ± \d+\.\d+/;
 async function bothTriads() {
-  for (const s of ['g', 'h']) for (const name of ['m_xx', 'm_yz', 'm_zz', 'b_x', 'b_z']) assert.match(await cell(page, s, name), VALUE, `${s} ${name}`);
+  for (const s of ['g', 'h'])
+    for (const name of ['m_xx', 'm_yz', 'm_zz', 'b_x', 'b_z'])
+      assert.match(await cell(page, s, name), VALUE, `${s} ${name}`);
 }
 
 describe('real files (intake)', () => {
@@ -32,7 +34,10 @@ describe('real files (intake)', () => {
     await dropFile(page, LOGGER);
     await settled(page);
     assert.equal(await page.textContent('#calib-error'), '');
-    assert.match(await page.textContent('#calib-source'), /^logger-Bx\.csv — 24 rows, no table angles; steps run sf relative/);
+    assert.match(
+      await page.textContent('#calib-source'),
+      /^logger-Bx\.csv — 24 rows, no table angles; steps run sf relative/,
+    );
     await bothTriads();
     assert.deepEqual(await warningCodes(page), ['preamble', 'columns_read_as', 'ignored_columns']);
     const w = await page.textContent('#calib-warnings');
@@ -49,15 +54,26 @@ describe('real files (intake)', () => {
     await page.setInputFiles('#file', EXCEL);
     await settled(page);
     assert.equal(await page.textContent('#calib-error'), '');
-    assert.match(await page.textContent('#calib-source'), /^excel-decimal-comma\.csv — 24 rows with table angles; steps run sf za xa/);
+    assert.match(
+      await page.textContent('#calib-source'),
+      /^excel-decimal-comma\.csv — 24 rows with table angles; steps run sf za xa/,
+    );
     await bothTriads();
     assert.deepEqual(await warningCodes(page), ['decimal_comma']);
-    assert.match(await page.textContent('#calib-warnings'), /numbers with a decimal comma read as decimals \(columns separated by ';'\), from line 2/);
+    assert.match(
+      await page.textContent('#calib-warnings'),
+      /numbers with a decimal comma read as decimals \(columns separated by ';'\), from line 2/,
+    );
     await page.screenshot({ path: screenshotPath('intake-decimal-comma'), fullPage: true });
     const table = await page.textContent('#calib-table tbody');
 
     // the same run as the simulator writes it: the same parameters to the last digit shown
-    const text = readFileSync(EXCEL, 'utf8').replace(/^\ufeff/, '').replace(/,/g, '.').replace(/;/g, ',').replace(/\r\n/g, '\n').replace(/^,+\n/m, '');
+    const text = readFileSync(EXCEL, 'utf8')
+      .replace(/^\ufeff/, '')
+      .replace(/,/g, '.')
+      .replace(/;/g, ',')
+      .replace(/\r\n/g, '\n')
+      .replace(/^,+\n/m, '');
     const plain = join(scratch, 'plain.csv');
     writeFileSync(plain, text);
     await page.setInputFiles('#file', plain);
@@ -68,7 +84,9 @@ describe('real files (intake)', () => {
   });
 
   it('streams a file in chunks: a bad row far down is named by its line and column', async () => {
-    const lines = readFileSync(join(FIXTURES, 'bumped-gx.csv'), 'utf8').split('\n').filter((l) => l && !l.startsWith('#'));
+    const lines = readFileSync(join(FIXTURES, 'bumped-gx.csv'), 'utf8')
+      .split('\n')
+      .filter((l) => l && !l.startsWith('#'));
     const rows = [];
     for (let i = 0; rows.length < 60000; i++) rows.push(lines[1 + (i % (lines.length - 1))]);
     rows[50000] = rows[50000].replace(/^([^,]*,[^,]*,[^,]*,)[^,]*/, '$1oops'); // gx of CSV line 50 002

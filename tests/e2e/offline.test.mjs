@@ -1,11 +1,21 @@
 // Offline and locked down: the service worker's copy serves the page with no
 // network after the first visit; the CSP lets the page talk to nothing but its own origin.
 import assert from 'node:assert/strict';
-import { readFileSync, readdirSync } from 'node:fs';
+import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
 import { build } from 'esbuild';
-import { EXPECTED_73, ROOT, WWW, fetchBlocked, foreignRequests, readProfile, screenshotPath, startPage, stopPage } from './helpers.mjs';
+import {
+  EXPECTED_73,
+  fetchBlocked,
+  foreignRequests,
+  ROOT,
+  readProfile,
+  screenshotPath,
+  startPage,
+  stopPage,
+  WWW,
+} from './helpers.mjs';
 
 let server, chrome, page, problems;
 
@@ -16,7 +26,12 @@ describe('offline and CSP', () => {
   it('declares a Content-Security-Policy of its own origin only', async () => {
     const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
     assert.ok(csp, 'the CSP meta is present');
-    const d = Object.fromEntries(csp.split(';').map((x) => x.trim().split(/\s+/)).map(([k, ...v]) => [k, v]));
+    const d = Object.fromEntries(
+      csp
+        .split(';')
+        .map((x) => x.trim().split(/\s+/))
+        .map(([k, ...v]) => [k, v]),
+    );
     assert.deepEqual(d['default-src'], ["'self'"]);
     assert.deepEqual(d['script-src'], ["'self'", "'wasm-unsafe-eval'"]);
     assert.deepEqual(d['connect-src'], ["'self'"]);
@@ -27,8 +42,20 @@ describe('offline and CSP', () => {
   it('works with no network after the first visit (service worker)', async () => {
     await page.evaluate(() => navigator.serviceWorker.ready);
     await page.waitForFunction(() => navigator.serviceWorker.controller?.state === 'activated');
-    const cached = await page.evaluate(async () => (await (await caches.open((await caches.keys())[0])).keys()).map((r) => new URL(r.url).pathname));
-    for (const f of ['/', '/index.html', '/main.js', '/worker.js', '/style.css', '/vendor/uPlot.iife.min.js', '/vendor/uPlot.min.css', '/pkg/drillcal.js', '/pkg/drillcal_bg.wasm']) {
+    const cached = await page.evaluate(async () =>
+      (await (await caches.open((await caches.keys())[0])).keys()).map((r) => new URL(r.url).pathname),
+    );
+    for (const f of [
+      '/',
+      '/index.html',
+      '/main.js',
+      '/worker.js',
+      '/style.css',
+      '/vendor/uPlot.iife.min.js',
+      '/vendor/uPlot.min.css',
+      '/pkg/drillcal.js',
+      '/pkg/drillcal_bg.wasm',
+    ]) {
       assert.ok(cached.includes(f), `${f} is precached: ${cached}`);
     }
     // no network at all: the browser offline and the server gone
@@ -42,36 +69,70 @@ describe('offline and CSP', () => {
     const p = await readProfile(page);
     assert.equal(p.dip, 73);
     assert.deepEqual(p.common, EXPECTED_73.common);
-    assert.ok(fromCache.some(([path, sw]) => path === '/main.js' && sw), JSON.stringify(fromCache));
+    assert.ok(
+      fromCache.some(([path, sw]) => path === '/main.js' && sw),
+      JSON.stringify(fromCache),
+    );
     // the worker (module script + its import of the core) comes from the cache as well
     await page.click('#tab-calibrate');
     await page.click('#load-example');
-    await page.waitForFunction(() => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden, null, { timeout: 30000 });
+    await page.waitForFunction(
+      () => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden,
+      null,
+      { timeout: 30000 },
+    );
     assert.equal(await page.textContent('#calib-error'), '');
     assert.match(await page.textContent('#calib-source'), /^example \(simulated\) — 12 rows with table angles/);
-    await page.screenshot({ path: screenshotPath('offline-calibrate'), clip: { x: 0, y: 0, width: 1360, height: 900 } });
+    await page.screenshot({
+      path: screenshotPath('offline-calibrate'),
+      clip: { x: 0, y: 0, width: 1360, height: 900 },
+    });
     page.off('response', onResponse);
     await chrome.context.setOffline(false);
   });
 
   it('precaches every module of the page (the list the build writes)', async () => {
-    const cached = await page.evaluate(async () => (await (await caches.open((await caches.keys())[0])).keys()).map((r) => new URL(r.url).pathname));
-    const modules = ['lib', 'views'].flatMap((d) => readdirSync(join(WWW, d)).filter((f) => f.endsWith('.js')).map((f) => `/${d}/${f}`));
+    const cached = await page.evaluate(async () =>
+      (await (await caches.open((await caches.keys())[0])).keys()).map((r) => new URL(r.url).pathname),
+    );
+    const modules = ['lib', 'views'].flatMap((d) =>
+      readdirSync(join(WWW, d))
+        .filter((f) => f.endsWith('.js'))
+        .map((f) => `/${d}/${f}`),
+    );
     assert.ok(modules.length >= 10, modules.join(' '));
-    assert.deepEqual(modules.filter((m) => !cached.includes(m)), []);
+    assert.deepEqual(
+      modules.filter((m) => !cached.includes(m)),
+      [],
+    );
     assert.equal((await page.evaluate(() => caches.keys())).length, 1, "one cache: an older build's is dropped");
   });
 
   it('preloads exactly the modules main.js imports, and the wasm', async () => {
     const html = readFileSync(join(WWW, 'index.html'), 'utf8');
     const preloaded = [...html.matchAll(/<link rel="modulepreload" href="([^"]+)">/g)].map((m) => m[1]).sort();
-    const { metafile } = await build({ entryPoints: [join(WWW, 'main.js')], absWorkingDir: ROOT, bundle: true, write: false, metafile: true, format: 'esm', logLevel: 'silent' });
-    const imported = Object.keys(metafile.inputs).map((f) => f.replace(/^www\//, '')).sort();
+    const { metafile } = await build({
+      entryPoints: [join(WWW, 'main.js')],
+      absWorkingDir: ROOT,
+      bundle: true,
+      write: false,
+      metafile: true,
+      format: 'esm',
+      logLevel: 'silent',
+    });
+    const imported = Object.keys(metafile.inputs)
+      .map((f) => f.replace(/^www\//, ''))
+      .sort();
     assert.ok(imported.length >= 10, imported.join(' '));
     assert.deepEqual(preloaded, imported);
-    assert.match(html, /<link rel="preload" href="pkg\/drillcal_bg.wasm" as="fetch" type="application\/wasm" crossorigin>/);
+    assert.match(
+      html,
+      /<link rel="preload" href="pkg\/drillcal_bg.wasm" as="fetch" type="application\/wasm" crossorigin>/,
+    );
     // the core's own fetch is the preloaded one (a mismatch would fetch it twice)
-    const fetched = await page.evaluate(() => performance.getEntriesByType('resource').filter((e) => e.name.endsWith('/pkg/drillcal_bg.wasm')).length);
+    const fetched = await page.evaluate(
+      () => performance.getEntriesByType('resource').filter((e) => e.name.endsWith('/pkg/drillcal_bg.wasm')).length,
+    );
     assert.equal(fetched, 1);
   });
 
@@ -84,13 +145,20 @@ describe('offline and CSP', () => {
 
   it('requested nothing outside its own origin and logged no errors', async () => {
     assert.deepEqual(foreignRequests(chrome.requests, new URL(server.url).origin), []);
-    assert.deepEqual(problems.filter((m) => !/ERR_INTERNET_DISCONNECTED|ERR_CONNECTION_REFUSED/.test(m)), []);
+    assert.deepEqual(
+      problems.filter((m) => !/ERR_INTERNET_DISCONNECTED|ERR_CONNECTION_REFUSED/.test(m)),
+      [],
+    );
   });
 
   it('blocks a fetch to another origin by its CSP (securitypolicyviolation)', async () => {
     const r = await fetchBlocked(page, 'https://example.com/');
     assert.equal(r.outcome, 'rejected: TypeError');
     assert.deepEqual(r.violations, [{ directive: 'connect-src', blocked: 'https://example.com/' }]);
-    assert.deepEqual(foreignRequests(chrome.requests, new URL(server.url).origin), [], 'the blocked fetch never became a request');
+    assert.deepEqual(
+      foreignRequests(chrome.requests, new URL(server.url).origin),
+      [],
+      'the blocked fetch never became a request',
+    );
   });
 });

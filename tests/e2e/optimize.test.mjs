@@ -25,7 +25,10 @@ describe('optimized profile', () => {
     assert.equal(await page.$$eval('#list-optimized tbody tr', (r) => r.length), 12);
     const stations = await page.$$eval('#list-optimized tbody tr', (r) => r.map((tr) => tr.cells[1].textContent));
     assert.deepEqual(stations, ['1', '1', '1', '1', '2', '2', '2', '2', '3', '3', '3', '3']);
-    assert.match(await page.textContent('#count-optimized'), /^12 orientations · \d+:\d\d \(min:s\) at 30 s dwell, 10 °\/s$/);
+    assert.match(
+      await page.textContent('#count-optimized'),
+      /^12 orientations · \d+:\d\d \(min:s\) at 30 s dwell, 10 °\/s$/,
+    );
     for (const s of ['g', 'h']) {
       const w = num(await page.textContent(`#opt-worst [data-worst="${s}"]`));
       assert.ok(w > 0 && w <= 0.75, `worst ${s} ${w}`);
@@ -35,18 +38,33 @@ describe('optimized profile', () => {
   });
 
   it('compares optimized, dual and common side by side, times in min:s', async () => {
-    const rows = await page.$$eval('#cand-table tbody tr', (trs) => trs.map((tr) => ({
-      name: tr.dataset.candidate, n: tr.cells[1].textContent,
-      dwell: tr.querySelector('[data-col="worst-dwell"]').textContent, time: tr.querySelector('[data-col="worst-time"]').textContent,
-      t: tr.querySelector('[data-col="time"]').textContent, match: tr.querySelector('[data-col="match"]').textContent,
-    })));
-    assert.deepEqual(rows.map((r) => r.name), ['optimized', 'dual', 'common'], 'at 73 the paper’s common list is the common list');
-    assert.deepEqual(rows.map((r) => r.n), ['12', '24', '12']);
+    const rows = await page.$$eval('#cand-table tbody tr', (trs) =>
+      trs.map((tr) => ({
+        name: tr.dataset.candidate,
+        n: tr.cells[1].textContent,
+        dwell: tr.querySelector('[data-col="worst-dwell"]').textContent,
+        time: tr.querySelector('[data-col="worst-time"]').textContent,
+        t: tr.querySelector('[data-col="time"]').textContent,
+        match: tr.querySelector('[data-col="match"]').textContent,
+      })),
+    );
+    assert.deepEqual(
+      rows.map((r) => r.name),
+      ['optimized', 'dual', 'common'],
+      'at 73 the paper’s common list is the common list',
+    );
+    assert.deepEqual(
+      rows.map((r) => r.n),
+      ['12', '24', '12'],
+    );
     for (const r of rows) for (const k of ['t', 'match']) assert.match(r[k], /^\d+:\d\d$/, `${r.name} ${k}`);
     const [opt, dual, common] = rows;
     assert.equal(dual.t, '17:49');
     assert.equal(common.t, '8:51');
-    assert.ok(num(opt.time) < num(dual.time) && num(opt.time) < num(common.time), 'optimized is the most accurate at equal total time');
+    assert.ok(
+      num(opt.time) < num(dual.time) && num(opt.time) < num(common.time),
+      'optimized is the most accurate at equal total time',
+    );
     assert.equal(opt.match, opt.t);
   });
 
@@ -54,7 +72,9 @@ describe('optimized profile', () => {
     await idle(page, '#opt-progress');
     const [s] = await canvasStats(page, '#chart-opt');
     assert.ok(s && s.width > 300 && s.height > 150 && s.painted > 500 && s.colours > 5, JSON.stringify(s));
-    const legend = await page.$$eval('#chart-opt .u-legend .u-series', (x) => x.map((e) => e.textContent.trim()).filter(Boolean));
+    const legend = await page.$$eval('#chart-opt .u-legend .u-series', (x) =>
+      x.map((e) => e.textContent.trim()).filter(Boolean),
+    );
     assert.deepEqual(legend, ['optimized 3×4', 'dual', 'common']);
     const note = await page.textContent('#chart-opt .chart-note');
     assert.match(note, /^37 dips in /);
@@ -93,7 +113,7 @@ describe('optimized profile', () => {
     await page.emulateMedia({ media: 'print' });
     await page.setViewportSize({ width: 718, height: 1000 });
     assert.ok(await page.isVisible('#list-optimized'));
-    assert.ok(await page.isVisible('#list-dual') && await page.isVisible('#list-common'));
+    assert.ok((await page.isVisible('#list-dual')) && (await page.isVisible('#list-common')));
     await page.screenshot({ path: screenshotPath('profile-print-optimized'), fullPage: true });
     await page.emulateMedia({ media: null });
     await page.setViewportSize({ width: 1360, height: 900 });
@@ -102,7 +122,10 @@ describe('optimized profile', () => {
   it('says what is wrong with S or R and keeps the last optimized list', async () => {
     await page.fill('#opt-s', '1');
     await page.waitForFunction(() => document.querySelector('#opt-error').textContent !== '');
-    assert.match(await page.textContent('#opt-error'), /^Optimize: stations: must be between 2 and 8, got 1\. The optimized results below are still for δ = 73\.00°, 3 × 4\.$/);
+    assert.match(
+      await page.textContent('#opt-error'),
+      /^Optimize: stations: must be between 2 and 8, got 1\. The optimized results below are still for δ = 73\.00°, 3 × 4\.$/,
+    );
     assert.equal(await page.$$eval('#list-optimized tbody tr', (r) => r.length), 12);
     await page.fill('#opt-s', '2.5');
     await page.waitForFunction(() => /whole number/.test(document.querySelector('#opt-error').textContent));

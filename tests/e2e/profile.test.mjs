@@ -1,7 +1,17 @@
 // Profile view over http: the paper's figures from the DOM, plots drawn, bad input, offline.
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { browser, foreignRequests, canvasStats, enterDip, EXPECTED_73, openPage, readProfile, screenshotPath, serve } from './helpers.mjs';
+import {
+  browser,
+  canvasStats,
+  EXPECTED_73,
+  enterDip,
+  foreignRequests,
+  openPage,
+  readProfile,
+  screenshotPath,
+  serve,
+} from './helpers.mjs';
 
 let server, chrome, page, requests, problems;
 
@@ -26,7 +36,10 @@ describe('profile view', () => {
   });
 
   it('shows version and commit in the footer (buildInfo of the core)', async () => {
-    assert.match(await page.textContent('#build-info'), /^drillcal \d+\.\d+\.\d+\S* \(([0-9a-f]{12}(-dirty)?|unknown)\)$/);
+    assert.match(
+      await page.textContent('#build-info'),
+      /^drillcal \d+\.\d+\.\d+\S* \(([0-9a-f]{12}(-dirty)?|unknown)\)$/,
+    );
   });
 
   it('recomputes for a typed 73', async () => {
@@ -58,9 +71,13 @@ describe('profile view', () => {
 
   it('shows the three Table 1 notes and "−" for roll-invariant α_I', async () => {
     await enterDip(page, '73');
-    const notes = await page.$$eval('#params-table tbody tr', (trs) => trs.filter((tr) => tr.querySelector('.note').textContent.trim()).map((tr) => tr.dataset.param));
+    const notes = await page.$$eval('#params-table tbody tr', (trs) =>
+      trs.filter((tr) => tr.querySelector('.note').textContent.trim()).map((tr) => tr.dataset.param),
+    );
     assert.deepEqual(notes.sort(), ['b_x', 'm_yz', 'm_zz']);
-    const ai = await page.$$eval('#params-table tbody tr', (trs) => Object.fromEntries(trs.map((tr) => [tr.dataset.param, tr.querySelector('[data-col="ai"]').textContent])));
+    const ai = await page.$$eval('#params-table tbody tr', (trs) =>
+      Object.fromEntries(trs.map((tr) => [tr.dataset.param, tr.querySelector('[data-col="ai"]').textContent])),
+    );
     assert.equal(ai.m_zz, '\u2212');
     assert.equal(ai.b_z, '\u2212');
     assert.equal(ai.m_xy, '45.0°');
@@ -96,17 +113,23 @@ describe('profile view', () => {
     await page.waitForFunction(() => document.querySelector('#count-common').textContent.includes('30 s dwell'));
   });
 
-  it('shows table + oven time for 5 set-points × 45 min at 73° (dual, common, optimized, saving: the core\'s figures)', async () => {
+  it("shows table + oven time for 5 set-points × 45 min at 73° (dual, common, optimized, saving: the core's figures)", async () => {
     assert.ok(await page.isHidden('#oven-times'), 'one set-point: no oven line');
     await page.fill('#setpoints', '5');
     await page.fill('#settle', '45');
     await page.press('#settle', 'Enter');
     await page.waitForFunction(() => !document.querySelector('#oven-times').hidden);
-    const core = (fn, ...args) => page.evaluate(async ({ fn, args }) => (await import('./pkg/drillcal.js'))[fn](...args), { fn, args });
+    const core = (fn, ...args) =>
+      page.evaluate(async ({ fn, args }) => (await import('./pkg/drillcal.js'))[fn](...args), { fn, args });
     const oven = { setpoints: 5, settle_min: 45 };
     const { times } = await core('profile', '73', 30, 10, 2, oven);
-    const hms = (s) => { const t = Math.round(s), h = Math.floor(t / 3600), m = Math.floor((t % 3600) / 60), x = String(t % 60).padStart(2, '0');
-      return h ? `${h}:${String(m).padStart(2, '0')}:${x}\u00a0h:mm:ss` : `${m}:${x}\u00a0min:s`; };
+    const hms = (s) => {
+      const t = Math.round(s),
+        h = Math.floor(t / 3600),
+        m = Math.floor((t % 3600) / 60),
+        x = String(t % 60).padStart(2, '0');
+      return h ? `${h}:${String(m).padStart(2, '0')}:${x}\u00a0h:mm:ss` : `${m}:${x}\u00a0min:s`;
+    };
     assert.equal(times.oven.dual_s, 5 * 1069.3 + 5 * 45 * 60); // the core's sum, read back
     assert.equal(await page.textContent('#oven-title'), 'Table + oven time: 5 set-points × 45 min settling');
     assert.equal(await page.textContent('#oven-dual'), hms(times.oven.dual_s));
@@ -117,22 +140,36 @@ describe('profile view', () => {
     await page.check('#opt-on');
     await page.waitForFunction(() => !document.querySelector('#oven-optimized-item').hidden, null, { timeout: 30000 });
     const o = await core('optimize', '73', { stations: 3, rolls: 4 }, 30, 10, oven);
-    assert.equal(await page.textContent('#oven-optimized'), hms(o.candidates.find((c) => c.name === 'optimized').oven_s));
+    assert.equal(
+      await page.textContent('#oven-optimized'),
+      hms(o.candidates.find((c) => c.name === 'optimized').oven_s),
+    );
     await page.uncheck('#opt-on');
     assert.ok(await page.isHidden('#oven-optimized-item'));
     await page.fill('#setpoints', '2.5');
     await page.press('#setpoints', 'Enter');
     await page.waitForFunction(() => document.querySelector('#profile-error').textContent !== '');
-    assert.match(await page.textContent('#profile-error'), /^oven set-points: must be a whole number, got "2\.5"\. The results below are still for δ = 73\.00°\.$/);
+    assert.match(
+      await page.textContent('#profile-error'),
+      /^oven set-points: must be a whole number, got "2\.5"\. The results below are still for δ = 73\.00°\.$/,
+    );
     await page.fill('#setpoints', '1');
     await page.press('#setpoints', 'Enter');
-    await page.waitForFunction(() => document.querySelector('#oven-times').hidden && document.querySelector('#profile-error').textContent === '');
+    await page.waitForFunction(
+      () => document.querySelector('#oven-times').hidden && document.querySelector('#profile-error').textContent === '',
+    );
   });
 
   it('draws every plot (canvases with size and non-blank pixels)', async () => {
     await page.waitForSelector('#chart-sweep canvas'); // drawn after the first table
     const stats = await canvasStats(page, '#view-profile');
-    assert.deepEqual(stats.map((s) => s.id).sort(), ['chart-alignment', 'chart-bias', 'chart-misalignment', 'chart-scale', 'chart-sweep']);
+    assert.deepEqual(stats.map((s) => s.id).sort(), [
+      'chart-alignment',
+      'chart-bias',
+      'chart-misalignment',
+      'chart-scale',
+      'chart-sweep',
+    ]);
     for (const s of stats) {
       assert.ok(s.width > 200 && s.height > 100, `${s.id} has size ${s.width}x${s.height}`);
       assert.ok(s.painted > 500 && s.colours > 5, `${s.id} looks blank: ${JSON.stringify(s)}`);
@@ -152,7 +189,11 @@ describe('profile view', () => {
       assert.equal(await page.inputValue('#dip'), bad, 'the input keeps what the user typed');
       assert.ok(await page.isVisible('#profile-error'));
       await page.evaluate(() => window.scrollTo(0, 0));
-      if (bad === 'abc') await page.screenshot({ path: screenshotPath('profile-bad-dip'), clip: { x: 0, y: 0, width: 1360, height: 700 } });
+      if (bad === 'abc')
+        await page.screenshot({
+          path: screenshotPath('profile-bad-dip'),
+          clip: { x: 0, y: 0, width: 1360, height: 700 },
+        });
       await enterDip(page, '73');
       assert.equal(await page.textContent('#profile-error'), '');
     });
@@ -195,17 +236,42 @@ describe('profile view', () => {
   });
 
   it('is keyboard reachable: every control is focusable and labelled', async () => {
-    const unlabelled = await page.$$eval('#view-profile input, #view-profile button', (els) => els
-      .filter((e) => !(e.labels?.length || e.getAttribute('aria-label') || e.textContent.trim()))
-      .map((e) => e.id || e.outerHTML));
+    const unlabelled = await page.$$eval('#view-profile input, #view-profile button', (els) =>
+      els
+        .filter((e) => !(e.labels?.length || e.getAttribute('aria-label') || e.textContent.trim()))
+        .map((e) => e.id || e.outerHTML),
+    );
     assert.deepEqual(unlabelled, []);
     const seen = new Set();
     await page.focus('#tab-profile');
     for (let i = 0; i < 32; i++) {
       await page.keyboard.press('Tab');
-      seen.add(await page.evaluate(() => document.activeElement.id || document.activeElement.dataset.download || document.activeElement.dataset.copy || document.activeElement.tagName));
+      seen.add(
+        await page.evaluate(
+          () =>
+            document.activeElement.id ||
+            document.activeElement.dataset.download ||
+            document.activeElement.dataset.copy ||
+            document.activeElement.tagName,
+        ),
+      );
     }
-    for (const id of ['dip', 'lat', 'lon', 'height', 'date', 'use-location', 'dwell', 'rate', 'opt-on', 'opt-s', 'opt-r', 'dual', 'common']) assert.ok(seen.has(id), `Tab reaches ${id}: ${[...seen]}`);
+    for (const id of [
+      'dip',
+      'lat',
+      'lon',
+      'height',
+      'date',
+      'use-location',
+      'dwell',
+      'rate',
+      'opt-on',
+      'opt-s',
+      'opt-r',
+      'dual',
+      'common',
+    ])
+      assert.ok(seen.has(id), `Tab reaches ${id}: ${[...seen]}`);
     await page.focus('#tab-profile');
     await page.keyboard.press('ArrowRight');
     assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-calibrate');
@@ -235,8 +301,14 @@ describe('profile view, pairing of the two orientation sets', () => {
     assert.equal(await page2.textContent('tr[data-param="m_xx"] [data-col="paired-dilution"]'), '0.0\u00a0%');
     await page2.waitForSelector('#chart-sweep .u-legend .u-series');
     const legend = await page2.$$eval('#chart-sweep .u-legend .u-series', (s) => s.map((x) => x.textContent.trim()));
-    assert.ok(legend.some((l) => l.includes('(cross-axis pairing)')), legend.join(' | '));
-    assert.ok(legend.some((l) => l.includes('(paper)')), legend.join(' | '));
+    assert.ok(
+      legend.some((l) => l.includes('(cross-axis pairing)')),
+      legend.join(' | '),
+    );
+    assert.ok(
+      legend.some((l) => l.includes('(paper)')),
+      legend.join(' | '),
+    );
     await page2.close();
   });
 

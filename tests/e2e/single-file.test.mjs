@@ -3,7 +3,19 @@ import assert from 'node:assert/strict';
 import { existsSync } from 'node:fs';
 import { after, before, describe, it } from 'node:test';
 import { pathToFileURL } from 'node:url';
-import { browser, fetchBlocked, foreignRequests, canvasStats, DIST_HTML, enterDip, EXPECTED_73, FIXTURES, openPage, readProfile, screenshotPath } from './helpers.mjs';
+import {
+  browser,
+  canvasStats,
+  DIST_HTML,
+  EXPECTED_73,
+  enterDip,
+  FIXTURES,
+  fetchBlocked,
+  foreignRequests,
+  openPage,
+  readProfile,
+  screenshotPath,
+} from './helpers.mjs';
 
 let chrome, page, requests, problems;
 
@@ -30,20 +42,31 @@ describe('single-file build from file://', () => {
   });
 
   it('shows version and commit in the footer', async () => {
-    assert.match(await page.textContent('#build-info'), /^drillcal \d+\.\d+\.\d+\S* \(([0-9a-f]{12}(-dirty)?|unknown)\)$/);
+    assert.match(
+      await page.textContent('#build-info'),
+      /^drillcal \d+\.\d+\.\d+\S* \(([0-9a-f]{12}(-dirty)?|unknown)\)$/,
+    );
   });
 
   it('calibrates in its worker (Load example and an uploaded file)', async () => {
     await page.click('#tab-calibrate');
     await page.click('#load-example');
-    await page.waitForFunction(() => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden, null, { timeout: 30000 });
+    await page.waitForFunction(
+      () => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden,
+      null,
+      { timeout: 30000 },
+    );
     assert.equal(await page.textContent('#calib-error'), '');
     assert.match(await page.textContent('#calib-source'), /12 rows with table angles; steps run sf za xa/);
     await page.fill('#c-g', '9.80665');
     await page.fill('#c-g-axes', '-Y+Z-X');
     await page.fill('#c-h-axes', '+X-Z+Y');
     await page.setInputFiles('#file', `${FIXTURES}/sap6-BB.csv`);
-    await page.waitForFunction(() => document.querySelector('#calib-source').textContent.startsWith('sap6-BB.csv'), null, { timeout: 30000 });
+    await page.waitForFunction(
+      () => document.querySelector('#calib-source').textContent.startsWith('sap6-BB.csv'),
+      null,
+      { timeout: 30000 },
+    );
     const stats = await canvasStats(page, '#view-calibrate');
     assert.equal(stats.length, 4, 'modulus, residual, roll and dip');
     for (const s of stats) assert.ok(s.width > 200 && s.painted > 300 && s.colours > 5, JSON.stringify(s));
@@ -60,25 +83,40 @@ describe('single-file build from file://', () => {
     assert.equal(await page.textContent('#mc-runs-done'), '50');
     await page.click('#tab-profile');
     await page.check('#opt-on');
-    await page.waitForFunction(() => document.querySelectorAll('#list-optimized tbody tr').length === 12, null, { timeout: 30000 });
+    await page.waitForFunction(() => document.querySelectorAll('#list-optimized tbody tr').length === 12, null, {
+      timeout: 30000,
+    });
     await page.uncheck('#opt-on'); // stops the 37-dip chart
   });
 
   it('made no network request and logged no errors', async () => {
     assert.deepEqual(foreignRequests(chrome.requests, 'file://'), []);
-    assert.deepEqual(requests.filter((u) => u.startsWith('file://')), [pathToFileURL(DIST_HTML).href], 'one file, nothing beside it');
+    assert.deepEqual(
+      requests.filter((u) => u.startsWith('file://')),
+      [pathToFileURL(DIST_HTML).href],
+      'one file, nothing beside it',
+    );
     assert.deepEqual(problems, []);
   });
 
   it('has its own CSP: inline code by hash, no connections; a fetch is blocked', async () => {
     const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
-    const d = Object.fromEntries(csp.split(';').map((x) => x.trim().split(/\s+/)).map(([k, ...v]) => [k, v]));
+    const d = Object.fromEntries(
+      csp
+        .split(';')
+        .map((x) => x.trim().split(/\s+/))
+        .map(([k, ...v]) => [k, v]),
+    );
     assert.deepEqual(d['default-src'], ["'none'"]);
     assert.deepEqual(d['connect-src'], ["'none'"]);
     assert.equal(d['script-src'].filter((v) => v.startsWith("'sha256-")).length, 2, 'uPlot and main.js');
     assert.equal(d['style-src'].filter((v) => v.startsWith("'sha256-")).length, 2, 'uPlot.css and style.css');
     assert.doesNotMatch(csp, /unsafe-inline|'unsafe-eval'|https?:|\*/);
-    assert.equal(await page.evaluate(() => navigator.serviceWorker?.controller ?? null), null, 'no service worker from file://');
+    assert.equal(
+      await page.evaluate(() => navigator.serviceWorker?.controller ?? null),
+      null,
+      'no service worker from file://',
+    );
     const r = await fetchBlocked(page, 'https://example.com/');
     assert.equal(r.outcome, 'rejected: TypeError');
     assert.deepEqual(r.violations, [{ directive: 'connect-src', blocked: 'https://example.com/' }]);

@@ -25,17 +25,29 @@ after(async () => {
 
 const dd = (sensor, key) => page.textContent(`#temp-summary [data-sensor="${sensor}"] [data-key="${key}"]`);
 // the oven example calibrated by the core directly, for the numbers the page must show
-const coreReport = (options = {}) => page.evaluate(async (o) => {
-  const core = await import('./pkg/drillcal.js');
-  const { csv } = core.simulate({ dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001, temps: [25, 60, 95, 130, 165] });
-  const r = core.calibrateCsv(csv, o);
-  return Object.fromEntries(['accelerometer', 'magnetometer'].map((s) => [s, r[s].temperature]));
-}, options);
+const coreReport = (options = {}) =>
+  page.evaluate(async (o) => {
+    const core = await import('./pkg/drillcal.js');
+    const { csv } = core.simulate({
+      dip: '73',
+      profile: 'common',
+      seed: 1,
+      noise_g: 0.001,
+      noise_h: 0.001,
+      temps: [25, 60, 95, 130, 165],
+    });
+    const r = core.calibrateCsv(csv, o);
+    return Object.fromEntries(['accelerometer', 'magnetometer'].map((s) => [s, r[s].temperature]));
+  }, options);
 
 async function coverage(low, high) {
   await page.fill('#job-low', String(low));
   await page.fill('#job-high', String(high));
-  await page.waitForFunction(([l, h]) => document.querySelector('#temp-coverage').textContent.includes(`${l}–${h}`), [low, high], { timeout: 5000 });
+  await page.waitForFunction(
+    ([l, h]) => document.querySelector('#temp-coverage').textContent.includes(`${l}–${h}`),
+    [low, high],
+    { timeout: 5000 },
+  );
   return page.textContent('#temp-coverage');
 }
 
@@ -46,7 +58,10 @@ describe('temperature panel', () => {
     await page.click('#load-example');
     await settled(page);
     assert.equal(await page.textContent('#calib-error'), '');
-    assert.match(await page.textContent('#calib-source'), /^oven example \(simulated, 5 set-points\) — 60 rows with table angles/);
+    assert.match(
+      await page.textContent('#calib-source'),
+      /^oven example \(simulated, 5 set-points\) — 60 rows with table angles/,
+    );
     assert.ok(await page.isVisible('#temperature'));
     assert.equal(await page.textContent('#temperature-title'), 'Temperature');
     const t = await coreReport();
@@ -58,7 +73,7 @@ describe('temperature panel', () => {
     }
   });
 
-  it('draws 18 curves with their ±1σ bands and the 5 set-points with error bars, from the report\'s numbers', async () => {
+  it("draws 18 curves with their ±1σ bands and the 5 set-points with error bars, from the report's numbers", async () => {
     const t = await coreReport();
     let charts = 0;
     for (const s of SENSORS) {
@@ -67,17 +82,35 @@ describe('temperature panel', () => {
         assert.ok(c, `temp-${s}-${name} drawn`);
         const curve = t[s].curves.find((x) => x.name === name);
         const line = pointsOf(c, `${name} polynomial`);
-        assert.deepEqual(line.map(([x]) => x), curve.temp_c, `${s} ${name}: the core's temperatures`);
-        assert.deepEqual(line.map(([, v]) => v), curve.value, `${s} ${name}: the core's values`);
+        assert.deepEqual(
+          line.map(([x]) => x),
+          curve.temp_c,
+          `${s} ${name}: the core's temperatures`,
+        );
+        assert.deepEqual(
+          line.map(([, v]) => v),
+          curve.value,
+          `${s} ${name}: the core's values`,
+        );
         assert.deepEqual(c.bands, [[2, 3]], 'a band between +1σ and −1σ');
         const [hi, lo] = [pointsOf(c, '+1σ'), pointsOf(c, '−1σ')];
         curve.std_err.forEach((se, i) => {
-          assert.ok(Math.abs(hi[i][1] - curve.value[i] - se) < 1e-12 && Math.abs(curve.value[i] - lo[i][1] - se) < 1e-12, `${s} ${name} band at ${curve.temp_c[i]} °C`);
+          assert.ok(
+            Math.abs(hi[i][1] - curve.value[i] - se) < 1e-12 && Math.abs(curve.value[i] - lo[i][1] - se) < 1e-12,
+            `${s} ${name} band at ${curve.temp_c[i]} °C`,
+          );
         });
         const sp = pointsOf(c, 'set-point');
-        assert.deepEqual(sp.map(([x]) => x), TEMPS, `${s} ${name}: five set-points`);
+        assert.deepEqual(
+          sp.map(([x]) => x),
+          TEMPS,
+          `${s} ${name}: five set-points`,
+        );
         const k = name.startsWith('b_') ? 'xyz'.indexOf(name[2]) : -1;
-        assert.deepEqual(sp.map(([, v]) => v), t[s].setpoints.map((p) => (k >= 0 ? p.bias[k] : p.m[name])));
+        assert.deepEqual(
+          sp.map(([, v]) => v),
+          t[s].setpoints.map((p) => (k >= 0 ? p.bias[k] : p.m[name])),
+        );
         assert.equal(pointsOf(c, 'set-point +1σ').length, 5, 'error bars');
         charts++;
       }
@@ -85,16 +118,24 @@ describe('temperature panel', () => {
     assert.equal(charts, 18);
     const drew = await assertDrew(page, '#temperature');
     assert.equal(drew.length, 18, drew.join(' '));
-    assert.match(await page.getAttribute('#temp-accelerometer-m_xx', 'aria-label'), /Accelerometer m_xx \(field units \/ raw unit\) versus temperature/);
+    assert.match(
+      await page.getAttribute('#temp-accelerometer-m_xx', 'aria-label'),
+      /Accelerometer m_xx \(field units \/ raw unit\) versus temperature/,
+    );
     await page.screenshot({ path: screenshotPath('temperature-oven'), fullPage: true });
     await page.locator('#temperature').screenshot({ path: screenshotPath('temperature-panel') });
   });
 
-  it('lists the coefficients p0…pk ± standard error; Copy and Download give the core\'s coefficient CSV', async () => {
+  it("lists the coefficients p0…pk ± standard error; Copy and Download give the core's coefficient CSV", async () => {
     const t = await coreReport();
     for (const s of SENSORS) {
-      const rows = await page.$$eval(`table.temp-coef[data-sensor="${s}"] tbody tr`, (trs) => trs.map((tr) => [tr.dataset.param, ...[...tr.cells].slice(2).map((c) => c.textContent)]));
-      assert.deepEqual(rows.map((r) => r[0]), NAMES);
+      const rows = await page.$$eval(`table.temp-coef[data-sensor="${s}"] tbody tr`, (trs) =>
+        trs.map((tr) => [tr.dataset.param, ...[...tr.cells].slice(2).map((c) => c.textContent)]),
+      );
+      assert.deepEqual(
+        rows.map((r) => r[0]),
+        NAMES,
+      );
       for (const r of rows) {
         assert.equal(r.length - 1, t[s].order + 1, `p0…p${t[s].order}`);
         for (const v of r.slice(1)) assert.match(v, /±/);
@@ -104,21 +145,35 @@ describe('temperature panel', () => {
     assert.equal(dl.name, 'drillcal-oven-example-coefficients.csv');
     const expected = await page.evaluate(async () => {
       const core = await import('./pkg/drillcal.js');
-      const { csv } = core.simulate({ dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001, temps: [25, 60, 95, 130, 165] });
+      const { csv } = core.simulate({
+        dip: '73',
+        profile: 'common',
+        seed: 1,
+        noise_g: 0.001,
+        noise_h: 0.001,
+        temps: [25, 60, 95, 130, 165],
+      });
       const d = new Date().toLocaleDateString('en-CA');
       return core.coefficientsCsv(core.calibrateCsv(csv, { meta: { date: d } }));
     });
     assert.equal(dl.text, expected);
     assert.match(dl.text, /temperature model order \d about 25 °C, fitted over 25–165 °C/);
-    assert.match(dl.text.split('\n').find((l) => l.startsWith('sensor,')), /,p1,p1_std_err/);
-    assert.equal((await readDownload(page, '#download-coefficients')).text, expected, 'the button beside Download JSON gives the same');
+    assert.match(
+      dl.text.split('\n').find((l) => l.startsWith('sensor,')),
+      /,p1,p1_std_err/,
+    );
+    assert.equal(
+      (await readDownload(page, '#download-coefficients')).text,
+      expected,
+      'the button beside Download JSON gives the same',
+    );
     await page.click('#copy-coefficients');
     await page.waitForFunction(() => document.querySelector('#temp-copy-status').textContent !== '');
     assert.equal(await page.textContent('#temp-copy-status'), 'Copied the coefficients (CSV) to the clipboard.');
     assert.equal(await page.evaluate(() => navigator.clipboard.readText()), expected);
   });
 
-  it('warns when the job\'s temperatures leave the calibrated range (20–175 °C), not inside it (30–160 °C)', async () => {
+  it("warns when the job's temperatures leave the calibrated range (20–175 °C), not inside it (30–160 °C)", async () => {
     const out = await coverage(20, 175);
     assert.match(out, /accelerometer: calibrated over 25–165 °C; the job's 20–175 °C is outside it/);
     assert.match(out, /magnetometer: calibrated over 25–165 °C; the job's 20–175 °C is outside it/);
@@ -135,12 +190,24 @@ describe('temperature panel', () => {
 
   it('takes the temperature order and T_ref from the options', async () => {
     await page.selectOption('#c-temp-order', '1'); // a choice: runs again at once
-    await page.waitForFunction(() => document.querySelector('#temp-summary [data-key="order"]')?.textContent === '1', null, { timeout: 30000 });
+    await page.waitForFunction(
+      () => document.querySelector('#temp-summary [data-key="order"]')?.textContent === '1',
+      null,
+      { timeout: 30000 },
+    );
     await settled(page);
-    assert.equal(await page.$$eval('table.temp-coef[data-sensor="accelerometer"] thead th', (th) => th.length), 4, 'parameter, unit, p0, p1');
+    assert.equal(
+      await page.$$eval('table.temp-coef[data-sensor="accelerometer"] thead th', (th) => th.length),
+      4,
+      'parameter, unit, p0, p1',
+    );
     await page.fill('#c-temp-ref', '95');
     await page.click('#recalibrate');
-    await page.waitForFunction(() => document.querySelector('#temp-summary [data-key="ref_c"]')?.textContent.startsWith('95.0'), null, { timeout: 30000 });
+    await page.waitForFunction(
+      () => document.querySelector('#temp-summary [data-key="ref_c"]')?.textContent.startsWith('95.0'),
+      null,
+      { timeout: 30000 },
+    );
     await settled(page);
     assert.match(await page.textContent('#calib-table tbody'), /at Tref = 95\.0\s°C/);
     const t = await coreReport({ temp_order: 1, temp_ref_c: 95 });

@@ -19,10 +19,10 @@ mod terms;
 
 use super::fit::Fit;
 use super::Options;
-use crate::error::Result;
-use crate::params::Sensor;
-use crate::samples::Samples;
-use crate::warning::Warning;
+use crate::base::error::Result;
+use crate::base::params::Sensor;
+use crate::base::samples::Samples;
+use crate::base::warning::Warning;
 pub use residuals::test;
 use serde::Serialize;
 use std::borrow::Cow;

@@ -3,14 +3,14 @@
 
 use super::terms::{Terms, TriadTerms};
 use super::{limit_for, RowTest, Suspect, Tested, LEVERAGE_ROWS};
-use crate::axes::AxisMap;
+use crate::base::axes::AxisMap;
+use crate::base::dual::Dual;
+use crate::base::geometry::dip;
+use crate::base::model::{ortho, x_align, z_align};
+use crate::base::samples::Samples;
 use crate::calibrate::expected::Expected;
 use crate::calibrate::fit::{Fit, Triad};
 use crate::calibrate::uncertainty::{self, Propagation};
-use crate::dual::Dual;
-use crate::geometry::dip;
-use crate::model::{ortho, x_align, z_align};
-use crate::samples::Samples;
 use nalgebra::{Matrix3, Vector3};
 use std::borrow::Cow;
 
@@ -53,7 +53,7 @@ pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
         let norms: Vec<Option<f64>> = w.iter().map(|wi| wi.map(|wi| wi.norm() / terms.sigma)).collect();
         Some((t.sensor, terms, norms, (0..n).map(|i| tt.corrected(i)).collect::<Vec<_>>()))
     };
-    for (sensor, terms, norms, c) in crate::blocks::each_of(n, &fit.triads, one).into_iter().flatten() {
+    for (sensor, terms, norms, c) in crate::base::blocks::each_of(n, &fit.triads, one).into_iter().flatten() {
         for (i, z) in norms.into_iter().enumerate() {
             out.leverage[i] = out.leverage[i].max(terms.rows[i].leverage() as f32);
             if let Some(z) = z {
@@ -146,7 +146,7 @@ fn test_large(fit: &Fit, all: &Samples, used: &Used) -> Tested {
             1e-6 * tt.raw_scale(),
         );
         // in single precision, as the result keeps them
-        let norms = crate::blocks::results(n, |rows| {
+        let norms = crate::base::blocks::results(n, |rows| {
             rows.map(|i| {
                 let (w, k) = tt.whitened_plain(i, v(i));
                 (w[..k].iter().map(|x| x * x).sum::<f64>().sqrt() / sigma) as f32
@@ -155,7 +155,7 @@ fn test_large(fit: &Fit, all: &Samples, used: &Used) -> Tested {
         });
         (tt.t.sensor, norms)
     };
-    for (sensor, norms) in crate::blocks::each_of(n, &testers, one) {
+    for (sensor, norms) in crate::base::blocks::each_of(n, &testers, one) {
         for (i, z) in norms.into_iter().flatten().enumerate() {
             merge(&mut out.stats[i], z.into(), sensor.into());
         }
@@ -256,7 +256,7 @@ impl<'a> TriadTest<'a> {
         let (p, r) = (self.p(i), self.raw[i]);
         let y = Vector3::from(ortho(&p, &r));
         let c = self.rot * y;
-        let m = crate::model::TriadCal::from_sf(&p).m_matrix();
+        let m = crate::base::model::TriadCal::from_sf(&p).m_matrix();
         match v {
             Some(v) => {
                 let rho = c - v * self.t.field;
@@ -277,7 +277,7 @@ impl<'a> TriadTest<'a> {
     fn terms(&self, i: usize, fitted: u32, v: Option<Vector3<f64>>) -> Terms {
         let (p, r) = (self.p(i), self.raw[i]);
         let c = self.rot * Vector3::from(ortho(&p, &r));
-        let a = self.rot * crate::model::TriadCal::from_sf(&p).m_matrix(); // ∂c/∂r
+        let a = self.rot * crate::base::model::TriadCal::from_sf(&p).m_matrix(); // ∂c/∂r
         let (k, rho, d) = match v {
             Some(v) => (3, c - v * self.t.field, a),
             None => {

@@ -11,16 +11,16 @@
 //! its expected sum of squares under the same linearization.
 //!
 //! Parameter order: the sensor-frame coefficients ([`Poly`] order), then φ, θ, ψ. The
-//! derivatives are the exact ones of [`crate::model`] (checked against its dual numbers).
+//! derivatives are the exact ones of [`crate::base::model`] (checked against its dual numbers).
 
 mod sums;
 
 use super::expected::Expected;
 use super::z_align::RollGroup;
-use crate::blocks;
-use crate::information::Poly;
-use crate::model::{ortho, sf_residual_grad, through_ortho, xa_residual_grad, za_residual_grad, Angles};
-use crate::params::Sensor;
+use crate::base::blocks;
+use crate::base::information::Poly;
+use crate::base::model::{ortho, sf_residual_grad, through_ortho, xa_residual_grad, za_residual_grad, Angles};
+use crate::base::params::Sensor;
 use nalgebra::{DMatrix, DVector};
 use sums::Sums;
 

@@ -3,7 +3,7 @@
 //! row order however the rows are blocked.
 
 use super::{dot3, Ctx, Row};
-use crate::information::Moments;
+use crate::base::information::Moments;
 use nalgebra::DMatrix;
 
 /// Most sensor-frame coefficients (order 3: nine parameters × four powers).

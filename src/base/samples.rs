@@ -1,7 +1,7 @@
 //! Readings as the calibrator sees them: raw triads, table angles, roll groups, the
 //! source line of every row. Made by the CSV reader and by the simulator.
 
-use crate::params::Sensor;
+use crate::base::params::Sensor;
 use serde::Serialize;
 
 /// Parsed readings. Raw triads as read (axis mappings are applied later).

@@ -12,11 +12,11 @@
 //! - X-axis alignment: `e_xa = û × (Rz(ψ)·c)_xy`, the cross-track component of the
 //!   in-plane field relative to the expected tool-face direction `û = (−cos t, sin t)`.
 
-pub use crate::dual::{gradient, Dual, Real};
+pub use crate::base::dual::{gradient, Dual, Real};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-pub use crate::params::{NOMINAL_SF, PARAM_NAMES, SF_NAMES};
+pub use crate::base::params::{NOMINAL_SF, PARAM_NAMES, SF_NAMES};
 
 /// Ortho-normalized reading `M·(r − b)`; `p = [m_xx, m_xy, m_xz, m_yy, m_yz, m_zz, b_x, b_y, b_z]`.
 pub fn ortho<T: Real>(p: &[T; 9], r: &[T; 3]) -> [T; 3] {
@@ -103,7 +103,7 @@ impl TriadCal {
         Matrix3::new(m[0], m[1], m[2], 0.0, m[3], m[4], 0.0, 0.0, m[5])
     }
     pub fn r_matrix(&self) -> Matrix3<f64> {
-        crate::geometry::rz(self.psi) * crate::geometry::ry(self.theta) * crate::geometry::rx(self.phi)
+        crate::base::geometry::rz(self.psi) * crate::base::geometry::ry(self.theta) * crate::base::geometry::rx(self.phi)
     }
     /// `A = R·M`.
     pub fn a_matrix(&self) -> Matrix3<f64> {
@@ -134,7 +134,7 @@ impl TriadCal {
                 q.column_mut(k).neg_mut();
             }
         }
-        let (phi, theta, psi) = crate::geometry::zyx_angles(&q);
+        let (phi, theta, psi) = crate::base::geometry::zyx_angles(&q);
         Some(TriadCal { m: [r[(0, 0)], r[(0, 1)], r[(0, 2)], r[(1, 1)], r[(1, 2)], r[(2, 2)]], b, phi, theta, psi })
     }
 }

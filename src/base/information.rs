@@ -4,10 +4,10 @@
 //! deviation a list of orientations gives (§4.5). The calibrator's solver, the profile's
 //! pairing choice and the optimizer all use these.
 
-use crate::blocks;
-use crate::geometry::Orientation;
-use crate::model::sf_residual_grad;
-use crate::params::NOMINAL_SF;
+use crate::base::blocks;
+use crate::base::geometry::Orientation;
+use crate::base::model::sf_residual_grad;
+use crate::base::params::NOMINAL_SF;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DMatrix, DVector, DefaultAllocator, Dim, Dyn, OMatrix, OVector, U1};
 

@@ -1,7 +1,7 @@
 //! Dip input: angle text (`61.8333`, `61°50'`, `61d50m`, `-35°30'15"`, `61 50`) and
 //! latitude / longitude / date → dip with the World Magnetic Model.
 
-use crate::error::{Error, Result};
+use crate::base::error::{Error, Result};
 use serde::Serialize;
 use world_magnetic_model::time::{Date, Month};
 use world_magnetic_model::uom::si::angle::degree;
@@ -83,7 +83,7 @@ pub fn parse_angle(text: &str, what: &str) -> Result<f64> {
 /// Parses a dip and checks it is in [−90°, 90°].
 pub fn parse_dip(text: &str) -> Result<f64> {
     let d = parse_angle(text, "dip")?;
-    crate::validate::dip(d)?;
+    crate::base::validate::dip(d)?;
     Ok(d)
 }
 

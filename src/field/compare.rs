@@ -3,10 +3,10 @@
 //! `z = change / se`, flagged where |z| > 3 — drift measured in the module's own
 //! uncertainty.
 
-use crate::calfile::{Calibration, TriadFile};
-use crate::error::{Error, Result};
-use crate::geometry::wrap_deg;
-use crate::params::{Sensor, PARAM_NAMES, SF_NAMES};
+use crate::base::error::{Error, Result};
+use crate::base::geometry::wrap_deg;
+use crate::base::params::{Sensor, PARAM_NAMES, SF_NAMES};
+use crate::field::calfile::{Calibration, TriadFile};
 use serde::Serialize;
 use std::collections::BTreeMap;
 

@@ -2,9 +2,9 @@
 //! covariance and the shot's own reading noise, propagated by central differences
 //! through the same correction that made the angles.
 
-use crate::calfile::Cov12;
-use crate::geometry::{azimuth, inclination, toolface, wrap_deg};
-use crate::model::TriadCal;
+use crate::base::geometry::{azimuth, inclination, toolface, wrap_deg};
+use crate::base::model::TriadCal;
+use crate::field::calfile::Cov12;
 use nalgebra::{SMatrix, Vector3};
 
 /// One triad of a shot: its calibration at the shot's temperature, the covariance of its

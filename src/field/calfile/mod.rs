@@ -7,11 +7,11 @@
 //! temperature model: each sensor-frame parameter `p(T) = Σ_j p_j (T − T_ref)^j`, the
 //! angles constant, with `m` and `bias` the values at T_ref.
 
-use crate::axes::AxisMap;
+use crate::base::axes::AxisMap;
+use crate::base::error::{Error, Result};
+use crate::base::model::TriadCal;
+use crate::base::params::{Sensor, PARAM_NAMES, SF_NAMES};
 use crate::calibrate::SCHEMA;
-use crate::error::{Error, Result};
-use crate::model::TriadCal;
-use crate::params::{Sensor, PARAM_NAMES, SF_NAMES};
 use nalgebra::{SMatrix, Vector3};
 use serde::Deserialize;
 use serde_json::Value;
@@ -23,7 +23,7 @@ pub use coefficients::coefficients_csv;
 /// 12×12 covariance in [`PARAM_NAMES`] order (angles in radians).
 pub type Cov12 = SMatrix<f64, 12, 12>;
 
-pub use crate::tempmodel::TemperatureModel;
+pub use crate::base::tempmodel::TemperatureModel;
 
 /// One triad of a calibration file.
 #[derive(Debug, Clone)]
@@ -237,7 +237,7 @@ pub fn load(text: &str) -> Result<Calibration> {
     let num = |k: &str| obj.get(k).and_then(Value::as_f64).filter(|x| x.is_finite());
     let dip_used_deg = num("dip_used_deg");
     if let Some(d) = dip_used_deg {
-        crate::validate::dip(d).map_err(|_| bad(format!("dip_used_deg {d} is not a dip")))?;
+        crate::base::validate::dip(d).map_err(|_| bad(format!("dip_used_deg {d} is not a dip")))?;
     }
     let strings = |k: &str| -> Vec<String> {
         obj.get(k).and_then(Value::as_array).map_or_else(Vec::new, |a| {
@@ -283,7 +283,8 @@ fn triad_file(sensor: Sensor, r: RawTriad) -> Result<TriadFile> {
     }
     let angles = [finite(r.phi_deg, "phi_deg")?, finite(r.theta_deg, "theta_deg")?, finite(r.psi_deg, "psi_deg")?];
     let cal = TriadCal { m, b: r.bias, phi: angles[0].to_radians(), theta: angles[1].to_radians(), psi: angles[2].to_radians() };
-    crate::validate::field_modulus(r.field, "field").map_err(|_| bad(format!("field must be a finite number > 0, got {}", r.field)))?;
+    crate::base::validate::field_modulus(r.field, "field")
+        .map_err(|_| bad(format!("field must be a finite number > 0, got {}", r.field)))?;
     if let Some(a) = r.matrix {
         let want = cal.a_matrix();
         let scale = want.abs().max();

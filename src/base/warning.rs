@@ -2,7 +2,7 @@
 //! figures behind it) with a neutral message; the CLI and the page add their own words
 //! for what the user should change (a flag, a field).
 
-use crate::params::Sensor;
+use crate::base::params::Sensor;
 use serde::{Serialize, Serializer};
 
 /// One warning of a report.

@@ -3,10 +3,10 @@
 //! calibration's field units otherwise; gravity always relative to G.
 
 use super::ApplyOptions;
-use crate::calfile::Calibration;
-use crate::error::{Error, Result};
-use crate::params::Sensor;
-use crate::units::{self, FieldUnit};
+use crate::base::error::{Error, Result};
+use crate::base::params::Sensor;
+use crate::base::units::{self, FieldUnit};
+use crate::field::calfile::Calibration;
 use serde::{Deserialize, Serialize};
 
 /// The default limits: the common MWD acceptance rule (Btotal ±300 nT, dip ±0.25°) and
@@ -30,7 +30,7 @@ pub struct WmmReference {
     #[serde(flatten)]
     pub place: Place,
     #[serde(flatten)]
-    pub field: crate::dip::FieldAt,
+    pub field: crate::base::dip::FieldAt,
 }
 
 /// What each row is checked against.
@@ -176,13 +176,13 @@ pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>
     let (g, g_source) = match (o.reference_g, g_field) {
         (_, None) => (None, "none"),
         (Some(x), Some(_)) => {
-            crate::validate::field_modulus(x, "reference-g")?;
+            crate::base::validate::field_modulus(x, "reference-g")?;
             (Some(x), "user")
         }
         (None, Some(f)) => (Some(f), "calibration"),
     };
     let wmm = match &o.place {
-        Some(p) => Some(WmmReference { place: p.clone(), field: crate::dip::field_at(p.lat_deg, p.lon_deg, p.height_m, &p.date)? }),
+        Some(p) => Some(WmmReference { place: p.clone(), field: crate::base::dip::field_at(p.lat_deg, p.lon_deg, p.height_m, &p.date)? }),
         None => None,
     };
     let si = h_unit.and_then(|u| u.si);
@@ -213,7 +213,7 @@ pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>
     };
     let (dip_deg, dip_source) = match (o.reference_dip_deg, &wmm, cal.dip_used_deg) {
         (Some(d), _, _) => {
-            crate::validate::dip(d).map_err(|_| Error::input("reference-dip", format!("must be between -90° and 90°, got {d}")))?;
+            crate::base::validate::dip(d).map_err(|_| Error::input("reference-dip", format!("must be between -90° and 90°, got {d}")))?;
             (Some(d), "user")
         }
         (None, Some(w), _) => (Some(w.field.dip_deg), "WMM"),

@@ -9,7 +9,7 @@ pub struct TemperatureModel {
     pub order: usize,
     /// Temperatures the model was fitted over (°C).
     pub range_c: [f64; 2],
-    /// Per sensor-frame parameter ([`SF_NAMES`](crate::params::SF_NAMES) order): p_0, p_1, … (per °C^j).
+    /// Per sensor-frame parameter ([`SF_NAMES`](crate::base::params::SF_NAMES) order): p_0, p_1, … (per °C^j).
     pub coefficients: [Vec<f64>; 9],
     /// Standard errors of the coefficients, same shape; `None` where not given.
     pub std_err: [Vec<Option<f64>>; 9],

@@ -6,7 +6,7 @@
 //! Ratios (1σ against 1σ), per corrected axis x, y, z:
 //! - bias: `√(A·Σ_b·Aᵀ)_ii` (Σ_b the biases' covariance in raw units, A = R·M, so the
 //!   bias error as the corrected reading sees it, in field units) times the SI value of
-//!   one field unit ([`crate::units`]), over 0.004 m/s² (accelerometer) or 70 nT
+//!   one field unit ([`crate::base::units`]), over 0.004 m/s² (accelerometer) or 70 nT
 //!   (magnetometer);
 //! - scale: the relative standard error `σ(m_ii)/m_ii` of M's diagonal, over 0.0005
 //!   (accelerometer) or 0.0016 (magnetometer).
@@ -15,11 +15,11 @@
 //! assume; near or above 1, the profile or the noise do not. Without the field's unit
 //! the bias ratios are `None` and a note says why: they are never guessed.
 
-use crate::apply::{ApplyReport, Limits, Place, Reference, TableErrors};
-use crate::calfile::{Calibration, QualitySummary, TriadFile};
-use crate::error::Result;
-use crate::params::{Sensor, PARAM_NAMES};
-use crate::units::{self, FieldUnit};
+use crate::base::error::Result;
+use crate::base::params::{Sensor, PARAM_NAMES};
+use crate::base::units::{self, FieldUnit};
+use crate::field::apply::{ApplyReport, Limits, Place, Reference, TableErrors};
+use crate::field::calfile::{Calibration, QualitySummary, TriadFile};
 use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -124,7 +124,7 @@ pub struct Certificate {
     pub dip_used_deg: Option<f64>,
     pub dip_source: Option<String>,
     /// The World Magnetic Model at the lab, where its place and date are known.
-    pub lab_field: Option<crate::dip::FieldAt>,
+    pub lab_field: Option<crate::base::dip::FieldAt>,
     pub profile: ProfileTime,
     pub triads: Vec<TriadCertificate>,
     pub quality: QualitySummary,
@@ -224,8 +224,8 @@ fn meta_number(cal: &Calibration, key: &str) -> Option<f64> {
 /// The lab's place: the options', else the meta's `lat`, `lon`, `date` (and `height`).
 fn lab_place(cal: &Calibration, o: &CertificateOptions) -> Option<Place> {
     o.lab.clone().or_else(|| {
-        let lat = crate::dip::parse_angle(cal.meta.get("lat")?, "lat").ok()?;
-        let lon = crate::dip::parse_angle(cal.meta.get("lon")?, "lon").ok()?;
+        let lat = crate::base::dip::parse_angle(cal.meta.get("lat")?, "lat").ok()?;
+        let lon = crate::base::dip::parse_angle(cal.meta.get("lon")?, "lon").ok()?;
         Some(Place { lat_deg: lat, lon_deg: lon, height_m: meta_number(cal, "height").unwrap_or(0.0), date: cal.meta.get("date")?.clone() })
     })
 }
@@ -271,7 +271,7 @@ fn profile_time(cal: &Calibration, notes: &mut Vec<String>) -> ProfileTime {
 pub fn certificate(cal: &Calibration, applied: Option<&ApplyReport>, o: &CertificateOptions) -> Result<Certificate> {
     let mut notes = Vec::new();
     let lab_field = match lab_place(cal, o) {
-        Some(p) => match crate::dip::field_at(p.lat_deg, p.lon_deg, p.height_m, &p.date) {
+        Some(p) => match crate::base::dip::field_at(p.lat_deg, p.lon_deg, p.height_m, &p.date) {
             Ok(f) => Some(f),
             Err(e) if o.lab.is_some() => return Err(e),
             Err(e) => {

@@ -13,8 +13,8 @@
 //! An inferred unit always says so in its `note`, so a wrong guess shows next to the
 //! numbers it changes.
 
-use crate::error::{Error, Result};
-use crate::params::Sensor;
+use crate::base::error::{Error, Result};
+use crate::base::params::Sensor;
 use serde::Serialize;
 
 /// Standard gravity (m/s²).
@@ -122,7 +122,7 @@ fn describe(si: f64, sensor: Sensor) -> String {
         .iter()
         .find(|(v, _)| (si - v).abs() <= 1e-12 * v)
         .map(|(_, n)| n.to_string())
-        .unwrap_or_else(|| format!("{} {}", crate::units::short(si), FieldUnit::si_name(sensor)))
+        .unwrap_or_else(|| format!("{} {}", crate::base::units::short(si), FieldUnit::si_name(sensor)))
 }
 
 /// A number in few characters (`48500`, `9.81`, `1.2e-5`).

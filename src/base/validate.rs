@@ -1,6 +1,6 @@
 //! Checks of the numbers a user types, with messages that name the parameter.
 
-use crate::error::{Error, Result};
+use crate::base::error::{Error, Result};
 
 /// A dip in degrees, [−90°, 90°].
 pub fn dip(dip: f64) -> Result<()> {

@@ -6,16 +6,16 @@
 //! ([`crate::calibrate::uncertainty::analyze`]) on a nominal module. Deterministic:
 //! seeded multi-start Nelder–Mead.
 
+use crate::base::error::{Error, Result};
+use crate::base::geometry::{toolface, Orientation};
+use crate::base::information::Poly;
+use crate::base::information::{normal_equations, worst_sf_std};
+use crate::base::model::PARAM_NAMES;
+use crate::base::params::{Sensor, NOMINAL_SF};
+use crate::base::rng::Rng;
 use crate::calibrate::uncertainty::{analyze, Steps, ToolFaces, XaInputs};
 use crate::calibrate::x_align::MIN_WEIGHT;
 use crate::calibrate::z_align::RollGroup;
-use crate::error::{Error, Result};
-use crate::geometry::{toolface, Orientation};
-use crate::information::Poly;
-use crate::information::{normal_equations, worst_sf_std};
-use crate::model::PARAM_NAMES;
-use crate::params::{Sensor, NOMINAL_SF};
-use crate::rng::Rng;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -203,7 +203,7 @@ fn worst(s: &[[f64; 12]; 2], scale: f64) -> (f64, f64, f64) {
 
 /// Optimizes S × R stations at `dip` (degrees).
 pub fn optimize(dip: f64, o: &OptimizeOptions) -> Result<Optimized> {
-    crate::validate::dip(dip)?;
+    crate::base::validate::dip(dip)?;
     if !(2..=8).contains(&o.stations) {
         return Err(Error::input("stations", format!("must be between 2 and 8, got {}", o.stations)));
     }
@@ -308,7 +308,7 @@ fn candidate(
     let s = match rolls_of {
         Some(r) => stds(list, r, dip)?,
         None => {
-            let p = crate::accuracy::predict(list, dip, 1.0, 1.0).ok()?;
+            let p = crate::design::accuracy::predict(list, dip, 1.0, 1.0).ok()?;
             let rad = |v: &[f64]| -> [f64; 12] { std::array::from_fn(|k| if k >= 9 { v[k].to_radians() } else { v[k] }) };
             [rad(&p.std_g), rad(&p.std_h)]
         }

@@ -1,6 +1,6 @@
 //! Axis mappings: which signed raw column carries each body axis (docs/MODEL.md §5).
 
-use crate::error::{Error, Result};
+use crate::base::error::{Error, Result};
 
 /// A signed axis permutation: body axis k = `sign[k]`·raw column `src[k]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -3,25 +3,25 @@
 //! faces, Gtotal, Btotal and dip, checked against a reference field with acceptance limits.
 //!
 //! Conventions: inclination `acos(g_z/|g|)`; azimuth the standard MWD formula from
-//! corrected g and h ([`crate::geometry::azimuth`]); tool faces `atan2(v_y, −v_x)`,
+//! corrected g and h ([`crate::base::geometry::azimuth`]); tool faces `atan2(v_y, −v_x)`,
 //! reported in [0°, 360°); dip `asin(g·h/(|g||h|))`.
 //!
 //! Units: corrected g and Gtotal are in the accelerometer calibration's units; corrected
 //! h, Btotal, the reference field and the Btotal limit are in nT whenever the
-//! magnetometer's unit is known ([`crate::units`]), in its field units otherwise.
+//! magnetometer's unit is known ([`crate::base::units`]), in its field units otherwise.
 
 pub mod output;
 pub mod predict;
 pub mod qc;
 
-use crate::calfile::{Calibration, TriadFile};
-use crate::error::{Error, Result};
-use crate::geometry::{dip, inclination, toolface, wrap_deg, Orientation};
-use crate::params::Sensor;
-use crate::samples::Samples;
-use crate::stats::RmsMax;
-use crate::units::{self, FieldUnit};
-use crate::warning::{self, Warning};
+use crate::base::error::{Error, Result};
+use crate::base::geometry::{dip, inclination, toolface, wrap_deg, Orientation};
+use crate::base::params::Sensor;
+use crate::base::samples::Samples;
+use crate::base::stats::RmsMax;
+use crate::base::units::{self, FieldUnit};
+use crate::base::warning::{self, Warning};
+use crate::field::calfile::{Calibration, TriadFile};
 use nalgebra::Vector3;
 pub use qc::{parse_limits, BLimit, LimitSpec, Limits, Place, Reference, DEFAULT_LIMITS};
 use serde::{Deserialize, Serialize};
@@ -244,7 +244,7 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     }
     let h_scale = h_unit.as_ref().and_then(|u| u.si).unwrap_or(1.0);
     let temps = s.temp.as_deref();
-    let models: Vec<&crate::calfile::TemperatureModel> = g.iter().chain(h.iter()).filter_map(|t| t.1.temperature.as_ref()).collect();
+    let models: Vec<&crate::field::calfile::TemperatureModel> = g.iter().chain(h.iter()).filter_map(|t| t.1.temperature.as_ref()).collect();
     if !models.is_empty() && temps.is_none() {
         let refs: Vec<String> = models.iter().map(|m| format!("{} °C", m.ref_c)).collect();
         let unread =
@@ -307,7 +307,7 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
                 tf_e = gtf.map(|x| wrap_deg(x - toolface(&gx).to_degrees(), 360.0));
             }
             if (1.0..179.0).contains(&inc0) {
-                az_e = az.zip(crate::geometry::azimuth(&gx, &hx)).map(|(x, w)| wrap_deg(x - w.to_degrees(), 360.0));
+                az_e = az.zip(crate::base::geometry::azimuth(&gx, &hx)).map(|(x, w)| wrap_deg(x - w.to_degrees(), 360.0));
             }
             ie.add(inc_e);
             ae.add(az_e);

@@ -1,5 +1,5 @@
 //! Forward-mode dual numbers: exact first derivatives of the residual code in
-//! [`crate::model`], which is written once, generic over [`Real`], and runs on `f64`
+//! [`crate::base::model`], which is written once, generic over [`Real`], and runs on `f64`
 //! for values and on [`Dual`] for Jacobians (docs/MODEL.md §3.6).
 
 use std::ops::{Add, Div, Mul, Neg, Sub};

@@ -1,8 +1,8 @@
 //! The coefficient CSV export of a calibration file (the CLI's and the page's download).
 
 use super::Calibration;
+use crate::base::params::PARAM_NAMES;
 use crate::calibrate::SCHEMA;
-use crate::params::PARAM_NAMES;
 
 /// The coefficient CSV export: one row per sensor × parameter with its value, standard
 /// error and unit, and, where a triad has a temperature model, its coefficients p_1 … p_k

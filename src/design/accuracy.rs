@@ -13,14 +13,14 @@
 //! dwells N_dual/N_common times longer per orientation, so its noise is
 //! σ·√(N_common/N_dual)); dwell time only, moves not counted.
 
+use crate::base::error::{Error, Result};
+use crate::base::geometry::{azimuth, inclination, toolface, wrap_deg, Orientation};
+use crate::base::model::{TriadCal, PARAM_NAMES};
+use crate::base::params::Step;
+use crate::base::rng::Rng;
+use crate::base::samples::Samples;
 use crate::calibrate::{calibrate, Options, TriadReport};
-use crate::error::{Error, Result};
-use crate::geometry::{azimuth, inclination, toolface, wrap_deg, Orientation};
-use crate::model::{TriadCal, PARAM_NAMES};
-use crate::params::Step;
 use crate::profile::{Profile, Station, Timing};
-use crate::rng::Rng;
-use crate::samples::Samples;
 use crate::simulate::{read_module, ErrorSizes, SimOptions, TriadTruth};
 use nalgebra::{SMatrix, Vector3};
 use serde::Serialize;
@@ -108,8 +108,8 @@ fn unit_cov(t: &Option<TriadReport>) -> Result<SMatrix<f64, 12, 12>> {
 /// Predicts the accuracy of calibrating over `stations` at `dip` with reading noise
 /// σ_g, σ_h (field units, unit field). An unobservable profile is an error naming why.
 pub fn predict(stations: &[Orientation], dip: f64, noise_g: f64, noise_h: f64) -> Result<Prediction> {
-    crate::validate::noise(noise_g, "noise-g")?;
-    crate::validate::noise(noise_h, "noise-h")?;
+    crate::base::validate::noise(noise_g, "noise-g")?;
+    crate::base::validate::noise(noise_h, "noise-h")?;
     let o = Options { dip_deg: Some(dip), outliers: crate::calibrate::outliers::OutlierMode::Off, ..Default::default() };
     let r = calibrate(&nominal_samples(stations, dip), &o)?;
     let not_run: Vec<String> = [Step::Za, Step::Xa].into_iter().filter(|s| !r.steps_run.contains(s)).map(|s| s.to_string()).collect();
@@ -316,9 +316,9 @@ pub fn monte_carlo(dip: f64, o: &AccuracyOptions, first: u64, count: usize) -> R
 
 /// [`monte_carlo`] over any orientation lists (the same modules read over each list).
 pub fn monte_carlo_over(lists: &[Vec<Orientation>], dip: f64, o: &AccuracyOptions, first: u64, count: usize) -> Result<McSums> {
-    crate::validate::noise(o.noise_g, "noise-g")?;
-    crate::validate::noise(o.noise_h, "noise-h")?;
-    crate::validate::dip(dip)?;
+    crate::base::validate::noise(o.noise_g, "noise-g")?;
+    crate::base::validate::noise(o.noise_h, "noise-h")?;
+    crate::base::validate::dip(dip)?;
     if count > 1_000_000 {
         return Err(Error::input("runs", format!("at most 1000000, got {count}")));
     }
