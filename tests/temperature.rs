@@ -136,20 +136,23 @@ fn correction_between_the_setpoints() {
     }
 }
 
-/// One temperature: order 0, with the reason, and the set-point fitted alone; a span
-/// under 10 °C: order 0 with that reason; an order beyond what the set-points allow is
-/// an error naming both.
+/// One temperature, or a span under 10 °C: the column is read and said to be (nearly)
+/// constant, and there is no temperature model (nothing to extrapolate); an order asked
+/// for keeps the model; an order beyond what the set-points allow is an error naming both.
 #[test]
-fn order_zero_for_one_temperature_and_a_small_span() {
+fn no_temperature_model_for_one_temperature_or_a_small_span() {
     let (r, _) = run(&sim(3, &[60.0], None, 2, 1e-3), None);
-    let tp = r.accelerometer.as_ref().and_then(|t| t.temperature.as_ref()).expect("temperature");
-    assert_eq!(tp.order, 0);
-    assert!(tp.order_reason.contains("less than 10 °C"), "{}", tp.order_reason);
-    assert_eq!(tp.setpoints.len(), 1);
-    assert_eq!(tp.range_c, [60.0, 60.0]);
+    assert!(r.accelerometer.as_ref().is_some_and(|t| t.temperature.is_none()));
+    assert!(r.magnetometer.as_ref().is_some_and(|t| t.temperature.is_none()));
+    let said: Vec<String> = r.warnings.iter().map(|w| w.to_string()).collect();
+    assert!(said.iter().any(|w| w == "temperature 60.0 °C throughout: no temperature model"), "{said:?}");
     let (r, _) = run(&sim(3, &[60.0, 66.0], None, 2, 1e-3), None);
-    let tp = r.magnetometer.as_ref().and_then(|t| t.temperature.as_ref()).expect("temperature");
-    assert_eq!((tp.order, tp.setpoints.len()), (0, 2));
+    assert!(r.magnetometer.as_ref().is_some_and(|t| t.temperature.is_none()));
+    let said: Vec<String> = r.warnings.iter().map(|w| w.to_string()).collect();
+    assert!(said.iter().any(|w| w.starts_with("temperatures 60.0–66.0 °C, a span under the 10 °C")), "{said:?}");
+    let (r, _) = run(&sim(3, &[60.0], None, 2, 1e-3), Some(0));
+    let tp = r.accelerometer.as_ref().and_then(|t| t.temperature.as_ref()).expect("temperature model asked for");
+    assert_eq!((tp.order, tp.setpoints.len(), tp.range_c), (0, 1, [60.0, 60.0]));
     let s = simulate(&sim(3, &[25.0, 95.0], None, 2, 1e-3)).expect("simulate");
     let e = calibrate(&s.samples(), &Options { dip_deg: Some(73.0), temp_order: Some(2), ..Default::default() })
         .expect_err("order 2 from 2 set-points");
@@ -197,11 +200,11 @@ fn the_report_at_t_ref_is_the_polynomial_at_t_ref() {
         assert_eq!(tp.range_c, [25.0, 165.0]);
         assert_eq!(tp.setpoints.len(), 5);
         for (k, name) in ["m_xx", "m_xy", "m_xz", "m_yy", "m_yz", "m_zz"].iter().enumerate() {
-            assert!((tp.coefficients[name][0] - t.m[name]).abs() < 1e-12, "{name}");
-            assert!((t.cal.m[k] - t.m[name]).abs() < 1e-15);
+            assert!((tp.coefficients[*name][0] - t.m[*name]).abs() < 1e-12, "{name}");
+            assert!((t.cal.m[k] - t.m[*name]).abs() < 1e-15);
         }
         for (k, name) in ["b_x", "b_y", "b_z"].iter().enumerate() {
-            assert!((tp.coefficients[name][0] - t.bias[k]).abs() < 1e-12, "{name}");
+            assert!((tp.coefficients[*name][0] - t.bias[k]).abs() < 1e-12, "{name}");
         }
         // the set-points lie on the polynomials within a few of their standard errors
         let model = tp.model();

@@ -100,3 +100,26 @@ impl std::fmt::Display for AxisMap {
         Ok(())
     }
 }
+
+impl Default for AxisMap {
+    fn default() -> Self {
+        AxisMap::IDENTITY
+    }
+}
+
+/// In a file a mapping is its text (`+X+Y-Z`); an empty text is no mapping.
+impl serde::Serialize for AxisMap {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for AxisMap {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let text = String::deserialize(d)?;
+        if text.trim().is_empty() {
+            return Ok(AxisMap::IDENTITY);
+        }
+        AxisMap::parse(&text, "axes").map_err(serde::de::Error::custom)
+    }
+}

@@ -3,10 +3,10 @@
 //! for what the user should change (a flag, a field).
 
 use crate::base::params::Sensor;
-use serde::{Serialize, Serializer};
+use serde::{Deserialize, Serialize, Serializer};
 
 /// One warning of a report.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "code", rename_all = "snake_case")]
 pub enum Warning {
     /// The roll groups turn the field about an axis far from the triad's z axis; `mapping`
@@ -62,6 +62,9 @@ pub enum Warning {
     TemperatureOutOfRange { range_c: [f64; 2], rows: usize, lines: Vec<usize> },
     /// The median total field (or gravity) of the rows is far from the reference.
     FarFromReference { sensor: Sensor, median: f64, reference: f64, units: String },
+    /// The temperature column was read, but its span (`low_c`…`high_c`) is below the
+    /// `min_span_c` a temperature model needs: the calibration has none.
+    TemperatureConstant { low_c: f64, high_c: f64, min_span_c: f64 },
     /// Lines above the header that are neither column names nor readings (an instrument's
     /// preamble), skipped.
     Preamble { lines: Vec<usize> },
@@ -77,6 +80,9 @@ pub enum Warning {
     /// The last line has fewer fields than the header and no line end (logging stopped
     /// mid-line), dropped.
     TruncatedLastLine { line: usize, fields: usize, columns: usize },
+    /// A warning a calibration file carries that this version does not know (written by
+    /// a newer drillcal), kept with its code and message.
+    Other { original_code: String, text: String },
 }
 
 impl Warning {
@@ -166,8 +172,10 @@ impl std::fmt::Display for Warning {
             ),
             Warning::FarFromReference { sensor, median, reference, units } => write!(
                 f,
-                "{sensor}: the rows' median total {median:.6} is {:.0} % from the reference {reference:.6} ({units}): the units of the calibration and the reference differ, or the reference is for another place",
-                100.0 * (median / reference - 1.0).abs()
+                "{sensor}: the rows' median total {} is {} the reference {} ({units}): the units of the calibration and the reference differ, or the reference is for another place",
+                significant(*median),
+                how_far(median / reference),
+                significant(*reference)
             ),
             Warning::Preamble { lines } => {
                 write!(f, "{} above the header skipped: neither column names nor readings", line_list(lines))
@@ -182,12 +190,65 @@ impl std::fmt::Display for Warning {
                 write!(f, "numbers with a decimal comma read as decimals (columns separated by {sep}), from line {line}")
             }
             Warning::RepeatedHeader { lines } => write!(f, "{} repeating the header skipped", line_list(lines)),
+            Warning::TemperatureConstant { low_c, high_c, min_span_c } => {
+                if low_c == high_c {
+                    write!(f, "temperature {low_c:.1} °C throughout: no temperature model")
+                } else {
+                    write!(
+                        f,
+                        "temperatures {low_c:.1}–{high_c:.1} °C, a span under the {min_span_c} °C a temperature model needs: no temperature model"
+                    )
+                }
+            }
             Warning::TruncatedLastLine { line, fields, columns } => write!(
                 f,
                 "line {line}, the last, dropped: {fields} of {columns} fields and no line end (logging stopped mid-line)"
             ),
+            Warning::Other { text, .. } => f.write_str(text),
         }
     }
+}
+
+/// `x` to 6 significant digits, without trailing zeros (`51000`, `4.99385e9`).
+fn significant(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && !(1e-4..1e7).contains(&a) {
+        let s = format!("{x:.5e}");
+        return match s.split_once('e') {
+            Some((m, e)) if m.contains('.') => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            _ => s,
+        };
+    }
+    let digits = (5 - a.log10().floor() as i32).clamp(0, 10) as usize;
+    let s = format!("{x:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// A ratio as words: `12 % from`, or a factor once it is more than double or less than half
+/// (`97 900 times`, `1/50 of`).
+fn how_far(ratio: f64) -> String {
+    if !ratio.is_finite() || ratio <= 0.0 {
+        return "not comparable with".into();
+    }
+    if ratio >= 2.0 {
+        format!("{} times", significant(float_round(ratio, 3)))
+    } else if ratio <= 0.5 {
+        format!("1/{} of", significant(float_round(1.0 / ratio, 3)))
+    } else {
+        let pct = 100.0 * (ratio - 1.0).abs();
+        let d = if pct < 10.0 { 1 } else { 0 };
+        format!("{pct:.d$} % from")
+    }
+}
+
+/// `x` rounded to `n` significant digits.
+fn float_round(x: f64, n: i32) -> f64 {
+    let p = 10f64.powi(n - 1 - x.abs().log10().floor() as i32);
+    (x * p).round() / p
 }
 
 /// `line 4`, `lines 1–3, 7`: consecutive lines as ranges, at most eight ranges shown.
@@ -214,4 +275,23 @@ pub fn serialize_all<S: Serializer>(warnings: &[Warning], s: S) -> Result<S::Ok,
         message: String,
     }
     s.collect_seq(warnings.iter().map(|w| WithMessage { warning: w, message: w.to_string() }))
+}
+
+/// Reads `warnings[]` back: each entry by its `code` (its `message` is derived and not
+/// read). An entry this version does not know (a newer file) is kept as [`Warning::Other`]
+/// with its message, not dropped.
+pub fn deserialize_all<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<Warning>, D::Error> {
+    let entries = Vec::<serde_json::Value>::deserialize(d)?;
+    Ok(entries
+        .into_iter()
+        .map(|v| {
+            Warning::deserialize(&v).unwrap_or_else(|_| {
+                let text = |k: &str| v.get(k).and_then(serde_json::Value::as_str).map(str::to_string);
+                Warning::Other {
+                    original_code: text("code").unwrap_or_default(),
+                    text: text("message").or_else(|| v.as_str().map(str::to_string)).unwrap_or_else(|| v.to_string()),
+                }
+            })
+        })
+        .collect())
 }

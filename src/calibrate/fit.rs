@@ -166,10 +166,6 @@ pub struct Temps {
     pub setpoints: Vec<(f64, Vec<usize>)>,
 }
 
-/// Where the dip used by step 3 came from.
-pub const DIP_FROM_USER: &str = "user";
-pub const DIP_FROM_ROWS: &str = "mean of (24) over the rows";
-
 /// A calibration in progress.
 pub struct Fit<'a> {
     /// The rows fitted (all of the file's, or those left after excluding gross errors).
@@ -181,7 +177,7 @@ pub struct Fit<'a> {
     pub expected: Option<Expected>,
     pub temps: Option<Temps>,
     pub dip_used: Option<f64>,
-    pub dip_source: &'static str,
+    pub dip_source: super::report::DipSource,
     pub steps: Vec<Step>,
     pub warnings: Vec<Warning>,
     pub relative: Option<Relative>,
@@ -252,7 +248,13 @@ impl<'a> Fit<'a> {
             (Sensor::Accelerometer, mapped(s.triad(Sensor::Accelerometer), column(Sensor::Accelerometer), &o.g_axes, "g-axes")?, o.g),
             (Sensor::Magnetometer, mapped(s.triad(Sensor::Magnetometer), column(Sensor::Magnetometer), &o.h_axes, "h-axes")?, o.h),
         ];
-        let temps = s.temp.as_ref().map(|t| {
+        // a temperature column whose span allows no terms: read, said, and no model
+        let mut warnings = vec![];
+        let flat = s.temp.as_ref().map(|t| temperature::range(t)).filter(|(lo, hi)| o.temp_order.is_none() && hi - lo < temperature::MIN_SPAN_C);
+        if let Some((low_c, high_c)) = flat {
+            warnings.push(Warning::TemperatureConstant { low_c, high_c, min_span_c: temperature::MIN_SPAN_C });
+        }
+        let temps = s.temp.as_ref().filter(|_| flat.is_none()).map(|t| {
             let basis = Basis::of(t);
             let (lo, hi) = temperature::range(t);
             Temps {
@@ -297,12 +299,12 @@ impl<'a> Fit<'a> {
             crate::base::blocks::both(s.len(), || crate::base::blocks::both(s.len(), || one(g), || one(h)), || z_align::roll_groups(s));
         let triads: Vec<Triad<'a>> = [g?, h?].into_iter().flatten().collect();
         let groups = groups?;
-        let (mut dip_used, mut dip_source) = (o.dip_deg, DIP_FROM_USER);
+        let (mut dip_used, mut dip_source) = (o.dip_deg, super::report::DipSource::Given);
         if dip_used.is_none() && triads.len() == 2 {
             let x = temps.as_ref().map(|t| t.x.as_slice());
             let (g, h) = (triads[0].ortho_at(x), triads[1].ortho_at(x));
             dip_used = Some(dip_stats_of(s.len(), 1, |i| (g(i), h(i))).0);
-            dip_source = DIP_FROM_ROWS;
+            dip_source = super::report::DipSource::RowMean;
         }
         let expected = s.angles.as_ref().map(|a| Expected::new(a, dip_used));
         Ok(Fit {
@@ -315,7 +317,7 @@ impl<'a> Fit<'a> {
             dip_used,
             dip_source,
             steps: vec![Step::Sf],
-            warnings: vec![],
+            warnings,
             relative: None,
         })
     }

@@ -9,10 +9,10 @@ use crate::base::geometry::{azimuth, dip, inclination, toolface, wrap_deg};
 use crate::base::samples::Samples;
 use crate::base::stats::{Range, RmsMax, Welford};
 use nalgebra::Vector3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Per-row quality figures (degrees; field units); `None` where not applicable.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Row {
     pub line: usize,
     pub group: Option<String>,
@@ -39,7 +39,7 @@ pub struct Row {
 }
 
 /// One roll group's inclination spread (max − min).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct GroupSpread {
     pub label: String,
     pub lines: Vec<usize>,
@@ -49,7 +49,8 @@ pub struct GroupSpread {
 }
 
 /// Summary and rows.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Quality {
     pub dip_mean_deg: Option<f64>,
     pub dip_std_deg: Option<f64>,

@@ -14,7 +14,7 @@ use nalgebra::{SMatrix, Vector3};
 use serde::Serialize;
 
 /// Relative alignment of the magnetometer to the accelerometer (no table angles).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct Relative {
     /// (φ, θ, ψ) of the extra rotation applied to the magnetometer, degrees.
     pub rotation_deg: [f64; 3],

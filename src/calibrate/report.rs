@@ -9,51 +9,69 @@ use super::sensor_frame::Termination;
 use super::temperature::{self, TemperatureReport};
 use super::z_align::{self, RollGroup};
 use super::{corrected, quality};
+use crate::base::axes::AxisMap;
 use crate::base::model::TriadCal;
 use crate::base::params::Sensor;
 use crate::base::params::{Step, M_NAMES, PARAM_NAMES, SF_NAMES};
 use crate::base::samples::Samples;
 use crate::base::warning::{self, Warning};
 use nalgebra::{DMatrix, Vector3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// One triad's calibration (the JSON keys of docs/FORMATS.md).
-#[derive(Debug, Clone, Serialize)]
+/// One triad's calibration (the JSON keys of docs/FORMATS.md): what `calibrate` writes
+/// and what `apply`, `compare` and the certificate read back (`field::calfile` checks it).
+/// Figures an older file lacks read as NaN (shown as absent), never as zero.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TriadReport {
     pub bias: [f64; 3],
-    pub m: BTreeMap<&'static str, f64>,
+    pub m: BTreeMap<String, f64>,
     pub phi_deg: f64,
     pub theta_deg: f64,
     pub psi_deg: f64,
     /// A = R·M, row-major.
-    pub matrix: [[f64; 3]; 3],
+    #[serde(default)]
+    pub matrix: Option<[[f64; 3]; 3]>,
     /// Standard errors (field units; angles in degrees as `phi_deg` …); null where not estimated.
-    pub std_err: BTreeMap<&'static str, Option<f64>>,
+    #[serde(default)]
+    pub std_err: BTreeMap<String, Option<f64>>,
+    #[serde(default = "nan", deserialize_with = "number_or_null")]
     pub residual_rms: f64,
+    #[serde(default = "nan", deserialize_with = "number_or_null")]
     pub residual_max: f64,
     /// Residual RMS in the raw units of the readings (field units × mean |raw − b| / F).
+    #[serde(default = "nan", deserialize_with = "number_or_null")]
     pub residual_rms_raw: f64,
     /// Condition number of JᵀJ (depends on the units of the readings).
+    #[serde(default = "nan", deserialize_with = "number_or_null")]
     pub condition_number: f64,
     /// Condition number of JᵀJ with unit-diagonal scaling (unit-free).
+    #[serde(default = "nan", deserialize_with = "number_or_null")]
     pub condition_number_scaled: f64,
+    #[serde(default)]
     pub unobservable: Vec<String>,
     pub field: f64,
     /// Reading noise per component implied by the residuals (raw units).
+    #[serde(default = "nan", deserialize_with = "number_or_null")]
     pub noise_estimate: f64,
     /// Degrees of freedom of the noise estimate (residuals of all steps that ran).
+    #[serde(default = "nan", deserialize_with = "number_or_null")]
     pub noise_dof: f64,
+    #[serde(default)]
     pub iterations: usize,
+    #[serde(default = "converged")]
     pub termination: Termination,
     /// Axis mapping applied to the raw columns.
-    pub axes: String,
+    #[serde(default)]
+    pub axes: AxisMap,
     /// The temperature polynomials, where the file has temperatures.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub temperature: Option<TemperatureReport>,
     /// Covariance of the parameters (raw units of the file; angles in degrees).
-    #[serde(rename = "covariance")]
+    #[serde(rename = "covariance", default)]
     pub covariance_named: Option<NamedCovariance>,
+    /// The calibration itself (angles in radians): from the fit, or from the file's
+    /// figures once `field::calfile` has checked them.
     #[serde(skip)]
     pub cal: TriadCal,
     /// Covariance of the reported coefficients, then φ, θ, ψ (radians).
@@ -62,6 +80,44 @@ pub struct TriadReport {
     /// The same for unit reading noise (raw units), the Fisher-information part.
     #[serde(skip)]
     pub unit_covariance: Option<DMatrix<f64>>,
+}
+
+fn nan() -> f64 {
+    f64::NAN
+}
+
+fn converged() -> Termination {
+    Termination::Converged
+}
+
+/// A figure that JSON writes as null when it is not finite.
+fn number_or_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// Where the dip the calibration used came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DipSource {
+    /// Typed by the user (`--dip`, the page's dip field).
+    #[serde(alias = "user")]
+    Given,
+    /// The mean over the rows of the dip between gravity and field (docs/MODEL.md §3.5).
+    #[serde(alias = "mean of (24) over the rows")]
+    RowMean,
+    /// No dip: one triad, or nothing needed it.
+    #[default]
+    None,
+}
+
+impl std::fmt::Display for DipSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            DipSource::Given => "given",
+            DipSource::RowMean => "mean of the rows' dips",
+            DipSource::None => "none",
+        })
+    }
 }
 
 impl TriadReport {
@@ -102,32 +158,50 @@ impl NamedCovariance {
 /// The schema of the calibration file (`drillcal calibrate --format json`).
 pub const SCHEMA: &str = "drillcal.calibration/1";
 
-/// The result of a calibration.
-#[derive(Debug, Clone, Serialize)]
+/// The result of a calibration, and the calibration file (`drillcal calibrate --format
+/// json`, the page's JSON download): one type written here and read back by
+/// `field::calfile`, which checks `schema` and the figures.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Report {
     /// [`SCHEMA`]: what `apply` and `compare` accept.
-    pub schema: &'static str,
+    pub schema: String,
     /// What the user said about the run: module serial, operator, place, date, profile …
+    #[serde(default)]
     pub meta: BTreeMap<String, String>,
+    /// Whether the calibration can be trusted, and why (docs/MODEL.md §3.9).
+    #[serde(default)]
+    pub verdict: super::verdict::Verdict,
+    #[serde(default)]
     pub accelerometer: Option<TriadReport>,
+    #[serde(default)]
     pub magnetometer: Option<TriadReport>,
+    #[serde(default)]
     pub steps_run: Vec<Step>,
-    #[serde(serialize_with = "warning::serialize_all")]
+    #[serde(default, serialize_with = "warning::serialize_all", deserialize_with = "warning::deserialize_all")]
     pub warnings: Vec<Warning>,
+    #[serde(default)]
     pub dip_used_deg: Option<f64>,
-    pub dip_source: &'static str,
+    #[serde(default)]
+    pub dip_source: DipSource,
+    #[serde(default)]
     pub has_angles: bool,
     /// Rows in the file, and rows the fit used (the others: `excluded_rows`).
+    #[serde(default)]
     pub rows: usize,
+    #[serde(default)]
     pub rows_used: usize,
     /// Rows left out as suspected gross errors: line, the residual that flagged it, its size.
+    #[serde(default)]
     pub excluded_rows: Vec<ExcludedRow>,
     /// The gross-error limit for this file in robust σ (5, higher in long files); `None`
     /// when the rows were not tested (`--outliers off`).
+    #[serde(default)]
     pub gross_error_limit_sigma: Option<f64>,
+    #[serde(default)]
     pub relative_alignment: Option<Relative>,
+    #[serde(default)]
     pub quality: quality::Quality,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub corrected_csv: Option<String>,
 }
 
@@ -160,12 +234,12 @@ fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
     let se = |k: usize| finite((sigma2_field * jtj_inv[(k, k)]).sqrt());
     let mut std_err = BTreeMap::new();
     for (a, name) in SF_NAMES.into_iter().enumerate() {
-        std_err.insert(name, se(a * w));
+        std_err.insert(name.to_string(), se(a * w));
     }
     let ang = |k: usize, on: bool| if on { finite(cov[(q + k, q + k)].sqrt().to_degrees()) } else { None };
-    std_err.insert("phi_deg", ang(0, t.za_ok));
-    std_err.insert("theta_deg", ang(1, t.za_ok));
-    std_err.insert("psi_deg", ang(2, t.xa.is_some()));
+    std_err.insert("phi_deg".into(), ang(0, t.za_ok));
+    std_err.insert("theta_deg".into(), ang(1, t.za_ok));
+    std_err.insert("psi_deg".into(), ang(2, t.xa.is_some()));
     let temperature = fit.temps.as_ref().zip(map.as_ref()).map(|(tp, m)| {
         let coef = m * nalgebra::DVector::from_column_slice(&t.sf.theta);
         TemperatureReport {
@@ -173,8 +247,8 @@ fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
             order: t.sf.order,
             order_reason: t.order_choice.as_ref().map(|c| c.reason.clone()).unwrap_or_default(),
             range_c: tp.range_c,
-            coefficients: SF_NAMES.iter().enumerate().map(|(a, n)| (*n, (0..w).map(|j| coef[a * w + j]).collect())).collect(),
-            std_err: SF_NAMES.iter().enumerate().map(|(a, n)| (*n, (0..w).map(|j| se(a * w + j)).collect())).collect(),
+            coefficients: SF_NAMES.iter().enumerate().map(|(a, n)| (n.to_string(), (0..w).map(|j| coef[a * w + j]).collect())).collect(),
+            std_err: SF_NAMES.iter().enumerate().map(|(a, n)| (n.to_string(), (0..w).map(|j| se(a * w + j)).collect())).collect(),
             setpoints: temperature::setpoint_fits(&t.raw, &tp.setpoints, t.field, t.sensor.name(), sigma2_field),
             curves: temperature::curves(&coef, &(&jtj_inv * sigma2_field), tp.ref_c, tp.range_c, t.sf.order),
         }
@@ -184,11 +258,11 @@ fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
     let mean_raw_modulus = t.raw.iter().map(|r| (Vector3::from(*r) - Vector3::from(t.cal.b)).norm()).sum::<f64>() / n;
     TriadReport {
         bias: t.cal.b,
-        m: M_NAMES.into_iter().zip(t.cal.m).collect(),
+        m: M_NAMES.into_iter().map(str::to_string).zip(t.cal.m).collect(),
         phi_deg: t.cal.phi.to_degrees(),
         theta_deg: t.cal.theta.to_degrees(),
         psi_deg: t.cal.psi.to_degrees(),
-        matrix: std::array::from_fn(|i| std::array::from_fn(|j| a[(i, j)])),
+        matrix: Some(std::array::from_fn(|i| std::array::from_fn(|j| a[(i, j)]))),
         std_err,
         residual_rms: t.sf.residual_rms,
         residual_max: t.sf.residual_max,
@@ -201,7 +275,7 @@ fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
         noise_dof: an.dof,
         iterations: t.sf.iterations,
         termination: t.sf.termination,
-        axes: t.axes.to_string(),
+        axes: t.axes,
         temperature,
         covariance_named: cov.iter().all(|x| x.is_finite()).then(|| NamedCovariance::of_triad(&cov, t.sf.order)),
         cal: t.cal,
@@ -293,7 +367,7 @@ pub fn build(mut fit: Fit, all: &Samples, outcome: Outcome) -> Report {
         warnings.push(Warning::RowsDecimated { rows: all.len(), stride: q.rows_stride });
     }
     let mut dip_used = fit.dip_used;
-    if fit.dip_source != super::fit::DIP_FROM_USER && fit.expected.is_none() {
+    if fit.dip_source != DipSource::Given && fit.expected.is_none() {
         dip_used = q.dip_mean_deg; // nothing used the estimate: report the final mean of (24)
     }
     if !all.ignored_columns.is_empty() {
@@ -303,14 +377,15 @@ pub fn build(mut fit: Fit, all: &Samples, outcome: Outcome) -> Report {
     let accelerometer = if fit.triad(Sensor::Accelerometer).is_some() { it.next() } else { None };
     let magnetometer = if fit.triad(Sensor::Magnetometer).is_some() { it.next() } else { None };
     Report {
-        schema: SCHEMA,
+        schema: SCHEMA.to_string(),
         meta: fit.options.meta.clone(),
+        verdict: Default::default(), // judged over the finished report (super::verdict)
         accelerometer,
         magnetometer,
         steps_run: fit.steps,
         warnings,
         dip_used_deg: dip_used,
-        dip_source: if dip_used.is_some() { fit.dip_source } else { "none" },
+        dip_source: if dip_used.is_some() { fit.dip_source } else { DipSource::None },
         has_angles: all.angles.is_some(),
         rows: all.len(),
         rows_used: fit.samples.len(),

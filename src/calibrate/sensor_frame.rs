@@ -17,7 +17,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DMatrix, DVectorView, DefaultAllocator, Dim, Dyn, OVector, SMatrix, SymmetricEigen, Vector3};
 
 /// Why the solver stopped (a non-converging solve is reported, not an error).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Termination {
     /// Relative change of the cost below 1e-14, or a step far below the standard errors.

@@ -177,25 +177,29 @@ pub fn fit_order(r: &[[f64; 3]], field: f64, sensor: &str, fit0: SfFit, o: &Orde
 }
 
 /// A triad's temperature model in the reported form (docs/FORMATS.md).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct TemperatureReport {
     pub ref_c: f64,
     pub order: usize,
+    #[serde(default)]
     pub order_reason: String,
     pub range_c: [f64; 2],
     /// `{m_xx: [p_0, p_1, …], …, b_z: […]}`, per °C^j.
-    pub coefficients: std::collections::BTreeMap<&'static str, Vec<f64>>,
-    pub std_err: std::collections::BTreeMap<&'static str, Vec<Option<f64>>>,
+    pub coefficients: std::collections::BTreeMap<String, Vec<f64>>,
+    #[serde(default)]
+    pub std_err: std::collections::BTreeMap<String, Vec<Option<f64>>>,
     /// Set-points with orientations enough for their own sensor-frame fit.
+    #[serde(default)]
     pub setpoints: Vec<Setpoint>,
     /// Each parameter over the calibrated range with its standard error, for the plots.
+    #[serde(default)]
     pub curves: Vec<Curve>,
 }
 
 /// One parameter's polynomial over the calibrated range.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct Curve {
-    pub name: &'static str,
+    pub name: String,
     pub temp_c: Vec<f64>,
     pub value: Vec<f64>,
     /// Standard error of the value at each temperature (from the coefficients' covariance).
@@ -223,7 +227,7 @@ pub fn curves(coef: &nalgebra::DVector<f64>, cov: &DMatrix<f64>, ref_c: f64, ran
                 (v, var.max(0.0).sqrt())
             };
             let (value, std_err) = temps.iter().map(|&t| at(t)).unzip();
-            Curve { name, temp_c: temps.clone(), value, std_err }
+            Curve { name: name.to_string(), temp_c: temps.clone(), value, std_err }
         })
         .collect()
 }
@@ -243,13 +247,13 @@ impl TemperatureReport {
 }
 
 /// One set-point fitted alone: the points the polynomials should pass through.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct Setpoint {
     pub temp_c: f64,
     pub rows: usize,
-    pub m: std::collections::BTreeMap<&'static str, f64>,
+    pub m: std::collections::BTreeMap<String, f64>,
     pub bias: [f64; 3],
-    pub std_err: std::collections::BTreeMap<&'static str, Option<f64>>,
+    pub std_err: std::collections::BTreeMap<String, Option<f64>>,
 }
 
 /// The linear map from the fit's coefficients (x basis, [`Poly`] order) to the reported
@@ -275,9 +279,9 @@ pub fn setpoint_fits(raw: &[[f64; 3]], setpoints: &[(f64, Vec<usize>)], field: f
         out.push(Setpoint {
             temp_c: *temp_c,
             rows: rows.len(),
-            m: crate::base::params::M_NAMES.iter().enumerate().map(|(k, n)| (*n, fit.theta[k])).collect(),
+            m: crate::base::params::M_NAMES.iter().enumerate().map(|(k, n)| (n.to_string(), fit.theta[k])).collect(),
             bias: [fit.theta[6], fit.theta[7], fit.theta[8]],
-            std_err: SF_NAMES.iter().enumerate().map(|(k, n)| (*n, se(k))).collect(),
+            std_err: SF_NAMES.iter().enumerate().map(|(k, n)| (n.to_string(), se(k))).collect(),
         });
     }
     out

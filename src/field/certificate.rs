@@ -16,10 +16,12 @@
 //! the bias ratios are `None` and a note says why: they are never guessed.
 
 use crate::base::error::Result;
+use crate::base::model::TriadCal;
 use crate::base::params::{Sensor, PARAM_NAMES};
 use crate::base::units::{self, FieldUnit};
+use crate::calibrate::report::DipSource;
 use crate::field::apply::{ApplyReport, Limits, Place, Reference, TableErrors};
-use crate::field::calfile::{Calibration, QualitySummary, TriadFile};
+use crate::field::calfile::{Calibration, TriadFile};
 use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -112,6 +114,34 @@ pub struct QcSummary {
     pub table_errors: Option<TableErrors>,
 }
 
+/// The figures of the calibration's own quality report that a certificate shows.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct QualitySummary {
+    pub dip_mean_deg: Option<f64>,
+    pub dip_std_deg: Option<f64>,
+    pub g_modulus_error_rms: Option<f64>,
+    pub h_modulus_error_rms: Option<f64>,
+    pub roll_inclination_spread_deg_max: Option<f64>,
+    pub inclination_error_rms_deg: Option<f64>,
+    pub toolface_error_rms_deg: Option<f64>,
+    pub azimuth_error_rms_deg: Option<f64>,
+}
+
+impl From<&crate::calibrate::quality::Quality> for QualitySummary {
+    fn from(q: &crate::calibrate::quality::Quality) -> Self {
+        QualitySummary {
+            dip_mean_deg: q.dip_mean_deg,
+            dip_std_deg: q.dip_std_deg,
+            g_modulus_error_rms: q.g_modulus_error_rms,
+            h_modulus_error_rms: q.h_modulus_error_rms,
+            roll_inclination_spread_deg_max: q.roll_inclination_spread_deg_max,
+            inclination_error_rms_deg: q.inclination_error_rms_deg,
+            toolface_error_rms_deg: q.toolface_error_rms_deg,
+            azimuth_error_rms_deg: q.azimuth_error_rms_deg,
+        }
+    }
+}
+
 /// Everything the certificate shows that is computation.
 #[derive(Debug, Clone, Serialize)]
 pub struct Certificate {
@@ -119,10 +149,10 @@ pub struct Certificate {
     pub schema: &'static str,
     /// `drillcal <version> (<commit>)`.
     pub generated_by: String,
-    pub steps_run: Vec<String>,
+    pub steps_run: Vec<crate::base::params::Step>,
     pub rows: Option<usize>,
     pub dip_used_deg: Option<f64>,
-    pub dip_source: Option<String>,
+    pub dip_source: DipSource,
     /// The World Magnetic Model at the lab, where its place and date are known.
     pub lab_field: Option<crate::base::dip::FieldAt>,
     pub profile: ProfileTime,
@@ -147,26 +177,24 @@ fn max3(v: &[Option<f64>; 3]) -> Option<f64> {
     v.iter().flatten().copied().fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))))
 }
 
-fn triad(t: &TriadFile, unit: FieldUnit) -> TriadCertificate {
-    let (si_unit, bias_term, scale_term) = match t.sensor {
+/// A triad's uncertainty against the ISCWSA MWD terms: `bias_cov` the biases' covariance
+/// (raw units), `scale_se` the standard errors of m_xx, m_yy, m_zz (the ratios of the
+/// module docs). The certificate and the calibration's verdict both use it.
+pub fn error_model_ratios(
+    sensor: Sensor,
+    cal: &TriadCal,
+    bias_cov: Option<Matrix3<f64>>,
+    scale_se: [Option<f64>; 3],
+    unit: &FieldUnit,
+) -> ErrorModelRatios {
+    let (si_unit, bias_term, scale_term) = match sensor {
         Sensor::Accelerometer => ("m/s²", ISCWSA_ACC_BIAS_MS2, ISCWSA_ACC_SCALE),
         Sensor::Magnetometer => ("nT", ISCWSA_MAG_BIAS_NT, ISCWSA_MAG_SCALE),
     };
-    // the biases' covariance (raw units): the file's, else its standard errors
-    let bias_cov: Option<Matrix3<f64>> = match &t.covariance {
-        Some(c) => Some(c.fixed_view::<3, 3>(6, 6).into_owned()),
-        None => {
-            let s: Vec<Option<f64>> = ["b_x", "b_y", "b_z"].iter().map(|k| t.se(k)).collect();
-            s.iter().all(Option::is_some).then(|| Matrix3::from_diagonal(&nalgebra::Vector3::from_fn(|i, _| s[i].unwrap_or(0.0).powi(2))))
-        }
-    };
-    let a = t.cal.a_matrix();
+    let a = cal.a_matrix();
     let in_field = bias_cov.map(|c| a * c * a.transpose());
     let bias_std: [Option<f64>; 3] = std::array::from_fn(|i| in_field.zip(unit.si).map(|(c, si)| c[(i, i)].max(0.0).sqrt() * si));
-    let scale_std: [Option<f64>; 3] = std::array::from_fn(|i| {
-        let (name, k) = [("m_xx", 0), ("m_yy", 3), ("m_zz", 5)][i];
-        t.se(name).map(|s| s / t.cal.m[k])
-    });
+    let scale_std: [Option<f64>; 3] = std::array::from_fn(|i| scale_se[i].map(|s| s / cal.m[[0, 3, 5][i]]));
     let conversion = match unit.si {
         Some(si) => format!(
             "bias σ per corrected axis = √(A·Σ_b·Aᵀ)ᵢᵢ in field units × {} {si_unit} per field unit ({}, {})",
@@ -176,6 +204,32 @@ fn triad(t: &TriadFile, unit: FieldUnit) -> TriadCertificate {
         ),
         None => format!("no bias ratio: {}", unit.note.clone().unwrap_or_else(|| "the field's unit is unknown".into())),
     };
+    let bias_ratio = bias_std.map(|x| ratio(x, bias_term));
+    let scale_ratio = scale_std.map(|x| ratio(x, scale_term));
+    ErrorModelRatios {
+        si_unit,
+        bias_std,
+        bias_term,
+        bias_ratio_max: max3(&bias_ratio),
+        bias_ratio,
+        scale_std,
+        scale_term,
+        scale_ratio_max: max3(&scale_ratio),
+        scale_ratio,
+        conversion,
+    }
+}
+
+fn triad(t: &TriadFile, unit: FieldUnit) -> TriadCertificate {
+    // the biases' covariance (raw units): the file's, else its standard errors
+    let bias_cov: Option<Matrix3<f64>> = match &t.covariance {
+        Some(c) => Some(c.fixed_view::<3, 3>(6, 6).into_owned()),
+        None => {
+            let s: Vec<Option<f64>> = ["b_x", "b_y", "b_z"].iter().map(|k| t.se(k)).collect();
+            s.iter().all(Option::is_some).then(|| Matrix3::from_diagonal(&nalgebra::Vector3::from_fn(|i, _| s[i].unwrap_or(0.0).powi(2))))
+        }
+    };
+    let error_model = error_model_ratios(t.sensor, &t.cal, bias_cov, ["m_xx", "m_yy", "m_zz"].map(|n| t.se(n)), &unit);
     let p = t.cal.params();
     let coefficients = PARAM_NAMES
         .iter()
@@ -189,30 +243,17 @@ fn triad(t: &TriadFile, unit: FieldUnit) -> TriadCertificate {
             }
         })
         .collect();
-    let bias_ratio = bias_std.map(|x| ratio(x, bias_term));
-    let scale_ratio = scale_std.map(|x| ratio(x, scale_term));
     TriadCertificate {
         sensor: t.sensor,
         axes: t.axes.to_string(),
         field: t.field,
         coefficients,
-        residual_rms: t.residual_rms,
-        noise_estimate: t.noise,
-        condition_number_scaled: t.condition_number_scaled,
-        unobservable: t.unobservable.clone(),
+        residual_rms: t.residual_rms(),
+        noise_estimate: t.noise(),
+        condition_number_scaled: t.condition_number_scaled(),
+        unobservable: t.file.unobservable.clone(),
         temperature: t.temperature.as_ref().map(|m| [m.ref_c, m.order as f64, m.range_c[0], m.range_c[1]]),
-        error_model: ErrorModelRatios {
-            si_unit,
-            bias_std,
-            bias_term,
-            bias_ratio_max: max3(&bias_ratio),
-            bias_ratio,
-            scale_std,
-            scale_term,
-            scale_ratio_max: max3(&scale_ratio),
-            scale_ratio,
-            conversion,
-        },
+        error_model,
         unit,
     }
 }
@@ -313,14 +354,14 @@ pub fn certificate(cal: &Calibration, applied: Option<&ApplyReport>, o: &Certifi
         schema: crate::calibrate::SCHEMA,
         generated_by: format!("drillcal {} ({})", crate::build::VERSION, crate::build::COMMIT),
         steps_run: cal.steps_run.clone(),
-        rows: cal.rows,
+        rows: (cal.rows > 0).then_some(cal.rows),
         dip_used_deg: cal.dip_used_deg,
-        dip_source: cal.dip_source.clone(),
+        dip_source: cal.dip_source,
         lab_field,
         profile: profile_time(cal, &mut notes),
         triads,
-        quality: cal.quality.clone(),
-        warnings: cal.warnings.clone(),
+        quality: QualitySummary::from(&cal.quality),
+        warnings: cal.warnings.iter().map(|w| w.to_string()).collect(),
         qc,
         error_model: ERROR_MODEL,
         notes,

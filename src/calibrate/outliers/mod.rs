@@ -50,7 +50,7 @@ fn erfc(x: f64) -> f64 {
 }
 
 /// P(|w| > x) for a whitened residual of `dims` (1 or 3) unit normal components.
-fn tail(x: f64, dims: usize) -> f64 {
+pub fn tail(x: f64, dims: usize) -> f64 {
     let one = erfc(x / std::f64::consts::SQRT_2);
     if dims == 1 {
         one
@@ -108,7 +108,7 @@ pub struct RowTest {
 }
 
 /// What flagged a row.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Suspect {
     Accelerometer,
@@ -136,7 +136,7 @@ impl std::fmt::Display for Suspect {
 }
 
 /// A row left out of the fit (`excluded_rows[]`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct ExcludedRow {
     pub line: usize,
     pub triad: Suspect,

@@ -10,6 +10,7 @@
 //! h, Btotal, the reference field and the Btotal limit are in nT whenever the
 //! magnetometer's unit is known ([`crate::base::units`]), in its field units otherwise.
 
+pub mod correct;
 pub mod output;
 pub mod predict;
 pub mod qc;
@@ -49,6 +50,14 @@ pub struct ApplyOptions {
     /// the calibration's noise estimate.
     pub shot_noise_g: Option<f64>,
     pub shot_noise_h: Option<f64>,
+    /// Survey correction: `axial` or `msa` (docs/MODEL.md §8); `None`: none.
+    pub correct: Option<String>,
+    /// The reference's uncertainty, `f=130,dip=0.20,f_random=60,dip_random=0.08` or part of it.
+    pub reference_sigma: Option<String>,
+    /// A corrected azimuth with a larger 1σ (degrees) is weak (default 1°).
+    pub weak_azimuth_deg: Option<f64>,
+    /// MSA's drift allowance, `mbxy=70,mbz=70,msxy=0.0016,msz=0.0016,axial=1000` or part of it.
+    pub msa_drift: Option<String>,
 }
 
 /// Above this many rows the predicted errors are skipped (they cost ~60 corrections a row).
@@ -89,6 +98,14 @@ pub struct Row {
     pub azimuth_std_deg: Option<f64>,
     pub toolface_gravity_std_deg: Option<f64>,
     pub toolface_magnetic_std_deg: Option<f64>,
+    /// Measured depth (metres) and survey run, where the file has them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub md_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub run: Option<String>,
+    /// The shot after `--correct`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub corrected: Option<crate::field::correct::Corrected>,
 }
 
 /// Rows failed per check.
@@ -145,6 +162,9 @@ pub struct ApplyReport {
     #[serde(serialize_with = "warning::serialize_all")]
     pub warnings: Vec<Warning>,
     pub notes: Vec<String>,
+    /// The survey correction, with `--correct`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub correction: Option<crate::field::correct::Correction>,
 }
 
 /// Parses CSV text and applies the calibration to it.
@@ -261,7 +281,7 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     if !predict {
         notes.push(format!("{} rows: predicted errors skipped above {MAX_PREDICTED_ROWS} rows", s.len()));
     }
-    let noise = |t: Option<Used>, given: Option<f64>| given.filter(|x| x.is_finite() && *x >= 0.0).or(t.and_then(|t| t.1.noise));
+    let noise = |t: Option<Used>, given: Option<f64>| given.filter(|x| x.is_finite() && *x >= 0.0).or(t.and_then(|t| t.1.noise()));
     let (noise_g, noise_h) = (noise(g, o.shot_noise_g), noise(h, o.shot_noise_h));
     let (mut ie, mut ae, mut te) = (RmsMax::default(), RmsMax::default(), RmsMax::default());
     let mut outside: Vec<usize> = Vec::new();
@@ -340,6 +360,9 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
             azimuth_std_deg: std[1],
             toolface_gravity_std_deg: std[2],
             toolface_magnetic_std_deg: std[3],
+            md_m: s.md.as_ref().map(|m| m[i]),
+            run: s.run_of(i).map(str::to_string),
+            corrected: None,
         });
     }
     if !outside.is_empty() {
@@ -377,6 +400,12 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     } else if predicted && (g.is_some() && noise_g.is_none() || h.is_some() && noise_h.is_none()) {
         notes.push("predicted errors without the shots' reading noise: the calibration has no noise estimate".into());
     }
+    let correction = correct::run(o, s, &rows, g, h, &reference, &limits, h_unit.as_ref().is_some_and(|u| u.si.is_some()), h_scale, (noise_g, noise_h))?;
+    if let Some(c) = &correction {
+        for (row, shot) in rows.iter_mut().zip(&c.shots) {
+            row.corrected = Some(shot.clone());
+        }
+    }
     let failed_lines: Vec<usize> = rows.iter().filter(|r| !r.pass).map(|r| r.line).collect();
     let has_angles = s.angles.is_some();
     Ok(ApplyReport {
@@ -403,5 +432,6 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
         predicted,
         warnings,
         notes,
+        correction,
     })
 }

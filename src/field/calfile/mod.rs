@@ -10,7 +10,12 @@
 use crate::base::axes::AxisMap;
 use crate::base::error::{Error, Result};
 use crate::base::model::TriadCal;
+use crate::base::params::Step;
 use crate::base::params::{Sensor, PARAM_NAMES, SF_NAMES};
+use crate::base::warning::Warning;
+use crate::calibrate::quality::Quality;
+use crate::calibrate::report::{DipSource, NamedCovariance, Report, TriadReport};
+use crate::calibrate::temperature::TemperatureReport;
 use crate::calibrate::SCHEMA;
 use nalgebra::{SMatrix, Vector3};
 use serde::Deserialize;
@@ -25,7 +30,8 @@ pub type Cov12 = SMatrix<f64, 12, 12>;
 
 pub use crate::base::tempmodel::TemperatureModel;
 
-/// One triad of a calibration file.
+/// One triad of a calibration file: the file's own figures ([`TriadReport`], the type
+/// `calibrate` writes) and, checked and derived from them, what applying it needs.
 #[derive(Debug, Clone)]
 pub struct TriadFile {
     pub sensor: Sensor,
@@ -35,16 +41,11 @@ pub struct TriadFile {
     pub axes: AxisMap,
     /// The modulus F the corrected readings are scaled to.
     pub field: f64,
-    /// Standard errors by the file's names (`m_xx` … `b_z`, `phi_deg` …); `None` where not estimated.
-    pub std_err: BTreeMap<String, Option<f64>>,
+    /// The twelve parameters' covariance at T_ref (radians), where the file has one.
     pub covariance: Option<Cov12>,
-    /// Reading noise per component (raw units) the calibration found.
-    pub noise: Option<f64>,
-    pub residual_rms: Option<f64>,
-    pub residual_max: Option<f64>,
-    pub condition_number_scaled: Option<f64>,
-    pub unobservable: Vec<String>,
     pub temperature: Option<TemperatureModel>,
+    /// The triad as the file has it.
+    pub file: TriadReport,
 }
 
 impl TriadFile {
@@ -63,11 +64,28 @@ impl TriadFile {
     pub fn correct(&self, raw: &[f64; 3], t_c: Option<f64>) -> Vector3<f64> {
         self.cal_at(t_c).apply(&Vector3::from(self.mapped(raw)))
     }
+    /// Reading noise per component (raw units) the calibration found.
+    pub fn noise(&self) -> Option<f64> {
+        Some(self.file.noise_estimate).filter(|x| x.is_finite() && *x > 0.0)
+    }
+    /// A figure of the file, `None` where it has none (or not a finite one).
+    fn figure(x: f64) -> Option<f64> {
+        x.is_finite().then_some(x)
+    }
+    pub fn residual_rms(&self) -> Option<f64> {
+        Self::figure(self.file.residual_rms)
+    }
+    pub fn residual_max(&self) -> Option<f64> {
+        Self::figure(self.file.residual_max)
+    }
+    pub fn condition_number_scaled(&self) -> Option<f64> {
+        Self::figure(self.file.condition_number_scaled)
+    }
     /// The standard error of a parameter by its file name (angles `*_deg`, in degrees):
     /// the file's `std_err`, else the covariance's diagonal.
     pub fn se(&self, name: &str) -> Option<f64> {
-        if let Some(Some(s)) = self.std_err.get(name) {
-            return Some(*s);
+        if let Some(Some(s)) = self.file.std_err.get(name).map(|s| s.filter(|x| x.is_finite() && *x >= 0.0)) {
+            return Some(s);
         }
         let k = PARAM_NAMES.iter().position(|p| *p == name.trim_end_matches("_deg"))?;
         let scale = if k >= 9 { 180.0 / std::f64::consts::PI } else { 1.0 };
@@ -77,8 +95,15 @@ impl TriadFile {
 
 impl Calibration {
     /// Per triad whose temperature model does not cover `low_c`…`high_c` °C, why (a
-    /// triad without a model covers nothing but its one calibration temperature).
-    pub fn temperature_coverage(&self, low_c: f64, high_c: f64) -> Vec<String> {
+    /// triad without a model covers nothing but its one calibration temperature); a range
+    /// whose low end is above its high end (or not a number) is refused.
+    pub fn temperature_coverage(&self, low_c: f64, high_c: f64) -> Result<Vec<String>> {
+        if !(low_c.is_finite() && high_c.is_finite()) {
+            return Err(Error::input("job temperatures", format!("must be numbers, got {low_c} and {high_c}")));
+        }
+        if low_c > high_c {
+            return Err(Error::input("job temperatures", format!("the low end ({low_c} °C) is above the high end ({high_c} °C)")));
+        }
         let mut out = Vec::new();
         for t in [&self.accelerometer, &self.magnetometer].into_iter().flatten() {
             match &t.temperature {
@@ -93,25 +118,12 @@ impl Calibration {
                 )),
             }
         }
-        out
+        Ok(out)
     }
 }
 
-/// The figures of the calibration's own quality report that a certificate shows.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize, serde::Serialize)]
-#[serde(default)]
-pub struct QualitySummary {
-    pub dip_mean_deg: Option<f64>,
-    pub dip_std_deg: Option<f64>,
-    pub g_modulus_error_rms: Option<f64>,
-    pub h_modulus_error_rms: Option<f64>,
-    pub roll_inclination_spread_deg_max: Option<f64>,
-    pub inclination_error_rms_deg: Option<f64>,
-    pub toolface_error_rms_deg: Option<f64>,
-    pub azimuth_error_rms_deg: Option<f64>,
-}
-
-/// A calibration file.
+/// A calibration file, checked: the fields of the [`Report`] that `calibrate` wrote, each
+/// triad with what applying it needs.
 #[derive(Debug, Clone)]
 pub struct Calibration {
     pub meta: BTreeMap<String, String>,
@@ -119,12 +131,11 @@ pub struct Calibration {
     pub magnetometer: Option<TriadFile>,
     /// The dip the calibration used (degrees), if any.
     pub dip_used_deg: Option<f64>,
-    pub dip_source: Option<String>,
-    pub steps_run: Vec<String>,
-    pub rows: Option<usize>,
-    pub quality: QualitySummary,
-    /// The calibration's warnings, as messages.
-    pub warnings: Vec<String>,
+    pub dip_source: DipSource,
+    pub steps_run: Vec<Step>,
+    pub rows: usize,
+    pub quality: Quality,
+    pub warnings: Vec<Warning>,
 }
 
 impl Calibration {
@@ -147,52 +158,6 @@ fn bad(message: impl Into<String>) -> Error {
 pub const REGENERATE: &str =
     "calibrate the run again with this version (drillcal calibrate RUN.csv --format json > cal.json, or the page's JSON download)";
 
-#[derive(Deserialize)]
-struct RawTemperature {
-    ref_c: f64,
-    order: usize,
-    range_c: [f64; 2],
-    coefficients: BTreeMap<String, Vec<f64>>,
-    #[serde(default)]
-    std_err: BTreeMap<String, Vec<Option<f64>>>,
-}
-
-#[derive(Deserialize)]
-struct RawCovariance {
-    names: Vec<String>,
-    matrix: Vec<Vec<Option<f64>>>,
-}
-
-#[derive(Deserialize)]
-struct RawTriad {
-    bias: [f64; 3],
-    m: BTreeMap<String, f64>,
-    phi_deg: f64,
-    theta_deg: f64,
-    psi_deg: f64,
-    #[serde(default)]
-    matrix: Option<[[f64; 3]; 3]>,
-    #[serde(default)]
-    std_err: BTreeMap<String, Option<f64>>,
-    #[serde(default)]
-    covariance: Option<RawCovariance>,
-    #[serde(default)]
-    axes: Option<String>,
-    field: f64,
-    #[serde(default)]
-    noise_estimate: Option<f64>,
-    #[serde(default)]
-    residual_rms: Option<f64>,
-    #[serde(default)]
-    residual_max: Option<f64>,
-    #[serde(default)]
-    condition_number_scaled: Option<f64>,
-    #[serde(default)]
-    unobservable: Vec<String>,
-    #[serde(default)]
-    temperature: Option<RawTemperature>,
-}
-
 /// Reads a calibration file. Refuses a file without `schema` (an older drillcal: the
 /// message says how to regenerate it) and any schema but [`SCHEMA`].
 pub fn load(text: &str) -> Result<Calibration> {
@@ -211,52 +176,33 @@ pub fn load(text: &str) -> Result<Calibration> {
             return Err(bad(format!("the file's schema is {s:?}, not {SCHEMA:?}, the one this drillcal reads ({hint}{REGENERATE})")));
         }
     }
-    let meta = match obj.get("meta") {
-        Some(Value::Object(m)) => {
-            m.iter().map(|(k, v)| (k.clone(), v.as_str().map(str::to_string).unwrap_or_else(|| v.to_string()))).collect()
+    if let Some(m) = obj.get("meta").filter(|m| !m.is_null() && !m.is_object()) {
+        return Err(bad(format!("\"meta\" must be an object of strings, not {m}")));
+    }
+    let report = Report::deserialize(&v).map_err(|e| {
+        // say which triad, where the fault is in one
+        let side = Sensor::BOTH.into_iter().find(|s| obj.get(s.name()).is_some_and(|t| TriadReport::deserialize(t).is_err()));
+        match side {
+            Some(s) => bad(format!("{s}: {e}")),
+            None => bad(e.to_string()),
         }
-        None | Some(Value::Null) => BTreeMap::new(),
-        Some(_) => return Err(bad("\"meta\" must be an object of strings")),
+    })?;
+    let Report { meta, accelerometer, magnetometer, steps_run, warnings, dip_used_deg, dip_source, rows, quality, .. } = report;
+    let triad = |sensor: Sensor, t: Option<TriadReport>| -> Result<Option<TriadFile>> {
+        t.map(|t| triad_file(sensor, t)).transpose().map_err(|e| match e {
+            Error::Input { message, .. } => bad(format!("{sensor}: {message}")),
+            other => other,
+        })
     };
-    let triad = |sensor: Sensor| -> Result<Option<TriadFile>> {
-        match obj.get(sensor.name()) {
-            None | Some(Value::Null) => Ok(None),
-            Some(t) => {
-                let raw: RawTriad = serde_json::from_value(t.clone()).map_err(|e| bad(format!("{sensor}: {e}")))?;
-                triad_file(sensor, raw).map(Some).map_err(|e| match e {
-                    Error::Input { message, .. } => bad(format!("{sensor}: {message}")),
-                    other => other,
-                })
-            }
-        }
-    };
-    let (accelerometer, magnetometer) = (triad(Sensor::Accelerometer)?, triad(Sensor::Magnetometer)?);
+    let (accelerometer, magnetometer) = (triad(Sensor::Accelerometer, accelerometer)?, triad(Sensor::Magnetometer, magnetometer)?);
     if accelerometer.is_none() && magnetometer.is_none() {
         return Err(bad("the file calibrates neither an accelerometer nor a magnetometer"));
     }
-    let num = |k: &str| obj.get(k).and_then(Value::as_f64).filter(|x| x.is_finite());
-    let dip_used_deg = num("dip_used_deg");
+    let dip_used_deg = dip_used_deg.filter(|d| d.is_finite());
     if let Some(d) = dip_used_deg {
         crate::base::validate::dip(d).map_err(|_| bad(format!("dip_used_deg {d} is not a dip")))?;
     }
-    let strings = |k: &str| -> Vec<String> {
-        obj.get(k).and_then(Value::as_array).map_or_else(Vec::new, |a| {
-            a.iter()
-                .map(|w| w.get("message").and_then(Value::as_str).or(w.as_str()).map_or_else(|| w.to_string(), str::to_string))
-                .collect()
-        })
-    };
-    Ok(Calibration {
-        meta,
-        accelerometer,
-        magnetometer,
-        dip_used_deg,
-        dip_source: obj.get("dip_source").and_then(Value::as_str).map(str::to_string),
-        steps_run: strings("steps_run"),
-        rows: obj.get("rows").and_then(Value::as_u64).map(|n| n as usize),
-        quality: obj.get("quality").and_then(|q| serde_json::from_value(q.clone()).ok()).unwrap_or_default(),
-        warnings: strings("warnings"),
-    })
+    Ok(Calibration { meta, accelerometer, magnetometer, dip_used_deg, dip_source, steps_run, rows, quality, warnings })
 }
 
 fn finite(x: f64, what: &str) -> Result<f64> {
@@ -267,7 +213,7 @@ fn finite(x: f64, what: &str) -> Result<f64> {
     }
 }
 
-fn triad_file(sensor: Sensor, r: RawTriad) -> Result<TriadFile> {
+fn triad_file(sensor: Sensor, mut r: TriadReport) -> Result<TriadFile> {
     let mut m = [0.0; 6];
     for (k, name) in SF_NAMES[..6].iter().enumerate() {
         m[k] = finite(*r.m.get(*name).ok_or_else(|| bad(format!("m has no {name}")))?, name)?;
@@ -293,32 +239,16 @@ fn triad_file(sensor: Sensor, r: RawTriad) -> Result<TriadFile> {
             return Err(bad(format!("matrix differs from R·M of m and the angles by {worst:.1e}: the file was edited; {REGENERATE}")));
         }
     }
-    let axes = match r.axes.as_deref() {
-        Some(t) if !t.trim().is_empty() => AxisMap::parse(t, "axes").map_err(|e| bad(format!("{e}")))?,
-        _ => AxisMap::IDENTITY,
-    };
-    let covariance = r.covariance.map(covariance).transpose()?;
-    let temperature = r.temperature.map(|t| temperature(t, &cal)).transpose()?;
-    Ok(TriadFile {
-        sensor,
-        cal,
-        axes,
-        field: r.field,
-        std_err: r.std_err.into_iter().map(|(k, v)| (k, v.filter(|x| x.is_finite() && *x >= 0.0))).collect(),
-        covariance,
-        noise: r.noise_estimate.filter(|x| x.is_finite() && *x > 0.0),
-        residual_rms: r.residual_rms,
-        residual_max: r.residual_max,
-        condition_number_scaled: r.condition_number_scaled,
-        unobservable: r.unobservable,
-        temperature,
-    })
+    let covariance = r.covariance_named.as_ref().map(covariance).transpose()?;
+    let temperature = r.temperature.as_ref().map(|t| temperature(t, &cal)).transpose()?;
+    r.cal = cal;
+    Ok(TriadFile { sensor, cal, axes: r.axes, field: r.field, covariance, temperature, file: r })
 }
 
 /// The file's named covariance (angles in degrees) → [`PARAM_NAMES`] order, radians: the
 /// twelve parameters at T_ref; the temperature coefficients' rows (`m_xx*dT`, `m_xx*dT^2`
 /// …) are not needed to apply the calibration and are left out.
-fn covariance(c: RawCovariance) -> Result<Cov12> {
+fn covariance(c: &NamedCovariance) -> Result<Cov12> {
     let n = c.names.len();
     if c.matrix.len() != n || c.matrix.iter().any(|r| r.len() != n) {
         return Err(bad(format!("covariance: {n} names need a {n}×{n} matrix")));
@@ -345,9 +275,10 @@ fn covariance(c: RawCovariance) -> Result<Cov12> {
     let mut out = Cov12::zeros();
     for a in 0..12 {
         for b in 0..12 {
-            let x = c.matrix[index[a]][index[b]]
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| bad("covariance: every entry must be a finite number"))?;
+            let x = c.matrix[index[a]][index[b]];
+            if !x.is_finite() {
+                return Err(bad("covariance: every entry must be a finite number"));
+            }
             out[(a, b)] = x * to_rad(a) * to_rad(b);
         }
     }
@@ -357,7 +288,7 @@ fn covariance(c: RawCovariance) -> Result<Cov12> {
     Ok(out)
 }
 
-fn temperature(t: RawTemperature, cal: &TriadCal) -> Result<TemperatureModel> {
+fn temperature(t: &TemperatureReport, cal: &TriadCal) -> Result<TemperatureModel> {
     let what = |m: String| bad(format!("temperature: {m}"));
     finite(t.ref_c, "temperature ref_c")?;
     if !(t.range_c[0].is_finite() && t.range_c[1].is_finite() && t.range_c[0] <= t.range_c[1]) {
