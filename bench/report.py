@@ -84,6 +84,30 @@ def mark(ok):
     return "**met**" if ok else "**not met**"
 
 
+def first_table_breakdown(a, wc):
+    """Where the first table's time goes: until the core is ready, then the table."""
+    rows = [("served, cached", "first_table_ms_median5_cached", "first_table_core_ready_ms_median5_cached"),
+            ("single file from file://", "first_table_ms_median5_file", "first_table_core_ready_ms_median5_file")]
+    rows = [(n, wc[t], wc[c]) for n, t, c in rows if wc.get(t) is not None and wc.get(c) is not None]
+    if not rows:
+        return
+    a("")
+    a("Where the first table's time goes (the marks `drillcal:core-ready` and `drillcal:first-table`")
+    a("that www/main.js and www/views/profile.js set, from navigation start):")
+    a("")
+    a("| page | core ready | then the profile call and the table | first table |")
+    a("|---|---:|---:|---:|")
+    for name, total, ready in rows:
+        a(f"| {name} | {ready:.0f} ms ({100 * ready / total:.0f} %) | {total - ready:.0f} ms | {total:.0f} ms |")
+    a("")
+    a("Until the core is ready the page parses its HTML and ~30 ES modules (preloaded together), fetches")
+    a(f"the {wc.get('wasm_bytes', 0) / 1e6:.2f} MB wasm (preloaded) and compiles and instantiates it; from file:// the")
+    a("wasm is decoded from the page's base64 block (`Uint8Array.fromBase64`) and compiled without streaming,")
+    a("but no request is made. After it, `profile()` itself takes about a millisecond")
+    a("(`profile_73_361_ms_median50`); the rest is the table's layout. The orientation lists, the sensitivity")
+    a("curves and the dilution sweep (`dilution_sweep_181_ms_median10`) come after the mark.")
+
+
 def main():
     res = load("native-residuals.json", {})
     wn = load("wasm-node.json", {})
@@ -195,6 +219,7 @@ def main():
             if k in ("bench", "chromium"):
                 continue
             a(f"| `{k}` | {v:,} |" if isinstance(v, (int, float)) else f"| `{k}` | {v} |")
+        first_table_breakdown(a, wc)
     a("")
     a("## drillcal vs SciPy")
     a("")
@@ -266,6 +291,10 @@ def main():
         at_most(f"the page in Chromium: the {rows_1m:,}-row file chosen, read, parsed, calibrated and drawn (a fresh worker)",
                 wc["page_calibrate_1m_rows_ms_median3"], 1.5, "s")
         at_most("the page: cached, first table after load", wc.get("first_table_ms_median5_cached"), 250, "ms")
+    if wc and wc.get("first_table_ms_median5_no_cache") is not None:
+        at_most("the page: first visit served locally, first table", wc["first_table_ms_median5_no_cache"], 300, "ms")
+    if wc and wc.get("first_table_ms_median5_file") is not None:
+        at_most("the single file from file://, first table", wc["first_table_ms_median5_file"], 250, "ms")
     at_most("temperature, 5 set-points × 24 rows, order 2, native", n["temperature/5x24_order2"], 1, "ms")
     at_most("the same in wasm (node)", w("temperature_5x24"), 3, "ms")
     at_most(f"temperature, {rows_1m:,}-row cooling record, order 3, native", n["temperature_1m/cooling_order3"], 2.5, "s")

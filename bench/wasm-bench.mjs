@@ -4,8 +4,9 @@
 //   node bench/wasm-bench.mjs
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { gzipSync } from 'node:zlib';
-import { browser, openPage, serve, WWW } from '../tests/e2e/helpers.mjs';
+import { browser, DIST_HTML, openPage, serve, WWW } from '../tests/e2e/helpers.mjs';
 
 const median = (xs) => {
   const s = [...xs].sort((a, b) => a - b);
@@ -26,13 +27,30 @@ try {
       await cdp.send('Network.setCacheDisabled', { cacheDisabled: !cache });
       await page.goto(server.url);
       await page.waitForSelector('html[data-ready="true"]');
-      times.push(await page.evaluate(() => ['drillcal:core-ready', 'drillcal:first-table'].map((m) => performance.getEntriesByName(m)[0].startTime)));
+      times.push(
+        await page.evaluate(() =>
+          ['drillcal:core-ready', 'drillcal:first-table'].map((m) => performance.getEntriesByName(m)[0].startTime),
+        ),
+      );
       await page.close();
     }
     return times;
   }
   const cold = await firstTable(false);
   const warm = await firstTable(true);
+  // the single file from disk (dist/drillcal.html, node scripts/single-file.mjs), where built
+  const fromFile = [];
+  for (let i = 0; existsSync(DIST_HTML) && i < 5; i++) {
+    const page = await chrome.context.newPage();
+    await page.goto(pathToFileURL(DIST_HTML).href);
+    await page.waitForSelector('html[data-ready="true"]');
+    fromFile.push(
+      await page.evaluate(() =>
+        ['drillcal:core-ready', 'drillcal:first-table'].map((m) => performance.getEntriesByName(m)[0].startTime),
+      ),
+    );
+    await page.close();
+  }
 
   const { page } = await openPage(chrome.context, server.url);
   const inPage = await page.evaluate(async () => {
@@ -54,7 +72,10 @@ try {
     if (core.calibrateCsv && core.simulate) {
       const example = core.simulate({ dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001 }).csv;
       out.calibrateExample = time(20, () => core.calibrateCsv(example, { corrected_csv: true }));
-      const lines = core.simulate({ dip: '73', profile: 'dual', seed: 2, noise_g: 0.001, noise_h: 0.001 }).csv.split('\n').filter((l) => l && !l.startsWith('#'));
+      const lines = core
+        .simulate({ dip: '73', profile: 'dual', seed: 2, noise_g: 0.001, noise_h: 0.001 })
+        .csv.split('\n')
+        .filter((l) => l && !l.startsWith('#'));
       const rows = [];
       for (let i = 0; rows.length < 100000; i++) rows.push(lines[1 + (i % (lines.length - 1))]);
       const big = `${lines[0]}\n${rows.join('\n')}\n`;
@@ -68,7 +89,9 @@ try {
         const t0 = performance.now();
         const dt = new DataTransfer();
         dt.items.add(file);
-        document.querySelector('#drop').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+        document
+          .querySelector('#drop')
+          .dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
         await new Promise((r) => requestAnimationFrame(r));
         while (!document.querySelector('#progress').hidden) await new Promise((r) => setTimeout(r, 5));
         e2e.push(performance.now() - t0);
@@ -87,18 +110,36 @@ try {
     const { page: p } = await openPage(chrome.context, server.url);
     await p.click('#tab-calibrate');
     await p.evaluate(() => {
-      const log = (window.__stages = []);
+      const log = [];
+      window.__stages = log;
       new MutationObserver(() => {
         const label = document.querySelector('#progress-label').textContent.replace(/[\d\s]+%$/, '');
         if (log.at(-1)?.[0] !== label) log.push([label, performance.now()]);
-      }).observe(document.querySelector('#progress'), { subtree: true, childList: true, characterData: true, attributes: true });
+      }).observe(document.querySelector('#progress'), {
+        subtree: true,
+        childList: true,
+        characterData: true,
+        attributes: true,
+      });
     });
     await p.setInputFiles('#file', big);
-    await p.waitForFunction(() => document.querySelector('#progress').hidden && window.__stages.length > 0, null, { timeout: 120000, polling: 10 });
-    page1m.push(await p.evaluate(() => {
-      const [t0, calibrating] = [window.__stages[0][1], window.__stages.find(([l]) => l.startsWith('Calibrating'))?.[1]];
-      return { total: performance.now() - t0, read: calibrating - t0, rows: document.querySelector('#calib-source').textContent };
-    }));
+    await p.waitForFunction(() => document.querySelector('#progress').hidden && window.__stages.length > 0, null, {
+      timeout: 120000,
+      polling: 10,
+    });
+    page1m.push(
+      await p.evaluate(() => {
+        const [t0, calibrating] = [
+          window.__stages[0][1],
+          window.__stages.find(([l]) => l.startsWith('Calibrating'))?.[1],
+        ];
+        return {
+          total: performance.now() - t0,
+          read: calibrating - t0,
+          rows: document.querySelector('#calib-source').textContent,
+        };
+      }),
+    );
     await p.close();
   }
 
@@ -114,6 +155,12 @@ try {
     // of which: until the core is loaded (modules, wasm compiled and instantiated)
     first_table_core_ready_ms_median5_cached: round(median(warm.map((t) => t[0])), 1),
   };
+  if (fromFile.length) {
+    Object.assign(result, {
+      first_table_ms_median5_file: round(median(fromFile.map((t) => t[1])), 1),
+      first_table_core_ready_ms_median5_file: round(median(fromFile.map((t) => t[0])), 1),
+    });
+  }
   if (inPage.calibrateExample) {
     Object.assign(result, {
       calibrate_example_12_rows_ms_median20: round(median(inPage.calibrateExample)),
@@ -123,7 +170,8 @@ try {
     });
   }
   if (page1m.length) {
-    if (!/1000008 rows/.test(page1m[0].rows)) throw new Error(`the 1M-row page run did not calibrate: ${page1m[0].rows}`);
+    if (!/1000008 rows/.test(page1m[0].rows))
+      throw new Error(`the 1M-row page run did not calibrate: ${page1m[0].rows}`);
     Object.assign(result, {
       page_calibrate_1m_rows_ms_median3: round(median(page1m.map((r) => r.total)), 1),
       page_calibrate_1m_rows_read_parse_ms_median3: round(median(page1m.map((r) => r.read)), 1),

@@ -40,7 +40,8 @@ out.wasm_bytes = readFileSync(join(resolve(pkgDir), 'drillcal_bg.wasm')).length;
 out.profile_73_curves361 = time(200, () => core.profile('73', 30, 10, 361));
 out.dilution_sweep_181 = time(10, () => core.dilutionSweep(181), 2);
 const r24 = core.calibrateCsv(small, opts);
-if (r24.rows !== 24 || r24.steps_run.join() !== 'sf,za,xa') throw new Error(`unexpected 24-row result: ${r24.rows} rows, steps ${r24.steps_run}`);
+if (r24.rows !== 24 || r24.steps_run.join() !== 'sf,za,xa')
+  throw new Error(`unexpected 24-row result: ${r24.rows} rows, steps ${r24.steps_run}`);
 out.calibrate_24 = time(2000, () => core.calibrateCsv(small, opts), 200);
 out.calibrate_24_residual_rms = { g: r24.accelerometer.residual_rms, h: r24.magnetometer.residual_rms };
 
@@ -52,7 +53,8 @@ if (core.accuracy && core.monteCarloChunk) {
 // temperature: 5 set-points × 24 rows, order 2 (the core's own simulator writes the text)
 const oven = core.simulate({ dip: '73', profile: 'dual', seed: 1, temps: [25, 60, 95, 130, 165] }).csv;
 const ro = core.calibrateCsv(oven, { ...opts, temp_order: 2 });
-if (ro.rows !== 120 || ro.accelerometer.temperature?.order !== 2) throw new Error(`unexpected oven result: ${ro.rows} rows`);
+if (ro.rows !== 120 || ro.accelerometer.temperature?.order !== 2)
+  throw new Error(`unexpected oven result: ${ro.rows} rows`);
 out.temperature_5x24 = time(200, () => core.calibrateCsv(oven, { ...opts, temp_order: 2 }), 20);
 
 // 1,000,008 rows: the file is read once (not timed); each call passes the text to wasm,

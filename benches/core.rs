@@ -170,9 +170,36 @@ fn temperature(c: &mut Criterion) {
     g.finish();
 }
 
+/// A 1,000-station survey (30 m courses: vertical to 600 m, a 2°/30 m build to 60°, a turn
+/// from 75° to 220° azimuth, then a tangent) under the ISCWSA MWD Rev5 model: positions,
+/// 35 terms propagated, σ HLA and the ellipse at every station.
+fn uncertainty(c: &mut Criterion) {
+    use drillcal::field::well::{survey, terms};
+    let stations: Vec<survey::Station> = (0..1000)
+        .map(|k| {
+            let inc = if k <= 20 { 0.0 } else { (2.0 * (k - 20) as f64).min(60.0) };
+            let azi = if k <= 80 { 75.0 } else { (75.0 + 1.5 * (k - 80) as f64).min(220.0) };
+            survey::Station { md: 30.0 * k as f64, inc_deg: inc, azi_deg: azi }
+        })
+        .collect();
+    let h = survey::Header {
+        latitude_deg: Some(60.0),
+        g_ms2: 9.80665,
+        total_field_nt: 50_000.0,
+        dip_deg: 72.0,
+        declination_deg: -4.0,
+        depth_unit: survey::DepthUnit::M,
+    };
+    let s = survey::Survey::new(h, stations).expect("survey");
+    let t = terms::rev5();
+    c.bench_function("uncertainty/1000_stations_rev5", |b| {
+        b.iter(|| drillcal::field::well::uncertainty(black_box(&s), &t, "rev5", 2.0).expect("uncertainty"))
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
-    targets = profile, calibrate_24, accuracy, temperature, rows_1m
+    targets = profile, calibrate_24, accuracy, temperature, uncertainty, rows_1m
 }
 criterion_main!(benches);

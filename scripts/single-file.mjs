@@ -4,8 +4,8 @@
 // one module script, and worker.js with the glue into one classic script (Chromium refuses
 // module workers from blob: URLs of a file:// page) that travels as a text block for
 // lib/core.js to start from a Blob URL; the wasm is base64 in an octet-stream block and
-// reaches the worker as bytes. uPlot and the CSS are inlined. The page's CSP becomes one for
-// this file: its inline scripts and styles by hash, workers from blob:, no connections.
+// reaches the worker as bytes. The markup is www/page.html with its views' templates
+// (scripts/page-html.mjs). uPlot and the CSS are inlined. The page's CSP becomes one for this file: its inline scripts and styles by hash, workers from blob:, no connections.
 // The output depends on the inputs only (no dates, no paths): scripts/release.sh relies on it.
 import { createHash } from 'node:crypto';
 import { mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -13,6 +13,7 @@ import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { gzipSync } from 'node:zlib';
 import { build } from 'esbuild';
+import { pageHtml } from './page-html.mjs';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const www = (p) => join(root, 'www', p);
@@ -21,9 +22,15 @@ const uplot = (p) => join(root, 'node_modules', 'uplot', 'dist', p); // what set
 
 async function bundle(entry, format, define = {}) {
   const r = await build({
-    entryPoints: [www(entry)], bundle: true, format, define, write: false,
+    entryPoints: [www(entry)],
+    bundle: true,
+    format,
+    define,
+    write: false,
     absWorkingDir: root, // the bundle's file comments name paths relative to the repository
-    charset: 'utf8', legalComments: 'inline', logLevel: 'warning',
+    charset: 'utf8',
+    legalComments: 'inline',
+    logLevel: 'warning',
   });
   return r.outputFiles[0].text;
 }
@@ -37,7 +44,8 @@ function embed(text, tag) {
 
 function replaceOnce(html, needle, replacement) {
   const at = html.indexOf(needle);
-  if (at < 0 || html.indexOf(needle, at + 1) >= 0) throw new Error(`single-file: expected exactly one ${needle} in www/index.html`);
+  if (at < 0 || html.indexOf(needle, at + 1) >= 0)
+    throw new Error(`single-file: expected exactly one ${needle} in www/page.html`);
   return html.slice(0, at) + replacement + html.slice(at + needle.length);
 }
 
@@ -55,31 +63,54 @@ const page = await bundle('main.js', 'esm');
 // the glue's default wasm URL is never used (the page posts the bytes), but must parse
 const worker = await bundle('worker.js', 'iife', { 'import.meta.url': 'self.location.href' });
 const wasm = readFileSync(www('pkg/drillcal_bg.wasm'));
-let html = read(www('index.html'));
+let html = await pageHtml(); // www/page.html with the views' markup
 // the served page's preloads name files this one carries inside
 const preloads = /^<!-- fetched at once[^\n]*-->\n|^<link rel="(module)?preload"[^\n]*>\n/gm;
-if (!preloads.test(html)) throw new Error('single-file: expected the preload links in www/index.html');
+if (!preloads.test(html)) throw new Error('single-file: expected the preload links in www/page.html');
 html = html.replace(preloads, '');
-html = replaceOnce(html, '<link rel="stylesheet" href="vendor/uPlot.min.css">', inline('style', read(uplot('uPlot.min.css'))));
+html = replaceOnce(
+  html,
+  '<link rel="stylesheet" href="vendor/uPlot.min.css">',
+  inline('style', read(uplot('uPlot.min.css'))),
+);
 html = replaceOnce(html, '<link rel="stylesheet" href="style.css">', inline('style', `\n${read(www('style.css'))}`));
-html = replaceOnce(html, '<script src="vendor/uPlot.iife.min.js" defer></script>', inline('script', read(uplot('uPlot.iife.min.js'))));
-html = replaceOnce(html, '<script type="module" src="main.js"></script>', [
-  inline('script', `\n${worker}`, ' type="text/plain" id="drillcal-worker"'),
-  `<script type="application/octet-stream" id="drillcal-wasm">${wasm.toString('base64')}</script>`,
-  inline('script', `\n${page}`, ' type="module"'),
-].join('\n'));
+html = replaceOnce(
+  html,
+  '<script src="vendor/uPlot.iife.min.js" defer></script>',
+  inline('script', read(uplot('uPlot.iife.min.js'))),
+);
+html = replaceOnce(
+  html,
+  '<script type="module" src="main.js"></script>',
+  [
+    inline('script', `\n${worker}`, ' type="text/plain" id="drillcal-worker"'),
+    `<script type="application/octet-stream" id="drillcal-wasm">${wasm.toString('base64')}</script>`,
+    inline('script', `\n${page}`, ' type="module"'),
+  ].join('\n'),
+);
 const csp = html.match(/<meta http-equiv="Content-Security-Policy" content="[^"]*">/g);
-if (csp?.length !== 1) throw new Error('single-file: expected exactly one Content-Security-Policy meta in www/index.html');
-html = html.replace(csp[0], `<meta http-equiv="Content-Security-Policy" content="${[
-  "default-src 'none'",
-  `script-src ${hashes.script.join(' ')} 'wasm-unsafe-eval'`,
-  `style-src ${hashes.style.join(' ')}`,
-  'img-src data:', 'worker-src blob:', "connect-src 'none'", "object-src 'none'", "base-uri 'none'", "form-action 'none'",
-].join('; ')}">`);
+if (csp?.length !== 1)
+  throw new Error('single-file: expected exactly one Content-Security-Policy meta in www/page.html');
+html = html.replace(
+  csp[0],
+  `<meta http-equiv="Content-Security-Policy" content="${[
+    "default-src 'none'",
+    `script-src ${hashes.script.join(' ')} 'wasm-unsafe-eval'`,
+    `style-src ${hashes.style.join(' ')}`,
+    'img-src data:',
+    'worker-src blob:',
+    "connect-src 'none'",
+    "object-src 'none'",
+    "base-uri 'none'",
+    "form-action 'none'",
+  ].join('; ')}">`,
+);
 
 const out = join(root, 'dist', 'drillcal.html');
 mkdirSync(dirname(out), { recursive: true });
 writeFileSync(out, html);
 rmSync(`${out}.sha256`, { force: true }); // a release's hash must not stay beside another build
 const kb = (n) => `${(n / 1024).toFixed(0)} KiB`;
-console.log(`[single-file] ${relative(root, out)}: ${kb(Buffer.byteLength(html))} (${kb(gzipSync(html).length)} gzipped), wasm ${kb(wasm.length)}`);
+console.log(
+  `[single-file] ${relative(root, out)}: ${kb(Buffer.byteLength(html))} (${kb(gzipSync(html).length)} gzipped), wasm ${kb(wasm.length)}`,
+);

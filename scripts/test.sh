@@ -30,7 +30,7 @@ cargo test --release --all-targets --no-fail-fast 2>&1 | tee "$LOG/native.txt" |
 cargo test --release --doc 2>&1 | tee "$LOG/doc.txt" | grep -E '^test result' || true
 suite "native" 40 "$(($(count "$LOG/native.txt" passed) + $(count "$LOG/doc.txt" passed)))" "$(($(count "$LOG/native.txt" failed) + $(count "$LOG/doc.txt" failed)))"
 
-echo "== format and lints (cargo fmt --check; clippy -D warnings natively and for wasm32; no-panic in library code)"
+echo "== format and lints (cargo fmt --check; clippy -D warnings natively and for wasm32; no-panic in library code; Biome for the page)"
 lint() { # name, command...
   local name=$1; shift
   if "$@" > "$LOG/lint.txt" 2>&1; then echo "ok    $name"; else
@@ -39,6 +39,7 @@ lint() { # name, command...
   fi
 }
 lint "cargo fmt --check" cargo fmt --check
+lint "biome check (page JS: format + lint, biome.json)" biome check --error-on-warnings
 lint "clippy, all targets" cargo clippy --release --all-targets --quiet -- -D warnings
 lint "clippy, wasm32 (library and its tests)" cargo clippy --release --target wasm32-unknown-unknown --lib --tests --quiet -- -D warnings
 lint "clippy no-panic (unwrap/expect/panic denied in library code)" cargo clippy --release --lib --quiet -- -D warnings \
@@ -47,7 +48,7 @@ lint "clippy no-panic (unwrap/expect/panic denied in library code)" cargo clippy
 echo "== wasm tests in headless Chromium (wasm-pack test --chrome)"
 WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --headless --chrome --release 2>&1 | tee "$LOG/wasm.txt" | grep -E '^(test result|error)|Running tests/|panicked' || true
 [ "${PIPESTATUS[0]}" -eq 0 ] || status=1
-for t in accuracy apply calibration compare csv_errors dip golden intake model optimize outliers paper temperature web; do
+for t in accuracy apply calfile calibration compare correct csv_errors dip golden intake iscwsa model optimize outliers paper temperature web well; do
   grep -q "Running tests/$t.rs" "$LOG/wasm.txt" || { echo "FAIL  wasm suite tests/$t.rs did not run"; status=1; }
 done
 suite "wasm (Chromium)" 30 "$(count "$LOG/wasm.txt" passed)" "$(count "$LOG/wasm.txt" failed)"

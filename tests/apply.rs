@@ -206,6 +206,11 @@ fn schema_refusals() {
     assert!(e.contains("\"drillcal.calibration/2\"") && e.contains("\"drillcal.calibration/1\""), "{e}");
     assert!(err(calfile::load("{\"schema\": ").expect_err("not json")).starts_with("calibration: not a JSON file"));
     assert!(err(calfile::load("[1, 2]").expect_err("array")).contains("expected a JSON object"));
+    // a JSON of something else is called that, not an older drillcal's
+    assert_eq!(
+        err(calfile::load("{\"hello\": 1}").expect_err("foreign")),
+        "calibration: not a drillcal calibration file: a JSON object with no \"schema\" and no accelerometer or magnetometer (its keys: hello)"
+    );
     let none = edited(&json, |v| {
         v["accelerometer"] = Value::Null;
         v["magnetometer"] = Value::Null;

@@ -22,6 +22,9 @@ fn angle_forms() {
         ("61°50'30\"", m + 30.0 / 3600.0),
         ("+45", 45.0),
         ("90", 90.0),
+        ("73,5", 73.5),
+        ("-35,25", -35.25),
+        ("61°50,5'", m + 0.5 / 60.0),
     ] {
         let d = parse_dip(t).unwrap_or(f64::NAN);
         assert!((d - want).abs() < 1e-12, "{t}: {d}");
@@ -36,6 +39,7 @@ fn angle_errors_say_why() {
         ("61°70'", "minutes and seconds must be in [0, 60)"),
         ("61'50°", "units must come in the order degrees, minutes, seconds"),
         ("61.5°30'", "only the last field may have a decimal point"),
+        ("7,3,5", "is not a number"),
         ("95", "must be between -90° and 90°, got 95"),
     ] {
         let e = parse_dip(t).expect_err(t).to_string();

@@ -24,14 +24,6 @@ function registerServiceWorker(core) {
   sw.register('sw.js').catch((err) => console.warn(`drillcal: no offline copy: ${err.message}`));
 }
 
-function optional(f) {
-  try {
-    return f();
-  } catch {
-    return undefined; // a hint the page can do without
-  }
-}
-
 async function start() {
   const state = createState({ dip: $('#dip').value });
   const shown = (name) => () => !document.getElementById(`view-${name}`).hidden;
@@ -56,10 +48,10 @@ async function start() {
   const tasks = new WorkerClient(core); // accuracy, Monte Carlo, optimizer
   optimize.start(tasks);
   views.accuracy.start(core, tasks);
-  views.calibrate.start(new WorkerClient(core, 'calibration worker'), optional(() => core.wasm.limits?.()));
+  views.calibrate.start(new WorkerClient(core, 'calibration worker'), core.wasm.limits());
   views.check.start(core, new WorkerClient(core, 'check worker')); // started at its first task
-  const build = optional(() => core.wasm.buildInfo?.());
-  if (build) $('#build-info').textContent = `drillcal ${build.version} (${build.commit})`;
+  const build = core.wasm.buildInfo();
+  $('#build-info').textContent = `drillcal ${build.version} (${build.commit})`;
   registerServiceWorker(core);
   document.documentElement.dataset.ready = 'true';
 }

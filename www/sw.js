@@ -8,24 +8,36 @@ const VERSION = self.DRILLCAL_CACHE;
 const FILES = ['./', ...self.DRILLCAL_FILES];
 
 self.addEventListener('install', (e) => {
-  e.waitUntil(caches.open(VERSION).then((c) => c.addAll(FILES.map((f) => new Request(f, { cache: 'reload' })))).then(() => self.skipWaiting()));
+  e.waitUntil(
+    caches
+      .open(VERSION)
+      .then((c) => c.addAll(FILES.map((f) => new Request(f, { cache: 'reload' }))))
+      .then(() => self.skipWaiting()),
+  );
 });
 
 self.addEventListener('activate', (e) => {
-  e.waitUntil(caches.keys()
-    .then((keys) => Promise.all(keys.filter((k) => k.startsWith('drillcal-') && k !== VERSION).map((k) => caches.delete(k))))
-    .then(() => self.clients.claim()));
+  e.waitUntil(
+    caches
+      .keys()
+      .then((keys) =>
+        Promise.all(keys.filter((k) => k.startsWith('drillcal-') && k !== VERSION).map((k) => caches.delete(k))),
+      )
+      .then(() => self.clients.claim()),
+  );
 });
 
 self.addEventListener('fetch', (e) => {
   const url = new URL(e.request.url);
   if (e.request.method !== 'GET' || url.origin !== self.location.origin) return; // nothing else is ours
-  e.respondWith((async () => {
-    const cache = await caches.open(VERSION);
-    const hit = await cache.match(e.request, { ignoreSearch: true });
-    if (hit) return hit;
-    const fresh = await fetch(e.request);
-    if (fresh.ok && fresh.type === 'basic') cache.put(e.request, fresh.clone());
-    return fresh;
-  })());
+  e.respondWith(
+    (async () => {
+      const cache = await caches.open(VERSION);
+      const hit = await cache.match(e.request, { ignoreSearch: true });
+      if (hit) return hit;
+      const fresh = await fetch(e.request);
+      if (fresh.ok && fresh.type === 'basic') cache.put(e.request, fresh.clone());
+      return fresh;
+    })(),
+  );
 });

@@ -9,11 +9,6 @@ import * as core from './pkg/drillcal.js';
 let ready;
 const initOnce = (wasm) => (ready ??= core.default(wasm ? { module_or_path: wasm } : undefined));
 
-function need(name) {
-  if (typeof core[name] !== 'function') throw new Error(`this build of the core has no ${name}() yet`);
-  return core[name];
-}
-
 // The file into the core's reader chunk by chunk: its text is never one JS string.
 async function readInto(stream, file, onProgress) {
   const reader = file.stream().getReader();
@@ -37,7 +32,8 @@ async function readText(file, onProgress) {
   const reader = file.stream().getReader();
   const decoder = new TextDecoder();
   const parts = [];
-  let read = 0, reported = 0;
+  let read = 0,
+    reported = 0;
   for (;;) {
     const { value, done } = await reader.read();
     if (done) break;
@@ -56,53 +52,60 @@ async function readText(file, onProgress) {
 // a survey's text: the File read here (its size checked first), or the text sent
 async function surveyText(m, progress) {
   if (!m.file) return m.text;
-  if (typeof core.checkSize === 'function') core.checkSize(m.file.size);
+  core.checkSize(m.file.size);
   return readText(m.file, (fraction) => progress(fraction, 'reading'));
 }
 
 const cancelled = new Set();
 class Cancelled extends Error {}
 // between chunks: lets a cancel message (or a short task) in, then checks for it
-const breathe = (id) => new Promise((ok) => setTimeout(ok, 0)).then(() => { if (cancelled.delete(id)) throw new Cancelled(); });
+const breathe = (id) =>
+  new Promise((ok) => setTimeout(ok, 0)).then(() => {
+    if (cancelled.delete(id)) throw new Cancelled();
+  });
 
 const TASKS = {
-  accuracy: (m) => need('accuracy')(m.dip, m.options),
-  accuracySweep: (m) => need('accuracySweep')(m.n, m.options),
-  optimize: (m) => need('optimize')(m.dip, m.options, m.dwell_s, m.move_rate_deg_s, m.oven),
+  accuracy: (m) => core.accuracy(m.dip, m.options),
+  accuracySweep: (m) => core.accuracySweep(m.n, m.options),
+  optimize: (m) => core.optimize(m.dip, m.options, m.dwell_s, m.move_rate_deg_s, m.oven),
   async monteCarlo(m, progress) {
-    const chunk = need('monteCarloChunk');
-    const merge = need('monteCarloMerge');
+    const chunk = core.monteCarloChunk;
+    const merge = core.monteCarloMerge;
     let sums = null;
     for (let first = 0; first < m.runs; first += m.chunk) {
       sums = merge(sums, chunk(m.dip, m.options, first, Math.min(m.chunk, m.runs - first)));
       progress(sums.runs / m.runs);
       await breathe(m.id);
     }
-    return need('monteCarloSummary')(m.dip, m.options, sums);
+    return core.monteCarloSummary(m.dip, m.options, sums);
   },
   async worstSweep(m, progress) {
-    const at = need('optimizeWorstAt');
+    const at = core.optimizeWorstAt;
     const worst = [];
     for (const [i, dip] of m.dips.entries()) {
       await breathe(m.id);
       worst.push(at(dip, m.options));
       progress((i + 1) / m.dips.length);
     }
-    return { dip_deg: m.dips, optimized: worst.map((w) => w[0]), dual: worst.map((w) => w[1]), common: worst.map((w) => w[2]) };
+    return {
+      dip_deg: m.dips,
+      optimized: worst.map((w) => w[0]),
+      dual: worst.map((w) => w[1]),
+      common: worst.map((w) => w[2]),
+    };
   },
   // a CSV (m.file, a File, or m.text), or the example m.simulate describes; csv: the example's input
   async calibrate(m, progress) {
     if (m.simulate) {
       progress(undefined, 'calibrating');
-      const csv = need('simulate')(m.simulate).csv;
-      return { report: need('calibrateCsv')(csv, m.options), csv };
+      const csv = core.simulate(m.simulate).csv;
+      return { report: core.calibrateCsv(csv, m.options), csv };
     }
     if (!m.file) {
       progress(undefined, 'calibrating');
-      return { report: need('calibrateCsv')(m.text, m.options) };
+      return { report: core.calibrateCsv(m.text, m.options) };
     }
-    if (typeof core.checkSize === 'function') core.checkSize(m.file.size); // before reading any of it
-    if (typeof core.CsvStream !== 'function') throw new Error('this build of the core has no CsvStream yet');
+    core.checkSize(m.file.size); // before reading any of it
     const stream = new core.CsvStream(m.file.size);
     try {
       await readInto(stream, m.file, (fraction) => progress(fraction, 'reading'));
@@ -113,16 +116,16 @@ const TASKS = {
     }
   },
   // the Check view: calibrations as objects or JSON text, a survey as m.file (read here) or m.text
-  checkExample: (m) => need('checkExample')(m.seed),
+  checkExample: (m) => core.checkExample(m.seed),
   async apply(m, progress) {
     const text = await surveyText(m, progress);
     progress(undefined, 'applying');
-    return need('applyCsv')(m.calibration, text, m.options);
+    return core.applyCsv(m.calibration, text, m.options);
   },
-  compare: (m) => need('compareCalibrations')(m.previous, m.calibration),
+  compare: (m) => core.compareCalibrations(m.previous, m.calibration),
   async certificate(m, progress) {
     const text = m.file || typeof m.text === 'string' ? await surveyText(m, progress) : null;
-    return need('certificate')(m.calibration, text, m.options, m.certificate);
+    return core.certificate(m.calibration, text, m.options, m.certificate);
   },
 };
 

@@ -13,6 +13,7 @@ use world_magnetic_model::GeomagneticField;
 /// Parses an angle in degrees: decimal (`61.8333`), degrees-minutes-seconds with
 /// `°`/`d`, `'`/`m`/`′`, `"`/`s`/`″` (`61°50'`, `61d50m`, `61°50'30"`) or space-separated
 /// (`61 50 30`); a leading `-` (or a trailing `S`) means south of the magnetic equator.
+/// A decimal comma (`73,5`) is a decimal point, as in the CSV intake.
 /// `what` names the parameter in the error.
 pub fn parse_angle(text: &str, what: &str) -> Result<f64> {
     let t = text.trim();
@@ -40,6 +41,7 @@ pub fn parse_angle(text: &str, what: &str) -> Result<f64> {
     for ch in body.chars() {
         match ch {
             '0'..='9' | '.' => cur.push(ch),
+            ',' => cur.push('.'),
             '°' | 'd' | 'D' | 'º' => fields.push((std::mem::take(&mut cur), Some('d'))),
             '\'' | '′' | 'm' | 'M' | '’' => fields.push((std::mem::take(&mut cur), Some('m'))),
             '"' | '″' | 's' | 'S' | '”' => fields.push((std::mem::take(&mut cur), Some('s'))),

@@ -137,3 +137,27 @@ pub fn zyx_angles(r: &Matrix3<f64>) -> (f64, f64, f64) {
     let psi = r[(1, 0)].atan2(r[(0, 0)]);
     (phi, theta, psi)
 }
+
+/// Mean and standard deviation of the dip (24) over the rows (every `stride`-th).
+pub fn dip_stats(g: &[Vector3<f64>], h: &[Vector3<f64>], stride: usize) -> (f64, f64) {
+    dip_stats_of(g.len().min(h.len()), stride, |i| (g[i], h[i]))
+}
+
+/// [`dip_stats`] of `n` rows whose pair of readings `pair(i)` gives.
+pub fn dip_stats_of(n: usize, stride: usize, pair: impl Fn(usize) -> (Vector3<f64>, Vector3<f64>) + Sync) -> (f64, f64) {
+    let stride = stride.max(1);
+    let block = |rows: std::ops::Range<usize>| {
+        let mut w = crate::base::stats::Welford::default();
+        for i in rows {
+            let (g, h) = pair(i * stride);
+            w.add(dip(&g, &h).to_degrees());
+        }
+        w
+    };
+    let w = crate::base::blocks::fold(n.div_ceil(stride), block, |a, b| a.merge(b)).unwrap_or_default();
+    if w.n == 0.0 {
+        (f64::NAN, f64::NAN)
+    } else {
+        (w.mean, w.std())
+    }
+}

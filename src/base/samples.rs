@@ -21,6 +21,14 @@ pub struct Samples {
     pub group_labels: Vec<String>,
     /// Columns present but not used.
     pub ignored_columns: Vec<String>,
+    /// Measured depth of each row (metres), for survey shots.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub md: Option<Vec<f64>>,
+    /// Survey run per row, an index into `run_labels`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub run: Option<Vec<u32>>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub run_labels: Vec<String>,
 }
 
 impl Samples {
@@ -38,6 +46,11 @@ impl Samples {
     pub fn group_of(&self, i: usize) -> Option<&str> {
         let id = *self.group.as_ref()?.get(i)?;
         self.group_labels.get(id as usize).map(String::as_str)
+    }
+    /// Run label of row `i`, if the file has runs.
+    pub fn run_of(&self, i: usize) -> Option<&str> {
+        let id = *self.run.as_ref()?.get(i)?;
+        self.run_labels.get(id as usize).map(String::as_str)
     }
     /// The raw readings of one triad, if the file has it.
     pub fn triad(&self, sensor: Sensor) -> Option<&[[f64; 3]]> {
@@ -60,6 +73,9 @@ impl Samples {
             group: pick(&self.group, keep),
             group_labels: self.group_labels.clone(),
             ignored_columns: self.ignored_columns.clone(),
+            md: pick(&self.md, keep),
+            run: pick(&self.run, keep),
+            run_labels: self.run_labels.clone(),
         }
     }
 }

@@ -118,3 +118,37 @@ impl Range {
         }
     }
 }
+
+/// The median of `v` (the upper one of an even count); `None` for no values.
+pub fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    let k = v.len() / 2;
+    v.select_nth_unstable_by(k, f64::total_cmp);
+    Some(v[k])
+}
+
+/// Robust standard deviation: 1.4826·MAD about the median, then the RMS of the values
+/// within 3 of those σ (corrected for the truncation of a normal at ±3σ): as robust — a
+/// value beyond 3σ does not enter — but with a few dozen residuals far less scattered
+/// than the MAD (±14 % at 72 values, which would move a 5σ limit to 4.3σ now and then).
+/// At least `floor`; from at most ~300,000 values.
+pub fn robust_sigma(values: impl Iterator<Item = f64>, floor: f64) -> f64 {
+    let all: Vec<f64> = values.collect();
+    let stride = all.len().div_ceil(300_000).max(1);
+    let v: Vec<f64> = all.iter().step_by(stride).copied().collect();
+    let m = median(v.clone()).unwrap_or(0.0);
+    let mad = (1.4826 * median(v.iter().map(|x| (x - m).abs()).collect()).unwrap_or(0.0)).max(floor);
+    let (mut s2, mut n) = (0.0, 0.0);
+    for x in v.iter().map(|x| x - m).filter(|x| x.abs() <= 3.0 * mad) {
+        s2 += x * x;
+        n += 1.0;
+    }
+    // E[x² | |x| ≤ 3σ] = σ²·(1 − 6φ(3)/(2Φ(3) − 1)) = 0.97333·σ²
+    if n > 0.0 {
+        (s2 / (n * 0.973_33)).sqrt().max(floor)
+    } else {
+        mad
+    }
+}

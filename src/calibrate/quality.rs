@@ -3,7 +3,7 @@
 //! angles the inclination, tool face and azimuth errors.
 
 use super::expected::Expected;
-use super::fit::Corrector;
+use super::triad::Corrector;
 use super::z_align::RollGroup;
 use crate::base::geometry::{azimuth, dip, inclination, toolface, wrap_deg};
 use crate::base::samples::Samples;

@@ -3,12 +3,12 @@
 //! magnetometer to the accelerometer so that the dip is as constant as possible
 //! (docs/MODEL.md §3.4).
 
-use super::fit::{dip_stats, dip_stats_of, Fit};
+use super::triad::Triad;
 use crate::base::axes::AxisMap;
 use crate::base::dual::{gradient, Dual};
-use crate::base::geometry::{rx, ry, rz, zyx_angles};
+use crate::base::geometry::{dip_stats, dip_stats_of, rx, ry, rz, zyx_angles};
 use crate::base::model::{x_align as rot_z, z_align as rot_zy};
-use crate::base::params::{Sensor, Step};
+use crate::base::params::Sensor;
 use crate::base::warning::Warning;
 use nalgebra::{SMatrix, Vector3};
 use serde::Serialize;
@@ -25,19 +25,27 @@ pub struct Relative {
 /// Above this dip spread (degrees) the triads are taken not to share axes.
 const SHARED_AXES_MAX_DIP_STD: f64 = 5.0;
 
-/// The dip checks and, without table angles, the relative alignment.
-pub fn check_and_align(fit: &mut Fit) {
-    let [g, h] = match fit.triads.as_slice() {
-        [g, h] => [g, h],
-        _ => return,
-    };
-    let x = fit.temps.as_ref().map(|t| t.x.as_slice());
+/// What the dip checks found, and the relative alignment.
+#[derive(Default)]
+pub struct Relation {
+    pub warnings: Vec<Warning>,
+    /// The magnetometer mapping that makes the dip most constant, where the triads do not
+    /// share axes (the magnetometer's roll-axis warning should then suggest the same).
+    pub magnetometer_mapping: Option<String>,
+    /// Without table angles: the magnetometer's angles (φ, θ, ψ, radians) once aligned to
+    /// the accelerometer, and the alignment.
+    pub aligned: Option<([f64; 3], Relative)>,
+}
+
+/// The dip checks of the two triads (accelerometer, magnetometer) and, without table
+/// angles, the relative alignment; `user_dip` the dip the user gave.
+pub fn check_and_align(g: &Triad, h: &Triad, x: Option<&[f64]>, has_angles: bool, user_dip: Option<f64>) -> Relation {
+    let mut out = Relation::default();
     let n = g.raw.len();
     let (mean, std) = {
         let (cg, ch) = (g.corrector(x), h.corrector(x));
         dip_stats_of(n, 1, |i| (cg.at(i), ch.at(i)))
     };
-    let user_dip = fit.options.dip_deg;
     let reversed = user_dip.is_some_and(|d| d != 0.0 && mean.signum() != d.signum() && std <= SHARED_AXES_MAX_DIP_STD);
     if std > SHARED_AXES_MAX_DIP_STD || reversed {
         // the search works on the sensor-frame output, before any rotation, against the
@@ -47,13 +55,8 @@ pub fn check_and_align(fit: &mut Fit) {
         let (map, std_best, mean_best) = best_relative_mapping(&g_fixed, &h.ortho(x), user_dip);
         let mapping = AxisMap::nearest(&(map.matrix() * h.axes.matrix())).to_string();
         if std > SHARED_AXES_MAX_DIP_STD && std_best < 0.5 * std {
-            // the magnetometer's own roll-axis warning then suggests the same mapping
-            for w in &mut fit.warnings {
-                if let Warning::RollAxisTilted { sensor: Sensor::Magnetometer, mapping: m, .. } = w {
-                    *m = mapping.clone();
-                }
-            }
-            fit.warnings.push(Warning::AxesNotShared {
+            out.magnetometer_mapping = Some(mapping.clone());
+            out.warnings.push(Warning::AxesNotShared {
                 sensor: Sensor::Magnetometer,
                 dip_std_deg: std,
                 dip_mean_deg: mean,
@@ -64,7 +67,7 @@ pub fn check_and_align(fit: &mut Fit) {
             });
         }
         if reversed {
-            fit.warnings.push(Warning::ReversedTriad {
+            out.warnings.push(Warning::ReversedTriad {
                 sensor: Sensor::Magnetometer,
                 dip_mean_deg: mean,
                 given_dip_deg: user_dip.unwrap_or(0.0),
@@ -73,18 +76,17 @@ pub fn check_and_align(fit: &mut Fit) {
             });
         }
     }
-    if fit.expected.is_none() && std <= SHARED_AXES_MAX_DIP_STD {
+    if !has_angles && std <= SHARED_AXES_MAX_DIP_STD {
         let (cg, ch) = (g.corrected(x), h.corrected(x));
         let rel = relative_alignment(&cg, &ch, g.za_ok && h.za_ok);
         if rel.dip_std_after_deg < rel.dip_std_before_deg {
             let r = rel.rotation_deg.map(f64::to_radians);
-            let h = &mut fit.triads[1];
             let total = rz(r[2]) * ry(r[1]) * rx(r[0]) * h.cal.r_matrix();
-            (h.cal.phi, h.cal.theta, h.cal.psi) = zyx_angles(&total);
-            fit.steps.push(Step::Relative);
-            fit.relative = Some(rel);
+            let (phi, theta, psi) = zyx_angles(&total);
+            out.aligned = Some(([phi, theta, psi], rel));
         }
     }
+    out
 }
 
 /// The signed axis permutation of the magnetometer (relative to the accelerometer's

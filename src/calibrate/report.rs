@@ -2,7 +2,9 @@
 //! (docs/MODEL.md §3.6), the steps that ran, the warnings, and the quality figures.
 
 use super::expected::Expected;
-use super::fit::{Corrector, Fit, Triad};
+use super::fit::Fit;
+pub use super::frames::DipSource;
+use super::triad::{Corrector, Triad};
 use super::outliers::{ExcludedRow, Outcome};
 use super::relative::Relative;
 use super::sensor_frame::Termination;
@@ -93,31 +95,6 @@ fn converged() -> Termination {
 /// A figure that JSON writes as null when it is not finite.
 fn number_or_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
-}
-
-/// Where the dip the calibration used came from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum DipSource {
-    /// Typed by the user (`--dip`, the page's dip field).
-    #[serde(alias = "user")]
-    Given,
-    /// The mean over the rows of the dip between gravity and field (docs/MODEL.md §3.5).
-    #[serde(alias = "mean of (24) over the rows")]
-    RowMean,
-    /// No dip: one triad, or nothing needed it.
-    #[default]
-    None,
-}
-
-impl std::fmt::Display for DipSource {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            DipSource::Given => "given",
-            DipSource::RowMean => "mean of the rows' dips",
-            DipSource::None => "none",
-        })
-    }
 }
 
 impl TriadReport {

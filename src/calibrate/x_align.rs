@@ -3,6 +3,11 @@
 //! field `|v_xy|²/|v|²` of each row. Rows within ~5.7° of the field's z axis
 //! (weight < 0.01) do not count.
 
+use super::expected::Expected;
+use super::triad::Triad;
+use crate::base::model::TriadCal;
+use crate::base::params::Sensor;
+use crate::base::warning::Warning;
 use nalgebra::Vector3;
 
 /// Smallest in-plane weight that counts.
@@ -47,4 +52,36 @@ pub fn solve(
         return None;
     }
     Some((s.atan2(k), used))
+}
+
+/// Step 3 for each triad (in their order): ψ and the rows it used, or `None` where it
+/// cannot run (the magnetometer without a dip, too few rows off the roll axis). Needs the
+/// table's expected fields; `dip` is the dip they were made with.
+pub fn align(triads: &[Triad], expected: &Expected, dip: Option<f64>, x: Option<&[f64]>) -> (Vec<Option<(f64, Vec<bool>)>>, Vec<Warning>) {
+    let mut warnings = Vec::new();
+    let out = triads
+        .iter()
+        .map(|t| {
+            if t.sensor == Sensor::Magnetometer && dip.is_none() {
+                warnings.push(Warning::XAlignNeedsDip { sensor: t.sensor });
+                return None;
+            }
+            let at = |i: usize| expected.toolface(t.sensor, i).unwrap_or([0.0, 0.0, 1.0]);
+            let rz = TriadCal { phi: t.cal.phi, theta: t.cal.theta, psi: 0.0, ..TriadCal::default() }.r_matrix();
+            let ortho = t.ortho_at(x);
+            let solved = solve(
+                t.raw.len(),
+                |i| rz * ortho(i),
+                |i| {
+                    let [_, s, c] = at(i);
+                    (s, c)
+                },
+            );
+            if solved.is_none() {
+                warnings.push(Warning::XAlignSkipped { sensor: t.sensor });
+            }
+            solved
+        })
+        .collect();
+    (out, warnings)
 }

@@ -4,9 +4,13 @@
 //! within-group scatter `Σ_g Σ_i (c_i − c̄_g)(c_i − c̄_g)ᵀ`; then `φ = atan2(u_y, u_z)`,
 //! `θ = atan2(−u'_x, u'_z)` with `u' = Rx(φ)·u`, so that `Ry(θ)·Rx(φ)·u = ẑ`.
 
+use super::expected::Expected;
+use super::triad::Triad;
+use crate::base::axes::AxisMap;
 use crate::base::error::{Error, Result};
 use crate::base::geometry::{rx, wrap_deg};
 use crate::base::samples::Samples;
+use crate::base::warning::Warning;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 /// A roll group: row indices and a label.
@@ -194,4 +198,51 @@ pub fn solve(
     let up = rx(phi) * u;
     let theta = (-up.x).atan2(up.z);
     Ok((phi, theta, u))
+}
+
+/// Above this tilt (degrees) of the roll axis from a triad's z axis, its columns are
+/// taken to be mapped wrongly.
+const ROLL_AXIS_TILTED_DEG: f64 = 30.0;
+
+/// What step 2 found for one triad.
+pub enum Outcome {
+    /// φ, θ (radians); where the roll axis is far from z, the mapping of the triad's
+    /// (mapped) axes that puts it there.
+    Aligned { phi: f64, theta: f64, roll_fix: Option<AxisMap> },
+    /// The roll groups cannot give these angles.
+    Unobservable { parameters: Vec<String> },
+}
+
+/// Step 2 for each triad (in their order), with what it says; nothing without roll groups.
+pub fn align(
+    triads: &[Triad],
+    groups: &[RollGroup],
+    expected: Option<&Expected>,
+    x: Option<&[f64]>,
+) -> Result<(Vec<Outcome>, Vec<Warning>)> {
+    let (mut out, mut warnings) = (Vec::new(), Vec::new());
+    if groups.is_empty() {
+        return Ok((out, warnings));
+    }
+    for t in triads {
+        let n = t.raw.len();
+        let expected_z: Option<Vec<f64>> = expected.and_then(|x| (0..n).map(|i| x.of(t.sensor, i).map(|v| v.z)).collect());
+        match solve(t.ortho_at(x), n, groups, expected_z.as_deref(), t.sensor.name()) {
+            Ok((phi, theta, u)) => {
+                let tilt_deg = u.z.clamp(-1.0, 1.0).acos().to_degrees();
+                let roll_fix = (tilt_deg > ROLL_AXIS_TILTED_DEG).then(|| AxisMap::with_z_along(&u));
+                if let Some(fix) = roll_fix {
+                    let mapping = AxisMap::nearest(&(fix.matrix() * t.axes.matrix())).to_string();
+                    warnings.push(Warning::RollAxisTilted { sensor: t.sensor, tilt_deg, mapping });
+                }
+                out.push(Outcome::Aligned { phi, theta, roll_fix });
+            }
+            Err(Error::Unobservable { parameters, reason, .. }) => {
+                warnings.push(Warning::ZAlignSkipped { sensor: t.sensor, reason });
+                out.push(Outcome::Unobservable { parameters });
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    Ok((out, warnings))
 }

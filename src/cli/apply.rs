@@ -44,6 +44,18 @@ pub struct Args {
     /// Output format
     #[arg(long, value_enum, default_value_t = ApplyFormat::Table)]
     format: ApplyFormat,
+    /// Survey correction against the reference: axial (per shot, the axial field) or msa (per run, the magnetometer's residual errors) [default: none]
+    #[arg(long, value_parser = ["axial", "msa"])]
+    correct: Option<String>,
+    /// The reference's 1σ: f (nT, or a share of the field: 0.27%) and dip (degrees) common to a run, f_random and dip_random per shot
+    #[arg(long, value_name = "KEY=VALUE,…", default_value = drillcal::field::correct::sigma::DEFAULT_REFERENCE_SIGMA)]
+    reference_sigma: String,
+    /// A corrected azimuth whose 1σ exceeds this (degrees) is weak
+    #[arg(long, default_value_t = drillcal::field::apply::correct::WEAK_AZIMUTH_DEG)]
+    weak_azimuth: f64,
+    /// MSA's drift allowance added to the calibration's standard errors: mbxy, mbz (nT), msxy, msz, and axial (nT), the drill string's field b_z absorbs
+    #[arg(long, value_name = "KEY=VALUE,…", default_value = drillcal::field::correct::sigma::DEFAULT_MSA_DRIFT)]
+    msa_drift: String,
 }
 
 pub fn run(a: Args) -> Result<(), String> {
@@ -65,6 +77,10 @@ pub fn run(a: Args) -> Result<(), String> {
         limits: Some(a.limits),
         h_units: a.h_units,
         g_units: a.g_units,
+        correct: a.correct,
+        reference_sigma: Some(a.reference_sigma),
+        weak_azimuth_deg: Some(a.weak_azimuth),
+        msa_drift: Some(a.msa_drift),
         ..Default::default()
     };
     let r = apply_parsed(&cal, parsed, &o).map_err(|x| match x {
@@ -74,7 +90,7 @@ pub fn run(a: Args) -> Result<(), String> {
     match a.format {
         ApplyFormat::Json => print_json(&r)?,
         ApplyFormat::Csv => print(&r.csv()),
-        ApplyFormat::Table => print(&table(&r)),
+        ApplyFormat::Table => print(&(table(&r) + &super::correction::table(&r))),
     }
     Ok(())
 }

@@ -41,6 +41,9 @@ pub struct Args {
     /// Suspected gross errors (residuals beyond 5 robust σ, more in long files): leave them out of the fit, keep them (named), or do not test the rows (off)
     #[arg(long, value_enum, default_value_t = Outliers::Exclude)]
     outliers: Outliers,
+    /// Field acceptance limits the verdict holds the module's own residuals to (at half of each), as for apply: g as a fraction of G, b in nT (field units where the unit is unknown, or 0.6% of the field), dip in degrees; off turns a check off
+    #[arg(long, default_value = drillcal::field::apply::DEFAULT_LIMITS)]
+    limits: String,
     /// About the run, into the calibration file's `meta` (repeatable): module=SN123, operator=…, place=…, date=…, profile=…
     #[arg(long, value_name = "KEY=VALUE", value_parser = key_value)]
     meta: Vec<(String, String)>,
@@ -92,6 +95,7 @@ pub fn run(a: Args) -> Result<(), String> {
             Outliers::Keep => OutlierMode::Keep,
             Outliers::Off => OutlierMode::Off,
         },
+        limits: Some(a.limits),
     };
     let len = super::io::file_len(&file);
     let mut r = calibrate::calibrate_reader(file, len, &o).map_err(|x| format!("{}: {x}", a.file))?;
@@ -129,8 +133,19 @@ fn temperature_table(o: &mut String, tm: &drillcal::calibrate::temperature::Temp
     }
 }
 
+/// The verdict first: its line, then each reason with its status (the worst first).
+fn verdict_lines(o: &mut String, v: &drillcal::calibrate::verdict::Verdict) {
+    let _ = writeln!(o, "{}", v.headline());
+    if v.reasons.len() > 1 {
+        for r in &v.reasons {
+            let _ = writeln!(o, "  {}: {}", r.status, r.message);
+        }
+    }
+}
+
 fn table(r: &Report) -> String {
     let mut o = String::new();
+    verdict_lines(&mut o, &r.verdict);
     let steps: Vec<String> = r.steps_run.iter().map(|s| s.to_string()).collect();
     let _ = writeln!(o, "{} rows; steps run: {}", r.rows, steps.join(", "));
     if let Some(d) = r.dip_used_deg {

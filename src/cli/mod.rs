@@ -4,9 +4,13 @@ mod accuracy;
 mod apply;
 mod calibrate;
 mod compare;
+mod correction;
+mod errormodel;
 mod io;
 mod profile;
 mod simulate;
+mod simulate_survey;
+mod uncertainty;
 
 use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 use std::process::ExitCode;
@@ -39,6 +43,10 @@ enum Command {
     Apply(apply::Args),
     /// Two calibrations of one module: every parameter's change in its own uncertainty.
     Compare(compare::Args),
+    /// The ISCWSA MWD Rev5 error model with this module's sensor terms from its calibration (table, JSON, IPM).
+    Errormodel(errormodel::Args),
+    /// Minimum-curvature positions and the ISCWSA position uncertainty at every station of a survey.
+    Uncertainty(uncertainty::Args),
     /// A shell completion script (bash, zsh, fish, powershell, elvish) on standard output.
     Completions {
         #[arg(value_enum)]
@@ -94,6 +102,8 @@ pub fn main() -> ExitCode {
         Command::Accuracy(a) => accuracy::run(a),
         Command::Apply(a) => apply::run(a),
         Command::Compare(a) => compare::run(a),
+        Command::Errormodel(a) => errormodel::run(a),
+        Command::Uncertainty(a) => uncertainty::run(a),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut Cli::command(), "drillcal", &mut std::io::stdout());
             Ok(())

@@ -60,9 +60,14 @@ pub struct Args {
     /// Write the simulated module's truth (JSON) here
     #[arg(long, value_name = "TRUTH.json")]
     truth: Option<String>,
+    #[command(flatten)]
+    survey: super::simulate_survey::SurveyArgs,
 }
 
 pub fn run(a: Args) -> Result<(), String> {
+    if !a.survey.monte_carlo.is_empty() {
+        return super::simulate_survey::monte_carlo(&a.survey, a.seed);
+    }
     let o = SimOptions {
         dip_deg: dip::parse_dip(&a.dip).map_err(|x| x.to_string())?,
         profile: a.profile,
@@ -81,6 +86,9 @@ pub fn run(a: Args) -> Result<(), String> {
         ..Default::default()
     };
     let sim = simulate(&o).map_err(|x| x.to_string())?;
+    if a.survey.survey {
+        return super::simulate_survey::run(&a.survey, &sim, a.out.as_deref(), a.truth.as_deref());
+    }
     match &a.out {
         Some(p) => write_file(p, &sim.csv())?,
         None => print(&sim.csv()),

@@ -202,6 +202,9 @@ pub struct Comparison {
     /// and per survey angle (RMS over the attitudes), equal dwell.
     pub ratio_equal_dwell: Ratios,
     pub ratio_equal_time: Ratios,
+    /// N_dual / N_common: how many times longer the common profile dwells per orientation
+    /// at equal total time.
+    pub dwell_factor: f64,
 }
 
 /// Ratios common/dual.
@@ -236,6 +239,7 @@ pub fn compare(dip: f64, o: &AccuracyOptions) -> Result<Comparison> {
         attitudes: ATTITUDES.to_vec(),
         ratio_equal_dwell: ratios(&common_equal_dwell, &dual),
         ratio_equal_time: ratios(&common_equal_time, &dual),
+        dwell_factor: dual_st.len() as f64 / common_st.len() as f64,
         dual,
         common_equal_dwell,
         common_equal_time,
@@ -369,7 +373,21 @@ pub struct MonteCarlo {
     pub survey_predicted_std_deg: [Vec<[f64; 3]>; 2],
     /// Largest |observed/predicted − 1| over all parameters of both profiles.
     pub worst_relative_deviation: f64,
+    /// `[profile][sensor][parameter]` observed RMS / predicted std, and whether it is
+    /// further than [`RATIO_TOLERANCE`] from 1.
+    pub ratio: [[Vec<f64>; 2]; 2],
+    pub ratio_off: [[Vec<bool>; 2]; 2],
+    /// `[profile][attitude][inclination, azimuth, tool face]`: the same for the survey angles.
+    pub survey_ratio: [Vec<[f64; 3]>; 2],
+    pub survey_ratio_off: [Vec<[bool; 3]>; 2],
+    /// The tolerance itself (0.1: 10 %).
+    pub ratio_tolerance: f64,
+    /// The sampling scatter of one ratio, ≈ 1/√(2N) for N runs (the RMS of N normal errors).
+    pub ratio_scatter: f64,
 }
+
+/// How far a Monte Carlo ratio observed / predicted may be from 1 before it is marked.
+pub const RATIO_TOLERANCE: f64 = 0.1;
 
 /// Turns sums into RMS next to the comparison's equal-dwell predictions.
 pub fn summarize(sums: &McSums, c: &Comparison) -> MonteCarlo {
@@ -395,12 +413,26 @@ pub fn summarize_over(sums: &McSums, preds: [&Prediction; 2]) -> MonteCarlo {
             }
         }
     }
+    let survey_observed_rms_deg: [Vec<[f64; 3]>; 2] = std::array::from_fn(|p| ssq(p).iter().map(|a| a.map(|x| (x / n).sqrt())).collect());
+    let survey_predicted_std_deg: [Vec<[f64; 3]>; 2] = std::array::from_fn(|p| preds[p].survey_std_deg.clone());
+    let ratio: [[Vec<f64>; 2]; 2] =
+        std::array::from_fn(|p| std::array::from_fn(|s| observed_rms[p][s].iter().zip(&predicted_std[p][s]).map(|(o, w)| o / w).collect()));
+    let off = |q: f64| (q - 1.0).abs() > RATIO_TOLERANCE;
+    let survey_ratio: [Vec<[f64; 3]>; 2] = std::array::from_fn(|p| {
+        survey_observed_rms_deg[p].iter().zip(&survey_predicted_std_deg[p]).map(|(o, w)| std::array::from_fn(|j| o[j] / w[j])).collect()
+    });
     MonteCarlo {
         runs: sums.runs,
+        ratio_off: std::array::from_fn(|p| std::array::from_fn(|s| ratio[p][s].iter().map(|&q| off(q)).collect())),
+        survey_ratio_off: std::array::from_fn(|p| survey_ratio[p].iter().map(|a| a.map(off)).collect()),
+        ratio,
+        survey_ratio,
         observed_rms,
         predicted_std,
-        survey_observed_rms_deg: std::array::from_fn(|p| ssq(p).iter().map(|a| a.map(|x| (x / n).sqrt())).collect()),
-        survey_predicted_std_deg: std::array::from_fn(|p| preds[p].survey_std_deg.clone()),
+        survey_observed_rms_deg,
+        survey_predicted_std_deg,
         worst_relative_deviation: worst,
+        ratio_tolerance: RATIO_TOLERANCE,
+        ratio_scatter: 1.0 / (2.0 * n).sqrt(),
     }
 }

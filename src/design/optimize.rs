@@ -172,6 +172,8 @@ pub struct ParamStd {
 pub struct Optimized {
     pub stations: usize,
     pub rolls: usize,
+    /// The rolls' spacing in α_I at each station: 360°/R.
+    pub roll_spacing_deg: f64,
     pub orientations: Vec<OptimizedStation>,
     /// At equal total time with a 24-orientation run (×√(K/24)), in σ (angles: rad per σ
     /// for the objective, reported in degrees per σ with name `…_deg`).
@@ -247,6 +249,7 @@ pub fn optimize(dip: f64, o: &OptimizeOptions) -> Result<Optimized> {
     Ok(Optimized {
         stations: o.stations,
         rolls: o.rolls,
+        roll_spacing_deg: 360.0 / o.rolls as f64,
         orientations: list
             .iter()
             .enumerate()

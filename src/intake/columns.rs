@@ -14,6 +14,9 @@ pub(super) enum Role {
     Angle(usize),
     Temp,
     Group,
+    /// Measured depth (metres, or feet with a `[ft]` unit) and the survey run.
+    Md,
+    Run,
     Ignored,
 }
 
@@ -31,6 +34,8 @@ impl Role {
             Role::Angle(a) => format!("the {} table angle", ANGLE[a]),
             Role::Temp => "the temperature".into(),
             Role::Group => "the roll group".into(),
+            Role::Md => "the measured depth".into(),
+            Role::Run => "the survey run".into(),
             Role::Ignored => "nothing".into(),
         }
     }
@@ -52,6 +57,12 @@ pub(super) fn key(name: &str) -> String {
     s.to_ascii_lowercase()
 }
 
+/// Whether a column name carries a unit of feet in brackets (`MD [ft]`, `depth (feet)`).
+fn is_feet(name: &str) -> bool {
+    let n = name.trim().trim_matches('"').to_ascii_lowercase();
+    ["[ft]", "(ft)", "[feet]", "(feet)", "[ft.]", "(ft.)"].iter().any(|u| n.replace(' ', "").ends_with(u))
+}
+
 /// The role of a column from its [`key`].
 pub(super) fn role(key: &str) -> Role {
     let axis = |t: &str| ["x", "y", "z"].iter().position(|a| *a == t);
@@ -67,6 +78,8 @@ pub(super) fn role(key: &str) -> Role {
         "ao" | "alpha_o" | "outer" => Role::Angle(2),
         "temp" | "temperature" | "temp_c" | "t_c" => Role::Temp,
         "group" => Role::Group,
+        "md" | "depth" | "measured_depth" | "measured depth" => Role::Md,
+        "run" => Role::Run,
         _ => {
             // accel_x, acc_x, mag_x (also with ' ', '.', '-' or nothing before the axis)
             for (prefix, make) in [("accel", Role::G as fn(usize) -> Role), ("acc", Role::G), ("mag", Role::H)] {
@@ -90,9 +103,10 @@ pub(super) fn names_a_triad(names: &[String]) -> bool {
 /// Where a cell goes.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub(super) enum Slot {
-    /// Index into a row's values: g 0–2, h 3–5, angles 6–8, temperature 9.
+    /// Index into a row's values: g 0–2, h 3–5, angles 6–8, temperature 9, md 10.
     Value(usize),
     Group,
+    Run,
     Skip,
 }
 
@@ -106,6 +120,10 @@ pub(super) struct Header {
     /// Which of g, h, angles, temperature the file has.
     pub has: [bool; 4],
     pub has_group: bool,
+    /// Whether the file has measured depths (in feet: `md [ft]`) and survey runs.
+    pub has_md: bool,
+    pub md_feet: bool,
+    pub has_run: bool,
     pub ignored: Vec<String>,
     /// Which columns were read as which triad, where they have other names.
     pub aliases: Vec<Warning>,
@@ -192,8 +210,29 @@ impl Header {
         if let Some(j) = group {
             slots[j] = Slot::Group;
         }
+        let md = find(Role::Md);
+        if let Some(j) = md {
+            slots[j] = Slot::Value(10);
+        }
+        let md_feet = md.is_some_and(|j| is_feet(&names[j]));
+        let run = find(Role::Run);
+        if let Some(j) = run {
+            slots[j] = Slot::Run;
+        }
         let ignored = names.iter().zip(&roles).filter(|(_, r)| **r == Role::Ignored).map(|(n, _)| n.clone()).collect();
-        Ok(Header { line, names, keys, slots, has, has_group: group.is_some(), ignored, aliases })
+        Ok(Header {
+            line,
+            names,
+            keys,
+            slots,
+            has,
+            has_group: group.is_some(),
+            has_md: md.is_some(),
+            md_feet,
+            has_run: run.is_some(),
+            ignored,
+            aliases,
+        })
     }
 
     /// Whether `cells` repeat this header (files joined one after the other).

@@ -29,6 +29,33 @@ pub struct Stream {
     failed: Option<Error>,
 }
 
+/// How far into the file [`binary`] looks.
+const SNIFF_BYTES: usize = 4096;
+
+/// What a chunk starting at byte `start` of the file shows of a binary file, if anything:
+/// a known signature at the very start, or a NUL byte (never in text) in the first
+/// [`SNIFF_BYTES`] bytes.
+fn binary(start: usize, bytes: &[u8]) -> Option<&'static str> {
+    if start >= SNIFF_BYTES {
+        return None;
+    }
+    const SIGNATURES: [(&[u8], &str); 6] = [
+        (b"\x89PNG", "a PNG image"),
+        (b"\xff\xd8\xff", "a JPEG image"),
+        (b"GIF8", "a GIF image"),
+        (b"%PDF-", "a PDF document"),
+        (b"PK\x03\x04", "a ZIP archive (an .xlsx workbook is one: save it as CSV)"),
+        (b"\xd0\xcf\x11\xe0", "an Office document (an .xls workbook: save it as CSV)"),
+    ];
+    if start == 0 {
+        if let Some((_, kind)) = SIGNATURES.iter().find(|(sig, _)| bytes.starts_with(sig)) {
+            return Some(kind);
+        }
+    }
+    let head = &bytes[..bytes.len().min(SNIFF_BYTES - start)];
+    head.contains(&0).then_some("it has binary bytes (NUL)")
+}
+
 impl Default for Stream {
     fn default() -> Self {
         Stream::new()
@@ -50,8 +77,14 @@ impl Stream {
         if let Some(e) = &self.failed {
             return Err(e.clone());
         }
+        let start = self.bytes;
         self.bytes += bytes.len();
-        let r = if self.bytes > limits::MAX_BYTES {
+        let utf16 = start == 0 && (bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]));
+        let r = if utf16 {
+            Err(Error::csv(1, None, None, "the file is UTF-16 text: save it as CSV UTF-8"))
+        } else if let Some(kind) = binary(start, bytes) {
+            Err(Error::csv(1, None, None, format!("not a text file: {kind}; expected CSV text (a header row such as gx,gy,gz,hx,hy,hz)")))
+        } else if self.bytes > limits::MAX_BYTES {
             Err(Error::TooLarge {
                 what: "the CSV file".into(),
                 limit: format!("{} MiB", limits::MAX_BYTES >> 20),

@@ -139,8 +139,9 @@ impl Data {
             let e = Error::csv(line, None, None, format!("ragged row: {n} fields, the header has {width}"));
             return self.not_a_row(line, n, e);
         }
-        let mut v = [0.0f64; 10];
+        let mut v = [0.0f64; 11];
         let mut label = None;
+        let mut run = None;
         let mut start = 0;
         for (j, (slot, &end)) in self.header.slots.iter().zip(&self.ends).enumerate() {
             match *slot {
@@ -155,6 +156,7 @@ impl Data {
                     };
                 }
                 Slot::Group => label = Some(j),
+                Slot::Run => run = Some(j),
                 Slot::Skip => {}
             }
             start = end;
@@ -167,13 +169,20 @@ impl Data {
             });
         }
         let (out, ends) = (&self.out, &self.ends);
-        let label = label.map_or(&[][..], |j| numbers::trim(&out[if j == 0 { 0 } else { ends[j - 1] }..ends[j]]));
-        if label.len() > limits::MAX_FIELD {
-            let j = self.header.slots.iter().position(|s| *s == Slot::Group).unwrap_or(0);
-            let m = format!("field is {} bytes long (limit {})", label.len(), limits::MAX_FIELD);
-            return Err(Error::csv(line, Some(j + 1), Some(&self.header.names[j]), m));
+        let cell = |j: Option<usize>| j.map_or(&[][..], |j| numbers::trim(&out[if j == 0 { 0 } else { ends[j - 1] }..ends[j]]));
+        let (label, run_label) = (cell(label), cell(run));
+        for (text, slot) in [(label, Slot::Group), (run_label, Slot::Run)] {
+            if text.len() > limits::MAX_FIELD {
+                let j = self.header.slots.iter().position(|s| *s == slot).unwrap_or(0);
+                let m = format!("field is {} bytes long (limit {})", text.len(), limits::MAX_FIELD);
+                return Err(Error::csv(line, Some(j + 1), Some(&self.header.names[j]), m));
+            }
         }
-        self.rows.push(line, &v, label);
+        if self.header.has_run && run_label.is_empty() {
+            let j = self.header.slots.iter().position(|s| *s == Slot::Run).unwrap_or(0);
+            return Err(Error::csv(line, Some(j + 1), Some(&self.header.names[j]), "empty run label: every shot needs its run"));
+        }
+        self.rows.push(line, &v, label, run_label);
         if self.rows.len() == SAMPLE_ROWS && self.rest > self.read {
             // the rest of a text of known length has about as many rows per byte as the first
             let more = (self.rest - self.read) as f64 / self.read as f64 * 1.01 * SAMPLE_ROWS as f64;

@@ -13,6 +13,10 @@ pub(super) struct Rows {
     group: Vec<u32>,
     labels: Vec<String>,
     ids: HashMap<String, u32>,
+    /// Measured depths (metres) and run indices into `run_labels`, when the file has them.
+    md: Option<(Vec<f64>, f64)>,
+    run: Option<Vec<u32>>,
+    run_labels: Vec<String>,
 }
 
 impl Rows {
@@ -26,6 +30,10 @@ impl Rows {
             group: vec![],
             labels: vec![],
             ids: HashMap::new(),
+            // feet to metres, exactly (international foot)
+            md: h.has_md.then(|| (vec![], if h.md_feet { 0.3048 } else { 1.0 })),
+            run: h.has_run.then(Vec::new),
+            run_labels: vec![],
         }
     }
 
@@ -53,10 +61,24 @@ impl Rows {
         self.lines.is_empty()
     }
 
-    /// Row of line `line`: values g 0–2, h 3–5, angles 6–8, temperature 9, and the group
-    /// label (empty: none).
+    /// Row of line `line`: values g 0–2, h 3–5, angles 6–8, temperature 9, md 10, the group
+    /// label (empty: none) and the run label.
     #[inline]
-    pub(super) fn push(&mut self, line: usize, v: &[f64; 10], label: &[u8]) {
+    pub(super) fn push(&mut self, line: usize, v: &[f64; 11], label: &[u8], run: &[u8]) {
+        if let Some((md, to_m)) = self.md.as_mut() {
+            md.push(v[10] * *to_m);
+        }
+        if let Some(ids) = self.run.as_mut() {
+            let run = String::from_utf8_lossy(run);
+            let k = match self.run_labels.iter().position(|l| *l == run) {
+                Some(k) => k as u32,
+                None => {
+                    self.run_labels.push(run.into_owned());
+                    (self.run_labels.len() - 1) as u32
+                }
+            };
+            ids.push(k);
+        }
         self.lines.push(line as u32); // a file of at most 128 MiB has fewer lines
         for (t, col) in self.triads.iter_mut().enumerate() {
             if self.has[t] {
@@ -100,6 +122,9 @@ impl Rows {
             group: self.has_group.then_some(fit(self.group)),
             group_labels: self.labels,
             ignored_columns: h.ignored.clone(),
+            md: self.md.map(|(v, _)| fit(v)),
+            run: self.run.map(fit),
+            run_labels: self.run_labels,
         }
     }
 }

@@ -51,6 +51,8 @@ pub struct ParameterProfile {
     /// Accelerometer and magnetometer normalized sensitivities at the common angle.
     pub norm_g_at_common: f64,
     pub norm_h_at_common: f64,
+    /// The smaller of the two: the worse sensor's normalized sensitivity at the common angle.
+    pub norm_worse_at_common: f64,
     /// Best accelerometer / magnetometer orientation α_M for this parameter in the common
     /// profile of the pairing in use (`alpha_m_paired_deg` is the accelerometer's).
     pub alpha_m_paired_deg: f64,
@@ -58,7 +60,8 @@ pub struct ParameterProfile {
     /// Dilution in the common profile of the pairing in use: 1 − min over both sensors of
     /// the best normalized sensitivity over that profile's orientations (%).
     pub dilution_paired_pct: f64,
-    /// Where the printed Table 1 of the paper differs, why (one line).
+    /// Where the printed Table 1 of the paper differs, why (one line); only at the paper's
+    /// dip ([`PAPER_DIP_DEG`]), the one its Table 1 is printed for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub table1_note: Option<&'static str>,
 }
@@ -73,6 +76,11 @@ pub struct GroupMax {
 }
 
 impl GroupMax {
+    /// The largest of the four groups' maxima (%).
+    pub fn worst(&self) -> f64 {
+        self.scale.max(self.misalignment).max(self.bias).max(self.alignment)
+    }
+
     fn from_params(ps: &[ParameterProfile]) -> Self {
         let mut g = GroupMax::default();
         for p in ps {
@@ -138,6 +146,8 @@ pub struct Profile {
     pub dilution_paired_pct_max: GroupMax,
     /// The same for the other pairing, for comparison.
     pub dilution_other_pairing_pct_max: GroupMax,
+    /// Its worst over all groups (%).
+    pub dilution_other_pairing_pct_worst: f64,
     /// Orientations in the paper's (same-axis) common list.
     pub paper_common_count: usize,
 }
@@ -194,14 +204,18 @@ fn parameter_profile(k: usize, a: &AccelOptimum, dip: f64) -> ParameterProfile {
         dilution_pct: 100.0 * (1.0 - ng.min(nh)),
         norm_g_at_common: ng,
         norm_h_at_common: nh,
+        norm_worse_at_common: ng.min(nh),
         alpha_m_paired_deg: common,
         alpha_m_paired_h_deg: common,
         dilution_paired_pct: 100.0 * (1.0 - ng.min(nh)),
-        table1_note: table1_note(k),
+        table1_note: if (dip - PAPER_DIP_DEG).abs() < 1e-9 { table1_note(k) } else { None },
     }
 }
 
-/// One line on each entry where the paper's printed Table 1 differs from this model.
+/// The dip of the paper's Table 1 (East Grand Forks, MN).
+pub const PAPER_DIP_DEG: f64 = 73.0;
+
+/// One line on each entry where the paper's printed Table 1 (δ = 73°) differs from this model.
 pub fn table1_note(k: usize) -> Option<&'static str> {
     match PARAM_NAMES[k] {
         "m_zz" => Some("printed as 45° → 135° − δ → 53.5° (the m_yz row): r_z² peaks at α_M = 0°/180°, where b_z peaks"),
@@ -258,6 +272,7 @@ impl Profile {
             timing: *timing,
             pairing,
             dilution_paired_pct_max,
+            dilution_other_pairing_pct_worst: dilution_other_pairing_pct_max.worst(),
             dilution_other_pairing_pct_max,
             paper_common_count,
         })

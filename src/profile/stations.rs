@@ -117,10 +117,35 @@ pub(super) fn paired_stations(params: &[ParameterProfile], pairing: Pairing, dip
             };
             let (a, b) = (variant(0.0), variant(1.0));
             let worst = |l: &[Station]| worst_sf_std(&l.iter().map(Station::orientation).collect::<Vec<_>>(), dip);
-            if worst(&b) < worst(&a) {
-                b
-            } else {
-                a
+            let mut list = if worst(&b) < worst(&a) { b } else { a };
+            // the roll-invariant terms ride on the others' orientations: name them where
+            // the list reaches their best sensitivity
+            for (k, p) in params.iter().enumerate().filter(|(_, p)| p.roll_invariant && p.period_deg >= 180.0) {
+                serve_at_best(&mut list, k, p, dip);
+            }
+            list
+        }
+    }
+}
+
+/// Adds parameter `p` (index `k`) to the steps and serves of every station of `list`
+/// where either sensor's sensitivity to it is within 1e-9 (relative) of its best over the list.
+fn serve_at_best(list: &mut [Station], k: usize, p: &ParameterProfile, dip: f64) {
+    let at = |s: &Station, sensor: Sensor| sensitivity(k, &field_at(sensor, s.alpha_i_deg, s.alpha_m_deg, dip));
+    for sensor in Sensor::BOTH {
+        let best = list.iter().map(|s| at(s, sensor)).fold(0.0, f64::max);
+        if best <= 0.0 {
+            continue;
+        }
+        for i in 0..list.len() {
+            if at(&list[i], sensor) >= best * (1.0 - 1e-9) {
+                let s = &mut list[i];
+                if !s.steps.contains(&p.step) {
+                    s.steps.push(p.step);
+                }
+                if !s.serves.contains(&p.name) {
+                    s.serves.push(p.name);
+                }
             }
         }
     }

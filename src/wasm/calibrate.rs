@@ -2,7 +2,7 @@
 
 use super::{err, from_js, to_js};
 use crate::calibrate::outliers::OutlierMode;
-use crate::calibrate::{calibrate, calibrate_csv as calibrate_text, Options};
+use crate::calibrate::{calibrate_csv as calibrate_text, calibrate_parsed, Options};
 use crate::intake;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -83,10 +83,7 @@ impl CsvStream {
     pub fn calibrate(&mut self, options_js: JsValue) -> Result<JsValue, JsError> {
         let o = options(options_js)?;
         let s = self.inner.take().ok_or_else(|| JsError::new("the file was already calibrated"))?;
-        let parsed = s.finish().map_err(err)?;
-        let mut r = calibrate(&parsed.samples, &o).map_err(err)?;
-        r.warnings.splice(0..0, parsed.warnings);
-        to_js(&r)
+        to_js(&calibrate_parsed(s.finish().map_err(err)?, &o).map_err(err)?)
     }
 }
 

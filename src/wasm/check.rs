@@ -7,16 +7,22 @@ use crate::field::{apply, calfile, certificate, compare};
 use wasm_bindgen::prelude::*;
 
 /// A calibration object from the page → the core's calibration file.
-fn calibration(v: &JsValue, what: &str) -> Result<calfile::Calibration, JsError> {
+pub(super) fn calibration(v: &JsValue, what: &str) -> Result<calfile::Calibration, JsError> {
     let text = match v.as_string() {
         Some(t) => t,
         None => js_sys::JSON::stringify(v).map_err(|_| JsError::new(&format!("{what}: not a calibration")))?.into(),
     };
-    calfile::load(&text).map_err(|e| JsError::new(&format!("{what}: {e}")))
+    // the core names the file "calibration": the page's name for it replaces that, once
+    calfile::load(&text).map_err(|e| match e {
+        crate::base::error::Error::Input { message, .. } => JsError::new(&format!("{what}: {message}")),
+        other => JsError::new(&format!("{what}: {other}")),
+    })
 }
 
 /// Applies a calibration to a survey or acceptance run (CSV text); options as
-/// `drillcal apply` (`{reference_field, reference_dip_deg, place, limits, …}`).
+/// `drillcal apply` (`{reference_field, reference_dip_deg, place, limits, …}`, and for a
+/// survey correction `correct` (`axial` | `msa`), `reference_sigma`, `weak_azimuth_deg`,
+/// `msa_drift`).
 #[wasm_bindgen(js_name = applyCsv)]
 pub fn apply_csv(cal: JsValue, csv: &str, options: JsValue) -> Result<JsValue, JsError> {
     let o: apply::ApplyOptions = from_js(options, "options")?;
@@ -59,5 +65,5 @@ pub fn check_example(seed: f64) -> Result<JsValue, JsError> {
 #[wasm_bindgen(js_name = temperatureCoverage)]
 pub fn temperature_coverage(cal: JsValue, low_c: f64, high_c: f64) -> Result<JsValue, JsError> {
     let c = calibration(&cal, "calibration")?;
-    to_js(&c.temperature_coverage(low_c, high_c))
+    to_js(&c.temperature_coverage(low_c, high_c).map_err(err)?)
 }

@@ -1,11 +1,13 @@
 //! WebAssembly bindings: translate JS values to core types and back; no maths here.
 //! Every export returns `Result<_, JsError>` so bad input is a JS `Error`, never a trap.
 //! [`profile`]: profiles, accuracy, optimizer; [`calibrate`]: calibration, streaming,
-//! simulation; [`check`]: apply, compare, certificate.
+//! simulation; [`check`]: apply, compare, certificate; [`well`]: position uncertainty
+//! along a survey and the module's error model.
 
 pub mod calibrate;
 pub mod check;
 pub mod profile;
+pub mod well;
 
 pub use calibrate::{calibrate_csv, simulate, CsvStream};
 pub use profile::profile_js;

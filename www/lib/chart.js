@@ -1,9 +1,14 @@
 // Charts: the vendored uPlot (a global from vendor/uPlot.iife.min.js), one per element id,
-// resized with its box, with marks (lines, peaks) drawn over the series.
+// resized with its box, with marks (lines, peaks) drawn over the series. Each quantity may
+// have its own axis (y2, on the right); tick labels get the digits that tell them apart;
+// reference lines widen the range so that they are drawn; long series are thinned to the
+// extremes of each pixel column (their spread and their spikes stay), marked rows never.
 
 export const COLORS = ['#0072b2', '#d55e00', '#009e73']; // Okabe–Ito: distinct for colour-blind readers too
 export const GROUP_COLORS = { scale: '#1f6fb4', misalignment: '#c8423b', bias: '#2a8a4a', alignment: '#8a5ac2' };
+export const MINUS = '\u2212';
 
+const FONT = '11px system-ui, sans-serif';
 const charts = new Map(); // element id → its uPlot, so a redraw replaces it
 const resizer = new ResizeObserver((entries) => {
   for (const e of entries) {
@@ -14,115 +19,251 @@ const resizer = new ResizeObserver((entries) => {
 });
 
 function chartWidth(el) {
-  return Math.max(280, Math.floor(el.clientWidth || el.parentElement.clientWidth || 560));
+  return Math.max(200, Math.floor(el.clientWidth || el.parentElement.clientWidth || 560));
 }
 
-// marks: { vlines:[{x,color,dash,label}], hlines:[{y,color,dash,label}], points:[{x,y,color,shape}],
-//   errorBars:[{series, lo, hi, color}] (at every x where data[series] has a value, a bar from data[lo] to data[hi]) }
+/**
+ * Tick labels that differ from one another: `fmt`'s if they do, else fixed decimals, as
+ * few as tell every tick apart (73.0 73.0 73.1 → 72.98 73.00 73.02).
+ */
+export function tickLabels(vals, fmt) {
+  const distinct = (labels) => new Set(labels).size === labels.length;
+  if (fmt) {
+    const labels = vals.map((v) => (v == null ? '' : String(fmt(v))));
+    if (distinct(labels)) return labels;
+  }
+  const finite = vals.filter((v) => v != null && Number.isFinite(v));
+  const big = Math.max(...finite.map(Math.abs), 0);
+  if (big >= 1e6 || (big > 0 && big < 1e-4)) {
+    for (let d = 1; d < 12; d++) {
+      const labels = vals.map((v) => (v == null ? '' : v.toExponential(d).replace('e+', 'e').replaceAll('-', MINUS)));
+      if (distinct(labels) || d === 11) return labels;
+    }
+  }
+  for (let d = 0; d <= 12; d++) {
+    const labels = vals.map((v) => (v == null ? '' : v.toFixed(d)));
+    if (distinct(labels) || d === 12)
+      return labels.map((s) => (/^-0(\.0*)?$/.test(s) ? s.slice(1) : s.replace('-', MINUS)));
+  }
+  return vals.map(String);
+}
+
+let measurer;
+// the width an axis needs: its longest tick label, the gap to the label, the label
+function axisSize(u, values, axisIdx) {
+  const axis = u.axes[axisIdx];
+  measurer ??= document.createElement('canvas').getContext('2d');
+  measurer.font = FONT;
+  const widest = Math.max(0, ...(values ?? []).map((v) => measurer.measureText(v).width));
+  return Math.ceil(widest + (axis.ticks?.size ?? 10) + (axis.label ? 24 : 6));
+}
+
+// marks: { vlines:[{x,color,dash,label}], hlines:[{y,color,dash,label,scale}],
+//   points:[{x,y,color,shape,scale}], errorBars:[{series, lo, hi, color}] (at every x where
+//   data[series] has a value, a bar from data[lo] to data[hi]) }
+function drawVline(u, ctx, l, px) {
+  const { bbox } = u;
+  const x = u.valToPos(l.x, 'x', true);
+  ctx.strokeStyle = l.color;
+  ctx.lineWidth = (l.width ?? 1.5) * px;
+  ctx.setLineDash((l.dash ?? []).map((d) => d * px));
+  ctx.beginPath();
+  ctx.moveTo(x, bbox.top);
+  ctx.lineTo(x, bbox.top + bbox.height);
+  ctx.stroke();
+  if (!l.label) return;
+  ctx.fillStyle = l.color;
+  const right = x + 4 * px + ctx.measureText(l.label).width < bbox.left + bbox.width;
+  ctx.textAlign = right ? 'left' : 'right';
+  ctx.fillText(l.label, x + (right ? 4 : -4) * px, bbox.top + 12 * px);
+}
+
+function drawHline(u, ctx, l, px) {
+  const { bbox } = u;
+  const y = u.valToPos(l.y, l.scale ?? 'y', true);
+  ctx.strokeStyle = l.color;
+  ctx.lineWidth = (l.width ?? 1) * px;
+  ctx.setLineDash((l.dash ?? []).map((d) => d * px));
+  ctx.beginPath();
+  ctx.moveTo(bbox.left, y);
+  ctx.lineTo(bbox.left + bbox.width, y);
+  ctx.stroke();
+  if (!l.label) return;
+  ctx.fillStyle = l.color;
+  ctx.textAlign = 'right';
+  const above = y - 16 * px > bbox.top; // under the line only where the top would clip it
+  ctx.fillText(l.label, bbox.left + bbox.width - 4 * px, y + (above ? -4 : 13) * px);
+}
+
+function drawErrorBars(u, ctx, b, px, [x0, x1]) {
+  const [xs, ys, lo, hi] = [u.data[0], u.data[b.series], u.data[b.lo], u.data[b.hi]];
+  ctx.strokeStyle = b.color;
+  ctx.lineWidth = 1.5 * px;
+  const cap = 4 * px;
+  ctx.beginPath();
+  for (let i = 0; i < xs.length; i++) {
+    if (ys[i] == null || lo[i] == null || hi[i] == null || xs[i] < x0 || xs[i] > x1) continue;
+    const x = u.valToPos(xs[i], 'x', true);
+    const y0 = u.valToPos(lo[i], 'y', true);
+    const y1 = u.valToPos(hi[i], 'y', true);
+    ctx.moveTo(x, y0);
+    ctx.lineTo(x, y1);
+    ctx.moveTo(x - cap, y0);
+    ctx.lineTo(x + cap, y0);
+    ctx.moveTo(x - cap, y1);
+    ctx.lineTo(x + cap, y1);
+  }
+  ctx.stroke();
+}
+
+function drawPoint(u, ctx, p, px) {
+  const x = u.valToPos(p.x, 'x', true);
+  const y = u.valToPos(p.y, p.scale ?? 'y', true);
+  const r = 4 * px;
+  ctx.fillStyle = p.color;
+  ctx.strokeStyle = p.color;
+  ctx.lineWidth = 1.5 * px;
+  ctx.beginPath();
+  if (p.shape === 'diamond') {
+    ctx.moveTo(x, y - r * 1.3);
+    ctx.lineTo(x + r, y);
+    ctx.lineTo(x, y + r * 1.3);
+    ctx.lineTo(x - r, y);
+    ctx.closePath();
+    ctx.fillStyle = '#fff';
+    ctx.fill();
+    ctx.stroke();
+  } else {
+    ctx.arc(x, y, r, 0, 2 * Math.PI);
+    if (p.shape === 'ring') {
+      ctx.fillStyle = '#fff';
+      ctx.fill();
+      ctx.stroke();
+    } else ctx.fill();
+  }
+}
+
 function markHook(marks) {
   return (u) => {
     const { ctx, bbox } = u;
     const px = devicePixelRatio || 1;
-    const [x0, x1] = [u.scales.x.min, u.scales.x.max];
+    const xr = [u.scales.x.min, u.scales.x.max];
     ctx.save();
     ctx.beginPath();
     ctx.rect(bbox.left, bbox.top, bbox.width, bbox.height);
     ctx.clip();
     ctx.font = `${11 * px}px system-ui, sans-serif`;
-    for (const l of marks.vlines ?? []) {
-      if (l.x < x0 || l.x > x1) continue;
-      const x = u.valToPos(l.x, 'x', true);
-      ctx.strokeStyle = l.color;
-      ctx.lineWidth = (l.width ?? 1.5) * px;
-      ctx.setLineDash((l.dash ?? []).map((d) => d * px));
-      ctx.beginPath();
-      ctx.moveTo(x, bbox.top);
-      ctx.lineTo(x, bbox.top + bbox.height);
-      ctx.stroke();
-      if (l.label) {
-        ctx.fillStyle = l.color;
-        const right = x + 4 * px + ctx.measureText(l.label).width < bbox.left + bbox.width;
-        ctx.textAlign = right ? 'left' : 'right';
-        ctx.fillText(l.label, x + (right ? 4 : -4) * px, bbox.top + 12 * px);
-      }
-    }
-    for (const l of marks.hlines ?? []) {
-      const y = u.valToPos(l.y, 'y', true);
-      ctx.strokeStyle = l.color;
-      ctx.lineWidth = (l.width ?? 1) * px;
-      ctx.setLineDash((l.dash ?? []).map((d) => d * px));
-      ctx.beginPath();
-      ctx.moveTo(bbox.left, y);
-      ctx.lineTo(bbox.left + bbox.width, y);
-      ctx.stroke();
-      if (l.label) {
-        ctx.fillStyle = l.color;
-        ctx.textAlign = 'right';
-        const above = y - 16 * px > bbox.top; // under the line only where the top would clip it
-        ctx.fillText(l.label, bbox.left + bbox.width - 4 * px, y + (above ? -4 : 13) * px);
-      }
-    }
+    for (const l of marks.vlines ?? []) if (l.x >= xr[0] && l.x <= xr[1]) drawVline(u, ctx, l, px);
+    for (const l of marks.hlines ?? []) drawHline(u, ctx, l, px);
     ctx.setLineDash([]);
-    for (const b of marks.errorBars ?? []) {
-      const [xs, ys, lo, hi] = [u.data[0], u.data[b.series], u.data[b.lo], u.data[b.hi]];
-      ctx.strokeStyle = b.color;
-      ctx.lineWidth = 1.5 * px;
-      const cap = 4 * px;
-      ctx.beginPath();
-      for (let i = 0; i < xs.length; i++) {
-        if (ys[i] == null || lo[i] == null || hi[i] == null || xs[i] < x0 || xs[i] > x1) continue;
-        const x = u.valToPos(xs[i], 'x', true), y0 = u.valToPos(lo[i], 'y', true), y1 = u.valToPos(hi[i], 'y', true);
-        ctx.moveTo(x, y0); ctx.lineTo(x, y1);
-        ctx.moveTo(x - cap, y0); ctx.lineTo(x + cap, y0);
-        ctx.moveTo(x - cap, y1); ctx.lineTo(x + cap, y1);
-      }
-      ctx.stroke();
-    }
-    for (const p of marks.points ?? []) {
-      if (p.x < x0 || p.x > x1 || p.y == null) continue;
-      const x = u.valToPos(p.x, 'x', true), y = u.valToPos(p.y, 'y', true), r = 4 * px;
-      ctx.fillStyle = p.color;
-      ctx.strokeStyle = p.color;
-      ctx.lineWidth = 1.5 * px;
-      ctx.beginPath();
-      if (p.shape === 'diamond') {
-        ctx.moveTo(x, y - r * 1.3); ctx.lineTo(x + r, y); ctx.lineTo(x, y + r * 1.3); ctx.lineTo(x - r, y); ctx.closePath();
-        ctx.fillStyle = '#fff';
-        ctx.fill();
-        ctx.stroke();
-      } else {
-        ctx.arc(x, y, r, 0, 2 * Math.PI);
-        if (p.shape === 'ring') { ctx.fillStyle = '#fff'; ctx.fill(); ctx.stroke(); } else ctx.fill();
-      }
-    }
+    for (const b of marks.errorBars ?? []) drawErrorBars(u, ctx, b, px, xr);
+    for (const p of marks.points ?? []) if (p.x >= xr[0] && p.x <= xr[1] && p.y != null) drawPoint(u, ctx, p, px);
     ctx.restore();
   };
 }
 
 /**
- * Draws (or redraws) the chart in element `id`; x / y: { label, name, range, incrs, fmt, scale, size };
- * bands: uPlot's ([{series: [upper, lower], fill}]); legend: false hides it (the page gives a key).
+ * The rows to draw of a long `data` (x ascending): per pixel column the first and last row
+ * and each series' lowest and highest value, and every row of a `marked` series (rings);
+ * all rows when there are few.
  */
-export function drawChart(id, { series, data, x, y, marks = {}, height = 240, bands, legend = true }) {
+export function decimate(data, series, columns) {
+  const n = data[0].length;
+  if (n <= 4 * columns) return data;
+  const keep = new Uint8Array(n);
+  const marked = series.map((s) => !!s.marked);
+  for (let s = 1; s < data.length; s++) {
+    if (!marked[s - 1]) continue;
+    for (let i = 0; i < n; i++) if (data[s][i] != null) keep[i] = 1;
+  }
+  const [x0, x1] = [data[0][0], data[0][n - 1]];
+  const span = x1 - x0 || 1;
+  let i = 0;
+  while (i < n) {
+    const col = Math.min(columns - 1, Math.floor(((data[0][i] - x0) / span) * columns));
+    let j = i;
+    while (j + 1 < n && Math.min(columns - 1, Math.floor(((data[0][j + 1] - x0) / span) * columns)) === col) j++;
+    keep[i] = keep[j] = 1;
+    for (let s = 1; s < data.length; s++) {
+      if (marked[s - 1]) continue;
+      const ys = data[s];
+      let lo = -1;
+      let hi = -1;
+      for (let k = i; k <= j; k++) {
+        const v = ys[k];
+        if (v == null) continue;
+        if (lo < 0 || v < ys[lo]) lo = k;
+        if (hi < 0 || v > ys[hi]) hi = k;
+      }
+      if (lo >= 0) keep[lo] = keep[hi] = 1;
+    }
+    i = j + 1;
+  }
+  const rows = [];
+  for (let k = 0; k < n; k++) if (keep[k]) rows.push(k);
+  return data.map((col) => rows.map((k) => col[k]));
+}
+
+// a scale's range that also holds its reference lines (and user's own range function)
+function rangeOf(axis, lines) {
+  if (Array.isArray(axis.range)) return axis.range;
+  return (u, lo, hi, key) => {
+    const ys = lines.filter((l) => (l.scale ?? 'y') === key && Number.isFinite(l.y)).map((l) => l.y);
+    let [a, b] = [Math.min(lo ?? Infinity, ...ys), Math.max(hi ?? -Infinity, ...ys)];
+    if (!Number.isFinite(a) || !Number.isFinite(b)) [a, b] = [0, 1];
+    if (axis.range) return axis.range(u, a, b, key);
+    return uPlot.rangeNum(a, b, 0.1, true);
+  };
+}
+
+function axisOf(a, scale, side) {
+  return {
+    scale,
+    side,
+    stroke: '#444',
+    grid: { stroke: '#e6e8eb', width: 1, show: side !== 1 },
+    ticks: { stroke: '#ccd', width: 1, size: 6 },
+    font: FONT,
+    labelFont: '12px system-ui, sans-serif',
+    label: a.label,
+    labelSize: 18,
+    size: a.size ?? axisSize,
+    ...(a.incrs ? { incrs: a.incrs } : {}),
+    values: (_u, vals) => tickLabels(vals, a.fmt),
+  };
+}
+
+/**
+ * Draws (or redraws) the chart in element `id`; x / y / y2: { label, name, range, incrs,
+ * fmt, scale, size } (a series with `scale: 'y2'` is drawn against y2, the right-hand
+ * axis; `marked: true` for a points-only series of marked rows, never thinned out); bands:
+ * uPlot's ([{series: [upper, lower], fill}]); legend: false hides it (the page gives a key).
+ */
+export function drawChart(id, { series, data, x, y, y2, marks = {}, height = 240, bands, legend = true }) {
   const el = document.getElementById(id);
   charts.get(id)?.destroy();
   el.replaceChildren();
-  const axis = { stroke: '#444', grid: { stroke: '#e6e8eb', width: 1 }, ticks: { stroke: '#ccd', width: 1 }, font: '11px system-ui, sans-serif', labelFont: '12px system-ui, sans-serif' };
+  const width = chartWidth(el);
+  const lines = [...(marks.hlines ?? []), ...(marks.points ?? [])];
+  const scales = {
+    x: { time: false, ...(x.range ? { range: x.range } : {}) },
+    y: { range: rangeOf(y, lines), ...(y.scale ?? {}) },
+    ...(y2 ? { y2: { range: rangeOf(y2, lines), ...(y2.scale ?? {}) } } : {}),
+  };
+  const xAxis = { ...axisOf(x, 'x', 2), size: x.size ?? 44, grid: { stroke: '#e6e8eb', width: 1 } };
   const opts = {
-    width: chartWidth(el),
+    width,
     height,
-    scales: { x: { time: false, ...(x.range ? { range: x.range } : {}) }, y: { ...(y.range ? { range: y.range } : {}), ...(y.scale ?? {}) } },
-    axes: [
-      { ...axis, label: x.label, ...(x.incrs ? { incrs: x.incrs } : {}), values: (u, vals) => vals.map((v) => x.fmt ? x.fmt(v) : v) },
-      { ...axis, label: y.label, size: y.size ?? 56, ...(y.incrs ? { incrs: y.incrs } : {}), values: (u, vals) => vals.map((v) => (y.fmt ? y.fmt(v) : v)) },
-    ],
-    series: [{ label: x.name ?? 'x', value: (u, v) => (v == null ? '—' : x.fmt ? x.fmt(v) : v) }, ...series],
+    scales,
+    axes: [xAxis, axisOf(y, 'y', 3), ...(y2 ? [axisOf(y2, 'y2', 1)] : [])],
+    series: [{ label: x.name ?? 'x', value: (_u, v) => (v == null ? '—' : x.fmt ? x.fmt(v) : v) }, ...series],
     cursor: { drag: { x: false, y: false } },
     legend: { live: false, show: legend },
     ...(bands ? { bands } : {}),
     hooks: { draw: [markHook(marks)] },
   };
-  const u = new uPlot(opts, data, el);
+  const u = new uPlot(opts, decimate(data, series, Math.max(400, 2 * width)), el);
+  u.rows = data[0].length; // before thinning: what the tests compare with
   charts.set(id, u);
   resizer.observe(el);
   return u;

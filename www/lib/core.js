@@ -2,7 +2,9 @@
 // scripts/single-file.mjs inlines into dist/drillcal.html (recognized by #drillcal-wasm).
 
 function base64Bytes(b64) {
-  const bin = atob(b64.replace(/\s+/g, ''));
+  const text = b64.replace(/\s+/g, '');
+  if (Uint8Array.fromBase64) return Uint8Array.fromBase64(text); // native: ~10× the loop below
+  const bin = atob(text);
   const bytes = new Uint8Array(bin.length);
   for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
   return bytes;
@@ -23,7 +25,9 @@ export async function loadCore() {
   const bytes = base64Bytes(inline.textContent);
   await wasm.default({ module_or_path: bytes });
   // a classic worker: file:// pages may not start module workers from blob: URLs
-  const url = URL.createObjectURL(new Blob([document.getElementById('drillcal-worker').textContent], { type: 'text/javascript' }));
+  const url = URL.createObjectURL(
+    new Blob([document.getElementById('drillcal-worker').textContent], { type: 'text/javascript' }),
+  );
   return {
     wasm,
     singleFile: true,

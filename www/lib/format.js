@@ -8,21 +8,28 @@ export function fixed(v, d) {
   const s = v.toFixed(d);
   return /^-0(\.0*)?$/.test(s) ? s.slice(1) : s.replace('-', MINUS);
 }
-export const deg = (v, d = 1) => (v == null ? '—' : fixed(v, d) + '°');
-export const pct = (v) => (v == null ? '—' : fixed(v, 1) + NB + '%');
+export const deg = (v, d = 1) => (v == null ? '—' : `${fixed(v, d)}°`);
+export const pct = (v) => (v == null ? '—' : `${fixed(v, 1) + NB}%`);
 
 export function sig(v, n = 5) {
   if (v == null || !Number.isFinite(v)) return '—';
   if (v === 0) return '0';
   const a = Math.abs(v);
-  if (a >= 1e6 || a < 1e-5) return v.toExponential(Math.max(0, n - 1)).replace('e+', 'e').replace('-', MINUS);
+  if (a >= 1e6 || a < 1e-5)
+    return v
+      .toExponential(Math.max(0, n - 1))
+      .replace('e+', 'e')
+      .replace('-', MINUS);
   const d = Math.max(0, Math.min(10, n - 1 - Math.floor(Math.log10(Math.abs(v)))));
   return fixed(v, d);
 }
 
 export function minSec(s) {
   if (s == null || !Number.isFinite(s)) return '—';
-  const t = Math.round(s), h = Math.floor(t / 3600), m = Math.floor((t % 3600) / 60), sec = t % 60;
+  const t = Math.round(s),
+    h = Math.floor(t / 3600),
+    m = Math.floor((t % 3600) / 60),
+    sec = t % 60;
   const ss = String(sec).padStart(2, '0');
   return h ? `${h}:${String(m).padStart(2, '0')}:${ss}` : `${m}:${ss}`;
 }
@@ -35,7 +42,8 @@ export function withErr(v, se, unit = '') {
   return `${fixed(v, d)}${unit} ± ${fixed(se, d)}${unit}`;
 }
 
-export const seconds = (ms) => (ms < 1000 ? `${Math.max(1, Math.round(ms))}${NB}ms` : `${(ms / 1000).toFixed(2)}${NB}s`);
+export const seconds = (ms) =>
+  ms < 1000 ? `${Math.max(1, Math.round(ms))}${NB}ms` : `${(ms / 1000).toFixed(2)}${NB}s`;
 export const plain = (v) => (Number.isFinite(v) ? String(+v.toPrecision(6)).replace('-', MINUS) : '—'); // 30, 2.5
 
 const GREEK = { phi: 'φ', theta: 'θ', psi: 'ψ' };
@@ -45,7 +53,8 @@ export function paramHtml(name) {
   return sub ? `${base}<sub>${sub}</sub>` : base;
 }
 export const paramText = (name) => GREEK[name] ?? name;
-export const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
+export const esc = (s) =>
+  String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 
 // an error message as a sentence: one final period, whatever the message ends with
 export const sentence = (text) => `${text}.`.replace(/\.\./, '.');

@@ -2,11 +2,42 @@
 // versus dip, and the Monte Carlo check of the prediction (chunked worker task, cancellable).
 import { COLORS, drawChart, emptyChart } from '../lib/chart.js';
 import { $, debounce, numberIn, showAlert } from '../lib/dom.js';
-import { deg, esc, fixed, paramHtml, pct, plain, seconds, sentence, sig } from '../lib/format.js';
+import { deg, esc, fixed, paramHtml, plain, seconds, sentence, sig } from '../lib/format.js';
+import { accKey, noiseText, runMonteCarlo } from './accuracy-mc.js';
 
-const accKey = (a) => `${a.c.dip_deg}/${a.options.noise_g}/${a.options.noise_h}`;
 const ratioCell = (v, col) => `<td data-col="${col}" class="ratio${v > 1 ? ' up' : ''}">${fixed(v, 3)}</td>`;
-const noiseText = (o) => `σ_g = ${plain(o.noise_g)}, σ_h = ${plain(o.noise_h)}`;
+
+// the common / dual σ ratio versus dip
+function drawRatioChart(view, { result: w }) {
+  const value = (_u, v) => (v == null ? '—' : fixed(v, 3));
+  const dip = view.last.c.dip_deg;
+  drawChart('chart-ratio', {
+    series: [
+      { label: 'accelerometer, worst sensor-frame σ', stroke: COLORS[0], width: 2.5, value },
+      { label: 'magnetometer, worst sensor-frame σ', stroke: COLORS[1], width: 2.5, value },
+      { label: 'azimuth', stroke: COLORS[2], width: 2, dash: [7, 4], value },
+      { label: 'inclination', stroke: '#8a5ac2', width: 1.5, dash: [2, 3], value },
+    ],
+    // NaN (azimuth at a magnetic pole) is a gap for uPlot
+    data: [
+      w.dip_deg,
+      ...[w.g_worst_ratio, w.h_worst_ratio, w.azimuth_ratio, w.inclination_ratio].map((v) =>
+        v.map((x) => (Number.isFinite(x) ? x : null)),
+      ),
+    ],
+    height: 260,
+    marks: {
+      vlines: [{ x: dip, color: '#222', width: 1.5, dash: [5, 3], label: `δ = ${deg(dip, 2)}` }],
+      hlines: [{ y: 1, color: '#888', width: 1 }],
+    },
+    x: { label: 'dip δ (°)', name: 'δ', range: [-90, 90], incrs: [15, 30, 45], fmt: (v) => `${v}°` },
+    y: {
+      label: 'common σ / dual σ',
+      range: (_u, lo, hi) => [Math.min(0.8, Math.floor(lo * 10) / 10), Math.max(1.2, Math.ceil(hi * 10) / 10)],
+      fmt: (v) => (+v).toFixed(1),
+    },
+  });
+}
 
 /** Mounts the view; its dip is state 'dip' (shared with Profile). isShown(): whether it is on screen. */
 export function accuracyView({ state, isShown }) {
@@ -21,12 +52,15 @@ export function accuracyView({ state, isShown }) {
     lastMc: null, // { r: monteCarloSummary() result, ms, dipDeg, options, key }
   };
 
-  const inputs = () => ({ dip: state.get('dip'), options: { noise_g: numberIn('#noise-g'), noise_h: numberIn('#noise-h') } });
+  view.inputs = () => ({
+    dip: state.get('dip'),
+    options: { noise_g: numberIn('#noise-g'), noise_h: numberIn('#noise-h') },
+  });
 
   async function compute() {
     if (!view.tasks) return;
     view.dirty = false;
-    const { dip, options } = inputs();
+    const { dip, options } = view.inputs();
     const req = ++view.req;
     try {
       const { result, ms } = await view.tasks.run('accuracy', { dip, options });
@@ -39,7 +73,9 @@ export function accuracyView({ state, isShown }) {
       drawRatio(options);
     } catch (err) {
       if (req !== view.req || err.cancelled) return;
-      const keep = view.last ? ` The results below are still for δ = ${deg(view.last.c.dip_deg, 2)}, ${noiseText(view.last.options)}.` : '';
+      const keep = view.last
+        ? ` The results below are still for δ = ${deg(view.last.c.dip_deg, 2)}, ${noiseText(view.last.options)}.`
+        : '';
       showAlert($('#acc-error'), sentence(err.message) + keep);
       $('#acc-results').classList.toggle('stale', !!view.last);
     }
@@ -50,28 +86,39 @@ export function accuracyView({ state, isShown }) {
     $('#acc-dip').textContent = deg(c.dip_deg, 2);
     const [nd, nc] = [c.dual.orientations, c.common_equal_dwell.orientations];
     $('#acc-meta').textContent = `${noiseText(options)}; computed in ${seconds(ms)}`;
-    $('#fair-dwell').innerHTML = `The same time per orientation: the common profile (${c.pairing} pairing) takes ${nc} readings, the dual ${nd}, so its σ is larger — about √(${nd}/${nc}) when the dilution is small.`;
-    // TODO(core): the dwell factor N_dual / N_common
-    $('#fair-time').innerHTML = `The same total dwell: the common profile dwells ${plain(nd / nc)}× longer per orientation, so its reading noise is σ·√(${nc}/${nd}). Table moves are not counted.`;
+    $('#fair-dwell').innerHTML =
+      `The same time per orientation: the common profile (${c.pairing} pairing) takes ${nc} readings, the dual ${nd}, so its σ is larger — about √(${nd}/${nc}) when the dilution is small.`;
+    $('#fair-time').innerHTML =
+      `The same total dwell: the common profile dwells ${plain(c.dwell_factor)}× longer per orientation, so its reading noise is σ·√(${nc}/${nd}). Table moves are not counted.`;
     const rows = [];
     c.parameters.forEach((name, k) => {
-      if (k === 0) rows.push('<tr class="sub"><th colspan="11" scope="colgroup">sensor frame M, b (field units)</th></tr>');
+      if (k === 0)
+        rows.push('<tr class="sub"><th colspan="11" scope="colgroup">sensor frame M, b (field units)</th></tr>');
       if (k === 9) rows.push('<tr class="sub"><th colspan="11" scope="colgroup">alignment angles (degrees)</th></tr>');
-      const cells = ['g', 'h'].map((s) => {
-        const std = `std_${s}`;
-        const f = (v) => (k >= 9 ? sig(v, 3) + '°' : sig(v, 3)); // φ θ ψ in degrees
-        return `<td data-col="${s}-dual" class="sep">${f(c.dual[std][k])}</td><td data-col="${s}-dwell">${f(c.common_equal_dwell[std][k])}</td><td data-col="${s}-time">${f(c.common_equal_time[std][k])}</td>` +
-          ratioCell(c.ratio_equal_dwell[s][k], `${s}-ratio-dwell`) + ratioCell(c.ratio_equal_time[s][k], `${s}-ratio-time`);
-      }).join('');
+      const cells = ['g', 'h']
+        .map((s) => {
+          const std = `std_${s}`;
+          const f = (v) => (k >= 9 ? `${sig(v, 3)}°` : sig(v, 3)); // φ θ ψ in degrees
+          return (
+            `<td data-col="${s}-dual" class="sep">${f(c.dual[std][k])}</td><td data-col="${s}-dwell">${f(c.common_equal_dwell[std][k])}</td><td data-col="${s}-time">${f(c.common_equal_time[std][k])}</td>` +
+            ratioCell(c.ratio_equal_dwell[s][k], `${s}-ratio-dwell`) +
+            ratioCell(c.ratio_equal_time[s][k], `${s}-ratio-time`)
+          );
+        })
+        .join('');
       rows.push(`<tr data-param="${esc(name)}"><th scope="row">${paramHtml(name)}</th>${cells}</tr>`);
     });
     $('#pred-table tbody').innerHTML = rows.join('');
 
-    const d3 = (v) => (v == null || !Number.isFinite(v) ? '—' : sig(v, 3) + '°');
+    const d3 = (v) => (v == null || !Number.isFinite(v) ? '—' : `${sig(v, 3)}°`);
     const trio = (a, cls = '') => a.map((v, i) => `<td${i === 0 ? ' class="sep"' : ''}${cls}>${d3(v)}</td>`).join('');
-    $('#survey-table tbody').innerHTML = c.attitudes.map((a, i) => `<tr data-attitude="${i}">
+    $('#survey-table tbody').innerHTML = c.attitudes
+      .map(
+        (a, i) => `<tr data-attitude="${i}">
       <td>${deg(a.inclination_deg, 0)}</td><td>${deg(a.azimuth_deg, 0)}</td><td>${deg(a.toolface_deg, 0)}</td>
-      ${trio(c.dual.survey_std_deg[i])}${trio(c.common_equal_dwell.survey_std_deg[i])}${trio(c.common_equal_time.survey_std_deg[i])}</tr>`).join('');
+      ${trio(c.dual.survey_std_deg[i])}${trio(c.common_equal_dwell.survey_std_deg[i])}${trio(c.common_equal_time.survey_std_deg[i])}</tr>`,
+      )
+      .join('');
     const ratios = (r) => r.map((v, i) => `<td${i === 0 ? ' class="sep"' : ''}>${fixed(v, 3)}</td>`).join('');
     $('#survey-table tfoot').innerHTML =
       `<tr><th scope="row" colspan="3">RMS over the attitudes</th>${trio(c.dual.survey_rms_deg)}${trio(c.common_equal_dwell.survey_rms_deg)}${trio(c.common_equal_time.survey_rms_deg)}</tr>` +
@@ -83,119 +130,22 @@ export function accuracyView({ state, isShown }) {
   function drawRatio(options) {
     const key = `${options.noise_g}/${options.noise_h}`;
     const have = view.ratioSweeps.get(key);
-    if (have?.result) return drawRatioChart(have);
+    if (have?.result) return drawRatioChart(view, have);
     if (have?.promise) return; // running: it draws when done
     emptyChart('chart-ratio', 'Computing the ratio at 37 dips…');
     const promise = view.tasks.run('accuracySweep', { n: 37, options });
     view.ratioSweeps.set(key, { promise });
-    promise.then((r) => {
-      view.ratioSweeps.set(key, r);
-      const l = view.last;
-      if (l && `${l.options.noise_g}/${l.options.noise_h}` === key) drawRatioChart(r);
-    }, (err) => {
-      view.ratioSweeps.delete(key);
-      emptyChart('chart-ratio', `Cannot compute the sweep: ${err.message}`);
-    });
-  }
-
-  function drawRatioChart({ result: w }) {
-    const value = (u, v) => (v == null ? '—' : fixed(v, 3));
-    const dip = view.last.c.dip_deg;
-    drawChart('chart-ratio', {
-      series: [
-        { label: 'accelerometer, worst sensor-frame σ', stroke: COLORS[0], width: 2.5, value },
-        { label: 'magnetometer, worst sensor-frame σ', stroke: COLORS[1], width: 2.5, value },
-        { label: 'azimuth', stroke: COLORS[2], width: 2, dash: [7, 4], value },
-        { label: 'inclination', stroke: '#8a5ac2', width: 1.5, dash: [2, 3], value },
-      ],
-      // NaN (azimuth at a magnetic pole) is a gap for uPlot
-      data: [w.dip_deg, ...[w.g_worst_ratio, w.h_worst_ratio, w.azimuth_ratio, w.inclination_ratio].map((v) => v.map((x) => (Number.isFinite(x) ? x : null)))], height: 260,
-      marks: { vlines: [{ x: dip, color: '#222', width: 1.5, dash: [5, 3], label: `δ = ${deg(dip, 2)}` }], hlines: [{ y: 1, color: '#888', width: 1 }] },
-      x: { label: 'dip δ (°)', name: 'δ', range: [-90, 90], incrs: [15, 30, 45], fmt: (v) => `${v}°` },
-      y: { label: 'common σ / dual σ', range: (u, lo, hi) => [Math.min(0.8, Math.floor(lo * 10) / 10), Math.max(1.2, Math.ceil(hi * 10) / 10)], fmt: (v) => (+v).toFixed(1) },
-    });
-  }
-
-  function runMonteCarlo() {
-    const { dip, options } = inputs();
-    const raw = $('#mc-runs').value.trim();
-    const runs = raw === '' ? NaN : Number(raw);
-    showAlert($('#mc-error'), '');
-    if (!(Number.isInteger(runs) && runs >= 1)) return showAlert($('#mc-error'), `Runs: must be a whole number ≥ 1, got "${raw}".`);
-    let dipDeg;
-    try {
-      dipDeg = view.core.wasm.parseDip(dip);
-    } catch (err) {
-      return showAlert($('#mc-error'), sentence(err.message));
-    }
-    view.mcTask?.cancel();
-    const bar = $('#mc-progress-bar');
-    const label = $('#mc-progress-label');
-    $('#mc-progress').hidden = false;
-    $('#mc-run').disabled = true;
-    bar.value = 0;
-    label.textContent = `0 of ${runs} runs…`;
-    const task = view.tasks.run('monteCarlo', { dip, options, runs, chunk: 25 }, {
-      progress: (f) => {
-        bar.value = f;
-        label.textContent = `${Math.round(f * runs)} of ${runs} runs…`;
+    promise.then(
+      (r) => {
+        view.ratioSweeps.set(key, r);
+        const l = view.last;
+        if (l && `${l.options.noise_g}/${l.options.noise_h}` === key) drawRatioChart(view, r);
       },
-    });
-    view.mcTask = task;
-    task.then(({ result, ms }) => {
-      if (view.mcTask !== task) return;
-      view.lastMc = { r: result, ms, dipDeg, options, key: `${dipDeg}/${options.noise_g}/${options.noise_h}` };
-      renderMonteCarlo();
-    }, (err) => {
-      if (view.mcTask !== task) return;
-      showAlert($('#mc-error'), err.cancelled ? 'Cancelled.' : sentence(err.message));
-    }).finally(() => {
-      if (view.mcTask !== task) return;
-      view.mcTask = null;
-      $('#mc-progress').hidden = true;
-      $('#mc-run').disabled = false;
-    });
-  }
-
-  function renderMonteCarlo() {
-    const { r, ms, dipDeg, options } = view.lastMc;
-    const names = view.last?.c.parameters ?? [];
-    const attitudes = view.last?.c.attitudes ?? [];
-    $('#mc-empty').hidden = true;
-    $('#mc-results').hidden = false;
-    $('#mc-results').classList.toggle('stale', !!view.last && view.lastMc.key !== accKey(view.last));
-    // TODO(core): the sampling scatter 1/√(2N) of one ratio
-    $('#mc-summary').innerHTML = `<strong id="mc-runs-done">${r.runs}</strong> runs at δ = ${deg(dipDeg, 2)}, ${noiseText(options)} in ${seconds(ms)}. ` +
-      `Worst |observed / predicted − 1| over the 48 parameter values: <strong id="mc-worst">${pct(100 * r.worst_relative_deviation)}</strong> ` +
-      `<span class="hint">(sampling scatter of one ratio ≈ 1/√(2N) = ${pct(100 / Math.sqrt(2 * r.runs))})</span>`;
-    // TODO(core): the ratio observed / predicted and whether it is more than 10 % from 1
-    const ratio = (o, p) => {
-      const q = o / p;
-      const off = Math.abs(q - 1) > 0.1;
-      return { q, off, html: off ? `<span class="off" title="more than 10 % from the prediction">${fixed(q, 2)} ≠</span>` : fixed(q, 2) };
-    };
-    const rows = [];
-    for (const [s, sensor] of [[0, 'accelerometer'], [1, 'magnetometer']]) {
-      rows.push(`<tr class="sub"><th colspan="7" scope="colgroup">${sensor}</th></tr>`);
-      names.forEach((name, k) => {
-        const f = (v) => (k >= 9 ? sig(v, 3) + '°' : sig(v, 3));
-        const cells = [0, 1].map((p) => {
-          const o = r.observed_rms[p][s][k], w = r.predicted_std[p][s][k];
-          const q = ratio(o, w);
-          return `<td class="sep">${f(o)}</td><td>${f(w)}</td><td data-col="ratio-${p ? 'common' : 'dual'}"${q.off ? ' class="off-cell"' : ''}>${q.html}</td>`;
-        }).join('');
-        rows.push(`<tr data-param="${esc(name)}" data-sensor="${sensor}"><th scope="row">${paramHtml(name)}</th>${cells}</tr>`);
-      });
-    }
-    $('#mc-table tbody').innerHTML = rows.join('');
-    $('#mc-survey-table tbody').innerHTML = attitudes.map((a, i) => {
-      const cells = [0, 1].map((p) => [0, 1, 2].map((j) => {
-        const o = r.survey_observed_rms_deg[p][i][j], w = r.survey_predicted_std_deg[p][i][j];
-        const q = ratio(o, w);
-        return `<td${j === 0 ? ' class="sep"' : ''}${q.off ? ' class="off-cell"' : ''}>${sig(o, 3)}° <small>(${q.html})</small></td>`;
-      }).join('')).join('');
-      return `<tr><th scope="row">${fixed(a.inclination_deg, 0)}° / ${fixed(a.azimuth_deg, 0)}° / ${fixed(a.toolface_deg, 0)}°</th>${cells}</tr>`;
-    }).join('');
+      (err) => {
+        view.ratioSweeps.delete(key);
+        emptyChart('chart-ratio', `Cannot compute the sweep: ${err.message}`);
+      },
+    );
   }
 
   $('#a-dip').value = state.get('dip');
@@ -211,12 +161,16 @@ export function accuracyView({ state, isShown }) {
     state.set('dip', $('#a-dip').value, 'accuracy');
     later();
   });
-  state.subscribe('dip', (dip) => {
-    $('#a-dip').value = dip;
-    view.dirty = true;
-  }, 'accuracy');
+  state.subscribe(
+    'dip',
+    (dip) => {
+      $('#a-dip').value = dip;
+      view.dirty = true;
+    },
+    'accuracy',
+  );
   for (const id of ['#noise-g', '#noise-h']) $(id).addEventListener('input', later);
-  $('#mc-run').addEventListener('click', runMonteCarlo);
+  $('#mc-run').addEventListener('click', () => runMonteCarlo(view));
   $('#mc-cancel').addEventListener('click', () => view.mcTask?.cancel());
 
   return {

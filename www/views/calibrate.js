@@ -4,14 +4,20 @@
 // has temperatures, the temperature panel (temperature.js). Every number is the core's.
 import { $, $$, showAlert } from '../lib/dom.js';
 import { download } from '../lib/download.js';
-import { NB } from '../lib/format.js';
+import { NB, sentence } from '../lib/format.js';
+import { wireDownloads } from './calibrate-downloads.js';
 import { drawQuality } from './calibrate-plots.js';
 import { renderReport } from './calibrate-report.js';
-import { coefficientsCsvOf, temperaturePanel } from './temperature.js';
+import { temperaturePanel } from './temperature.js';
 
 const NOISE = { dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001 };
 const EXAMPLES = {
-  table: { simulate: NOISE, name: 'example (simulated)', file: 'drillcal-example', hint: 'simulated module, common profile at δ = 73°, noise 0.001' },
+  table: {
+    simulate: NOISE,
+    name: 'example (simulated)',
+    file: 'drillcal-example',
+    hint: 'simulated module, common profile at δ = 73°, noise 0.001',
+  },
   oven: {
     simulate: { ...NOISE, temps: [25, 60, 95, 130, 165] },
     name: 'oven example (simulated, 5 set-points)',
@@ -32,16 +38,54 @@ const INLINE_CORRECTED_BYTES = 4 * 1048576;
 function options() {
   const text = (id) => $(id).value.trim() || undefined;
   const num = (id) => ($(id).value.trim() === '' ? 1 : Number($(id).value));
-  const meta = Object.fromEntries(['module', 'operator', 'place', 'date', 'profile']
-    .map((k) => [k, $(`#c-${k}`).value.trim()]).filter(([, v]) => v));
+  const meta = Object.fromEntries(
+    ['module', 'operator', 'place', 'date', 'profile'].map((k) => [k, $(`#c-${k}`).value.trim()]).filter(([, v]) => v),
+  );
   const order = $('#c-temp-order').value;
   return {
-    dip: text('#c-dip'), g: num('#c-g'), h: num('#c-h'), g_axes: text('#c-g-axes'), h_axes: text('#c-h-axes'),
-    corrected_csv: true, meta,
+    dip: text('#c-dip'),
+    g: num('#c-g'),
+    h: num('#c-h'),
+    g_axes: text('#c-g-axes'),
+    h_axes: text('#c-h-axes'),
+    corrected_csv: true,
+    meta,
     temp_order: order === '' ? null : Number(order), // null: the core chooses
     temp_ref_c: $('#c-temp-ref').value.trim() === '' ? undefined : Number($('#c-temp-ref').value),
     outliers: $('#c-outliers').checked ? 'exclude' : 'keep',
   };
+}
+
+// the file input, the drop zone and the examples start a run
+function wireInputs(run) {
+  const input = $('#file');
+  input.addEventListener('change', () => {
+    const file = input.files[0];
+    if (file) run({ kind: 'file', file, name: file.name });
+    input.value = ''; // choosing the same file again still triggers a run
+  });
+  const drop = $('#drop');
+  drop.addEventListener('dragover', (e) => {
+    e.preventDefault();
+    drop.classList.add('over');
+  });
+  drop.addEventListener('dragleave', () => drop.classList.remove('over'));
+  drop.addEventListener('drop', (e) => {
+    e.preventDefault();
+    drop.classList.remove('over');
+    const file = e.dataTransfer.files[0];
+    if (file) run({ kind: 'file', file, name: file.name });
+  });
+  // a file dropped elsewhere must not navigate away (and lose the inputs)
+  window.addEventListener('dragover', (e) => e.preventDefault());
+  window.addEventListener('drop', (e) => e.preventDefault());
+  $('#example-kind').addEventListener('change', () => {
+    $('#example-hint').textContent = EXAMPLES[$('#example-kind').value].hint;
+  });
+  $('#load-example').addEventListener('click', () => {
+    const example = $('#example-kind').value;
+    run({ kind: 'example', example, name: EXAMPLES[example].name });
+  });
 }
 
 /** Mounts the view; calibrations run in `start`'s worker client. Each report is published
@@ -70,7 +114,8 @@ export function calibrateView({ state } = {}) {
       $('#progress-label').textContent = `Reading + parsing ${name}… ${Math.round(100 * (fraction ?? 0))}${NB}%`;
     } else if (stage === 'calibrating') {
       bar.removeAttribute('value'); // indeterminate: one call into the core
-      $('#progress-label').textContent = view.job?.source.kind === 'example' ? 'Simulating and calibrating…' : 'Calibrating…';
+      $('#progress-label').textContent =
+        view.job?.source.kind === 'example' ? 'Simulating and calibrating…' : 'Calibrating…';
     } else {
       bar.value = 0.9;
       $('#progress-label').textContent = 'Drawing…';
@@ -85,38 +130,48 @@ export function calibrateView({ state } = {}) {
     view.lastSource = source;
     showAlert($('#calib-error'), '');
     setProgress('reading', 0);
-    const opts = { ...options(), corrected_csv: source.kind === 'example' || source.file.size <= INLINE_CORRECTED_BYTES };
-    const args = { options: opts, ...(source.kind === 'example' ? { simulate: EXAMPLES[source.example].simulate } : { file: source.file }) };
+    const opts = {
+      ...options(),
+      corrected_csv: source.kind === 'example' || source.file.size <= INLINE_CORRECTED_BYTES,
+    };
+    const args = {
+      options: opts,
+      ...(source.kind === 'example' ? { simulate: EXAMPLES[source.example].simulate } : { file: source.file }),
+    };
     job.options = opts;
     job.promise = view.worker.run('calibrate', args, {
       cancel: 'terminate', // one long call into the core: only a new worker stops it
       progress: (fraction, stage) => view.job === job && setProgress(stage, fraction),
     });
-    job.promise.then(async ({ result }) => {
-      if (view.job !== job) return;
-      if (result.csv) source.exampleCsv = result.csv;
-      [view.reportOptions, view.reportSource] = [job.options, source]; // what the report shown came from
-      setProgress('drawing');
-      await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
-      if (view.job !== job) return;
-      try {
-        show(result.report, source, performance.now() - job.t0);
-      } catch (err) {
-        return fail(`Cannot show the report: ${err.message}`);
-      }
-      view.job = null;
-      $('#progress').hidden = true;
-      $('#recalibrate').disabled = false;
-    }, (err) => {
-      if (view.job === job && !err.cancelled) fail(err.message);
-    });
+    job.promise.then(
+      async ({ result }) => {
+        if (view.job !== job) return;
+        if (result.csv) source.exampleCsv = result.csv;
+        [view.reportOptions, view.reportSource] = [job.options, source]; // what the report shown came from
+        setProgress('drawing');
+        await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
+        if (view.job !== job) return;
+        try {
+          show(result.report, source, performance.now() - job.t0);
+        } catch (err) {
+          return fail(`Cannot show the report: ${err.message}`);
+        }
+        view.job = null;
+        $('#progress').hidden = true;
+        $('#recalibrate').disabled = false;
+      },
+      (err) => {
+        if (view.job === job && !err.cancelled) fail(err.message);
+      },
+    );
   }
 
   function fail(message) {
     view.job = null;
     $('#progress').hidden = true;
     const keep = view.lastReport ? ' The results below are from the previous run.' : '';
-    showAlert($('#calib-error'), message + keep);
+    showAlert($('#calib-error'), sentence(message) + keep);
+    $('#calib-results').classList.toggle('stale', !!view.lastReport); // greyed: not what was asked for
     $('#recalibrate').disabled = !view.lastSource;
   }
 
@@ -130,6 +185,7 @@ export function calibrateView({ state } = {}) {
     view.lastReport = r;
     state?.set('calibration', r, 'calibrate');
     $('#calib-results').hidden = false;
+    $('#calib-results').classList.remove('stale');
     renderReport(r, source, ms, { onApply: applyMapping });
     $('#download-example')?.addEventListener('click', () => download(`${baseName()}.csv`, source.exampleCsv));
     $('#download-corrected').disabled = typeof r.corrected_csv !== 'string' && source.kind !== 'file';
@@ -141,32 +197,11 @@ export function calibrateView({ state } = {}) {
     const s = view.lastSource;
     return s?.kind === 'file' ? s.name.replace(/\.[^.]*$/, '') : EXAMPLES[s?.example ?? 'table'].file;
   };
-  const input = $('#file');
-  input.addEventListener('change', () => {
-    const file = input.files[0];
-    if (file) run({ kind: 'file', file, name: file.name });
-    input.value = ''; // choosing the same file again still triggers a run
-  });
-  const drop = $('#drop');
-  drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('over'); });
-  drop.addEventListener('dragleave', () => drop.classList.remove('over'));
-  drop.addEventListener('drop', (e) => {
-    e.preventDefault();
-    drop.classList.remove('over');
-    const file = e.dataTransfer.files[0];
-    if (file) run({ kind: 'file', file, name: file.name });
-  });
-  // a file dropped elsewhere must not navigate away (and lose the inputs)
-  window.addEventListener('dragover', (e) => e.preventDefault());
-  window.addEventListener('drop', (e) => e.preventDefault());
-  $('#example-kind').addEventListener('change', () => { $('#example-hint').textContent = EXAMPLES[$('#example-kind').value].hint; });
-  $('#load-example').addEventListener('click', () => {
-    const example = $('#example-kind').value;
-    run({ kind: 'example', example, name: EXAMPLES[example].name });
-  });
+  wireInputs(run);
   $('#recalibrate').addEventListener('click', () => view.lastSource && run(view.lastSource));
   // a choice (not a typed number) takes effect at once on the last file
-  for (const id of ['#c-outliers', '#c-temp-order']) $(id).addEventListener('change', () => view.lastSource && run(view.lastSource));
+  for (const id of ['#c-outliers', '#c-temp-order'])
+    $(id).addEventListener('change', () => view.lastSource && run(view.lastSource));
   $('#cancel').addEventListener('click', () => {
     const job = view.job;
     view.job = null;
@@ -174,46 +209,16 @@ export function calibrateView({ state } = {}) {
     $('#progress').hidden = true;
     showAlert($('#calib-error'), 'Cancelled.');
   });
-  $('#download-json').addEventListener('click', () => {
-    if (!view.lastReport) return;
-    const { corrected_csv, ...report } = view.lastReport;
-    download(`${baseName()}-calibration.json`, JSON.stringify(report, null, 2) + '\n', 'application/json');
-  });
-  const coefficients = () => {
-    if (!view.lastReport) return;
-    try {
-      download(`${baseName()}-coefficients.csv`, coefficientsCsvOf(view.lastReport));
-    } catch (err) {
-      showAlert($('#calib-error'), `Cannot write the coefficients: ${err.message}`);
-    }
-  };
-  $('#download-coefficients').addEventListener('click', coefficients);
-  $('#download-temp-coefficients').addEventListener('click', coefficients);
-  // the corrected CSV of a long file: the same file and options once more, with the CSV
-  $('#download-corrected').addEventListener('click', async () => {
-    const [report, source, button] = [view.lastReport, view.reportSource, $('#download-corrected')];
-    if (typeof report?.corrected_csv === 'string') return download(`${baseName()}-corrected.csv`, report.corrected_csv);
-    if (source?.kind !== 'file' || !view.worker) return;
-    const label = button.textContent;
-    button.disabled = true;
-    button.textContent = 'Writing the corrected CSV…';
-    try {
-      const { result } = await view.worker.run('calibrate', { file: source.file, options: { ...view.reportOptions, corrected_csv: true } }, { cancel: 'terminate' });
-      if (view.lastReport === report) download(`${baseName()}-corrected.csv`, result.report.corrected_csv);
-    } catch (err) {
-      if (!err.cancelled) showAlert($('#calib-error'), `Cannot write the corrected CSV: ${err.message}`);
-    } finally {
-      button.textContent = label;
-      button.disabled = false;
-    }
-  });
+  wireDownloads(view, baseName);
   $('#c-date').value = today();
 
   return {
     /** The core is loaded: `worker` (a WorkerClient of its own) runs the calibrations; `limits` for the hint. */
     start(worker, limits) {
       view.worker = worker;
-      if (limits) $('#drop .hint').append(` — up to ${Math.round(limits.max_bytes / 1048576)} MiB, ${limits.max_rows.toLocaleString('en-US')} rows`);
+      $('#drop .hint').append(
+        ` — up to ${Math.round(limits.max_bytes / 1048576)} MiB, ${limits.max_rows.toLocaleString('en-US')} rows`,
+      );
     },
   };
 }

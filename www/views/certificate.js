@@ -2,11 +2,16 @@
 // certificate() (meta, reference, profile, coefficients ± standard error, quality, the
 // applied run's QC, the ISCWSA error-model ratios in words). Shown in print media only.
 import { $ } from '../lib/dom.js';
-import { NB, deg, esc, fixed, minSec, paramHtml, plain, sig, withErr } from '../lib/format.js';
+import { deg, esc, fixed, minSec, NB, paramHtml, plain, sig, withErr } from '../lib/format.js';
 import { limitsText, referenceText, source, tableErrorsText, wmmText } from './check-text.js';
 
 const SENSOR = { accelerometer: 'Accelerometer', magnetometer: 'Magnetometer' };
-const META = [['module', 'Module'], ['operator', 'Operator'], ['place', 'Place'], ['date', 'Date']];
+const META = [
+  ['module', 'Module'],
+  ['operator', 'Operator'],
+  ['place', 'Place'],
+  ['date', 'Date'],
+];
 const NOT_SHOWN = new Set(['module', 'operator', 'place', 'date', 'profile']);
 const GROUPS = [
   ['scale and misalignment m (corrected per raw unit)', (n) => n.startsWith('m_')],
@@ -14,7 +19,11 @@ const GROUPS = [
   ['alignment angles', (n) => n.endsWith('_deg')],
 ];
 
-const kv = (pairs) => `<dl class="cert-kv">${pairs.filter(([, v]) => v != null && v !== '').map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`).join('')}</dl>`;
+const kv = (pairs) =>
+  `<dl class="cert-kv">${pairs
+    .filter(([, v]) => v != null && v !== '')
+    .map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`)
+    .join('')}</dl>`;
 const list = (items) => (items.length ? `<ul>${items.map((t) => `<li>${esc(t)}</li>`).join('')}</ul>` : '');
 const notRecorded = '<span class="muted">not recorded</span>';
 
@@ -28,19 +37,34 @@ function coefficientsTable(triads) {
   const names = triads[0]?.coefficients.map((c) => c.name) ?? [];
   const by = triads.map((t) => Object.fromEntries(t.coefficients.map((c) => [c.name, c])));
   const head = `<tr><th scope="col">Parameter</th>${triads.map((t) => `<th scope="col">${SENSOR[t.sensor] ?? esc(t.sensor)}</th>`).join('')}</tr>`;
-  const body = GROUPS.map(([title, test]) =>
-    `<tr class="sub"><th colspan="${triads.length + 1}">${title}</th></tr>` +
-    names.filter(test).map((n) => `<tr><th scope="row">${paramHtml(n.replace(/_deg$/, ''))}</th>${triads.map((t, i) => `<td>${coefficient(by[i][n], t.unit?.name)}</td>`).join('')}</tr>`).join('')).join('');
-  const stat = (label, f) => `<tr class="stat"><th scope="row">${label}</th>${triads.map((t) => `<td>${f(t)}</td>`).join('')}</tr>`;
+  const body = GROUPS.map(
+    ([title, test]) =>
+      `<tr class="sub"><th colspan="${triads.length + 1}">${title}</th></tr>` +
+      names
+        .filter(test)
+        .map(
+          (n) =>
+            `<tr><th scope="row">${paramHtml(n.replace(/_deg$/, ''))}</th>${triads.map((t, i) => `<td>${coefficient(by[i][n], t.unit?.name)}</td>`).join('')}</tr>`,
+        )
+        .join(''),
+  ).join('');
+  const stat = (label, f) =>
+    `<tr class="stat"><th scope="row">${label}</th>${triads.map((t) => `<td>${f(t)}</td>`).join('')}</tr>`;
   const inUnit = (v, t) => (v == null ? '—' : `${sig(v, 3)}${NB}${esc(t.unit?.name ?? 'field units')}`);
-  const foot = `<tr class="sub"><th colspan="${triads.length + 1}">fit</th></tr>` +
+  const foot =
+    `<tr class="sub"><th colspan="${triads.length + 1}">fit</th></tr>` +
     stat('axes, field F', (t) => `${esc(t.axes)}, F = ${plain(t.field)}${NB}${esc(t.unit?.name ?? 'field units')}`) +
     stat('residual RMS', (t) => inUnit(t.residual_rms, t)) +
     stat('noise estimate', (t) => inUnit(t.noise_estimate, t)) +
     stat('condition number (scaled)', (t) => sig(t.condition_number_scaled, 3)) +
     stat('unobservable', (t) => (t.unobservable?.length ? t.unobservable.map(esc).join(', ') : 'none')) +
-    (triads.some((t) => t.temperature) ? stat('temperature model', (t) => (t.temperature
-      ? `order ${t.temperature[1]}, ref ${fixed(t.temperature[0], 1)}${NB}°C, ${fixed(t.temperature[2], 1)} to ${fixed(t.temperature[3], 1)}${NB}°C` : 'none')) : '');
+    (triads.some((t) => t.temperature)
+      ? stat('temperature model', (t) =>
+          t.temperature
+            ? `order ${t.temperature[1]}, ref ${fixed(t.temperature[0], 1)}${NB}°C, ${fixed(t.temperature[2], 1)} to ${fixed(t.temperature[3], 1)}${NB}°C`
+            : 'none',
+        )
+      : '');
   return `<table class="cert-table"><thead>${head}</thead><tbody>${body}${foot}</tbody></table>`;
 }
 
@@ -49,25 +73,33 @@ function errorModel(t) {
   const e = t.error_model;
   const axes = (v, d) => v.map((x, i) => `${'xyz'[i]} ${x == null ? '—' : fixed(x, d)}`).join(', ');
   const stds = (v, unit) => `${v.map((x) => (x == null ? '—' : sig(x, 3))).join(', ')}${NB}${unit}`;
-  const bias = e.bias_ratio_max == null
-    ? `no bias ratio: ${esc(e.conversion.replace(/^no bias ratio: /, ''))}`
-    : `bias uncertainty is ${fixed(e.bias_ratio_max, 2)} of the ISCWSA MWD term of ${plain(e.bias_term)}${NB}${esc(e.si_unit)} (1σ, largest axis); per axis ${axes(e.bias_ratio, 2)} (σ ${stds(e.bias_std, esc(e.si_unit))})`;
-  const scale = e.scale_ratio_max == null
-    ? 'no scale-factor ratio (no standard errors of m_xx, m_yy, m_zz)'
-    : `scale-factor uncertainty is ${fixed(e.scale_ratio_max, 2)} of the term of ${plain(e.scale_term)} (1σ, dimensionless, largest axis); per axis ${axes(e.scale_ratio, 2)}`;
+  const bias =
+    e.bias_ratio_max == null
+      ? `no bias ratio: ${esc(e.conversion.replace(/^no bias ratio: /, ''))}`
+      : `bias uncertainty is ${fixed(e.bias_ratio_max, 2)} of the ISCWSA MWD term of ${plain(e.bias_term)}${NB}${esc(e.si_unit)} (1σ, largest axis); per axis ${axes(e.bias_ratio, 2)} (σ ${stds(e.bias_std, esc(e.si_unit))})`;
+  const scale =
+    e.scale_ratio_max == null
+      ? 'no scale-factor ratio (no standard errors of m_xx, m_yy, m_zz)'
+      : `scale-factor uncertainty is ${fixed(e.scale_ratio_max, 2)} of the term of ${plain(e.scale_term)} (1σ, dimensionless, largest axis); per axis ${axes(e.scale_ratio, 2)}`;
   return `<li><strong>${SENSOR[t.sensor] ?? esc(t.sensor)}:</strong> ${bias}; ${scale}.</li>`;
 }
 
 function qcBlock(qc, gUnit) {
-  if (!qc) return `<p class="muted">No check run applied: apply a survey or acceptance run in the Check view to print its QC here.</p>`;
-  const failed = qc.failed_lines.length ? `${qc.failed_lines.join(', ')}${qc.rows_failed > qc.failed_lines.length ? ', …' : ''}` : 'none';
-  return `<p class="cert-verdict ${qc.pass ? 'pass' : 'fail'}">${qc.pass ? '✓ PASS' : '✗ FAIL'}: ${qc.rows_passed} of ${qc.rows} shots pass, ${qc.rows_failed} fail</p>` + kv([
-    ['Failed lines', failed],
-    ['Reference', referenceText(qc.reference, gUnit)],
-    qc.reference?.wmm ? ['Model', wmmText(qc.reference.wmm)] : ['', null],
-    ['Limits', limitsText(qc.limits, gUnit)],
-    ['Against the table', tableErrorsText(qc.table_errors)],
-  ]);
+  if (!qc)
+    return `<p class="muted">No check run applied: apply a survey or acceptance run in the Check view to print its QC here.</p>`;
+  const failed = qc.failed_lines.length
+    ? `${qc.failed_lines.join(', ')}${qc.rows_failed > qc.failed_lines.length ? ', …' : ''}`
+    : 'none';
+  return (
+    `<p class="cert-verdict ${qc.pass ? 'pass' : 'fail'}">${qc.pass ? '✓ PASS' : '✗ FAIL'}: ${qc.rows_passed} of ${qc.rows} shots pass, ${qc.rows_failed} fail</p>` +
+    kv([
+      ['Failed lines', failed],
+      ['Reference', referenceText(qc.reference, gUnit)],
+      qc.reference?.wmm ? ['Model', wmmText(qc.reference.wmm)] : ['', null],
+      ['Limits', limitsText(qc.limits, gUnit)],
+      ['Against the table', tableErrorsText(qc.table_errors)],
+    ])
+  );
 }
 
 /** Fills #certificate from certificate() result `c`; `names` {calibration, survey}. */
@@ -76,10 +108,17 @@ export function fillCertificate(c, names) {
   const gUnit = c.triads.find((t) => t.sensor === 'accelerometer')?.unit?.name ?? 'field units';
   const q = c.quality ?? {};
   const p = c.profile ?? {};
-  const other = Object.entries(m).filter(([k]) => !NOT_SHOWN.has(k)).map(([k, v]) => `${esc(k)} ${esc(v)}`).join(', ');
+  const other = Object.entries(m)
+    .filter(([k]) => !NOT_SHOWN.has(k))
+    .map(([k, v]) => `${esc(k)} ${esc(v)}`)
+    .join(', ');
   const lab = c.lab_field ? wmmText(c.lab_field) : null;
-  const profile = p.table_time_s == null ? (p.profile ? `${esc(p.profile)} <span class="muted">(${esc(p.source)})</span>` : `<span class="muted">${esc(p.source)}</span>`)
-    : `${esc(p.profile ?? '—')}, ${p.orientations ?? '—'} orientations, table time ${minSec(p.table_time_s)}${NB}min:s <span class="muted">(${esc(p.source)})</span>`;
+  const profile =
+    p.table_time_s == null
+      ? p.profile
+        ? `${esc(p.profile)} <span class="muted">(${esc(p.source)})</span>`
+        : `<span class="muted">${esc(p.source)}</span>`
+      : `${esc(p.profile ?? '—')}, ${p.orientations ?? '—'} orientations, table time ${minSec(p.table_time_s)}${NB}min:s <span class="muted">(${esc(p.source)})</span>`;
   $('#certificate').innerHTML = `
     <header class="cert-head">
       <h1 id="cert-title">Calibration certificate</h1>
@@ -97,10 +136,21 @@ export function fillCertificate(c, names) {
         ['File', esc(names.calibration ?? '')],
       ])}</section>
       <section><h2>Quality of the fit</h2>${kv([
-        ['Dip from data', q.dip_mean_deg == null ? null : `${deg(q.dip_mean_deg, 2)} ± ${fixed(q.dip_std_deg, 2)}° (1σ)`],
+        [
+          'Dip from data',
+          q.dip_mean_deg == null ? null : `${deg(q.dip_mean_deg, 2)} ± ${fixed(q.dip_std_deg, 2)}° (1σ)`,
+        ],
         ['|g| error RMS', q.g_modulus_error_rms == null ? null : `${sig(q.g_modulus_error_rms, 3)}${NB}${esc(gUnit)}`],
-        ['|h| error RMS', q.h_modulus_error_rms == null ? null : `${sig(q.h_modulus_error_rms, 3)}${NB}${esc(c.triads.find((t) => t.sensor === 'magnetometer')?.unit?.name ?? 'field units')}`],
-        ['Roll-test spread, max', q.roll_inclination_spread_deg_max == null ? null : deg(q.roll_inclination_spread_deg_max, 3)],
+        [
+          '|h| error RMS',
+          q.h_modulus_error_rms == null
+            ? null
+            : `${sig(q.h_modulus_error_rms, 3)}${NB}${esc(c.triads.find((t) => t.sensor === 'magnetometer')?.unit?.name ?? 'field units')}`,
+        ],
+        [
+          'Roll-test spread, max',
+          q.roll_inclination_spread_deg_max == null ? null : deg(q.roll_inclination_spread_deg_max, 3),
+        ],
         ['Inclination error RMS', q.inclination_error_rms_deg == null ? null : deg(q.inclination_error_rms_deg, 3)],
         ['Tool-face error RMS', q.toolface_error_rms_deg == null ? null : deg(q.toolface_error_rms_deg, 3)],
         ['Azimuth error RMS', q.azimuth_error_rms_deg == null ? null : deg(q.azimuth_error_rms_deg, 3)],

@@ -1,6 +1,6 @@
 // The Check view's figures in words (reference, limits, units, table errors), shared by the
 // summary on the page and the printed certificate: the core's numbers, each with its unit.
-import { MINUS, NB, deg, esc, fixed, plain, sig } from '../lib/format.js';
+import { deg, esc, fixed, MINUS, NB, plain } from '../lib/format.js';
 
 const SOURCE = { user: 'given', WMM: 'World Magnetic Model', calibration: 'from the calibration', none: 'not checked' };
 export const source = (s) => SOURCE[s] ?? s ?? '—';
@@ -21,9 +21,11 @@ export function wmmText(w) {
   const lat = `${fixed(Math.abs(w.lat_deg), 2)}° ${w.lat_deg < 0 ? 'S' : 'N'}`;
   const lon = `${fixed(Math.abs(w.lon_deg), 2)}° ${w.lon_deg < 0 ? 'W' : 'E'}`;
   const at = w.lat_deg == null ? '' : ` at ${lat}, ${lon}, ${fixed(w.height_m, 0)}${NB}m, ${esc(w.date)}`;
-  return `${esc(w.model)}${at}: total field ${field(w.total_field_nt, 'nT')}, dip ${deg(w.dip_deg, 2)} ± ${fixed(w.dip_uncertainty_deg, 2)}°, ` +
+  return (
+    `${esc(w.model)}${at}: total field ${field(w.total_field_nt, 'nT')}, dip ${deg(w.dip_deg, 2)} ± ${fixed(w.dip_uncertainty_deg, 2)}°, ` +
     `horizontal ${field(w.horizontal_field_nt, 'nT')}, declination ${dec} (valid ${esc(w.valid_from)} to ${esc(w.valid_to)})` +
-    (w.warning ? ` — ⚠ ${esc(w.warning)}` : '');
+    (w.warning ? ` — ⚠ ${esc(w.warning)}` : '')
+  );
 }
 
 /** qc.reference → "G 1 g (from the calibration) · field 50 000 nT (…) · dip 73.00° (…)". */
@@ -34,7 +36,9 @@ export function referenceText(ref, gUnit) {
     ref.g == null ? null : `G ${plain(ref.g)}${NB}${esc(gUnit)} (${source(ref.g_source)})`,
     ref.field == null ? null : `field ${field(ref.field, ref.field_units)} (${source(ref.field_source)})`,
     dip,
-  ].filter(Boolean).join(' · ');
+  ]
+    .filter(Boolean)
+    .join(' · ');
 }
 
 /** qc.limits → "|ΔBtotal| ≤ 300 nT · |Δdip| ≤ 0.25° · |ΔGtotal| ≤ 0.003 g (0.003 of G)". */
@@ -55,12 +59,14 @@ export function tableErrorsText(t) {
 // the units the check used, with the core's own note when it inferred one
 export function unitsText(u) {
   if (!u) return '—';
-  const one = (label, x) => (x ? `${label} ${esc(x.name)} (${esc(x.source)})${x.note ? ` — ${esc(x.note)}` : ''}` : null);
+  const one = (label, x) =>
+    x ? `${label} ${esc(x.name)} (${esc(x.source)})${x.note ? ` — ${esc(x.note)}` : ''}` : null;
   return [one('magnetometer', u.h), one('accelerometer', u.g)].filter(Boolean).join('; ');
 }
 
 // the CLI flags the core's messages name, as the fields of this view
 export function flagsHint(texts) {
   return texts.some((t) => /--(reference|lat|lon|date|h-units|limits)/.test(t ?? ''))
-    ? '--reference-field / --reference-dip are the Typed reference, --lat / --lon / --date the location and date, --h-units the Magnetometer unit, --limits the Limits fields.' : '';
+    ? '--reference-field / --reference-dip are the Typed reference, --lat / --lon / --date the location and date, --h-units the Magnetometer unit, --limits the Limits fields.'
+    : '';
 }

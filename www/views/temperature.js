@@ -3,14 +3,17 @@
 // its ±1σ band and the set-points fitted alone (error bars), the coefficients ± standard
 // error (Copy / Download through the core's coefficientsCsv), and whether a job's
 // temperatures stay inside the calibrated range (the core's temperatureCoverage).
-import { GROUP_COLORS, drawChart } from '../lib/chart.js';
+import { drawChart, GROUP_COLORS } from '../lib/chart.js';
 import { $, debounce } from '../lib/dom.js';
 import { copyText } from '../lib/download.js';
-import { MINUS, NB, esc, fixed, paramHtml, paramText, plain, sig } from '../lib/format.js';
+import { esc, fixed, MINUS, NB, paramHtml, paramText, plain, sig } from '../lib/format.js';
 // the instance main.js initialised (one module, also in the single file): quick calls on a report
 import * as core from '../pkg/drillcal.js';
 
-const SENSORS = [['accelerometer', 'Accelerometer'], ['magnetometer', 'Magnetometer']];
+const SENSORS = [
+  ['accelerometer', 'Accelerometer'],
+  ['magnetometer', 'Magnetometer'],
+];
 const GROUPS = [
   ['scale', 'Scale factors', ['m_xx', 'm_yy', 'm_zz'], 'field units / raw unit', 'field/raw'],
   ['misalignment', 'Misalignments', ['m_xy', 'm_xz', 'm_yz'], 'field units / raw unit', 'field/raw'],
@@ -48,6 +51,110 @@ function coefText(v, se) {
   return `(${fixed(v / 10 ** e, d)} ± ${fixed(se / 10 ** e, d)})${NB}×${NB}${pow}`; // the same digits, scaled to read
 }
 
+// the panel's charts: a figure per parameter and triad
+function chartsHtml(r) {
+  return SENSORS.filter(([key]) => r[key]?.temperature)
+    .map(
+      ([key, title]) => `<section class="temp-sensor" aria-label="${title} parameters versus temperature">
+    <h3>${title}</h3>${GROUPS.map(
+      ([group, label, names, unit]) => `<div class="temp-group" data-group="${group}">
+      <h4>${label} <span class="hint">(${unit})</span></h4><div class="temp-grid">${names
+        .map(
+          (n) =>
+            `<figure><figcaption>${paramHtml(n)}</figcaption><div id="temp-${key}-${n}" class="chart temp-chart" role="img" aria-label="${title} ${paramText(n)} (${unit}) versus temperature: polynomial with ±1σ band and set-points"></div></figure>`,
+        )
+        .join('')}</div></div>`,
+    ).join('')}</section>`,
+    )
+    .join('');
+}
+
+// one parameter: x = the curve's temperatures and the set-points' (sorted, for uPlot's one x)
+function drawParam(st, id, t, name, color, unit) {
+  const curve = t.curves.find((c) => c.name === name);
+  const sps = (t.setpoints ?? []).map((sp) => [sp.temp_c, ...setpointValue(sp, name)]);
+  const xs = [...new Set([...(curve?.temp_c ?? []), ...sps.map((p) => p[0])])].sort((a, b) => a - b);
+  const at = new Map(xs.map((x, i) => [x, i]));
+  const col = () => xs.map(() => null);
+  const [value, hi, lo, sp, spHi, spLo] = [col(), col(), col(), col(), col(), col()];
+  curve?.temp_c.forEach((x, i) => {
+    const k = at.get(x),
+      se = curve.std_err[i];
+    value[k] = curve.value[i];
+    hi[k] = curve.value[i] + se; // the band is value ± the core's standard error
+    lo[k] = curve.value[i] - se;
+  });
+  for (const [x, v, se] of sps) {
+    const k = at.get(x);
+    sp[k] = v;
+    if (se != null) [spHi[k], spLo[k]] = [v + se, v - se];
+  }
+  const fmt = (_u, v) => (v == null ? '—' : sig(v, 6));
+  const edge = { stroke: 'rgba(0,0,0,0)', width: 0, points: { show: false }, spanGaps: true, value: fmt };
+  drawChart(id, {
+    height: 210,
+    legend: false,
+    series: [
+      {
+        label: `${paramText(name)} polynomial`,
+        stroke: color,
+        width: 2,
+        spanGaps: true,
+        points: { show: false },
+        value: fmt,
+      },
+      { ...edge, label: '+1σ' },
+      { ...edge, label: '−1σ' },
+      {
+        label: 'set-point',
+        stroke: '#222',
+        width: 0,
+        paths: () => null,
+        value: fmt,
+        points: { show: true, size: 7, width: 1.5, stroke: '#222', fill: '#222' },
+      },
+      { ...edge, label: 'set-point +1σ' },
+      { ...edge, label: 'set-point −1σ' },
+    ],
+    bands: [{ series: [2, 3], fill: `${color}33` }],
+    data: [xs, value, hi, lo, sp, spHi, spLo],
+    marks: { errorBars: [{ series: 4, lo: 6, hi: 5, color: '#222' }] },
+    // a little room beyond the end set-points, so that their marks are not cut in half
+    x: {
+      label: 'temperature (°C)',
+      name: 'T',
+      fmt: (v) => fixed(v, 0),
+      range: (_u, lo, hi) => [lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo)],
+    },
+    y: { label: unit === 'raw units' ? 'raw units' : 'field / raw', fmt: plain, size: 66 }, // ticks as uPlot rounded them
+  });
+  st.charts.push({ id, name, setpoints: sps.length, points: curve?.temp_c.length ?? 0 });
+}
+
+function coefficients(r) {
+  $('#temp-coefficients').innerHTML = SENSORS.filter(([key]) => r[key]?.temperature)
+    .map(([key, title]) => {
+      const t = r[key].temperature;
+      const k = t.order + 1;
+      const head = Array.from(
+        { length: k },
+        (_, j) => `<th scope="col">p<sub>${j}</sub>${j ? ` (/°C${SUPER[j]})` : ''}</th>`,
+      ).join('');
+      const rows = GROUPS.flatMap(([, , names, , unit]) =>
+        names.map(
+          (n) =>
+            `<tr data-param="${n}"><th scope="row">${paramHtml(n)}</th><td class="unit">${unit}</td>${Array.from(
+              { length: k },
+              (_, j) => `<td>${coefText(t.coefficients?.[n]?.[j], t.std_err?.[n]?.[j])}</td>`,
+            ).join('')}</tr>`,
+        ),
+      ).join('');
+      return `<div class="table-wrap"><table class="data temp-coef" data-sensor="${key}"><caption>${title}, order ${t.order} about T<sub>ref</sub> = ${fixed(t.ref_c, 1)}${NB}°C</caption>
+      <thead><tr><th scope="col">Parameter</th><th scope="col">Unit</th>${head}</tr></thead><tbody>${rows}</tbody></table></div>`;
+    })
+    .join('');
+}
+
 /** The panel, keeping its state in `view.temperature`. */
 export function temperaturePanel(view) {
   const st = view.temperature; // { report, charts: [{ id, sensor, name }] }
@@ -77,71 +184,14 @@ export function temperaturePanel(view) {
   function summary(r) {
     $('#temp-summary').innerHTML = SENSORS.map(([key, title]) => {
       const t = r[key]?.temperature;
-      if (!t) return r[key] ? `<div class="temp-triad"><h3>${title}</h3><p class="muted">no temperature model</p></div>` : '';
+      if (!t)
+        return r[key] ? `<div class="temp-triad"><h3>${title}</h3><p class="muted">no temperature model</p></div>` : '';
       return `<div class="temp-triad" data-sensor="${key}"><h3>${title}</h3><dl class="kv">
         <div><dt>Order</dt><dd data-key="order">${t.order}</dd></div>
         <div><dt>Why</dt><dd data-key="order_reason" class="reason">${esc(t.order_reason || '—')}</dd></div>
         <div><dt>Calibrated range</dt><dd data-key="range_c">${fixed(t.range_c?.[0], 1)} to ${fixed(t.range_c?.[1], 1)}${NB}°C</dd></div>
         <div><dt>T<sub>ref</sub></dt><dd data-key="ref_c">${fixed(t.ref_c, 1)}${NB}°C</dd></div>
         <div><dt>Set-points fitted alone</dt><dd>${t.setpoints?.length ?? 0}</dd></div></dl></div>`;
-    }).join('');
-  }
-
-  function chartsHtml(r) {
-    return SENSORS.filter(([key]) => r[key]?.temperature).map(([key, title]) => `<section class="temp-sensor" aria-label="${title} parameters versus temperature">
-      <h3>${title}</h3>${GROUPS.map(([group, label, names, unit]) => `<div class="temp-group" data-group="${group}">
-        <h4>${label} <span class="hint">(${unit})</span></h4><div class="temp-grid">${names.map((n) =>
-          `<figure><figcaption>${paramHtml(n)}</figcaption><div id="temp-${key}-${n}" class="chart temp-chart" role="img" aria-label="${title} ${paramText(n)} (${unit}) versus temperature: polynomial with ±1σ band and set-points"></div></figure>`).join('')}</div></div>`).join('')}</section>`).join('');
-  }
-
-  // one parameter: x = the curve's temperatures and the set-points' (sorted, for uPlot's one x)
-  function drawParam(id, t, name, color, unit) {
-    const curve = t.curves.find((c) => c.name === name);
-    const sps = (t.setpoints ?? []).map((sp) => [sp.temp_c, ...setpointValue(sp, name)]);
-    const xs = [...new Set([...(curve?.temp_c ?? []), ...sps.map((p) => p[0])])].sort((a, b) => a - b);
-    const at = new Map(xs.map((x, i) => [x, i]));
-    const col = () => xs.map(() => null);
-    const [value, hi, lo, sp, spHi, spLo] = [col(), col(), col(), col(), col(), col()];
-    curve?.temp_c.forEach((x, i) => {
-      const k = at.get(x), se = curve.std_err[i];
-      value[k] = curve.value[i];
-      hi[k] = curve.value[i] + se; // the band is value ± the core's standard error
-      lo[k] = curve.value[i] - se;
-    });
-    for (const [x, v, se] of sps) {
-      const k = at.get(x);
-      sp[k] = v;
-      if (se != null) [spHi[k], spLo[k]] = [v + se, v - se];
-    }
-    const fmt = (u, v) => (v == null ? '—' : sig(v, 6));
-    const edge = { stroke: 'rgba(0,0,0,0)', width: 0, points: { show: false }, spanGaps: true, value: fmt };
-    drawChart(id, {
-      height: 210, legend: false,
-      series: [
-        { label: `${paramText(name)} polynomial`, stroke: color, width: 2, spanGaps: true, points: { show: false }, value: fmt },
-        { ...edge, label: '+1σ' }, { ...edge, label: '−1σ' },
-        { label: 'set-point', stroke: '#222', width: 0, paths: () => null, value: fmt, points: { show: true, size: 7, width: 1.5, stroke: '#222', fill: '#222' } },
-        { ...edge, label: 'set-point +1σ' }, { ...edge, label: 'set-point −1σ' },
-      ],
-      bands: [{ series: [2, 3], fill: `${color}33` }],
-      data: [xs, value, hi, lo, sp, spHi, spLo],
-      marks: { errorBars: [{ series: 4, lo: 6, hi: 5, color: '#222' }] },
-      // a little room beyond the end set-points, so that their marks are not cut in half
-      x: { label: 'temperature (°C)', name: 'T', fmt: (v) => fixed(v, 0), range: (u, lo, hi) => [lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo)] },
-      y: { label: unit === 'raw units' ? 'raw units' : 'field / raw', fmt: plain, size: 66 }, // ticks as uPlot rounded them
-    });
-    st.charts.push({ id, name, setpoints: sps.length, points: curve?.temp_c.length ?? 0 });
-  }
-
-  function coefficients(r) {
-    $('#temp-coefficients').innerHTML = SENSORS.filter(([key]) => r[key]?.temperature).map(([key, title]) => {
-      const t = r[key].temperature;
-      const k = t.order + 1;
-      const head = Array.from({ length: k }, (_, j) => `<th scope="col">p<sub>${j}</sub>${j ? ` (/°C${SUPER[j]})` : ''}</th>`).join('');
-      const rows = GROUPS.flatMap(([, , names, , unit]) => names.map((n) => `<tr data-param="${n}"><th scope="row">${paramHtml(n)}</th><td class="unit">${unit}</td>${
-        Array.from({ length: k }, (_, j) => `<td>${coefText(t.coefficients?.[n]?.[j], t.std_err?.[n]?.[j])}</td>`).join('')}</tr>`)).join('');
-      return `<div class="table-wrap"><table class="data temp-coef" data-sensor="${key}"><caption>${title}, order ${t.order} about T<sub>ref</sub> = ${fixed(t.ref_c, 1)}${NB}°C</caption>
-        <thead><tr><th scope="col">Parameter</th><th scope="col">Unit</th>${head}</tr></thead><tbody>${rows}</tbody></table></div>`;
     }).join('');
   }
 
@@ -171,7 +221,8 @@ export function temperaturePanel(view) {
       for (const [key] of SENSORS) {
         const t = r[key]?.temperature;
         if (!t) continue;
-        for (const [group, , names, unit] of GROUPS) for (const n of names) drawParam(`temp-${key}-${n}`, t, n, GROUP_COLORS[group], unit);
+        for (const [group, , names, unit] of GROUPS)
+          for (const n of names) drawParam(st, `temp-${key}-${n}`, t, n, GROUP_COLORS[group], unit);
       }
       coefficients(r);
       coverage();

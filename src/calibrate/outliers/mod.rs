@@ -195,15 +195,8 @@ fn worst_of(tested: &Tested, rows: &[usize]) -> Vec<usize> {
     rows.iter().copied().filter(|&i| tested.stats[i].is_some_and(|t| f64::from(t.sigma) >= (0.5 * top).max(tested.limit))).collect()
 }
 
-/// The steps of docs/MODEL.md §3.1–3.5 on some rows.
-pub fn fit_steps<'a>(s: Cow<'a, Samples>, o: &'a Options) -> Result<Fit<'a>> {
-    let mut fit = Fit::sensor_frames(s, o)?;
-    fit.align_z()?;
-    fit.align_x();
-    super::relative::check_and_align(&mut fit);
-    super::axis_check::check(&mut fit);
-    Ok(fit)
-}
+/// The steps on some rows (`calibrate::steps`): the loop repeats them, it does not own them.
+pub type Steps = for<'a> fn(Cow<'a, Samples>, &'a Options) -> Result<Fit<'a>>;
 
 fn rows_of(excluded: &[usize], n: usize) -> Vec<usize> {
     let mut out = vec![true; n];
@@ -244,7 +237,7 @@ type Found<'a> = (Vec<usize>, Fit<'a>, Tested, Option<Warning>);
 /// until the fit without them finds none among the rows it uses; a row stays out only if
 /// the fit without it puts it beyond the limit. Returns the rows to leave out with the
 /// fit and the test without them, or why nothing is left out.
-fn search<'a>(s: &'a Samples, o: &'a Options, tested0: &Tested) -> std::result::Result<Option<Found<'a>>, Warning> {
+fn search<'a>(s: &'a Samples, o: &'a Options, steps: Steps, tested0: &Tested) -> std::result::Result<Option<Found<'a>>, Warning> {
     let n = s.len();
     let lines = |rows: &[usize]| rows.iter().map(|&i| s.line(i)).collect::<Vec<_>>();
     let (mut excluded, mut found): (Vec<usize>, Option<(Fit, Tested)>) = (Vec::new(), None);
@@ -262,7 +255,7 @@ fn search<'a>(s: &'a Samples, o: &'a Options, tested0: &Tested) -> std::result::
             return Err(Warning::NotStatic { rows_beyond: out.len(), rows: n, limit_sigma: tested.limit });
         }
         let used = rows_of(&out, n);
-        let refit = match fit_steps(Cow::Owned(s.subset(&used)), o) {
+        let refit = match steps(Cow::Owned(s.subset(&used)), o) {
             Ok(f) => f,
             Err(_) if !flagged => break,
             Err(e) => {
@@ -298,9 +291,9 @@ fn search<'a>(s: &'a Samples, o: &'a Options, tested0: &Tested) -> std::result::
 /// Fits, finds the gross errors (`search`) and refits without them — unless the user
 /// keeps them, or so many rows fail that the readings cannot have been static (more than
 /// 20 % would have to go).
-pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options) -> Result<(Fit<'a>, Outcome)> {
+pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options, steps: Steps) -> Result<(Fit<'a>, Outcome)> {
     let n = s.len();
-    let fit0 = fit_steps(Cow::Borrowed(s), o)?;
+    let fit0 = steps(Cow::Borrowed(s), o)?;
     if o.outliers == OutlierMode::Off {
         return Ok((fit0, Outcome::default()));
     }
@@ -325,7 +318,7 @@ pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options) -> Result<(Fit<'a>, Outcom
         }
         return Ok((fit0, outcome.with(tested0)));
     }
-    let (excluded, fit, tested) = match search(s, o, &tested0) {
+    let (excluded, fit, tested) = match search(s, o, steps, &tested0) {
         Ok(Some((excluded, fit, tested, failed))) => {
             outcome.warnings.extend(failed);
             (excluded, fit, tested)

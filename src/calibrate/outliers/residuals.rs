@@ -9,7 +9,9 @@ use crate::base::geometry::dip;
 use crate::base::model::{ortho, x_align, z_align};
 use crate::base::samples::Samples;
 use crate::calibrate::expected::Expected;
-use crate::calibrate::fit::{Fit, Triad};
+use crate::base::stats::{median, robust_sigma};
+use crate::calibrate::fit::Fit;
+use crate::calibrate::triad::Triad;
 use crate::calibrate::uncertainty::{self, Propagation};
 use nalgebra::{Matrix3, Vector3};
 use std::borrow::Cow;
@@ -116,7 +118,7 @@ fn file_limit(fit: &Fit, all: &Samples) -> f64 {
 
 /// Without angles the pair's dip is a residual too: the row's dip minus the median.
 fn dip_test(out: &mut Tested, d: &[f64], used: &Used) {
-    let centre = median(used.every(1).map(|i| d[i]).collect());
+    let centre = median(used.every(1).map(|i| d[i]).collect()).unwrap_or(0.0);
     let sigma = robust_sigma(used.every(1).map(|i| d[i] - centre), 1e-6);
     for (i, di) in d.iter().enumerate() {
         merge(&mut out.stats[i], (di - centre).abs() / sigma, Suspect::Dip);
@@ -181,39 +183,6 @@ fn merge(slot: &mut Option<RowTest>, sigma: f64, by: Suspect) {
     let sigma = if sigma.is_finite() { sigma as f32 } else { f32::INFINITY };
     if slot.is_none_or(|r| sigma > r.sigma) {
         *slot = Some(RowTest { sigma, by });
-    }
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let k = v.len() / 2;
-    v.select_nth_unstable_by(k, f64::total_cmp);
-    v[k]
-}
-
-/// Robust standard deviation: 1.4826·MAD about the median, then the RMS of the values
-/// within 3 of those σ (corrected for the truncation of a normal at ±3σ): as robust — a
-/// value beyond 3σ does not enter — but with a few dozen residuals far less scattered
-/// than the MAD (±14 % at 72 values, which would move a 5σ limit to 4.3σ now and then).
-/// At least `floor`; from at most ~300,000 values.
-pub(super) fn robust_sigma(values: impl Iterator<Item = f64>, floor: f64) -> f64 {
-    let all: Vec<f64> = values.collect();
-    let stride = all.len().div_ceil(300_000).max(1);
-    let v: Vec<f64> = all.iter().step_by(stride).copied().collect();
-    let m = median(v.clone());
-    let mad = (1.4826 * median(v.iter().map(|x| (x - m).abs()).collect())).max(floor);
-    let (mut s2, mut n) = (0.0, 0.0);
-    for x in v.iter().map(|x| x - m).filter(|x| x.abs() <= 3.0 * mad) {
-        s2 += x * x;
-        n += 1.0;
-    }
-    // E[x² | |x| ≤ 3σ] = σ²·(1 − 6φ(3)/(2Φ(3) − 1)) = 0.97333·σ²
-    if n > 0.0 {
-        (s2 / (n * 0.973_33)).sqrt().max(floor)
-    } else {
-        mad
     }
 }
 

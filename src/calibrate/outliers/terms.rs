@@ -4,7 +4,7 @@
 //! block (zero beyond k) and C's k rows in one slice: the test builds it for every row, and
 //! small dynamic matrices cost several times their arithmetic.
 
-use super::residuals::robust_sigma;
+use crate::base::stats::robust_sigma;
 use super::MAX_LEVERAGE;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 

@@ -19,7 +19,7 @@ use crate::base::error::{Error, Result};
 use crate::base::geometry::{dip, inclination, toolface, wrap_deg, Orientation};
 use crate::base::params::Sensor;
 use crate::base::samples::Samples;
-use crate::base::stats::RmsMax;
+use crate::base::stats::{median, RmsMax};
 use crate::base::units::{self, FieldUnit};
 use crate::base::warning::{self, Warning};
 use crate::field::calfile::{Calibration, TriadFile};
@@ -210,14 +210,6 @@ fn side<'a>(x: Option<Used<'a>>, i: usize, t_c: Option<f64>, noise: Option<f64>)
     })
 }
 
-fn median(mut v: Vec<f64>) -> Option<f64> {
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    Some(v[v.len() / 2])
-}
-
 /// Applies a calibration to parsed readings (see the module docs).
 pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyReport> {
     let n = s.len();
@@ -400,7 +392,8 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     } else if predicted && (g.is_some() && noise_g.is_none() || h.is_some() && noise_h.is_none()) {
         notes.push("predicted errors without the shots' reading noise: the calibration has no noise estimate".into());
     }
-    let correction = correct::run(o, s, &rows, g, h, &reference, &limits, h_unit.as_ref().is_some_and(|u| u.si.is_some()), h_scale, (noise_g, noise_h))?;
+    let correction =
+        correct::run(o, s, &rows, g, h, &reference, &limits, h_unit.as_ref().is_some_and(|u| u.si.is_some()), h_scale, (noise_g, noise_h))?;
     if let Some(c) = &correction {
         for (row, shot) in rows.iter_mut().zip(&c.shots) {
             row.corrected = Some(shot.clone());

@@ -32,8 +32,14 @@ impl ApplyReport {
             "line,temp_c,gx,gy,gz,hx,hy,hz,inclination_deg,azimuth_deg,toolface_gravity_deg,toolface_magnetic_deg,\
              g_total,b_total,dip_deg,g_total_diff,b_total_diff,dip_diff_deg,pass,failed,\
              inclination_error_deg,azimuth_error_deg,toolface_error_deg,\
-             inclination_std_deg,azimuth_std_deg,toolface_gravity_std_deg,toolface_magnetic_std_deg\n",
+             inclination_std_deg,azimuth_std_deg,toolface_gravity_std_deg,toolface_magnetic_std_deg",
         );
+        // with --correct: where the shot was and what the correction made of it
+        let corrected = self.correction.is_some();
+        if corrected {
+            s.push_str(",md_m,run,corrected_azimuth_deg,corrected_azimuth_std_deg,delta_bz,weak,corrected_b_total,corrected_dip_deg,corrected_pass,corrected_failed");
+        }
+        s.push('\n');
         for row in &self.rows {
             let v3 = |v: Option<[f64; 3]>| match v {
                 Some(v) => format!("{},{},{}", opt(Some(v[0])), opt(Some(v[1])), opt(Some(v[2]))),
@@ -60,7 +66,25 @@ impl ApplyReport {
                 opt(row.toolface_gravity_std_deg),
                 opt(row.toolface_magnetic_std_deg),
             ];
-            let _ = writeln!(s, "{},{},{},{},{}", row.line, opt(row.temp_c), v3(row.g), v3(row.h), cells.join(","));
+            let _ = write!(s, "{},{},{},{},{}", row.line, opt(row.temp_c), v3(row.g), v3(row.h), cells.join(","));
+            if corrected {
+                let c = row.corrected.as_ref();
+                let _ = write!(
+                    s,
+                    ",{},{},{},{},{},{},{},{},{},{}",
+                    opt(row.md_m),
+                    row.run.as_deref().unwrap_or(""),
+                    opt(c.and_then(|c| c.azimuth_deg)),
+                    opt(c.and_then(|c| c.azimuth_std_deg)),
+                    opt(c.and_then(|c| c.delta_bz)),
+                    c.is_some_and(|c| c.weak),
+                    opt(c.and_then(|c| c.b_total)),
+                    opt(c.and_then(|c| c.dip_deg)),
+                    c.is_some_and(|c| c.pass),
+                    c.map(|c| c.failed.join(";")).unwrap_or_default()
+                );
+            }
+            s.push('\n');
         }
         s
     }

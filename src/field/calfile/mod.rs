@@ -167,6 +167,14 @@ pub fn load(text: &str) -> Result<Calibration> {
     };
     match obj.get("schema") {
         None | Some(Value::Null) => {
+            // a drillcal report has a triad or the steps it ran; anything else is not ours
+            if !["accelerometer", "magnetometer", "steps_run"].iter().any(|k| obj.contains_key(*k)) {
+                let keys: Vec<&str> = obj.keys().take(6).map(String::as_str).collect();
+                let keys = if keys.is_empty() { "none".to_string() } else { keys.join(", ") };
+                return Err(bad(format!(
+                    "not a drillcal calibration file: a JSON object with no \"schema\" and no accelerometer or magnetometer (its keys: {keys})"
+                )));
+            }
             return Err(bad(format!("the file has no \"schema\": it was written by an older drillcal; {REGENERATE}")));
         }
         Some(Value::String(s)) if s == SCHEMA => {}

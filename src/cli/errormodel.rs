@@ -1,0 +1,78 @@
+//! `drillcal errormodel CAL.json [--previous OLD.json]`: the ISCWSA MWD Rev5 model with
+//! this module's sensor terms, as a table, JSON or IPM text.
+
+use super::io::{print, print_json, read_text};
+use drillcal::field::calfile;
+use drillcal::field::certificate::CertificateOptions;
+use drillcal::field::well::model::ErrorModel;
+use std::fmt::Write;
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelFormat {
+    Table,
+    Json,
+    Ipm,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Calibration file (the JSON of drillcal calibrate --format json)
+    calibration: String,
+    /// An earlier calibration of the same module: the change since then is the drift allowance [default: none, "bench only"]
+    #[arg(long)]
+    previous: Option<String>,
+    /// The magnetometer calibration's unit: nT, uT, gauss, or one unit of a normalized calibration, e.g. 48500nT [default: meta h_units, else inferred from its field]
+    #[arg(long)]
+    h_units: Option<String>,
+    /// The accelerometer calibration's unit: m/s2, g [default: meta g_units, else inferred from its field]
+    #[arg(long)]
+    g_units: Option<String>,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = ModelFormat::Table)]
+    format: ModelFormat,
+}
+
+pub fn run(a: Args) -> Result<(), String> {
+    let load = |p: &str| calfile::load(&read_text(p)?).map_err(|x| format!("{p}: {x}"));
+    let cal = load(&a.calibration)?;
+    let previous = a.previous.as_deref().map(load).transpose()?;
+    let o = CertificateOptions { g_units: a.g_units, h_units: a.h_units, lab: None };
+    let m = ErrorModel::from_calibration(&cal, previous.as_ref(), &o).map_err(|x| x.to_string())?;
+    match a.format {
+        ModelFormat::Json => print_json(&m.to_json())?,
+        ModelFormat::Ipm => print(&m.to_ipm()),
+        ModelFormat::Table => print(&table(&m)),
+    }
+    Ok(())
+}
+
+fn table(m: &ErrorModel) -> String {
+    let mut o = format!("{}\n", m.short_name);
+    let _ = writeln!(
+        o,
+        "{:<10} {:<9} {:>12} {:<7} {:<4} {:>12} {:>12} {:>12}",
+        "term", "weighting", "value", "units", "prop", "se", "drift", "Rev5"
+    );
+    for (t, s) in m.terms.iter().zip(&m.measured) {
+        let (se, drift, rev5) = match s {
+            Some(s) => (format!("{:.4e}", s.se), format!("{:.4e}", s.drift), format!("{}", s.rev5)),
+            None => ("—".into(), "—".into(), "(Rev5)".into()),
+        };
+        let _ = writeln!(
+            o,
+            "{:<10} {:<9} {:>12} {:<7} {:<4} {:>12} {:>12} {:>12}",
+            t.code,
+            t.weighting.name(),
+            format!("{:.5}", t.magnitude),
+            t.unit.text(),
+            t.propagation.letter(),
+            se,
+            drift,
+            rev5
+        );
+    }
+    for n in &m.notes {
+        let _ = writeln!(o, "note: {n}");
+    }
+    o
+}

@@ -1,0 +1,105 @@
+//! `drillcal uncertainty SURVEY.csv [--model rev5|MODEL.json] [--sigma K]`: minimum-curvature
+//! positions and the ISCWSA position uncertainty at every station.
+
+use super::io::{print, print_json, read_text, PlaceArgs};
+use drillcal::field::well::model::ErrorModel;
+use drillcal::field::well::survey::{self, HeaderOptions};
+use drillcal::field::well::{csv, uncertainty, Uncertainty};
+use std::fmt::Write;
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum UncertaintyFormat {
+    Table,
+    Json,
+    Csv,
+}
+
+#[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct Args {
+    /// Survey CSV: header lines (total field, dip, declination; latitude, g, depth units) then md,inc,azi columns, azimuth true north
+    survey: String,
+    /// The error model: rev5 (ISCWSA MWD Rev5, Rev 5.11 magnitudes) or a model JSON of drillcal errormodel --format json
+    #[arg(long, default_value = "rev5")]
+    model: String,
+    /// The ellipse's semi-axes are this many σ
+    #[arg(long, default_value_t = 2.0)]
+    sigma: f64,
+    /// Total field (nT) [default: the survey header, else the World Magnetic Model with --lat/--lon]
+    #[arg(long)]
+    total_field: Option<f64>,
+    /// Dip (degrees) [default: the survey header, else the World Magnetic Model]
+    #[arg(long, allow_hyphen_values = true)]
+    dip: Option<String>,
+    /// Declination (degrees, east positive) [default: the survey header, else the World Magnetic Model]
+    #[arg(long, allow_hyphen_values = true)]
+    declination: Option<String>,
+    #[command(flatten)]
+    place: PlaceArgs,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = UncertaintyFormat::Table)]
+    format: UncertaintyFormat,
+}
+
+pub fn run(a: Args) -> Result<(), String> {
+    let m = match a.model.as_str() {
+        "rev5" => ErrorModel::rev5(),
+        path => ErrorModel::from_json(&read_text(path)?).map_err(|x| format!("{path}: {x}"))?,
+    };
+    let angle = |t: &Option<String>, what: &str| {
+        t.as_deref().map(|d| drillcal::base::dip::parse_angle(d, what)).transpose().map_err(|x| x.to_string())
+    };
+    let o = HeaderOptions {
+        total_field_nt: a.total_field,
+        dip_deg: angle(&a.dip, "dip")?,
+        declination_deg: angle(&a.declination, "declination")?,
+        latitude_deg: None,
+        g_ms2: None,
+        depth_unit: None,
+        place: a.place.place()?,
+    };
+    let s = survey::parse(&read_text(&a.survey)?, &o).map_err(|x| format!("{}: {x}", a.survey))?;
+    let u = uncertainty(&s, &m.terms, &m.short_name, a.sigma).map_err(|x| x.to_string())?;
+    match a.format {
+        UncertaintyFormat::Json => print_json(&u)?,
+        UncertaintyFormat::Csv => print(&csv(&u)),
+        UncertaintyFormat::Table => print(&table(&u)),
+    }
+    Ok(())
+}
+
+fn table(u: &Uncertainty) -> String {
+    let h = &u.header;
+    let unit = match h.depth_unit {
+        survey::DepthUnit::M => "m",
+        survey::DepthUnit::Ft => "ft",
+    };
+    let mut o = format!(
+        "model: {}; field {} nT, dip {}°, declination {}°; positions in {unit}, uncertainty in m, ellipse at {} σ\n",
+        u.model, h.total_field_nt, h.dip_deg, h.declination_deg, u.sigma
+    );
+    let _ = writeln!(
+        o,
+        "{:>10} {:>7} {:>7} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8} {:>9} {:>9} {:>7}",
+        "md", "inc", "azi", "north", "east", "tvd", "σ_hs", "σ_lat", "σ_ah", "semi-maj", "semi-min", "az"
+    );
+    for s in &u.stations {
+        let _ = writeln!(
+            o,
+            "{:>10.2} {:>7.2} {:>7.2} {:>10.2} {:>10.2} {:>10.2} {:>8.3} {:>8.3} {:>8.3} {:>9.3} {:>9.3} {:>7.1}",
+            s.md,
+            s.inc_deg,
+            s.azi_deg,
+            s.north,
+            s.east,
+            s.tvd,
+            s.sigma_hla[0],
+            s.sigma_hla[1],
+            s.sigma_hla[2],
+            s.ellipse.semi_major,
+            s.ellipse.semi_minor,
+            s.ellipse.azimuth_deg
+        );
+    }
+    o
+}

@@ -1,0 +1,105 @@
+//! `apply --correct axial|msa`: the rows apply corrected, handed to the survey correction
+//! ([`crate::field::correct`]) with the reference, its uncertainty, each shot's sensor
+//! noise and, for MSA, the prior from the calibration's standard errors and the drift.
+//!
+//! Units follow apply's: corrected h in nT when the magnetometer's unit is known (then
+//! every nT figure of `--reference-sigma` and `--msa-drift` is used as written), in field
+//! units otherwise (then those sizes must be shares of the field, `f=0.27%`).
+
+use super::{ApplyOptions, Limits, Reference, Row, Used};
+use crate::base::samples::Samples;
+use crate::field::correct::{self, sigma, Correction, Method, Mode, Setup, Shot};
+use crate::{Error, Result};
+use nalgebra::Vector3;
+
+/// Default `--weak-azimuth` (degrees).
+pub const WEAK_AZIMUTH_DEG: f64 = 1.0;
+
+/// A triad's reading noise per corrected component: the raw σ through A (‖A‖_F/√3, A
+/// being close to a scaled rotation) and into the output unit.
+fn corrected_noise(t: Option<Used>, raw: Option<f64>, scale: f64) -> f64 {
+    match (t, raw) {
+        (Some((_, t)), Some(n)) => n * t.cal.a_matrix().norm() / 3f64.sqrt() * scale,
+        _ => 0.0,
+    }
+}
+
+/// The calibration's standard errors of the magnetometer's b and s in the corrected frame:
+/// `√(A·Σ_b·Aᵀ)ᵢᵢ` (output units) and `σ(m_ii)/m_ii`, as the certificate takes them.
+fn sensor_se(t: Option<Used>, scale: f64) -> [Option<f64>; 6] {
+    let Some((_, t)) = t else { return [None; 6] };
+    let a = t.cal.a_matrix();
+    let bias = match &t.covariance {
+        Some(c) => {
+            let v = a * c.fixed_view::<3, 3>(6, 6) * a.transpose();
+            [0, 1, 2].map(|i| Some(v[(i, i)].max(0.0).sqrt() * scale))
+        }
+        None => ["b_x", "b_y", "b_z"].map(|n| t.se(n).map(|s| s * a.norm() / 3f64.sqrt() * scale)),
+    };
+    let m = [t.cal.m[0], t.cal.m[3], t.cal.m[5]];
+    let sc = [("m_xx", 0), ("m_yy", 1), ("m_zz", 2)].map(|(n, i)| t.se(n).map(|s| s / m[i]));
+    [bias[0], bias[1], bias[2], sc[0], sc[1], sc[2]]
+}
+
+/// Runs the correction `o.correct` asks for over `rows` (none without it).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn run(
+    o: &ApplyOptions,
+    s: &Samples,
+    rows: &[Row],
+    g: Option<Used>,
+    h: Option<Used>,
+    reference: &Reference,
+    limits: &Limits,
+    unit_known: bool,
+    h_scale: f64,
+    noise: (Option<f64>, Option<f64>),
+) -> Result<Option<Correction>> {
+    let Some(mode) = o.correct.as_deref() else { return Ok(None) };
+    let mode: Mode = mode.parse()?;
+    if g.is_none() || h.is_none() {
+        return Err(Error::input(
+            "correct",
+            "a survey correction needs both triads: the file and the calibration must have gx, gy, gz and hx, hy, hz",
+        ));
+    }
+    let (Some(field), Some(dip_deg)) = (reference.field, reference.dip_deg) else {
+        return Err(Error::input("correct", "a survey correction needs the reference total field and dip: give --reference-field and --reference-dip, or --lat/--lon/--date"));
+    };
+    if let Some(md) = &s.md {
+        if let Some(i) = md.iter().position(|m| !(m.is_finite() && *m >= 0.0)) {
+            return Err(Error::csv(s.line(i), None, Some("md"), format!("measured depth {} must be a number ≥ 0", md[i])));
+        }
+    }
+    let nt = unit_known.then_some(1.0);
+    let sigma = sigma::parse_reference_sigma(o.reference_sigma.as_deref())?.resolve(field, nt)?;
+    let setup = Setup {
+        field,
+        dip_deg,
+        sigma,
+        noise_g: corrected_noise(g, noise.0, 1.0),
+        noise_h: corrected_noise(h, noise.1, h_scale),
+        weak_azimuth_deg: o.weak_azimuth_deg.unwrap_or(WEAK_AZIMUTH_DEG),
+        limits: correct::Limits { g_ref: reference.g, g: limits.g, b: limits.b, dip_deg: limits.dip_deg },
+    };
+    let mut shots = Vec::with_capacity(rows.len());
+    for r in rows {
+        let (Some(gv), Some(hv)) = (r.g, r.h) else {
+            return Err(Error::csv(r.line, None, None, "a shot without both corrected triads cannot be corrected"));
+        };
+        shots.push(Shot { line: r.line, g: Vector3::from(gv), h: Vector3::from(hv) });
+    }
+    let runs: Option<Vec<String>> = s.run.as_ref().map(|_| (0..s.len()).map(|i| s.run_of(i).unwrap_or("").to_string()).collect());
+    let method = match mode {
+        Mode::Axial => Method::Axial,
+        Mode::Msa => {
+            let drift = sigma::parse_drift(o.msa_drift.as_deref())?.resolve(field, nt)?;
+            Method::Msa { prior: sigma::prior_sd(sensor_se(h, h_scale), &drift), drift: Some(drift) }
+        }
+    };
+    let mut c = correct::correct(&shots, runs.as_deref(), &setup, method)?;
+    if noise.0.is_none() || noise.1.is_none() {
+        c.notes.push("the calibration has no reading-noise estimate: the corrected azimuths' σ leaves the shots' own noise out".into());
+    }
+    Ok(Some(c))
+}

@@ -1,0 +1,391 @@
+//! Survey correction against the reference field (docs/MODEL.md §8): the drill string's
+//! axial magnetisation and the magnetometer's residual errors since its calibration,
+//! estimated from the survey shots themselves.
+//!
+//! Both methods take shots already corrected by the calibration (body frame: gravity g in
+//! the accelerometer's units, field h in the check's units, nT when known) and a
+//! reference total field F and dip δ_ref with their uncertainty ([`sigma`]).
+//!
+//! - **Axial** ([`axial`], one shot at a time): g and the transverse h_x, h_y are kept; h_z
+//!   becomes the minimiser of `((|B| − F)/σ_F′)² + ((δ − δ_ref)/σ_δ′)²` nearest the
+//!   measured h_z (never the mirror root); σ′ the reference's common and per-shot σ and
+//!   the shot's sensor noise combined. The corrected azimuth's 1σ is the first-order
+//!   (Gauss–Newton) propagation of the reference and sensor uncertainty.
+//! - **MSA** ([`msa`], per run): the magnetometer's residual biases b and scale factors s,
+//!   with the run's reference errors ΔF, Δδ, by maximum a posteriori: per shot the misfits
+//!   `|B_i| − F − ΔF` and `δ_i − δ_ref − Δδ` over their per-shot σ, plus a Gaussian prior
+//!   of σ `√(se² + drift²)` per sensor term and σ_F, σ_δ for ΔF, Δδ.
+//!
+//! Signs: a sensor term is what the sensor adds, `measured = (1 + s)·true + b` per axis
+//! of the corrected frame, so `true = (measured − b)/(1 + s)`; `delta_f` and
+//! `delta_dip_deg` are the run's true field minus the reference; `delta_bz` is measured
+//! minus corrected h_z.
+
+pub mod angles;
+pub mod axial;
+pub mod msa;
+mod resolve;
+pub mod sigma;
+
+use crate::{Error, Result};
+use nalgebra::Vector3;
+use serde::Serialize;
+pub use sigma::{Drift, ReferenceSigma};
+
+/// One survey shot after the calibration: its file line, gravity and field (body frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shot {
+    pub line: usize,
+    pub g: Vector3<f64>,
+    pub h: Vector3<f64>,
+}
+
+/// The correction asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    Axial,
+    Msa,
+}
+
+impl std::str::FromStr for Mode {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Mode> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "axial" => Ok(Mode::Axial),
+            "msa" => Ok(Mode::Msa),
+            _ => Err(Error::input("correct", format!("{s:?} is not a correction: axial or msa"))),
+        }
+    }
+}
+
+/// QC limits of a corrected shot (those of `apply`, in the same units; `None`: not checked).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Limits {
+    /// Reference gravity and its limit (accelerometer units).
+    pub g_ref: Option<f64>,
+    pub g: Option<f64>,
+    /// Btotal limit (field units) and dip limit (degrees).
+    pub b: Option<f64>,
+    pub dip_deg: Option<f64>,
+}
+
+/// What both corrections need besides the shots.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setup {
+    /// Reference total field (field units) and dip (degrees).
+    pub field: f64,
+    pub dip_deg: f64,
+    pub sigma: ReferenceSigma,
+    /// Reading noise σ per component of a corrected shot: gravity (its units), field.
+    pub noise_g: f64,
+    pub noise_h: f64,
+    /// A corrected azimuth whose 1σ exceeds this (degrees) is weak.
+    pub weak_azimuth_deg: f64,
+    pub limits: Limits,
+}
+
+/// The smallest σ a misfit is divided by, relative to the field (or 1 rad): an exact
+/// reference and noise-free readings weigh the data fully and keep the maths finite.
+pub(crate) const SIGMA_FLOOR: f64 = 1e-9;
+
+impl Setup {
+    fn check(&self) -> Result<()> {
+        if !(self.field.is_finite() && self.field > 0.0) {
+            return Err(Error::input("reference", format!("the total field must be a number > 0 to correct against, got {}", self.field)));
+        }
+        if !(self.dip_deg.is_finite() && self.dip_deg.abs() < 90.0) {
+            return Err(Error::input(
+                "reference",
+                format!(
+                    "dip {}°: the reference field has no horizontal component, so no azimuth can be corrected against it",
+                    self.dip_deg
+                ),
+            ));
+        }
+        let s = &self.sigma;
+        for (v, what) in [
+            (s.f, "f"),
+            (s.dip_deg, "dip"),
+            (s.f_random, "f_random"),
+            (s.dip_random_deg, "dip_random"),
+            (self.noise_g, "noise_g"),
+            (self.noise_h, "noise_h"),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::input("reference-sigma", format!("{what} must be a number ≥ 0, got {v}")));
+            }
+        }
+        if !(self.weak_azimuth_deg.is_finite() && self.weak_azimuth_deg > 0.0) {
+            return Err(Error::input("weak-azimuth", format!("must be a number of degrees > 0, got {}", self.weak_azimuth_deg)));
+        }
+        Ok(())
+    }
+    pub(crate) fn dip_ref(&self) -> f64 {
+        self.dip_deg.to_radians()
+    }
+    pub(crate) fn floor_f(&self) -> f64 {
+        SIGMA_FLOOR * self.field
+    }
+    /// QC of a corrected shot: whether it passes and which checks failed.
+    fn qc(&self, g: &Vector3<f64>, h: &Vector3<f64>) -> (bool, Vec<&'static str>) {
+        let l = &self.limits;
+        let mut failed = Vec::new();
+        if let (Some(r), Some(lim)) = (l.g_ref, l.g) {
+            if (g.norm() - r).abs() > lim {
+                failed.push("g_total");
+            }
+        }
+        if l.b.is_some_and(|lim| (h.norm() - self.field).abs() > lim) {
+            failed.push("b_total");
+        }
+        if let Some(lim) = l.dip_deg {
+            if (crate::base::geometry::dip(g, h).to_degrees() - self.dip_deg).abs() > lim {
+                failed.push("dip");
+            }
+        }
+        (failed.is_empty(), failed)
+    }
+}
+
+/// A shot after correction; `None` where it could not be corrected (a warning says why).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Corrected {
+    pub line: usize,
+    /// The corrected field (field units).
+    pub h: Option<[f64; 3]>,
+    pub b_total: Option<f64>,
+    pub dip_deg: Option<f64>,
+    pub azimuth_deg: Option<f64>,
+    /// 1σ of the corrected azimuth; `None` where it is unbounded (not determined).
+    pub azimuth_std_deg: Option<f64>,
+    /// Axial mode: measured minus corrected h_z (field units).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub delta_bz: Option<f64>,
+    pub weak: bool,
+    /// QC of the corrected shot against the reference and limits.
+    pub pass: bool,
+    pub failed: Vec<&'static str>,
+}
+
+impl Corrected {
+    fn uncorrected(line: usize) -> Corrected {
+        Corrected {
+            line,
+            h: None,
+            b_total: None,
+            dip_deg: None,
+            azimuth_deg: None,
+            azimuth_std_deg: None,
+            delta_bz: None,
+            weak: true,
+            pass: false,
+            failed: vec!["not_corrected"],
+        }
+    }
+    fn new(line: usize, s: &Setup, g: &Vector3<f64>, h: Vector3<f64>, az: Option<(f64, f64)>) -> Corrected {
+        let (pass, failed) = s.qc(g, &h);
+        let std = az.map(|a| a.1).filter(|x| x.is_finite());
+        Corrected {
+            line,
+            b_total: Some(h.norm()),
+            dip_deg: Some(crate::base::geometry::dip(g, &h).to_degrees()),
+            h: Some(h.into()),
+            azimuth_deg: az.map(|a| a.0),
+            azimuth_std_deg: std,
+            delta_bz: None,
+            weak: std.is_none_or(|x| x > s.weak_azimuth_deg),
+            pass,
+            failed,
+        }
+    }
+}
+
+/// One estimated term of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Term {
+    pub name: &'static str,
+    pub estimate: f64,
+    pub std: f64,
+    pub prior_std: f64,
+    /// Posterior σ at most half the prior σ: the shots, not the prior, decide it.
+    pub resolved: bool,
+}
+
+/// The posterior correlations of a run's terms.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Correlations {
+    pub names: Vec<&'static str>,
+    pub matrix: Vec<Vec<f64>>,
+}
+
+/// A run's result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Run {
+    pub run: String,
+    pub shots: usize,
+    pub lines: Vec<usize>,
+    /// Axial: Σ of each shot's minimised cost over the shots (one degree of freedom
+    /// each); MSA: the MAP cost (misfits and prior) over the number of misfits.
+    pub chi2_dof: Option<f64>,
+    pub terms: Vec<Term>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub correlations: Option<Correlations>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub converged: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
+}
+
+/// A warning of a correction: its code, the run and lines it is about, and in words.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Notice {
+    pub code: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub run: Option<String>,
+    pub lines: Vec<usize>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub terms: Vec<&'static str>,
+    pub message: String,
+}
+
+/// The result of a correction: per run its terms, per shot (input order) the corrected
+/// shot, and what the user must know.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Correction {
+    pub mode: Mode,
+    pub reference_sigma: ReferenceSigma,
+    pub weak_azimuth_deg: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drift: Option<Drift>,
+    pub runs: Vec<Run>,
+    pub shots: Vec<Corrected>,
+    pub warnings: Vec<Notice>,
+    pub notes: Vec<String>,
+}
+
+/// Which correction, with what it needs beyond [`Setup`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    Axial,
+    /// The prior σ of `b_x b_y b_z s_x s_y s_z` ([`sigma::prior_sd`]) and the drift it used.
+    Msa {
+        prior: [f64; 6],
+        drift: Option<Drift>,
+    },
+}
+
+/// Runs in the order they first appear: (label, indices of their shots).
+fn group_runs(n: usize, runs: Option<&[String]>) -> Vec<(String, Vec<usize>)> {
+    let mut out: Vec<(String, Vec<usize>)> = Vec::new();
+    for i in 0..n {
+        let label = runs.and_then(|r| r.get(i)).map_or("1", String::as_str);
+        match out.iter_mut().find(|(l, _)| l == label) {
+            Some((_, v)) => v.push(i),
+            None => out.push((label.to_string(), vec![i])),
+        }
+    }
+    out
+}
+
+/// Corrects `shots` (runs labelled by `runs`, default one run) by `method`.
+pub fn correct(shots: &[Shot], runs: Option<&[String]>, setup: &Setup, method: Method) -> Result<Correction> {
+    setup.check()?;
+    if shots.is_empty() {
+        return Err(Error::input("correct", "no shots to correct"));
+    }
+    if let Some(r) = runs {
+        if r.len() != shots.len() {
+            return Err(Error::input("run", format!("{} run labels for {} shots", r.len(), shots.len())));
+        }
+    }
+    let groups = group_runs(shots.len(), runs);
+    let mut out = vec![Corrected::uncorrected(0); shots.len()];
+    let (mut run_reports, mut warnings, mut notes) = (Vec::new(), Vec::new(), Vec::new());
+    let (mode, drift) = match method {
+        Method::Axial => (Mode::Axial, None),
+        Method::Msa { drift, .. } => (Mode::Msa, drift),
+    };
+    match method {
+        Method::Axial => {
+            let results: Vec<axial::AxialShot> = shots.iter().map(|s| axial::axial_shot(s, setup)).collect();
+            if let Some(first) = results.first().filter(|_| results.iter().all(|r| r.fit.is_err())) {
+                let why = first.fit.as_ref().err().cloned().unwrap_or_default();
+                return Err(Error::csv(
+                    shots[0].line,
+                    None,
+                    None,
+                    format!("the reference makes the axial correction degenerate for every shot: {why}"),
+                ));
+            }
+            for (label, idx) in &groups {
+                let cost: Vec<f64> = idx.iter().filter_map(|&i| results[i].fit.as_ref().ok().map(|f| f.cost)).collect();
+                run_reports.push(Run {
+                    run: label.clone(),
+                    shots: idx.len(),
+                    lines: idx.iter().map(|&i| shots[i].line).collect(),
+                    chi2_dof: (!cost.is_empty()).then(|| cost.iter().sum::<f64>() / cost.len() as f64),
+                    terms: Vec::new(),
+                    correlations: None,
+                    converged: None,
+                    iterations: None,
+                });
+            }
+            for (i, r) in results.iter().enumerate() {
+                out[i] = r.corrected(&shots[i], setup);
+            }
+            axial::notices(shots, &results, setup, &mut warnings);
+            notes.push(
+                "axial correction: per shot, gravity and the transverse field are kept and the axial component is the one that best fits the reference total field and dip".into(),
+            );
+        }
+        Method::Msa { prior, .. } => {
+            for (label, idx) in &groups {
+                let run_shots: Vec<Shot> = idx.iter().map(|&i| shots[i]).collect();
+                let r = msa::run(label, &run_shots, setup, &prior)?;
+                for (k, &i) in idx.iter().enumerate() {
+                    out[i] = r.shots[k].clone();
+                }
+                warnings.extend(resolve::notices(label, &run_shots, &r));
+                run_reports.push(r.report);
+            }
+            notes.push(
+                "MSA: b_z absorbs the run's axial interference (the drill string's field along the tool is a constant Bz bias along a run), so its estimate is the sensor's residual b_z plus that field and its prior σ includes the axial allowance".into(),
+            );
+        }
+    }
+    let weak: Vec<usize> = out.iter().filter(|c| c.weak && c.azimuth_deg.is_some()).map(|c| c.line).collect();
+    if !weak.is_empty() {
+        warnings.push(Notice {
+            code: "weak_azimuth",
+            run: None,
+            message: format!(
+                "{} shot(s) corrected with an azimuth σ above {}° (lines {}): weak, not to be trusted as corrected",
+                weak.len(),
+                setup.weak_azimuth_deg,
+                lines_text(&weak)
+            ),
+            lines: weak,
+            terms: Vec::new(),
+        });
+    }
+    Ok(Correction {
+        mode,
+        reference_sigma: setup.sigma,
+        weak_azimuth_deg: setup.weak_azimuth_deg,
+        drift,
+        runs: run_reports,
+        shots: out,
+        warnings,
+        notes,
+    })
+}
+
+/// Lines in words: `3, 7, 12` (the first 20, then how many more).
+pub(crate) fn lines_text(lines: &[usize]) -> String {
+    let mut s: Vec<String> = lines.iter().take(20).map(|l| l.to_string()).collect();
+    if lines.len() > 20 {
+        s.push(format!("… {} more", lines.len() - 20));
+    }
+    s.join(", ")
+}

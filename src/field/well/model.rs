@@ -1,0 +1,277 @@
+//! An error model: the Rev5 term set, or the module's own — its 14 sensor terms replaced
+//! by what its calibration measured — written as JSON (the ISCWSA error-model JSON
+//! layout: `metadata`, `parameters`, `terms[]` with `name`, `value`, `units`,
+//! `propagation_mode` and the weighting formulas) and as IPM text.
+//!
+//! A sensor term of this module is √(se² + drift²): se the calibration's standard error
+//! as the certificate takes it for its ISCWSA ratios (a bias as its effect on the
+//! corrected reading in m/s² or nT, a scale as σ(m_ii)/m_ii; an x/y term the larger of
+//! the two axes), drift the change since a previous calibration of the module (a bias
+//! change Δb as A·Δb in the same units, a scale change as Δm_ii/m_ii). Without a previous
+//! calibration drift is 0 and the model says "bench only: no drift allowance".
+
+use super::propagate::XCL_TORTUOSITY;
+use super::terms::{self, Term, Weighting};
+use crate::base::params::Sensor;
+use crate::field::calfile::Calibration;
+use crate::field::certificate::{certificate, CertificateOptions};
+use crate::field::compare::compare;
+use crate::{Error, Result};
+use nalgebra::Vector3;
+use serde::Serialize;
+use serde_json::{json, Value};
+
+/// The `schema` of drillcal's error-model JSON.
+pub const SCHEMA: &str = "drillcal.errormodel/1";
+/// What a model without a previous calibration says.
+pub const BENCH_ONLY: &str = "bench only: no drift allowance";
+
+/// Where a sensor term's magnitude came from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Measured {
+    /// The calibration's standard error, in the term's unit.
+    pub se: f64,
+    /// The change since the previous calibration (0 without one).
+    pub drift: f64,
+    /// The Rev5 magnitude it replaces.
+    pub rev5: f64,
+}
+
+/// An error model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ErrorModel {
+    pub short_name: String,
+    pub long_name: String,
+    pub terms: Vec<Term>,
+    /// Per term: `Some` where the calibration set it.
+    pub measured: Vec<Option<Measured>>,
+    pub bench_only: bool,
+    pub notes: Vec<String>,
+}
+
+impl ErrorModel {
+    /// ISCWSA MWD Rev5 at the Rev 5.11 magnitudes.
+    pub fn rev5() -> ErrorModel {
+        let terms = terms::rev5();
+        ErrorModel {
+            short_name: "ISCWSA MWD Rev5".into(),
+            long_name: "ISCWSA MWD Revision 5 (Rev 5.11 magnitudes)".into(),
+            measured: vec![None; terms.len()],
+            terms,
+            bench_only: false,
+            notes: vec![],
+        }
+    }
+
+    /// The model of the module a calibration describes (see the module docs).
+    pub fn from_calibration(cal: &Calibration, previous: Option<&Calibration>, o: &CertificateOptions) -> Result<ErrorModel> {
+        let mut m = ErrorModel::rev5();
+        m.short_name = match cal.meta.get("serial").or(cal.meta.get("module")) {
+            Some(s) => format!("drillcal MWD {s}"),
+            None => "drillcal MWD module".into(),
+        };
+        m.long_name = "ISCWSA MWD Rev5 with this module's sensor terms from its calibration".into();
+        let cert = certificate(cal, None, o)?;
+        let cmp = previous.map(|p| compare(p, cal)).transpose()?;
+        m.bench_only = cmp.is_none();
+        if m.bench_only {
+            m.notes.push(BENCH_ONLY.into());
+        }
+        for sensor in Sensor::BOTH {
+            let (Some(t), Some(tc)) = (cal.triad(sensor), cert.triads.iter().find(|c| c.sensor == sensor)) else {
+                m.notes.push(format!("no {sensor} in the calibration: its terms stay at Rev5"));
+                continue;
+            };
+            let what =
+                |k: &str| Error::input("errormodel", format!("the {sensor} has no standard error for {k}: its ISCWSA terms cannot be set"));
+            let si = tc.unit.si.ok_or_else(|| {
+                Error::input(
+                    "errormodel",
+                    format!("the {sensor}'s field unit is unknown ({}): give --{}-units", tc.unit.name, sensor.letter()),
+                )
+            })?;
+            let bias: Vec<f64> =
+                (0..3).map(|i| tc.error_model.bias_std[i].ok_or_else(|| what(["b_x", "b_y", "b_z"][i]))).collect::<Result<_>>()?;
+            let scale: Vec<f64> =
+                (0..3).map(|i| tc.error_model.scale_std[i].ok_or_else(|| what(["m_xx", "m_yy", "m_zz"][i]))).collect::<Result<_>>()?;
+            let (mut bias_drift, mut scale_drift) = ([0.0; 3], [0.0; 3]);
+            if let Some(c) = &cmp {
+                let diff = |name: &str| c.parameters.iter().find(|p| p.sensor == sensor && p.name == name).map_or(0.0, |p| p.diff);
+                let db = t.cal.a_matrix() * Vector3::new(diff("b_x"), diff("b_y"), diff("b_z"));
+                bias_drift = [0, 1, 2].map(|i| db[i].abs() * si);
+                scale_drift = [("m_xx", 0), ("m_yy", 3), ("m_zz", 5)].map(|(n, k)| (diff(n) / t.cal.m[k]).abs());
+            }
+            let xy = |v: &[f64], d: &[f64; 3]| (v[0].max(v[1]), d[0].max(d[1]));
+            let pre = if sensor == Sensor::Accelerometer { 'A' } else { 'M' };
+            let sets = [
+                (format!("{pre}BXY-TI1S"), xy(&bias, &bias_drift)),
+                (format!("{pre}BXY-TI2S"), xy(&bias, &bias_drift)),
+                (format!("{pre}BZ"), (bias[2], bias_drift[2])),
+                (format!("{pre}SXY-TI1S"), xy(&scale, &scale_drift)),
+                (format!("{pre}SXY-TI2S"), xy(&scale, &scale_drift)),
+                (format!("{pre}SXY-TI3S"), xy(&scale, &scale_drift)),
+                (format!("{pre}SZ"), (scale[2], scale_drift[2])),
+            ];
+            for (code, (se, drift)) in sets {
+                if let Some(k) = m.terms.iter().position(|t| t.code == code) {
+                    let rev5 = m.terms[k].magnitude;
+                    m.terms[k].magnitude = se.hypot(drift);
+                    m.measured[k] = Some(Measured { se, drift, rev5 });
+                }
+            }
+        }
+        Ok(m)
+    }
+
+    /// The model as JSON (see the module docs and docs/FORMATS.md).
+    pub fn to_json(&self) -> Value {
+        let terms: Vec<Value> = self
+            .terms
+            .iter()
+            .zip(&self.measured)
+            .map(|(t, m)| {
+                let [d, i, a] = formulas(t.weighting);
+                json!({
+                    "name": t.code,
+                    "description": t.description,
+                    "weighting_function": t.weighting.name(),
+                    "value": t.magnitude,
+                    "units": t.unit.text(),
+                    "propagation_mode": t.propagation.word(),
+                    "depth_formula": d,
+                    "inclination_formula": i,
+                    "azimuth_formula": a,
+                    "x_drillcal": match m {
+                        Some(m) => json!({"source": "calibration", "se": m.se, "drift": m.drift, "rev5_value": m.rev5}),
+                        None => json!({"source": "rev5"}),
+                    },
+                })
+            })
+            .collect();
+        json!({
+            "schema": SCHEMA,
+            "metadata": {
+                "short_name": self.short_name,
+                "long_name": self.long_name,
+                "revision_number": 5,
+                "source": "ISCWSA MWD Rev5 (SPE 67616, SPE 90408, SPE 187249); sensor terms from the calibration where x_drillcal.source is calibration",
+                "tool_type": "Magnetic",
+                "framework": "ISCWSA Rev5",
+                "generated_by": format!("drillcal {} ({})", crate::build::VERSION, crate::build::COMMIT),
+                "bench_only": self.bench_only,
+                "notes": self.notes,
+            },
+            "parameters": { "inc_min": 0, "inc_max": 180, "XCLTortuosity": XCL_TORTUOSITY },
+            "terms": terms,
+        })
+    }
+
+    /// Reads drillcal's error-model JSON; another schema, an unknown weighting function or
+    /// a magnitude in the wrong unit is an error naming the term.
+    pub fn from_json(text: &str) -> Result<ErrorModel> {
+        let bad = |m: String| Error::input("model", m);
+        let v: Value = serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
+        match v.get("schema").and_then(Value::as_str) {
+            Some(SCHEMA) => {}
+            Some(s) => {
+                return Err(bad(format!("schema {s:?} is not an error model: expected {SCHEMA:?} (drillcal errormodel --format json)")))
+            }
+            None => return Err(bad(format!("no \"schema\": expected {SCHEMA:?} (drillcal errormodel --format json)"))),
+        }
+        let meta = &v["metadata"];
+        let text_of = |t: &Value, k: &str| t.get(k).and_then(Value::as_str).unwrap_or("").to_string();
+        let list = v.get("terms").and_then(Value::as_array).ok_or_else(|| bad("no \"terms\" list".into()))?;
+        let mut terms = Vec::with_capacity(list.len());
+        for (k, t) in list.iter().enumerate() {
+            let name = text_of(t, "name");
+            let value =
+                t.get("value").and_then(Value::as_f64).ok_or_else(|| bad(format!("term {} ({name}): no numeric \"value\"", k + 1)))?;
+            terms.push(Term::new(
+                &name,
+                &text_of(t, "weighting_function"),
+                value,
+                &text_of(t, "units"),
+                &text_of(t, "propagation_mode"),
+                &text_of(t, "description"),
+            )?);
+        }
+        if terms.is_empty() {
+            return Err(bad("the model has no terms".into()));
+        }
+        Ok(ErrorModel {
+            short_name: text_of(meta, "short_name"),
+            long_name: text_of(meta, "long_name"),
+            measured: vec![None; terms.len()],
+            terms,
+            bench_only: meta.get("bench_only").and_then(Value::as_bool).unwrap_or(false),
+            notes: meta
+                .get("notes")
+                .and_then(Value::as_array)
+                .map_or(vec![], |n| n.iter().filter_map(|x| x.as_str().map(String::from)).collect()),
+        })
+    }
+
+    /// The model as IPM text: `#` header lines, then one row per term and vector (`e`
+    /// depth, `i` inclination, `a` azimuth; a term with two vectors has two rows of one
+    /// name) with tie `r` / `s` / `w` / `g`, value, unit and formula, tab separated.
+    pub fn to_ipm(&self) -> String {
+        let mut o = format!(
+            "#ShortName:\t{}\n#Description:\t{}\n#Source:\tdrillcal {} ({})\n#Inclination Range Min:\t0 deg\n#Inclination Range Max:\t180 deg\n#XCL Tortuosity:\t1 deg/100ft\n",
+            self.short_name,
+            self.long_name,
+            crate::build::VERSION,
+            crate::build::COMMIT
+        );
+        for n in &self.notes {
+            o += &format!("#Note:\t{n}\n");
+        }
+        o += "#Name\tVector\tTie\tValue\tUnit\tFormula\n";
+        for t in &self.terms {
+            let tie = t.propagation.letter().to_ascii_lowercase();
+            for (vector, f) in ["e", "i", "a"].iter().zip(formulas(t.weighting)) {
+                if f != "0" {
+                    o += &format!("{}\t{vector}\t{tie}\t{}\t{}\t{f}\n", t.code, t.magnitude, t.unit.text());
+                }
+            }
+        }
+        o
+    }
+}
+
+/// The weighting formulas (depth, inclination, azimuth) in the IPM variables: inc, azt
+/// (true), azm (magnetic), tmd, tvd, dmd (course length), gtot, mtot, dip.
+fn formulas(w: Weighting) -> [&'static str; 3] {
+    use Weighting::*;
+    match w {
+        DREF => ["1", "0", "0"],
+        DSF => ["tmd", "0", "0"],
+        DST => ["tmd*tvd", "0", "0"],
+        ABXY_TI1 => ["0", "-cos(inc)/gtot", "cos(inc)*tan(dip)*sin(azm)/gtot"],
+        ABXY_TI2 => ["0", "0", "(1/tan(inc)-tan(dip)*cos(azm))/gtot"],
+        ABZ => ["0", "-sin(inc)/gtot", "sin(inc)*tan(dip)*sin(azm)/gtot"],
+        ASXY_TI1 => ["0", "sin(inc)*cos(inc)/sqrt(2)", "-sin(inc)*cos(inc)*tan(dip)*sin(azm)/sqrt(2)"],
+        ASXY_TI2 => ["0", "sin(inc)*cos(inc)/2", "-sin(inc)*cos(inc)*tan(dip)*sin(azm)/2"],
+        ASXY_TI3 => ["0", "0", "(sin(inc)*tan(dip)*cos(azm)-cos(inc))/2"],
+        ASZ => ["0", "-sin(inc)*cos(inc)", "sin(inc)*cos(inc)*tan(dip)*sin(azm)"],
+        MBXY_TI1 => ["0", "0", "-cos(inc)*sin(azm)/(mtot*cos(dip))"],
+        MBXY_TI2 => ["0", "0", "cos(azm)/(mtot*cos(dip))"],
+        MBZ => ["0", "0", "-sin(inc)*sin(azm)/(mtot*cos(dip))"],
+        MSXY_TI1 => ["0", "0", "sin(inc)*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/sqrt(2)"],
+        MSXY_TI2 => ["0", "0", "sin(azm)*(tan(dip)*sin(inc)*cos(inc)-cos(inc)^2*cos(azm)-cos(azm))/2"],
+        MSXY_TI3 => ["0", "0", "(cos(inc)*cos(azm)^2-cos(inc)*sin(azm)^2-tan(dip)*sin(inc)*cos(azm))/2"],
+        MSZ => ["0", "0", "-(sin(inc)*cos(azm)+tan(dip)*cos(inc))*sin(inc)*sin(azm)"],
+        AZ => ["0", "0", "1"],
+        DBH => ["0", "0", "1/(mtot*cos(dip))"],
+        AMIL => ["0", "0", "-sin(inc)*sin(azm)/(mtot*cos(dip))"],
+        SAG => ["0", "sin(inc)", "0"],
+        SAGE => ["0", "sin(inc)^0.25", "0"],
+        XYM1 => ["0", "abs(sin(inc))", "0"],
+        XYM2 => ["0", "0", "-1"],
+        XYM3 => ["0", "abs(cos(inc))*cos(azt)", "-abs(cos(inc))*sin(azt)/sin(inc)"],
+        XYM4 => ["0", "abs(cos(inc))*sin(azt)", "abs(cos(inc))*cos(azt)/sin(inc)"],
+        XYM3L => ["0", "abs(cos(inc))*cos(azt)*max(1,sqrt(10/dmd))", "-abs(cos(inc))*sin(azt)/sin(inc)*max(1,sqrt(10/dmd))"],
+        XYM4L => ["0", "abs(cos(inc))*sin(azt)*max(1,sqrt(10/dmd))", "abs(cos(inc))*cos(azt)/sin(inc)*max(1,sqrt(10/dmd))"],
+        XCLH => ["0", "dmd*max(abs(inc-inc_prev),xcltortuosity*dmd)", "0"],
+        XCLL => ["0", "0", "dmd*max(abs(sin(inc)*(azt-azt_prev)),xcltortuosity*dmd)/sin(inc)"],
+    }
+}

@@ -1,0 +1,71 @@
+//! The well: position uncertainty of a survey (CSV text) under the Rev5 model or a
+//! module's own, and that model from a calibration as JSON and IPM text.
+
+use super::{err, from_js, to_js};
+use crate::field::certificate::CertificateOptions;
+use crate::field::well::model::ErrorModel;
+use crate::field::well::survey::{self, HeaderOptions};
+use serde::{Deserialize, Serialize};
+use wasm_bindgen::prelude::*;
+
+/// Options of [`uncertainty_csv`]: header values beside the file, the ellipse's k.
+#[derive(Deserialize, Default)]
+#[serde(default)]
+struct Options {
+    header: HeaderOptions,
+    sigma: Option<f64>,
+}
+
+/// A model from the page: `undefined` or `"rev5"` is Rev5; else a model JSON (object or text).
+fn model(v: &JsValue) -> Result<ErrorModel, JsError> {
+    if v.is_undefined() || v.is_null() || v.as_string().as_deref() == Some("rev5") {
+        return Ok(ErrorModel::rev5());
+    }
+    let text = match v.as_string() {
+        Some(t) => t,
+        None => js_sys::JSON::stringify(v).map_err(|_| JsError::new("model: not an error model"))?.into(),
+    };
+    ErrorModel::from_json(&text).map_err(err)
+}
+
+/// Positions and the position uncertainty at every station of a survey (CSV text);
+/// `model` as [`model`], options `{header: {total_field_nt, dip_deg, declination_deg,
+/// place, …}, sigma}`.
+#[wasm_bindgen(js_name = uncertaintyCsv)]
+pub fn uncertainty_csv(csv: &str, model_js: JsValue, options: JsValue) -> Result<JsValue, JsError> {
+    let o: Options = from_js(options, "options")?;
+    let m = model(&model_js)?;
+    let s = survey::parse(csv, &o.header).map_err(err)?;
+    to_js(&crate::field::well::uncertainty(&s, &m.terms, &m.short_name, o.sigma.unwrap_or(2.0)).map_err(err)?)
+}
+
+/// `{json, ipm}` of a module's error model from its calibration (and a previous one).
+#[wasm_bindgen(js_name = errorModel)]
+pub fn error_model(cal: JsValue, previous: JsValue, options: JsValue) -> Result<JsValue, JsError> {
+    #[derive(Serialize)]
+    struct Out {
+        json: serde_json::Value,
+        ipm: String,
+    }
+    let c = super::check::calibration(&cal, "calibration")?;
+    let p = if previous.is_undefined() || previous.is_null() {
+        None
+    } else {
+        Some(super::check::calibration(&previous, "previous calibration")?)
+    };
+    let o: CertificateOptions = from_js(options, "options")?;
+    let m = ErrorModel::from_calibration(&c, p.as_ref(), &o).map_err(err)?;
+    to_js(&Out { json: m.to_json(), ipm: m.to_ipm() })
+}
+
+/// `{json, ipm}` of the ISCWSA MWD Rev5 model.
+#[wasm_bindgen(js_name = rev5Model)]
+pub fn rev5_model() -> Result<JsValue, JsError> {
+    #[derive(Serialize)]
+    struct Out {
+        json: serde_json::Value,
+        ipm: String,
+    }
+    let m = ErrorModel::rev5();
+    to_js(&Out { json: m.to_json(), ipm: m.to_ipm() })
+}

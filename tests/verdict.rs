@@ -1,0 +1,229 @@
+//! The verdict on simulated calibrations: clean table runs pass, hand-moved logs fail
+//! with the motion reason, a mislabelled orientation is named, mapping faults get the one
+//! mapping per triad that fixes them, a wrong typed dip is caught. Runs natively and in
+//! wasm; the false-alarm table over 1,000 clean runs is `cargo test --release --test
+//! verdict -- --ignored false_alarms --nocapture`.
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+use drillcal::base::axes::AxisMap;
+use drillcal::base::geometry::Orientation;
+use drillcal::base::params::Sensor;
+use drillcal::base::samples::Samples;
+use drillcal::calibrate::verdict::{Code, Status, Verdict};
+use drillcal::calibrate::{calibrate, Options, Report};
+use drillcal::simulate::handheld::{handheld, HandheldOptions};
+use drillcal::simulate::{faults, simulate, simulate_over, Rng, SimOptions, TriadTruth};
+
+/// Reading noise of a module fit for the MWD error model: 10⁻⁴ g and 10⁻⁴ of the field
+/// (5 nT at 50,000 nT) per reading, what a dwell of a few seconds gives.
+const MWD_NOISE: f64 = 1e-4;
+
+fn clean(profile: &str, seed: u64) -> SimOptions {
+    SimOptions { dip_deg: 73.0, profile: profile.into(), seed, noise_g: MWD_NOISE, noise_h: MWD_NOISE, ..Default::default() }
+}
+
+fn calibrated(s: &Samples, dip: Option<f64>) -> Report {
+    calibrate(s, &Options { dip_deg: dip, ..Default::default() }).expect("calibrates")
+}
+
+fn describe(v: &Verdict) -> String {
+    v.reasons.iter().map(|r| format!("[{} {:?}] {}", r.status, r.code, r.message)).collect::<Vec<_>>().join("\n")
+}
+
+/// The optimized profile at 73° (3 stations × 4 rolls), computed once per test.
+fn optimized_stations() -> Vec<Orientation> {
+    let o = drillcal::design::optimize::optimize(73.0, &Default::default()).expect("optimizes");
+    o.orientations.iter().map(|s| Orientation::new(s.alpha_i_deg, s.alpha_m_deg, s.alpha_o_deg)).collect()
+}
+
+/// The six kinds of clean table run, each from `seed`.
+fn clean_runs(seed: u64, optimized: &[Orientation]) -> Vec<(&'static str, Samples)> {
+    let mut runs = vec![
+        ("dual", simulate(&clean("dual", seed)).expect("sim").samples()),
+        ("common", simulate(&clean("common", seed)).expect("sim").samples()),
+        ("optimized", simulate_over(&clean("optimized", seed), optimized).expect("sim").samples()),
+        ("repeats", simulate(&SimOptions { repeats: 3, ..clean("common", seed) }).expect("sim").samples()),
+    ];
+    // a systematic residual of 3 noise σ per orientation, read 4 times each
+    let mut sys = simulate(&SimOptions { repeats: 4, ..clean("dual", seed) }).expect("sim");
+    faults::with_orientation_residual(&mut sys, 3.0 * MWD_NOISE, seed).expect("residual");
+    runs.push(("systematic", sys.samples()));
+    let oven = SimOptions { temps: vec![25.0, 60.0, 95.0, 130.0, 165.0], ..clean("common", seed) };
+    runs.push(("temperature", simulate(&oven).expect("sim").samples()));
+    runs
+}
+
+#[test]
+fn clean_table_runs_pass() {
+    let optimized = optimized_stations();
+    for (kind, s) in clean_runs(1, &optimized) {
+        let r = calibrated(&s, Some(73.0));
+        assert_eq!(r.verdict.status, Status::Pass, "{kind}: {}", describe(&r.verdict));
+        assert!(r.verdict.reasons.is_empty(), "{kind}");
+    }
+}
+
+#[test]
+fn hand_moved_logs_fail_with_the_motion_reason() {
+    let seeds = 100;
+    let mut missed = vec![];
+    for seed in 1..=seeds {
+        let log = handheld(&HandheldOptions::random(seed)).expect("log");
+        let r = calibrated(&log.samples(), None);
+        let motion = r.verdict.reasons.iter().find(|x| x.code == Code::Motion);
+        match motion {
+            Some(m) if r.verdict.status == Status::Fail => {
+                assert!(m.message.contains("a table calibration needs readings at rest"), "{}", m.message);
+                assert!(m.value.unwrap_or(0.0) > m.limit.unwrap_or(1.0));
+            }
+            _ => missed.push((seed, log.g.len(), describe(&r.verdict))),
+        }
+    }
+    eprintln!("motion found in {} of {seeds} hand-moved logs", seeds as usize - missed.len());
+    assert!(missed.len() * 100 <= seeds as usize, "missed: {missed:#?}");
+}
+
+/// One orientation read with the table at 90° where the file says 45°: not a pass, and
+/// the rows are named.
+#[test]
+fn a_mislabelled_orientation_is_named() {
+    for repeats in [1, 2] {
+        let o = SimOptions { repeats, ..clean("dual", 5) };
+        let p = drillcal::profile::Profile::new(73.0, &Default::default()).expect("profile");
+        let stations: Vec<Orientation> = p.profiles.dual.iter().map(|s| s.orientation()).collect();
+        let k = stations.iter().position(|s| s.alpha_m_deg == 45.0 && s.alpha_i_deg == 0.0).expect("a 45° station");
+        let mut rng = Rng::new(5);
+        let acc = TriadTruth::random(&mut rng, &o.errors, o.noise_g, o.g);
+        let mag = TriadTruth::random(&mut rng, &o.errors, o.noise_h, o.h);
+        let actual = Orientation::new(0.0, 90.0, 0.0);
+        let sim = faults::mislabelled(&o, acc, mag, &stations, k, actual).expect("sim");
+        let lines = faults::lines_at(&sim, &stations[k]);
+        let r = calibrated(&sim.samples(), Some(73.0));
+        assert_ne!(r.verdict.status, Status::Pass, "{}", describe(&r.verdict));
+        let named: Vec<usize> = r.verdict.reasons.iter().flat_map(|x| x.lines.iter().copied()).collect();
+        assert!(lines.iter().all(|l| named.contains(l)), "repeats {repeats}: lines {lines:?} not all named: {}", describe(&r.verdict));
+        assert!(named.iter().all(|l| lines.contains(l)), "repeats {repeats}: other lines named too: {named:?} vs {lines:?}");
+    }
+}
+
+/// The magnetometer's columns permuted (its y and z swapped and x negated): fail, with
+/// the mapping that undoes it, and nothing said about the accelerometer.
+#[test]
+fn a_permuted_magnetometer_fails_with_its_mapping() {
+    let map = AxisMap::parse("-X+Z+Y", "test").expect("map");
+    for (angles, dip) in [(true, Some(73.0)), (false, None)] {
+        let mut sim = simulate(&clean("dual", 3)).expect("sim");
+        faults::permute_magnetometer(&mut sim, map);
+        let mut s = sim.samples();
+        if !angles {
+            s.angles = None;
+        }
+        let r = calibrated(&s, dip);
+        assert_eq!(r.verdict.status, Status::Fail, "{}", describe(&r.verdict));
+        let m: Vec<_> = r.verdict.reasons.iter().filter(|x| x.code == Code::AxisMapping).collect();
+        assert_eq!(m.len(), 1, "angles {angles}: {}", describe(&r.verdict));
+        assert_eq!(m[0].sensor, Some(Sensor::Magnetometer));
+        let fix = AxisMap::parse(m[0].mapping.as_deref().unwrap_or(""), "fix").expect("a mapping");
+        // applied once, it gives a clean calibration
+        let again = calibrate(&s, &Options { dip_deg: dip, h_axes: Some(fix.to_string()), ..Default::default() }).expect("calibrates");
+        assert!(!again.verdict.has(Code::AxisMapping), "angles {angles}, fix {fix}: {}", describe(&again.verdict));
+        assert!(again.quality.dip_std_deg.unwrap_or(9.0) < 0.05, "{:?}", again.quality.dip_std_deg);
+    }
+}
+
+/// The 73° example with its gx column negated: one accelerometer mapping, and nothing
+/// about the magnetometer, motion or gross errors.
+#[test]
+fn a_mirrored_accelerometer_axis_gets_one_mapping() {
+    let mut s = simulate(&SimOptions { seed: 1, ..Default::default() }).expect("sim").samples();
+    for g in s.g.iter_mut().flatten() {
+        g[0] = -g[0];
+    }
+    let r = calibrated(&s, Some(73.0));
+    assert_eq!(r.verdict.status, Status::Fail);
+    assert_eq!(r.verdict.reasons.len(), 1, "{}", describe(&r.verdict));
+    let m = &r.verdict.reasons[0];
+    assert_eq!((m.code, m.sensor, m.mapping.as_deref()), (Code::AxisMapping, Some(Sensor::Accelerometer), Some("-X+Y+Z")));
+    // the warnings suggest the same, and only that
+    let suggested: Vec<_> = r.warnings.iter().filter_map(|w| w.suggested_mapping()).collect();
+    assert_eq!(suggested, vec![(Sensor::Accelerometer, "-X+Y+Z")], "{:?}", r.warnings);
+    assert!(r.excluded_rows.is_empty());
+    let fixed = calibrate(&s, &Options { dip_deg: Some(73.0), g_axes: Some("-X+Y+Z".into()), ..Default::default() }).expect("calibrates");
+    assert!(!fixed.verdict.has(Code::AxisMapping), "{}", describe(&fixed.verdict));
+}
+
+/// Dip 60 typed on the 73° example: fail, saying both dips.
+#[test]
+fn a_wrong_typed_dip_fails_saying_both() {
+    let s = simulate(&clean("common", 1)).expect("sim").samples();
+    let r = calibrated(&s, Some(60.0));
+    let d = r.verdict.reasons.iter().find(|x| x.code == Code::DipDisagrees).expect("dip reason");
+    assert_eq!(d.status, Status::Fail);
+    assert!(d.message.contains("60.00°") && d.message.contains("73.0"), "{}", d.message);
+    assert!((d.value.unwrap_or(0.0) - 13.0).abs() < 0.2, "{:?}", d.value);
+    // within 0.5° of the data's dip: no reason (the WMM's own uncertainty is ~0.3°)
+    let near = calibrated(&s, Some(73.3));
+    assert!(!near.verdict.has(Code::DipDisagrees), "{}", describe(&near.verdict));
+}
+
+/// A static table run with repeats and a systematic residual per orientation much larger
+/// than the noise is not called moving, however serially correlated its residual is.
+#[test]
+fn repeats_with_a_systematic_residual_are_not_motion() {
+    for (repeats, size) in [(2, 10.0), (5, 10.0), (20, 30.0)] {
+        let mut sim = simulate(&SimOptions { repeats, ..clean("dual", 2) }).expect("sim");
+        faults::with_orientation_residual(&mut sim, size * MWD_NOISE, 2).expect("residual");
+        let s = sim.samples();
+        let r = calibrated(&s, Some(73.0));
+        let tests = drillcal::calibrate::verdict::motion::test(&s, &r);
+        assert!(!r.verdict.has(Code::Motion), "repeats {repeats}: {tests:?}\n{}", describe(&r.verdict));
+        // the plain lag-1 autocorrelation over every row is high: the test must not use it
+        assert!(tests.iter().all(|t| t.repeats >= (repeats - 1) * 24 - 2), "{tests:?}");
+    }
+}
+
+/// `--limits` changes the acceptance limits: a tight dip limit makes a clean run `review`.
+#[test]
+fn limits_change_the_acceptance_reasons() {
+    let s = simulate(&clean("dual", 1)).expect("sim").samples();
+    let tight = calibrate(&s, &Options { dip_deg: Some(73.0), limits: Some("dip=0.005,b=0.00005".into()), ..Default::default() }).expect("ok");
+    assert_eq!(tight.verdict.status, Status::Review, "{}", describe(&tight.verdict));
+    assert!(tight.verdict.has(Code::DipSpread) && tight.verdict.has(Code::BTotal), "{}", describe(&tight.verdict));
+    let bad = calibrate(&s, &Options { limits: Some("dip=abc".into()), ..Default::default() });
+    assert!(bad.expect_err("refused").to_string().starts_with("limits dip: cannot read"));
+}
+
+/// The false-alarm rate of every reason over 1,000 clean runs of each kind.
+#[test]
+#[ignore = "about a minute in release: cargo test --release --test verdict -- --ignored false_alarms --nocapture"]
+fn false_alarms() {
+    let runs = 1000;
+    let optimized = optimized_stations();
+    let mut counts: std::collections::BTreeMap<(String, String), usize> = Default::default();
+    let mut kinds = vec![];
+    for seed in 1..=runs {
+        for (kind, s) in clean_runs(seed, &optimized) {
+            if seed == 1 {
+                kinds.push(kind);
+            }
+            let r = calibrated(&s, Some(73.0));
+            *counts.entry((kind.to_string(), r.verdict.status.to_string())).or_default() += 1;
+            let mut codes: Vec<String> = r.verdict.reasons.iter().map(|x| format!("{}:{:?}", x.status, x.code)).collect();
+            codes.dedup();
+            for c in codes {
+                *counts.entry((kind.to_string(), c)).or_default() += 1;
+            }
+        }
+    }
+    println!("| run ({runs} each) | pass | review | fail | reasons (runs) |\n|---|---|---|---|---|");
+    for kind in kinds {
+        let get = |k: &str| counts.get(&(kind.to_string(), k.to_string())).copied().unwrap_or(0);
+        let reasons: Vec<String> = counts.iter().filter(|((k, c), _)| k == kind && c.contains(':')).map(|((_, c), n)| format!("{c} {n}")).collect();
+        println!("| {kind} | {} | {} | {} | {} |", get("pass"), get("review"), get("fail"), reasons.join(", "));
+    }
+    assert_eq!(counts.iter().filter(|((_, c), _)| c == "fail").map(|(_, n)| n).sum::<usize>(), 0);
+}

@@ -1,0 +1,201 @@
+//! The module's error model (sensor terms from its calibration, drift from a previous one,
+//! JSON and IPM out, JSON back in) and the survey input's refusals; natively and in wasm.
+//! The command line's exit status and JSON keys natively.
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+use drillcal::field::calfile;
+use drillcal::field::certificate::{certificate, CertificateOptions};
+use drillcal::field::well::model::{ErrorModel, BENCH_ONLY};
+use drillcal::field::well::survey::{self, HeaderOptions, Place};
+use drillcal::field::well::terms::SENSOR_CODES;
+use drillcal::field::well::uncertainty;
+use serde_json::Value;
+
+const CAL: &str = include_str!("data/cal-temperature.json");
+
+/// The fixture with the magnetometer's z bias moved by `db` (raw nT).
+fn moved(db: f64) -> calfile::Calibration {
+    let mut v: Value = serde_json::from_str(CAL).expect("json");
+    let b = v["magnetometer"]["bias"][2].as_f64().unwrap_or(0.0);
+    v["magnetometer"]["bias"][2] = Value::from(b + db);
+    // the temperature model's constant term is the bias at its reference temperature
+    let p0 = v["magnetometer"]["temperature"]["coefficients"]["b_z"][0].as_f64().unwrap_or(0.0);
+    v["magnetometer"]["temperature"]["coefficients"]["b_z"][0] = Value::from(p0 + db);
+    calfile::load(&v.to_string()).expect("loads")
+}
+
+#[test]
+fn bench_only_model_takes_the_certificates_standard_errors() {
+    let cal = calfile::load(CAL).expect("loads");
+    let o = CertificateOptions::default();
+    let m = ErrorModel::from_calibration(&cal, None, &o).expect("model");
+    assert!(m.bench_only && m.notes.iter().any(|n| n == BENCH_ONLY), "{:?}", m.notes);
+    let cert = certificate(&cal, None, &o).expect("certificate");
+    let rev5 = ErrorModel::rev5();
+    for (k, t) in m.terms.iter().enumerate() {
+        if !SENSOR_CODES.contains(&t.code.as_str()) {
+            assert_eq!(t, &rev5.terms[k], "{} keeps its Rev5 magnitude", t.code);
+            continue;
+        }
+        let acc = t.code.starts_with('A');
+        let em = &cert.triads.iter().find(|c| (c.sensor.letter() == 'g') == acc).expect("triad").error_model;
+        let v = if t.code.contains("B") { em.bias_std } else { em.scale_std }.map(|x| x.expect("se"));
+        let want = if t.code.contains("XY") { v[0].max(v[1]) } else { v[2] };
+        assert!((t.magnitude - want).abs() <= 1e-15 * want, "{}: {} against {want}", t.code, t.magnitude);
+        assert!(t.magnitude > 0.0 && t.magnitude < rev5.terms[k].magnitude, "{}: {}", t.code, t.magnitude);
+    }
+}
+
+#[test]
+fn drift_adds_in_quadrature() {
+    let cal = calfile::load(CAL).expect("loads");
+    let o = CertificateOptions::default();
+    let bench = ErrorModel::from_calibration(&cal, None, &o).expect("bench");
+    let m = ErrorModel::from_calibration(&cal, Some(&moved(-100.0)), &o).expect("model");
+    assert!(!m.bench_only && m.notes.is_empty(), "{:?}", m.notes);
+    let k = m.terms.iter().position(|t| t.code == "MBZ").expect("MBZ");
+    let s = m.measured[k].clone().expect("measured");
+    // the corrected z axis sees A·Δb: A[2][2] Δb_z (A upper-triangular up to the small angles)
+    let a = cal.magnetometer.as_ref().expect("mag").cal.a_matrix();
+    let want = (a * nalgebra::Vector3::new(0.0, 0.0, 100.0))[2].abs();
+    assert!((s.drift - want).abs() < 1e-9 * want, "{} against {want}", s.drift);
+    assert!((m.terms[k].magnitude - s.se.hypot(s.drift)).abs() < 1e-12 * m.terms[k].magnitude);
+    assert_eq!(s.se, bench.terms[k].magnitude);
+    assert_eq!(s.rev5, 70.0);
+    // a term whose parameters did not move keeps its standard error
+    let j = m.terms.iter().position(|t| t.code == "ABZ").expect("ABZ");
+    assert_eq!(m.terms[j].magnitude, bench.terms[j].magnitude);
+}
+
+#[test]
+fn model_json_round_trips_and_other_schemas_are_refused() {
+    let cal = calfile::load(CAL).expect("loads");
+    let m = ErrorModel::from_calibration(&cal, None, &CertificateOptions::default()).expect("model");
+    let json = m.to_json();
+    assert_eq!(json["terms"].as_array().map(Vec::len), Some(35));
+    assert_eq!(json["terms"][19]["name"], "DEC-OH");
+    assert_eq!(json["terms"][19]["value"], 0.21);
+    assert_eq!(json["terms"][19]["propagation_mode"], "Global");
+    let back = ErrorModel::from_json(&json.to_string()).expect("reads back");
+    assert_eq!(back.terms.len(), m.terms.len());
+    for (b, t) in back.terms.iter().zip(&m.terms) {
+        // serde_json reads a float to within an ulp or two of what it wrote
+        assert!((b.magnitude - t.magnitude).abs() <= 4.0 * f64::EPSILON * t.magnitude, "{}", t.code);
+        assert_eq!((&b.code, b.weighting, b.unit, b.propagation), (&t.code, t.weighting, t.unit, t.propagation));
+    }
+    assert!(back.bench_only);
+    let e = ErrorModel::from_json(CAL).expect_err("a calibration file");
+    assert!(e.to_string().contains("is not an error model"), "{e}");
+    let mut bad = json.clone();
+    bad["terms"][12]["units"] = Value::from("deg");
+    let e = ErrorModel::from_json(&bad.to_string()).expect_err("unit");
+    assert!(e.to_string().contains("MBZ") && e.to_string().contains("takes nT"), "{e}");
+    let ipm = m.to_ipm();
+    assert!(ipm.starts_with("#ShortName:\tdrillcal MWD TEMP-1\n"), "{ipm}");
+    assert!(ipm.contains("#Note:\tbench only: no drift allowance\n"));
+    assert!(ipm.contains("\nDRFR\te\tr\t0.35\tm\t1\n") && ipm.contains("\nDEC-OH\ta\tg\t0.21\tdeg\t1\n"), "{ipm}");
+    // ABZ has an inclination and an azimuth row of one name
+    assert_eq!(ipm.lines().filter(|l| l.starts_with("ABZ\t")).count(), 2);
+}
+
+const HEAD: &str = "latitude,60\ntotal field (nT),50000\ndip,72\ndeclination,-4\n";
+
+#[test]
+fn survey_refusals_say_what_and_where() {
+    let o = HeaderOptions::default();
+    let e = survey::parse(&format!("{HEAD}md,inc,azi\n0,0,0\n100,5,10\n90,6,10\n"), &o).expect_err("md");
+    assert_eq!(e.to_string(), "line 8, column 1 (md): md must increase: 90 after 100");
+    let e = survey::parse(&format!("{HEAD}md,inc,azi\n0,0,0\n100,185,10\n"), &o).expect_err("inc");
+    assert_eq!(e.to_string(), "line 7, column 2 (inc): inclination 185° is outside 0–180°");
+    let e = survey::parse("dip,72\nmd,inc,azi\n0,0,0\n100,5,10\n", &o).expect_err("header");
+    assert!(e.to_string().starts_with("survey header: missing total field (nT), declination: add header lines"), "{e}");
+    assert!(e.to_string().contains("--lat --lon --date"), "{e}");
+    let e = survey::parse("total field,50,\ndip,72\ndeclination,1\nmd,inc,azi\n0,0,0\n100,5,10\n", &o).expect_err("µT");
+    assert!(e.to_string().contains("give it in nT"), "{e}");
+    // the World Magnetic Model fills what the file does not give
+    let place = HeaderOptions {
+        place: Some(Place { lat_deg: 60.0, lon_deg: 5.0, height_m: 0.0, date: "2026-01-01".into() }),
+        ..Default::default()
+    };
+    let s = survey::parse("md;inc;azi\n0;0;0\n100;5;10\n", &place).expect("wmm");
+    assert!((s.header.total_field_nt - 51_000.0).abs() < 2000.0 && (s.header.dip_deg - 73.0).abs() < 3.0, "{:?}", s.header);
+}
+
+#[test]
+fn a_straight_vertical_hole_has_the_depth_terms_alone_along_hole() {
+    // vertical: along hole is V; DRFR (random, 0.35 m) and DSFS (systematic, 0.00056·D)
+    // and DSTG (global, 2.5e-7·D·V) add along V; nothing else moves V
+    let s = survey::parse(&format!("{HEAD}md,inc,azi\n0,0,0\n500,0,0\n1000,0,0\n"), &HeaderOptions::default()).expect("survey");
+    let u = uncertainty(&s, &ErrorModel::rev5().terms, "rev5", 2.0).expect("u");
+    let vv = u.stations[2].cov_nev[2][2];
+    let want = 0.35f64.powi(2) + (0.00056 * 1000.0f64).powi(2) + (2.5e-7 * 1000.0 * 1000.0f64).powi(2);
+    assert!((vv - want).abs() < 1e-12, "{vv} against {want}");
+    assert!((u.stations[2].sigma_hla[2] - want.sqrt()).abs() < 1e-12);
+    let e = u.stations[2].ellipse;
+    assert!(e.semi_major >= e.semi_minor && e.semi_minor > 0.0, "{e:?}");
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+mod cli {
+    use std::process::Command;
+
+    fn drillcal(args: &[&str]) -> (i32, String, String) {
+        let out = Command::new(env!("CARGO_BIN_EXE_drillcal")).args(args).output().expect("runs");
+        (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    }
+
+    fn file(name: &str, text: &str) -> String {
+        let p = std::env::temp_dir().join(format!("drillcal-well-{}-{name}", std::process::id()));
+        std::fs::write(&p, text).expect("write");
+        p.to_string_lossy().into_owned()
+    }
+
+    #[test]
+    fn uncertainty_json_keys_and_bad_input_exit_2() {
+        let s = file("s.csv", &format!("{}md,inc,azi\n0,0,0\n300,10,40\n600,20,45\n", super::HEAD));
+        let (code, out, err) = drillcal(&["uncertainty", &s, "--format", "json", "--sigma", "2"]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+        let st = &v["stations"][2];
+        for k in ["md", "north", "east", "tvd", "cov_nev", "sigma_hla", "ellipse"] {
+            assert!(!st[k].is_null(), "{k}");
+        }
+        for k in ["semi_major", "semi_minor", "azimuth_deg"] {
+            assert!(st["ellipse"][k].is_number(), "{k}");
+        }
+        assert_eq!(st["cov_nev"].as_array().map(Vec::len), Some(3));
+        let (code, out, _) = drillcal(&["uncertainty", &s, "--format", "csv"]);
+        assert_eq!((code, out.lines().count()), (0, 4));
+        let bad = file("b.csv", "md,inc,azi\n0,0,0\n100,5,10\n");
+        let (code, _, err) = drillcal(&["uncertainty", &bad]);
+        assert_eq!(code, 2);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains("missing total field (nT), dip, declination"), "{err}");
+        let cal = file("cal.json", super::CAL);
+        let (code, _, err) = drillcal(&["uncertainty", &s, "--model", &cal]);
+        assert_eq!(code, 2);
+        assert!(err.contains("is not an error model"), "{err}");
+    }
+
+    #[test]
+    fn errormodel_formats() {
+        let cal = file("cal2.json", super::CAL);
+        let (code, out, err) = drillcal(&["errormodel", &cal]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("note: bench only: no drift allowance"), "{out}");
+        let (code, out, _) = drillcal(&["errormodel", &cal, "--previous", &cal, "--format", "json"]);
+        assert_eq!(code, 0);
+        let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+        assert_eq!(v["schema"], "drillcal.errormodel/1");
+        assert_eq!(v["metadata"]["bench_only"], false);
+        let m = file("m.json", &out);
+        let s = file("s2.csv", &format!("{}md,inc,azi\n0,0,0\n300,10,40\n", super::HEAD));
+        assert_eq!(drillcal(&["uncertainty", &s, "--model", &m]).0, 0);
+        let (code, out, _) = drillcal(&["errormodel", &cal, "--format", "ipm"]);
+        assert!(code == 0 && out.starts_with("#ShortName:"), "{out}");
+    }
+}

@@ -1,0 +1,46 @@
+// The Calibrate view's downloads: the calibration JSON, the coefficient CSV and the
+// corrected CSV (for a long file written on request: the same file and options once more).
+import { $, showAlert } from '../lib/dom.js';
+import { download } from '../lib/download.js';
+import { coefficientsCsvOf } from './temperature.js';
+
+/** Wires the download buttons to `view` (calibrate.js's state); baseName() names the files. */
+export function wireDownloads(view, baseName) {
+  $('#download-json').addEventListener('click', () => {
+    if (!view.lastReport) return;
+    const { corrected_csv, ...report } = view.lastReport;
+    download(`${baseName()}-calibration.json`, `${JSON.stringify(report, null, 2)}\n`, 'application/json');
+  });
+  const coefficients = () => {
+    if (!view.lastReport) return;
+    try {
+      download(`${baseName()}-coefficients.csv`, coefficientsCsvOf(view.lastReport));
+    } catch (err) {
+      showAlert($('#calib-error'), `Cannot write the coefficients: ${err.message}`);
+    }
+  };
+  $('#download-coefficients').addEventListener('click', coefficients);
+  $('#download-temp-coefficients').addEventListener('click', coefficients);
+  // the corrected CSV of a long file: the same file and options once more, with the CSV
+  $('#download-corrected').addEventListener('click', async () => {
+    const [report, source, button] = [view.lastReport, view.reportSource, $('#download-corrected')];
+    if (typeof report?.corrected_csv === 'string') return download(`${baseName()}-corrected.csv`, report.corrected_csv);
+    if (source?.kind !== 'file' || !view.worker) return;
+    const label = button.textContent;
+    button.disabled = true;
+    button.textContent = 'Writing the corrected CSV…';
+    try {
+      const { result } = await view.worker.run(
+        'calibrate',
+        { file: source.file, options: { ...view.reportOptions, corrected_csv: true } },
+        { cancel: 'terminate' },
+      );
+      if (view.lastReport === report) download(`${baseName()}-corrected.csv`, result.report.corrected_csv);
+    } catch (err) {
+      if (!err.cancelled) showAlert($('#calib-error'), `Cannot write the corrected CSV: ${err.message}`);
+    } finally {
+      button.textContent = label;
+      button.disabled = false;
+    }
+  });
+}

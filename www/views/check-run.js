@@ -1,0 +1,241 @@
+// The Check view's runs: the chosen calibration checked by the core, applied to the survey
+// (summary, plots, shots) and compared with the previous one; `view` is check.js's state.
+import { $, numberIn, showAlert } from '../lib/dom.js';
+import { esc, NB, sentence } from '../lib/format.js';
+import { renderWarnings } from '../lib/warnings.js';
+import { clearComparison, renderComparison } from './check-compare.js';
+import { drawChecks, renderShots } from './check-plots.js';
+import {
+  CHECK_NAMES,
+  flagsHint,
+  limitsText,
+  referenceText,
+  tableErrorsText,
+  unitOf,
+  unitsText,
+  wmmText,
+} from './check-text.js';
+
+const withoutCsv = ({ corrected_csv, ...report }) => report; // the corrected CSV is no part of a calibration
+
+export const refKind = () => $('input[name="chk-ref"]:checked').value;
+export const calKind = () => $('input[name="chk-cal"]:checked')?.value;
+export const hUnits = () => $('#chk-h-units').value.trim() || undefined;
+export const surveyArgs = (s) => (s.file ? { file: s.file } : { text: s.text });
+
+// the QC options the fields say
+function options() {
+  const lim = (id) => $(id).value.trim();
+  const o = { limits: `g=${lim('#chk-lim-g')},b=${lim('#chk-lim-b')},dip=${lim('#chk-lim-dip')}`, h_units: hUnits() };
+  if (refKind() === 'typed') {
+    const f = $('#chk-ref-field').value.trim();
+    const d = $('#chk-ref-dip').value.trim();
+    if (!f && !d) throw new Error('typed reference: give the total field, the dip or both');
+    if (f) o.reference_field = `${f}${$('#chk-ref-unit').value}`;
+    if (d) o.reference_dip_deg = numberIn('#chk-ref-dip');
+  } else if (refKind() === 'wmm') {
+    o.place = { lat_deg: numberIn('#chk-lat'), lon_deg: numberIn('#chk-lon'), date: $('#chk-date').value };
+    if ($('#chk-height').value.trim() !== '') o.place.height_m = numberIn('#chk-height');
+  }
+  return o;
+}
+
+/** Shows `message` (a sentence, with the fields its CLI flags are) or clears the alert. */
+export function error(message) {
+  const hint = message ? flagsHint([message]) : '';
+  showAlert($('#chk-error'), message ? sentence(message) + (hint ? ` (${hint})` : '') : '');
+}
+
+// what is on screen no longer follows the inputs: greyed, and said so
+function staleResults(view) {
+  $('#chk-results').classList.toggle('stale', !!view.report && !$('#chk-results').hidden);
+  $('#chk-compare').classList.toggle('stale', !$('#chk-compare').hidden);
+}
+
+export function buttons(view) {
+  const ok = !!view.cert;
+  $('#chk-apply').disabled = !(ok && view.survey);
+  $('#chk-print').disabled = !ok;
+  $('#chk-coeffs').disabled = !ok;
+}
+
+export function progress(label, fraction) {
+  $('#chk-progress').hidden = false;
+  $('#chk-progress-label').textContent = label;
+  const bar = $('#chk-progress-bar');
+  if (fraction == null) bar.removeAttribute('value');
+  else bar.value = fraction;
+}
+
+function calInfo(view, result) {
+  const m = result.meta ?? {};
+  const units = result.triads.map((t) => `${t.sensor} in ${t.unit?.name ?? 'field units'}`).join(', ');
+  const module = m.module ? `module ${esc(m.module)}` : 'no module recorded';
+  $('#chk-cal-info').innerHTML =
+    `<strong>${esc(view.cal.name)}</strong>: ${module}${m.date ? `, ${esc(m.date)}` : ''}; ` +
+    `steps ${(result.steps_run ?? []).map(esc).join(' ') || 'none'}; ${esc(units)}.`;
+}
+
+/** The calibration the radio buttons say, checked by the core (certificate() without a survey). */
+export async function choose(view) {
+  const kind = calKind();
+  const made = view.state.get('calibration');
+  view.cal =
+    kind === 'made' && made
+      ? { calibration: withoutCsv(made), name: 'the calibration just made', kind }
+      : kind === 'loaded' && view.loaded
+        ? { ...view.loaded, kind }
+        : null;
+  view.cert = null;
+  view.report = null;
+  view.applied = null;
+  $('#chk-results').hidden = true; // a refused calibration leaves no result on screen
+  clearComparison();
+  buttons(view);
+  view.job?.cancel();
+  view.seq.apply++;
+  view.seq.compare++;
+  if (!view.cal || !view.worker) return;
+  const req = ++view.seq.cal;
+  $('#chk-cal-info').textContent = `Checking ${view.cal.name}…`;
+  try {
+    const certificate = { h_units: hUnits() };
+    const { result } = await view.worker.run('certificate', { calibration: view.cal.calibration, certificate });
+    if (req !== view.seq.cal) return;
+    view.cert = result;
+    calInfo(view, result);
+    error('');
+  } catch (err) {
+    if (req !== view.seq.cal) return;
+    $('#chk-cal-info').innerHTML = `<strong>${esc(view.cal.name)}</strong>: not usable (see the message below).`;
+    error(err.message);
+    return buttons(view);
+  }
+  buttons(view);
+  if (view.survey) await apply(view);
+  if (view.previous) await compare(view);
+}
+
+/** Applies the chosen calibration to the survey (one job at a time; a newer one replaces it). */
+export async function apply(view) {
+  if (!view.cert || !view.survey) return;
+  let o;
+  try {
+    o = options();
+  } catch (err) {
+    staleResults(view);
+    return error(err.message);
+  }
+  view.job?.cancel();
+  const req = ++view.seq.apply;
+  const survey = view.survey;
+  error('');
+  progress(`Applying ${view.cal.name} to ${survey.name}…`, 0);
+  const reading = (f, stage) =>
+    stage === 'reading'
+      ? progress(`Reading ${survey.name}… ${Math.round(100 * f)}${NB}%`, f)
+      : progress(`Applying to ${survey.name}…`);
+  const job = view.worker.run(
+    'apply',
+    { calibration: view.cal.calibration, ...surveyArgs(survey), options: o },
+    // one long call into the core: only a new worker stops it
+    { cancel: 'terminate', progress: (f, stage) => req === view.seq.apply && reading(f, stage) },
+  );
+  view.job = job;
+  try {
+    const { result, ms } = await job;
+    if (req !== view.seq.apply) return;
+    view.report = result;
+    view.applied = { survey, options: o };
+    render(view, result, ms);
+  } catch (err) {
+    if (req !== view.seq.apply || err.cancelled) return;
+    error(view.report ? `${sentence(err.message)} The results below are from the previous run` : err.message);
+    staleResults(view);
+  } finally {
+    if (view.job === job) {
+      view.job = null;
+      $('#chk-progress').hidden = true;
+    }
+  }
+}
+
+/** Compares the chosen calibration with the previous one. */
+export async function compare(view) {
+  if (!view.cert || !view.previous) return;
+  const req = ++view.seq.compare;
+  try {
+    const args = { previous: view.previous.calibration, calibration: view.cal.calibration };
+    const { result } = await view.worker.run('compare', args);
+    if (req !== view.seq.compare) return;
+    const units = Object.fromEntries(view.cert.triads.map((t) => [t.sensor, t.unit?.name ?? 'field units']));
+    renderComparison(result, units, { previous: view.previous.name, current: view.cal.name });
+    $('#chk-compare').classList.remove('stale');
+  } catch (err) {
+    if (req !== view.seq.compare) return;
+    clearComparison();
+    error(`Previous calibration: ${err.message}`);
+  }
+}
+
+function summaryPairs(view, r, ms) {
+  const qc = r.qc;
+  const gUnit = unitOf(r.units, 'g');
+  const by = Object.entries(qc.failed_by ?? {})
+    .map(([k, v]) => `${CHECK_NAMES[k] ?? k} ${v}`)
+    .join(', ');
+  const run = `${esc(view.cal.name)} applied to ${esc(view.applied.survey.name)}`;
+  return [
+    ['Failed lines', qc.failed_lines.length ? qc.failed_lines.join(', ') : 'none'],
+    ['Failed by', `${by} <span class="muted">(shots; a shot may fail more than one)</span>`],
+    ['Reference', referenceText(qc.reference, gUnit)],
+    ...(qc.reference?.wmm ? [['Model', wmmText(qc.reference.wmm)]] : []),
+    ['Limits', limitsText(qc.limits, gUnit)],
+    ['Units', unitsText(r.units)],
+    ...(r.table_errors ? [['Against the table', tableErrorsText(r.table_errors)]] : []),
+    ['Run', `${run}: ${r.rows.length} shots in ${(ms / 1000).toFixed(2)}${NB}s`],
+  ];
+}
+
+function render(view, r, ms) {
+  const qc = r.qc;
+  $('#chk-results').hidden = false;
+  $('#chk-results').classList.remove('stale');
+  const n = r.rows.length;
+  const verdict = $('#chk-verdict');
+  verdict.className = `verdict ${qc.pass ? 'pass' : 'fail'}`;
+  verdict.textContent = qc.pass
+    ? `✓ PASS: all ${qc.rows_passed} of ${n} shots within the limits.`
+    : `✗ FAIL: ${qc.rows_failed} of ${n} shots outside a limit (${qc.rows_passed} pass).`;
+  $('#chk-summary').innerHTML = summaryPairs(view, r, ms)
+    .map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`)
+    .join('');
+  renderWarnings($('#chk-warnings'), r.warnings ?? []);
+  const notes = r.notes ?? [];
+  const hint = flagsHint([...notes, ...(r.warnings ?? []).map((w) => w.message ?? w)]);
+  $('#chk-notes').innerHTML =
+    notes.map((t) => `<li>${esc(t)}</li>`).join('') + (hint ? `<li class="muted">${esc(hint)}</li>` : '');
+  shots(view);
+  drawChecks(r);
+}
+
+/** The table of shots (all, or the failed ones). */
+export function shots(view) {
+  if (view.report) $('#chk-shots-hint').textContent = renderShots(view.report, $('#chk-only-failed').checked);
+}
+
+/** The model's figures for the typed place and date, as soon as they are typed. */
+export function wmmPreview(view) {
+  const info = $('#chk-wmm-info');
+  if (refKind() !== 'wmm' || !view.core) {
+    info.textContent = '';
+    return;
+  }
+  const height = $('#chk-height').value.trim() === '' ? 0 : numberIn('#chk-height');
+  try {
+    const f = view.core.wasm.fieldAt(numberIn('#chk-lat'), numberIn('#chk-lon'), height, $('#chk-date').value);
+    info.innerHTML = wmmText(f);
+  } catch (err) {
+    info.innerHTML = `<span class="warn-text">⚠ ${esc(sentence(err.message))}</span>`;
+  }
+}
