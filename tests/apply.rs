@@ -300,7 +300,7 @@ fn hand_made_temperature_model() {
     // without a temperature column: corrected at the reference temperature, with a note
     let s25 = drillcal::base::samples::Samples { temp: None, ..s };
     let r = apply(&cal, &s25, &ApplyOptions { limits: Some("g=off,b=off,dip=off".into()), ..Default::default() }).expect("applies");
-    assert!(r.notes.iter().any(|n| n.contains("no temperature column")), "{:?}", r.notes);
+    assert!(r.notes.iter().any(|n| matches!(n, Warning::TemperatureNotRead { column: None, .. })), "{:?}", r.notes);
     let at_ref: [f64; 3] = cal.accelerometer.as_ref().expect("g").correct(&g[0], None).into();
     assert_eq!(r.rows[0].g.expect("g"), at_ref);
     // an edited p_0 is refused

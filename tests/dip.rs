@@ -62,3 +62,18 @@ fn world_magnetic_model() {
     assert!(field_at(91.0, 0.0, 0.0, "2026-01-01").expect_err("lat").to_string().starts_with("latitude:"));
     assert!(field_at(0.0, 0.0, 0.0, "2026-13-01").expect_err("date").to_string().starts_with("date: cannot read"));
 }
+
+/// Options that come as data (the page's) take the dip as a number or as text, parsed
+/// once where they are read.
+#[test]
+fn options_take_the_dip_as_number_or_text() {
+    use drillcal::calibrate::Options;
+    let dip = |json: &str| serde_json::from_str::<Options>(json).map(|o| o.dip_deg).map_err(|e| e.to_string());
+    assert_eq!(dip(r#"{"dip": "61°50'"}"#), Ok(Some(61.0 + 50.0 / 60.0)));
+    assert_eq!(dip(r#"{"dip": -35.5}"#), Ok(Some(-35.5)));
+    assert_eq!(dip(r#"{"dip_deg": 73}"#), Ok(Some(73.0)));
+    assert_eq!(dip(r#"{"dip": "  "}"#), Ok(None));
+    assert_eq!(dip(r#"{}"#), Ok(None));
+    assert!(dip(r#"{"dip": "95"}"#).is_err_and(|e| e.contains("dip")), "a dip beyond 90° is refused");
+    assert!(dip(r#"{"dip": 95}"#).is_err(), "as a number too");
+}

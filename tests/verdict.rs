@@ -67,24 +67,33 @@ fn clean_table_runs_pass() {
     }
 }
 
+/// Hand-moved logs (10–100 Hz, 0.01–0.1 g of acceleration, 20–60 s): the motion reason
+/// in at least 99 % of those that calibrate; a log the hand did not turn through enough
+/// orientations is refused as unobservable (not a pass either), in at most 2 %.
 #[test]
 fn hand_moved_logs_fail_with_the_motion_reason() {
     let seeds = 100;
-    let mut missed = vec![];
+    let (mut missed, mut refused, mut lowest) = (vec![], 0, f64::INFINITY);
     for seed in 1..=seeds {
         let log = handheld(&HandheldOptions::random(seed)).expect("log");
-        let r = calibrated(&log.samples(), None);
-        let motion = r.verdict.reasons.iter().find(|x| x.code == Code::Motion);
-        match motion {
+        let Ok(r) = calibrate(&log.samples(), &Options::default()) else {
+            refused += 1;
+            continue;
+        };
+        match r.verdict.reasons.iter().find(|x| x.code == Code::Motion) {
             Some(m) if r.verdict.status == Status::Fail => {
                 assert!(m.message.contains("a table calibration needs readings at rest"), "{}", m.message);
-                assert!(m.value.unwrap_or(0.0) > m.limit.unwrap_or(1.0));
+                let (v, l) = (m.value.unwrap_or(0.0), m.limit.unwrap_or(1.0));
+                assert!(v > l, "{v} {l}");
+                lowest = lowest.min(v / l);
             }
             _ => missed.push((seed, log.g.len(), describe(&r.verdict))),
         }
     }
-    eprintln!("motion found in {} of {seeds} hand-moved logs", seeds as usize - missed.len());
-    assert!(missed.len() * 100 <= seeds as usize, "missed: {missed:#?}");
+    let tested = seeds as usize - refused;
+    eprintln!("motion found in {} of {tested} hand-moved logs ({refused} refused as unobservable); smallest autocorrelation / limit {lowest:.2}", tested - missed.len());
+    assert!(refused * 50 <= seeds as usize, "{refused} refused");
+    assert!(missed.len() * 100 <= tested, "missed: {missed:#?}");
 }
 
 /// One orientation read with the table at 90° where the file says 45°: not a pass, and

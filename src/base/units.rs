@@ -157,10 +157,10 @@ pub fn resolve(sensor: Sensor, field: f64, given: Option<&str>, meta: Option<&st
     let f = short(field);
     Ok(match sensor {
         Sensor::Magnetometer if (1000.0..=100_000.0).contains(&field) => {
-            inferred(1.0, format!("nT inferred from the magnetometer's field {f} (give --h-units if it is not nT)"))
+            inferred(1.0, format!("nT inferred from the magnetometer's field {f} (give the magnetometer's unit if it is not nT)"))
         }
         Sensor::Magnetometer if (10.0..=100.0).contains(&field) => {
-            inferred(1e3, format!("µT inferred from the magnetometer's field {f} (give --h-units if it is not µT)"))
+            inferred(1e3, format!("µT inferred from the magnetometer's field {f} (give the magnetometer's unit if it is not µT)"))
         }
         Sensor::Magnetometer => match lab_nt {
             Some(nt) if nt > 0.0 => inferred(
@@ -172,13 +172,13 @@ pub fn resolve(sensor: Sensor, field: f64, given: Option<&str>, meta: Option<&st
                 si: None,
                 source: "unknown",
                 note: Some(format!(
-                    "the magnetometer's unit is unknown (field {f}{}): give --h-units, e.g. nT, or 48500nT for a calibration normalized at a 48 500 nT lab",
+                    "the magnetometer's unit is unknown (field {f}{}): give the magnetometer's unit, e.g. nT, or 48500nT for a calibration normalized at a 48 500 nT lab",
                     if field == 1.0 { ", normalized" } else { "" }
                 )),
             },
         },
         Sensor::Accelerometer if (9.7..=9.9).contains(&field) => {
-            inferred(1.0, format!("m/s² inferred from the accelerometer's field {f} (give --g-units if it is not m/s²)"))
+            inferred(1.0, format!("m/s² inferred from the accelerometer's field {f} (give the accelerometer's unit if it is not m/s²)"))
         }
         Sensor::Accelerometer if field == 1.0 => inferred(
             STANDARD_GRAVITY,
@@ -188,7 +188,7 @@ pub fn resolve(sensor: Sensor, field: f64, given: Option<&str>, meta: Option<&st
             name: "field units".into(),
             si: None,
             source: "unknown",
-            note: Some(format!("the accelerometer's unit is unknown (field {f}): give --g-units, e.g. m/s2 or g")),
+            note: Some(format!("the accelerometer's unit is unknown (field {f}): give the accelerometer's unit, e.g. m/s2 or g")),
         },
     })
 }

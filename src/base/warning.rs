@@ -80,6 +80,30 @@ pub enum Warning {
     /// The last line has fewer fields than the header and no line end (logging stopped
     /// mid-line), dropped.
     TruncatedLastLine { line: usize, fields: usize, columns: usize },
+    /// Applying: the file has this triad's columns, the calibration has no such triad.
+    ColumnsUnused { sensor: Sensor },
+    /// Applying: the calibration has this triad, the file has none of its columns.
+    TriadUnused { sensor: Sensor },
+    /// Applying: how a triad's unit was found where nobody gave it (inferred from its
+    /// field, or unknown: then Btotal is checked in field units).
+    UnitAssumed { sensor: Sensor, unit: String, known: bool, note: String },
+    /// Applying: the dip is not checked: the calibration used none and no reference dip
+    /// was given.
+    DipNotChecked,
+    /// Applying: the reference field and dip are the calibration's own (right for a check
+    /// in the same lab, not for a survey elsewhere).
+    ReferenceIsCalibration,
+    /// Applying: what the World Magnetic Model says of its own result (e.g. near a pole).
+    ModelNote { text: String },
+    /// Applying: the calibration has a temperature model and the file no temperature
+    /// column read (`column`: one the intake did not take as temperature); corrected at T_ref.
+    TemperatureNotRead { column: Option<String>, ref_c: Vec<f64> },
+    /// Applying: too many rows for the per-row predicted errors.
+    PredictionSkipped { rows: usize, limit: usize },
+    /// Applying: no predicted errors (no covariance, or the alignment angles were not estimated).
+    NoPrediction,
+    /// Applying: predicted errors without the shots' own reading noise.
+    PredictionWithoutNoise,
     /// A warning a calibration file carries that this version does not know (written by
     /// a newer drillcal), kept with its code and message.
     Other { original_code: String, text: String },
@@ -204,6 +228,36 @@ impl std::fmt::Display for Warning {
                 f,
                 "line {line}, the last, dropped: {fields} of {columns} fields and no line end (logging stopped mid-line)"
             ),
+            Warning::ColumnsUnused { sensor } => {
+                let l = sensor.letter();
+                write!(f, "the file's {l}x, {l}y, {l}z are not used: the calibration has no {sensor}")
+            }
+            Warning::TriadUnused { sensor } => {
+                let l = sensor.letter();
+                write!(f, "the calibration's {sensor} is not used: the file has no {l}x, {l}y, {l}z")
+            }
+            Warning::UnitAssumed { note, .. } => f.write_str(note),
+            Warning::DipNotChecked => {
+                f.write_str("dip not checked: the calibration used no dip; give a reference dip, or the place and date for the World Magnetic Model")
+            }
+            Warning::ReferenceIsCalibration => f.write_str(
+                "reference: the calibration's own field and dip (a check in the same lab); for a survey elsewhere give the reference field and dip, or the place and date",
+            ),
+            Warning::ModelNote { text } => write!(f, "World Magnetic Model: {text}"),
+            Warning::TemperatureNotRead { column, ref_c } => {
+                let refs: Vec<String> = ref_c.iter().map(|t| format!("{t} °C")).collect();
+                match column {
+                    Some(c) => write!(f, "the file's {c:?} column was not read as temperatures: corrected at the temperature model's reference {}", refs.join(" / ")),
+                    None => write!(f, "the file has no temperature column: corrected at the temperature model's reference {}", refs.join(" / ")),
+                }
+            }
+            Warning::PredictionSkipped { rows, limit } => write!(f, "{rows} rows: predicted errors skipped above {limit} rows"),
+            Warning::NoPrediction => {
+                f.write_str("no predicted errors: the calibration file has no covariance, or did not estimate the alignment angles")
+            }
+            Warning::PredictionWithoutNoise => {
+                f.write_str("predicted errors without the shots' reading noise: the calibration has no noise estimate")
+            }
             Warning::Other { text, .. } => f.write_str(text),
         }
     }

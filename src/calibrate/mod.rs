@@ -43,7 +43,9 @@ pub use report::{NamedCovariance, Report, TriadReport, SCHEMA};
 #[derive(Debug, Clone, serde::Deserialize)]
 #[serde(default)]
 pub struct Options {
-    /// The user's dip (degrees); if none, the mean of (24) over the rows.
+    /// The user's dip (degrees; as data also `dip`, a number or a text such as `61°50'`);
+    /// if none, the mean of the rows' dips.
+    #[serde(alias = "dip", deserialize_with = "crate::base::dip::deserialize_dip")]
     pub dip_deg: Option<f64>,
     /// Field moduli F (1 = normalized).
     pub g: f64,

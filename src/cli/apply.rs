@@ -85,7 +85,7 @@ pub fn run(a: Args) -> Result<(), String> {
     };
     let r = apply_parsed(&cal, parsed, &o).map_err(|x| match x {
         drillcal::Error::Csv { .. } => format!("{}: {x}", a.file),
-        other => other.to_string(),
+        other => super::io::error_line(&other),
     })?;
     match a.format {
         ApplyFormat::Json => print_json(&r)?,
@@ -215,10 +215,10 @@ fn table(r: &ApplyReport) -> String {
         }
     );
     for n in &r.notes {
-        let _ = writeln!(o, "note: {n}");
+        let _ = writeln!(o, "note: {n}{}", super::io::hint(n));
     }
     for w in &r.warnings {
-        let _ = writeln!(o, "warning: {w}");
+        let _ = writeln!(o, "{}", super::io::warning_line(w));
     }
     o
 }

@@ -86,15 +86,37 @@ fn axes_flag(sensor: Sensor) -> &'static str {
 
 /// A warning in the command line's words: the core's message and the flag to change.
 pub fn warning_line(w: &Warning) -> String {
-    let hint = match w {
+    format!("warning: {w}{}", hint(w))
+}
+
+/// An error with the flags that change what it names (the core names them in words).
+pub fn error_line(e: &drillcal::Error) -> String {
+    let flags = match e {
+        drillcal::Error::Input { parameter, .. } => match parameter.as_str() {
+            "limits b" => " (--reference-field, or --limits b=off)",
+            "correct" => " (--reference-field and --reference-dip, or --lat/--lon/--date)",
+            "reference sigma" => " (--h-units)",
+            _ => "",
+        },
+        _ => "",
+    };
+    format!("{e}{flags}")
+}
+
+/// What to change on the command line about a warning or note: the core's messages name
+/// what to give in neutral words, the CLI names its flags.
+pub fn hint(w: &Warning) -> String {
+    match w {
         Warning::AxesNotShared { mapping, .. } => format!("; set --h-axes={mapping} (and --g-axes so the roll axis is z)"),
         Warning::XAlignNeedsDip { .. } => ": give --dip".into(),
+        Warning::DipNotChecked => " (--reference-dip, or --lat/--lon/--date)".into(),
+        Warning::ReferenceIsCalibration => " (--reference-field and --reference-dip, or --lat/--lon/--date)".into(),
+        Warning::UnitAssumed { sensor, .. } => format!(" (--{}-units)", sensor.letter()),
         _ => match w.suggested_mapping() {
             Some((sensor, mapping)) => format!(": use {}={mapping}", axes_flag(sensor)),
             None => String::new(),
         },
-    };
-    format!("warning: {w}{hint}")
+    }
 }
 
 /// Where and when, for the World Magnetic Model: `--lat --lon [--date] [--height]`.

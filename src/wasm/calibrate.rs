@@ -1,47 +1,14 @@
 //! Calibration: CSV text or a file streamed in chunks, and the simulated examples.
 
 use super::{err, from_js, to_js};
-use crate::calibrate::outliers::OutlierMode;
 use crate::calibrate::{calibrate_csv as calibrate_text, calibrate_parsed, Options};
 use crate::intake;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-/// Options of a calibration as the page sends them (dip as text).
-#[derive(serde::Deserialize, Default)]
-#[serde(default)]
-struct CalibrateOptionsJs {
-    dip: Option<String>,
-    g: Option<f64>,
-    h: Option<f64>,
-    g_axes: Option<String>,
-    h_axes: Option<String>,
-    corrected_csv: bool,
-    meta: std::collections::BTreeMap<String, String>,
-    temp_order: Option<usize>,
-    temp_ref_c: Option<f64>,
-    outliers: OutlierMode,
-}
-
+/// The page's options are the core's [`Options`] as data (the dip as a number or a text).
 fn options(v: JsValue) -> Result<Options, JsError> {
-    let o: CalibrateOptionsJs = from_js(v, "options")?;
-    let dip_deg = match o.dip.as_deref().map(str::trim) {
-        Some(d) if !d.is_empty() => Some(crate::base::dip::parse_dip(d).map_err(err)?),
-        _ => None,
-    };
-    let d = Options::default();
-    Ok(Options {
-        dip_deg,
-        g: o.g.unwrap_or(d.g),
-        h: o.h.unwrap_or(d.h),
-        g_axes: o.g_axes,
-        h_axes: o.h_axes,
-        corrected_csv: o.corrected_csv,
-        meta: o.meta,
-        temp_order: o.temp_order,
-        temp_ref_c: o.temp_ref_c.unwrap_or(d.temp_ref_c),
-        outliers: o.outliers,
-    })
+    from_js(v, "options")
 }
 
 /// Parses and calibrates a CSV text; options `{dip, g, h, g_axes, h_axes, corrected_csv,

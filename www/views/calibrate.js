@@ -42,7 +42,7 @@ function options() {
     ['module', 'operator', 'place', 'date', 'profile'].map((k) => [k, $(`#c-${k}`).value.trim()]).filter(([, v]) => v),
   );
   const order = $('#c-temp-order').value;
-  return {
+  const o = {
     dip: text('#c-dip'),
     g: num('#c-g'),
     h: num('#c-h'),
@@ -54,6 +54,8 @@ function options() {
     temp_ref_c: $('#c-temp-ref').value.trim() === '' ? undefined : Number($('#c-temp-ref').value),
     outliers: $('#c-outliers').checked ? 'exclude' : 'keep',
   };
+  // the core's Options as data: what is not given is left out (its default)
+  return Object.fromEntries(Object.entries(o).filter(([, v]) => v !== undefined));
 }
 
 // the file input, the drop zone and the examples start a run

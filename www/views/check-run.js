@@ -7,7 +7,7 @@ import { clearComparison, renderComparison } from './check-compare.js';
 import { drawChecks, renderShots } from './check-plots.js';
 import {
   CHECK_NAMES,
-  flagsHint,
+  controlHint,
   limitsText,
   referenceText,
   tableErrorsText,
@@ -40,10 +40,9 @@ function options() {
   return o;
 }
 
-/** Shows `message` (a sentence, with the fields its CLI flags are) or clears the alert. */
+/** Shows `message` (a sentence) or clears the alert. */
 export function error(message) {
-  const hint = message ? flagsHint([message]) : '';
-  showAlert($('#chk-error'), message ? sentence(message) + (hint ? ` (${hint})` : '') : '');
+  showAlert($('#chk-error'), message ? sentence(message) : '');
 }
 
 // what is on screen no longer follows the inputs: greyed, and said so
@@ -211,10 +210,7 @@ function render(view, r, ms) {
     .map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`)
     .join('');
   renderWarnings($('#chk-warnings'), r.warnings ?? []);
-  const notes = r.notes ?? [];
-  const hint = flagsHint([...notes, ...(r.warnings ?? []).map((w) => w.message ?? w)]);
-  $('#chk-notes').innerHTML =
-    notes.map((t) => `<li>${esc(t)}</li>`).join('') + (hint ? `<li class="muted">${esc(hint)}</li>` : '');
+  $('#chk-notes').innerHTML = (r.notes ?? []).map((n) => `<li>${esc(n.message ?? n)}${esc(controlHint(n))}</li>`).join('');
   shots(view);
   drawChecks(r);
 }

@@ -64,9 +64,14 @@ export function unitsText(u) {
   return [one('magnetometer', u.h), one('accelerometer', u.g)].filter(Boolean).join('; ');
 }
 
-// the CLI flags the core's messages name, as the fields of this view
-export function flagsHint(texts) {
-  return texts.some((t) => /--(reference|lat|lon|date|h-units|limits)/.test(t ?? ''))
-    ? '--reference-field / --reference-dip are the Typed reference, --lat / --lon / --date the location and date, --h-units the Magnetometer unit, --limits the Limits fields.'
-    : '';
+// what to change in this view about a note of the core (by its code; the core says what
+// to give in neutral words, the page names its fields)
+const CONTROLS = {
+  dip_not_checked: 'the Typed reference dip, or the location and date',
+  reference_is_calibration: 'the Typed reference, or the location and date',
+  unit_assumed: 'the Magnetometer unit',
+};
+export function controlHint(note) {
+  const c = CONTROLS[note?.code];
+  return c ? ` (${c})` : '';
 }

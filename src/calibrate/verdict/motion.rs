@@ -4,8 +4,11 @@
 //! orientations are independent — but repeated readings of one orientation share its
 //! systematic residual, and a model that leaves one makes them correlated too.
 //!
-//! So the test looks only at consecutive readings that are *not* repeats of each other
-//! (they differ by more than [`DWELL_SIGMA`] reading-noise σ): over those pairs the
+//! So the test looks only at consecutive readings that are *not* repeats: the readings
+//! are cut into dwells (each within [`DWELL_SIGMA`] reading-noise σ of the dwell's first
+//! reading, in every triad: comparing with the first lets a slow drift end a dwell, as a
+//! comparison with the previous reading would not), and over the pairs that step from one
+//! dwell to the next the
 //! lag-1 autocorrelation of the modulus residual `|c_i| − F` is, at rest, about normal
 //! with mean 0 and standard deviation 1/√n; above [`MOTION_Z`]/√n the module moved.
 //!
@@ -32,7 +35,7 @@ pub struct MotionTest {
     pub autocorrelation: f64,
     /// Those pairs.
     pub pairs: usize,
-    /// Consecutive pairs that repeat within the noise (dwells).
+    /// Readings that repeat their dwell's first within the noise.
     pub repeats: usize,
     /// [`MOTION_Z`]/√pairs.
     pub limit: f64,
@@ -125,20 +128,25 @@ pub fn test(s: &Samples, r: &Report) -> Vec<MotionTest> {
     }
     let out: std::collections::HashSet<usize> = r.excluded_rows.iter().map(|e| e.line).collect();
     let noise: Vec<f64> = triads.iter().map(|(_, raw, _)| repeat_noise(raw)).collect();
-    // a pair repeats when every triad repeats: one triad moving is motion
-    let repeat = |i: usize| {
-        triads.iter().zip(&noise).all(|((_, raw, _), &sigma)| (Vector3::from(raw[i + 1]) - Vector3::from(raw[i])).norm() <= DWELL_SIGMA * sigma)
+    // a dwell: readings within the noise of its first one, in every triad (one triad
+    // moving is motion); comparing with the first, not the previous, lets slow drift end it
+    let repeats_of = |start: usize, i: usize| {
+        triads.iter().zip(&noise).all(|((_, raw, _), &sigma)| (Vector3::from(raw[i]) - Vector3::from(raw[start])).norm() <= DWELL_SIGMA * sigma)
     };
     let mut pairs = Vec::new();
-    let mut repeats = 0;
-    for i in 0..n - 1 {
-        if out.contains(&s.line(i)) || out.contains(&s.line(i + 1)) {
+    let (mut repeats, mut start) = (0, None);
+    for i in 0..n {
+        if out.contains(&s.line(i)) {
+            start = None; // a row left out ends the dwell and pairs with nothing
             continue;
         }
-        if repeat(i) {
-            repeats += 1;
-        } else {
-            pairs.push(i);
+        match start {
+            Some(b) if repeats_of(b, i) => repeats += 1,
+            Some(_) => {
+                pairs.push(i - 1);
+                start = Some(i);
+            }
+            None => start = Some(i),
         }
     }
     triads

@@ -161,7 +161,8 @@ pub struct ApplyReport {
     pub predicted: bool,
     #[serde(serialize_with = "warning::serialize_all")]
     pub warnings: Vec<Warning>,
-    pub notes: Vec<String>,
+    #[serde(serialize_with = "warning::serialize_all")]
+    pub notes: Vec<Warning>,
     /// The survey correction, with `--correct`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub correction: Option<crate::field::correct::Correction>,
@@ -182,16 +183,15 @@ pub fn apply_parsed(cal: &Calibration, parsed: crate::intake::Parsed, o: &ApplyO
 /// One triad's raw rows and its calibration.
 type Used<'a> = (&'a [[f64; 3]], &'a TriadFile);
 
-fn triad<'a>(s: &'a Samples, cal: &'a Calibration, sensor: Sensor, notes: &mut Vec<String>) -> Result<Option<Used<'a>>> {
-    let l = sensor.letter();
+fn triad<'a>(s: &'a Samples, cal: &'a Calibration, sensor: Sensor, notes: &mut Vec<Warning>) -> Result<Option<Used<'a>>> {
     match (s.triad(sensor), cal.triad(sensor)) {
         (Some(r), Some(t)) => Ok(Some((r, t))),
         (Some(_), None) => {
-            notes.push(format!("the file's {l}x, {l}y, {l}z are not used: the calibration has no {sensor}"));
+            notes.push(Warning::ColumnsUnused { sensor });
             Ok(None)
         }
         (None, Some(_)) => {
-            notes.push(format!("the calibration's {sensor} is not used: the file has no {l}x, {l}y, {l}z"));
+            notes.push(Warning::TriadUnused { sensor });
             Ok(None)
         }
         (None, None) => Ok(None),
@@ -239,39 +239,34 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     };
     let (g_unit, h_unit) = (unit(g, &o.g_units)?, unit(h, &o.h_units)?);
     // gravity is checked relative to G: only the magnetometer's unit changes a result
-    notes.extend(h_unit.iter().filter(|u| u.source == "inferred" || u.source == "unknown").filter_map(|u| u.note.clone()));
+    notes.extend(h_unit.iter().filter(|u| u.source == "inferred" || u.source == "unknown").filter_map(|u| {
+        Some(Warning::UnitAssumed { sensor: Sensor::Magnetometer, unit: u.name.clone(), known: u.si.is_some(), note: u.note.clone()? })
+    }));
     // the calibration's triads used, for the reference
     let used = Calibration { accelerometer: g.map(|t| t.1.clone()), magnetometer: h.map(|t| t.1.clone()), ..cal.clone() };
     let reference = qc::reference(&used, o, h_unit.as_ref())?;
     let spec = parse_limits(o.limits.as_deref().unwrap_or(DEFAULT_LIMITS))?;
     let limits = qc::limits(&spec, &reference, h_unit.as_ref())?;
     if spec.dip_deg.is_some() && g.is_some() && h.is_some() && reference.dip_deg.is_none() {
-        notes.push("dip not checked: the calibration used no dip; give --reference-dip or --lat/--lon/--date".into());
+        notes.push(Warning::DipNotChecked);
     }
     if reference.field_source == "calibration" || reference.dip_source == "calibration" {
-        notes.push("reference: the calibration's own field and dip (a check in the same lab); for a survey elsewhere give --reference-field and --reference-dip, or --lat/--lon/--date".into());
+        notes.push(Warning::ReferenceIsCalibration);
     }
     if let Some(w) = reference.wmm.as_ref().and_then(|w| w.field.warning.clone()) {
-        notes.push(format!("World Magnetic Model: {w}"));
+        notes.push(Warning::ModelNote { text: w });
     }
     let h_scale = h_unit.as_ref().and_then(|u| u.si).unwrap_or(1.0);
     let temps = s.temp.as_deref();
     let models: Vec<&crate::field::calfile::TemperatureModel> = g.iter().chain(h.iter()).filter_map(|t| t.1.temperature.as_ref()).collect();
     if !models.is_empty() && temps.is_none() {
-        let refs: Vec<String> = models.iter().map(|m| format!("{} °C", m.ref_c)).collect();
         let unread =
             s.ignored_columns.iter().find(|c| matches!(c.to_ascii_lowercase().as_str(), "temp" | "temperature" | "temp_c" | "t_c"));
-        notes.push(match unread {
-            Some(c) => format!(
-                "the file's {c:?} column was not read as temperatures: corrected at the temperature model's reference {}",
-                refs.join(" / ")
-            ),
-            None => format!("the file has no temperature column: corrected at the temperature model's reference {}", refs.join(" / ")),
-        });
+        notes.push(Warning::TemperatureNotRead { column: unread.cloned(), ref_c: models.iter().map(|m| m.ref_c).collect() });
     }
     let predict = s.len() <= MAX_PREDICTED_ROWS;
     if !predict {
-        notes.push(format!("{} rows: predicted errors skipped above {MAX_PREDICTED_ROWS} rows", s.len()));
+        notes.push(Warning::PredictionSkipped { rows: s.len(), limit: MAX_PREDICTED_ROWS });
     }
     let noise = |t: Option<Used>, given: Option<f64>| given.filter(|x| x.is_finite() && *x >= 0.0).or(t.and_then(|t| t.1.noise()));
     let (noise_g, noise_h) = (noise(g, o.shot_noise_g), noise(h, o.shot_noise_h));
@@ -388,9 +383,9 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     }
     let predicted = predict && rows.iter().any(|r| r.inclination_std_deg.is_some() || r.toolface_magnetic_std_deg.is_some());
     if predict && !predicted {
-        notes.push("no predicted errors: the calibration file has no covariance, or did not estimate the alignment angles".into());
+        notes.push(Warning::NoPrediction);
     } else if predicted && (g.is_some() && noise_g.is_none() || h.is_some() && noise_h.is_none()) {
-        notes.push("predicted errors without the shots' reading noise: the calibration has no noise estimate".into());
+        notes.push(Warning::PredictionWithoutNoise);
     }
     let correction =
         correct::run(o, s, &rows, g, h, &reference, &limits, h_unit.as_ref().is_some_and(|u| u.si.is_some()), h_scale, (noise_g, noise_h))?;

@@ -190,7 +190,7 @@ pub fn run(label: &str, shots: &[Shot], s: &Setup, prior: &[f64; 6]) -> Result<R
             None,
             Some("run"),
             format!(
-                "run {label} (lines {}) has {} shot(s): MSA needs at least {MIN_SHOTS} shots per run (8 terms from 2 misfits a shot, with one shot to spare); join runs or use --correct axial",
+                "run {label} (lines {}) has {} shot(s): MSA needs at least {MIN_SHOTS} shots per run (8 terms from 2 misfits a shot, with one shot to spare); join runs or use the axial correction",
                 super::lines_text(&lines),
                 shots.len()
             ),

@@ -41,7 +41,7 @@ impl FieldSize {
             (FieldSize::Nt(x), Some(u)) if u > 0.0 => Ok(x / u),
             (FieldSize::Nt(x), _) => Err(Error::input(
                 key,
-                format!("{x} nT needs the magnetometer's unit, which is unknown: give --h-units, or the size as a share of the field (e.g. 0.27%)"),
+                format!("{x} nT needs the magnetometer's unit, which is unknown: give the unit, or the size as a share of the field (e.g. 0.27%)"),
             )),
         }
     }
