@@ -12,23 +12,23 @@
 //!    magnetometer aligned to the accelerometer;
 //! 5. [`axis_check`]: mirrored or permuted triads (needs table angles).
 
-pub mod axis_check;
-pub mod corrected;
-pub mod ellipsoid;
-pub mod expected;
-pub mod fit;
-pub mod frames;
+pub(crate) mod axis_check;
+pub(crate) mod corrected;
+pub(crate) mod ellipsoid;
+pub(crate) mod expected;
+pub(crate) mod fit;
+pub(crate) mod frames;
 pub mod outliers;
 pub mod quality;
-pub mod relative;
+pub(crate) mod relative;
 pub mod report;
 pub mod sensor_frame;
 pub mod temperature;
-pub mod triad;
-pub mod uncertainty;
+pub(crate) mod triad;
+pub(crate) mod uncertainty;
 pub mod verdict;
-pub mod x_align;
-pub mod z_align;
+pub(crate) mod x_align;
+pub(crate) mod z_align;
 
 use crate::base::error::Result;
 use crate::base::params::Step;
