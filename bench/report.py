@@ -179,7 +179,7 @@ def main():
         ("temperature: 5 set-points × 24 rows, order 2, parse + calibrate — JS `calibrateCsv(text, {dip: '73', temp_order: 2})`", n["temperature/5x24_order2"], w("temperature_5x24"), None),
         (f"temperature: {rows_1m:,}-row cooling record, order 3 — same call with `temp_order: 3`", n["temperature_1m/cooling_order3"], w("temperature_1m"), None),
         ("accuracy prediction, dual vs common at 73° — JS `accuracy('73', {})`", n["accuracy/compare_73"], w("accuracy_73"), None),
-        ("Monte Carlo, 100 runs at 73° (200 calibrations) — JS `monteCarloChunk('73', {}, 0, 100)`", n["monte_carlo/100_runs_73"], w("monte_carlo_100"), None),
+        ("Monte Carlo, 100 runs at 73° (200 calibrations) — JS `monteCarloChunk(73, {}, 0, 100)`", n["monte_carlo/100_runs_73"], w("monte_carlo_100"), None),
     ]
     ratios = []
     for name, nat, wasm, ch in table:

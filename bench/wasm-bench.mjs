@@ -66,7 +66,7 @@ try {
       return t;
     };
     const out = {
-      profile: time(50, () => core.profile('73', 30, 10, 361)),
+      profile: time(50, () => core.profile('73', { dwell_s: 30, move_rate_deg_s: 10 }, 361)),
       sweep: time(10, () => core.dilutionSweep(181)),
     };
     if (core.calibrateCsv && core.simulate) {

@@ -37,7 +37,7 @@ const opts = { dip: '73', corrected_csv: false };
 const out = { bench: 'drillcal-wasm-node', node: process.version, v8: process.versions.v8 };
 out.wasm_bytes = readFileSync(join(resolve(pkgDir), 'drillcal_bg.wasm')).length;
 
-out.profile_73_curves361 = time(200, () => core.profile('73', 30, 10, 361));
+out.profile_73_curves361 = time(200, () => core.profile('73', { dwell_s: 30, move_rate_deg_s: 10 }, 361));
 out.dilution_sweep_181 = time(10, () => core.dilutionSweep(181), 2);
 const r24 = core.calibrateCsv(small, opts);
 if (r24.rows !== 24 || r24.steps_run.join() !== 'sf,za,xa')
@@ -47,7 +47,7 @@ out.calibrate_24_residual_rms = { g: r24.accelerometer.residual_rms, h: r24.magn
 
 if (core.accuracy && core.monteCarloChunk) {
   out.accuracy_73 = time(50, () => core.accuracy('73', {}), 5);
-  out.monte_carlo_100 = time(20, () => core.monteCarloChunk('73', {}, 0, 100), 2);
+  out.monte_carlo_100 = time(20, () => core.monteCarloChunk(73, {}, 0, 100), 2);
 }
 
 // temperature: 5 set-points × 24 rows, order 2 (the core's own simulator writes the text)

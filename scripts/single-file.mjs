@@ -74,6 +74,7 @@ html = replaceOnce(
   inline('style', read(uplot('uPlot.min.css'))),
 );
 html = replaceOnce(html, '<link rel="stylesheet" href="style.css">', inline('style', `\n${read(www('style.css'))}`));
+html = replaceOnce(html, '<link rel="stylesheet" href="field.css">', inline('style', `\n${read(www('field.css'))}`));
 html = replaceOnce(
   html,
   '<script src="vendor/uPlot.iife.min.js" defer></script>',

@@ -12,9 +12,10 @@ use drillcal::base::geometry::{wrap_deg, Orientation};
 use drillcal::base::rng::Rng;
 use drillcal::base::warning::Warning;
 use drillcal::calibrate::{calibrate, Options};
-use drillcal::field::apply::{apply, parse_limits, ApplyOptions, ApplyReport, BLimit, Place};
+use drillcal::field::apply::{apply, parse_limits, ApplyOptions, ApplyReport, BLimit, LimitSpec, LimitsGiven, Place};
 use drillcal::field::calfile::{self, Calibration};
-use drillcal::field::certificate::{certificate, CertificateOptions};
+use drillcal::field::calfile::UnitOptions;
+use drillcal::field::certificate::certificate;
 use drillcal::profile::{Profile, Timing};
 use drillcal::simulate::survey::{survey, SurveyOptions};
 use drillcal::simulate::{read_module, ErrorSizes, SimOptions, TriadTruth};
@@ -149,12 +150,21 @@ fn limits_parse_and_refuse_what_cannot_be_checked() {
         let e = err(parse_limits(text).expect_err(text));
         assert!(e.starts_with(want), "{text}: {e}");
     }
+    // the page's values per check: numbers, texts with units, off; one error names its key
+    let given = |json: &str| serde_json::from_str::<LimitsGiven>(json).expect(json).spec();
+    let v = given(r#"{"g": 0.002, "b": "0.6%", "dip": "off"}"#).expect("values");
+    assert_eq!((v.g, v.b, v.dip_deg, v.text.as_str()), (Some(0.002), Some(BLimit::Fraction(0.006)), None, "g=0.002,b=0.6%,dip=off"));
+    assert_eq!(given(r#"{"b": 250}"#).expect("b").b, Some(BLimit::Plain(250.0)));
+    assert_eq!(given(r#"{"b": "0.3uT", "g": "3mg"}"#).expect("units"), parse_limits("b=0.3uT,g=3mg").map(|l| LimitSpec { text: "g=3mg,b=0.3uT".into(), ..l }).expect("text"));
+    assert!(err(given(r#"{"dip": -1}"#).expect_err("negative")).starts_with("limits dip: must be a number > 0"));
+    assert!(err(given(r#"{"g": 0.5}"#).expect_err("half of G")).starts_with("limits g: \"0.5\" is 50 % of G"));
+    assert!(serde_json::from_str::<LimitsGiven>(r#"{"bt": 3}"#).is_err());
     // a normalized magnetometer: 300 (nT) means nothing in its field units
     let (acc, mag, cal, _) = calibrated(31, 73.0, 1.0, 1e-3);
     let s = survey(&acc, &mag, &SurveyOptions { shots: 10, seed: 32, ..Default::default() }).expect("survey").samples(false);
     let e = err(apply(&cal, &s, &ApplyOptions::default()).expect_err("default b on normalized"));
     assert!(e.starts_with("limits b: 300 field units is 30000 % of the reference field 1"), "{e}");
-    assert!(e.contains("--h-units") && e.contains("b=0.6%"), "{e}");
+    assert!(e.contains("magnetometer's unit") && e.contains("b=0.6%"), "{e}");
     let o = ApplyOptions { limits: Some("b=300nT".into()), ..Default::default() };
     assert!(err(apply(&cal, &s, &o).expect_err("nT on unknown")).contains("cannot be checked"));
     let o = ApplyOptions {
@@ -199,7 +209,7 @@ fn schema_refusals() {
     let e = err(calfile::load(&old).expect_err("no schema"));
     assert_eq!(
         e,
-        "calibration: the file has no \"schema\": it was written by an older drillcal; calibrate the run again with this version (drillcal calibrate RUN.csv --format json > cal.json, or the page's JSON download)"
+        "calibration: the file has no \"schema\": it was written by an older drillcal; calibrate the run again with this version and use the calibration file it writes"
     );
     let other = edited(&json, |v| v["schema"] = "drillcal.calibration/2".into());
     let e = err(calfile::load(&other).expect_err("other schema"));
@@ -352,7 +362,7 @@ fn hand_cert() -> String {
 #[test]
 fn certificate_ratios_against_a_hand_computation() {
     let cal = calfile::load(&hand_cert()).expect("loads");
-    let c = certificate(&cal, None, &CertificateOptions::default()).expect("certificate");
+    let c = certificate(&cal, None, &UnitOptions::default()).expect("certificate");
     let g = &c.triads[0].error_model;
     // accelerometer: σ_bias,i = m_ii·σ_b,i (field units) × 9.80665 m/s² per unit, over 0.004 m/s²
     let want = [1.02 * 1e-4, 0.99 * 2e-4, 1.01 * 3e-4].map(|x: f64| x * 9.80665 / 0.004);
@@ -376,10 +386,10 @@ fn certificate_ratios_against_a_hand_computation() {
     // a normalized magnetometer's bias ratio needs its unit: none without, exact with
     let norm = edited(&hand_cert(), |v| v["magnetometer"]["field"] = 1.0.into());
     let cal = calfile::load(&norm).expect("loads");
-    let c = certificate(&cal, None, &CertificateOptions::default()).expect("certificate");
+    let c = certificate(&cal, None, &UnitOptions::default()).expect("certificate");
     assert_eq!(c.triads[1].error_model.bias_ratio, [None, None, None]);
     assert!(c.notes.iter().any(|n| n.contains("magnetometer's unit is unknown")), "{:?}", c.notes);
-    let c = certificate(&cal, None, &CertificateOptions { h_units: Some("0.01nT".into()), ..Default::default() }).expect("certificate");
+    let c = certificate(&cal, None, &UnitOptions { h_units: Some("0.01nT".into()), ..Default::default() }).expect("certificate");
     assert!((c.triads[1].error_model.bias_ratio[0].expect("ratio") - 35.0 * 0.01 / 70.0).abs() < 1e-12);
 }
 
@@ -388,7 +398,7 @@ fn certificate_of_a_calibration_with_its_check_run() {
     let (acc, mag, cal, _) = calibrated(71, 73.0, 51000.0, 1e-3);
     let sv = survey(&acc, &mag, &SurveyOptions { shots: 20, seed: 72, ..Default::default() }).expect("survey");
     let r: ApplyReport = apply(&cal, &sv.samples(true), &ApplyOptions::default()).expect("applies");
-    let c = certificate(&cal, Some(&r), &CertificateOptions::default()).expect("certificate");
+    let c = certificate(&cal, Some(&r), &UnitOptions::default()).expect("certificate");
     let qc = c.qc.as_ref().expect("qc");
     assert_eq!((qc.rows, qc.pass), (20, r.qc.pass));
     for t in &c.triads {
@@ -453,7 +463,7 @@ fn edited_files_never_panic() {
                     }
                 }
                 let _ = drillcal::field::compare::compare(&base, &cal);
-                let _ = certificate(&cal, None, &CertificateOptions::default());
+                let _ = certificate(&cal, None, &UnitOptions::default());
                 let _ = calfile::coefficients_csv(&cal);
             }
         }

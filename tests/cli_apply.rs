@@ -136,7 +136,7 @@ fn bad_input_is_exit_2_with_one_line() {
         e.starts_with(&format!("drillcal: {old}: calibration: the file has no \"schema\": it was written by an older drillcal")),
         "{e}"
     );
-    assert!(e.contains("drillcal calibrate RUN.csv --format json > cal.json"), "{e}");
+    assert!(e.contains("calibrate the run again with this version"), "{e}");
     let e = refused(&["compare", &cal, &old]);
     assert!(e.contains("older drillcal"), "{e}");
     v["schema"] = "something.else/1".into();

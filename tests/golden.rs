@@ -61,6 +61,9 @@ fn values() -> BTreeMap<String, f64> {
         // and as calibrated by default: suspected gross errors left out
         let r = calibrate_csv(text, &Options { outliers: Default::default(), ..o }).expect("fixture calibrates");
         v.insert(format!("{name}/default/rows_used"), r.rows_used as f64);
+        // the verdict: 0 pass, 1 review, 2 fail, and how many reasons
+        v.insert(format!("{name}/default/verdict"), r.verdict.status as u8 as f64);
+        v.insert(format!("{name}/default/verdict_reasons"), r.verdict.reasons.len() as f64);
         v.insert(format!("{name}/default/dip_mean"), r.quality.dip_mean_deg.unwrap_or(-1.0));
         for (s, t) in [("g", &r.accelerometer), ("h", &r.magnetometer)] {
             let t = t.as_ref().expect("triad");

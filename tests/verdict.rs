@@ -91,7 +91,10 @@ fn hand_moved_logs_fail_with_the_motion_reason() {
         }
     }
     let tested = seeds as usize - refused;
-    eprintln!("motion found in {} of {tested} hand-moved logs ({refused} refused as unobservable); smallest autocorrelation / limit {lowest:.2}", tested - missed.len());
+    eprintln!(
+        "motion found in {} of {tested} hand-moved logs ({refused} refused as unobservable); smallest autocorrelation / limit {lowest:.2}",
+        tested - missed.len()
+    );
     assert!(refused * 50 <= seeds as usize, "{refused} refused");
     assert!(missed.len() * 100 <= tested, "missed: {missed:#?}");
 }
@@ -199,7 +202,8 @@ fn repeats_with_a_systematic_residual_are_not_motion() {
 #[test]
 fn limits_change_the_acceptance_reasons() {
     let s = simulate(&clean("dual", 1)).expect("sim").samples();
-    let tight = calibrate(&s, &Options { dip_deg: Some(73.0), limits: Some("dip=0.005,b=0.00005".into()), ..Default::default() }).expect("ok");
+    let tight =
+        calibrate(&s, &Options { dip_deg: Some(73.0), limits: Some("dip=0.005,b=0.00005".into()), ..Default::default() }).expect("ok");
     assert_eq!(tight.verdict.status, Status::Review, "{}", describe(&tight.verdict));
     assert!(tight.verdict.has(Code::DipSpread) && tight.verdict.has(Code::BTotal), "{}", describe(&tight.verdict));
     let bad = calibrate(&s, &Options { limits: Some("dip=abc".into()), ..Default::default() });
@@ -231,8 +235,28 @@ fn false_alarms() {
     println!("| run ({runs} each) | pass | review | fail | reasons (runs) |\n|---|---|---|---|---|");
     for kind in kinds {
         let get = |k: &str| counts.get(&(kind.to_string(), k.to_string())).copied().unwrap_or(0);
-        let reasons: Vec<String> = counts.iter().filter(|((k, c), _)| k == kind && c.contains(':')).map(|((_, c), n)| format!("{c} {n}")).collect();
+        let reasons: Vec<String> =
+            counts.iter().filter(|((k, c), _)| k == kind && c.contains(':')).map(|((_, c), n)| format!("{c} {n}")).collect();
         println!("| {kind} | {} | {} | {} | {} |", get("pass"), get("review"), get("fail"), reasons.join(", "));
     }
     assert_eq!(counts.iter().filter(|((_, c), _)| c == "fail").map(|(_, n)| n).sum::<usize>(), 0);
+}
+
+/// The verdict travels in the calibration file: read back, the certificate prints it, and
+/// a `fail` says so in its title.
+#[test]
+fn the_certificate_carries_the_verdict() {
+    let s = simulate(&clean("common", 1)).expect("sim").samples();
+    for (dip, status, title) in
+        [(73.0, Status::Pass, "Calibration certificate"), (60.0, Status::Fail, "Calibration certificate — FAILED: not fit for use")]
+    {
+        let r = calibrated(&s, Some(dip));
+        let json = serde_json::to_string(&r).expect("json");
+        let v: serde_json::Value = serde_json::from_str(&json).expect("parse");
+        assert_eq!(v["verdict"]["status"], status.to_string());
+        let cal = drillcal::field::calfile::load(&json).expect("loads");
+        let c = drillcal::field::certificate::certificate(&cal, None, &Default::default()).expect("certificate");
+        assert_eq!((c.verdict.status, c.title.as_str()), (status, title));
+        assert_eq!(c.verdict, r.verdict);
+    }
 }

@@ -19,7 +19,7 @@ fn get(v: &JsValue, k: &str) -> JsValue {
 
 #[wasm_bindgen_test]
 fn profile_crosses_as_an_object() {
-    let p = wasm::profile_js("73", 30.0, 10.0, 361, JsValue::UNDEFINED).expect("profile");
+    let p = wasm::profile_js("73".into(), JsValue::UNDEFINED, 361).expect("profile");
     let max = get(&p, "dilution_pct_max");
     assert_eq!(format!("{:.1}", get(&max, "misalignment").as_f64().unwrap_or(0.0)), "4.4");
     let params = js_sys::Array::from(&get(&p, "parameters"));
@@ -50,7 +50,11 @@ fn bad_inputs_are_js_errors() {
     let one = "gx,gy,gz\n".to_string() + &"0.01,0.02,1.0\n".repeat(12);
     assert!(message(wasm::calibrate_csv(&one, JsValue::UNDEFINED).expect_err("one")).contains("all 12 rows are at one orientation"));
     assert!(message(wasm::parse_dip("abc").expect_err("dip")).starts_with("dip: cannot read"));
-    assert!(message(wasm::profile_js("95", 30.0, 10.0, 10, JsValue::UNDEFINED).expect_err("dip")).starts_with("dip: must be between"));
+    assert!(message(wasm::profile_js("95".into(), JsValue::UNDEFINED, 10).expect_err("dip")).starts_with("dip: must be between"));
+    // a dip as degrees is checked as a typed one is; the timing is the core's own type
+    assert!(message(wasm::profile_js(95.0.into(), JsValue::UNDEFINED, 10).expect_err("dip")).starts_with("dip: must be between"));
+    let slow = js_sys::JSON::parse("{\"move_rate_deg_s\": 0}").unwrap_or(JsValue::NULL);
+    assert!(message(wasm::profile_js(73.0.into(), slow, 10).expect_err("rate")).starts_with("move rate: must be"));
     assert!(
         message(wasm::check_size(200.0 * 1048576.0).expect_err("size")).starts_with("the CSV file is too large: 200.0 MiB (limit 128 MiB)")
     );
@@ -129,8 +133,8 @@ fn apply_compare_certificate() {
 /// Oven time in the profile: N set-points, each after the oven settles.
 #[wasm_bindgen_test]
 fn oven_time_in_the_profile() {
-    let oven = js_sys::JSON::parse("{\"setpoints\": 5, \"settle_min\": 45}").unwrap_or(JsValue::NULL);
-    let p = wasm::profile_js("73", 30.0, 10.0, 10, oven).expect("profile");
+    let oven = js_sys::JSON::parse("{\"dwell_s\": 30, \"setpoints\": 5, \"settle_min\": 45}").unwrap_or(JsValue::NULL);
+    let p = wasm::profile_js(73.0.into(), oven, 10).expect("profile");
     let t = get(&p, "times");
     let (dual, oven) = (get(&t, "dual_s").as_f64().unwrap_or(0.0), get(&t, "oven"));
     assert_eq!(get(&oven, "dual_s").as_f64(), Some(5.0 * (dual + 45.0 * 60.0)));

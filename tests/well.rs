@@ -8,7 +8,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use drillcal::field::calfile;
-use drillcal::field::certificate::{certificate, CertificateOptions};
+use drillcal::field::calfile::UnitOptions;
+use drillcal::field::certificate::certificate;
 use drillcal::field::well::model::{ErrorModel, BENCH_ONLY};
 use drillcal::field::well::survey::{self, HeaderOptions, Place};
 use drillcal::field::well::terms::SENSOR_CODES;
@@ -31,7 +32,7 @@ fn moved(db: f64) -> calfile::Calibration {
 #[test]
 fn bench_only_model_takes_the_certificates_standard_errors() {
     let cal = calfile::load(CAL).expect("loads");
-    let o = CertificateOptions::default();
+    let o = UnitOptions::default();
     let m = ErrorModel::from_calibration(&cal, None, &o).expect("model");
     assert!(m.bench_only && m.notes.iter().any(|n| n == BENCH_ONLY), "{:?}", m.notes);
     let cert = certificate(&cal, None, &o).expect("certificate");
@@ -53,7 +54,7 @@ fn bench_only_model_takes_the_certificates_standard_errors() {
 #[test]
 fn drift_adds_in_quadrature() {
     let cal = calfile::load(CAL).expect("loads");
-    let o = CertificateOptions::default();
+    let o = UnitOptions::default();
     let bench = ErrorModel::from_calibration(&cal, None, &o).expect("bench");
     let m = ErrorModel::from_calibration(&cal, Some(&moved(-100.0)), &o).expect("model");
     assert!(!m.bench_only && m.notes.is_empty(), "{:?}", m.notes);
@@ -74,7 +75,7 @@ fn drift_adds_in_quadrature() {
 #[test]
 fn model_json_round_trips_and_other_schemas_are_refused() {
     let cal = calfile::load(CAL).expect("loads");
-    let m = ErrorModel::from_calibration(&cal, None, &CertificateOptions::default()).expect("model");
+    let m = ErrorModel::from_calibration(&cal, None, &UnitOptions::default()).expect("model");
     let json = m.to_json();
     assert_eq!(json["terms"].as_array().map(Vec::len), Some(35));
     assert_eq!(json["terms"][19]["name"], "DEC-OH");
@@ -113,7 +114,7 @@ fn survey_refusals_say_what_and_where() {
     assert_eq!(e.to_string(), "line 7, column 2 (inc): inclination 185° is outside 0–180°");
     let e = survey::parse("dip,72\nmd,inc,azi\n0,0,0\n100,5,10\n", &o).expect_err("header");
     assert!(e.to_string().starts_with("survey header: missing total field (nT), declination: add header lines"), "{e}");
-    assert!(e.to_string().contains("--lat --lon --date"), "{e}");
+    assert!(e.to_string().contains("the place and date"), "{e}");
     let e = survey::parse("total field,50,\ndip,72\ndeclination,1\nmd,inc,azi\n0,0,0\n100,5,10\n", &o).expect_err("µT");
     assert!(e.to_string().contains("give it in nT"), "{e}");
     // the World Magnetic Model fills what the file does not give
@@ -198,4 +199,29 @@ mod cli {
         let (code, out, _) = drillcal(&["errormodel", &cal, "--format", "ipm"]);
         assert!(code == 0 && out.starts_with("#ShortName:"), "{out}");
     }
+}
+
+/// The certificate's error-model section: this module's 14 sensor terms beside Rev5's, and
+/// the 2σ horizontal ellipse at the last station of ISCWSA example well #1 by both.
+#[test]
+fn the_certificate_shows_the_module_model_on_well_1() {
+    use drillcal::field::well::reference::{on_well1, WELL1_NAME};
+    // the generic model against itself: the same ellipse
+    let rev5 = on_well1(&ErrorModel::rev5()).expect("rev5 on well 1");
+    assert_eq!(rev5.md, 8000.0);
+    assert!(rev5.semi_major_rev5 > 1.0 && rev5.ratio == 1.0, "{rev5:?}");
+    assert!(rev5.terms.is_empty(), "Rev5 measures no term");
+    let cal = calfile::load(CAL).expect("loads");
+    let cert = certificate(&cal, None, &UnitOptions::default()).expect("certificate");
+    let m = cert.module_error_model.expect("a module model (the fixture's units are known)");
+    assert_eq!(m.well, WELL1_NAME);
+    assert_eq!(m.terms.len(), SENSOR_CODES.len(), "{:?}", m.terms.iter().map(|t| &t.code).collect::<Vec<_>>());
+    for t in &m.terms {
+        assert!((t.module - t.se.hypot(t.drift)).abs() <= 1e-15 * t.module && t.drift == 0.0, "{t:?}");
+    }
+    assert!(m.bench_only);
+    // every sensor term below Rev5 (the bench-only test above): a smaller ellipse, and the
+    // generic one is the same as on its own
+    assert!(m.ratio > 0.0 && m.ratio < 1.0, "ratio {}", m.ratio);
+    assert_eq!(m.semi_major_rev5, rev5.semi_major_rev5);
 }

@@ -67,7 +67,7 @@ const breathe = (id) =>
 const TASKS = {
   accuracy: (m) => core.accuracy(m.dip, m.options),
   accuracySweep: (m) => core.accuracySweep(m.n, m.options),
-  optimize: (m) => core.optimize(m.dip, m.options, m.dwell_s, m.move_rate_deg_s, m.oven),
+  optimize: (m) => core.optimize(m.dip, m.options, m.timing),
   async monteCarlo(m, progress) {
     const chunk = core.monteCarloChunk;
     const merge = core.monteCarloMerge;

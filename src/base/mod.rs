@@ -10,6 +10,7 @@ pub mod dual;
 pub mod error;
 pub mod geometry;
 pub mod information;
+pub mod iscwsa;
 pub mod model;
 pub mod params;
 pub mod rng;

@@ -65,7 +65,7 @@ pub struct Options {
     pub outliers: outliers::OutlierMode,
     /// The field acceptance limits the verdict holds the module's own residuals to, as
     /// `apply --limits` takes them (`g=0.003,b=300,dip=0.25` or any part; `None`: those).
-    pub limits: Option<String>,
+    pub limits: Option<crate::field::apply::LimitsGiven>,
 }
 
 impl Default for Options {
@@ -122,7 +122,10 @@ pub fn calibrate_parsed(p: crate::intake::Parsed, o: &Options) -> Result<Report>
 /// the report over every row and its verdict.
 pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
     o.validate()?;
-    let limits = crate::field::apply::parse_limits(o.limits.as_deref().unwrap_or(crate::field::apply::DEFAULT_LIMITS))?;
+    let limits = match &o.limits {
+        Some(l) => l.spec()?,
+        None => crate::field::apply::parse_limits(crate::field::apply::DEFAULT_LIMITS)?,
+    };
     let (fit, outcome) = outliers::fit_robust(s, o, steps)?;
     let mut r = report::build(fit, s, outcome);
     verdict::attach(s, o, &limits, &mut r);

@@ -74,13 +74,13 @@ pub fn run(a: Args) -> Result<(), String> {
             .map_err(|x| x.to_string())?,
         reference_g: a.reference_g,
         place,
-        limits: Some(a.limits),
+        limits: Some(drillcal::field::apply::LimitsGiven::Text(a.limits)),
         h_units: a.h_units,
         g_units: a.g_units,
         correct: a.correct,
-        reference_sigma: Some(a.reference_sigma),
+        reference_sigma: Some(drillcal::field::correct::sigma::SizesGiven::Text(a.reference_sigma)),
         weak_azimuth_deg: Some(a.weak_azimuth),
-        msa_drift: Some(a.msa_drift),
+        msa_drift: Some(drillcal::field::correct::sigma::SizesGiven::Text(a.msa_drift)),
         ..Default::default()
     };
     let r = apply_parsed(&cal, parsed, &o).map_err(|x| match x {

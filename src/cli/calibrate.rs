@@ -95,7 +95,7 @@ pub fn run(a: Args) -> Result<(), String> {
             Outliers::Keep => OutlierMode::Keep,
             Outliers::Off => OutlierMode::Off,
         },
-        limits: Some(a.limits),
+        limits: Some(drillcal::field::apply::LimitsGiven::Text(a.limits)),
     };
     let len = super::io::file_len(&file);
     let mut r = calibrate::calibrate_reader(file, len, &o).map_err(|x| format!("{}: {x}", a.file))?;

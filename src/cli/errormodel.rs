@@ -3,7 +3,7 @@
 
 use super::io::{print, print_json, read_text};
 use drillcal::field::calfile;
-use drillcal::field::certificate::CertificateOptions;
+use drillcal::field::calfile::UnitOptions;
 use drillcal::field::well::model::ErrorModel;
 use std::fmt::Write;
 
@@ -36,8 +36,8 @@ pub fn run(a: Args) -> Result<(), String> {
     let load = |p: &str| calfile::load(&read_text(p)?).map_err(|x| format!("{p}: {x}"));
     let cal = load(&a.calibration)?;
     let previous = a.previous.as_deref().map(load).transpose()?;
-    let o = CertificateOptions { g_units: a.g_units, h_units: a.h_units, lab: None };
-    let m = ErrorModel::from_calibration(&cal, previous.as_ref(), &o).map_err(|x| x.to_string())?;
+    let o = UnitOptions { g_units: a.g_units, h_units: a.h_units, lab: None };
+    let m = ErrorModel::from_calibration(&cal, previous.as_ref(), &o).map_err(|x| super::io::error_line(&x))?;
     match a.format {
         ModelFormat::Json => print_json(&m.to_json())?,
         ModelFormat::Ipm => print(&m.to_ipm()),

@@ -93,9 +93,10 @@ pub fn warning_line(w: &Warning) -> String {
 pub fn error_line(e: &drillcal::Error) -> String {
     let flags = match e {
         drillcal::Error::Input { parameter, .. } => match parameter.as_str() {
-            "limits b" => " (--reference-field, or --limits b=off)",
+            "limits b" => " (--h-units for the magnetometer's unit, --reference-field, or --limits b=…)",
             "correct" => " (--reference-field and --reference-dip, or --lat/--lon/--date)",
-            "reference sigma" => " (--h-units)",
+            "errormodel" => " (--g-units / --h-units)",
+            "survey header" => " (or --lat --lon --date)",
             _ => "",
         },
         _ => "",

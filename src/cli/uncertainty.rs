@@ -58,7 +58,7 @@ pub fn run(a: Args) -> Result<(), String> {
         depth_unit: None,
         place: a.place.place()?,
     };
-    let s = survey::parse(&read_text(&a.survey)?, &o).map_err(|x| format!("{}: {x}", a.survey))?;
+    let s = survey::parse(&read_text(&a.survey)?, &o).map_err(|x| format!("{}: {}", a.survey, super::io::error_line(&x)))?;
     let u = uncertainty(&s, &m.terms, &m.short_name, a.sigma).map_err(|x| x.to_string())?;
     match a.format {
         UncertaintyFormat::Json => print_json(&u)?,

@@ -5,8 +5,8 @@
 
 use super::{read_module, Rng, SimOptions, Simulation, TriadTruth};
 use crate::base::axes::AxisMap;
-use crate::base::geometry::Orientation;
 use crate::base::error::{Error, Result};
+use crate::base::geometry::Orientation;
 use crate::base::validate;
 
 /// Adds to every reading a fixed random offset per orientation (`size` × the field per
@@ -40,7 +40,14 @@ pub fn with_orientation_residual(sim: &mut Simulation, size: f64, seed: u64) -> 
 
 /// Reads `acc`, `mag` over `stations`, but the table stands at `actual` where the file
 /// says `stations[k]` (every repeat of it): a mislabelled orientation.
-pub fn mislabelled(o: &SimOptions, acc: TriadTruth, mag: TriadTruth, stations: &[Orientation], k: usize, actual: Orientation) -> Result<Simulation> {
+pub fn mislabelled(
+    o: &SimOptions,
+    acc: TriadTruth,
+    mag: TriadTruth,
+    stations: &[Orientation],
+    k: usize,
+    actual: Orientation,
+) -> Result<Simulation> {
     super::check(o)?;
     validate::dip(o.dip_deg)?;
     if k >= stations.len() {

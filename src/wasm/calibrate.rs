@@ -12,7 +12,7 @@ fn options(v: JsValue) -> Result<Options, JsError> {
 }
 
 /// Parses and calibrates a CSV text; options `{dip, g, h, g_axes, h_axes, corrected_csv,
-/// meta, temp_order, temp_ref_c, outliers}`.
+/// meta, temp_order, temp_ref_c, outliers, limits}`; the result carries its `verdict`.
 #[wasm_bindgen(js_name = calibrateCsv)]
 pub fn calibrate_csv(text: &str, options_js: JsValue) -> Result<JsValue, JsError> {
     to_js(&calibrate_text(text, &options(options_js)?).map_err(err)?)

@@ -22,11 +22,23 @@ pub(super) fn calibration(v: &JsValue, what: &str) -> Result<calfile::Calibratio
 /// Applies a calibration to a survey or acceptance run (CSV text); options as
 /// `drillcal apply` (`{reference_field, reference_dip_deg, place, limits, …}`, and for a
 /// survey correction `correct` (`axial` | `msa`), `reference_sigma`, `weak_azimuth_deg`,
-/// `msa_drift`).
+/// `msa_drift`); with `csv: true` the result carries `csv`, the applied (and corrected)
+/// survey as `drillcal apply --format csv` writes it.
 #[wasm_bindgen(js_name = applyCsv)]
 pub fn apply_csv(cal: JsValue, csv: &str, options: JsValue) -> Result<JsValue, JsError> {
+    #[derive(serde::Deserialize, Default)]
+    #[serde(default)]
+    struct Extra {
+        csv: bool,
+    }
+    let extra: Extra = from_js(options.clone(), "options")?;
     let o: apply::ApplyOptions = from_js(options, "options")?;
-    to_js(&apply::apply_csv(&calibration(&cal, "calibration")?, csv, &o).map_err(err)?)
+    let r = apply::apply_csv(&calibration(&cal, "calibration")?, csv, &o).map_err(err)?;
+    let out = to_js(&r)?;
+    if extra.csv {
+        js_sys::Reflect::set(&out, &"csv".into(), &r.csv().into()).map_err(|_| JsError::new("internal: cannot convert the CSV"))?;
+    }
+    Ok(out)
 }
 
 /// Every parameter's change from `old` to `new` in its own uncertainty.
@@ -41,7 +53,7 @@ pub fn certificate_js(cal: JsValue, survey_csv: Option<String>, apply_options: J
     let c = calibration(&cal, "calibration")?;
     let ao: apply::ApplyOptions = from_js(apply_options, "apply options")?;
     let applied = survey_csv.map(|t| apply::apply_csv(&c, &t, &ao)).transpose().map_err(err)?;
-    let o: certificate::CertificateOptions = from_js(options, "options")?;
+    let o: crate::field::calfile::UnitOptions = from_js(options, "options")?;
     to_js(&certificate::certificate(&c, applied.as_ref(), &o).map_err(err)?)
 }
 

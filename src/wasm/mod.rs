@@ -48,6 +48,19 @@ pub fn parse_dip(text: &str) -> Result<f64, JsError> {
     crate::base::dip::parse_dip(text).map_err(err)
 }
 
+/// A dip from the page, read once where it enters: degrees (a number, checked) or a text
+/// as [`parse_dip`]; the exports that follow take the number the first one returned.
+pub(crate) fn dip_of(v: &JsValue) -> Result<f64, JsError> {
+    if let Some(x) = v.as_f64() {
+        crate::base::validate::dip(x).map_err(err)?;
+        return Ok(x);
+    }
+    match v.as_string() {
+        Some(t) => crate::base::dip::parse_dip(&t).map_err(err),
+        None => Err(JsError::new("dip: must be a number of degrees or a text such as 73 or 61°50'")),
+    }
+}
+
 /// Dip and field at a place and date (`YYYY-MM-DD`) from the World Magnetic Model.
 #[wasm_bindgen(js_name = fieldAt)]
 pub fn field_at(lat_deg: f64, lon_deg: f64, height_m: f64, date: &str) -> Result<JsValue, JsError> {

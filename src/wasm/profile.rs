@@ -1,6 +1,6 @@
 //! Profiles, accuracy, Monte Carlo and optimized profiles.
 
-use super::{err, from_js, to_js};
+use super::{dip_of, err, from_js, to_js};
 use crate::profile::{self, Profile, Timing};
 use wasm_bindgen::prelude::*;
 
@@ -21,31 +21,25 @@ fn curves_js(curves: &[profile::CurveSet]) -> Result<JsValue, JsError> {
     Ok(list.into())
 }
 
-/// Oven set-points of a temperature calibration, as the page sends them.
-#[derive(serde::Deserialize, Default)]
-#[serde(default)]
-struct OvenJs {
-    setpoints: Option<usize>,
-    settle_min: Option<f64>,
-}
-
-fn timing(dwell_s: f64, move_rate_deg_s: f64, oven: JsValue) -> Result<Timing, JsError> {
-    let o: OvenJs = from_js(oven, "oven")?;
-    let d = Timing::default();
-    Ok(Timing { dwell_s, move_rate_deg_s, setpoints: o.setpoints.unwrap_or(d.setpoints), settle_min: o.settle_min.unwrap_or(d.settle_min) })
+/// How the lists are timed, as the page sends it: `{dwell_s, move_rate_deg_s, setpoints,
+/// settle_min}`, each absent one at its default.
+fn timing(v: JsValue) -> Result<Timing, JsError> {
+    let t: Timing = from_js(v, "timing")?;
+    t.validate().map_err(err)?;
+    Ok(t)
 }
 
 fn accuracy_options(v: JsValue) -> Result<crate::design::accuracy::AccuracyOptions, JsError> {
     from_js(v, "options")
 }
 
-/// The profile for one dip (text as [`super::parse_dip`]), with the normalized curves at
-/// `curve_points` points over α_M ∈ [0°, 360°]; `oven` `{setpoints, settle_min}` (optional)
-/// times a temperature calibration.
+/// The profile for one dip ([`super::dip_of`]: degrees, or a text as [`super::parse_dip`]),
+/// with the normalized curves at `curve_points` points over α_M ∈ [0°, 360°]; `timing` as
+/// [`timing`] (an oven's set-points time a temperature calibration).
 #[wasm_bindgen(js_name = profile)]
-pub fn profile_js(dip: &str, dwell_s: f64, move_rate_deg_s: f64, curve_points: usize, oven: JsValue) -> Result<JsValue, JsError> {
-    let d = crate::base::dip::parse_dip(dip).map_err(err)?;
-    let p = Profile::new(d, &timing(dwell_s, move_rate_deg_s, oven)?).map_err(err)?;
+pub fn profile_js(dip: JsValue, timing_js: JsValue, curve_points: usize) -> Result<JsValue, JsError> {
+    let d = dip_of(&dip)?;
+    let p = Profile::new(d, &timing(timing_js)?).map_err(err)?;
     let curves = profile::curves(d, curve_points).map_err(err)?;
     let out = to_js(&p)?;
     js_sys::Reflect::set(&out, &"curves".into(), &curves_js(&curves)?).map_err(|_| JsError::new("internal: cannot convert the curves"))?;
@@ -60,8 +54,8 @@ pub fn dilution_sweep(n: usize) -> Result<JsValue, JsError> {
 
 /// Predicted accuracy, dual vs common at `dip`; options `{noise_g, noise_h}`.
 #[wasm_bindgen(js_name = accuracy)]
-pub fn accuracy(dip: &str, options: JsValue) -> Result<JsValue, JsError> {
-    let d = crate::base::dip::parse_dip(dip).map_err(err)?;
+pub fn accuracy(dip: JsValue, options: JsValue) -> Result<JsValue, JsError> {
+    let d = dip_of(&dip)?;
     to_js(&crate::design::accuracy::compare(d, &accuracy_options(options)?).map_err(err)?)
 }
 
@@ -71,10 +65,10 @@ pub fn accuracy_sweep(n: usize, options: JsValue) -> Result<JsValue, JsError> {
     to_js(&crate::design::accuracy::ratio_sweep(n, &accuracy_options(options)?).map_err(err)?)
 }
 
-/// Monte Carlo runs `first .. first + count` (sums, to merge in the worker for progress).
+/// Monte Carlo runs at `dip` (degrees: the prediction's `dip_deg`) `first .. first + count` (sums, to merge in the worker for progress).
 #[wasm_bindgen(js_name = monteCarloChunk)]
-pub fn monte_carlo_chunk(dip: &str, options: JsValue, first: f64, count: usize) -> Result<JsValue, JsError> {
-    let d = crate::base::dip::parse_dip(dip).map_err(err)?;
+pub fn monte_carlo_chunk(dip: f64, options: JsValue, first: f64, count: usize) -> Result<JsValue, JsError> {
+    let d = dip_of(&dip.into())?;
     if !(first.is_finite() && first >= 0.0 && first.fract() == 0.0) {
         return Err(JsError::new(&format!("first: must be a non-negative integer, got {first}")));
     }
@@ -83,23 +77,21 @@ pub fn monte_carlo_chunk(dip: &str, options: JsValue, first: f64, count: usize) 
 
 /// Merged Monte Carlo sums → observed RMS next to the prediction.
 #[wasm_bindgen(js_name = monteCarloSummary)]
-pub fn monte_carlo_summary(dip: &str, options: JsValue, sums: JsValue) -> Result<JsValue, JsError> {
-    let d = crate::base::dip::parse_dip(dip).map_err(err)?;
+pub fn monte_carlo_summary(dip: f64, options: JsValue, sums: JsValue) -> Result<JsValue, JsError> {
+    let d = dip_of(&dip.into())?;
     let o = accuracy_options(options)?;
     let s: crate::design::accuracy::McSums = serde_wasm_bindgen::from_value(sums).map_err(|e| JsError::new(&format!("sums: {e}")))?;
     let c = crate::design::accuracy::compare(d, &o).map_err(err)?;
     to_js(&crate::design::accuracy::summarize(&s, &c))
 }
 
-/// Optimized common profile next to the dual and common ones; options
-/// `{stations, rolls, starts, seed}`, timing as in [`profile_js`].
+/// Optimized common profile next to the dual and common ones at `dip` (degrees: the
+/// profile's `dip_deg`); options `{stations, rolls, starts, seed}`, timing as in [`profile_js`].
 #[wasm_bindgen(js_name = optimize)]
-pub fn optimize(dip: &str, options: JsValue, dwell_s: f64, move_rate_deg_s: f64, oven: JsValue) -> Result<JsValue, JsError> {
-    let d = crate::base::dip::parse_dip(dip).map_err(err)?;
+pub fn optimize(dip: f64, options: JsValue, timing_js: JsValue) -> Result<JsValue, JsError> {
+    let d = dip_of(&dip.into())?;
     let o: crate::design::optimize::OptimizeOptions = from_js(options, "options")?;
-    let t = timing(dwell_s, move_rate_deg_s, oven)?;
-    t.validate().map_err(err)?;
-    to_js(&crate::design::optimize::compare(d, &o, &t).map_err(err)?)
+    to_js(&crate::design::optimize::compare(d, &o, &timing(timing_js)?).map_err(err)?)
 }
 
 /// Worst-case std (equal total time) of the optimized, dual and common profiles at one

@@ -2,7 +2,7 @@
 //! module's own, and that model from a calibration as JSON and IPM text.
 
 use super::{err, from_js, to_js};
-use crate::field::certificate::CertificateOptions;
+use crate::field::calfile::UnitOptions;
 use crate::field::well::model::ErrorModel;
 use crate::field::well::survey::{self, HeaderOptions};
 use serde::{Deserialize, Serialize};
@@ -53,7 +53,7 @@ pub fn error_model(cal: JsValue, previous: JsValue, options: JsValue) -> Result<
     } else {
         Some(super::check::calibration(&previous, "previous calibration")?)
     };
-    let o: CertificateOptions = from_js(options, "options")?;
+    let o: UnitOptions = from_js(options, "options")?;
     let m = ErrorModel::from_calibration(&c, p.as_ref(), &o).map_err(err)?;
     to_js(&Out { json: m.to_json(), ipm: m.to_ipm() })
 }
@@ -68,4 +68,57 @@ pub fn rev5_model() -> Result<JsValue, JsError> {
     }
     let m = ErrorModel::rev5();
     to_js(&Out { json: m.to_json(), ipm: m.to_ipm() })
+}
+
+/// ISCWSA example well #1 as a survey CSV (header lines and stations): the panel's example.
+#[wasm_bindgen(js_name = exampleWell)]
+pub fn example_well() -> String {
+    crate::field::well::plan::example_well_csv()
+}
+
+/// The Well panel's call: a survey (CSV text) under Rev5 and, with a calibration (and a
+/// previous one for the drift), under the module's own model — both uncertainties, their
+/// tables as CSV, plan views, the comparison at TD and the models as `{json, ipm}`.
+/// Options as [`uncertainty_csv`]'s plus `ellipses` (about how many in the plan view) and
+/// `units` (the calibration's unit options, as [`error_model`]'s).
+#[wasm_bindgen(js_name = wellSideBySide)]
+pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: JsValue) -> Result<JsValue, JsError> {
+    #[derive(Deserialize, Default)]
+    #[serde(default)]
+    struct PanelOptions {
+        header: HeaderOptions,
+        sigma: Option<f64>,
+        ellipses: Option<usize>,
+        units: UnitOptions,
+    }
+    #[derive(Serialize)]
+    struct Model {
+        json: serde_json::Value,
+        ipm: String,
+        notes: Vec<String>,
+        bench_only: bool,
+    }
+    #[derive(Serialize)]
+    struct Out {
+        #[serde(flatten)]
+        both: crate::field::well::plan::SideBySide,
+        generic_model: Model,
+        module_model: Option<Model>,
+    }
+    let o: PanelOptions = from_js(options, "options")?;
+    let s = survey::parse(csv, &o.header).map_err(err)?;
+    let module = if cal.is_undefined() || cal.is_null() {
+        None
+    } else {
+        let c = super::check::calibration(&cal, "calibration")?;
+        let p = if previous.is_undefined() || previous.is_null() {
+            None
+        } else {
+            Some(super::check::calibration(&previous, "previous calibration")?)
+        };
+        Some(ErrorModel::from_calibration(&c, p.as_ref(), &o.units).map_err(err)?)
+    };
+    let both = crate::field::well::plan::side_by_side(&s, module.as_ref(), o.sigma.unwrap_or(2.0), o.ellipses.unwrap_or(8)).map_err(err)?;
+    let text = |m: &ErrorModel| Model { json: m.to_json(), ipm: m.to_ipm(), notes: m.notes.clone(), bench_only: m.bench_only };
+    to_js(&Out { both, generic_model: text(&ErrorModel::rev5()), module_model: module.as_ref().map(text) })
 }

@@ -65,6 +65,9 @@ describe('calibrate view', () => {
     }
     assert.ok(Math.abs(num(await cell('g', 'm_xx')) - 1.017) < 0.003);
     assert.match(await page.textContent('#quality'), /Dip from data73\.0\d° ± 0\.\d\d° \(1σ\)/);
+    // the verdict, above the numbers: an MWD-grade module on the common profile passes
+    assert.equal(await page.getAttribute('#calib-verdict', 'data-status'), 'pass');
+    assert.match(await page.textContent('#calib-verdict'), /^✓ PASS — no reason found to doubt this calibration/);
     await assertPlotsDrew();
     await page.screenshot({ path: screenshotPath('calibrate-example'), fullPage: true });
   });

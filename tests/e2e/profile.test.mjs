@@ -122,7 +122,7 @@ describe('profile view', () => {
     const core = (fn, ...args) =>
       page.evaluate(async ({ fn, args }) => (await import('./pkg/drillcal.js'))[fn](...args), { fn, args });
     const oven = { setpoints: 5, settle_min: 45 };
-    const { times } = await core('profile', '73', 30, 10, 2, oven);
+    const { times } = await core('profile', '73', { dwell_s: 30, move_rate_deg_s: 10, ...oven }, 2);
     const hms = (s) => {
       const t = Math.round(s),
         h = Math.floor(t / 3600),
@@ -139,7 +139,7 @@ describe('profile view', () => {
     assert.ok(await page.isHidden('#oven-optimized-item'), 'the optimizer is off');
     await page.check('#opt-on');
     await page.waitForFunction(() => !document.querySelector('#oven-optimized-item').hidden, null, { timeout: 30000 });
-    const o = await core('optimize', '73', { stations: 3, rolls: 4 }, 30, 10, oven);
+    const o = await core('optimize', 73, { stations: 3, rolls: 4 }, { dwell_s: 30, move_rate_deg_s: 10, ...oven });
     assert.equal(
       await page.textContent('#oven-optimized'),
       hms(o.candidates.find((c) => c.name === 'optimized').oven_s),

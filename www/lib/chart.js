@@ -58,7 +58,7 @@ function axisSize(u, values, axisIdx) {
   return Math.ceil(widest + (axis.ticks?.size ?? 10) + (axis.label ? 24 : 6));
 }
 
-// marks: { vlines:[{x,color,dash,label}], hlines:[{y,color,dash,label,scale}],
+// marks: { vlines:[{x,color,dash,label}], hlines:[{y,color,dash,label,scale}], paths:[{x:[],y:[],color,width,dash}],
 //   points:[{x,y,color,shape,scale}], errorBars:[{series, lo, hi, color}] (at every x where
 //   data[series] has a value, a bar from data[lo] to data[hi]) }
 function drawVline(u, ctx, l, px) {
@@ -116,6 +116,21 @@ function drawErrorBars(u, ctx, b, px, [x0, x1]) {
   ctx.stroke();
 }
 
+// a polyline in data coordinates (x need not increase: a well's plan, an ellipse)
+function drawPath(u, ctx, l, px) {
+  ctx.strokeStyle = l.color;
+  ctx.lineWidth = (l.width ?? 1.5) * px;
+  ctx.setLineDash((l.dash ?? []).map((d) => d * px));
+  ctx.beginPath();
+  l.x.forEach((x, i) => {
+    const [cx, cy] = [u.valToPos(x, 'x', true), u.valToPos(l.y[i], 'y', true)];
+    if (i === 0) ctx.moveTo(cx, cy);
+    else ctx.lineTo(cx, cy);
+  });
+  ctx.stroke();
+  ctx.setLineDash([]);
+}
+
 function drawPoint(u, ctx, p, px) {
   const x = u.valToPos(p.x, 'x', true);
   const y = u.valToPos(p.y, p.scale ?? 'y', true);
@@ -157,6 +172,7 @@ function markHook(marks) {
     for (const l of marks.hlines ?? []) drawHline(u, ctx, l, px);
     ctx.setLineDash([]);
     for (const b of marks.errorBars ?? []) drawErrorBars(u, ctx, b, px, xr);
+    for (const l of marks.paths ?? []) drawPath(u, ctx, l, px);
     for (const p of marks.points ?? []) if (p.x >= xr[0] && p.x <= xr[1] && p.y != null) drawPoint(u, ctx, p, px);
     ctx.restore();
   };
@@ -264,6 +280,7 @@ export function drawChart(id, { series, data, x, y, y2, marks = {}, height = 240
   };
   const u = new uPlot(opts, decimate(data, series, Math.max(400, 2 * width)), el);
   u.rows = data[0].length; // before thinning: what the tests compare with
+  u.marks = marks; // what the hook draws over the series (the tests read it)
   charts.set(id, u);
   resizer.observe(el);
   return u;

@@ -30,7 +30,7 @@ export function runMonteCarlo(view) {
   label.textContent = `0 of ${runs} runs…`;
   const task = view.tasks.run(
     'monteCarlo',
-    { dip, options, runs, chunk: 25 },
+    { dip: dipDeg, options, runs, chunk: 25 }, // read once: every chunk gets the degrees
     {
       progress: (f) => {
         bar.value = f;

@@ -9,14 +9,17 @@ import { wireDownloads } from './calibrate-downloads.js';
 import { drawQuality } from './calibrate-plots.js';
 import { renderReport } from './calibrate-report.js';
 import { temperaturePanel } from './temperature.js';
+import { renderVerdict, verdictBox } from './verdict.js';
 
 const NOISE = { dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001 };
 const EXAMPLES = {
+  // an MWD-grade module (10⁻⁴ of the field per reading): one the verdict can pass; at 0.001
+  // its standard errors alone exceed the ISCWSA MWD terms
   table: {
-    simulate: NOISE,
+    simulate: { ...NOISE, noise_g: 1e-4, noise_h: 1e-4 },
     name: 'example (simulated)',
     file: 'drillcal-example',
-    hint: 'simulated module, common profile at δ = 73°, noise 0.001',
+    hint: 'simulated module, common profile at δ = 73°, noise 0.0001',
   },
   oven: {
     simulate: { ...NOISE, temps: [25, 60, 95, 130, 165] },
@@ -189,6 +192,7 @@ export function calibrateView({ state } = {}) {
     $('#calib-results').hidden = false;
     $('#calib-results').classList.remove('stale');
     renderReport(r, source, ms, { onApply: applyMapping });
+    renderVerdict(verdictBox(), r.verdict, { onApply: applyMapping });
     $('#download-example')?.addEventListener('click', () => download(`${baseName()}.csv`, source.exampleCsv));
     $('#download-corrected').disabled = typeof r.corrected_csv !== 'string' && source.kind !== 'file';
     drawQuality(r);

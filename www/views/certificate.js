@@ -102,6 +102,14 @@ function qcBlock(qc, gUnit) {
   );
 }
 
+/** The calibration's verdict and its reasons (nothing for a file from before verdicts). */
+function verdictBlock(v) {
+  if (!v?.status) return '';
+  const word = { pass: '✓ PASS', review: '⚠ REVIEW', fail: '✗ FAIL' }[v.status] ?? esc(v.status);
+  const reasons = (v.reasons ?? []).map((r) => `<li>${esc(r.status)}: ${esc(r.message)}</li>`).join('');
+  return `<section class="cert-verdict-block" data-status="${esc(v.status)}"><p class="cert-verdict ${v.status === 'pass' ? 'pass' : 'fail'}">Verdict: ${word}</p>${reasons ? `<ul>${reasons}</ul>` : ''}</section>`;
+}
+
 /** Fills #certificate from certificate() result `c`; `names` {calibration, survey}. */
 export function fillCertificate(c, names) {
   const m = c.meta ?? {};
@@ -121,9 +129,10 @@ export function fillCertificate(c, names) {
       : `${esc(p.profile ?? '—')}, ${p.orientations ?? '—'} orientations, table time ${minSec(p.table_time_s)}${NB}min:s <span class="muted">(${esc(p.source)})</span>`;
   $('#certificate').innerHTML = `
     <header class="cert-head">
-      <h1 id="cert-title">Calibration certificate</h1>
+      <h1 id="cert-title">${esc(c.title ?? 'Calibration certificate')}</h1>
       <p class="cert-module">${m.module ? `Module <strong>${esc(m.module)}</strong>` : 'Module not recorded'} · ${esc(c.schema)}</p>
     </header>
+    ${verdictBlock(c.verdict)}
     <div class="cert-cols">
       <section><h2>Calibration</h2>${kv([
         ...META.map(([k, label]) => [label, m[k] ? esc(m[k]) : notRecorded]),
@@ -171,10 +180,15 @@ export function fillCertificate(c, names) {
  * next click or key press (not afterprint: a PDF export fires that too, then prints again).
  */
 export function printCertificate() {
+  printAlone('print-certificate');
+}
+
+/** Prints what body class `cls` limits @media print to (the certificate, the corrected survey). */
+export function printAlone(cls) {
   const body = document.body;
-  body.classList.add('print-certificate');
+  body.classList.add(cls);
   const off = () => {
-    body.classList.remove('print-certificate');
+    body.classList.remove(cls);
     removeEventListener('pointerdown', off, true);
     removeEventListener('keydown', off, true);
   };

@@ -4,6 +4,7 @@ import { $, $$ } from '../lib/dom.js';
 import { download } from '../lib/download.js';
 import { NB } from '../lib/format.js';
 import { fillCertificate, printCertificate } from './certificate.js';
+import { correctionOptions, wireCorrection } from './check-correct.js';
 import {
   apply,
   buttons,
@@ -17,6 +18,7 @@ import {
   surveyArgs,
   wmmPreview,
 } from './check-run.js';
+import { printCorrectedSurvey } from './check-survey-print.js';
 
 const EXAMPLE_SEED = 1;
 
@@ -77,6 +79,9 @@ async function example(view) {
     $('#chk-cal-loaded').checked = true;
     $('#chk-ref-cal').checked = true;
     refFields(view);
+    // the example's shots near the magnetized tool: corrected per shot, against the calibration's field
+    if (!correctionOptions().correct) $('#chk-correct-axial').checked = true;
+    correctionOptions();
     $('#chk-progress').hidden = true;
     await choose(view);
   } catch (err) {
@@ -136,6 +141,11 @@ export function wireInputs(view) {
   dropZone('#chk-survey-drop', $('#chk-survey-file'), (file) => loadSurvey(view, { file, name: file.name }));
   for (const r of $$('input[name="chk-cal"]')) r.addEventListener('change', () => choose(view));
   for (const r of $$('input[name="chk-ref"]')) r.addEventListener('change', () => refFields(view));
+  for (const r of $$('input[name="chk-correct"]')) r.addEventListener('change', () => apply(view));
+  for (const id of ['#chk-sig-f', '#chk-sig-dip', '#chk-sig-f-random', '#chk-sig-dip-random', '#chk-weak']) {
+    $(id).addEventListener('change', () => apply(view));
+  }
+  wireCorrection(view, printCorrectedSurvey);
   for (const id of ['#chk-lat', '#chk-lon', '#chk-height', '#chk-date']) {
     $(id).addEventListener('input', () => wmmPreview(view));
   }
@@ -155,4 +165,5 @@ export function wireInputs(view) {
   $('#chk-coeffs').addEventListener('click', () => coefficients(view));
   $('#chk-date').value = new Date().toLocaleDateString('en-CA');
   refFields(view);
+  correctionOptions(); // the σ fields follow the choice
 }

@@ -4,6 +4,7 @@ import { $, numberIn, showAlert } from '../lib/dom.js';
 import { esc, NB, sentence } from '../lib/format.js';
 import { renderWarnings } from '../lib/warnings.js';
 import { clearComparison, renderComparison } from './check-compare.js';
+import { correctionOptions, renderCorrection } from './check-correct.js';
 import { drawChecks, renderShots } from './check-plots.js';
 import {
   CHECK_NAMES,
@@ -23,10 +24,18 @@ export const calKind = () => $('input[name="chk-cal"]:checked')?.value;
 export const hUnits = () => $('#chk-h-units').value.trim() || undefined;
 export const surveyArgs = (s) => (s.file ? { file: s.file } : { text: s.text });
 
-// the QC options the fields say
+// the QC (and correction) options the fields say; each limit as typed, read by the core
 function options() {
-  const lim = (id) => $(id).value.trim();
-  const o = { limits: `g=${lim('#chk-lim-g')},b=${lim('#chk-lim-b')},dip=${lim('#chk-lim-dip')}`, h_units: hUnits() };
+  const limits = {};
+  for (const [k, id] of [
+    ['g', '#chk-lim-g'],
+    ['b', '#chk-lim-b'],
+    ['dip', '#chk-lim-dip'],
+  ]) {
+    const v = $(id).value.trim();
+    if (v !== '') limits[k] = v;
+  }
+  const o = { limits, h_units: hUnits(), ...correctionOptions() };
   if (refKind() === 'typed') {
     const f = $('#chk-ref-field').value.trim();
     const d = $('#chk-ref-dip').value.trim();
@@ -40,14 +49,23 @@ function options() {
   return o;
 }
 
-/** Shows `message` (a sentence) or clears the alert. */
+// the fields of this view that change what an error names (the core's messages begin
+// with the name of what is wrong; they say what to give in words)
+const ERROR_CONTROLS = {
+  'limits b': 'the Magnetometer unit, the Typed reference or the Limits fields',
+  correct: 'the Typed reference, or the location and date',
+};
+
+/** Shows `message` (a sentence, with the fields that change it) or clears the alert. */
 export function error(message) {
-  showAlert($('#chk-error'), message ? sentence(message) : '');
+  const key = Object.keys(ERROR_CONTROLS).find((k) => message?.startsWith(`${k}:`));
+  showAlert($('#chk-error'), message ? sentence(message) + (key ? ` (${ERROR_CONTROLS[key]})` : '') : '');
 }
 
 // what is on screen no longer follows the inputs: greyed, and said so
 function staleResults(view) {
   $('#chk-results').classList.toggle('stale', !!view.report && !$('#chk-results').hidden);
+  $('#chk-correction').classList.toggle('stale', !$('#chk-correction').hidden);
   $('#chk-compare').classList.toggle('stale', !$('#chk-compare').hidden);
 }
 
@@ -89,11 +107,13 @@ export async function choose(view) {
   view.report = null;
   view.applied = null;
   $('#chk-results').hidden = true; // a refused calibration leaves no result on screen
+  $('#chk-correction').hidden = true;
   clearComparison();
   buttons(view);
   view.job?.cancel();
   view.seq.apply++;
   view.seq.compare++;
+  view.state.set('check-calibration', null, 'check');
   if (!view.cal || !view.worker) return;
   const req = ++view.seq.cal;
   $('#chk-cal-info').textContent = `Checking ${view.cal.name}…`;
@@ -103,6 +123,8 @@ export async function choose(view) {
     if (req !== view.seq.cal) return;
     view.cert = result;
     calInfo(view, result);
+    // the Well panel's module model: this calibration (and the previous one, for the drift)
+    view.state.set('check-calibration', { ...view.cal, previous: view.previous?.calibration, units: certificate }, 'check');
     error('');
   } catch (err) {
     if (req !== view.seq.cal) return;
@@ -213,6 +235,8 @@ function render(view, r, ms) {
   $('#chk-notes').innerHTML = (r.notes ?? []).map((n) => `<li>${esc(n.message ?? n)}${esc(controlHint(n))}</li>`).join('');
   shots(view);
   drawChecks(r);
+  $('#chk-correction').classList.remove('stale');
+  renderCorrection(r, { survey: view.applied.survey.name });
 }
 
 /** The table of shots (all, or the failed ones). */

@@ -147,15 +147,9 @@ export function optimizeView({ state }) {
       return;
     }
     const req = ++view.req;
-    const { dwell_s, move_rate_deg_s, setpoints, settle_min } = p.timing;
     try {
-      const { result, ms } = await view.tasks.run('optimize', {
-        dip: String(p.dip_deg),
-        options,
-        dwell_s,
-        move_rate_deg_s,
-        oven: { setpoints, settle_min },
-      });
+      // the profile's own dip (degrees) and timing, as the core returned them
+      const { result, ms } = await view.tasks.run('optimize', { dip: p.dip_deg, options, timing: p.timing });
       if (req !== view.req) return;
       view.last = { c: result, ms, options };
       showAlert($('#opt-error'), '');

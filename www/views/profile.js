@@ -6,7 +6,7 @@ import { listButtons } from '../lib/download.js';
 import { deg, esc, fixed, MINUS, minSec, NB, paramHtml, pct, plain, sentence } from '../lib/format.js';
 import { drawCurves, drawSweep, GROUPS } from './profile-charts.js';
 
-// the oven inputs as the core takes them; a fractional set-point count is refused here in words
+// the oven inputs as the core's timing takes them; a fractional set-point count is refused here in words
 function ovenOptions() {
   const raw = $('#setpoints').value.trim();
   const setpoints = raw === '' ? NaN : Number(raw);
@@ -27,7 +27,8 @@ function compute(view) {
   if (!view.core) return; // still loading
   let p;
   try {
-    p = view.core.wasm.profile($('#dip').value, numberIn('#dwell'), numberIn('#rate'), 361, ovenOptions());
+    const timing = { dwell_s: numberIn('#dwell'), move_rate_deg_s: numberIn('#rate'), ...ovenOptions() };
+    p = view.core.wasm.profile($('#dip').value, timing, 361);
   } catch (err) {
     const keep = view.last ? ` The results below are still for δ = ${deg(view.last.dip_deg, 2)}.` : '';
     showAlert($('#profile-error'), sentence(err.message) + keep);

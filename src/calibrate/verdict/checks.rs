@@ -9,11 +9,12 @@ use crate::base::warning::Warning;
 use crate::calibrate::report::{DipSource, Report, TriadReport};
 use crate::calibrate::sensor_frame::Termination;
 use crate::field::apply::{BLimit, LimitSpec};
-use crate::field::certificate;
 use nalgebra::Matrix3;
 
 fn triads(r: &Report) -> impl Iterator<Item = (Sensor, &TriadReport)> {
-    [(Sensor::Accelerometer, &r.accelerometer), (Sensor::Magnetometer, &r.magnetometer)].into_iter().filter_map(|(s, t)| Some((s, t.as_ref()?)))
+    [(Sensor::Accelerometer, &r.accelerometer), (Sensor::Magnetometer, &r.magnetometer)]
+        .into_iter()
+        .filter_map(|(s, t)| Some((s, t.as_ref()?)))
 }
 
 /// `line 4`, `lines 3, 7, 9` (the first eight, then how many in all).
@@ -239,7 +240,7 @@ pub fn error_model(r: &Report) -> Vec<Reason> {
         let w = t.temperature.as_ref().map_or(1, |tm| tm.order + 1);
         let bias_cov = t.covariance.as_ref().filter(|c| c.nrows() >= 9 * w).map(|c| Matrix3::from_fn(|i, j| c[((6 + i) * w, (6 + j) * w)]));
         let scale_se = ["m_xx", "m_yy", "m_zz"].map(|n| t.std_err.get(n).copied().flatten());
-        let ratios = certificate::error_model_ratios(sensor, &t.cal, bias_cov, scale_se, &unit);
+        let ratios = crate::base::iscwsa::error_model_ratios(sensor, &t.cal, bias_cov, scale_se, &unit);
         for (term, ratio, std, magnitude, unit_name) in [
             ("bias", ratios.bias_ratio_max, ratios.bias_std, ratios.bias_term, ratios.si_unit),
             ("scale factor", ratios.scale_ratio_max, ratios.scale_std, ratios.scale_term, ""),

@@ -10,10 +10,10 @@
 
 use super::{Code, Reason, Status, MAPPING_ROWS};
 use crate::base::axes::AxisMap;
+use crate::base::geometry::dip_stats_of;
 use crate::base::params::Sensor;
 use crate::base::samples::Samples;
 use crate::base::warning::Warning;
-use crate::base::geometry::dip_stats_of;
 use crate::calibrate::fit::Fit;
 use crate::calibrate::report::Report;
 use crate::calibrate::{outliers, Options};
@@ -59,7 +59,9 @@ fn suggestions(warnings: &[Warning]) -> Vec<(Sensor, AxisMap)> {
 fn symptom(warnings: &[Warning], sensor: Sensor) -> String {
     for w in warnings {
         match w {
-            Warning::Mirrored { sensor: s, .. } if *s == sensor => return "the triad is mirrored (left-handed) relative to the table".into(),
+            Warning::Mirrored { sensor: s, .. } if *s == sensor => {
+                return "the triad is mirrored (left-handed) relative to the table".into()
+            }
             Warning::AxesOffBody { sensor: s, angle_deg, .. } if *s == sensor => {
                 return format!("the triad's axes are {angle_deg:.0}° from the body frame (columns permuted)")
             }
@@ -71,7 +73,9 @@ fn symptom(warnings: &[Warning], sensor: Sensor) -> String {
     }
     for w in warnings {
         match w {
-            Warning::AxesNotShared { dip_std_deg, .. } => return format!("the triads do not share axes (the dip varies by {dip_std_deg:.1}°)"),
+            Warning::AxesNotShared { dip_std_deg, .. } => {
+                return format!("the triads do not share axes (the dip varies by {dip_std_deg:.1}°)")
+            }
             Warning::ReversedTriad { dip_mean_deg, given_dip_deg, .. } => {
                 return format!("one triad is reversed (the dip {dip_mean_deg:.1}° has the opposite sign of the given {given_dip_deg}°)")
             }
@@ -124,7 +128,8 @@ pub fn diagnose(s: &Samples, o: &Options, r: &Report) -> Diagnosis {
     }
     // a mapping fault is gross: a few thousand rows show it
     let stride = s.len().div_ceil(MAPPING_ROWS).max(1);
-    let sub: Cow<Samples> = if stride > 1 { Cow::Owned(s.subset(&(0..s.len()).step_by(stride).collect::<Vec<_>>())) } else { Cow::Borrowed(s) };
+    let sub: Cow<Samples> =
+        if stride > 1 { Cow::Owned(s.subset(&(0..s.len()).step_by(stride).collect::<Vec<_>>())) } else { Cow::Borrowed(s) };
     let mut best: Option<(usize, f64, [AxisMap; 2])> = None;
     for &g in &candidates[0] {
         for &h in &candidates[1] {
@@ -152,7 +157,8 @@ pub fn diagnose(s: &Samples, o: &Options, r: &Report) -> Diagnosis {
                     continue;
                 }
                 d.fix[k] = Some(axes[k]);
-                let dip = if spread > 0.0 && spread.is_finite() { format!(" (the dip then varies by {spread:.2}°)") } else { String::new() };
+                let dip =
+                    if spread > 0.0 && spread.is_finite() { format!(" (the dip then varies by {spread:.2}°)") } else { String::new() };
                 let m = format!(
                     "{sensor}: {} — set the {sensor} axes to {} and calibrate again: with it the calibration shows no axis fault{dip}",
                     symptom(&r.warnings, sensor),

@@ -118,10 +118,11 @@ fn lag1(e: &[f64], pairs: &[usize]) -> f64 {
 
 /// The motion test of every triad of the report (rows the fit left out do not count).
 pub fn test(s: &Samples, r: &Report) -> Vec<MotionTest> {
-    let triads: Vec<(Sensor, &[[f64; 3]], &TriadReport)> = [(Sensor::Accelerometer, &r.accelerometer), (Sensor::Magnetometer, &r.magnetometer)]
-        .into_iter()
-        .filter_map(|(sensor, t)| Some((sensor, s.triad(sensor)?, t.as_ref()?)))
-        .collect();
+    let triads: Vec<(Sensor, &[[f64; 3]], &TriadReport)> =
+        [(Sensor::Accelerometer, &r.accelerometer), (Sensor::Magnetometer, &r.magnetometer)]
+            .into_iter()
+            .filter_map(|(sensor, t)| Some((sensor, s.triad(sensor)?, t.as_ref()?)))
+            .collect();
     let n = s.len();
     if n < 3 || triads.is_empty() {
         return vec![];
@@ -131,7 +132,10 @@ pub fn test(s: &Samples, r: &Report) -> Vec<MotionTest> {
     // a dwell: readings within the noise of its first one, in every triad (one triad
     // moving is motion); comparing with the first, not the previous, lets slow drift end it
     let repeats_of = |start: usize, i: usize| {
-        triads.iter().zip(&noise).all(|((_, raw, _), &sigma)| (Vector3::from(raw[i]) - Vector3::from(raw[start])).norm() <= DWELL_SIGMA * sigma)
+        triads
+            .iter()
+            .zip(&noise)
+            .all(|((_, raw, _), &sigma)| (Vector3::from(raw[i]) - Vector3::from(raw[start])).norm() <= DWELL_SIGMA * sigma)
     };
     let mut pairs = Vec::new();
     let (mut repeats, mut start) = (0, None);
@@ -163,7 +167,10 @@ pub fn test(s: &Samples, r: &Report) -> Vec<MotionTest> {
 
 /// The motion reason, if some triad moved (the strongest).
 pub fn judge(s: &Samples, r: &Report) -> Option<Reason> {
-    let worst = test(s, r).into_iter().filter(MotionTest::moving).max_by(|a, b| (a.autocorrelation / a.limit).total_cmp(&(b.autocorrelation / b.limit)))?;
+    let worst = test(s, r)
+        .into_iter()
+        .filter(MotionTest::moving)
+        .max_by(|a, b| (a.autocorrelation / a.limit).total_cmp(&(b.autocorrelation / b.limit)))?;
     let m = format!(
         "the readings were taken in motion: the {} modulus residual is serially correlated (lag-1 autocorrelation {:.2} over {} consecutive readings that are not repeats; at rest it stays below {:.2} = {}/√n) — a table calibration needs readings at rest",
         worst.sensor, worst.autocorrelation, worst.pairs, worst.limit, MOTION_Z

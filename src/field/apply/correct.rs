@@ -72,7 +72,7 @@ pub(super) fn run(
         }
     }
     let nt = unit_known.then_some(1.0);
-    let sigma = sigma::parse_reference_sigma(o.reference_sigma.as_deref())?.resolve(field, nt)?;
+    let sigma = sigma::parse_reference_sigma(o.reference_sigma.as_ref().map(sigma::SizesGiven::text).as_deref())?.resolve(field, nt)?;
     let setup = Setup {
         field,
         dip_deg,
@@ -93,7 +93,7 @@ pub(super) fn run(
     let method = match mode {
         Mode::Axial => Method::Axial,
         Mode::Msa => {
-            let drift = sigma::parse_drift(o.msa_drift.as_deref())?.resolve(field, nt)?;
+            let drift = sigma::parse_drift(o.msa_drift.as_ref().map(sigma::SizesGiven::text).as_deref())?.resolve(field, nt)?;
             Method::Msa { prior: sigma::prior_sd(sensor_se(h, h_scale), &drift), drift: Some(drift) }
         }
     };

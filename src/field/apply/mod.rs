@@ -24,7 +24,7 @@ use crate::base::units::{self, FieldUnit};
 use crate::base::warning::{self, Warning};
 use crate::field::calfile::{Calibration, TriadFile};
 use nalgebra::Vector3;
-pub use qc::{parse_limits, BLimit, LimitSpec, Limits, Place, Reference, DEFAULT_LIMITS};
+pub use qc::{parse_limits, BLimit, LimitSpec, LimitValue, LimitValues, Limits, LimitsGiven, Place, Reference, DEFAULT_LIMITS};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -40,8 +40,9 @@ pub struct ApplyOptions {
     pub reference_g: Option<f64>,
     /// Survey place and date for the World Magnetic Model's field and dip.
     pub place: Option<Place>,
-    /// `g=0.003,b=300,dip=0.25` or any part of it ([`DEFAULT_LIMITS`] when `None`).
-    pub limits: Option<String>,
+    /// `g=0.003,b=300,dip=0.25` or any part of it, or the values per check
+    /// ([`DEFAULT_LIMITS`] when `None`).
+    pub limits: Option<LimitsGiven>,
     /// The magnetometer's unit (`nT`, `uT`, `48500nT` …; default: meta `h_units`, else inferred).
     pub h_units: Option<String>,
     /// The accelerometer's unit (`m/s2`, `g` …; default: meta `g_units`, else inferred).
@@ -53,11 +54,11 @@ pub struct ApplyOptions {
     /// Survey correction: `axial` or `msa` (docs/MODEL.md §8); `None`: none.
     pub correct: Option<String>,
     /// The reference's uncertainty, `f=130,dip=0.20,f_random=60,dip_random=0.08` or part of it.
-    pub reference_sigma: Option<String>,
+    pub reference_sigma: Option<crate::field::correct::sigma::SizesGiven>,
     /// A corrected azimuth with a larger 1σ (degrees) is weak (default 1°).
     pub weak_azimuth_deg: Option<f64>,
     /// MSA's drift allowance, `mbxy=70,mbz=70,msxy=0.0016,msz=0.0016,axial=1000` or part of it.
-    pub msa_drift: Option<String>,
+    pub msa_drift: Option<crate::field::correct::sigma::SizesGiven>,
 }
 
 /// Above this many rows the predicted errors are skipped (they cost ~60 corrections a row).
@@ -245,7 +246,10 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     // the calibration's triads used, for the reference
     let used = Calibration { accelerometer: g.map(|t| t.1.clone()), magnetometer: h.map(|t| t.1.clone()), ..cal.clone() };
     let reference = qc::reference(&used, o, h_unit.as_ref())?;
-    let spec = parse_limits(o.limits.as_deref().unwrap_or(DEFAULT_LIMITS))?;
+    let spec = match &o.limits {
+        Some(l) => l.spec()?,
+        None => parse_limits(DEFAULT_LIMITS)?,
+    };
     let limits = qc::limits(&spec, &reference, h_unit.as_ref())?;
     if spec.dip_deg.is_some() && g.is_some() && h.is_some() && reference.dip_deg.is_none() {
         notes.push(Warning::DipNotChecked);

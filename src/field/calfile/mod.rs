@@ -23,7 +23,9 @@ use serde_json::Value;
 use std::collections::BTreeMap;
 
 mod coefficients;
+mod units;
 pub use coefficients::coefficients_csv;
+pub use units::{lab_units, LabUnits, UnitOptions};
 
 /// 12×12 covariance in [`PARAM_NAMES`] order (angles in radians).
 pub type Cov12 = SMatrix<f64, 12, 12>;
@@ -136,6 +138,8 @@ pub struct Calibration {
     pub rows: usize,
     pub quality: Quality,
     pub warnings: Vec<Warning>,
+    /// The calibration's verdict (pass in a file written before verdicts).
+    pub verdict: crate::calibrate::verdict::Verdict,
 }
 
 impl Calibration {
@@ -195,7 +199,7 @@ pub fn load(text: &str) -> Result<Calibration> {
             None => bad(e.to_string()),
         }
     })?;
-    let Report { meta, accelerometer, magnetometer, steps_run, warnings, dip_used_deg, dip_source, rows, quality, .. } = report;
+    let Report { meta, accelerometer, magnetometer, steps_run, warnings, dip_used_deg, dip_source, rows, quality, verdict, .. } = report;
     let triad = |sensor: Sensor, t: Option<TriadReport>| -> Result<Option<TriadFile>> {
         t.map(|t| triad_file(sensor, t)).transpose().map_err(|e| match e {
             Error::Input { message, .. } => bad(format!("{sensor}: {message}")),
@@ -210,7 +214,7 @@ pub fn load(text: &str) -> Result<Calibration> {
     if let Some(d) = dip_used_deg {
         crate::base::validate::dip(d).map_err(|_| bad(format!("dip_used_deg {d} is not a dip")))?;
     }
-    Ok(Calibration { meta, accelerometer, magnetometer, dip_used_deg, dip_source, steps_run, rows, quality, warnings })
+    Ok(Calibration { meta, accelerometer, magnetometer, dip_used_deg, dip_source, steps_run, rows, quality, warnings, verdict })
 }
 
 fn finite(x: f64, what: &str) -> Result<f64> {

@@ -249,8 +249,36 @@ pub struct Notice {
     pub message: String,
 }
 
+/// QC of the corrected shots, as section 7's QC counts it for the shots before correction.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CorrectedQc {
+    pub shots_passed: usize,
+    pub shots_failed: usize,
+    pub failed_lines: Vec<usize>,
+    /// Weak shots (azimuth σ above the limit, or not determined) and their lines.
+    pub weak: usize,
+    pub weak_lines: Vec<usize>,
+    /// Every corrected shot passes and none is weak.
+    pub pass: bool,
+}
+
+impl CorrectedQc {
+    fn of(shots: &[Corrected]) -> CorrectedQc {
+        let failed_lines: Vec<usize> = shots.iter().filter(|c| !c.pass).map(|c| c.line).collect();
+        let weak_lines: Vec<usize> = shots.iter().filter(|c| c.weak).map(|c| c.line).collect();
+        CorrectedQc {
+            shots_passed: shots.len() - failed_lines.len(),
+            shots_failed: failed_lines.len(),
+            weak: weak_lines.len(),
+            pass: failed_lines.is_empty() && weak_lines.is_empty(),
+            failed_lines,
+            weak_lines,
+        }
+    }
+}
+
 /// The result of a correction: per run its terms, per shot (input order) the corrected
-/// shot, and what the user must know.
+/// shot, their QC, and what the user must know.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Correction {
     pub mode: Mode,
@@ -260,6 +288,7 @@ pub struct Correction {
     pub drift: Option<Drift>,
     pub runs: Vec<Run>,
     pub shots: Vec<Corrected>,
+    pub qc: CorrectedQc,
     pub warnings: Vec<Notice>,
     pub notes: Vec<String>,
 }
@@ -375,6 +404,7 @@ pub fn correct(shots: &[Shot], runs: Option<&[String]>, setup: &Setup, method: M
         weak_azimuth_deg: setup.weak_azimuth_deg,
         drift,
         runs: run_reports,
+        qc: CorrectedQc::of(&out),
         shots: out,
         warnings,
         notes,

@@ -12,6 +12,31 @@ pub const DEFAULT_REFERENCE_SIGMA: &str = "f=130,dip=0.20,f_random=60,dip_random
 /// that b_z must be free to absorb (1000 nT, 1σ).
 pub const DEFAULT_MSA_DRIFT: &str = "mbxy=70,mbz=70,msxy=0.0016,msz=0.0016,axial=1000";
 
+/// Sizes as given: the command line's text (`f=130,dip=0.20`), or the page's values per
+/// key (a number, or a text with its unit or `%`: `{f: 130, f_random: "0.12%"}`).
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(untagged)]
+pub enum SizesGiven {
+    Text(String),
+    Values(std::collections::BTreeMap<String, crate::field::apply::LimitValue>),
+}
+
+impl From<&str> for SizesGiven {
+    fn from(text: &str) -> Self {
+        SizesGiven::Text(text.into())
+    }
+}
+
+impl SizesGiven {
+    /// The sizes in `key=value` form, as [`parse_reference_sigma`] and [`parse_drift`] read them.
+    pub fn text(&self) -> String {
+        match self {
+            SizesGiven::Text(t) => t.clone(),
+            SizesGiven::Values(v) => v.iter().map(|(k, x)| format!("{k}={x}")).collect::<Vec<_>>().join(","),
+        }
+    }
+}
+
 /// A field size as written: nT, or a share of the reference field.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FieldSize {

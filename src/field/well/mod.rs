@@ -7,7 +7,8 @@
 //! - [`weighting`]: the weighting functions;
 //! - [`propagate`]: random / systematic / per-well / global propagation to the NEV covariance;
 //! - [`ellipse`]: σ along high side / lateral / along hole, the horizontal ellipse;
-//! - [`model`]: an error model (Rev5, or a calibration's), its JSON and IPM text.
+//! - [`model`]: an error model (Rev5, or a calibration's), its JSON and IPM text;
+//! - [`plan`]: two models side by side on one survey (ratios at TD, plan view).
 //!
 //! ```
 //! use drillcal::field::well::{survey, terms, uncertainty};
@@ -23,7 +24,9 @@
 pub mod ellipse;
 pub mod min_curvature;
 pub mod model;
+pub mod plan;
 pub mod propagate;
+pub mod reference;
 pub mod survey;
 pub mod terms;
 pub mod weighting;

@@ -13,8 +13,7 @@
 use super::propagate::XCL_TORTUOSITY;
 use super::terms::{self, Term, Weighting};
 use crate::base::params::Sensor;
-use crate::field::calfile::Calibration;
-use crate::field::certificate::{certificate, CertificateOptions};
+use crate::field::calfile::{lab_units, Calibration, UnitOptions};
 use crate::field::compare::compare;
 use crate::{Error, Result};
 use nalgebra::Vector3;
@@ -64,36 +63,34 @@ impl ErrorModel {
     }
 
     /// The model of the module a calibration describes (see the module docs).
-    pub fn from_calibration(cal: &Calibration, previous: Option<&Calibration>, o: &CertificateOptions) -> Result<ErrorModel> {
+    pub fn from_calibration(cal: &Calibration, previous: Option<&Calibration>, o: &UnitOptions) -> Result<ErrorModel> {
         let mut m = ErrorModel::rev5();
         m.short_name = match cal.meta.get("serial").or(cal.meta.get("module")) {
             Some(s) => format!("drillcal MWD {s}"),
             None => "drillcal MWD module".into(),
         };
         m.long_name = "ISCWSA MWD Rev5 with this module's sensor terms from its calibration".into();
-        let cert = certificate(cal, None, o)?;
+        let units = lab_units(cal, o)?.units;
         let cmp = previous.map(|p| compare(p, cal)).transpose()?;
         m.bench_only = cmp.is_none();
         if m.bench_only {
             m.notes.push(BENCH_ONLY.into());
         }
         for sensor in Sensor::BOTH {
-            let (Some(t), Some(tc)) = (cal.triad(sensor), cert.triads.iter().find(|c| c.sensor == sensor)) else {
+            let Some((t, unit)) = cal.triads().zip(&units).find(|(t, _)| t.sensor == sensor) else {
                 m.notes.push(format!("no {sensor} in the calibration: its terms stay at Rev5"));
                 continue;
             };
             let what =
                 |k: &str| Error::input("errormodel", format!("the {sensor} has no standard error for {k}: its ISCWSA terms cannot be set"));
-            let si = tc.unit.si.ok_or_else(|| {
-                Error::input(
-                    "errormodel",
-                    format!("the {sensor}'s field unit is unknown ({}): give --{}-units", tc.unit.name, sensor.letter()),
-                )
+            let si = unit.si.ok_or_else(|| {
+                Error::input("errormodel", format!("the {sensor}'s field unit is unknown ({}): give its unit", unit.name))
             })?;
+            let terms = t.sensor_terms(unit);
             let bias: Vec<f64> =
-                (0..3).map(|i| tc.error_model.bias_std[i].ok_or_else(|| what(["b_x", "b_y", "b_z"][i]))).collect::<Result<_>>()?;
+                (0..3).map(|i| terms.bias_std[i].ok_or_else(|| what(["b_x", "b_y", "b_z"][i]))).collect::<Result<_>>()?;
             let scale: Vec<f64> =
-                (0..3).map(|i| tc.error_model.scale_std[i].ok_or_else(|| what(["m_xx", "m_yy", "m_zz"][i]))).collect::<Result<_>>()?;
+                (0..3).map(|i| terms.scale_std[i].ok_or_else(|| what(["m_xx", "m_yy", "m_zz"][i]))).collect::<Result<_>>()?;
             let (mut bias_drift, mut scale_drift) = ([0.0; 3], [0.0; 3]);
             if let Some(c) = &cmp {
                 let diff = |name: &str| c.parameters.iter().find(|p| p.sensor == sensor && p.name == name).map_or(0.0, |p| p.diff);
@@ -174,9 +171,9 @@ impl ErrorModel {
         match v.get("schema").and_then(Value::as_str) {
             Some(SCHEMA) => {}
             Some(s) => {
-                return Err(bad(format!("schema {s:?} is not an error model: expected {SCHEMA:?} (drillcal errormodel --format json)")))
+                return Err(bad(format!("schema {s:?} is not an error model: expected {SCHEMA:?}, an error model drillcal wrote")))
             }
-            None => return Err(bad(format!("no \"schema\": expected {SCHEMA:?} (drillcal errormodel --format json)"))),
+            None => return Err(bad(format!("no \"schema\": expected {SCHEMA:?}, an error model drillcal wrote"))),
         }
         let meta = &v["metadata"];
         let text_of = |t: &Value, k: &str| t.get(k).and_then(Value::as_str).unwrap_or("").to_string();

@@ -330,7 +330,7 @@ pub fn parse(text: &str, o: &HeaderOptions) -> Result<Survey> {
         return Err(Error::input(
             "survey header",
             format!(
-                "missing {}: add header lines such as `total field,50000` `dip,72` `declination,-4` before the md,inc,azi header, or give --lat --lon --date for the World Magnetic Model",
+                "missing {}: add header lines such as `total field,50000` `dip,72` `declination,-4` before the md,inc,azi header, or give the place and date for the World Magnetic Model",
                 missing.join(", ")
             ),
         ));
