@@ -13,8 +13,8 @@ use drillcal::base::rng::Rng;
 use drillcal::base::warning::Warning;
 use drillcal::calibrate::{calibrate, Options};
 use drillcal::field::apply::{apply, parse_limits, ApplyOptions, ApplyReport, BLimit, LimitSpec, LimitsGiven, Place};
-use drillcal::field::calfile::{self, Calibration};
 use drillcal::field::calfile::UnitOptions;
+use drillcal::field::calfile::{self, Calibration};
 use drillcal::field::certificate::certificate;
 use drillcal::profile::{Profile, Timing};
 use drillcal::simulate::survey::{survey, SurveyOptions};
@@ -155,7 +155,10 @@ fn limits_parse_and_refuse_what_cannot_be_checked() {
     let v = given(r#"{"g": 0.002, "b": "0.6%", "dip": "off"}"#).expect("values");
     assert_eq!((v.g, v.b, v.dip_deg, v.text.as_str()), (Some(0.002), Some(BLimit::Fraction(0.006)), None, "g=0.002,b=0.6%,dip=off"));
     assert_eq!(given(r#"{"b": 250}"#).expect("b").b, Some(BLimit::Plain(250.0)));
-    assert_eq!(given(r#"{"b": "0.3uT", "g": "3mg"}"#).expect("units"), parse_limits("b=0.3uT,g=3mg").map(|l| LimitSpec { text: "g=3mg,b=0.3uT".into(), ..l }).expect("text"));
+    assert_eq!(
+        given(r#"{"b": "0.3uT", "g": "3mg"}"#).expect("units"),
+        parse_limits("b=0.3uT,g=3mg").map(|l| LimitSpec { text: "g=3mg,b=0.3uT".into(), ..l }).expect("text")
+    );
     assert!(err(given(r#"{"dip": -1}"#).expect_err("negative")).starts_with("limits dip: must be a number > 0"));
     assert!(err(given(r#"{"g": 0.5}"#).expect_err("half of G")).starts_with("limits g: \"0.5\" is 50 % of G"));
     assert!(serde_json::from_str::<LimitsGiven>(r#"{"bt": 3}"#).is_err());

@@ -421,7 +421,7 @@ fn apply_corrects_a_survey_file_end_to_end() {
 #[test]
 fn monte_carlo_improves_the_azimuth() {
     // a small run of the BENCHMARKS computation: each correction beats no correction
-    let rows = drillcal::simulate::correction_mc::monte_carlo(&[800.0, 2000.0], 8, 20, 1).expect("mc");
+    let rows = drillcal::field::correct::monte_carlo::monte_carlo(&[800.0, 2000.0], 8, 20, 1).expect("mc");
     for r in &rows {
         assert!(r.axial_factor > 1.5 && r.msa_factor > 1.5, "{r:?}");
     }

@@ -8,17 +8,8 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// The layers, top (0) to bottom: a module may use its own layer and those below it.
-const LAYERS: [(&str, usize); 9] = [
-    ("base", 0),
-    ("intake", 1),
-    ("profile", 1),
-    ("calibrate", 2),
-    ("simulate", 3),
-    ("design", 4),
-    ("field", 4),
-    ("cli", 5),
-    ("wasm", 5),
-];
+const LAYERS: [(&str, usize); 9] =
+    [("base", 0), ("intake", 1), ("profile", 1), ("calibrate", 2), ("simulate", 3), ("design", 4), ("field", 4), ("cli", 5), ("wasm", 5)];
 const MAX_LINES: usize = 500;
 
 fn files(dir: &Path, ext: &[&str], out: &mut Vec<PathBuf>) {
@@ -138,7 +129,12 @@ fn the_readme_layout_names_every_module() {
     for p in &rs {
         let rel = p.strip_prefix(root()).expect("under root");
         let dir = rel.parent().expect("in a folder").to_string_lossy().into_owned();
-        if dir != "src" && !block.contains(&format!("{dir}/")) {
+        // a folder by its path, or by its name under its parent's path
+        let named = |d: &str| {
+            block.contains(&format!("{d}/"))
+                || d.rsplit_once('/').is_some_and(|(parent, last)| block.contains(&format!("{parent}/")) && block.contains(&format!(" {last}/")))
+        };
+        if dir != "src" && !named(&dir) {
             missing.push(format!("{dir}/"));
         }
         let stem = p.file_stem().expect("a name").to_string_lossy().into_owned();

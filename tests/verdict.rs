@@ -13,6 +13,7 @@ use drillcal::base::axes::AxisMap;
 use drillcal::base::geometry::Orientation;
 use drillcal::base::params::Sensor;
 use drillcal::base::samples::Samples;
+use drillcal::base::warning::Warning;
 use drillcal::calibrate::verdict::{Code, Status, Verdict};
 use drillcal::calibrate::{calibrate, Options, Report};
 use drillcal::simulate::handheld::{handheld, HandheldOptions};
@@ -147,25 +148,33 @@ fn a_permuted_magnetometer_fails_with_its_mapping() {
     }
 }
 
-/// The 73° example with its gx column negated: one accelerometer mapping, and nothing
-/// about the magnetometer, motion or gross errors.
+/// The 73° example with its gx column negated (and a dual run read twice at each
+/// orientation): one accelerometer mapping, and nothing about the magnetometer, motion or
+/// gross errors.
 #[test]
 fn a_mirrored_accelerometer_axis_gets_one_mapping() {
-    let mut s = simulate(&SimOptions { seed: 1, ..Default::default() }).expect("sim").samples();
-    for g in s.g.iter_mut().flatten() {
-        g[0] = -g[0];
+    for o in
+        [SimOptions { seed: 1, ..Default::default() }, SimOptions { seed: 4, profile: "dual".into(), repeats: 2, ..Default::default() }]
+    {
+        let mut s = simulate(&o).expect("sim").samples();
+        for g in s.g.iter_mut().flatten() {
+            g[0] = -g[0];
+        }
+        let r = calibrated(&s, Some(73.0));
+        assert_eq!(r.verdict.status, Status::Fail);
+        assert_eq!(r.verdict.reasons.len(), 1, "{}", describe(&r.verdict));
+        let m = &r.verdict.reasons[0];
+        assert_eq!((m.code, m.sensor, m.mapping.as_deref()), (Code::AxisMapping, Some(Sensor::Accelerometer), Some("-X+Y+Z")));
+        // the warnings suggest the same, and only that; no row is called a gross error
+        let suggested: Vec<_> = r.warnings.iter().filter_map(|w| w.suggested_mapping()).collect();
+        assert_eq!(suggested, vec![(Sensor::Accelerometer, "-X+Y+Z")], "{:?}", r.warnings);
+        assert!(r.excluded_rows.is_empty(), "{:?}", r.excluded_rows);
+        assert!(r.warnings.iter().all(|w| !matches!(w, Warning::NotStatic { .. } | Warning::GrossError { .. })), "{:?}", r.warnings);
+        let fixed =
+            calibrate(&s, &Options { dip_deg: Some(73.0), g_axes: Some("-X+Y+Z".into()), ..Default::default() }).expect("calibrates");
+        assert!(!fixed.verdict.has(Code::AxisMapping), "{}", describe(&fixed.verdict));
+        assert!(fixed.quality.dip_std_deg.unwrap_or(9.0) < 0.2, "{:?}", fixed.quality.dip_std_deg);
     }
-    let r = calibrated(&s, Some(73.0));
-    assert_eq!(r.verdict.status, Status::Fail);
-    assert_eq!(r.verdict.reasons.len(), 1, "{}", describe(&r.verdict));
-    let m = &r.verdict.reasons[0];
-    assert_eq!((m.code, m.sensor, m.mapping.as_deref()), (Code::AxisMapping, Some(Sensor::Accelerometer), Some("-X+Y+Z")));
-    // the warnings suggest the same, and only that
-    let suggested: Vec<_> = r.warnings.iter().filter_map(|w| w.suggested_mapping()).collect();
-    assert_eq!(suggested, vec![(Sensor::Accelerometer, "-X+Y+Z")], "{:?}", r.warnings);
-    assert!(r.excluded_rows.is_empty());
-    let fixed = calibrate(&s, &Options { dip_deg: Some(73.0), g_axes: Some("-X+Y+Z".into()), ..Default::default() }).expect("calibrates");
-    assert!(!fixed.verdict.has(Code::AxisMapping), "{}", describe(&fixed.verdict));
 }
 
 /// Dip 60 typed on the 73° example: fail, saying both dips.
@@ -211,6 +220,7 @@ fn limits_change_the_acceptance_reasons() {
 }
 
 /// The false-alarm rate of every reason over 1,000 clean runs of each kind.
+#[cfg(not(target_arch = "wasm32"))] // a measurement, natively
 #[test]
 #[ignore = "about a minute in release: cargo test --release --test verdict -- --ignored false_alarms --nocapture"]
 fn false_alarms() {

@@ -11,6 +11,7 @@ import { calibrateView } from './views/calibrate.js';
 import { checkView } from './views/check.js';
 import { optimizeView } from './views/optimize.js';
 import { profileView } from './views/profile.js';
+import { wellView } from './views/well.js';
 
 // Offline after the first visit (sw.js precaches the page); not for file:// or the single file.
 // A page served from an older copy hears when the new build's worker takes over.
@@ -31,6 +32,7 @@ async function start() {
     profile: profileView({ state }),
     calibrate: calibrateView({ state }),
     check: checkView({ state }),
+    well: wellView({ state }),
     accuracy: accuracyView({ state, isShown: shown('accuracy') }),
   };
   const optimize = optimizeView({ state });
@@ -50,6 +52,7 @@ async function start() {
   views.accuracy.start(core, tasks);
   views.calibrate.start(new WorkerClient(core, 'calibration worker'), core.wasm.limits());
   views.check.start(core, new WorkerClient(core, 'check worker')); // started at its first task
+  views.well.start(core);
   const build = core.wasm.buildInfo();
   $('#build-info').textContent = `drillcal ${build.version} (${build.commit})`;
   registerServiceWorker(core);

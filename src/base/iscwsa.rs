@@ -97,4 +97,3 @@ pub fn error_model_ratios(
         conversion,
     }
 }
-

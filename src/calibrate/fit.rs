@@ -4,8 +4,8 @@
 //! uncertainty and the report read it.
 
 use super::expected::Expected;
-use super::relative::Relative;
 use super::frames::DipSource;
+use super::relative::Relative;
 use super::triad::{Temps, Triad};
 use super::uncertainty::{self, Analysis};
 use super::z_align::RollGroup;

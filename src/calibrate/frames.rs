@@ -15,8 +15,8 @@ use crate::base::model::TriadCal;
 use crate::base::params::Sensor;
 use crate::base::samples::Samples;
 use crate::base::warning::Warning;
-use std::borrow::Cow;
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::sync::OnceLock;
 
 /// Where the dip the calibration used came from.
@@ -73,7 +73,8 @@ pub fn fit<'a>(samples: &Cow<'a, Samples>, o: &Options) -> Result<Frames<'a>> {
     ];
     // a temperature column whose span allows no terms: read, said, and no model
     let mut warnings = vec![];
-    let flat = s.temp.as_ref().map(|t| temperature::range(t)).filter(|(lo, hi)| o.temp_order.is_none() && hi - lo < temperature::MIN_SPAN_C);
+    let flat =
+        s.temp.as_ref().map(|t| temperature::range(t)).filter(|(lo, hi)| o.temp_order.is_none() && hi - lo < temperature::MIN_SPAN_C);
     if let Some((low_c, high_c)) = flat {
         warnings.push(Warning::TemperatureConstant { low_c, high_c, min_span_c: temperature::MIN_SPAN_C });
     }

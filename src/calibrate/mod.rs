@@ -33,11 +33,11 @@ pub(crate) mod z_align;
 use crate::base::error::Result;
 use crate::base::params::Step;
 use crate::base::samples::Samples;
-use fit::Fit;
-use std::borrow::Cow;
 pub use crate::base::warning::Warning;
+use fit::Fit;
 pub use relative::Relative;
 pub use report::{NamedCovariance, Report, TriadReport, SCHEMA};
+use std::borrow::Cow;
 
 /// Calibration options (`drillcal calibrate`, the page's Calibrate view).
 #[derive(Debug, Clone, serde::Deserialize)]
@@ -144,7 +144,9 @@ pub fn steps<'a>(rows: Cow<'a, Samples>, o: &'a Options) -> Result<Fit<'a>> {
     warnings.extend(said);
     for (t, z) in triads.iter_mut().zip(z) {
         match z {
-            z_align::Outcome::Aligned { phi, theta, roll_fix } => (t.cal.phi, t.cal.theta, t.za_ok, t.roll_fix) = (phi, theta, true, roll_fix),
+            z_align::Outcome::Aligned { phi, theta, roll_fix } => {
+                (t.cal.phi, t.cal.theta, t.za_ok, t.roll_fix) = (phi, theta, true, roll_fix)
+            }
             z_align::Outcome::Unobservable { parameters } => t.unobservable.extend(parameters),
         }
     }

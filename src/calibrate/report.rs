@@ -4,11 +4,11 @@
 use super::expected::Expected;
 use super::fit::Fit;
 pub use super::frames::DipSource;
-use super::triad::{Corrector, Triad};
 use super::outliers::{ExcludedRow, Outcome};
 use super::relative::Relative;
 use super::sensor_frame::Termination;
 use super::temperature::{self, TemperatureReport};
+use super::triad::{Corrector, Triad};
 use super::z_align::{self, RollGroup};
 use super::{corrected, quality};
 use crate::base::axes::AxisMap;

@@ -164,4 +164,3 @@ pub fn rotate(c: &[Vector3<f64>], phi: f64, theta: f64, psi: f64) -> Vec<Vector3
     let r = TriadCal { phi, theta, psi, ..TriadCal::default() }.r_matrix();
     c.iter().map(|v| r * v).collect()
 }
-

@@ -3,7 +3,7 @@
 //! and their truth; `--monte-carlo` the corrections' azimuth error before and after.
 
 use super::io::{json, print, write_file};
-use drillcal::simulate::correction_mc::monte_carlo as mc;
+use drillcal::field::correct::monte_carlo::monte_carlo as mc;
 use drillcal::simulate::survey::{survey, ReferenceError, SurveyOptions, WellPath};
 use drillcal::simulate::Simulation;
 use std::fmt::Write;

@@ -8,11 +8,11 @@
 //! or above 1, the profile or the noise do not.
 
 use crate::base::error::Result;
+use crate::base::iscwsa::{ErrorModelRatios, ERROR_MODEL};
 use crate::base::params::{Sensor, PARAM_NAMES};
 use crate::base::units::FieldUnit;
 use crate::calibrate::report::DipSource;
 use crate::field::apply::{ApplyReport, Limits, Reference, TableErrors};
-use crate::base::iscwsa::{ErrorModelRatios, ERROR_MODEL};
 use crate::field::calfile::{lab_units, Calibration, LabUnits, TriadFile, UnitOptions};
 use serde::Serialize;
 use std::collections::BTreeMap;

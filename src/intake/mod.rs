@@ -38,6 +38,15 @@ pub mod limits {
     pub const MAX_FIELD: usize = 256;
     /// Most columns.
     pub const MAX_COLUMNS: usize = 64;
+
+    /// The refusal of line `line`, longer than [`MAX_LINE`].
+    pub(crate) fn long_line(line: usize) -> crate::Error {
+        crate::Error::TooLarge {
+            what: format!("line {line}"),
+            limit: format!("{MAX_LINE} bytes"),
+            found: format!("more than {MAX_LINE} bytes"),
+        }
+    }
 }
 
 /// The samples of a file and what was interpreted to read them.

@@ -128,7 +128,7 @@ impl Stream {
                 None => (bytes, &[][..], false),
             };
             if self.line.len() + part.len() > limits::MAX_LINE {
-                return Err(long_line(self.line_no));
+                return Err(limits::long_line(self.line_no));
             }
             self.line.extend_from_slice(part);
             self.head_bytes += part.len() + done as usize;
@@ -177,13 +177,5 @@ impl Stream {
             }
         }
         Ok(())
-    }
-}
-
-pub(super) fn long_line(line: usize) -> Error {
-    Error::TooLarge {
-        what: format!("line {line}"),
-        limit: format!("{} bytes", limits::MAX_LINE),
-        found: format!("more than {} bytes", limits::MAX_LINE),
     }
 }

@@ -5,7 +5,6 @@
 use super::columns::{self, Header, Slot};
 use super::lines::Csv;
 use super::numbers::{self, Decimals};
-use super::reader::long_line;
 use super::rows::Rows;
 use super::{limits, Parsed};
 use crate::base::error::{Error, Result};
@@ -92,7 +91,7 @@ impl Data {
                 }
                 ReadRecordResult::OutputFull => {
                     let line = (self.csv.line() as usize).saturating_sub(newlines(&self.out[..self.nout]));
-                    return Err(long_line(line));
+                    return Err(limits::long_line(line));
                 }
                 ReadRecordResult::OutputEndsFull => {
                     let line = (self.csv.line() as usize).saturating_sub(newlines(&self.out[..self.nout]));

@@ -6,7 +6,6 @@
 //! white Gaussian noise. The truth calibration is the [`TriadCal`](crate::base::model::TriadCal) that inverts
 //! `K·Q_sᵀ`: `A = (K·Q_sᵀ)⁻¹ = R·M` by QR.
 
-pub mod correction_mc;
 pub mod examples;
 pub mod faults;
 pub mod handheld;

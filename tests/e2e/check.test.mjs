@@ -284,7 +284,10 @@ describe('check view', () => {
     await applied();
     // a normalized calibration (field 1) has no unit for the 300 nT rule: the core says how to give one
     assert.match(await page.textContent('#chk-error'), /limits b: 300 field units is .* it checks nothing/);
-    assert.match(await page.textContent('#chk-error'), /\(the Magnetometer unit, the Typed reference or the Limits fields\)/);
+    assert.match(
+      await page.textContent('#chk-error'),
+      /\(the Magnetometer unit, the Typed reference or the Limits fields\)/,
+    );
     await page.fill('#chk-lim-b', '0.6%');
     await page.click('#chk-apply');
     await page.waitForFunction(

@@ -40,6 +40,12 @@ async function loadExamples(page) {
   await page.waitForFunction(() => !document.querySelector('#chk-results').hidden, null, { timeout: 60000 });
   await idle(page, '#chk-progress');
   await page.waitForFunction(() => !document.querySelector('#chk-compare').hidden, null, { timeout: 60000 });
+  // the correction the example chose, and the Well panel with this module's model
+  await page.waitForFunction(() => !document.querySelector('#chk-correction').hidden, null, { timeout: 60000 });
+  await page.click('#tab-well');
+  await page.waitForFunction(() => /^This module/.test(document.querySelector('#well-ratio').textContent), null, {
+    timeout: 30000,
+  });
   await page.click('#tab-accuracy');
   await page.waitForFunction(() => !document.querySelector('#acc-results').hidden, null, { timeout: 60000 });
 }
@@ -75,7 +81,7 @@ describe('layout from 360 px to desktop', () => {
     const seen = [];
     for (const width of WIDTHS) {
       await page.setViewportSize({ width, height: 844 });
-      for (const view of ['profile', 'calibrate', 'check', 'accuracy']) {
+      for (const view of ['profile', 'calibrate', 'check', 'well', 'accuracy']) {
         await page.click(`#tab-${view}`);
         await page.waitForTimeout(150); // the charts follow their boxes (ResizeObserver)
         const o = await overflow(page);
@@ -113,7 +119,7 @@ describe('layout from 360 px to desktop', () => {
   it('draws each series with a visible spread where its data spread (own axes, thinned by extremes)', async () => {
     const { page } = ctx;
     await page.setViewportSize({ width: 1280, height: 900 });
-    for (const view of ['calibrate', 'check']) {
+    for (const view of ['calibrate', 'check', 'well']) {
       await page.click(`#tab-${view}`);
       await page.waitForTimeout(150);
       for (const s of await spreads(page, `#view-${view}`)) {

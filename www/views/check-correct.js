@@ -110,9 +110,15 @@ function sigmaChart(r) {
       { label: 'σ before', stroke: COLORS[0], width: 1.5, points: { show: true, size: 4 }, value },
       { label: 'σ after', stroke: COLORS[1], width: 1.5, points: { show: true, size: 4 }, value },
     ],
-    data: [rows.map((w) => w.line), rows.map((w) => w.azimuth_std_deg ?? null), rows.map((w) => w.corrected?.azimuth_std_deg ?? null)],
+    data: [
+      rows.map((w) => w.line),
+      rows.map((w) => w.azimuth_std_deg ?? null),
+      rows.map((w) => w.corrected?.azimuth_std_deg ?? null),
+    ],
     marks: {
-      hlines: [{ y: c.weak_azimuth_deg, color: '#c8102e', dash: [5, 3], label: `weak above ${plain(c.weak_azimuth_deg)}°` }],
+      hlines: [
+        { y: c.weak_azimuth_deg, color: '#c8102e', dash: [5, 3], label: `weak above ${plain(c.weak_azimuth_deg)}°` },
+      ],
       points: rows
         .filter((w) => w.corrected?.weak && w.corrected?.azimuth_std_deg != null)
         .map((w) => ({ x: w.line, y: w.corrected.azimuth_std_deg, color: '#c8102e', shape: 'diamond' })),
@@ -139,7 +145,10 @@ export function renderCorrection(r, names) {
   const s = c.reference_sigma;
   const hUnit = r.units?.h_output ?? 'field units';
   const pairs = [
-    ['QC before', `${r.qc.rows_passed} of ${n} shots pass${r.qc.failed_lines.length ? ` (failed: lines ${r.qc.failed_lines.join(', ')})` : ''}`],
+    [
+      'QC before',
+      `${r.qc.rows_passed} of ${n} shots pass${r.qc.failed_lines.length ? ` (failed: lines ${r.qc.failed_lines.join(', ')})` : ''}`,
+    ],
     ['QC after', `${q.shots_passed} of ${n} shots pass; ${q.weak} weak (σ above ${plain(c.weak_azimuth_deg)}°)`],
     [
       'Reference σ',

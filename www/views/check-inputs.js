@@ -47,6 +47,8 @@ async function loadPrevious(view, file) {
   $('#chk-prev-info').textContent = `Previous: ${c.name}`;
   if (!view.cert) return error('Previous calibration: choose the current calibration first');
   compare(view);
+  const cur = view.state.get('check-calibration');
+  if (cur) view.state.set('check-calibration', { ...cur, previous: c.calibration }, 'check');
 }
 
 function loadSurvey(view, survey) {

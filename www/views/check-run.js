@@ -124,7 +124,11 @@ export async function choose(view) {
     view.cert = result;
     calInfo(view, result);
     // the Well panel's module model: this calibration (and the previous one, for the drift)
-    view.state.set('check-calibration', { ...view.cal, previous: view.previous?.calibration, units: certificate }, 'check');
+    view.state.set(
+      'check-calibration',
+      { ...view.cal, previous: view.previous?.calibration, units: certificate },
+      'check',
+    );
     error('');
   } catch (err) {
     if (req !== view.seq.cal) return;
@@ -232,7 +236,9 @@ function render(view, r, ms) {
     .map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`)
     .join('');
   renderWarnings($('#chk-warnings'), r.warnings ?? []);
-  $('#chk-notes').innerHTML = (r.notes ?? []).map((n) => `<li>${esc(n.message ?? n)}${esc(controlHint(n))}</li>`).join('');
+  $('#chk-notes').innerHTML = (r.notes ?? [])
+    .map((n) => `<li>${esc(n.message ?? n)}${esc(controlHint(n))}</li>`)
+    .join('');
   shots(view);
   drawChecks(r);
   $('#chk-correction').classList.remove('stale');

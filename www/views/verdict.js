@@ -52,7 +52,8 @@ export function renderVerdict(el, verdict, { onApply } = {}) {
   el.hidden = false;
   el.className = `verdict ${status === 'pass' ? 'pass' : 'fail'}`;
   // review: the warning colours, as the Check view's comparison uses them
-  el.style.cssText = status === 'review' ? 'color: var(--warn); background: var(--warn-bg); border-color: #e0a800;' : '';
+  el.style.cssText =
+    status === 'review' ? 'color: var(--warn); background: var(--warn-bg); border-color: #e0a800;' : '';
   el.dataset.status = status;
   const reasons = verdict.reasons ?? [];
   el.innerHTML =

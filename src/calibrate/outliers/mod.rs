@@ -304,6 +304,11 @@ pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options, steps: Steps) -> Result<(F
     if !untestable.is_empty() {
         outcome.warnings.push(Warning::Untestable { lines: lines(&untestable), max_leverage: MAX_LEVERAGE });
     }
+    // a mirrored or permuted triad puts rows beyond the limit too: they are not judged
+    // until the mapping (which the verdict names) is fixed
+    if fit0.warnings.iter().any(|w| matches!(w, Warning::Mirrored { .. } | Warning::AxesOffBody { .. })) {
+        return Ok((fit0, outcome.with(tested0)));
+    }
     // most rows beyond the limit: not a few bumps (those are searched for below)
     if beyond(&tested0).len() as f64 > 0.5 * n as f64 {
         outcome.warnings.push(Warning::NotStatic { rows_beyond: beyond(&tested0).len(), rows: n, limit_sigma: tested0.limit });

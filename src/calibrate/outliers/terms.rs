@@ -4,8 +4,8 @@
 //! block (zero beyond k) and C's k rows in one slice: the test builds it for every row, and
 //! small dynamic matrices cost several times their arithmetic.
 
-use crate::base::stats::robust_sigma;
 use super::MAX_LEVERAGE;
+use crate::base::stats::robust_sigma;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// One row's residual and its derivatives (see [`super::residuals`]'s `TriadTest::terms`).

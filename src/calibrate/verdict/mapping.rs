@@ -186,19 +186,25 @@ pub fn diagnose(s: &Samples, o: &Options, r: &Report) -> Diagnosis {
 
 /// Makes the warnings suggest the joint mapping: a warning about a triad the fix changes
 /// suggests the fix; one about a triad it leaves alone is dropped (it was a symptom of
-/// the other triad's fault). Without a clean fix the warnings stay as they are.
+/// the other triad's fault), and so is "not static" (a wrong mapping, not motion, put the
+/// rows beyond the limit). Without a clean fix the warnings stay as they are.
 pub fn reconcile(warnings: &mut Vec<Warning>, d: &Diagnosis) {
     if !d.clean {
         return;
     }
-    warnings.retain_mut(|w| match mapping_mut(w) {
-        Some((sensor, mapping)) => match d.fix[index(sensor)] {
-            Some(m) => {
-                *mapping = m.to_string();
-                true
-            }
-            None => false,
-        },
-        None => true,
+    warnings.retain_mut(|w| {
+        if matches!(w, Warning::NotStatic { .. }) {
+            return false;
+        }
+        match mapping_mut(w) {
+            Some((sensor, mapping)) => match d.fix[index(sensor)] {
+                Some(m) => {
+                    *mapping = m.to_string();
+                    true
+                }
+                None => false,
+            },
+            None => true,
+        }
     });
 }

@@ -64,7 +64,10 @@ pub(super) fn run(
         ));
     }
     let (Some(field), Some(dip_deg)) = (reference.field, reference.dip_deg) else {
-        return Err(Error::input("correct", "a survey correction needs the reference total field and dip: give them, or the place and date for the World Magnetic Model"));
+        return Err(Error::input(
+            "correct",
+            "a survey correction needs the reference total field and dip: give them, or the place and date for the World Magnetic Model",
+        ));
     };
     if let Some(md) = &s.md {
         if let Some(i) = md.iter().position(|m| !(m.is_finite() && *m >= 0.0)) {

@@ -322,7 +322,10 @@ pub fn limits(spec: &LimitSpec, r: &Reference, h_unit: Option<&FieldUnit>) -> Re
             let Some(field) = r.field else {
                 return Err(Error::input(
                     "limits b",
-                    format!("{}; give the reference field in the calibration's units, or turn the Btotal check off", r.field_missing.clone().unwrap_or_else(|| "no reference field".into())),
+                    format!(
+                        "{}; give the reference field in the calibration's units, or turn the Btotal check off",
+                        r.field_missing.clone().unwrap_or_else(|| "no reference field".into())
+                    ),
                 ));
             };
             let x = match (b, si) {

@@ -159,8 +159,7 @@ fn bad(message: impl Into<String>) -> Error {
 }
 
 /// How to make a calibration file with this version.
-pub const REGENERATE: &str =
-    "calibrate the run again with this version and use the calibration file it writes";
+pub const REGENERATE: &str = "calibrate the run again with this version and use the calibration file it writes";
 
 /// Reads a calibration file. Refuses a file without `schema` (an older drillcal: the
 /// message says how to regenerate it) and any schema but [`SCHEMA`].

@@ -87,7 +87,9 @@ impl TriadFile {
             Some(c) => Some(c.fixed_view::<3, 3>(6, 6).into_owned()),
             None => {
                 let s: Vec<Option<f64>> = ["b_x", "b_y", "b_z"].iter().map(|k| self.se(k)).collect();
-                s.iter().all(Option::is_some).then(|| Matrix3::from_diagonal(&nalgebra::Vector3::from_fn(|i, _| s[i].unwrap_or(0.0).powi(2))))
+                s.iter()
+                    .all(Option::is_some)
+                    .then(|| Matrix3::from_diagonal(&nalgebra::Vector3::from_fn(|i, _| s[i].unwrap_or(0.0).powi(2))))
             }
         };
         error_model_ratios(self.sensor, &self.cal, bias_cov, ["m_xx", "m_yy", "m_zz"].map(|n| self.se(n)), unit)

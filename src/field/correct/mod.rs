@@ -23,6 +23,7 @@
 
 pub mod angles;
 pub mod axial;
+pub mod monte_carlo;
 pub mod msa;
 mod resolve;
 pub mod sigma;

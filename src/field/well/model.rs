@@ -87,8 +87,7 @@ impl ErrorModel {
                 Error::input("errormodel", format!("the {sensor}'s field unit is unknown ({}): give its unit", unit.name))
             })?;
             let terms = t.sensor_terms(unit);
-            let bias: Vec<f64> =
-                (0..3).map(|i| terms.bias_std[i].ok_or_else(|| what(["b_x", "b_y", "b_z"][i]))).collect::<Result<_>>()?;
+            let bias: Vec<f64> = (0..3).map(|i| terms.bias_std[i].ok_or_else(|| what(["b_x", "b_y", "b_z"][i]))).collect::<Result<_>>()?;
             let scale: Vec<f64> =
                 (0..3).map(|i| terms.scale_std[i].ok_or_else(|| what(["m_xx", "m_yy", "m_zz"][i]))).collect::<Result<_>>()?;
             let (mut bias_drift, mut scale_drift) = ([0.0; 3], [0.0; 3]);
@@ -170,9 +169,7 @@ impl ErrorModel {
         let v: Value = serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
         match v.get("schema").and_then(Value::as_str) {
             Some(SCHEMA) => {}
-            Some(s) => {
-                return Err(bad(format!("schema {s:?} is not an error model: expected {SCHEMA:?}, an error model drillcal wrote")))
-            }
+            Some(s) => return Err(bad(format!("schema {s:?} is not an error model: expected {SCHEMA:?}, an error model drillcal wrote"))),
             None => return Err(bad(format!("no \"schema\": expected {SCHEMA:?}, an error model drillcal wrote"))),
         }
         let meta = &v["metadata"];

@@ -57,5 +57,13 @@ pub fn on_well1(module: &ErrorModel) -> Result<OnReferenceWell> {
             Some(TermMagnitude { code: t.code.clone(), units: t.unit.text().to_string(), module: t.magnitude, rev5, se, drift })
         })
         .collect();
-    Ok(OnReferenceWell { well: WELL1_NAME, md, semi_major_module: a, semi_major_rev5: b, ratio: a / b, terms, bench_only: module.bench_only })
+    Ok(OnReferenceWell {
+        well: WELL1_NAME,
+        md,
+        semi_major_module: a,
+        semi_major_rev5: b,
+        ratio: a / b,
+        terms,
+        bench_only: module.bench_only,
+    })
 }

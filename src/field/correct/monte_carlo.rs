@@ -12,11 +12,11 @@
 //! Weak axial shots (σ above 1°) are left out of both the before and the after figure of
 //! the axial row, as a user leaves them out; MSA counts every shot.
 
-use super::survey::{survey, ReferenceError, SurveyOptions};
-use super::TriadTruth;
+use super::sigma::{parse_drift, parse_reference_sigma, prior_sd};
+use super::{correct, Limits, Method, Setup, Shot};
 use crate::base::geometry::wrap_deg;
-use crate::field::correct::sigma::{parse_drift, parse_reference_sigma, prior_sd};
-use crate::field::correct::{correct, Limits, Method, Setup, Shot};
+use crate::simulate::survey::{survey, ReferenceError, SurveyOptions};
+use crate::simulate::TriadTruth;
 use crate::{Error, Result};
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;

@@ -1,0 +1,112 @@
+// The Well panel over http: ISCWSA example well #1 on first open under the generic Rev5
+// model, then with the Check example's calibration this module's model beside it — the
+// ratio at TD in words, both models along MD, the plan view with its ellipses drawn, the
+// model (JSON, IPM) and the table (CSV) downloaded as the core wrote them; a bad survey
+// is the core's message.
+import assert from 'node:assert/strict';
+import { after, before, describe, it } from 'node:test';
+import { canvasStats, screenshotPath, startPage, stopPage } from './helpers.mjs';
+
+let server, chrome, page, problems;
+
+before(async () => ({ server, chrome, page, problems } = await startPage('#well')));
+after(() => stopPage({ server, chrome }));
+
+const core = (fn, ...args) =>
+  page.evaluate(async ({ fn, args }) => (await import('./pkg/drillcal.js'))[fn](...args), { fn, args });
+async function read(sel) {
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click(sel)]);
+  const chunks = [];
+  for await (const c of await dl.createReadStream()) chunks.push(c);
+  return { name: dl.suggestedFilename(), text: Buffer.concat(chunks).toString('utf8') };
+}
+const plan = () =>
+  page.evaluate(async () => {
+    const u = (await import('./lib/chart.js')).chartOf('well-chart-plan');
+    return u.marks.paths.map((p) => ({ n: p.x.length, color: p.color, dash: !!p.dash }));
+  });
+
+describe('Well panel', () => {
+  it('shows the example well under the generic model on first open', async () => {
+    await page.waitForFunction(() => !document.querySelector('#well-results').hidden, null, { timeout: 30000 });
+    const want = await core('wellSideBySide', await core('exampleWell'), null, null, { sigma: 2 });
+    const td = want.generic.stations.at(-1);
+    assert.equal(td.md, 8000);
+    const text = await page.textContent('#well-ratio');
+    assert.ok(text.startsWith('Generic ISCWSA MWD Rev5: semi-major axis'), text);
+    assert.ok(text.includes('at 8,000\u00a0m (2σ)'), text);
+    const paths = await plan();
+    assert.equal(paths.length, 1 + want.generic_plan.ellipses.length);
+    assert.ok(paths.length >= 6, `${paths.length} paths`);
+    assert.ok(await page.isDisabled('#well-model-module'), 'no calibration yet');
+  });
+
+  it('compares this module’s model with the generic one at TD, in words', async () => {
+    await page.click('#tab-check');
+    await page.click('#chk-example');
+    await page.waitForFunction(() => !document.querySelector('#chk-results').hidden, null, { timeout: 60000 });
+    await page.click('#tab-well');
+    await page.waitForFunction(() => /^This module/.test(document.querySelector('#well-ratio').textContent), null, {
+      timeout: 30000,
+    });
+    const ex = await core('checkExample', 1);
+    const want = await core('wellSideBySide', await core('exampleWell'), ex.calibration, ex.previous, {
+      sigma: 2,
+      units: {},
+    });
+    const r = want.at_td.semi_major_ratio;
+    assert.ok(r > 0 && r < 1, `the module's ellipse is smaller: ${r}`);
+    const text = await page.textContent('#well-ratio');
+    assert.ok(text.startsWith(`This module: ${r.toFixed(2)}× the generic MWD ellipse at 8,000\u00a0m`), text);
+    assert.ok(await page.isChecked('#well-model-module'));
+    // the plan: the path, the generic ellipses dashed grey, the module's solid
+    const paths = await plan();
+    const n = want.module_plan.ellipses.length;
+    assert.equal(paths.length, 1 + 2 * n);
+    assert.equal(paths.filter((p) => p.dash).length, n);
+    assert.ok(paths.every((p) => p.n >= 2));
+    const drawn = await canvasStats(page, '#view-well');
+    assert.equal(drawn.length, 3, JSON.stringify(drawn));
+    for (const c of drawn) assert.ok(c.colours > 3 && c.painted > 100, `${c.id} drawn: ${JSON.stringify(c)}`);
+    // both models along MD: four series on the σ chart, two on the semi-major one
+    const series = await page.evaluate(async () => {
+      const { chartOf } = await import('./lib/chart.js');
+      return ['well-chart-major', 'well-chart-hla'].map((id) => chartOf(id).series.length - 1);
+    });
+    assert.deepEqual(series, [2, 4]);
+    for (const width of [390, 1280]) {
+      await page.setViewportSize({ width, height: 900 });
+      await page.waitForTimeout(200);
+      await page.screenshot({ path: screenshotPath(`well-${width}`), fullPage: true });
+    }
+    await page.setViewportSize({ width: 1280, height: 900 });
+  });
+
+  it('downloads the model as JSON and IPM and the table as CSV, as the core wrote them', async () => {
+    const ex = await core('checkExample', 1);
+    const want = await core('wellSideBySide', await core('exampleWell'), ex.calibration, ex.previous, {
+      sigma: 2,
+      units: {},
+    });
+    const json = await read('#well-model-json');
+    assert.deepEqual(JSON.parse(json.text), want.module_model.json);
+    const ipm = await read('#well-model-ipm');
+    assert.equal(ipm.text, want.module_model.ipm);
+    assert.match(ipm.name, /\.ipm$/);
+    const csv = await read('#well-table-csv');
+    assert.equal(csv.text, want.module_csv);
+    assert.ok(csv.text.startsWith('md,inc,azi,north,east,tvd'));
+    await page.check('#well-model-rev5');
+    assert.equal((await read('#well-model-ipm')).text, want.generic_model.ipm);
+  });
+
+  it('says what is wrong with a pasted survey, in the core’s words', async () => {
+    await page.fill('#well-text', 'total field,50000\ndip,72\ndeclination,-4\nmd,inc,azi\n0,0,0\n100,5,10\n90,6,10\n');
+    await page.waitForFunction(() => document.querySelector('#well-error').textContent !== '', null, { timeout: 5000 });
+    assert.match(await page.textContent('#well-error'), /line 7.*md must increase: 90 after 100/);
+    assert.ok(await page.$eval('#well-results', (e) => e.classList.contains('stale')));
+    await page.click('#well-example');
+    await page.waitForFunction(() => document.querySelector('#well-error').textContent === '');
+    assert.deepEqual(problems, []);
+  });
+});

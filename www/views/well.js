@@ -1,0 +1,177 @@
+// Well panel: a survey (dropped, pasted, or the built-in ISCWSA example well #1) → its
+// position uncertainty under the generic Rev5 model and, with the Check view's
+// calibration, under this module's own model, from one core call: the ratio at TD in
+// words, both models along MD, the plan view with ellipses, and the downloads.
+import { $, $$, debounce, numberIn, showAlert } from '../lib/dom.js';
+import { download } from '../lib/download.js';
+import { esc, fixed, NB, plain, sentence } from '../lib/format.js';
+import { drawWell } from './well-plots.js';
+
+const model = () => $('input[name="well-model"]:checked').value;
+const thousands = (v, d = 0) => fixed(v, d).replace(/\B(?=(\d{3})+(?!\d))/g, ',');
+
+function ratioText(r) {
+  const a = r.at_td;
+  const unit = r.generic.header.depth_unit;
+  if (!a) {
+    const td = r.generic.stations.at(-1);
+    return `Generic ISCWSA MWD Rev5: semi-major axis ${plain(td.ellipse.semi_major)}${NB}m at ${thousands(td.md)}${NB}${unit} (${plain(r.generic.sigma)}σ). Choose a calibration in the Check view to compare this module's.`;
+  }
+  return `This module: ${fixed(a.semi_major_ratio, 2)}× the generic MWD ellipse at ${thousands(a.md)}${NB}${unit} (semi-major ${plain(a.module_semi_major)}${NB}m against ${plain(a.generic_semi_major)}${NB}m at ${plain(a.sigma)}σ).`;
+}
+
+function summary(r) {
+  const a = r.at_td;
+  const rows = [
+    [
+      'Survey',
+      `${r.generic.stations.length} stations to ${thousands(r.generic.stations.at(-1).md)}${NB}${r.generic.header.depth_unit}`,
+    ],
+    [
+      'Reference',
+      `total field ${thousands(r.generic.header.total_field_nt)}${NB}nT, dip ${plain(r.generic.header.dip_deg)}°, declination ${plain(r.generic.header.declination_deg)}°`,
+    ],
+  ];
+  if (a) {
+    rows.push(
+      [
+        'σ lateral at TD',
+        `${fixed(a.lateral_ratio, 2)}× (${plain(a.module_sigma_lateral)}${NB}m against ${plain(a.generic_sigma_lateral)}${NB}m)`,
+      ],
+      [
+        'σ high side at TD',
+        `${fixed(a.high_side_ratio, 2)}× (${plain(a.module_sigma_high_side)}${NB}m against ${plain(a.generic_sigma_high_side)}${NB}m)`,
+      ],
+      ['Module model', esc(r.module.model)],
+    );
+  }
+  $('#well-summary').innerHTML = rows.map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`).join('');
+  $('#well-notes').innerHTML = (r.module_model?.notes ?? []).map((n) => `<li>${esc(n)}</li>`).join('');
+}
+
+function compute(view) {
+  if (!view.core || !view.survey) return;
+  const cal = view.state.get('check-calibration');
+  const module = model() === 'module' && cal;
+  let r;
+  try {
+    const options = { sigma: numberIn('#well-sigma'), units: cal?.units ?? {} };
+    r = view.core.wasm.wellSideBySide(view.survey.text, cal?.calibration ?? null, cal?.previous ?? null, options);
+  } catch (err) {
+    showAlert($('#well-error'), sentence(err.message));
+    $('#well-results').classList.toggle('stale', !!view.result);
+    return;
+  }
+  showAlert($('#well-error'), '');
+  view.result = r;
+  $('#well-results').hidden = false;
+  $('#well-results').classList.remove('stale');
+  $('#well-meta').textContent = view.survey.name;
+  $('#well-ratio').className = 'verdict pass';
+  $('#well-ratio').textContent = ratioText(r);
+  summary(r);
+  drawWell(r, module ? 'module' : 'generic');
+  for (const id of ['#well-model-json', '#well-model-ipm', '#well-table-csv']) $(id).disabled = false;
+}
+
+// the chosen model's files (the core's text)
+function files(view) {
+  const r = view.result;
+  const mine = model() === 'module' && r?.module_model;
+  return {
+    model: mine ? r.module_model : r?.generic_model,
+    csv: mine ? r.module_csv : r?.generic_csv,
+    base: mine ? 'drillcal-module-model' : 'iscwsa-mwd-rev5',
+  };
+}
+
+function moduleChanged(view, cal) {
+  const radio = $('#well-model-module');
+  radio.disabled = !cal;
+  $('#well-module-hint').textContent = cal
+    ? `From the Check view: ${cal.name}${cal.previous ? ', with the previous calibration for the drift' : ' (bench only: no previous calibration)'}.`
+    : 'Choose a calibration in the Check view first (its Load example gives one).';
+  if (cal && model() === 'rev5' && !view.userChose) radio.checked = true;
+  if (!cal) $('#well-model-rev5').checked = true;
+  compute(view);
+}
+
+async function readFile(view, file) {
+  try {
+    view.survey = { text: await file.text(), name: file.name };
+    $('#well-info').textContent = `Survey: ${file.name}`;
+    compute(view);
+  } catch (err) {
+    showAlert($('#well-error'), `Survey: cannot read ${file.name}: ${err.message}.`);
+  }
+}
+
+function wire(view) {
+  const input = $('#well-file');
+  input.addEventListener('change', () => {
+    if (input.files[0]) readFile(view, input.files[0]);
+    input.value = '';
+  });
+  const drop = $('#well-drop');
+  drop.addEventListener('dragover', (e) => e.preventDefault());
+  drop.addEventListener('drop', (e) => {
+    e.preventDefault();
+    if (e.dataTransfer.files[0]) readFile(view, e.dataTransfer.files[0]);
+  });
+  const pasted = debounce(() => {
+    view.survey = { text: $('#well-text').value, name: 'pasted survey' };
+    $('#well-info').textContent = 'Survey: pasted';
+    compute(view);
+  }, 300);
+  $('#well-text').addEventListener('input', pasted);
+  $('#well-example').addEventListener('click', () => example(view));
+  for (const r of $$('input[name="well-model"]')) {
+    r.addEventListener('change', () => {
+      view.userChose = true;
+      compute(view);
+    });
+  }
+  $('#well-sigma').addEventListener('change', () => compute(view));
+  const save = (ext, pick, type) => () => {
+    const f = files(view);
+    if (f.model) download(`${f.base}.${ext}`, pick(f), type);
+  };
+  $('#well-model-json').addEventListener(
+    'click',
+    save('json', (f) => `${JSON.stringify(f.model.json, null, 2)}\n`, 'application/json'),
+  );
+  $('#well-model-ipm').addEventListener(
+    'click',
+    save('ipm', (f) => f.model.ipm, 'text/plain'),
+  );
+  $('#well-table-csv').addEventListener('click', () => {
+    const f = files(view);
+    if (f.csv) download(`${f.base}-uncertainty.csv`, f.csv);
+  });
+}
+
+function example(view) {
+  if (!view.core) return;
+  const text = view.core.wasm.exampleWell();
+  $('#well-text').value = text;
+  view.survey = { text, name: 'ISCWSA example well #1' };
+  $('#well-info').textContent = 'Survey: ISCWSA example well #1 (the Rev5 example workbook)';
+  compute(view);
+}
+
+/** Mounts the panel; follows state 'check-calibration' (the Check view's chosen calibration). */
+export function wellView({ state }) {
+  const view = { state, core: null, survey: null, result: null, userChose: false };
+  wire(view);
+  state.subscribe('check-calibration', (cal) => moduleChanged(view, cal), 'well');
+  return {
+    /** The core is loaded: the example survey is shown on first open. */
+    start(core) {
+      view.core = core;
+      if (!view.survey) example(view);
+    },
+    show() {
+      if (view.result) drawWell(view.result, model() === 'module' && view.result.module ? 'module' : 'generic');
+    },
+  };
+}
