@@ -118,7 +118,8 @@ def main():
 
     n = {k: crit_ms(k) for k in ["profile/73", "profile/73_curves361", "dilution_sweep/181", "sf_fit/24", "calibrate_24/parse_calibrate",
                                  "calibrate_24/calibrate_parsed", "calibrate_24/parse", "calibrate_24/parse_calibrate_json", "rows_1m/parse_calibrate", "rows_1m/parse_calibrate_1thread", "rows_1m/parse", "rows_1m/sf_fit",
-                                 "temperature/5x24_order2", "temperature_1m/cooling_order3", "temperature_1m/cooling_order3_1thread", "accuracy/compare_73", "monte_carlo/100_runs_73"]}
+                                 "temperature/5x24_order2", "temperature_1m/cooling_order3", "temperature_1m/cooling_order3_1thread", "accuracy/compare_73", "monte_carlo/100_runs_73",
+                                 "uncertainty/1000_stations_rev5"]}
     w = lambda key: (wn.get(key) or {}).get("median_ms")
     rows_1m = res.get("calibrate_1m", {}).get("rows") or wn.get("calibrate_1m_rows") or 1000008
 
@@ -179,6 +180,7 @@ def main():
         ("temperature: 5 set-points × 24 rows, order 2, parse + calibrate — JS `calibrateCsv(text, {dip: '73', temp_order: 2})`", n["temperature/5x24_order2"], w("temperature_5x24"), None),
         (f"temperature: {rows_1m:,}-row cooling record, order 3 — same call with `temp_order: 3`", n["temperature_1m/cooling_order3"], w("temperature_1m"), None),
         ("accuracy prediction, dual vs common at 73° — JS `accuracy('73', {})`", n["accuracy/compare_73"], w("accuracy_73"), None),
+        ("position uncertainty, 1,000 stations, ISCWSA MWD Rev5 — JS `uncertaintyCsv(text, 'rev5', {sigma: 2})` (native without the CSV)", n["uncertainty/1000_stations_rev5"], w("uncertainty_1000"), None),
         ("Monte Carlo, 100 runs at 73° (200 calibrations) — JS `monteCarloChunk(73, {}, 0, 100)`", n["monte_carlo/100_runs_73"], w("monte_carlo_100"), None),
     ]
     ratios = []
@@ -295,6 +297,8 @@ def main():
         at_most("the page: first visit served locally, first table", wc["first_table_ms_median5_no_cache"], 300, "ms")
     if wc and wc.get("first_table_ms_median5_file") is not None:
         at_most("the single file from file://, first table", wc["first_table_ms_median5_file"], 250, "ms")
+    at_most("position uncertainty of a 1,000-station survey, native", n["uncertainty/1000_stations_rev5"], 20, "ms")
+    at_most("the same in wasm (node, the page's worker runs the same export)", w("uncertainty_1000"), 50, "ms")
     at_most("temperature, 5 set-points × 24 rows, order 2, native", n["temperature/5x24_order2"], 1, "ms")
     at_most("the same in wasm (node)", w("temperature_5x24"), 3, "ms")
     at_most(f"temperature, {rows_1m:,}-row cooling record, order 3, native", n["temperature_1m/cooling_order3"], 2.5, "s")

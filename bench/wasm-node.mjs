@@ -57,6 +57,21 @@ if (ro.rows !== 120 || ro.accelerometer.temperature?.order !== 2)
   throw new Error(`unexpected oven result: ${ro.rows} rows`);
 out.temperature_5x24 = time(200, () => core.calibrateCsv(oven, { ...opts, temp_order: 2 }), 20);
 
+// position uncertainty of a 1,000-station survey by ISCWSA MWD Rev5 (the survey of the
+// native bench: vertical to 600 m, built to 60° at 2°/station, turned from 75° to 220°)
+if (core.uncertaintyCsv) {
+  const lines = ['total field,50000', 'dip,72', 'declination,-4', 'latitude,60', 'md,inc,azi'];
+  for (let k = 0; k < 1000; k++) {
+    const inc = k <= 20 ? 0 : Math.min(2 * (k - 20), 60);
+    const azi = k <= 80 ? 75 : Math.min(75 + 1.5 * (k - 80), 220);
+    lines.push(`${30 * k},${inc},${azi}`);
+  }
+  const survey = lines.join('\n');
+  const u = core.uncertaintyCsv(survey, 'rev5', { sigma: 2 });
+  if (u.stations.length !== 1000) throw new Error(`unexpected uncertainty result: ${u.stations.length} stations`);
+  out.uncertainty_1000 = time(50, () => core.uncertaintyCsv(survey, 'rev5', { sigma: 2 }), 5);
+}
+
 // 1,000,008 rows: the file is read once (not timed); each call passes the text to wasm,
 // parses, calibrates and converts the report to JS objects (as the page does)
 if (!process.env.SKIP_1M) {

@@ -132,7 +132,8 @@ fn the_readme_layout_names_every_module() {
         // a folder by its path, or by its name under its parent's path
         let named = |d: &str| {
             block.contains(&format!("{d}/"))
-                || d.rsplit_once('/').is_some_and(|(parent, last)| block.contains(&format!("{parent}/")) && block.contains(&format!(" {last}/")))
+                || d.rsplit_once('/')
+                    .is_some_and(|(parent, last)| block.contains(&format!("{parent}/")) && block.contains(&format!(" {last}/")))
         };
         if dir != "src" && !named(&dir) {
             missing.push(format!("{dir}/"));

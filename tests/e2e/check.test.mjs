@@ -122,7 +122,7 @@ describe('check view', () => {
   });
 
   it('draws the three error plots with shaded limit bands and the failed shots marked', async () => {
-    const stats = await canvasStats(page, '#view-check');
+    const stats = await canvasStats(page, '#chk-results'); // the correction's chart is its own test's
     assert.deepEqual(stats.map((s) => s.id).sort(), ['chk-chart-b', 'chk-chart-dip', 'chk-chart-g']);
     for (const s of stats) {
       assert.ok(s.width > 200 && s.height > 100, `${s.id} has size ${s.width}x${s.height}`);

@@ -112,7 +112,8 @@ describe('survey correction in the Check view', () => {
     const row = await page.$eval('#chk-msa-table tr[data-term="b_z"]', (tr) => [...tr.cells].map((c) => c.textContent));
     assert.equal(row[2], `${bz.estimate.toFixed(1).replace('-', '\u2212')}\u00a0nT`);
     assert.equal(row[4], `${bz.prior_std.toFixed(1)}\u00a0nT`);
-    assert.ok(!(await page.$('#chk-correction-table thead th:nth-child(8)'))?.textContent?.includes('ΔBz'));
+    const head = await page.$$eval('#chk-correction-table thead th', (ths) => ths.map((t) => t.textContent));
+    assert.ok(head.includes('Az. after (°)') && !head.some((h) => h.startsWith('ΔBz')), `no ΔBz in MSA: ${head}`);
     await page.setViewportSize({ width: 1280, height: 900 });
     await page.locator('#chk-correction').screenshot({ path: screenshotPath('correction-msa-1280') });
   });

@@ -55,7 +55,8 @@ describe('Well panel', () => {
       units: {},
     });
     const r = want.at_td.semi_major_ratio;
-    assert.ok(r > 0 && r < 1, `the module's ellipse is smaller: ${r}`);
+    // the example module drifted 600 nT in x bias in a year: its own model is wider than Rev5's
+    assert.ok(Math.abs(r - want.at_td.module_semi_major / want.at_td.generic_semi_major) < 1e-12 && r > 1, `${r}`);
     const text = await page.textContent('#well-ratio');
     assert.ok(text.startsWith(`This module: ${r.toFixed(2)}× the generic MWD ellipse at 8,000\u00a0m`), text);
     assert.ok(await page.isChecked('#well-model-module'));

@@ -64,7 +64,18 @@ function table(r) {
   const hUnit = r.units?.h_output ?? 'field units';
   const axial = r.correction.mode === 'axial';
   const t = $('#chk-correction-table');
-  const head = ['Line', 'md (m)', 'Run', 'Az. before (°)', 'σ before', 'Az. after (°)', 'σ after'];
+  // md and run only where the survey has them
+  const md = r.rows.some((w) => w.md_m != null);
+  const run = r.rows.some((w) => w.run != null);
+  const head = [
+    'Line',
+    ...(md ? ['md (m)'] : []),
+    ...(run ? ['Run'] : []),
+    'Az. before (°)',
+    'σ before',
+    'Az. after (°)',
+    'σ after',
+  ];
   if (axial) head.push(`ΔBz (${esc(hUnit)})`);
   head.push('Weak', 'QC before', 'QC after');
   t.tHead.innerHTML = `<tr>${head.map((h) => `<th scope="col">${h}</th>`).join('')}</tr>`;
@@ -73,7 +84,7 @@ function table(r) {
       const s = shotCells(w, hUnit);
       const cls = [s.weak ? 'weak' : '', w.corrected?.pass ? '' : 'fail'].join(' ').trim();
       return (
-        `<tr class="${cls}" data-line="${w.line}"><th scope="row">${w.line}</th><td>${s.md}</td><td>${esc(s.run)}</td>` +
+        `<tr class="${cls}" data-line="${w.line}"><th scope="row">${w.line}</th>${md ? `<td>${s.md}</td>` : ''}${run ? `<td>${esc(s.run)}</td>` : ''}` +
         `<td>${s.before}</td><td class="pred">${s.beforeSd}</td><td>${s.after}</td><td class="pred">${s.afterSd}</td>` +
         (axial ? `<td>${s.dbz}</td>` : '') +
         `<td class="weak-cell">${s.weak ? '⚠ weak' : ''}</td><td>${esc(s.qcBefore)}</td><td>${esc(s.qcAfter)}</td></tr>`
@@ -124,7 +135,13 @@ function sigmaChart(r) {
         .map((w) => ({ x: w.line, y: w.corrected.azimuth_std_deg, color: '#c8102e', shape: 'diamond' })),
     },
     x: { label: 'CSV line (shot)', name: 'line', fmt: (v) => `${v}` },
-    y: { label: 'azimuth 1σ (°)', fmt: (v) => plain(v) },
+    // log: a weak shot's σ is tens of degrees, the others tenths
+    y: {
+      label: 'azimuth 1σ (°, log)',
+      scale: { distr: 3, log: 10 },
+      range: (_u, lo, hi) => [10 ** Math.floor(Math.log10(lo)), 10 ** Math.ceil(Math.log10(hi))],
+      fmt: (v) => plain(v),
+    },
   });
 }
 

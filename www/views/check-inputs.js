@@ -99,7 +99,8 @@ async function certificate(view) {
     const args = {
       calibration: view.cal.calibration,
       certificate: { h_units: hUnits() },
-      ...(a ? { ...surveyArgs(a.survey), options: a.options } : {}),
+      // the certificate is the calibration's: its QC is the run before any survey correction
+      ...(a ? { ...surveyArgs(a.survey), options: { ...a.options, correct: undefined, csv: undefined } } : {}),
     };
     const { result } = await view.worker.run('certificate', args);
     fillCertificate(result, { calibration: view.cal.name, survey: a?.survey.name });

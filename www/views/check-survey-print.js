@@ -13,18 +13,19 @@ const kv = (pairs) =>
 function shotsTable(r) {
   const hUnit = r.units?.h_output ?? 'field units';
   const axial = r.correction.mode === 'axial';
+  const md = r.rows.some((w) => w.md_m != null); // only where the survey has it
   const rows = r.rows
     .map((w) => {
       const s = shotCells(w, hUnit);
       return (
-        `<tr><th scope="row">${w.line}</th><td>${s.md}</td><td>${s.before} ± ${s.beforeSd}</td><td>${s.after} ± ${s.afterSd}</td>` +
+        `<tr><th scope="row">${w.line}</th>${md ? `<td>${s.md}</td>` : ''}<td>${s.before} ± ${s.beforeSd}</td><td>${s.after} ± ${s.afterSd}</td>` +
         (axial ? `<td>${s.dbz}</td>` : '') +
         `<td>${s.weak ? 'weak' : ''}</td><td>${esc(s.qcBefore)}</td><td>${esc(s.qcAfter)}</td></tr>`
       );
     })
     .join('');
   const dbz = axial ? `<th scope="col">ΔBz (${esc(hUnit)})</th>` : '';
-  return `<table class="cert-table"><thead><tr><th scope="col">Line</th><th scope="col">md (m)</th><th scope="col">Azimuth before (1σ)</th><th scope="col">Azimuth after (1σ)</th>${dbz}<th scope="col">Weak</th><th scope="col">QC before</th><th scope="col">QC after</th></tr></thead><tbody>${rows}</tbody></table>`;
+  return `<table class="cert-table"><thead><tr><th scope="col">Line</th>${md ? '<th scope="col">md (m)</th>' : ''}<th scope="col">Azimuth before (1σ)</th><th scope="col">Azimuth after (1σ)</th>${dbz}<th scope="col">Weak</th><th scope="col">QC before</th><th scope="col">QC after</th></tr></thead><tbody>${rows}</tbody></table>`;
 }
 
 function termsTable(r) {
