@@ -50,8 +50,8 @@ describe('certificate', () => {
     );
     await print();
     assert.ok(await page.evaluate(() => document.body.classList.contains('print-certificate')));
+    await printShot('certificate-print'); // before the page count, so a failure can be looked at
     for (const format of ['A4', 'Letter']) assert.equal(await pdfPages(format), 1, `${format}: one page`);
-    await printShot('certificate-print');
   });
 
   it("shows the core's numbers: meta, profile, coefficients ± standard error, QC, error-model sentences", async () => {
@@ -79,7 +79,11 @@ describe('certificate', () => {
     assert.deepEqual(row('φ'), ['φ', '0.705° ± 0.021°', '1.091° ± 0.013°']);
     const mag = c.triads.find((t) => t.sensor === 'magnetometer').error_model;
     const model = await page.$$eval('#certificate .cert-model li', (li) => li.map((x) => x.textContent));
-    assert.equal(model.length, 2);
+    assert.equal(model.length, 3, 'both triads and the module model on the reference well');
+    const mm = c.module_error_model;
+    assert.ok(mm && mm.terms.length === 14, 'the core gives the module model');
+    assert.match(model[2], new RegExp(`on ISCWSA example well #1 .* at 8${'\u00a0'}?000|on ISCWSA example well #1 .* at 8000`));
+    assert.ok(model[2].includes(`${mm.ratio.toFixed(2)}×`), model[2]);
     assert.match(
       model[1],
       new RegExp(

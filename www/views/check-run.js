@@ -56,10 +56,14 @@ const ERROR_CONTROLS = {
   correct: 'the Typed reference, or the location and date',
 };
 
-/** Shows `message` (a sentence, with the fields that change it) or clears the alert. */
-export function error(message) {
+/**
+ * Shows `message` (a sentence, with the fields that change what it names) and `after`
+ * (the page's own sentence), or clears the alert.
+ */
+export function error(message, after = '') {
   const key = Object.keys(ERROR_CONTROLS).find((k) => message?.startsWith(`${k}:`));
-  showAlert($('#chk-error'), message ? sentence(message) + (key ? ` (${ERROR_CONTROLS[key]})` : '') : '');
+  const hint = key ? ` (${ERROR_CONTROLS[key]})` : '';
+  showAlert($('#chk-error'), message ? `${sentence(message + hint)}${after ? ` ${sentence(after)}` : ''}` : '');
 }
 
 // what is on screen no longer follows the inputs: greyed, and said so
@@ -175,7 +179,7 @@ export async function apply(view) {
     render(view, result, ms);
   } catch (err) {
     if (req !== view.seq.apply || err.cancelled) return;
-    error(view.report ? `${sentence(err.message)} The results below are from the previous run` : err.message);
+    error(err.message, view.report ? 'The results below are from the previous run' : '');
     staleResults(view);
   } finally {
     if (view.job === job) {

@@ -64,7 +64,7 @@ pub fn dip(r: &Report) -> Option<Reason> {
     let limit = (DIP_SIGMA * se).max(DIP_MIN_DEG);
     (diff > limit).then(|| {
         let m = format!(
-            "the dip given, {given:.2}°, disagrees with the data's own dip {mean:.2}° ± {se:.2}° by {diff:.2}° — check the dip (place, date, model) or the magnetometer"
+            "the dip given, {given:.2}°, disagrees with the data's own dip {mean:.2}° (standard error {se:.3}°) by {diff:.2}° — check the dip (place, date, model) or the magnetometer"
         );
         Reason::new(Code::DipDisagrees, Status::Fail, m).measured(diff, limit)
     })
@@ -72,7 +72,11 @@ pub fn dip(r: &Report) -> Option<Reason> {
 
 /// Gross errors: too many rows beyond the limit (fail); rows left out, kept although
 /// suspected, or that cannot be checked (review).
-pub fn gross_errors(r: &Report) -> Vec<Reason> {
+///
+/// `many_rows`: whether the file is large enough for the motion test; in a smaller one
+/// (a 12-row profile: 20 % is 3 rows, against 3 spare rows in the fit) rows beyond the
+/// limit cannot tell readings in motion from a few bad ones, and say `review`.
+pub fn gross_errors(r: &Report, many_rows: bool) -> Vec<Reason> {
     let mut out = Vec::new();
     let limit = r.gross_error_limit_sigma.unwrap_or(f64::NAN);
     if !r.excluded_rows.is_empty() {
@@ -90,11 +94,16 @@ pub fn gross_errors(r: &Report) -> Vec<Reason> {
         let (code, status, lines, m) = match w {
             Warning::NotStatic { rows_beyond, rows, limit_sigma } => {
                 let share = *rows_beyond as f64 / (*rows).max(1) as f64;
+                let (status, what) = if many_rows {
+                    (Status::Fail, "the readings are not static; a calibration needs readings at rest")
+                } else {
+                    (Status::Review, "too few rows to tell readings in motion from a few bad ones: check the table and read them again")
+                };
                 let m = format!(
-                    "{rows_beyond} of {rows} rows ({:.0} %) are beyond the gross-error limit of {limit_sigma:.1} robust σ — the readings are not static; a calibration needs readings at rest",
+                    "{rows_beyond} of {rows} rows ({:.0} %) are beyond the gross-error limit of {limit_sigma:.1} robust σ — {what}",
                     100.0 * share
                 );
-                let reason = Reason::new(Code::NotStatic, Status::Fail, m).measured(share, crate::calibrate::outliers::NOT_STATIC_SHARE);
+                let reason = Reason::new(Code::NotStatic, status, m).measured(share, crate::calibrate::outliers::NOT_STATIC_SHARE);
                 out.push(reason);
                 continue;
             }
@@ -145,30 +154,30 @@ pub fn redundancy(r: &Report) -> Vec<Reason> {
     out
 }
 
-/// The field acceptance limits in the calibration's own units: (Gtotal as a share of G,
-/// Btotal in the magnetometer's field units, dip in degrees), with a note where the
-/// Btotal limit had to be taken as a share of the field.
-fn limits_in_field_units(r: &Report, spec: &LimitSpec) -> (Option<f64>, Option<(f64, Option<String>)>, Option<f64>) {
-    let b = r.magnetometer.as_ref().zip(spec.b).and_then(|(t, b)| {
-        let meta = r.meta.get("h_units").map(String::as_str);
-        let si = units::resolve(Sensor::Magnetometer, t.field, None, meta, None).ok().and_then(|u| u.si);
-        let share = |why: &str| (B_FRACTION_UNKNOWN_UNIT * t.field, Some(why.to_string()));
-        Some(match (b, si) {
-            (BLimit::Fraction(f), _) => (f * t.field, None),
-            (BLimit::Plain(x) | BLimit::Nt(x), Some(si)) => (x / si, None),
-            // a bare number on a calibration of unknown unit is in its field units, unless
-            // it is far too large to be (the default 300 on a normalized field)
-            (BLimit::Plain(x), None) if x < 0.05 * t.field => (x, None),
-            (_, None) => share("the magnetometer's unit is unknown: 0.6 % of the field"),
-        })
-    });
-    (spec.g, b, spec.dip_deg)
+/// A Btotal limit in the magnetometer's field units, with a note where it had to be taken
+/// as a share of the field.
+type BLimitInField = (f64, Option<String>);
+
+/// The Btotal acceptance limit in the magnetometer's own field units.
+fn b_limit_in_field_units(r: &Report, spec: &LimitSpec) -> Option<BLimitInField> {
+    let (t, b) = r.magnetometer.as_ref().zip(spec.b)?;
+    let meta = r.meta.get("h_units").map(String::as_str);
+    let si = units::resolve(Sensor::Magnetometer, t.field, None, meta, None).ok().and_then(|u| u.si);
+    let share = |why: &str| (B_FRACTION_UNKNOWN_UNIT * t.field, Some(why.to_string()));
+    Some(match (b, si) {
+        (BLimit::Fraction(f), _) => (f * t.field, None),
+        (BLimit::Plain(x) | BLimit::Nt(x), Some(si)) => (x / si, None),
+        // a bare number on a calibration of unknown unit is in its field units, unless
+        // it is far too large to be (the default 300 on a normalized field)
+        (BLimit::Plain(x), None) if x < 0.05 * t.field => (x, None),
+        (_, None) => share("the magnetometer's unit is unknown: 0.6 % of the field"),
+    })
 }
 
 /// The module on its own calibration data against half the field acceptance limits.
 pub fn acceptance(r: &Report, spec: &LimitSpec) -> Vec<Reason> {
     let mut out = Vec::new();
-    let (g, b, dip) = limits_in_field_units(r, spec);
+    let (g, b, dip) = (spec.g, b_limit_in_field_units(r, spec), spec.dip_deg);
     if let (Some(lim), Some(std)) = (dip, r.quality.dip_std_deg.filter(|_| r.accelerometer.is_some() && r.magnetometer.is_some())) {
         let half = ACCEPTANCE_SHARE * lim;
         if std > half {

@@ -199,13 +199,15 @@ fn judge_with(s: &Samples, limits: &LimitSpec, r: &Report, mapping: &mapping::Di
         reasons.extend(mapping.reasons.iter().cloned());
     } else {
         // a fault no mapping fixes: motion (which also spreads the dip) explains it first
-        let motion = motion::judge(s, r);
+        let tests = motion::test(s, r);
+        let many_rows = tests.iter().any(|t| t.limit < 1.0);
+        let motion = motion::judge_tests(&tests);
         if motion.is_none() {
             reasons.extend(mapping.reasons.iter().cloned());
             reasons.extend(checks::dip(r).filter(|_| mapping.reasons.is_empty()));
         }
         reasons.extend(motion);
-        reasons.extend(checks::gross_errors(r));
+        reasons.extend(checks::gross_errors(r, many_rows));
         reasons.extend(checks::acceptance(r, limits));
         reasons.extend(checks::error_model(r));
     }

@@ -167,8 +167,14 @@ pub fn test(s: &Samples, r: &Report) -> Vec<MotionTest> {
 
 /// The motion reason, if some triad moved (the strongest).
 pub fn judge(s: &Samples, r: &Report) -> Option<Reason> {
-    let worst = test(s, r)
-        .into_iter()
+    judge_tests(&test(s, r))
+}
+
+/// The motion reason of these tests, if some triad moved (the strongest).
+pub fn judge_tests(tests: &[MotionTest]) -> Option<Reason> {
+    let worst = tests
+        .iter()
+        .copied()
         .filter(MotionTest::moving)
         .max_by(|a, b| (a.autocorrelation / a.limit).total_cmp(&(b.autocorrelation / b.limit)))?;
     let m = format!(
