@@ -11,6 +11,7 @@ pub mod error;
 pub mod geometry;
 pub mod information;
 pub mod iscwsa;
+pub mod limits;
 pub mod model;
 pub mod params;
 pub mod rng;

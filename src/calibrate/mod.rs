@@ -65,7 +65,7 @@ pub struct Options {
     pub outliers: outliers::OutlierMode,
     /// The field acceptance limits the verdict holds the module's own residuals to, as
     /// `apply --limits` takes them (`g=0.003,b=300,dip=0.25` or any part; `None`: those).
-    pub limits: Option<crate::field::apply::LimitsGiven>,
+    pub limits: Option<crate::base::limits::LimitsGiven>,
 }
 
 impl Default for Options {
@@ -124,7 +124,7 @@ pub fn calibrate(s: &Samples, o: &Options) -> Result<Report> {
     o.validate()?;
     let limits = match &o.limits {
         Some(l) => l.spec()?,
-        None => crate::field::apply::parse_limits(crate::field::apply::DEFAULT_LIMITS)?,
+        None => crate::base::limits::parse_limits(crate::base::limits::DEFAULT_LIMITS)?,
     };
     let (fit, outcome) = outliers::fit_robust(s, o, steps)?;
     let mut r = report::build(fit, s, outcome);

@@ -2,7 +2,8 @@
 //! against the reference field, as a table, JSON or CSV.
 
 use super::io::{open_file, print, print_json, read_text, PlaceArgs};
-use drillcal::field::apply::{apply_parsed, ApplyOptions, ApplyReport, DEFAULT_LIMITS};
+use drillcal::base::limits::DEFAULT_LIMITS;
+use drillcal::field::apply::{apply_parsed, ApplyOptions, ApplyReport};
 use drillcal::{base::dip, field::calfile};
 use std::fmt::Write;
 
@@ -74,7 +75,7 @@ pub fn run(a: Args) -> Result<(), String> {
             .map_err(|x| x.to_string())?,
         reference_g: a.reference_g,
         place,
-        limits: Some(drillcal::field::apply::LimitsGiven::Text(a.limits)),
+        limits: Some(drillcal::base::limits::LimitsGiven::Text(a.limits)),
         h_units: a.h_units,
         g_units: a.g_units,
         correct: a.correct,

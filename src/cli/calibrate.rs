@@ -42,7 +42,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Outliers::Exclude)]
     outliers: Outliers,
     /// Field acceptance limits the verdict holds the module's own residuals to (at half of each), as for apply: g as a fraction of G, b in nT (field units where the unit is unknown, or 0.6% of the field), dip in degrees; off turns a check off
-    #[arg(long, default_value = drillcal::field::apply::DEFAULT_LIMITS)]
+    #[arg(long, default_value = drillcal::base::limits::DEFAULT_LIMITS)]
     limits: String,
     /// About the run, into the calibration file's `meta` (repeatable): module=SN123, operator=…, place=…, date=…, profile=…
     #[arg(long, value_name = "KEY=VALUE", value_parser = key_value)]
@@ -95,7 +95,7 @@ pub fn run(a: Args) -> Result<(), String> {
             Outliers::Keep => OutlierMode::Keep,
             Outliers::Off => OutlierMode::Off,
         },
-        limits: Some(drillcal::field::apply::LimitsGiven::Text(a.limits)),
+        limits: Some(drillcal::base::limits::LimitsGiven::Text(a.limits)),
     };
     let len = super::io::file_len(&file);
     let mut r = calibrate::calibrate_reader(file, len, &o).map_err(|x| format!("{}: {x}", a.file))?;

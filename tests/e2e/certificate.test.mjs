@@ -82,7 +82,10 @@ describe('certificate', () => {
     assert.equal(model.length, 3, 'both triads and the module model on the reference well');
     const mm = c.module_error_model;
     assert.ok(mm && mm.terms.length === 14, 'the core gives the module model');
-    assert.match(model[2], new RegExp(`on ISCWSA example well #1 .* at 8${'\u00a0'}?000|on ISCWSA example well #1 .* at 8000`));
+    assert.match(
+      model[2],
+      new RegExp(`on ISCWSA example well #1 .* at 8${'\u00a0'}?000|on ISCWSA example well #1 .* at 8000`),
+    );
     assert.ok(model[2].includes(`${mm.ratio.toFixed(2)}×`), model[2]);
     assert.match(
       model[1],

@@ -8,7 +8,7 @@ use crate::base::units;
 use crate::base::warning::Warning;
 use crate::calibrate::report::{DipSource, Report, TriadReport};
 use crate::calibrate::sensor_frame::Termination;
-use crate::field::apply::{BLimit, LimitSpec};
+use crate::base::limits::{BLimit, LimitSpec};
 use nalgebra::Matrix3;
 
 fn triads(r: &Report) -> impl Iterator<Item = (Sensor, &TriadReport)> {

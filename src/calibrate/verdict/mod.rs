@@ -19,7 +19,7 @@ use super::report::Report;
 use super::Options;
 use crate::base::params::Sensor;
 use crate::base::samples::Samples;
-use crate::field::apply::LimitSpec;
+use crate::base::limits::LimitSpec;
 use serde::{Deserialize, Serialize};
 
 /// Motion: the lag-1 autocorrelation of the modulus residual over consecutive readings

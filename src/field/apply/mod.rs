@@ -24,7 +24,8 @@ use crate::base::units::{self, FieldUnit};
 use crate::base::warning::{self, Warning};
 use crate::field::calfile::{Calibration, TriadFile};
 use nalgebra::Vector3;
-pub use qc::{parse_limits, BLimit, LimitSpec, LimitValue, LimitValues, Limits, LimitsGiven, Place, Reference, DEFAULT_LIMITS};
+pub use qc::{Limits, Place, Reference};
+use crate::base::limits::{parse_limits, LimitsGiven, DEFAULT_LIMITS};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 

@@ -3,15 +3,12 @@
 //! calibration's field units otherwise; gravity always relative to G.
 
 use super::ApplyOptions;
+use crate::base::limits::{BLimit, LimitSpec};
 use crate::base::error::{Error, Result};
 use crate::base::params::Sensor;
 use crate::base::units::{self, FieldUnit};
 use crate::field::calfile::Calibration;
 use serde::{Deserialize, Serialize};
-
-/// The default limits: the common MWD acceptance rule (Btotal ±300 nT, dip ±0.25°) and
-/// Gtotal ±0.003 of G.
-pub const DEFAULT_LIMITS: &str = "g=0.003,b=300,dip=0.25";
 
 /// Where a survey was taken, for the World Magnetic Model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -68,182 +65,6 @@ pub struct Limits {
     pub dip_deg: Option<f64>,
     /// The limits as given (`g=0.003,b=300,dip=0.25`).
     pub text: String,
-}
-
-/// A Btotal limit as typed.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum BLimit {
-    /// A bare number: nT when the magnetometer's unit is known, field units otherwise.
-    Plain(f64),
-    /// With a unit (`300nT`, `0.3uT`): nanotesla.
-    Nt(f64),
-    /// A percentage of the reference field (`0.6%`).
-    Fraction(f64),
-}
-
-/// `--limits` parsed: each check's limit, `None` for a check turned off.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LimitSpec {
-    pub g: Option<f64>,
-    pub b: Option<BLimit>,
-    pub dip_deg: Option<f64>,
-    pub text: String,
-}
-
-const KEYS: &str = "g (fraction of G: 0.003, 3mg or 0.3%), b (nT: 300, 300nT, or a share of the reference field: 0.6%) and dip (degrees)";
-
-/// Limits as given: the command line's text (`g=0.003,b=300,dip=0.25`, any part of it), or
-/// the page's values per check (`{g: 0.003, b: "0.6%", dip: "off"}`).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
-pub enum LimitsGiven {
-    Text(String),
-    Values(LimitValues),
-}
-
-impl From<&str> for LimitsGiven {
-    fn from(text: &str) -> Self {
-        LimitsGiven::Text(text.into())
-    }
-}
-
-/// One value per check; an absent one keeps its default.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct LimitValues {
-    pub g: Option<LimitValue>,
-    pub b: Option<LimitValue>,
-    pub dip: Option<LimitValue>,
-}
-
-/// A limit: a number (g a fraction of G, b in nT or field units, dip in degrees), or a text
-/// as `--limits` writes it (`3mg`, `0.3%`, `300nT`, `0.6%`, `0.25°`, `off`).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
-pub enum LimitValue {
-    Number(f64),
-    Text(String),
-}
-
-impl std::fmt::Display for LimitValue {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            LimitValue::Number(x) => write!(f, "{x}"),
-            LimitValue::Text(t) => f.write_str(t.trim()),
-        }
-    }
-}
-
-impl LimitsGiven {
-    /// The limits these give, each checked ([`parse_limits`] for a text).
-    pub fn spec(&self) -> Result<LimitSpec> {
-        match self {
-            LimitsGiven::Text(t) => parse_limits(t),
-            LimitsGiven::Values(v) => {
-                let given = [("g", &v.g), ("b", &v.b), ("dip", &v.dip)];
-                let text = given.iter().filter_map(|(k, x)| x.as_ref().map(|x| format!("{k}={x}"))).collect::<Vec<_>>().join(",");
-                let mut spec = LimitSpec { text, ..default_spec() };
-                for (key, value) in given {
-                    if let Some(value) = value {
-                        set_limit(&mut spec, key, value)?;
-                    }
-                }
-                Ok(spec)
-            }
-        }
-    }
-}
-
-fn default_spec() -> LimitSpec {
-    LimitSpec { g: Some(0.003), b: Some(BLimit::Plain(300.0)), dip_deg: Some(0.25), text: DEFAULT_LIMITS.into() }
-}
-
-/// Parses `g=0.003,b=300,dip=0.25` (any subset; the others keep their defaults; `off`
-/// turns a check off). Every error names the key.
-pub fn parse_limits(text: &str) -> Result<LimitSpec> {
-    let mut spec = LimitSpec { text: text.trim().to_string(), ..default_spec() };
-    let mut seen: Vec<&str> = Vec::new();
-    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let Some((key, value)) = item.split_once('=') else {
-            return Err(Error::input("limits", format!("{item:?} is not KEY=VALUE; the keys are {KEYS}")));
-        };
-        let key = key.trim().to_ascii_lowercase();
-        let key = match key.as_str() {
-            "g" | "gtotal" | "g_total" => "g",
-            "b" | "btotal" | "b_total" => "b",
-            "dip" | "dip_deg" => "dip",
-            _ => return Err(Error::input("limits", format!("unknown key {key:?} in {item:?}; the keys are {KEYS}"))),
-        };
-        if seen.contains(&key) {
-            return Err(Error::input("limits", format!("{key} is given twice")));
-        }
-        seen.push(key);
-        set_limit(&mut spec, key, &LimitValue::Text(value.trim().into()))?;
-    }
-    Ok(spec)
-}
-
-/// Sets check `key` (`g`, `b` or `dip`) of `spec` from one value.
-fn set_limit(spec: &mut LimitSpec, key: &str, given: &LimitValue) -> Result<()> {
-    let what = format!("limits {key}");
-    let value = given.to_string();
-    if matches!(value.to_ascii_lowercase().as_str(), "off" | "none") {
-        match key {
-            "g" => spec.g = None,
-            "b" => spec.b = None,
-            _ => spec.dip_deg = None,
-        }
-        return Ok(());
-    }
-    let positive = |x: f64| -> Result<f64> {
-        if x.is_finite() && x > 0.0 {
-            Ok(x)
-        } else {
-            Err(Error::input(&what, format!("must be a number > 0 (or off), got {value:?}")))
-        }
-    };
-    let number = |t: &str| -> Result<f64> {
-        match given {
-            LimitValue::Number(x) => Ok(*x),
-            LimitValue::Text(_) => t.trim().parse::<f64>().map_err(|_| Error::input(&what, format!("cannot read {value:?} as a number"))),
-        }
-    };
-    let text = value.as_str();
-    match key {
-        "g" => {
-            let x = if let Some(p) = text.strip_suffix('%') {
-                number(p)? / 100.0
-            } else if let Some(m) = text.strip_suffix("mg").or(text.strip_suffix("mG")) {
-                number(m)? * 1e-3
-            } else {
-                number(text)?
-            };
-            let x = positive(x)?;
-            if x >= 0.1 {
-                return Err(Error::input(&what, format!("{value:?} is {:.0} % of G: g is a fraction of G (0.003 = 3 mg)", x * 100.0)));
-            }
-            spec.g = Some(x);
-        }
-        "b" => {
-            spec.b = Some(match (given, text.strip_suffix('%')) {
-                (LimitValue::Number(x), _) => BLimit::Plain(positive(*x)?),
-                (LimitValue::Text(_), Some(p)) => BLimit::Fraction(positive(number(p)? / 100.0)?),
-                (LimitValue::Text(_), None) => match units::parse_quantity(text, Sensor::Magnetometer, &what)? {
-                    (x, None) => BLimit::Plain(positive(x)?),
-                    (x, Some(si)) => BLimit::Nt(positive(x * si)?),
-                },
-            });
-        }
-        _ => {
-            let t = text.trim_end_matches(['°']).trim_end_matches("deg");
-            let x = positive(number(t)?)?;
-            if x >= 10.0 {
-                return Err(Error::input(&what, format!("{x}° checks nothing: the usual limit is 0.25°")));
-            }
-            spec.dip_deg = Some(x);
-        }
-    }
-    Ok(())
 }
 
 /// The reference: the user's figures, else the World Magnetic Model at `o.place`, else

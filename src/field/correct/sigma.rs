@@ -18,7 +18,7 @@ pub const DEFAULT_MSA_DRIFT: &str = "mbxy=70,mbz=70,msxy=0.0016,msz=0.0016,axial
 #[serde(untagged)]
 pub enum SizesGiven {
     Text(String),
-    Values(std::collections::BTreeMap<String, crate::field::apply::LimitValue>),
+    Values(std::collections::BTreeMap<String, crate::base::limits::LimitValue>),
 }
 
 impl From<&str> for SizesGiven {

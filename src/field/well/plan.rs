@@ -6,12 +6,10 @@ use super::Uncertainty;
 use crate::{Error, Result};
 use serde::Serialize;
 
-/// ISCWSA example well #1 (the Rev5 example workbook's survey, tests/data/iscwsa/well1 and
-/// its PROVENANCE.md) with the workbook's header: latitude 60°, 50 000 nT, dip 72°,
-/// declination −4°, metres.
+/// ISCWSA example well #1 with the workbook's header (latitude 60°, 50 000 nT, dip 72°,
+/// declination −4°, metres): [`super::reference::WELL1_CSV`].
 pub fn example_well_csv() -> String {
-    let stations = include_str!("../../../tests/data/iscwsa/well1/survey.csv");
-    format!("# ISCWSA example well #1 (MWD Rev5 example workbook)\nlatitude,60\ntotal field,50000\ndip,72\ndeclination,-4\ndepth units,m\n{stations}")
+    super::reference::WELL1_CSV.to_string()
 }
 
 /// The two models at the last station (TD); ratios are module over generic.
