@@ -311,7 +311,17 @@ def main():
         rr = next(((x[1], x[2]) for x in resid_ok if x[0] == label), (float("nan"),) * 2)
         a(f"| ≥ {TARGETS['scipy_speedup']:.0f}× faster than SciPy at equal or better residuals (step 1, {label}) | {s:.1f}×, RMS {rr[0]:.6g} vs {rr[1]:.6g} | {mark(s >= TARGETS['scipy_speedup'] and ok)} |")
     a("")
-    DEST.write_text("\n".join(L) + "\n")
+    # sections this report does not write (measured by other commands, each of which its
+    # section names) are kept from the file as it was
+    written = {line for line in L if line.startswith("## ")}
+    kept, keep = [], False
+    for line in (DEST.read_text().split("\n") if DEST.exists() else []):
+        if line.startswith("## "):
+            keep = line not in written
+        if keep:
+            kept.append(line)
+    L += kept
+    DEST.write_text("\n".join(L).rstrip("\n") + "\n")
     print(f"report: wrote {DEST}")
 
 
