@@ -3,12 +3,12 @@
 //! temperature and the error model.
 
 use super::{Code, Reason, Status, ACCEPTANCE_SHARE, B_FRACTION_UNKNOWN_UNIT, DIP_MIN_DEG, DIP_SIGMA, ERROR_MODEL_RATIO, MIN_DOF};
+use crate::base::limits::{BLimit, LimitSpec};
 use crate::base::params::Sensor;
 use crate::base::units;
 use crate::base::warning::Warning;
 use crate::calibrate::report::{DipSource, Report, TriadReport};
 use crate::calibrate::sensor_frame::Termination;
-use crate::base::limits::{BLimit, LimitSpec};
 use nalgebra::Matrix3;
 
 fn triads(r: &Report) -> impl Iterator<Item = (Sensor, &TriadReport)> {

@@ -17,9 +17,9 @@ pub mod motion;
 
 use super::report::Report;
 use super::Options;
+use crate::base::limits::LimitSpec;
 use crate::base::params::Sensor;
 use crate::base::samples::Samples;
-use crate::base::limits::LimitSpec;
 use serde::{Deserialize, Serialize};
 
 /// Motion: the lag-1 autocorrelation of the modulus residual over consecutive readings
