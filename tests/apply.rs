@@ -9,10 +9,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use drillcal::base::geometry::{wrap_deg, Orientation};
+use drillcal::base::limits::{parse_limits, BLimit, LimitSpec, LimitsGiven};
 use drillcal::base::rng::Rng;
 use drillcal::base::warning::Warning;
 use drillcal::calibrate::{calibrate, Options};
-use drillcal::base::limits::{parse_limits, BLimit, LimitSpec, LimitsGiven};
 use drillcal::field::apply::{apply, ApplyOptions, ApplyReport, Place};
 use drillcal::field::calfile::UnitOptions;
 use drillcal::field::calfile::{self, Calibration};

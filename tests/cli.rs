@@ -215,9 +215,30 @@ fn help_version_and_negative_values() {
             assert!(out.contains(&format!("{f} ")), "{cmd} --help lacks {f}:\n{out}");
         }
         // every option with a value states its default, but for those that have none
-        let no_default = ["--dip <", "--lat <", "--lon <", "--out <", "--truth <", "--corrected <", "--meta <", "--temps <", "--cooling <"];
-        for line in out.lines().map(str::trim_start).filter(|l| l.starts_with("--") && l.contains('<')) {
-            assert!(line.contains("[default: ") || no_default.iter().any(|p| line.starts_with(p)), "{cmd}: no default in {line:?}");
+        let no_default = [
+            "--dip <",
+            "--lat <",
+            "--lon <",
+            "--out <",
+            "--truth <",
+            "--corrected <",
+            "--meta <",
+            "--temps <",
+            "--cooling <",
+            "--reference-error <",
+            "--monte-carlo <",
+        ];
+        // an option with its help, on one line or (clap's long layout) on the lines below it
+        let mut entries: Vec<String> = Vec::new();
+        for line in out.lines().map(str::trim_start) {
+            match entries.last_mut() {
+                _ if line.starts_with('-') => entries.push(line.to_string()),
+                Some(e) if !line.is_empty() => e.push_str(&format!(" {line}")),
+                _ => {}
+            }
+        }
+        for e in entries.iter().filter(|e| e.starts_with("--") && e.split_whitespace().nth(1).is_some_and(|w| w.starts_with('<'))) {
+            assert!(e.contains("[default: ") || no_default.iter().any(|p| e.starts_with(p)), "{cmd}: no default in {e:?}");
         }
         let (code, help, _) = drillcal(&["help", cmd]);
         assert_eq!((code, help.lines().next()), (0, out.lines().next()), "drillcal help {cmd}");

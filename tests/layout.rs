@@ -47,7 +47,8 @@ fn module_of(path: &Path) -> Vec<String> {
 fn uses(path: &Path, me: &[String], known: &BTreeSet<Vec<String>>) -> BTreeSet<Vec<String>> {
     let text = std::fs::read_to_string(path).expect("readable");
     let mut out = BTreeSet::new();
-    for line in text.lines().filter(|l| !l.trim_start().starts_with("//")) {
+    // code only: not a comment line, nor the comment at a line's end
+    for line in text.lines().filter(|l| !l.trim_start().starts_with("//")).map(|l| l.split(" // ").next().unwrap_or(l)) {
         let bytes = line.as_bytes();
         for start in ["crate::", "super::", "self::"].iter().flat_map(|p| line.match_indices(p).map(|(i, _)| i)) {
             if start > 0 && (bytes[start - 1].is_ascii_alphanumeric() || bytes[start - 1] == b'_' || bytes[start - 1] == b':') {

@@ -147,7 +147,7 @@ pub struct Report {
     pub meta: BTreeMap<String, String>,
     /// Whether the calibration can be trusted, and why (docs/MODEL.md §3.9).
     #[serde(default)]
-    pub verdict: super::verdict::Verdict,
+    pub verdict: super::verdict::reason::Verdict,
     #[serde(default)]
     pub accelerometer: Option<TriadReport>,
     #[serde(default)]

@@ -17,6 +17,7 @@ pub mod qc;
 
 use crate::base::error::{Error, Result};
 use crate::base::geometry::{dip, inclination, toolface, wrap_deg, Orientation};
+use crate::base::limits::{parse_limits, LimitsGiven, DEFAULT_LIMITS};
 use crate::base::params::Sensor;
 use crate::base::samples::Samples;
 use crate::base::stats::{median, RmsMax};
@@ -25,7 +26,6 @@ use crate::base::warning::{self, Warning};
 use crate::field::calfile::{Calibration, TriadFile};
 use nalgebra::Vector3;
 pub use qc::{Limits, Place, Reference};
-use crate::base::limits::{parse_limits, LimitsGiven, DEFAULT_LIMITS};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 

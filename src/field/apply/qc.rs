@@ -3,8 +3,8 @@
 //! calibration's field units otherwise; gravity always relative to G.
 
 use super::ApplyOptions;
-use crate::base::limits::{BLimit, LimitSpec};
 use crate::base::error::{Error, Result};
+use crate::base::limits::{BLimit, LimitSpec};
 use crate::base::params::Sensor;
 use crate::base::units::{self, FieldUnit};
 use crate::field::calfile::Calibration;
