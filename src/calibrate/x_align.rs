@@ -54,10 +54,13 @@ pub fn solve(
     Some((s.atan2(k), used))
 }
 
+/// ψ (radians) and the rows it used, where step 3 ran for a triad.
+pub type Aligned = Option<(f64, Vec<bool>)>;
+
 /// Step 3 for each triad (in their order): ψ and the rows it used, or `None` where it
 /// cannot run (the magnetometer without a dip, too few rows off the roll axis). Needs the
 /// table's expected fields; `dip` is the dip they were made with.
-pub fn align(triads: &[Triad], expected: &Expected, dip: Option<f64>, x: Option<&[f64]>) -> (Vec<Option<(f64, Vec<bool>)>>, Vec<Warning>) {
+pub fn align(triads: &[Triad], expected: &Expected, dip: Option<f64>, x: Option<&[f64]>) -> (Vec<Aligned>, Vec<Warning>) {
     let mut warnings = Vec::new();
     let out = triads
         .iter()
