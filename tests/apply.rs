@@ -475,3 +475,30 @@ fn edited_files_never_panic() {
     eprintln!("{cases} edited files, {loaded} loaded; none panicked");
     assert!(cases > 1000 && loaded > 0);
 }
+
+/// A calibration without a typed dip checks later runs against its calibrated rows' own
+/// dip (the quality report's mean), not the estimate step 3 took before the alignment
+/// (which a mounting misalignment of a few tenths of a degree moves): its own table run,
+/// read at 10⁻⁴ noise, passes the dip check.
+#[test]
+fn the_calibrations_own_dip_is_that_of_its_calibrated_rows() {
+    let sim = drillcal::simulate::simulate(&SimOptions {
+        dip_deg: 73.0,
+        profile: "common".into(),
+        seed: 1,
+        noise_g: 1e-4,
+        noise_h: 1e-4,
+        ..Default::default()
+    })
+    .expect("simulate");
+    let csv = sim.csv();
+    let r = drillcal::calibrate::calibrate_csv(&csv, &Options::default()).expect("calibrates");
+    let cal = calfile::load(&serde_json::to_string(&r).expect("json")).expect("loads");
+    let mean = cal.quality.dip_mean_deg.expect("a dip from the rows");
+    let step3 = cal.dip_used_deg.expect("the dip step 3 used");
+    assert!((mean - step3).abs() > 0.1, "the two differ in this module (step 3 {step3}, rows {mean})");
+    let o = ApplyOptions { limits: Some(LimitsGiven::from("b=0.6%")), ..Default::default() };
+    let a = apply(&cal, &drillcal::intake::parse(&csv).expect("parses").samples, &o).expect("applies");
+    assert_eq!(a.qc.reference.dip_deg, Some(mean));
+    assert!(a.qc.pass, "its own rows pass: failed {:?}", a.qc.failed_lines);
+}

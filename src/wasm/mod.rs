@@ -28,7 +28,13 @@ fn from_js<T: serde::de::DeserializeOwned + Default>(v: JsValue, what: &str) -> 
     if v.is_undefined() || v.is_null() {
         return Ok(T::default());
     }
-    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what}: {e}")))
+    serde_wasm_bindgen::from_value(v).map_err(|e| {
+        // the core's own checks name their parameter (`dip: …`); serde's say what, not where
+        let text = e.to_string();
+        let text = text.trim_start_matches("Error: ");
+        let serde_own = ["invalid ", "unknown ", "missing ", "duplicate ", "data did not "].iter().any(|p| text.starts_with(p));
+        JsError::new(&if serde_own { format!("{what}: {text}") } else { text.to_string() })
+    })
 }
 
 /// Version and commit of this build: `{version, commit}`.

@@ -280,6 +280,7 @@ describe('check view', () => {
     assert.match(await page.textContent('#chk-cal-made-hint'), /From the Calibrate view: 12 rows, steps sf za xa/);
     await page.check('#chk-cal-made');
     await page.waitForFunction(() => !document.querySelector('#chk-print').disabled, null, { timeout: 30000 });
+    await page.check('#chk-correct-none'); // the Check example turned the axial correction on
     await page.setInputFiles('#chk-survey-file', { name: 'example-input.csv', mimeType: 'text/csv', buffer: csv });
     await applied();
     // a normalized calibration (field 1) has no unit for the 300 nT rule: the core says how to give one
@@ -296,7 +297,7 @@ describe('check view', () => {
       { timeout: 30000 },
     );
     assert.equal(await page.textContent('#chk-error'), '');
-    const sim = await core('simulate', { dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001 });
+    const sim = await core('simulate', { dip: '73', profile: 'common', seed: 1, noise_g: 1e-4, noise_h: 1e-4 }); // the Calibrate view's example
     const report = await core('calibrateCsv', sim.csv, {});
     const want = await core('applyCsv', report, sim.csv, { limits: 'g=0.003,b=0.6%,dip=0.25' });
     const rows = await shots();

@@ -110,7 +110,11 @@ describe('single-file build from file://', () => {
     assert.deepEqual(d['default-src'], ["'none'"]);
     assert.deepEqual(d['connect-src'], ["'none'"]);
     assert.equal(d['script-src'].filter((v) => v.startsWith("'sha256-")).length, 2, 'uPlot and main.js');
-    assert.equal(d['style-src'].filter((v) => v.startsWith("'sha256-")).length, 2, 'uPlot.css and style.css');
+    assert.equal(
+      d['style-src'].filter((v) => v.startsWith("'sha256-")).length,
+      3,
+      'uPlot.css, style.css and field.css',
+    );
     assert.doesNotMatch(csp, /unsafe-inline|'unsafe-eval'|https?:|\*/);
     assert.equal(
       await page.evaluate(() => navigator.serviceWorker?.controller ?? null),

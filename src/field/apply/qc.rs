@@ -109,7 +109,13 @@ pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>
             (None, _) => (Some(t.field * si.unwrap_or(1.0)), "calibration"),
         },
     };
-    let (dip_deg, dip_source) = match (o.reference_dip_deg, &wmm, cal.dip_used_deg) {
+    // the calibration's own dip: the one it was given, else its calibrated rows' mean — not
+    // the estimate step 3 took from the frames before alignment (a misalignment moves that)
+    let own_dip = match cal.dip_source {
+        crate::calibrate::report::DipSource::RowMean => cal.quality.dip_mean_deg.or(cal.dip_used_deg),
+        _ => cal.dip_used_deg,
+    };
+    let (dip_deg, dip_source) = match (o.reference_dip_deg, &wmm, own_dip) {
         (Some(d), _, _) => {
             crate::base::validate::dip(d).map_err(|_| Error::input("reference-dip", format!("must be between -90° and 90°, got {d}")))?;
             (Some(d), "user")
