@@ -93,10 +93,10 @@ pub fn warning_line(w: &Warning) -> String {
 pub fn error_line(e: &drillcal::Error) -> String {
     let flags = match e {
         drillcal::Error::Input { parameter, .. } => match parameter.as_str() {
-            "limits b" => " (--h-units for the magnetometer's unit, --reference-field, or --limits b=…)",
-            "correct" => " (--reference-field and --reference-dip, or --lat/--lon/--date)",
-            "errormodel" => " (--g-units / --h-units)",
-            "survey header" => " (or --lat --lon --date)",
+            "limits b" => " [--h-units for the magnetometer's unit, --reference-field, or --limits b=…]",
+            "correct" => " [--reference-field and --reference-dip, or --lat/--lon/--date]",
+            "errormodel" => " [--g-units / --h-units]",
+            "survey header" => " [or --lat --lon --date]",
             _ => "",
         },
         _ => "",
@@ -110,9 +110,9 @@ pub fn hint(w: &Warning) -> String {
     match w {
         Warning::AxesNotShared { mapping, .. } => format!("; set --h-axes={mapping} (and --g-axes so the roll axis is z)"),
         Warning::XAlignNeedsDip { .. } => ": give --dip".into(),
-        Warning::DipNotChecked => " (--reference-dip, or --lat/--lon/--date)".into(),
-        Warning::ReferenceIsCalibration => " (--reference-field and --reference-dip, or --lat/--lon/--date)".into(),
-        Warning::UnitAssumed { sensor, .. } => format!(" (--{}-units)", sensor.letter()),
+        Warning::DipNotChecked => " [--reference-dip, or --lat/--lon/--date]".into(),
+        Warning::ReferenceIsCalibration => " [--reference-field and --reference-dip, or --lat/--lon/--date]".into(),
+        Warning::UnitAssumed { sensor, .. } => format!(" [--{}-units]", sensor.letter()),
         _ => match w.suggested_mapping() {
             Some((sensor, mapping)) => format!(": use {}={mapping}", axes_flag(sensor)),
             None => String::new(),
