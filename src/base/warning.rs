@@ -122,6 +122,18 @@ impl Warning {
             _ => None,
         }
     }
+    /// The same, to be rewritten (the verdict's joint mapping replaces each triad's own);
+    /// the variants are those of [`Warning::suggested_mapping`].
+    pub fn suggested_mapping_mut(&mut self) -> Option<(Sensor, &mut String)> {
+        match self {
+            Warning::RollAxisTilted { sensor, mapping, .. }
+            | Warning::AxesNotShared { sensor, mapping, .. }
+            | Warning::ReversedTriad { sensor, mapping, .. }
+            | Warning::Mirrored { sensor, mapping }
+            | Warning::AxesOffBody { sensor, mapping, .. } => Some((*sensor, mapping)),
+            _ => None,
+        }
+    }
 }
 
 impl std::fmt::Display for Warning {

@@ -38,18 +38,6 @@ fn index(s: Sensor) -> usize {
     }
 }
 
-/// The mapping a warning suggests, as a mutable text.
-fn mapping_mut(w: &mut Warning) -> Option<(Sensor, &mut String)> {
-    match w {
-        Warning::RollAxisTilted { sensor, mapping, .. }
-        | Warning::AxesNotShared { sensor, mapping, .. }
-        | Warning::ReversedTriad { sensor, mapping, .. }
-        | Warning::Mirrored { sensor, mapping }
-        | Warning::AxesOffBody { sensor, mapping, .. } => Some((*sensor, mapping)),
-        _ => None,
-    }
-}
-
 /// The faults a fit's warnings report: triad and the mapping each suggests.
 fn suggestions(warnings: &[Warning]) -> Vec<(Sensor, AxisMap)> {
     warnings.iter().filter_map(|w| w.suggested_mapping()).filter_map(|(s, m)| AxisMap::parse(m, "mapping").ok().map(|m| (s, m))).collect()
@@ -196,7 +184,7 @@ pub fn reconcile(warnings: &mut Vec<Warning>, d: &Diagnosis) {
         if matches!(w, Warning::NotStatic { .. }) {
             return false;
         }
-        match mapping_mut(w) {
+        match w.suggested_mapping_mut() {
             Some((sensor, mapping)) => match d.fix[index(sensor)] {
                 Some(m) => {
                     *mapping = m.to_string();
