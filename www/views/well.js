@@ -17,7 +17,7 @@ function ratioText(r) {
     const td = r.generic.stations.at(-1);
     return `Generic ISCWSA MWD Rev5: semi-major axis ${plain(td.ellipse.semi_major)}${NB}m at ${thousands(td.md)}${NB}${unit} (${plain(r.generic.sigma)}σ). Choose a calibration in the Check view to compare this module's.`;
   }
-  return `This module: ${fixed(a.semi_major_ratio, 2)}× the generic MWD ellipse at ${thousands(a.md)}${NB}${unit} (semi-major ${plain(a.module_semi_major)}${NB}m against ${plain(a.generic_semi_major)}${NB}m at ${plain(a.sigma)}σ).`;
+  return `This module: ${fixed(a.semi_major_ratio, 2)}× the generic MWD ellipse at ${thousands(a.md)}${NB}${unit} (semi-major ${fixed(a.module_semi_major, 1)}${NB}m against ${fixed(a.generic_semi_major, 1)}${NB}m at ${plain(a.sigma)}σ).`;
 }
 
 function summary(r) {
@@ -36,11 +36,11 @@ function summary(r) {
     rows.push(
       [
         'σ lateral at TD',
-        `${fixed(a.lateral_ratio, 2)}× (${plain(a.module_sigma_lateral)}${NB}m against ${plain(a.generic_sigma_lateral)}${NB}m)`,
+        `${fixed(a.lateral_ratio, 2)}× (${fixed(a.module_sigma_lateral, 1)}${NB}m against ${fixed(a.generic_sigma_lateral, 1)}${NB}m)`,
       ],
       [
         'σ high side at TD',
-        `${fixed(a.high_side_ratio, 2)}× (${plain(a.module_sigma_high_side)}${NB}m against ${plain(a.generic_sigma_high_side)}${NB}m)`,
+        `${fixed(a.high_side_ratio, 2)}× (${fixed(a.module_sigma_high_side, 1)}${NB}m against ${fixed(a.generic_sigma_high_side, 1)}${NB}m)`,
       ],
       ['Module model', esc(r.module.model)],
     );
