@@ -100,11 +100,13 @@ def first_table_breakdown(a, wc):
     for name, total, ready in rows:
         a(f"| {name} | {ready:.0f} ms ({100 * ready / total:.0f} %) | {total - ready:.0f} ms | {total:.0f} ms |")
     a("")
-    a("Until the core is ready the page parses its HTML and ~30 ES modules (preloaded together), fetches")
-    a(f"the {wc.get('wasm_bytes', 0) / 1e6:.2f} MB wasm (preloaded) and compiles and instantiates it; from file:// the")
-    a("wasm is decoded from the page's base64 block (`Uint8Array.fromBase64`) and compiled without streaming,")
-    a("but no request is made. After it, `profile()` itself takes about a millisecond")
-    a("(`profile_73_361_ms_median50`); the rest is the table's layout. The orientation lists, the sensitivity")
+    a("Until the core is ready the page parses its HTML and one script (www/app.js: main.js, its modules, the")
+    a(f"wasm-bindgen glue and uPlot, bundled by esbuild), fetches the {wc.get('wasm_bytes', 0) / 1e6:.2f} MB wasm (preloaded), whose")
+    a("compilation starts before the views mount, and evaluates uPlot (its first Intl use costs tens of ms) while")
+    a("the wasm compiles; from file:// the wasm is decoded from the page's base64 block (`Uint8Array.fromBase64`)")
+    a("and compiled without streaming, but no request is made. After it, the first `profile()` of the session")
+    a("takes `profile_73_first_call_ms_median5` (it finds the accelerometer optima once; later calls")
+    a("`profile_73_361_ms_median50`); the rest is the table's layout. The orientation lists, the sensitivity")
     a("curves and the dilution sweep (`dilution_sweep_181_ms_median10`) come after the mark.")
 
 

@@ -54,7 +54,18 @@ try {
 
   const { page } = await openPage(chrome.context, server.url);
   const inPage = await page.evaluate(async () => {
-    const core = await import('./pkg/drillcal.js'); // the instance main.js initialised
+    const core = await import('./pkg/drillcal.js'); // pkg's own copy (the page's is in app.js)
+    await core.default();
+    // the first profile() of a fresh instance: what the page's first table waits for
+    const module = await WebAssembly.compileStreaming(fetch('./pkg/drillcal_bg.wasm'));
+    const firstCall = [];
+    for (let i = 0; i < 5; i++) {
+      const fresh = await import(`./pkg/drillcal.js?fresh=${i}`);
+      fresh.initSync({ module });
+      const t0 = performance.now();
+      fresh.profile('73', { dwell_s: 30, move_rate_deg_s: 10 }, 361);
+      firstCall.push(performance.now() - t0);
+    }
     const time = (n, f) => {
       f(); // warm-up
       const t = [];
@@ -66,6 +77,7 @@ try {
       return t;
     };
     const out = {
+      firstCall,
       profile: time(50, () => core.profile('73', { dwell_s: 30, move_rate_deg_s: 10 }, 361)),
       sweep: time(10, () => core.dilutionSweep(181)),
     };
@@ -149,6 +161,7 @@ try {
     wasm_bytes: wasm.length,
     wasm_gzip_bytes: gzipSync(wasm, { level: 9 }).length,
     profile_73_361_ms_median50: round(median(inPage.profile)),
+    profile_73_first_call_ms_median5: round(median(inPage.firstCall), 1),
     dilution_sweep_181_ms_median10: round(median(inPage.sweep)),
     first_table_ms_median5_no_cache: round(median(cold.map((t) => t[1])), 1),
     first_table_ms_median5_cached: round(median(warm.map((t) => t[1])), 1),

@@ -1,9 +1,9 @@
 #!/usr/bin/env node
-// The page's HTML: www/page.html with each `<!-- include views/NAME.html -->` line replaced
-// by that view's markup, and `<!-- include modulepreloads -->` by a modulepreload link for
-// every module main.js imports (esbuild's import graph), so that the list cannot drift. Run
-// as a script it writes www/index.html (git-ignored, what the server serves;
-// scripts/build-web.sh runs it); scripts/single-file.mjs imports pageHtml().
+// The served page: www/index.html, www/page.html with each `<!-- include views/NAME.html -->`
+// line replaced by that view's markup, and www/app.js, main.js with every module it imports
+// and the wasm-bindgen glue in one esbuild bundle (one request instead of ~35, each of which
+// the service worker would answer in turn). Both are git-ignored; scripts/build-web.sh runs
+// this. scripts/single-file.mjs imports pageHtml() and bundle() for dist/drillcal.html.
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -12,28 +12,32 @@ import { build } from 'esbuild';
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const WWW = join(ROOT, 'www');
 const VIEW = /^<!-- include (views\/[a-z-]+\.html) -->$/gm;
-const PRELOADS = '<!-- include modulepreloads -->';
 
-/** The modules main.js loads, relative to www/ (main.js first, then in path order). */
-export async function pageModules() {
-  const { metafile } = await build({
-    entryPoints: [join(WWW, 'main.js')],
-    absWorkingDir: ROOT,
+/**
+ * `entry` (relative to www/) with everything it imports as one script of `format` ('esm' or
+ * 'iife'); each module's code follows a `// www/PATH` comment. Not minified: a stack trace
+ * from the page names readable code.
+ */
+export async function bundle(entry, format, define = {}) {
+  const r = await build({
+    entryPoints: [join(WWW, entry)],
     bundle: true,
+    format,
+    define,
     write: false,
-    metafile: true,
-    format: 'esm',
-    logLevel: 'silent',
+    absWorkingDir: ROOT, // the bundle's file comments name paths relative to the repository
+    charset: 'utf8',
+    legalComments: 'inline',
+    logLevel: 'warning',
   });
-  const files = Object.keys(metafile.inputs).map((f) => f.replace(/^www\//, ''));
-  return ['main.js', ...files.filter((f) => f !== 'main.js').sort()];
+  return r.outputFiles[0].text;
 }
 
 /** The assembled page; throws when an include names no file or a view is included twice. */
 export async function pageHtml() {
   const shell = readFileSync(join(WWW, 'page.html'), 'utf8');
   const seen = new Set();
-  let html = shell.replace(VIEW, (_, file) => {
+  const html = shell.replace(VIEW, (_, file) => {
     if (seen.has(file)) throw new Error(`page-html: ${file} is included twice`);
     seen.add(file);
     const path = join(WWW, file);
@@ -41,14 +45,16 @@ export async function pageHtml() {
     return readFileSync(path, 'utf8').replace(/\n$/, '');
   });
   if (!seen.size) throw new Error('page-html: www/page.html includes no view');
-  if (html.split(PRELOADS).length !== 2) throw new Error(`page-html: expected one ${PRELOADS} in www/page.html`);
-  const links = (await pageModules()).map((f) => `<link rel="modulepreload" href="${f}">`);
-  html = html.replace(PRELOADS, links.join('\n'));
   return html;
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {
   const html = await pageHtml();
   writeFileSync(join(WWW, 'index.html'), html);
-  console.log(`[page-html] www/index.html: ${html.split('\n').length} lines from www/page.html and its views`);
+  const app = await bundle('main.js', 'esm');
+  writeFileSync(join(WWW, 'app.js'), app);
+  console.log(
+    `[page-html] www/index.html: ${html.split('\n').length} lines from www/page.html and its views; ` +
+      `www/app.js: ${(app.length / 1024).toFixed(0)} KiB, main.js and its modules`,
+  );
 }

@@ -42,6 +42,5 @@ fi
 
 # the page's vendored plotting library comes from node_modules, never from a CDN
 mkdir -p www/vendor
-cp node_modules/uplot/dist/uPlot.iife.min.js www/vendor/uPlot.iife.min.js
 cp node_modules/uplot/dist/uPlot.min.css www/vendor/uPlot.min.css
 say "ready: wasm-pack $(wasm-pack --version | awk '{print $2}'), wasm-bindgen $BINDGEN_VERSION, $(wasm-opt --version | head -1), $(/usr/bin/chromium --version 2>/dev/null | head -1)"

@@ -5,35 +5,19 @@
 // module workers from blob: URLs of a file:// page) that travels as a text block for
 // lib/core.js to start from a Blob URL; the wasm is base64 in an octet-stream block and
 // reaches the worker as bytes. The markup is www/page.html with its views' templates
-// (scripts/page-html.mjs). uPlot and the CSS are inlined. The page's CSP becomes one for this file: its inline scripts and styles by hash, workers from blob:, no connections.
+// (scripts/page-html.mjs). The CSS is inlined (uPlot is in the bundle). The page's CSP becomes one for this file: its inline scripts and styles by hash, workers from blob:, no connections.
 // The output depends on the inputs only (no dates, no paths): scripts/release.sh relies on it.
 import { createHash } from 'node:crypto';
 import { mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { gzipSync } from 'node:zlib';
-import { build } from 'esbuild';
-import { pageHtml } from './page-html.mjs';
+import { bundle, pageHtml } from './page-html.mjs';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const www = (p) => join(root, 'www', p);
 const read = (p) => readFileSync(p, 'utf8');
 const uplot = (p) => join(root, 'node_modules', 'uplot', 'dist', p); // what setup.sh vendors into www/vendor
-
-async function bundle(entry, format, define = {}) {
-  const r = await build({
-    entryPoints: [www(entry)],
-    bundle: true,
-    format,
-    define,
-    write: false,
-    absWorkingDir: root, // the bundle's file comments name paths relative to the repository
-    charset: 'utf8',
-    legalComments: 'inline',
-    logLevel: 'warning',
-  });
-  return r.outputFiles[0].text;
-}
 
 // Text inside <script>/<style> ends at the first "</script" / "</style": escape it.
 // "<\/" means the same as "</" in JS strings and regexes; CSS never needs it.
@@ -64,10 +48,10 @@ const page = await bundle('main.js', 'esm');
 const worker = await bundle('worker.js', 'iife', { 'import.meta.url': 'self.location.href' });
 const wasm = readFileSync(www('pkg/drillcal_bg.wasm'));
 let html = await pageHtml(); // www/page.html with the views' markup
-// the served page's preloads name files this one carries inside
-const preloads = /^<!-- fetched at once[^\n]*-->\n|^<link rel="(module)?preload"[^\n]*>\n/gm;
-if (!preloads.test(html)) throw new Error('single-file: expected the preload links in www/page.html');
-html = html.replace(preloads, '');
+// the served page's preload names a file this one carries inside
+const preload = /^<!-- fetched while[^\n]*-->\n<link rel="preload"[^\n]*>\n/m;
+if (!preload.test(html)) throw new Error('single-file: expected the wasm preload in www/page.html');
+html = html.replace(preload, '');
 html = replaceOnce(
   html,
   '<link rel="stylesheet" href="vendor/uPlot.min.css">',
@@ -77,12 +61,7 @@ html = replaceOnce(html, '<link rel="stylesheet" href="style.css">', inline('sty
 html = replaceOnce(html, '<link rel="stylesheet" href="field.css">', inline('style', `\n${read(www('field.css'))}`));
 html = replaceOnce(
   html,
-  '<script src="vendor/uPlot.iife.min.js" defer></script>',
-  inline('script', read(uplot('uPlot.iife.min.js'))),
-);
-html = replaceOnce(
-  html,
-  '<script type="module" src="main.js"></script>',
+  '<script type="module" src="app.js"></script>',
   [
     inline('script', `\n${worker}`, ' type="text/plain" id="drillcal-worker"'),
     `<script type="application/octet-stream" id="drillcal-wasm">${wasm.toString('base64')}</script>`,

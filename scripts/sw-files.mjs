@@ -10,8 +10,8 @@ const www = resolve(dirname(fileURLToPath(import.meta.url)), '..', 'www');
 const OUT = 'sw-files.js';
 const SHIPPED = /\.(html|js|css|wasm|svg|png|ico|woff2)$/;
 const NOT_PRECACHED = new Set([OUT, 'sw.js']); // the worker's own scripts: the browser checks them itself
-// the sources of index.html (scripts/page-html.mjs): inside it, never fetched
-const SOURCE = (f) => f === 'page.html' || /^views\/[^/]+\.html$/.test(f);
+// the sources of index.html and app.js (scripts/page-html.mjs): inside them, never fetched
+const SOURCE = (f) => f === 'page.html' || f === 'main.js' || /^(lib|views)\//.test(f);
 
 const files = readdirSync(www, { recursive: true, withFileTypes: true })
   .filter((e) => e.isFile())

@@ -154,7 +154,7 @@ fn no_source_file_is_over_500_lines() {
     let mut all = Vec::new();
     files(&root().join("src"), &["rs"], &mut all);
     files(&root().join("www"), &["js", "mjs", "html", "css"], &mut all);
-    let generated = ["index.html", "sw-files.js"];
+    let generated = ["index.html", "app.js", "sw-files.js"];
     let long: Vec<String> = all
         .iter()
         .filter(|p| !generated.iter().any(|g| p.ends_with(g)))

@@ -1,6 +1,7 @@
 // drillcal page: loads the wasm core and mounts the views; nothing is computed here.
 // Where things are: views/<tab>.js draws a tab (views/optimize.js the optimizer inside
 // Profile), lib/ holds what the views share, worker.js runs the long tasks.
+import { loadCharts } from './lib/chart.js';
 import { loadCore } from './lib/core.js';
 import { $, showAlert } from './lib/dom.js';
 import { createState } from './lib/state.js';
@@ -26,6 +27,8 @@ function registerServiceWorker(core) {
 }
 
 async function start() {
+  const loading = loadCore(); // the wasm compiles off the main thread while the views mount
+  const charts = loadCharts(); // and while uPlot is evaluated
   const state = createState({ dip: $('#dip').value });
   const shown = (name) => () => !document.getElementById(`view-${name}`).hidden;
   const views = {
@@ -40,7 +43,8 @@ async function start() {
 
   let core;
   try {
-    core = await loadCore();
+    core = await loading;
+    await charts;
     performance.mark('drillcal:core-ready'); // the bench's breakdown of the first table
     views.profile.start(core);
   } catch (err) {

@@ -27,12 +27,13 @@ self.addEventListener('activate', (e) => {
   );
 });
 
+const opened = caches.open(VERSION); // once per start of the worker, not per request
 self.addEventListener('fetch', (e) => {
   const url = new URL(e.request.url);
   if (e.request.method !== 'GET' || url.origin !== self.location.origin) return; // nothing else is ours
   e.respondWith(
     (async () => {
-      const cache = await caches.open(VERSION);
+      const cache = await opened;
       const hit = await cache.match(e.request, { ignoreSearch: true });
       if (hit) return hit;
       const fresh = await fetch(e.request);

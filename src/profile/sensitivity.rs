@@ -63,7 +63,7 @@ impl Curve {
     pub fn peaks(&self) -> (f64, Vec<f64>) {
         let c = self.prepared();
         let f = |x: f64| c.at(x);
-        let peaks = local_maxima(&f, PEAK_STEPS);
+        let peaks = local_maxima(&f, PEAK_TOL_DEG);
         let top = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
         let at: Vec<f64> = peaks.iter().filter(|p| p.1 >= top * (1.0 - 1e-9)).map(|p| p.0).collect();
         (top, at)
@@ -73,7 +73,7 @@ impl Curve {
     /// the same to ~1e-16 relative, for less than half the evaluations.
     pub fn top(&self) -> f64 {
         let c = self.prepared();
-        local_maxima(&|x: f64| c.at(x), TOP_STEPS).iter().map(|p| p.1).fold(0.0, f64::max)
+        local_maxima(&|x: f64| c.at(x), TOP_TOL_DEG).iter().map(|p| p.1).fold(0.0, f64::max)
     }
     /// Period in α_M: the smaller of 90° and 180° under which the curve repeats.
     pub fn period(&self) -> f64 {
@@ -115,13 +115,14 @@ impl PreparedCurve {
 }
 
 const GRID_DEG: f64 = 15.0;
-/// Bisection steps locating a peak in its 30° bracket: to ~1e-14°.
-const PEAK_STEPS: usize = 52;
-/// The same for a peak's value only ([`Curve::top`]): to ~1e-7°.
-const TOP_STEPS: usize = 28;
+/// How closely a peak is located in its 30° bracket: to the last bits of the angle.
+const PEAK_TOL_DEG: f64 = 1e-13;
+/// The same for a peak's value only ([`Curve::top`]): a smooth curve is flat to second
+/// order at its peak, so 1e-7° gives its value to ~1e-16 relative.
+const TOP_TOL_DEG: f64 = 1e-7;
 
 /// Local maxima of a 360°-periodic function: a grid, then `steps` of bisection.
-fn local_maxima(f: &impl Fn(f64) -> f64, steps: usize) -> Vec<(f64, f64)> {
+fn local_maxima(f: &impl Fn(f64) -> f64, tol: f64) -> Vec<(f64, f64)> {
     let n = (360.0 / GRID_DEG) as usize;
     let ys: Vec<f64> = (0..n).map(|i| f(i as f64 * GRID_DEG)).collect();
     let mut out: Vec<(f64, f64)> = Vec::new();
@@ -130,7 +131,7 @@ fn local_maxima(f: &impl Fn(f64) -> f64, steps: usize) -> Vec<(f64, f64)> {
         let (yl, y, yr) = (ys[(i + n - 1) % n], ys[i], ys[(i + 1) % n]);
         // curves are trigonometric of period ≥ 90°: a global peak's grid neighbour is ≥ 0.8 of it
         if (y >= yl && y > yr || (y > yl && y >= yr)) && y >= 0.8 * top {
-            let x = golden_max(f, i as f64 * GRID_DEG - GRID_DEG, i as f64 * GRID_DEG + GRID_DEG, steps);
+            let x = peak_between(f, i as f64 * GRID_DEG - GRID_DEG, i as f64 * GRID_DEG + GRID_DEG, tol);
             let x = snap(x.rem_euclid(360.0));
             if !out.iter().any(|p| (wrap_deg(p.0 - x, 360.0)).abs() < 1e-6) {
                 out.push((x, f(x)));
@@ -158,28 +159,77 @@ pub(super) fn snap_mod(x: f64, period: f64) -> f64 {
     }
 }
 
-/// Peak of `f` inside the bracket [a, b] around a grid maximum: the zero of the
-/// symmetric difference `f(x + h) − f(x − h)`, by bisection. The curves are harmonics in
-/// α_M, symmetric about their peaks, so a wide h (0.5°) is exact and keeps rounding out:
-/// peaks located to ~1e-12° in 52 steps.
-fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64, steps: usize) -> f64 {
+/// Peak of `f` inside the bracket [a, b] around a grid maximum, to within `tol`: the zero
+/// of the symmetric difference `f(x + h) − f(x − h)`. The curves are harmonics in α_M,
+/// symmetric about their peaks, so a wide h (0.5°) is exact and keeps rounding out. The
+/// zero is found by [`brent_zero`], which needs ~10 differences where bisection needs ~50.
+fn peak_between(f: &impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
     const H: f64 = 0.5;
     let slope = |x: f64| f(x + H) - f(x - H);
-    if slope(a) <= 0.0 {
+    let (sa, sb) = (slope(a), slope(b));
+    if sa <= 0.0 {
         return a;
     }
-    if slope(b) >= 0.0 {
+    if sb >= 0.0 {
         return b;
     }
-    for _ in 0..steps {
-        let m = 0.5 * (a + b);
-        if slope(m) > 0.0 {
-            a = m
-        } else {
-            b = m
+    brent_zero(&slope, (a, sa), (b, sb), tol)
+}
+
+/// Zero of `g` in [a, b], where g(a) and g(b) have opposite signs, to within `tol`:
+/// Brent's method (inverse quadratic interpolation or the secant where they stay inside
+/// the bracket and shrink it fast enough, bisection where not), so it never converges
+/// slower than bisection and, on a smooth `g`, superlinearly.
+fn brent_zero(g: &impl Fn(f64) -> f64, (mut a, mut ga): (f64, f64), (mut b, mut gb): (f64, f64), tol: f64) -> f64 {
+    // c is the other end of the bracket [b, c]; b the best estimate so far, a the previous one
+    let (mut c, mut gc) = (a, ga);
+    let mut step = b - a;
+    let mut last = step;
+    for _ in 0..200 {
+        if (gb > 0.0) == (gc > 0.0) {
+            (c, gc) = (a, ga);
+            step = b - a;
+            last = step;
         }
+        if gc.abs() < gb.abs() {
+            (a, ga) = (b, gb);
+            (b, gb) = (c, gc);
+            (c, gc) = (a, ga);
+        }
+        let slack = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
+        let half = 0.5 * (c - b);
+        if half.abs() <= slack || gb == 0.0 {
+            return b;
+        }
+        if last.abs() >= slack && ga.abs() > gb.abs() {
+            let s = gb / ga;
+            let (mut p, mut q) = if a == c {
+                (2.0 * half * s, 1.0 - s) // secant
+            } else {
+                let (q, r) = (ga / gc, gb / gc); // inverse quadratic
+                (s * (2.0 * half * q * (q - r) - (b - a) * (r - 1.0)), (q - 1.0) * (r - 1.0) * (s - 1.0))
+            };
+            if p > 0.0 {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if 2.0 * p < (3.0 * half * q - (slack * q).abs()).min((last * q).abs()) {
+                last = step;
+                step = p / q;
+            } else {
+                step = half;
+                last = half;
+            }
+        } else {
+            step = half;
+            last = half;
+        }
+        (a, ga) = (b, gb);
+        b += if step.abs() > slack { step } else { slack.copysign(half) };
+        gb = g(b);
     }
-    0.5 * (a + b)
+    b
 }
 
 /// Accelerometer-optimal α_I of parameter `k` in [0°, 180°), or `None` when the
@@ -192,8 +242,8 @@ pub fn optimal_alpha_i(k: usize) -> Option<f64> {
         return None;
     }
     let i = vals.iter().position(|&v| v >= hi * (1.0 - 1e-12)).unwrap_or(0);
-    // 40 steps: the 10° bracket to ~1e-11°, as precise as the peaks it compares
-    let x = golden_max(&best, i as f64 * 5.0 - 5.0, i as f64 * 5.0 + 5.0, 40);
+    // to ~1e-11°, as precise as the peaks it compares
+    let x = peak_between(&best, i as f64 * 5.0 - 5.0, i as f64 * 5.0 + 5.0, 1e-11);
     Some(snap_mod(x, 180.0))
 }
 
@@ -219,4 +269,46 @@ fn compute_accel_optima() -> [AccelOptimum; 12] {
         let (top_g, at) = c.peaks();
         AccelOptimum { alpha_i, alpha_m_g: at[0], top_g, period: c.period() }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    #[test]
+    fn brent_finds_closed_form_zeros_in_few_evaluations() {
+        // cos has its zero at 90°; a cubic with a double-precision root at ∛2
+        let n = Cell::new(0);
+        let cos = |x: f64| {
+            n.set(n.get() + 1);
+            x.to_radians().cos()
+        };
+        let x = brent_zero(&cos, (10.0, cos(10.0)), (170.0, cos(170.0)), 1e-13);
+        assert!((x - 90.0).abs() < 1e-12, "{x}");
+        assert!(n.get() < 15, "{} evaluations (bisection: 53)", n.get());
+        let cubic = |x: f64| 2.0 - x * x * x;
+        let x = brent_zero(&cubic, (0.0, 2.0), (3.0, -25.0), 1e-15);
+        assert!((x - 2f64.cbrt()).abs() < 4e-15, "{x}");
+    }
+
+    #[test]
+    fn brent_falls_back_to_bisection_on_a_step() {
+        // no interpolation helps on a sign step: it must still shrink the bracket to tol
+        let step = |x: f64| if x < 0.3 { 1.0 } else { -1.0 };
+        let x = brent_zero(&step, (0.0, 1.0), (1.0, -1.0), 1e-12);
+        assert!((x - 0.3).abs() < 1e-12, "{x}");
+    }
+
+    #[test]
+    fn peaks_of_a_harmonic_where_they_are_in_closed_form() {
+        // 1 + 0.4 cos(2(x − 23.456789°)): peaks at 23.456789° and 203.456789°, value 1.4
+        let f = |x: f64| 1.0 + 0.4 * (2.0 * (x - 23.456789f64).to_radians()).cos();
+        let p = local_maxima(&f, PEAK_TOL_DEG);
+        assert_eq!(p.len(), 2, "{p:?}");
+        for (got, want) in p.iter().zip([23.456789, 203.456789]) {
+            assert!((got.0 - want).abs() < 1e-11, "{} vs {want}", got.0);
+            assert!((got.1 - 1.4).abs() < 1e-15, "{}", got.1);
+        }
+    }
 }

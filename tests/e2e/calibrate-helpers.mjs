@@ -45,7 +45,7 @@ export const cell = (page, sensor, name) =>
 /** What uPlot in element `id` was given: x, and per series its label and values. */
 export function chartData(page, id) {
   return page.evaluate(async (id) => {
-    const { chartOf } = await import('./lib/chart.js'); // the page's own module instance
+    const { chartOf } = await import('./lib/chart.js'); // reads the chart off its element: the page's
     const u = chartOf(id);
     if (!u) return null;
     return {

@@ -4,7 +4,16 @@ import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { browser, canvasStats, FIXTURES, foreignRequests, openPage, screenshotPath, serve } from './helpers.mjs';
+import {
+  browser,
+  callCore,
+  canvasStats,
+  FIXTURES,
+  foreignRequests,
+  openPage,
+  screenshotPath,
+  serve,
+} from './helpers.mjs';
 
 const BB = join(FIXTURES, 'sap6-BB.csv');
 let server, chrome, page, requests, problems, scratch;
@@ -290,16 +299,9 @@ describe('calibrate view', () => {
 
   it('stays responsive on a large file, with progress through the stages', async () => {
     // 150 000 rows of the example, repeated: about 12 MB
-    const example = await page.evaluate(
-      async () =>
-        (await import('./pkg/drillcal.js')).simulate({
-          dip: '73',
-          profile: 'dual',
-          seed: 3,
-          noise_g: 0.001,
-          noise_h: 0.001,
-        }).csv,
-    );
+    const example = (
+      await callCore(page, 'simulate', { dip: '73', profile: 'dual', seed: 3, noise_g: 0.001, noise_h: 0.001 })
+    ).csv;
     const lines = example.split('\n').filter((l) => l && !l.startsWith('#'));
     const rows = [];
     for (let i = 0; rows.length < 150000; i++) rows.push(lines[1 + (i % (lines.length - 1))]);

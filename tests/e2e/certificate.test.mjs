@@ -2,15 +2,14 @@
 // QC), printed alone, on exactly one A4 and one Letter page.
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { foreignRequests, screenshotPath, startPage, stopPage } from './helpers.mjs';
+import { callCore, foreignRequests, screenshotPath, startPage, stopPage } from './helpers.mjs';
 
 let server, chrome, page, problems;
 
 before(async () => ({ server, chrome, page, problems } = await startPage()));
 after(() => stopPage({ server, chrome }));
 
-const core = (fn, ...args) =>
-  page.evaluate(async ({ fn, args }) => (await import('./pkg/drillcal.js'))[fn](...args), { fn, args });
+const core = (fn, ...args) => callCore(page, fn, ...args);
 const pdfPages = async (format) =>
   (await page.pdf({ format })).toString('latin1').match(/\/Type\s*\/Page(?![s\w])/g)?.length;
 

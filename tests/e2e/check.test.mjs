@@ -3,16 +3,15 @@
 // Model, the core's messages for a bad file and bad limits, keyboard and labels.
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { canvasStats, foreignRequests, screenshotPath, startPage, stopPage } from './helpers.mjs';
+import { callCore, canvasStats, foreignRequests, screenshotPath, startPage, stopPage } from './helpers.mjs';
 
 let server, chrome, page, problems;
 
 before(async () => ({ server, chrome, page, problems } = await startPage()));
 after(() => stopPage({ server, chrome }));
 
-// the core in the page (the module the page loaded and initialized): the figures to expect
-const core = (fn, ...args) =>
-  page.evaluate(async ({ fn, args }) => (await import('./pkg/drillcal.js'))[fn](...args), { fn, args });
+// the core in the page (pkg's copy of the page's core): the figures to expect
+const core = (fn, ...args) => callCore(page, fn, ...args);
 const applied = () =>
   page.waitForFunction(
     () =>

@@ -4,15 +4,14 @@
 // its printed summary. Every figure is compared with the core's own answer.
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { canvasStats, screenshotPath, startPage, stopPage } from './helpers.mjs';
+import { callCore, canvasStats, screenshotPath, startPage, stopPage } from './helpers.mjs';
 
 let server, chrome, page, problems;
 
 before(async () => ({ server, chrome, page, problems } = await startPage('#check')));
 after(() => stopPage({ server, chrome }));
 
-const core = (fn, ...args) =>
-  page.evaluate(async ({ fn, args }) => (await import('./pkg/drillcal.js'))[fn](...args), { fn, args });
+const core = (fn, ...args) => callCore(page, fn, ...args);
 const corrected = (mode) =>
   page.waitForFunction(
     (m) =>

@@ -71,6 +71,20 @@ export async function browser(options = {}) {
   };
 }
 
+/**
+ * Calls the core's `fn` in the page: pkg/drillcal.js initialised there (the page runs its
+ * own copy, bundled into app.js; both load the same wasm).
+ */
+export const callCore = (page, fn, ...args) =>
+  page.evaluate(
+    async ({ fn, args }) => {
+      const core = await import('./pkg/drillcal.js');
+      await core.default();
+      return core[fn](...args);
+    },
+    { fn, args },
+  );
+
 /** The requests that left `origin` (a page's own blob: and data: URLs stay inside). */
 export function foreignRequests(requests, origin) {
   const own = origin === 'file://' ? ['file://', 'blob:null/', 'data:'] : [`${origin}/`, `blob:${origin}/`, 'data:'];

@@ -84,6 +84,7 @@ describe('messages and words', () => {
     const { page } = ctx;
     const csv = await page.evaluate(async () => {
       const core = await import('./pkg/drillcal.js');
+      await core.default();
       const text = core.simulate({ dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001 }).csv;
       const lines = text.split('\n').filter((l) => l && !l.startsWith('#'));
       return `${lines[0]},temp_C\n${lines

@@ -48,10 +48,9 @@ describe('offline and CSP', () => {
     for (const f of [
       '/',
       '/index.html',
-      '/main.js',
+      '/app.js',
       '/worker.js',
       '/style.css',
-      '/vendor/uPlot.iife.min.js',
       '/vendor/uPlot.min.css',
       '/pkg/drillcal.js',
       '/pkg/drillcal_bg.wasm',
@@ -70,7 +69,7 @@ describe('offline and CSP', () => {
     assert.equal(p.dip, 73);
     assert.deepEqual(p.common, EXPECTED_73.common);
     assert.ok(
-      fromCache.some(([path, sw]) => path === '/main.js' && sw),
+      fromCache.some(([path, sw]) => path === '/app.js' && sw),
       JSON.stringify(fromCache),
     );
     // the worker (module script + its import of the core) comes from the cache as well
@@ -91,26 +90,34 @@ describe('offline and CSP', () => {
     await chrome.context.setOffline(false);
   });
 
-  it('precaches every module of the page (the list the build writes)', async () => {
+  it('precaches what the page loads and not the sources bundled into it (the list the build writes)', async () => {
     const cached = await page.evaluate(async () =>
       (await (await caches.open((await caches.keys())[0])).keys()).map((r) => new URL(r.url).pathname),
     );
-    const modules = ['lib', 'views'].flatMap((d) =>
-      readdirSync(join(WWW, d))
-        .filter((f) => f.endsWith('.js'))
-        .map((f) => `/${d}/${f}`),
-    );
-    assert.ok(modules.length >= 10, modules.join(' '));
+    const sources = ['main.js', ...['lib', 'views'].flatMap((d) => readdirSync(join(WWW, d)).map((f) => `${d}/${f}`))];
+    assert.ok(sources.length >= 10, sources.join(' '));
     assert.deepEqual(
-      modules.filter((m) => !cached.includes(m)),
+      sources.filter((m) => cached.includes(`/${m}`)),
       [],
+    );
+    const loaded = await page.evaluate(() =>
+      performance.getEntriesByType('resource').map((e) => new URL(e.name).pathname),
+    );
+    assert.deepEqual(
+      loaded.filter((p) => !cached.includes(p)),
+      [],
+      'every file the page fetched is precached',
     );
     assert.equal((await page.evaluate(() => caches.keys())).length, 1, "one cache: an older build's is dropped");
   });
 
-  it('preloads exactly the modules main.js imports, and the wasm', async () => {
+  it('loads main.js and every module it imports as one script, and preloads the wasm', async () => {
     const html = readFileSync(join(WWW, 'index.html'), 'utf8');
-    const preloaded = [...html.matchAll(/<link rel="modulepreload" href="([^"]+)">/g)].map((m) => m[1]).sort();
+    assert.deepEqual(
+      [...html.matchAll(/<script[^>]*src="([^"]+)"/g)].map((m) => m[1]),
+      ['app.js'],
+    );
+    assert.doesNotMatch(html, /modulepreload/);
     const { metafile } = await build({
       entryPoints: [join(WWW, 'main.js')],
       absWorkingDir: ROOT,
@@ -120,11 +127,22 @@ describe('offline and CSP', () => {
       format: 'esm',
       logLevel: 'silent',
     });
-    const imported = Object.keys(metafile.inputs)
-      .map((f) => f.replace(/^www\//, ''))
-      .sort();
+    const imported = Object.keys(metafile.inputs);
     assert.ok(imported.length >= 10, imported.join(' '));
-    assert.deepEqual(preloaded, imported);
+    // a bundle built before a module was added or renamed fails here (esbuild marks each module)
+    const app = readFileSync(join(WWW, 'app.js'), 'utf8');
+    assert.deepEqual(
+      imported.filter((f) => !app.includes(`// ${f}\n`)),
+      [],
+    );
+    const scripts = await page.evaluate(() =>
+      performance
+        .getEntriesByType('resource')
+        .map((e) => new URL(e.name).pathname)
+        .filter((p) => p.endsWith('.js')),
+    );
+    // the page's one script, and the workers' (worker.js and the glue it imports)
+    assert.deepEqual([...new Set(scripts)].sort(), ['/app.js', '/pkg/drillcal.js', '/worker.js']);
     assert.match(
       html,
       /<link rel="preload" href="pkg\/drillcal_bg.wasm" as="fetch" type="application\/wasm" crossorigin>/,

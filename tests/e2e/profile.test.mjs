@@ -3,6 +3,7 @@ import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
 import {
   browser,
+  callCore,
   canvasStats,
   EXPECTED_73,
   enterDip,
@@ -119,8 +120,7 @@ describe('profile view', () => {
     await page.fill('#settle', '45');
     await page.press('#settle', 'Enter');
     await page.waitForFunction(() => !document.querySelector('#oven-times').hidden);
-    const core = (fn, ...args) =>
-      page.evaluate(async ({ fn, args }) => (await import('./pkg/drillcal.js'))[fn](...args), { fn, args });
+    const core = (fn, ...args) => callCore(page, fn, ...args);
     const oven = { setpoints: 5, settle_min: 45 };
     const { times } = await core('profile', '73', { dwell_s: 30, move_rate_deg_s: 10, ...oven }, 2);
     const hms = (s) => {

@@ -109,7 +109,11 @@ describe('single-file build from file://', () => {
     );
     assert.deepEqual(d['default-src'], ["'none'"]);
     assert.deepEqual(d['connect-src'], ["'none'"]);
-    assert.equal(d['script-src'].filter((v) => v.startsWith("'sha256-")).length, 2, 'uPlot and main.js');
+    assert.equal(
+      d['script-src'].filter((v) => v.startsWith("'sha256-")).length,
+      1,
+      'main.js with its modules and uPlot',
+    );
     assert.equal(
       d['style-src'].filter((v) => v.startsWith("'sha256-")).length,
       3,

@@ -28,6 +28,7 @@ const dd = (sensor, key) => page.textContent(`#temp-summary [data-sensor="${sens
 const coreReport = (options = {}) =>
   page.evaluate(async (o) => {
     const core = await import('./pkg/drillcal.js');
+    await core.default();
     const { csv } = core.simulate({
       dip: '73',
       profile: 'common',
@@ -145,6 +146,7 @@ describe('temperature panel', () => {
     assert.equal(dl.name, 'drillcal-oven-example-coefficients.csv');
     const expected = await page.evaluate(async () => {
       const core = await import('./pkg/drillcal.js');
+      await core.default();
       const { csv } = core.simulate({
         dip: '73',
         profile: 'common',

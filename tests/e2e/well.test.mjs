@@ -5,15 +5,14 @@
 // is the core's message.
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { canvasStats, screenshotPath, startPage, stopPage } from './helpers.mjs';
+import { callCore, canvasStats, screenshotPath, startPage, stopPage } from './helpers.mjs';
 
 let server, chrome, page, problems;
 
 before(async () => ({ server, chrome, page, problems } = await startPage('#well')));
 after(() => stopPage({ server, chrome }));
 
-const core = (fn, ...args) =>
-  page.evaluate(async ({ fn, args }) => (await import('./pkg/drillcal.js'))[fn](...args), { fn, args });
+const core = (fn, ...args) => callCore(page, fn, ...args);
 async function read(sel) {
   const [dl] = await Promise.all([page.waitForEvent('download'), page.click(sel)]);
   const chunks = [];

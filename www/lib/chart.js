@@ -1,4 +1,4 @@
-// Charts: the vendored uPlot (a global from vendor/uPlot.iife.min.js), one per element id,
+// Charts: uPlot (npm's, bundled into app.js; loadCharts() evaluates it), one per element id,
 // resized with its box, with marks (lines, peaks) drawn over the series. Each quantity may
 // have its own axis (y2, on the right); tick labels get the digits that tell them apart;
 // reference lines widen the range so that they are drawn; long series are thinned to the
@@ -9,10 +9,19 @@ export const GROUP_COLORS = { scale: '#1f6fb4', misalignment: '#c8423b', bias: '
 export const MINUS = '\u2212';
 
 const FONT = '11px system-ui, sans-serif';
-const charts = new Map(); // element id → its uPlot, so a redraw replaces it
+let uPlot; // set by loadCharts(), which main.js awaits before the first chart
+
+/**
+ * Evaluates uPlot, once. Its first use of Intl costs tens of milliseconds (ICU's locale and
+ * time-zone data), so main.js runs it while the wasm core compiles on another thread.
+ */
+export async function loadCharts() {
+  uPlot ??= (await import('uplot')).default;
+}
+
 const resizer = new ResizeObserver((entries) => {
   for (const e of entries) {
-    const u = charts.get(e.target.id);
+    const u = e.target.chart;
     const w = Math.floor(e.contentRect.width);
     if (u && w > 0 && Math.abs(u.width - w) > 1) u.setSize({ width: w, height: u.height });
   }
@@ -257,7 +266,7 @@ function axisOf(a, scale, side) {
  */
 export function drawChart(id, { series, data, x, y, y2, marks = {}, height = 240, bands, legend = true }) {
   const el = document.getElementById(id);
-  charts.get(id)?.destroy();
+  el.chart?.destroy();
   el.replaceChildren();
   const width = chartWidth(el);
   const lines = [...(marks.hlines ?? []), ...(marks.points ?? [])];
@@ -281,20 +290,21 @@ export function drawChart(id, { series, data, x, y, y2, marks = {}, height = 240
   const u = new uPlot(opts, decimate(data, series, Math.max(400, 2 * width)), el);
   u.rows = data[0].length; // before thinning: what the tests compare with
   u.marks = marks; // what the hook draws over the series (the tests read it)
-  charts.set(id, u);
+  el.chart = u; // on its element: a redraw replaces it, and the tests find it from any module
   resizer.observe(el);
   return u;
 }
 
 /** The uPlot drawn in element `id` (its data and series: what the tests check). */
-export const chartOf = (id) => charts.get(id);
+export const chartOf = (id) => document.getElementById(id)?.chart;
 
 /** Replaces the chart in element `id` by a one-line message. */
 export function emptyChart(id, message) {
-  charts.get(id)?.destroy();
-  charts.delete(id);
+  const el = document.getElementById(id);
+  el.chart?.destroy();
+  el.chart = undefined;
   const p = Object.assign(document.createElement('p'), { className: 'empty', textContent: message });
-  document.getElementById(id).replaceChildren(p);
+  el.replaceChildren(p);
 }
 
 // Items whose curves coincide (m_xx and m_yy, φ θ ψ, …) share one labelled series.

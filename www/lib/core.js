@@ -1,5 +1,7 @@
 // Loads the wasm core: from pkg/ on the served page, or from the blocks that
 // scripts/single-file.mjs inlines into dist/drillcal.html (recognized by #drillcal-wasm).
+// The glue is bundled into app.js (and into the single file) with the page's modules.
+import * as wasm from '../pkg/drillcal.js';
 
 function base64Bytes(b64) {
   const text = b64.replace(/\s+/g, '');
@@ -12,14 +14,15 @@ function base64Bytes(b64) {
 
 /**
  * The core: `wasm` (the bindings), `startWorker()` (a worker.js ready to take tasks) and
- * `singleFile` (true in dist/drillcal.html).
+ * `singleFile` (true in dist/drillcal.html). The fetch and the compilation start before the
+ * first await, so they run on other threads while the caller goes on.
  */
 export async function loadCore() {
-  const wasm = await import('../pkg/drillcal.js'); // bundled in the single file
   const inline = document.getElementById('drillcal-wasm');
   if (!inline) {
-    await wasm.default();
-    const url = new URL('../worker.js', import.meta.url);
+    // named from the page, not from this module: www/app.js bundles it at another depth
+    await wasm.default({ module_or_path: new URL('pkg/drillcal_bg.wasm', document.baseURI) });
+    const url = new URL('worker.js', document.baseURI);
     return { wasm, singleFile: false, startWorker: () => new Worker(url, { type: 'module' }) };
   }
   const bytes = base64Bytes(inline.textContent);

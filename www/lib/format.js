@@ -58,3 +58,9 @@ export const esc = (s) =>
 
 // an error message as a sentence: one final period, whatever the message ends with
 export const sentence = (text) => `${text}.`.replace(/\.\./, '.');
+/** Today's local date as YYYY-MM-DD (what a date input takes), without Intl's start-up cost. */
+export function today() {
+  const d = new Date();
+  const two = (n) => String(n).padStart(2, '0');
+  return `${d.getFullYear()}-${two(d.getMonth() + 1)}-${two(d.getDate())}`;
+}

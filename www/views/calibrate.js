@@ -4,7 +4,7 @@
 // has temperatures, the temperature panel (temperature.js). Every number is the core's.
 import { $, $$, showAlert } from '../lib/dom.js';
 import { download } from '../lib/download.js';
-import { NB, sentence } from '../lib/format.js';
+import { NB, sentence, today } from '../lib/format.js';
 import { wireDownloads } from './calibrate-downloads.js';
 import { drawQuality } from './calibrate-plots.js';
 import { renderReport } from './calibrate-report.js';
@@ -29,9 +29,6 @@ const EXAMPLES = {
   },
 };
 const STAGES = ['reading', 'calibrating', 'drawing'];
-
-// today in the user's time zone, as the date input wants it (YYYY-MM-DD)
-const today = () => new Date().toLocaleDateString('en-CA');
 
 // Up to this size the corrected CSV comes with the calibration; for a longer file it is
 // written only when asked for (a second pass over the file: for a million rows it is a

@@ -2,7 +2,7 @@
 // example, the reference choice, Apply / Print / Cancel and the coefficient CSV.
 import { $, $$ } from '../lib/dom.js';
 import { download } from '../lib/download.js';
-import { NB } from '../lib/format.js';
+import { NB, today } from '../lib/format.js';
 import { fillCertificate, printCertificate } from './certificate.js';
 import { correctionOptions, wireCorrection } from './check-correct.js';
 import {
@@ -166,7 +166,7 @@ export function wireInputs(view) {
     error('Cancelled');
   });
   $('#chk-coeffs').addEventListener('click', () => coefficients(view));
-  $('#chk-date').value = new Date().toLocaleDateString('en-CA');
+  $('#chk-date').value = today();
   refFields(view);
   correctionOptions(); // the σ fields follow the choice
 }

@@ -3,7 +3,7 @@
 // orientation lists.
 import { $, $$, debounce, numberIn, showAlert } from '../lib/dom.js';
 import { listButtons } from '../lib/download.js';
-import { deg, esc, fixed, MINUS, minSec, NB, paramHtml, pct, plain, sentence } from '../lib/format.js';
+import { deg, esc, fixed, MINUS, minSec, NB, paramHtml, pct, plain, sentence, today } from '../lib/format.js';
 import { drawCurves, drawSweep, GROUPS } from './profile-charts.js';
 
 // the oven inputs as the core's timing takes them; a fractional set-point count is refused here in words
@@ -156,7 +156,7 @@ function useLocation(view) {
 }
 
 function wire(view) {
-  $('#date').value = new Date().toLocaleDateString('en-CA');
+  $('#date').value = today();
   const later = debounce(() => compute(view), 300);
   $('#profile-form').addEventListener('submit', (e) => {
     e.preventDefault();
