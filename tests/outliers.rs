@@ -170,7 +170,13 @@ fn off_tests_nothing_and_fits_every_row() {
     bump(&mut s, &mut Rng::new(5), 0, 0.05);
     let (off, keep) = (run(&s, 73.0, OutlierMode::Off), run(&s, 73.0, OutlierMode::Keep));
     assert!(off.excluded_rows.is_empty() && off.rows_used == 24);
-    assert_eq!((off.gross_error_limit_sigma, keep.gross_error_limit_sigma), (None, Some(5.0)), "the limit the rows were tested against");
+    assert_eq!(off.gross_error_limit_sigma, None);
+    // the limit the rows were tested against (by the fit without the suspect: 23 rows):
+    // 5 σ in true σ, so a little more in the robust σ of their 69 components, which reads
+    // low by 1 − 0.88/69, and on ~47 degrees of freedom
+    let limit = keep.gross_error_limit_sigma.expect("tested");
+    let floor = 5.0 / drillcal::base::stats::robust_sigma_mean(69);
+    assert!(limit >= floor && limit < floor + 0.01, "{limit} against {floor}");
     assert!(off.quality.rows.iter().all(|q| q.residual_sigma.is_none() && !q.excluded));
     assert!(!off
         .warnings
@@ -198,15 +204,20 @@ fn without_angles_the_modulus_and_the_dip_catch_a_bump() {
     assert!(r.excluded_rows.iter().any(|e| e.line == s.line(4)), "{:?} {:?}", r.excluded_rows, r.warnings);
 }
 
-/// The limit stays 5 σ for the files of a table calibration and rises for large ones so
-/// that a clean file of any size has at most a 1 % chance of a false alarm: a clean
-/// 100,008-row run loses nothing.
+/// The limit stays 5 σ for the files of a table calibration, rises for large ones and for
+/// the smallest (σ on few degrees of freedom) so that a clean file of any size has at most
+/// a 1 % chance of a false alarm: a clean 100,008-row run loses nothing.
 #[test]
 fn the_limit_keeps_large_clean_files_clean() {
     use drillcal::calibrate::outliers::limit_for;
-    assert_eq!(limit_for(48, 3), 5.0);
-    assert_eq!(limit_for(2_000, 1), 5.0);
-    let big = limit_for(2_000_016, 3);
+    // a 24-row profile with angles: 48 tests, σ on 3·24 − 12 = 60 degrees of freedom
+    assert_eq!(limit_for(48, 3, 60.0), 5.0);
+    assert_eq!(limit_for(2_000, 1, 1991.0), 5.0);
+    // a 12-row profile: σ on 24 degrees of freedom lifts it (5.13119 by integrating the F
+    // density numerically, Simpson's rule on 20,000 intervals, independently of the code)
+    let small = limit_for(24, 3, 24.0);
+    assert!((small - 5.13119).abs() < 2e-4, "{small}");
+    let big = limit_for(2_000_016, 3, 6e6);
     assert!((6.3..6.6).contains(&big), "{big}");
     let repeats = if cfg!(target_arch = "wasm32") { 400 } else { 4167 };
     let sim = simulate(&SimOptions { dip_deg: 73.0, profile: "dual".into(), seed: 9, repeats, ..Default::default() }).expect("simulate");

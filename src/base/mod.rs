@@ -6,6 +6,7 @@
 pub mod axes;
 pub mod blocks;
 pub mod dip;
+pub mod distributions;
 pub mod dual;
 pub mod error;
 pub mod geometry;

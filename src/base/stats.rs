@@ -129,6 +129,22 @@ pub fn median(mut v: Vec<f64>) -> Option<f64> {
     Some(v[k])
 }
 
+/// The mean of [`robust_sigma`] over `n` values of a normal distribution, in its σ:
+/// `1 − 0.88/n` (the median it centres on and the values it leaves out make it read low in
+/// a small sample: 0.929 at 12 values, 0.976 at 36). From a simulation of 20,000 samples
+/// at each of n = 12 … 300; the test below checks it.
+pub fn robust_sigma_mean(n: usize) -> f64 {
+    1.0 - 0.88 / n.max(1) as f64
+}
+
+/// The scatter of [`robust_sigma`] over `n` normal values, as a share of a plain standard
+/// deviation's degrees of freedom (its efficiency): `0.84 − 1.6/n` (0.71 at 12 values,
+/// 0.84 at 300), from the same simulation. A σ from `n` such values is worth
+/// `efficiency·n` degrees of freedom.
+pub fn robust_sigma_efficiency(n: usize) -> f64 {
+    (0.84 - 1.6 / n.max(1) as f64).max(0.1)
+}
+
 /// Robust standard deviation: 1.4826·MAD about the median, then the RMS of the values
 /// within 3 of those σ (corrected for the truncation of a normal at ±3σ): as robust — a
 /// value beyond 3σ does not enter — but with a few dozen residuals far less scattered
@@ -150,5 +166,33 @@ pub fn robust_sigma(values: impl Iterator<Item = f64>, floor: f64) -> f64 {
         (s2 / (n * 0.973_33)).sqrt().max(floor)
     } else {
         mad
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::base::rng::Rng;
+
+    /// robust_sigma's small-sample mean and scatter against the formulas the gross-error
+    /// limit uses (fixed seed; tolerances ~3 standard errors of the simulation).
+    #[test]
+    fn robust_sigma_small_sample_mean_and_efficiency() {
+        let mut rng = Rng::new(11);
+        for (n, trials) in [(12usize, 8000), (36, 8000), (300, 2000)] {
+            let (mut s, mut s2, mut q2, mut q) = (0.0, 0.0, 0.0, 0.0);
+            for _ in 0..trials {
+                let v: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+                let r = robust_sigma(v.iter().copied(), 1e-12);
+                let sd = (v.iter().map(|x| x * x).sum::<f64>() / n as f64).sqrt();
+                (s, s2, q, q2) = (s + r, s2 + r * r, q + sd, q2 + sd * sd);
+            }
+            let t = trials as f64;
+            let var = s2 / t - (s / t).powi(2);
+            let var_sd = q2 / t - (q / t).powi(2);
+            assert!((s / t - robust_sigma_mean(n)).abs() < 0.005, "n = {n}: mean {}", s / t);
+            let eff = var_sd / var;
+            assert!((eff - robust_sigma_efficiency(n)).abs() < 0.06, "n = {n}: efficiency {eff}");
+        }
     }
 }

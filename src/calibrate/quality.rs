@@ -29,7 +29,7 @@ pub struct Row {
     pub azimuth_error_deg: Option<f64>,
     /// Left out of the fit as a suspected gross error.
     pub excluded: bool,
-    /// The row's largest residual in robust σ (the gross-error test; 5 is the limit).
+    /// The row's largest residual in robust σ (the gross-error test; its limit: `gross_error_limit_sigma`).
     pub residual_sigma: Option<f64>,
     /// The share of the row's own reading the fit absorbs (above 0.9 it cannot be tested).
     pub leverage: Option<f64>,

@@ -170,7 +170,7 @@ pub struct Report {
     /// Rows left out as suspected gross errors: line, the residual that flagged it, its size.
     #[serde(default)]
     pub excluded_rows: Vec<ExcludedRow>,
-    /// The gross-error limit for this file in robust σ (5, higher in long files); `None`
+    /// The gross-error limit for this file in robust σ (~5, higher in long and in short files); `None`
     /// when the rows were not tested (`--outliers off`).
     #[serde(default)]
     pub gross_error_limit_sigma: Option<f64>,

@@ -1,7 +1,8 @@
 // Gross errors in the Calibrate view: the simulated dual-profile run with 0.05 added to gx
 // of CSV line 10 (tests/e2e/fixtures/bumped-gx.csv). The core leaves that row out; the page
 // lists it, rings it in the charts (a legend entry and words too), plots every row's residual
-// against the 5 σ limit, and with the toggle unchecked keeps it with the core's warning.
+// against the limit (about 5 σ: 5.1 for these 23 rows), and with the toggle unchecked
+// keeps it with the core's warning.
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
@@ -39,7 +40,7 @@ describe('gross errors', () => {
     assert.deepEqual(await warningCodes(page), ['gross_error']);
     assert.match(
       await page.textContent('#calib-warnings'),
-      /line 10: left out as a suspected gross error .* accelerometer residual is \d+\.\d robust σ \(limit 5\.0\)/,
+      /line 10: left out as a suspected gross error .* accelerometer residual is \d+\.\d robust σ \(limit 5\.\d\)/,
     );
     assert.match(await page.textContent('#quality'), /Rows used in the fit23 of 24 \(1 left out\)/);
   });
@@ -80,7 +81,7 @@ describe('gross errors', () => {
         id,
       );
     }
-    assert.match(await page.textContent('#note-residual'), /Dashed red: the 5\.0\sσ limit/);
+    assert.match(await page.textContent('#note-residual'), /Dashed red: the 5\.\d\sσ limit/);
     assert.deepEqual(await assertDrew(page, '#view-calibrate'), [
       'chart-dip',
       'chart-modulus',
@@ -102,7 +103,7 @@ describe('gross errors', () => {
     assert.ok(await page.isHidden('#excluded'));
     assert.match(
       await page.textContent('#calib-warnings'),
-      /suspected gross errors kept in the fit \(residuals beyond 5\.0 robust σ\) at line 10/,
+      /suspected gross errors kept in the fit \(residuals beyond 5\.\d robust σ\) at line 10/,
     );
     assert.match(await page.textContent('#quality'), /Rows used in the fit24 of 24/);
     const residual = await chartData(page, 'chart-residual');

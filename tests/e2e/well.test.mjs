@@ -59,7 +59,7 @@ describe('Well panel', () => {
     const text = await page.textContent('#well-ratio');
     assert.ok(text.startsWith(`This module: ${r.toFixed(2)}× the generic MWD ellipse at 8,000\u00a0m`), text);
     assert.ok(await page.isChecked('#well-model-module'));
-    // the plan: the path, the generic ellipses dashed grey, the module's solid
+    // the plan: the path, the module's ellipses solid, the generic ones dashed over them
     const paths = await plan();
     const n = want.module_plan.ellipses.length;
     assert.equal(paths.length, 1 + 2 * n);

@@ -58,15 +58,17 @@ function planView(r, which) {
     1.1 * Math.max((Math.max(...allE) - Math.min(...allE)) / width, (Math.max(...allN) - Math.min(...allN)) / height) ||
     1;
   const other = which === 'module' ? r.generic_plan : null;
+  // the generic model's dashed outlines over the module's solid ones: where the two nearly
+  // coincide, the dashes still show (beneath, the solid line hid them)
   const paths = [
     { x: east, y: north, color: '#222', width: 1.5 },
-    ...(other ? other.ellipses.map((e) => ({ x: e.east, y: e.north, color: GREY, width: 1, dash: [4, 3] })) : []),
     ...plan.ellipses.map((e) => ({
       x: e.east,
       y: e.north,
       color: which === 'module' ? COLORS[1] : COLORS[0],
-      width: 1.5,
+      width: 2,
     })),
+    ...(other ? other.ellipses.map((e) => ({ x: e.east, y: e.north, color: '#333', width: 1.25, dash: [4, 3] })) : []),
   ];
   const unit = r.generic.header.depth_unit;
   drawChart('well-chart-plan', {
@@ -103,5 +105,5 @@ export function drawWell(r, which) {
   $('#well-plan-hint').textContent = `ellipses at ${plain(r.generic.sigma)}σ, drawn ${plain(plan.magnify)}× their size`;
   $('#well-plan-key').textContent =
     `${plan.ellipses.length} ellipses of the ${which === 'module' ? "module's" : 'generic Rev5'} model (solid)` +
-    `${other ? '; the generic model’s dashed grey' : ''}; the line is the well path.`;
+    `${other ? '; the generic model’s dashed, over them' : ''}; the line is the well path.`;
 }

@@ -1,7 +1,7 @@
 //! Gross errors (docs/MODEL.md §3.8): a reading bumped on the table, a tool laid down
 //! nearby. After a fit, every row's residual is tested against a limit in robust standard
-//! deviations ([`limit_for`]: 5, higher in long files); the suspects are left out and the
-//! fit repeated until no new row is flagged.
+//! deviations ([`limit_for`]: 5, higher in long files and in the shortest); the suspects
+//! are left out and the fit repeated until no new row is flagged.
 //!
 //! The residual: with table angles, the whole corrected vector minus the field the table
 //! says it should see (a bump in any direction shows); without angles, each triad's
@@ -35,41 +35,26 @@ pub const LIMIT_SIGMA: f64 = 5.0;
 /// Chance that a clean file has a row beyond the limit, above 5 σ.
 pub const FALSE_ALARM: f64 = 0.01;
 
-/// `erfc(x)` (Numerical Recipes' Chebyshev fit, relative error below 1.2e-7).
-fn erfc(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let c = [-1.26551223, 1.00002368, 0.37409196, 0.09678418, -0.18628806, 0.27886807, -1.13520398, 1.48851587, -0.82215223, 0.17087277];
-    let poly = c.iter().rev().fold(0.0, |acc, k| acc * t + k);
-    let r = t * (-z * z + poly).exp();
-    if x >= 0.0 {
-        r
-    } else {
-        2.0 - r
-    }
-}
+/// P(|w| > x) for a whitened residual of `dims` (1 or 3) unit normal components, σ known.
+pub use crate::base::distributions::normal_tail as tail;
 
-/// P(|w| > x) for a whitened residual of `dims` (1 or 3) unit normal components.
-pub fn tail(x: f64, dims: usize) -> f64 {
-    let one = erfc(x / std::f64::consts::SQRT_2);
-    if dims == 1 {
-        one
-    } else {
-        one + (2.0 / std::f64::consts::PI).sqrt() * x * (-0.5 * x * x).exp()
-    }
-}
-
-/// The limit for `tests` residuals of `dims` components: the larger of [`LIMIT_SIGMA`] and
-/// the level a clean file exceeds with probability [`FALSE_ALARM`] (Bonferroni).
-pub fn limit_for(tests: usize, dims: usize) -> f64 {
+/// The limit for `tests` residuals of `dims` components, with σ estimated on `dof` degrees
+/// of freedom: the larger of [`LIMIT_SIGMA`] and the level a clean file exceeds with
+/// probability [`FALSE_ALARM`] (Bonferroni). A residual divided by an estimated σ has
+/// heavier tails than one divided by the true σ (F, not χ²), which matters in a small
+/// file: 12 rows with table angles leave a robust σ ~19 degrees of freedom, where 5 σ is
+/// exceeded 62 times as often as the normal tail says (the limit there: 5.53 robust σ,
+/// `residuals::file_limit`).
+pub fn limit_for(tests: usize, dims: usize, dof: f64) -> f64 {
     let p = FALSE_ALARM / tests.max(1) as f64;
-    let (mut lo, mut hi) = (LIMIT_SIGMA, 40.0);
-    if tail(lo, dims) <= p {
+    let tail = |x: f64| residual_tail(x, dims, dof);
+    let (mut lo, mut hi) = (LIMIT_SIGMA, 60.0);
+    if tail(lo) <= p {
         return LIMIT_SIGMA;
     }
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
-        if tail(mid, dims) > p {
+        if tail(mid) > p {
             lo = mid
         } else {
             hi = mid
@@ -77,6 +62,20 @@ pub fn limit_for(tests: usize, dims: usize) -> f64 {
     }
     hi
 }
+
+/// Above this many degrees of freedom σ counts as known: the F tail is then within
+/// x⁴/(4ν) (0.04 % at 6.4 σ) of the normal one, whose form is cheaper and exact there.
+const KNOWN_SIGMA_DOF: f64 = 1e5;
+
+/// P(|w|/σ̂ > x) for `dims` components and σ̂ on `dof` degrees of freedom.
+pub fn residual_tail(x: f64, dims: usize, dof: f64) -> f64 {
+    if dof > KNOWN_SIGMA_DOF {
+        tail(x, dims)
+    } else {
+        crate::base::distributions::studentized_tail(x, dims, dof.max(1.0))
+    }
+}
+
 /// More than this share of rows beyond the limit: the readings are not static.
 pub const NOT_STATIC_SHARE: f64 = 0.2;
 /// Above this many rows the leverage terms (O(p/N)) are left out.

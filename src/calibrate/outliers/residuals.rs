@@ -8,7 +8,7 @@ use crate::base::dual::Dual;
 use crate::base::geometry::dip;
 use crate::base::model::{ortho, x_align, z_align};
 use crate::base::samples::Samples;
-use crate::base::stats::{median, robust_sigma};
+use crate::base::stats::{median, robust_sigma, robust_sigma_efficiency, robust_sigma_mean};
 use crate::calibrate::expected::Expected;
 use crate::calibrate::fit::Fit;
 use crate::calibrate::triad::Triad;
@@ -39,7 +39,7 @@ pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
     }
     let mut own = None;
     let expected = expected_for(fit, all, &mut own);
-    let mut out = Tested { stats: vec![None; n], leverage: vec![0.0; n], limit: file_limit(fit, all), triads: vec![] };
+    let mut out = Tested { stats: vec![None; n], leverage: vec![0.0; n], limit: file_limit(fit, all, used.len()), triads: vec![] };
     let mut corrected: Vec<Option<Vec<Vector3<f64>>>> = vec![None, None];
     // each triad on its own (natively at the same time), then merged in order
     let one = |t: &Triad| {
@@ -109,11 +109,20 @@ impl Used<'_> {
 }
 
 /// The limit for a file: a residual per triad per row (3 components with table angles,
-/// else 1, and the dip of the pair).
-fn file_limit(fit: &Fit, all: &Samples) -> f64 {
+/// else 1, and the dip of the pair). σ is the robust σ of the `used` rows' residual
+/// components: worth their number less the parameters fitted to them (the sensor frame's
+/// and, with angles, the three alignment angles) times the robust σ's efficiency in
+/// degrees of freedom, and reading low by [`robust_sigma_mean`]; the limit, set in true
+/// σ, is divided by that mean to be one in robust σ (docs/MODEL.md §3.8).
+fn file_limit(fit: &Fit, all: &Samples, used: usize) -> f64 {
     let triads = fit.triads.len();
-    let per_row = if all.angles.is_some() { triads } else { triads + (triads == 2) as usize };
-    limit_for(all.len() * per_row, if all.angles.is_some() { 3 } else { 1 })
+    let angles = all.angles.is_some();
+    let per_row = if angles { triads } else { triads + (triads == 2) as usize };
+    let dims = if angles { 3 } else { 1 };
+    let params = fit.triads.iter().map(|t| t.sf.theta.len() + if angles { 3 } else { 0 }).max().unwrap_or(0);
+    let comps = dims * used;
+    let dof = robust_sigma_efficiency(comps) * (comps as f64 - params as f64);
+    limit_for(all.len() * per_row, dims, dof) / robust_sigma_mean(comps)
 }
 
 /// Without angles the pair's dip is a residual too: the row's dip minus the median.
@@ -132,7 +141,7 @@ fn test_large(fit: &Fit, all: &Samples, used: &Used) -> Tested {
     let n = all.len();
     let mut own = None;
     let expected = expected_for(fit, all, &mut own);
-    let mut out = Tested { stats: vec![None; n], leverage: vec![], limit: file_limit(fit, all), triads: vec![] };
+    let mut out = Tested { stats: vec![None; n], leverage: vec![], limit: file_limit(fit, all, used.len()), triads: vec![] };
     let mut dips: Option<Vec<f64>> = None;
     let testers: Vec<TriadTest> =
         fit.triads.iter().filter_map(|t| Some(TriadTest::new(fit, t, all.triad(t.sensor)?, all.temp.as_deref(), used.len()))).collect();

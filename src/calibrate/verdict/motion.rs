@@ -52,7 +52,7 @@ impl MotionTest {
 
 /// `P(√2·χ₃ ≤ x)`: the norm of the difference of two readings of unit noise per component.
 fn difference_cdf(x: f64) -> f64 {
-    1.0 - crate::calibrate::outliers::tail(x / std::f64::consts::SQRT_2, 3)
+    1.0 - crate::base::distributions::normal_tail(x / std::f64::consts::SQRT_2, 3)
 }
 
 /// The `q` quantile of `difference_cdf` (bisection).
