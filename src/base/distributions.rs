@@ -94,9 +94,19 @@ fn beta_fraction(a: f64, b: f64, x: f64) -> f64 {
 /// independent estimate of σ² with `dof` degrees of freedom: |w|²/(dims·σ̂²) is
 /// F(dims, dof), whose tail is I_{ν/(ν + x²)}(ν/2, dims/2). As ν → ∞ this is the χ²
 /// tail of a known σ.
+/// Above [`KNOWN_SIGMA_DOF`] the normal tail is used: the continued fraction needs
+/// ~√ν terms there, and the two differ by ~x⁴/(4ν) (0.4 % at 6.4 σ, a limit moved by
+/// ~1e-4 σ). Below one degree of freedom, one.
 pub fn studentized_tail(x: f64, dims: usize, dof: f64) -> f64 {
+    if dof > KNOWN_SIGMA_DOF {
+        return normal_tail(x, dims);
+    }
+    let dof = dof.max(1.0);
     beta_inc(0.5 * dof, 0.5 * dims as f64, dof / (dof + x * x))
 }
+
+/// Degrees of freedom above which σ counts as known ([`studentized_tail`]).
+pub const KNOWN_SIGMA_DOF: f64 = 1e5;
 
 #[cfg(test)]
 mod tests {

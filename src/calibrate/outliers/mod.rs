@@ -35,9 +35,6 @@ pub const LIMIT_SIGMA: f64 = 5.0;
 /// Chance that a clean file has a row beyond the limit, above 5 σ.
 pub const FALSE_ALARM: f64 = 0.01;
 
-/// P(|w| > x) for a whitened residual of `dims` (1 or 3) unit normal components, σ known.
-pub use crate::base::distributions::normal_tail as tail;
-
 /// The limit for `tests` residuals of `dims` components, with σ estimated on `dof` degrees
 /// of freedom: the larger of [`LIMIT_SIGMA`] and the level a clean file exceeds with
 /// probability [`FALSE_ALARM`] (Bonferroni). A residual divided by an estimated σ has
@@ -47,7 +44,7 @@ pub use crate::base::distributions::normal_tail as tail;
 /// `residuals::file_limit`).
 pub fn limit_for(tests: usize, dims: usize, dof: f64) -> f64 {
     let p = FALSE_ALARM / tests.max(1) as f64;
-    let tail = |x: f64| residual_tail(x, dims, dof);
+    let tail = |x: f64| crate::base::distributions::studentized_tail(x, dims, dof);
     let (mut lo, mut hi) = (LIMIT_SIGMA, 60.0);
     if tail(lo) <= p {
         return LIMIT_SIGMA;
@@ -61,19 +58,6 @@ pub fn limit_for(tests: usize, dims: usize, dof: f64) -> f64 {
         }
     }
     hi
-}
-
-/// Above this many degrees of freedom σ counts as known: the F tail is then within
-/// x⁴/(4ν) (0.04 % at 6.4 σ) of the normal one, whose form is cheaper and exact there.
-const KNOWN_SIGMA_DOF: f64 = 1e5;
-
-/// P(|w|/σ̂ > x) for `dims` components and σ̂ on `dof` degrees of freedom.
-pub fn residual_tail(x: f64, dims: usize, dof: f64) -> f64 {
-    if dof > KNOWN_SIGMA_DOF {
-        tail(x, dims)
-    } else {
-        crate::base::distributions::studentized_tail(x, dims, dof.max(1.0))
-    }
 }
 
 /// More than this share of rows beyond the limit: the readings are not static.
