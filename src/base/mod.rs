@@ -12,6 +12,7 @@ pub mod error;
 pub mod geometry;
 pub mod information;
 pub mod iscwsa;
+pub mod levenberg;
 pub mod limits;
 pub mod model;
 pub mod params;

@@ -39,6 +39,9 @@ pub enum Warning {
     NearlyUnobservable { sensor: Sensor, parameters: Vec<String>, condition_number_scaled: f64 },
     /// The sensor-frame solver stopped at its iteration limit.
     IterationLimit { sensor: Sensor },
+    /// The sensor-frame solver's damped normal equations could not be factored even at
+    /// its largest damping: it stopped where it was.
+    SolverSingular { sensor: Sensor },
     /// As many rows as parameters: no residual, no standard errors.
     NoDegreesOfFreedom { sensor: Sensor, rows: usize },
     /// Only every `stride`-th row is listed in the per-row quality figures.
@@ -169,6 +172,10 @@ impl std::fmt::Display for Warning {
                 parameters.join(", ")
             ),
             Warning::IterationLimit { sensor } => write!(f, "{sensor}: the sensor-frame solver stopped at its iteration limit"),
+            Warning::SolverSingular { sensor } => write!(
+                f,
+                "{sensor}: the sensor-frame solver stopped: its normal equations could not be solved even at the largest damping (a non-finite or broken column?)"
+            ),
             Warning::NoDegreesOfFreedom { sensor, rows } => {
                 write!(f, "{sensor}: {rows} rows for 9 parameters: no degrees of freedom, standard errors unavailable")
             }

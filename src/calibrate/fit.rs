@@ -6,14 +6,15 @@
 use super::expected::Expected;
 use super::frames::DipSource;
 use super::relative::Relative;
+use super::rolls::RollGroup;
 use super::triad::{Temps, Triad};
-use super::uncertainty::{self, Analysis};
-use super::z_align::RollGroup;
+use super::uncertainty::{self, Propagation};
 use super::Options;
 use crate::base::params::{Sensor, Step};
 use crate::base::samples::Samples;
 use crate::base::warning::Warning;
 use std::borrow::Cow;
+use std::sync::OnceLock;
 
 /// The steps' result on some rows.
 pub struct Fit<'a> {
@@ -30,7 +31,14 @@ pub struct Fit<'a> {
     pub steps: Vec<Step>,
     pub warnings: Vec<Warning>,
     pub relative: Option<Relative>,
+    /// Each triad's propagation of reading noise, made from this fit (see [`Fit::propagation`]).
+    pub propagations: Propagations,
 }
+
+/// The propagations of a fit's triads (accelerometer, magnetometer): empty when the fit
+/// is made, filled only by [`Fit::propagation`] from the fit that holds them.
+#[derive(Default)]
+pub struct Propagations([OnceLock<Propagation>; 2]);
 
 impl<'a> Fit<'a> {
     /// The triad of `sensor`, if the file has it.
@@ -40,6 +48,14 @@ impl<'a> Fit<'a> {
     /// The rows' temperature coordinates, if any.
     pub fn x(&self) -> Option<&[f64]> {
         self.temps.as_ref().map(|t| t.x.as_slice())
+    }
+    /// The propagation of reading noise through the steps of `t`, one of this fit's
+    /// triads (docs/MODEL.md §3.6): made from this fit when first asked, then kept, so that
+    /// the gross-error test (its leverage terms) and the report (the uncertainties) read
+    /// the same one.
+    pub fn propagation(&self, t: &Triad<'a>) -> &Propagation {
+        debug_assert!(self.triad(t.sensor).is_some_and(|own| std::ptr::eq(own, t)), "a triad of this fit");
+        self.propagations.0[t.sensor as usize].get_or_init(|| uncertainty::propagate(t.steps(self)))
     }
 }
 
@@ -59,9 +75,5 @@ impl Triad<'_> {
                 psi: self.cal.psi,
             }),
         }
-    }
-    /// The triad's [`Analysis`] in `fit` (the fit it belongs to), computed once.
-    pub fn analysis<'s>(&'s self, fit: &'s Fit) -> &'s Analysis {
-        self.analysis.get_or_init(|| uncertainty::analyze(&self.steps(fit)))
     }
 }

@@ -2,10 +2,10 @@
 //! take from the file: the roll groups, the rows' temperatures and the dip step 3 uses.
 
 use super::expected::Expected;
+use super::rolls::{self, RollGroup};
 use super::sensor_frame;
 use super::temperature::{self, Basis};
 use super::triad::{mapped, Readings, Temps, Triad};
-use super::z_align::{self, RollGroup};
 use super::Options;
 use crate::base::axes::AxisMap;
 use crate::base::error::Result;
@@ -17,7 +17,6 @@ use crate::base::samples::Samples;
 use crate::base::warning::Warning;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
-use std::sync::OnceLock;
 
 /// Where the dip the calibration used came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -102,25 +101,12 @@ pub fn fit<'a>(samples: &Cow<'a, Samples>, o: &Options) -> Result<Frames<'a>> {
         }
         let at_ref = Poly { order: sf.order, x: Some(std::slice::from_ref(&x_ref)) }.at(&sf.theta, 0);
         let cal = TriadCal::from_sf(&at_ref);
-        Ok(Some(Triad {
-            sensor,
-            raw,
-            field,
-            axes,
-            sf,
-            order_choice,
-            cal,
-            za_ok: false,
-            roll_fix: None,
-            xa: None,
-            unobservable: vec![],
-            analysis: OnceLock::new(),
-        }))
+        Ok(Some(Triad { sensor, raw, field, axes, sf, order_choice, cal, za_ok: false, roll_fix: None, xa: None, unobservable: vec![] }))
     };
     // the two triads and the roll groups on their own (natively at the same time)
     let [g, h] = inputs;
     let ((g, h), groups) =
-        crate::base::blocks::both(s.len(), || crate::base::blocks::both(s.len(), || one(g), || one(h)), || z_align::roll_groups(s));
+        crate::base::blocks::both(s.len(), || crate::base::blocks::both(s.len(), || one(g), || one(h)), || rolls::roll_groups(s));
     let triads: Vec<Triad<'a>> = [g?, h?].into_iter().flatten().collect();
     let groups = groups?;
     let (mut dip_used, mut dip_source) = (o.dip_deg, DipSource::Given);

@@ -22,6 +22,7 @@ pub mod outliers;
 pub mod quality;
 pub(crate) mod relative;
 pub mod report;
+pub(crate) mod rolls;
 pub mod sensor_frame;
 pub mod temperature;
 pub(crate) mod triad;
@@ -190,5 +191,18 @@ pub fn steps<'a>(rows: Cow<'a, Samples>, o: &'a Options) -> Result<Fit<'a>> {
     if let Some(e) = &expected {
         warnings.extend(axis_check::check(&triads, e, x));
     }
-    Ok(Fit { samples: rows, options: o, triads, groups, expected, temps, dip_used, dip_source, steps: steps_run, warnings, relative })
+    Ok(Fit {
+        samples: rows,
+        options: o,
+        triads,
+        groups,
+        expected,
+        temps,
+        dip_used,
+        dip_source,
+        steps: steps_run,
+        warnings,
+        relative,
+        propagations: Default::default(),
+    })
 }

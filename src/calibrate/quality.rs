@@ -3,8 +3,8 @@
 //! angles the inclination, tool face and azimuth errors.
 
 use super::expected::Expected;
+use super::rolls::RollGroup;
 use super::triad::Corrector;
-use super::z_align::RollGroup;
 use crate::base::geometry::{azimuth, dip, inclination, toolface, wrap_deg};
 use crate::base::samples::Samples;
 use crate::base::stats::{Range, RmsMax, Welford};
@@ -158,116 +158,184 @@ fn reference(x: &Expected, i: usize) -> Reference {
     (inc, tf, az)
 }
 
-impl Quality {
-    pub fn new(q: Inputs) -> Self {
-        let s = q.samples;
-        let n = s.len();
-        let stride = n.div_ceil(MAX_ROWS_REPORTED).max(1);
-        let (mg, mh) = (mean_modulus(q.g), mean_modulus(q.h));
-        let mut group_of = vec![u32::MAX; if q.groups.is_empty() { 0 } else { n }];
-        for (k, g) in q.groups.iter().enumerate() {
-            for i in g.iter() {
-                group_of[i] = k as u32;
+/// Each row's roll group (index into the groups; `u32::MAX`: none), empty without groups.
+fn group_of(groups: &[RollGroup], n: usize) -> Vec<u32> {
+    let mut out = vec![u32::MAX; if groups.is_empty() { 0 } else { n }];
+    for (k, g) in groups.iter().enumerate() {
+        for i in g.iter() {
+            out[i] = k as u32;
+        }
+    }
+    out
+}
+
+/// One row's figures (degrees; field units), as [`Row`] lists them.
+struct Figures {
+    g_err: Option<f64>,
+    h_err: Option<f64>,
+    g_raw: Option<f64>,
+    h_raw: Option<f64>,
+    inc: Option<f64>,
+    inc_h: Option<f64>,
+    dip_deg: Option<f64>,
+    inc_e: Option<f64>,
+    tf_e: Option<f64>,
+    az_e: Option<f64>,
+}
+
+/// What the pass over the rows needs besides the inputs.
+struct Pass<'a> {
+    q: &'a Inputs<'a>,
+    /// Mean raw modulus of each triad (1 without it).
+    mg: f64,
+    mh: f64,
+    /// Per distinct orientation of the table angles.
+    references: Vec<Reference>,
+    group_of: Vec<u32>,
+    stride: usize,
+}
+
+impl Pass<'_> {
+    fn figures(&self, i: usize) -> Figures {
+        let q = self.q;
+        let (g, h) = (q.g.map(|c| c.at(i)), q.h.map(|c| c.at(i)));
+        let raw_err = |t: Option<TriadRows>, mean: f64| t.map(|c| Vector3::from(c.raw(i)).norm() * c.field / mean - c.field);
+        let inc = g.map(|g| inclination(&g).to_degrees());
+        let (mut inc_e, mut tf_e, mut az_e) = (None, None, None);
+        if let (Some(x), Some(g)) = (q.expected, g) {
+            let (ie0, tf0, az0) = self.references[x.index(i)];
+            inc_e = inc.map(|a| a - ie0);
+            tf_e = tf0.map(|t| wrap_deg((toolface(&g) - t).to_degrees(), 360.0));
+            if let (Some(h), Some(b)) = (h, az0) {
+                az_e = azimuth(&g, &h).map(|a| wrap_deg((a - b).to_degrees(), 360.0));
             }
         }
-        let references: Vec<Reference> =
-            q.expected.map_or_else(Vec::new, |x| (0..x.distinct()).map(|k| reference(x, x.first_row(k))).collect());
-        let apply_g = |i: usize| q.g.map(|c| c.at(i));
-        let apply_h = |i: usize| q.h.map(|c| c.at(i));
-        let raw_err = |t: Option<TriadRows>, i: usize, mean: f64| t.map(|c| Vector3::from(c.raw(i)).norm() * c.field / mean - c.field);
-        let block = |range: std::ops::Range<usize>| {
-            let mut b = Sums::new(q.groups.len());
-            for i in range {
-                let (g, h) = (apply_g(i), apply_h(i));
-                let g_err = g.zip(q.g).map(|(v, t)| v.norm() - t.field);
-                let h_err = h.zip(q.h).map(|(v, t)| v.norm() - t.field);
-                let inc = g.map(|g| inclination(&g).to_degrees());
-                let inc_h = h.map(|h| inclination(&h).to_degrees());
-                let dip_deg = g.zip(h).map(|(g, h)| dip(&g, &h).to_degrees());
-                let (mut inc_e, mut tf_e, mut az_e) = (None, None, None);
-                if let (Some(x), Some(g)) = (q.expected, g) {
-                    let (ie0, tf0, az0) = references[x.index(i)];
-                    inc_e = inc.map(|a| a - ie0);
-                    tf_e = tf0.map(|t| wrap_deg((toolface(&g) - t).to_degrees(), 360.0));
-                    if let (Some(h), Some(b)) = (h, az0) {
-                        az_e = azimuth(&g, &h).map(|a| wrap_deg((a - b).to_degrees(), 360.0));
-                    }
-                }
-                let (g_raw, h_raw) = (raw_err(q.g, i, mg), raw_err(q.h, i, mh));
-                let out = q.excluded.get(i).copied().unwrap_or(false);
-                if i % stride == 0 || out {
-                    b.rows.push(Row {
-                        line: s.line(i),
-                        group: s.group_of(i).map(str::to_string),
-                        g_modulus_error: g_err,
-                        h_modulus_error: h_err,
-                        g_modulus_error_raw: g_raw,
-                        h_modulus_error_raw: h_raw,
-                        dip_deg,
-                        inclination_deg: inc,
-                        inclination_h_deg: inc_h,
-                        inclination_error_deg: inc_e,
-                        toolface_error_deg: tf_e,
-                        azimuth_error_deg: az_e,
-                        excluded: out,
-                        residual_sigma: q.tested.stats.get(i).copied().flatten().map(|t| t.sigma as f64),
-                        leverage: q.tested.leverage.get(i).map(|&h| h as f64),
-                        roll_inclination_dev_deg: None,
-                        roll_inclination_h_dev_deg: None,
-                    });
-                    b.row_index.push(i);
-                }
-                if out {
-                    continue; // listed, not summarized
-                }
-                b.ge.add(g_err);
-                b.he.add(h_err);
-                b.ge_raw.add(g_raw);
-                b.he_raw.add(h_raw);
-                b.ie.add(inc_e);
-                b.te.add(tf_e);
-                b.ae.add(az_e);
-                if let Some(d) = dip_deg {
-                    b.dips.add(d);
-                }
-                if let Some(&k) = group_of.get(i) {
-                    if k != u32::MAX {
-                        b.spreads[k as usize].0.add(inc);
-                        b.spreads[k as usize].1.add(inc_h);
-                    }
-                }
+        Figures {
+            g_err: g.zip(q.g).map(|(v, t)| v.norm() - t.field),
+            h_err: h.zip(q.h).map(|(v, t)| v.norm() - t.field),
+            g_raw: raw_err(q.g, self.mg),
+            h_raw: raw_err(q.h, self.mh),
+            inc,
+            inc_h: h.map(|h| inclination(&h).to_degrees()),
+            dip_deg: g.zip(h).map(|(g, h)| dip(&g, &h).to_degrees()),
+            inc_e,
+            tf_e,
+            az_e,
+        }
+    }
+    /// Row `i` as listed (its roll-test deviations come once the groups' means are known).
+    fn row(&self, i: usize, f: &Figures, excluded: bool) -> Row {
+        let (s, tested) = (self.q.samples, self.q.tested);
+        Row {
+            line: s.line(i),
+            group: s.group_of(i).map(str::to_string),
+            g_modulus_error: f.g_err,
+            h_modulus_error: f.h_err,
+            g_modulus_error_raw: f.g_raw,
+            h_modulus_error_raw: f.h_raw,
+            dip_deg: f.dip_deg,
+            inclination_deg: f.inc,
+            inclination_h_deg: f.inc_h,
+            inclination_error_deg: f.inc_e,
+            toolface_error_deg: f.tf_e,
+            azimuth_error_deg: f.az_e,
+            excluded,
+            residual_sigma: tested.stats.get(i).copied().flatten().map(|t| t.sigma as f64),
+            leverage: tested.leverage.get(i).map(|&h| h as f64),
+            roll_inclination_dev_deg: None,
+            roll_inclination_h_dev_deg: None,
+        }
+    }
+    /// The sums over some rows, and the rows listed from them (every `stride`-th and every
+    /// one left out; those are listed, not summarized).
+    fn block(&self, range: std::ops::Range<usize>) -> Sums {
+        let mut b = Sums::new(self.q.groups.len());
+        for i in range {
+            let f = self.figures(i);
+            let out = self.q.excluded.get(i).copied().unwrap_or(false);
+            if i % self.stride == 0 || out {
+                b.rows.push(self.row(i, &f, out));
+                b.row_index.push(i);
             }
-            b
-        };
-        // merged in block order, the rows listed reserved at once (20,000 of them are 6 MB)
-        let parts = crate::base::blocks::results(n, block);
+            if out {
+                continue;
+            }
+            b.add(&f, self.group_of.get(i).copied());
+        }
+        b
+    }
+    /// Every row's sums, merged in block order, the rows listed reserved at once (20,000
+    /// of them are 6 MB).
+    fn sums(&self, n: usize) -> Sums {
+        let parts = crate::base::blocks::results(n, |rows| self.block(rows));
         let listed: usize = parts.iter().map(|p| p.rows.len()).sum();
         let mut parts = parts.into_iter();
-        let mut sums = parts.next().unwrap_or_else(|| Sums::new(q.groups.len()));
+        let mut sums = parts.next().unwrap_or_else(|| Sums::new(self.q.groups.len()));
         sums.rows.reserve_exact(listed - sums.rows.len());
         sums.row_index.reserve_exact(listed - sums.row_index.len());
         parts.for_each(|p| sums.merge(p));
-        let Sums { ge, he, ge_raw, he_raw, ie, te, ae, dips, spreads, mut rows, row_index } = sums;
-        // the roll test: each row's inclination minus its roll group's mean
-        for (row, &i) in rows.iter_mut().zip(&row_index) {
-            if let Some(&k) = group_of.get(i).filter(|&&k| k != u32::MAX) {
-                let (rg, rh) = &spreads[k as usize];
-                row.roll_inclination_dev_deg = row.inclination_deg.zip(rg.mean()).map(|(a, m)| a - m);
-                row.roll_inclination_h_dev_deg = row.inclination_h_deg.zip(rh.mean()).map(|(a, m)| a - m);
-            }
+        sums
+    }
+}
+
+impl Sums {
+    /// A row's figures, `group` its roll group (`u32::MAX`: none).
+    fn add(&mut self, f: &Figures, group: Option<u32>) {
+        self.ge.add(f.g_err);
+        self.he.add(f.h_err);
+        self.ge_raw.add(f.g_raw);
+        self.he_raw.add(f.h_raw);
+        self.ie.add(f.inc_e);
+        self.te.add(f.tf_e);
+        self.ae.add(f.az_e);
+        if let Some(d) = f.dip_deg {
+            self.dips.add(d);
         }
-        let roll_groups: Vec<GroupSpread> = q
-            .groups
-            .iter()
-            .zip(&spreads)
-            .map(|(g, (rg, rh))| GroupSpread {
-                label: g.label.clone(),
-                lines: g.iter().take(1000).map(|i| s.line(i)).collect(),
-                g_inclination_mean_deg: rg.mean(),
-                g_inclination_spread_deg: rg.spread(),
-                h_inclination_spread_deg: rh.spread(),
-            })
-            .collect();
+        if let Some(k) = group.filter(|&k| k != u32::MAX) {
+            self.spreads[k as usize].0.add(f.inc);
+            self.spreads[k as usize].1.add(f.inc_h);
+        }
+    }
+}
+
+/// The roll test: each listed row's inclination minus its roll group's mean.
+fn roll_deviations(rows: &mut [Row], row_index: &[usize], group_of: &[u32], spreads: &[(Range, Range)]) {
+    for (row, &i) in rows.iter_mut().zip(row_index) {
+        if let Some(&k) = group_of.get(i).filter(|&&k| k != u32::MAX) {
+            let (rg, rh) = &spreads[k as usize];
+            row.roll_inclination_dev_deg = row.inclination_deg.zip(rg.mean()).map(|(a, m)| a - m);
+            row.roll_inclination_h_dev_deg = row.inclination_h_deg.zip(rh.mean()).map(|(a, m)| a - m);
+        }
+    }
+}
+
+/// Each roll group's inclination spread.
+fn group_spreads(groups: &[RollGroup], spreads: &[(Range, Range)], s: &Samples) -> Vec<GroupSpread> {
+    groups
+        .iter()
+        .zip(spreads)
+        .map(|(g, (rg, rh))| GroupSpread {
+            label: g.label.clone(),
+            lines: g.iter().take(1000).map(|i| s.line(i)).collect(),
+            g_inclination_mean_deg: rg.mean(),
+            g_inclination_spread_deg: rg.spread(),
+            h_inclination_spread_deg: rh.spread(),
+        })
+        .collect()
+}
+
+impl Quality {
+    /// The figures of every row: one pass over the rows (in blocks), the roll test against
+    /// the groups' means, the groups' spreads, the summary.
+    pub fn new(q: Inputs) -> Self {
+        let n = q.samples.len();
+        let stride = n.div_ceil(MAX_ROWS_REPORTED).max(1);
+        let references: Vec<Reference> =
+            q.expected.map_or_else(Vec::new, |x| (0..x.distinct()).map(|k| reference(x, x.first_row(k))).collect());
+        let pass = Pass { q: &q, mg: mean_modulus(q.g), mh: mean_modulus(q.h), references, group_of: group_of(q.groups, n), stride };
+        let Sums { ge, he, ge_raw, he_raw, ie, te, ae, dips, spreads, mut rows, row_index } = pass.sums(n);
+        roll_deviations(&mut rows, &row_index, &pass.group_of, &spreads);
+        let roll_groups = group_spreads(q.groups, &spreads, q.samples);
         let (dm, dsd) = if dips.n > 0.0 { (Some(dips.mean), Some(dips.std())) } else { (None, None) };
         Quality {
             dip_mean_deg: dm,

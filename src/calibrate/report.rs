@@ -6,10 +6,10 @@ use super::fit::Fit;
 pub use super::frames::DipSource;
 use super::outliers::{ExcludedRow, Outcome};
 use super::relative::Relative;
+use super::rolls::{self, RollGroup};
 use super::sensor_frame::Termination;
 use super::temperature::{self, TemperatureReport};
 use super::triad::{Corrector, Triad};
-use super::z_align::{self, RollGroup};
 use super::{corrected, quality};
 use crate::base::axes::AxisMap;
 use crate::base::model::TriadCal;
@@ -197,7 +197,7 @@ fn with_angles(map: &DMatrix<f64>) -> DMatrix<f64> {
 /// Parameters, standard errors and fit figures of one triad.
 fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
     let poly = t.poly(fit.x());
-    let an = t.analysis(fit);
+    let an = &fit.propagation(t).analysis;
     let (q, w) = (poly.len(), poly.width());
     // the fit's coefficients (temperature coordinate x) → the reported ones (ΔT = T − T_ref)
     let map = fit.temps.as_ref().map(|tp| temperature::coefficient_map(&tp.basis, tp.ref_c, t.sf.order));
@@ -270,8 +270,10 @@ fn sensor_frame_warnings(t: &Triad, warnings: &mut Vec<Warning>) {
             condition_number_scaled: t.sf.condition_number_scaled,
         });
     }
-    if t.sf.termination == Termination::MaxIterations {
-        warnings.push(Warning::IterationLimit { sensor: t.sensor });
+    match t.sf.termination {
+        Termination::MaxIterations => warnings.push(Warning::IterationLimit { sensor: t.sensor }),
+        Termination::Singular => warnings.push(Warning::SolverSingular { sensor: t.sensor }),
+        Termination::Converged | Termination::SmallStep => {}
     }
     if t.raw.len() == 9 {
         warnings.push(Warning::NoDegreesOfFreedom { sensor: t.sensor, rows: 9 });
@@ -305,7 +307,7 @@ pub fn build(mut fit: Fit, all: &Samples, outcome: Outcome) -> Report {
     } else {
         expected_all = all.angles.as_ref().map(|a| Expected::new(a, fit.dip_used));
         expected = expected_all.as_ref();
-        groups_all = z_align::roll_groups(all).unwrap_or_default();
+        groups_all = rolls::roll_groups(all).unwrap_or_default();
         &groups_all
     };
     let excluded = outcome.mask(&all.lines);

@@ -12,9 +12,10 @@ use super::ellipsoid;
 use crate::base::error::{Error, Result};
 pub use crate::base::information::Poly;
 use crate::base::information::{accumulate, normal_equations, Moments};
+use crate::base::levenberg;
 use crate::base::model::SF_NAMES;
 use nalgebra::allocator::Allocator;
-use nalgebra::{Const, DMatrix, DVectorView, DefaultAllocator, Dim, Dyn, OVector, SMatrix, SymmetricEigen, Vector3};
+use nalgebra::{Const, DMatrix, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SMatrix, SymmetricEigen, Vector3, U1};
 
 /// Why the solver stopped (a non-converging solve is reported, not an error).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -22,10 +23,14 @@ use nalgebra::{Const, DMatrix, DVectorView, DefaultAllocator, Dim, Dyn, OVector,
 pub enum Termination {
     /// Relative change of the cost below 1e-14, or a step far below the standard errors.
     Converged,
-    /// Step smaller than 1e-12 relative to the parameters.
+    /// Step smaller than 1e-12 relative to the parameters, or no step lowers the cost
+    /// (the damping limit).
     SmallStep,
     /// Iteration limit (100) reached.
     MaxIterations,
+    /// The damped normal equations could not be factored even at the largest damping:
+    /// the solve stopped where it was.
+    Singular,
 }
 
 /// Result of the sensor-frame step.
@@ -226,10 +231,59 @@ fn inverse(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     m.clone().try_inverse()
 }
 
-/// Levenberg–Marquardt on the normal equations; each trial's pass over the rows also
-/// gives the next normal equations. Returns the coefficients, the sums at them, the
-/// iterations and why it stopped. The plain frame's nine parameters are solved in fixed-size
-/// matrices (no heap), the temperature polynomials' in dynamic ones: the same algorithm.
+/// The solver's settings for `rows` rows: converged when the cost no longer changes
+/// (1e-14 of it), when a refused step differs from it by rounding alone (1e-12), or, above
+/// 10,000 rows, where the cost's own rounding is larger, when the Gauss–Newton decrease is
+/// below 1e-12 of the cost (a step ~1e-6 of the standard errors); a small step is 1e-12
+/// of the coefficients.
+fn solver_settings(rows: usize) -> levenberg::Settings {
+    levenberg::Settings {
+        initial_damping: 1e-6,
+        min_damping: 1e-12,
+        max_damping: 1e10,
+        max_iterations: 100,
+        cost_change: Some(1e-14),
+        rounding: Some(1e-12),
+        decrease: (rows > 10_000).then_some(1e-12),
+        small_step: levenberg::SmallStep::Relative { tolerance: 1e-12, floor: 1e-12 },
+        gradient: None,
+    }
+}
+
+/// One pass over the rows at some coefficients: the cost and the normal equations
+/// (coefficients with a non-positive diagonal of M are outside the model).
+impl<D: Dim> levenberg::Evaluation<D> for Moments
+where
+    DefaultAllocator: Allocator<D, D> + Allocator<D>,
+{
+    fn cost(&self) -> f64 {
+        self.cost
+    }
+    fn admissible(&self) -> bool {
+        self.valid
+    }
+    fn normal_equations(&self, d: D) -> (OMatrix<f64, D, D>, OVector<f64, D>) {
+        self.normal_in(d)
+    }
+}
+
+impl From<levenberg::Termination> for Termination {
+    fn from(t: levenberg::Termination) -> Self {
+        use levenberg::{Criterion, Termination as Solver};
+        match t {
+            Solver::Converged(Criterion::SmallStep) | Solver::DampingLimit => Termination::SmallStep,
+            Solver::Converged(_) => Termination::Converged,
+            Solver::MaxIterations => Termination::MaxIterations,
+            Solver::Singular => Termination::Singular,
+        }
+    }
+}
+
+/// Levenberg–Marquardt ([`levenberg`]) on the normal equations; each trial's pass over
+/// the rows also gives the next normal equations. Returns the coefficients, the sums at
+/// them, the iterations and why it stopped. The plain frame's nine parameters are solved
+/// in fixed-size matrices (no heap), the temperature polynomials' in dynamic ones: the
+/// same algorithm.
 fn levenberg_marquardt(theta: Vec<f64>, poly: Poly, r: &[[f64; 3]], field: f64) -> (Vec<f64>, Moments, usize, Termination) {
     match theta.len() {
         9 => lm_in(Const::<9>, theta, poly, r, field),
@@ -237,66 +291,11 @@ fn levenberg_marquardt(theta: Vec<f64>, poly: Poly, r: &[[f64; 3]], field: f64) 
     }
 }
 
-fn lm_in<D: Dim>(d: D, mut theta: Vec<f64>, poly: Poly, r: &[[f64; 3]], field: f64) -> (Vec<f64>, Moments, usize, Termination)
+fn lm_in<D: Dim>(d: D, theta: Vec<f64>, poly: Poly, r: &[[f64; 3]], field: f64) -> (Vec<f64>, Moments, usize, Termination)
 where
     DefaultAllocator: Allocator<D, D> + Allocator<D>,
 {
-    let n = r.len();
-    let q = theta.len();
-    let mut m = accumulate(&theta, poly, r, field);
-    let ((mut jtj, mut jte), mut c) = (m.normal_in(d), m.cost);
-    let mut lambda = 1e-6;
-    let mut termination = Termination::MaxIterations;
-    let mut iterations = 0;
-    while iterations < 100 {
-        iterations += 1;
-        let mut a = jtj.clone();
-        for k in 0..q {
-            a[(k, k)] += lambda * jtj[(k, k)].max(1e-300);
-        }
-        let Some(step): Option<OVector<f64, D>> = a.cholesky().map(|ch| ch.solve(&(-&jte))) else {
-            lambda *= 10.0;
-            if lambda > 1e10 {
-                break;
-            }
-            continue;
-        };
-        let trial: Vec<f64> = theta.iter().zip(step.iter()).map(|(t, s)| t + s).collect();
-        let mt = accumulate(&trial, poly, r, field);
-        let ct = if mt.valid { mt.cost } else { f64::INFINITY };
-        // the Gauss–Newton decrease δᵀJᵀJδ of this step
-        let decrease = step.dot(&(&jtj * &step));
-        if ct <= c {
-            let small = step.norm() <= 1e-12 * (DVectorView::from_slice(&theta, q).norm() + 1e-12);
-            // converged: the cost no longer changes, or (above 10,000 rows, where the
-            // cost's own rounding is larger) the decrease is below 1e-12 of the cost: a
-            // step ~1e-6 of the standard errors
-            let converged = c - ct <= 1e-14 * c.max(1e-300) || (n > 10_000 && decrease <= 1e-12 * ct);
-            theta = trial;
-            m = mt;
-            ((jtj, jte), c) = (m.normal_in(d), m.cost);
-            lambda = (lambda * 0.1).max(1e-12);
-            if converged {
-                termination = Termination::Converged;
-                break;
-            }
-            if small {
-                termination = Termination::SmallStep;
-                break;
-            }
-        } else {
-            // rejected only by rounding (the trial's cost equals the current one to 1e-12),
-            // or a step far below the standard errors: this is the minimum
-            if ct.is_finite() && (ct - c <= 1e-12 * c || (n > 10_000 && decrease <= 1e-12 * c)) {
-                termination = Termination::Converged;
-                break;
-            }
-            lambda *= 10.0;
-            if lambda > 1e10 {
-                termination = Termination::SmallStep;
-                break;
-            }
-        }
-    }
-    (theta, m, iterations, termination)
+    let x0 = OVector::<f64, D>::from_iterator_generic(d, U1, theta);
+    let sol = levenberg::minimize(x0, &solver_settings(r.len()), |x: &OVector<f64, D>| accumulate(x.as_slice(), poly, r, field));
+    (sol.x.iter().copied().collect(), sol.at, sol.iterations, sol.termination.into())
 }

@@ -3,7 +3,6 @@
 
 use super::sensor_frame::SfFit;
 use super::temperature::{Basis, OrderChoice};
-use super::uncertainty::Analysis;
 use crate::base::axes::AxisMap;
 use crate::base::error::Result;
 use crate::base::information::Poly;
@@ -11,7 +10,6 @@ use crate::base::model::{ortho, TriadCal};
 use crate::base::params::Sensor;
 use nalgebra::{Matrix3, Vector3};
 use std::borrow::Cow;
-use std::sync::OnceLock;
 
 /// One triad through the steps.
 pub struct Triad<'a> {
@@ -33,9 +31,6 @@ pub struct Triad<'a> {
     /// Step 3 ran: the rows it used.
     pub xa: Option<Vec<bool>>,
     pub unobservable: Vec<String>,
-    /// The propagation of reading noise through the steps (docs/MODEL.md §3.6), once the
-    /// steps are done: the gross-error test computes it, the report reuses it.
-    pub analysis: OnceLock<Analysis>,
 }
 
 impl Triad<'_> {

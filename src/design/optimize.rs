@@ -13,9 +13,9 @@ use crate::base::information::{normal_equations, worst_sf_std};
 use crate::base::model::PARAM_NAMES;
 use crate::base::params::{Sensor, NOMINAL_SF};
 use crate::base::rng::Rng;
+use crate::calibrate::rolls::RollGroup;
 use crate::calibrate::uncertainty::{analyze, Steps, ToolFaces, XaInputs};
 use crate::calibrate::x_align::MIN_WEIGHT;
-use crate::calibrate::z_align::RollGroup;
 use nalgebra::DMatrix;
 use serde::Serialize;
 

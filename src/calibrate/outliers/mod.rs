@@ -1,7 +1,10 @@
 //! Gross errors (docs/MODEL.md §3.8): a reading bumped on the table, a tool laid down
-//! nearby. After a fit, every row's residual is tested against a limit in robust standard
-//! deviations ([`limit_for`]: 5, higher in long files and in the shortest); the suspects
-//! are left out and the fit repeated until no new row is flagged.
+//! nearby. [`fit_robust`] reads top to bottom, each step a function of what it needs that
+//! returns its own result: 1. every row's residual in robust standard deviations
+//! ([`residuals`]); 2. the file's limit for them ([`limit`]: 5, higher in long files and
+//! in the shortest); 3. the search ([`search`]): the suspects left out and the fit
+//! repeated, each refit tested by steps 1 and 2 again, until no new row is flagged;
+//! 4. the outcome ([`outcome`]): the rows left out or kept, and what is said.
 //!
 //! The residual: with table angles, the whole corrected vector minus the field the table
 //! says it should see (a bump in any direction shows); without angles, each triad's
@@ -14,6 +17,7 @@
 //! σ is robust (`robust_sigma`) over the whitened residuals of the rows fitted, floored at
 //! 10⁻⁶ of the field.
 
+mod limit;
 mod residuals;
 mod terms;
 
@@ -23,42 +27,11 @@ use crate::base::error::Result;
 use crate::base::params::Sensor;
 use crate::base::samples::Samples;
 use crate::base::warning::Warning;
-pub use residuals::test;
+pub use limit::{limit_for, FALSE_ALARM, LIMIT_SIGMA};
+use residuals::Residuals;
 use serde::Serialize;
 use std::borrow::Cow;
 pub use terms::TriadTerms;
-
-/// A row's residual beyond this many robust σ is a suspected gross error — or beyond the
-/// limit that keeps the chance of any false alarm in a clean file at [`FALSE_ALARM`],
-/// where that is higher (large files: 6.4 σ for a million rows with table angles).
-pub const LIMIT_SIGMA: f64 = 5.0;
-/// Chance that a clean file has a row beyond the limit, above 5 σ.
-pub const FALSE_ALARM: f64 = 0.01;
-
-/// The limit for `tests` residuals of `dims` components, with σ estimated on `dof` degrees
-/// of freedom: the larger of [`LIMIT_SIGMA`] and the level a clean file exceeds with
-/// probability [`FALSE_ALARM`] (Bonferroni). A residual divided by an estimated σ has
-/// heavier tails than one divided by the true σ (F, not χ²), which matters in a small
-/// file: 12 rows with table angles leave a robust σ ~19 degrees of freedom, where 5 σ is
-/// exceeded 62 times as often as the normal tail says (the limit there: 5.53 robust σ,
-/// `residuals::file_limit`).
-pub fn limit_for(tests: usize, dims: usize, dof: f64) -> f64 {
-    let p = FALSE_ALARM / tests.max(1) as f64;
-    let tail = |x: f64| crate::base::distributions::studentized_tail(x, dims, dof);
-    let (mut lo, mut hi) = (LIMIT_SIGMA, 60.0);
-    if tail(lo) <= p {
-        return LIMIT_SIGMA;
-    }
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if tail(mid) > p {
-            lo = mid
-        } else {
-            hi = mid
-        }
-    }
-    hi
-}
 
 /// More than this share of rows beyond the limit: the readings are not static.
 pub const NOT_STATIC_SHARE: f64 = 0.2;
@@ -78,6 +51,29 @@ pub struct Tested {
     /// The limit in robust σ for this file (see [`limit_for`]).
     pub limit: f64,
     triads: Vec<TriadTerms>,
+}
+
+/// Steps 1 and 2 on one fit: every row of `all` against a fit made on the rows `used`
+/// (ascending indices into `all`; `None`: all of them) — its largest residual in robust σ
+/// (none where its leverage is beyond [`MAX_LEVERAGE`]) and the file's limit.
+pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
+    let Residuals { stats, leverage, triads } = residuals::studentized(fit, all, used);
+    let limit = limit::for_file(&limit::FileShape {
+        rows: all.len(),
+        used: used.map_or(all.len(), <[usize]>::len),
+        triads: fit.triads.len(),
+        coefficients: fit.triads.iter().map(|t| t.sf.theta.len()).max().unwrap_or(0),
+        angles: all.angles.is_some(),
+    });
+    Tested { stats, leverage, limit, triads }
+}
+
+impl Tested {
+    /// Row `k` as a fit without it would test it, to first order (the largest over the
+    /// triads; `None` without the leverage terms).
+    fn left_out(&self, k: usize, used: &[usize]) -> Option<f64> {
+        self.triads.iter().filter_map(|t| t.left_out(k, used)).reduce(f64::max)
+    }
 }
 
 /// What the test said of one row (the largest over what was tested).
@@ -150,10 +146,6 @@ pub struct Outcome {
 }
 
 impl Outcome {
-    fn with(mut self, tested: Tested) -> Self {
-        self.tested = tested;
-        self
-    }
     /// Whether row `i` was left out.
     pub fn mask(&self, lines: &[u32]) -> Vec<bool> {
         if self.excluded.is_empty() {
@@ -178,8 +170,8 @@ fn worst_of(tested: &Tested, rows: &[usize]) -> Vec<usize> {
     rows.iter().copied().filter(|&i| tested.stats[i].is_some_and(|t| f64::from(t.sigma) >= (0.5 * top).max(tested.limit))).collect()
 }
 
-/// The steps on some rows (`calibrate::steps`): the loop repeats them, it does not own them.
-pub type Steps = for<'a> fn(Cow<'a, Samples>, &'a Options) -> Result<Fit<'a>>;
+/// A function that fits some rows (`calibrate::steps`): the search repeats it, it does not own it.
+pub type FitRows = for<'a> fn(Cow<'a, Samples>, &'a Options) -> Result<Fit<'a>>;
 
 fn rows_of(excluded: &[usize], n: usize) -> Vec<usize> {
     let mut out = vec![true; n];
@@ -212,15 +204,42 @@ fn candidates(tested: &Tested, used: &[usize], n: usize) -> Option<(Vec<usize>, 
     (score > 0.8 * tested.limit).then(|| (vec![best], stat(best) > tested.limit))
 }
 
-/// What the search found: the rows to leave out, the fit and the test without them, and
-/// a row that could not be left out too.
-type Found<'a> = (Vec<usize>, Fit<'a>, Tested, Option<Warning>);
+/// What the search found.
+enum Search<'a> {
+    /// Nothing to leave out (not searched, none found, or the search stopped), and what
+    /// is said instead.
+    Nothing(Option<Warning>),
+    /// The rows to leave out with the fit and the test without them, and a row that could
+    /// not be left out too.
+    Found { excluded: Vec<usize>, fit: Fit<'a>, tested: Tested, failed: Option<Warning> },
+}
 
-/// Finds the gross errors: fits, tests every row, and refits without the worst suspects
-/// until the fit without them finds none among the rows it uses; a row stays out only if
-/// the fit without it puts it beyond the limit. Returns the rows to leave out with the
-/// fit and the test without them, or why nothing is left out.
-fn search<'a>(s: &'a Samples, o: &'a Options, steps: Steps, tested0: &Tested) -> std::result::Result<Option<Found<'a>>, Warning> {
+/// Whether the fit on every row can tell its gross errors (`Err`: not, and what is said).
+fn searchable(fit0: &Fit, tested0: &Tested, s: &Samples) -> std::result::Result<(), Option<Warning>> {
+    let n = s.len();
+    // a mirrored or permuted triad puts rows beyond the limit too: they are not judged
+    // until the mapping (which the verdict names) is fixed
+    if fit0.warnings.iter().any(|w| matches!(w, Warning::Mirrored { .. } | Warning::AxesOffBody { .. })) {
+        return Err(None);
+    }
+    // most rows beyond the limit: not a few bumps
+    let suspects = beyond(tested0);
+    if suspects.len() as f64 > 0.5 * n as f64 {
+        return Err(Some(Warning::NotStatic { rows_beyond: suspects.len(), rows: n, limit_sigma: tested0.limit }));
+    }
+    // a nearly unobservable fit cannot tell a bad reading from a weak direction: its
+    // suspects are named, not left out
+    if fit0.triads.iter().any(|t| !t.sf.weak.is_empty()) {
+        let lines = suspects.iter().map(|&i| s.line(i)).collect::<Vec<_>>();
+        return Err((!lines.is_empty()).then_some(Warning::GrossErrorsKept { lines, limit_sigma: tested0.limit }));
+    }
+    Ok(())
+}
+
+/// Step 3: finds the gross errors. Refits without the worst suspects, tests each refit
+/// (steps 1 and 2), until the fit without them finds none among the rows it uses; a row
+/// stays out only if the fit without it puts it beyond the limit.
+fn search<'a>(s: &'a Samples, o: &'a Options, fit_rows: FitRows, tested0: &Tested) -> Search<'a> {
     let n = s.len();
     let lines = |rows: &[usize]| rows.iter().map(|&i| s.line(i)).collect::<Vec<_>>();
     let (mut excluded, mut found): (Vec<usize>, Option<(Fit, Tested)>) = (Vec::new(), None);
@@ -235,16 +254,16 @@ fn search<'a>(s: &'a Samples, o: &'a Options, steps: Steps, tested0: &Tested) ->
             if !flagged {
                 break;
             }
-            return Err(Warning::NotStatic { rows_beyond: out.len(), rows: n, limit_sigma: tested.limit });
+            return Search::Nothing(Some(Warning::NotStatic { rows_beyond: out.len(), rows: n, limit_sigma: tested.limit }));
         }
         let used = rows_of(&out, n);
-        let refit = match steps(Cow::Owned(s.subset(&used)), o) {
+        let refit = match fit_rows(Cow::Owned(s.subset(&used)), o) {
             Ok(f) => f,
             Err(_) if !flagged => break,
             Err(e) => {
                 let w = Warning::ExclusionFailed { lines: lines(&next), reason: e.to_string() };
                 if found.is_none() {
-                    return Err(w);
+                    return Search::Nothing(Some(w));
                 }
                 failed = Some(w); // keep what was found, say what could not go
                 break;
@@ -268,64 +287,61 @@ fn search<'a>(s: &'a Samples, o: &'a Options, steps: Steps, tested0: &Tested) ->
         excluded = out;
         found = Some((refit, retested));
     }
-    Ok(found.map(|(f, t)| (excluded, f, t, failed)))
+    match found {
+        Some((fit, tested)) => Search::Found { excluded, fit, tested, failed },
+        None => Search::Nothing(None),
+    }
 }
 
-/// Fits, finds the gross errors (`search`) and refits without them — unless the user
-/// keeps them, or so many rows fail that the readings cannot have been static (more than
-/// 20 % would have to go).
-pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options, steps: Steps) -> Result<(Fit<'a>, Outcome)> {
-    let n = s.len();
-    let fit0 = steps(Cow::Borrowed(s), o)?;
+/// Step 4: the fit to report and what the test did — the rows left out (or, kept by the
+/// user, named), rows that cannot be tested, what the search said.
+fn outcome<'a>(s: &Samples, mode: OutlierMode, fit0: Fit<'a>, tested0: Tested, search: Search<'a>) -> (Fit<'a>, Outcome) {
+    let lines = |rows: &[usize]| rows.iter().map(|&i| s.line(i)).collect::<Vec<_>>();
+    let untestable: Vec<usize> = (0..s.len()).filter(|&i| tested0.leverage.get(i).is_some_and(|&h| f64::from(h) > MAX_LEVERAGE)).collect();
+    let mut warnings = Vec::new();
+    if !untestable.is_empty() {
+        warnings.push(Warning::Untestable { lines: lines(&untestable), max_leverage: MAX_LEVERAGE });
+    }
+    let (excluded, fit, tested) = match search {
+        Search::Nothing(said) => {
+            warnings.extend(said);
+            return (fit0, Outcome { tested: tested0, excluded: vec![], warnings });
+        }
+        Search::Found { excluded, fit, tested, failed } => {
+            warnings.extend(failed);
+            (excluded, fit, tested)
+        }
+    };
+    if mode == OutlierMode::Keep {
+        // each row against the fit without the suspects
+        warnings.push(Warning::GrossErrorsKept { lines: lines(&excluded), limit_sigma: tested.limit });
+        return (fit0, Outcome { tested, excluded: vec![], warnings });
+    }
+    let excluded = excluded
+        .iter()
+        .map(|&i| {
+            let t = tested.stats[i].unwrap_or(RowTest { sigma: f32::NAN, by: Suspect::Dip });
+            ExcludedRow { line: s.line(i), triad: t.by, residual_sigma: f64::from(t.sigma) }
+        })
+        .collect();
+    (fit, Outcome { tested, excluded, warnings })
+}
+
+/// Fits every row, then the gross-error test in its four steps — unless the user keeps
+/// the suspects (then they are named), or so many rows fail that the readings cannot
+/// have been static (more than 20 % would have to go).
+pub fn fit_robust<'a>(s: &'a Samples, o: &'a Options, fit_rows: FitRows) -> Result<(Fit<'a>, Outcome)> {
+    let fit0 = fit_rows(Cow::Borrowed(s), o)?;
     if o.outliers == OutlierMode::Off {
         return Ok((fit0, Outcome::default()));
     }
+    // 1. every row's residual in robust σ and 2. the file's limit
     let tested0 = test(&fit0, s, None);
-    let lines = |rows: &[usize]| rows.iter().map(|&i| s.line(i)).collect::<Vec<_>>();
-    let untestable: Vec<usize> = (0..n).filter(|&i| tested0.leverage.get(i).is_some_and(|&h| f64::from(h) > MAX_LEVERAGE)).collect();
-    let mut outcome = Outcome::default(); // its test: tested0, or the one without the suspects
-    if !untestable.is_empty() {
-        outcome.warnings.push(Warning::Untestable { lines: lines(&untestable), max_leverage: MAX_LEVERAGE });
-    }
-    // a mirrored or permuted triad puts rows beyond the limit too: they are not judged
-    // until the mapping (which the verdict names) is fixed
-    if fit0.warnings.iter().any(|w| matches!(w, Warning::Mirrored { .. } | Warning::AxesOffBody { .. })) {
-        return Ok((fit0, outcome.with(tested0)));
-    }
-    // most rows beyond the limit: not a few bumps (those are searched for below)
-    if beyond(&tested0).len() as f64 > 0.5 * n as f64 {
-        outcome.warnings.push(Warning::NotStatic { rows_beyond: beyond(&tested0).len(), rows: n, limit_sigma: tested0.limit });
-        return Ok((fit0, outcome.with(tested0)));
-    }
-    // a nearly unobservable fit cannot tell a bad reading from a weak direction: its
-    // suspects are named, not left out
-    if fit0.triads.iter().any(|t| !t.sf.weak.is_empty()) {
-        let suspects = beyond(&tested0);
-        if !suspects.is_empty() {
-            outcome.warnings.push(Warning::GrossErrorsKept { lines: lines(&suspects), limit_sigma: tested0.limit });
-        }
-        return Ok((fit0, outcome.with(tested0)));
-    }
-    let (excluded, fit, tested) = match search(s, o, steps, &tested0) {
-        Ok(Some((excluded, fit, tested, failed))) => {
-            outcome.warnings.extend(failed);
-            (excluded, fit, tested)
-        }
-        Ok(None) => return Ok((fit0, outcome.with(tested0))),
-        Err(w) => {
-            outcome.warnings.push(w);
-            return Ok((fit0, outcome.with(tested0)));
-        }
+    // 3. the search, where the fit can tell gross errors
+    let search = match searchable(&fit0, &tested0, s) {
+        Ok(()) => search(s, o, fit_rows, &tested0),
+        Err(said) => Search::Nothing(said),
     };
-    if o.outliers == OutlierMode::Keep {
-        outcome.warnings.push(Warning::GrossErrorsKept { lines: lines(&excluded), limit_sigma: tested.limit });
-        outcome.tested = tested; // each row against the fit without the suspects
-        return Ok((fit0, outcome));
-    }
-    for &i in &excluded {
-        let t = tested.stats[i].unwrap_or(RowTest { sigma: f32::NAN, by: Suspect::Dip });
-        outcome.excluded.push(ExcludedRow { line: s.line(i), triad: t.by, residual_sigma: f64::from(t.sigma) });
-    }
-    outcome.tested = tested;
-    Ok((fit, outcome))
+    // 4. the outcome
+    Ok(outcome(s, o.outliers, fit0, tested0, search))
 }

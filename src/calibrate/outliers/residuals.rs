@@ -1,37 +1,54 @@
-//! Every row's residual studentized (docs/MODEL.md §3.8): its derivatives, the covariance
-//! that whitens it, the row's leverage, the robust σ, and the first-order leave-one-out test.
+//! Step 1 of the gross-error test: every row's residual studentized (docs/MODEL.md §3.8),
+//! in robust σ: its derivatives, the covariance that whitens it, the row's leverage, the
+//! robust σ. The residuals do not depend on the limit they are held to ([`super::limit`]).
 
 use super::terms::{Terms, TriadTerms};
-use super::{limit_for, RowTest, Suspect, Tested, LEVERAGE_ROWS};
+use super::{RowTest, Suspect, LEVERAGE_ROWS};
 use crate::base::axes::AxisMap;
 use crate::base::dual::Dual;
 use crate::base::geometry::dip;
 use crate::base::model::{ortho, x_align, z_align};
 use crate::base::samples::Samples;
-use crate::base::stats::{median, robust_sigma, robust_sigma_efficiency, robust_sigma_mean};
+use crate::base::stats::{median, robust_sigma};
 use crate::calibrate::expected::Expected;
 use crate::calibrate::fit::Fit;
 use crate::calibrate::triad::Triad;
-use crate::calibrate::uncertainty::{self, Propagation};
+use crate::calibrate::uncertainty::Propagation;
 use nalgebra::{Matrix3, Vector3};
 use std::borrow::Cow;
 
-/// Tests every row of `all` against a fit made on the rows `used` (ascending indices into
-/// `all`; `None`: all of them): each row's largest residual in robust σ (none where its
-/// leverage is beyond [`MAX_LEVERAGE`](super::MAX_LEVERAGE)).
-pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
+/// Every row's residual in robust σ, and its leverage.
+#[derive(Debug, Clone, Default)]
+pub struct Residuals {
+    /// Each row's largest residual in robust σ and what it is (none where not tested).
+    pub stats: Vec<Option<RowTest>>,
+    /// Empty where the leverage terms were left out (above 20,000 rows: all about 0).
+    pub leverage: Vec<f32>,
+    /// Each triad's terms, for the leave-one-out test (none without the leverage terms).
+    pub triads: Vec<TriadTerms>,
+}
+
+/// The residuals of every row of `all` against a fit made on the rows `used` (ascending
+/// indices into `all`; `None`: all of them): with the leverage terms up to 20,000 rows
+/// fitted, whitened by `D·Dᵀ` alone above.
+pub fn studentized(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Residuals {
     let every: Vec<usize>;
     let used = match used {
         Some(u) => u,
-        None if all.len() > LEVERAGE_ROWS => return test_large(fit, all, &Used::All(all.len())),
+        None if all.len() > LEVERAGE_ROWS => return plain(fit, all, &Used::All(all.len())),
         None => {
             every = (0..all.len()).collect();
             &every
         }
     };
     if used.len() > LEVERAGE_ROWS {
-        return test_large(fit, all, &Used::Rows(used));
+        return plain(fit, all, &Used::Rows(used));
     }
+    with_leverage(fit, all, used)
+}
+
+/// [`studentized`] with the leverage terms.
+fn with_leverage(fit: &Fit, all: &Samples, used: &[usize]) -> Residuals {
     let n = all.len();
     let mut fitted = vec![u32::MAX; n];
     for (k, &i) in used.iter().enumerate() {
@@ -39,7 +56,7 @@ pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
     }
     let mut own = None;
     let expected = expected_for(fit, all, &mut own);
-    let mut out = Tested { stats: vec![None; n], leverage: vec![0.0; n], limit: file_limit(fit, all, used.len()), triads: vec![] };
+    let mut out = Residuals { stats: vec![None; n], leverage: vec![0.0; n], triads: vec![] };
     let mut corrected: Vec<Option<Vec<Vector3<f64>>>> = vec![None, None];
     // each triad on its own (natively at the same time), then merged in order
     let one = |t: &Triad| {
@@ -67,7 +84,7 @@ pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
     }
     if let (None, [Some(g), Some(h)]) = (&expected, corrected.as_slice()) {
         let d: Vec<f64> = g.iter().zip(h).map(|(a, b)| dip(a, b).to_degrees()).collect();
-        dip_test(&mut out, &d, &Used::Rows(used));
+        dip_residuals(&mut out, &d, &Used::Rows(used));
     }
     out
 }
@@ -108,25 +125,8 @@ impl Used<'_> {
     }
 }
 
-/// The limit for a file: a residual per triad per row (3 components with table angles,
-/// else 1, and the dip of the pair). σ is the robust σ of the `used` rows' residual
-/// components: worth their number less the parameters fitted to them (the sensor frame's
-/// and, with angles, the three alignment angles) times the robust σ's efficiency in
-/// degrees of freedom, and reading low by [`robust_sigma_mean`]; the limit, set in true
-/// σ, is divided by that mean to be one in robust σ (docs/MODEL.md §3.8).
-fn file_limit(fit: &Fit, all: &Samples, used: usize) -> f64 {
-    let triads = fit.triads.len();
-    let angles = all.angles.is_some();
-    let per_row = if angles { triads } else { triads + (triads == 2) as usize };
-    let dims = if angles { 3 } else { 1 };
-    let params = fit.triads.iter().map(|t| t.sf.theta.len() + if angles { 3 } else { 0 }).max().unwrap_or(0);
-    let comps = dims * used;
-    let dof = robust_sigma_efficiency(comps) * (comps as f64 - params as f64);
-    limit_for(all.len() * per_row, dims, dof) / robust_sigma_mean(comps)
-}
-
 /// Without angles the pair's dip is a residual too: the row's dip minus the median.
-fn dip_test(out: &mut Tested, d: &[f64], used: &Used) {
+fn dip_residuals(out: &mut Residuals, d: &[f64], used: &Used) {
     let centre = median(used.every(1).map(|i| d[i]).collect()).unwrap_or(0.0);
     let sigma = robust_sigma(used.every(1).map(|i| d[i] - centre), 1e-6);
     for (i, di) in d.iter().enumerate() {
@@ -134,14 +134,14 @@ fn dip_test(out: &mut Tested, d: &[f64], used: &Used) {
     }
 }
 
-/// [`test`] for many rows: the leverage terms are O(p/N) and left out, so each row's
-/// residual is whitened by `D·Dᵀ` alone (`|A⁻¹·ρ|` with table angles, `ρ/|D|` for the
-/// modulus); σ from at most ~100,000 rows; in blocks, nothing stored per row but the result.
-fn test_large(fit: &Fit, all: &Samples, used: &Used) -> Tested {
+/// [`studentized`] for many rows: the leverage terms are O(p/N) and left out, so each
+/// row's residual is whitened by `D·Dᵀ` alone (`|A⁻¹·ρ|` with table angles, `ρ/|D|` for
+/// the modulus); σ from at most ~100,000 rows; in blocks, nothing stored per row but the result.
+fn plain(fit: &Fit, all: &Samples, used: &Used) -> Residuals {
     let n = all.len();
     let mut own = None;
     let expected = expected_for(fit, all, &mut own);
-    let mut out = Tested { stats: vec![None; n], leverage: vec![], limit: file_limit(fit, all, used.len()), triads: vec![] };
+    let mut out = Residuals { stats: vec![None; n], leverage: vec![], triads: vec![] };
     let mut dips: Option<Vec<f64>> = None;
     let testers: Vec<TriadTest> =
         fit.triads.iter().filter_map(|t| Some(TriadTest::new(fit, t, all.triad(t.sensor)?, all.temp.as_deref(), used.len()))).collect();
@@ -175,17 +175,9 @@ fn test_large(fit: &Fit, all: &Samples, used: &Used) -> Tested {
         dips = Some((0..n).map(|i| dip(&testers[0].corrected(i), &testers[1].corrected(i)).to_degrees()).collect());
     }
     if let Some(d) = dips {
-        dip_test(&mut out, &d, used);
+        dip_residuals(&mut out, &d, used);
     }
     out
-}
-
-impl Tested {
-    /// Row `k` as a fit without it would test it, to first order (the largest over the
-    /// triads; `None` without the leverage terms).
-    pub(super) fn left_out(&self, k: usize, used: &[usize]) -> Option<f64> {
-        self.triads.iter().filter_map(|t| t.left_out(k, used)).reduce(f64::max)
-    }
 }
 
 fn merge(slot: &mut Option<RowTest>, sigma: f64, by: Suspect) {
@@ -203,16 +195,13 @@ struct TriadTest<'a> {
     x: Option<Vec<f64>>,
     rot: Matrix3<f64>,
     /// The influence of the fitted rows, where the leverage terms are kept.
-    prop: Option<Propagation<'a>>,
+    prop: Option<&'a Propagation>,
 }
 
 impl<'a> TriadTest<'a> {
     fn new(fit: &'a Fit, t: &'a Triad<'a>, raw: &'a [[f64; 3]], temp: Option<&[f64]>, used: usize) -> Self {
         let x = fit.temps.as_ref().zip(temp).map(|(tp, temp)| temp.iter().map(|&v| tp.basis.x(v)).collect());
-        let prop = (used <= LEVERAGE_ROWS).then(|| uncertainty::propagate(t.steps(fit)));
-        if let Some(p) = &prop {
-            let _ = t.analysis.set(p.analysis.clone()); // the report's, unless it has it already
-        }
+        let prop = (used <= LEVERAGE_ROWS).then(|| fit.propagation(t));
         let raw = if t.axes == AxisMap::IDENTITY { Cow::Borrowed(raw) } else { Cow::Owned(raw.iter().map(|r| t.axes.apply(r)).collect()) };
         TriadTest { t, raw, x, rot: t.cal.r_matrix(), prop }
     }
@@ -266,7 +255,7 @@ impl<'a> TriadTest<'a> {
         };
         let Some(prop) = &self.prop else { return Terms::new(k, rho, d, vec![], None) };
         let cj = self.jacobian(i, &p, &r, v.is_none().then_some(c));
-        let l = (fitted != u32::MAX).then(|| prop.influence(fitted as usize));
+        let l = (fitted != u32::MAX).then(|| prop.influence(fitted as usize).cloned()).flatten();
         Terms::new(k, rho, d, cj, l)
     }
     /// `∂ρ/∂θ` over the fit's coefficients and the three angles, row after row: the

@@ -16,7 +16,7 @@
 mod sums;
 
 use super::expected::Expected;
-use super::z_align::RollGroup;
+use super::rolls::RollGroup;
 use crate::base::blocks;
 use crate::base::information::Poly;
 use crate::base::model::{ortho, sf_residual_grad, through_ortho, xa_residual_grad, za_residual_grad, Angles};
@@ -253,18 +253,19 @@ fn influence_matrix(s: &Steps<'_>, sums: &Sums, q: usize) -> DMatrix<f64> {
 }
 
 /// The propagation of one fit: its covariance and noise, and each row's influence.
-pub struct Propagation<'a> {
-    ctx: Ctx<'a>,
-    p: DMatrix<f64>,
-    /// Every row's influence, kept from the noise estimate when it took every row.
+#[derive(Debug, Clone)]
+pub struct Propagation {
+    /// Every row's influence, kept from the noise estimate when it took every row (at most
+    /// 20,000 rows, where the gross-error test's leverage terms need them); none above.
     influences: Vec<DMatrix<f64>>,
     pub analysis: Analysis,
 }
 
-impl Propagation<'_> {
-    /// `L_i`: how row i's reading moves the estimate (coefficients, then φ, θ, ψ; n×3).
-    pub fn influence(&self, i: usize) -> DMatrix<f64> {
-        self.influences.get(i).cloned().unwrap_or_else(|| self.ctx.influence(&self.p, &self.ctx.row(i)))
+impl Propagation {
+    /// `L_i`: how row i's reading moves the estimate (coefficients, then φ, θ, ψ; n×3),
+    /// where kept.
+    pub fn influence(&self, i: usize) -> Option<&DMatrix<f64>> {
+        self.influences.get(i)
     }
 }
 
@@ -273,8 +274,8 @@ pub fn analyze(s: &Steps) -> Analysis {
     propagate(*s).analysis
 }
 
-/// [`analyze`], keeping what [`Propagation::influence`] needs.
-pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
+/// [`analyze`], keeping the rows' influences ([`Propagation::influence`]).
+pub fn propagate(s: Steps<'_>) -> Propagation {
     let n = s.raw.len();
     let q = s.poly.len();
     let (phi, theta) = s.za.map_or((0.0, 0.0), |z| (z.1, z.2));
@@ -296,7 +297,7 @@ pub fn propagate(s: Steps<'_>) -> Propagation<'_> {
     let p = influence_matrix(&s, &sums, q);
     let cov = &p * &sums.mm() * p.transpose();
     let (sigma2, dof, influences) = pooled_noise(&ctx, &p, &cov, &sums);
-    Propagation { ctx, p, influences, analysis: Analysis { unit_cov: cov, sigma2, dof } }
+    Propagation { influences, analysis: Analysis { unit_cov: cov, sigma2, dof } }
 }
 
 /// σ̂²: the residuals' sum of squares over all steps divided by its expected value

@@ -28,8 +28,13 @@ fn lines_text(lines: &[usize]) -> String {
 pub fn fit(r: &Report) -> Vec<Reason> {
     let mut out = Vec::new();
     for (sensor, t) in triads(r) {
-        if t.termination == Termination::MaxIterations {
-            let m = format!("{sensor}: the sensor-frame fit did not converge (stopped at {} iterations)", t.iterations);
+        let stopped = match t.termination {
+            Termination::MaxIterations => Some(format!("stopped at {} iterations", t.iterations)),
+            Termination::Singular => Some(format!("its normal equations could not be solved, after {} iterations", t.iterations)),
+            Termination::Converged | Termination::SmallStep => None,
+        };
+        if let Some(how) = stopped {
+            let m = format!("{sensor}: the sensor-frame fit did not converge ({how})");
             out.push(Reason::new(Code::NotConverged, Status::Fail, m).of(sensor).measured(t.iterations as f64, f64::NAN));
         }
         if !t.unobservable.is_empty() {

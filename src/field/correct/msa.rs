@@ -15,8 +15,9 @@
 
 use super::angles;
 use super::{Corrected, Correlations, Run, Setup, Shot, Term, SIGMA_FLOOR};
+use crate::base::levenberg;
 use crate::{Error, Result};
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::{Const, SMatrix, SVector, Vector3};
 
 /// The terms, in θ order (Δδ reported in degrees).
 pub const NAMES: [&str; 8] = ["b_x", "b_y", "b_z", "s_x", "s_y", "s_z", "delta_f", "delta_dip_deg"];
@@ -113,36 +114,46 @@ fn normal(u: &Vec8, p: &[f64; 8], shots: &[Shot], s: &Setup) -> (f64, Mat8, Vec8
     (cost, n, g, misfits)
 }
 
-/// The MAP estimate by Levenberg–Marquardt from θ = 0 (the calibration's values).
+/// The cost, normal matrix and gradient at one u, and the number of misfits.
+struct AtU {
+    cost: f64,
+    n: Mat8,
+    g: Vec8,
+    misfits: usize,
+}
+
+impl levenberg::Evaluation<Const<8>> for AtU {
+    fn cost(&self) -> f64 {
+        self.cost
+    }
+    fn normal_equations(&self, _: Const<8>) -> (Mat8, Vec8) {
+        (self.n, self.g)
+    }
+}
+
+/// The solver's settings: converged on a step below 1e-11 in u (in prior σ), or where no
+/// step lowers the cost and the gradient is nil to rounding.
+const SOLVER: levenberg::Settings = levenberg::Settings {
+    initial_damping: 1e-3,
+    min_damping: 1e-12,
+    max_damping: 1e10,
+    max_iterations: MAX_ITER,
+    cost_change: None,
+    rounding: None,
+    decrease: None,
+    small_step: levenberg::SmallStep::Largest(1e-11),
+    gradient: Some(1e-9),
+};
+
+/// The MAP estimate by Levenberg–Marquardt ([`levenberg`]) from θ = 0 (the calibration's values).
 pub fn fit(shots: &[Shot], s: &Setup, prior: &[f64; 6]) -> Fit {
     let p = prior8(prior, s);
-    let mut u = Vec8::zeros();
-    let mut lambda = 1e-3;
-    let (mut iterations, mut converged) = (0, false);
-    let (mut cost, mut n, mut g, mut misfits) = normal(&u, &p, shots, s);
-    while iterations < MAX_ITER {
-        iterations += 1;
-        let damped = n + Mat8::from_diagonal(&n.diagonal()) * lambda;
-        let Some(step) = damped.cholesky().map(|c| c.solve(&(-g))) else { break };
-        let trial = u + step;
-        let (c2, n2, g2, m2) = normal(&trial, &p, shots, s);
-        if c2.is_finite() && c2 <= cost {
-            let small = step.amax() < 1e-11;
-            (u, cost, n, g, misfits) = (trial, c2, n2, g2, m2);
-            lambda = (lambda * 0.1).max(1e-12);
-            if small {
-                converged = true;
-                break;
-            }
-        } else {
-            lambda *= 10.0;
-            if lambda > 1e10 {
-                // no step lowers the cost: at the minimum to rounding when the gradient is nil
-                converged = g.amax() <= 1e-9 * (1.0 + cost.sqrt());
-                break;
-            }
-        }
-    }
+    let sol = levenberg::minimize(Vec8::zeros(), &SOLVER, |u: &Vec8| {
+        let (cost, n, g, misfits) = normal(u, &p, shots, s);
+        AtU { cost, n, g, misfits }
+    });
+    let (u, AtU { cost, n, misfits, .. }) = (sol.x, sol.at);
+    let (iterations, converged) = (sol.iterations, matches!(sol.termination, levenberg::Termination::Converged(_)));
     let cov_u = n.cholesky().map(|c| c.inverse()).unwrap_or_else(Mat8::identity);
     let d = Mat8::from_diagonal(&Vec8::from(p));
     Fit { theta: std::array::from_fn(|k| u[k] * p[k]), cov: d * cov_u * d, cost, misfits, iterations, converged }
