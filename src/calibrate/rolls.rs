@@ -157,3 +157,48 @@ fn no_roll_group(s: &Samples, clusters: &[Cluster], a: &[[f64; 3]]) -> Error {
         format!("Z-axis alignment needs a roll group — rows sharing (α_M, α_O) within 0.5° with at least 3 distinct α_I, or a `group` column; {detail}"),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with_angles(angles: &[[f64; 3]]) -> Samples {
+        Samples { lines: (2..2 + angles.len() as u32).collect(), angles: Some(angles.to_vec()), ..Default::default() }
+    }
+
+    #[test]
+    fn table_rolls_group_by_their_orientation_within_half_a_degree() {
+        // two stations of four rolls (one 0.3° off), and a station of two rolls: not a group
+        let a = [
+            [0.0, 90.0, 0.0],
+            [90.0, 90.0, 0.0],
+            [180.0, 90.3, 359.8],
+            [270.0, 90.0, 0.0],
+            [0.0, 45.0, 180.0],
+            [0.0, 10.0, 10.0],
+            [90.0, 45.0, 180.0],
+            [180.0, 45.0, 180.0],
+            [90.0, 10.0, 10.0],
+            [270.0, 45.0, 180.0],
+        ];
+        let groups = roll_groups(&with_angles(&a)).expect("two groups");
+        let rows: Vec<Vec<usize>> = groups.iter().map(|g| g.iter().collect()).collect();
+        assert_eq!(rows, [vec![0, 1, 2, 3], vec![4, 6, 7, 9]]);
+        assert_eq!(groups[0].label, "α_M 90.0°, α_O 0.0°");
+        // one station rolled to only two distinct α_I: the error names the best candidate's lines
+        let e = roll_groups(&with_angles(&a[4..6])).expect_err("no roll group").to_string();
+        assert!(e.contains("α_M 45.0°, α_O 180.0° (lines 2)") && e.contains("1 distinct α_I"), "{e}");
+    }
+
+    #[test]
+    fn a_labelled_group_is_a_group_and_a_small_one_an_error() {
+        let mut s = with_angles(&[[0.0, 0.0, 0.0], [120.0, 0.0, 0.0], [240.0, 0.0, 0.0], [0.0, 90.0, 0.0]]);
+        (s.group, s.group_labels) = (Some(vec![0, 0, 0, 1]), vec!["a".into(), "b".into()]);
+        let e = roll_groups(&s).expect_err("group b has one row").to_string();
+        assert!(e.contains("roll group \"b\" has 1 row(s) (lines 5)"), "{e}");
+        s.group = Some(vec![0, 0, 0, u32::MAX]);
+        s.group_labels.pop();
+        let groups = roll_groups(&s).expect("group a");
+        assert_eq!((groups.len(), groups[0].label.as_str(), groups[0].rows.as_slice()), (1, "a", &[0u32, 1, 2][..]));
+    }
+}

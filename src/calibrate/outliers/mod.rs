@@ -211,7 +211,7 @@ enum Search<'a> {
     Nothing(Option<Warning>),
     /// The rows to leave out with the fit and the test without them, and a row that could
     /// not be left out too.
-    Found { excluded: Vec<usize>, fit: Fit<'a>, tested: Tested, failed: Option<Warning> },
+    Found { excluded: Vec<usize>, fit: Box<Fit<'a>>, tested: Tested, failed: Option<Warning> },
 }
 
 /// Whether the fit on every row can tell its gross errors (`Err`: not, and what is said).
@@ -288,7 +288,7 @@ fn search<'a>(s: &'a Samples, o: &'a Options, fit_rows: FitRows, tested0: &Teste
         found = Some((refit, retested));
     }
     match found {
-        Some((fit, tested)) => Search::Found { excluded, fit, tested, failed },
+        Some((fit, tested)) => Search::Found { excluded, fit: Box::new(fit), tested, failed },
         None => Search::Nothing(None),
     }
 }
@@ -324,7 +324,7 @@ fn outcome<'a>(s: &Samples, mode: OutlierMode, fit0: Fit<'a>, tested0: Tested, s
             ExcludedRow { line: s.line(i), triad: t.by, residual_sigma: f64::from(t.sigma) }
         })
         .collect();
-    (fit, Outcome { tested, excluded, warnings })
+    (*fit, Outcome { tested, excluded, warnings })
 }
 
 /// Fits every row, then the gross-error test in its four steps — unless the user keeps
