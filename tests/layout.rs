@@ -62,8 +62,15 @@ fn code_of(text: &str) -> String {
             let end = text[i + 2..].find("*/").map_or(b.len(), |k| i + 2 + k + 2);
             out.push(' ');
             i = end;
+        } else if b[i] == b'r' && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_')) && raw_string(&b[i + 1..]).is_some() {
+            // a raw string literal, r"…" or r#"…"#
+            let hashes = raw_string(&b[i + 1..]).unwrap_or(0);
+            let close = format!("\"{}", "#".repeat(hashes));
+            let start = i + 2 + hashes;
+            i = text[start..].find(&close).map_or(b.len(), |k| start + k + close.len());
+            out.push_str("\"\"");
         } else if b[i] == b'"' && (i == 0 || b[i - 1] != b'\'') {
-            // a string literal (raw strings in this tree hold no quotes)
+            // a string literal
             i += 1;
             while i < b.len() && b[i] != b'"' {
                 i += if b[i] == b'\\' { 2 } else { 1 };
@@ -77,6 +84,12 @@ fn code_of(text: &str) -> String {
         }
     }
     out
+}
+
+/// After an `r`: the number of `#` before the opening quote of a raw string, if one opens.
+fn raw_string(b: &[u8]) -> Option<usize> {
+    let hashes = b.iter().take_while(|&&c| c == b'#').count();
+    (b.get(hashes) == Some(&b'"')).then_some(hashes)
 }
 
 /// The paths one `use` tree names: `a::{b, c::{d, e as f}, self}` → `a::b`, `a::c::d`,
@@ -451,7 +464,9 @@ fn a_planted_circle_of_three_files_fails_the_tree_check() {
 
 #[test]
 fn grouped_imports_name_each_module() {
-    let code = code_of("pub(crate) use crate::a::{b, c::{d, e as f}, self};\nuse super::{\n  g::H,\n  i::*,\n};\nlet x = \"crate::z\";");
+    let code = code_of(
+        "pub(crate) use crate::a::{b, c::{d, e as f}, self};\nuse super::{\n  g::H,\n  i::*,\n};\nlet x = \"crate::z\";\nlet y = r#\"\"crate::z\"\"#; /* crate::z */ let c = '\"';",
+    );
     assert_eq!(paths_in(&code), ["crate::a::b", "crate::a::c::d", "crate::a::c::e", "crate::a", "super::g::H", "super::i"]);
     let known: BTreeSet<Vec<String>> = [vec!["a"], vec!["a", "c"], vec!["a", "c", "d"], vec!["x", "g"]]
         .iter()
