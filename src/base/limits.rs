@@ -1,16 +1,47 @@
-//! The field acceptance limits as given — `g=0.003,b=300,dip=0.25` on the command line,
-//! values per check from the page — checked and parsed; `field::apply` turns them into
-//! the units of a check, the calibration's verdict holds the module's own residuals to
-//! half of each.
+//! The field acceptance limits: as given — `g=0.003,b=300,dip=0.25` on the command line,
+//! values per check from the page — checked and parsed into [`Limits<BLimit>`]; `field::apply`
+//! turns them into the units of a check ([`Limits`], what a survey and its correction are
+//! checked with), the calibration's verdict holds the module's own residuals to half of each.
 
 use crate::base::error::{Error, Result};
 use crate::base::params::Sensor;
 use crate::base::units;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// The default limits: the common MWD acceptance rule (Btotal ±300 nT, dip ±0.25°) and
 /// Gtotal ±0.003 of G.
 pub const DEFAULT_LIMITS: &str = "g=0.003,b=300,dip=0.25";
+
+/// A check a survey row (or corrected shot) can fail, by the words the JSON, the CSV and
+/// the page use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Check {
+    /// |g_total − G| beyond the g limit.
+    GTotal,
+    /// |b_total − field| beyond the b limit.
+    BTotal,
+    /// |dip − δ| beyond the dip limit.
+    Dip,
+    /// A shot the survey correction could not correct (kept as measured).
+    NotCorrected,
+}
+
+impl Check {
+    /// The word: `g_total`, `b_total`, `dip`, `not_corrected`.
+    pub fn word(self) -> &'static str {
+        match self {
+            Check::GTotal => "g_total",
+            Check::BTotal => "b_total",
+            Check::Dip => "dip",
+            Check::NotCorrected => "not_corrected",
+        }
+    }
+    /// The words of `checks` joined by `sep` (`g_total;dip`).
+    pub fn join(checks: &[Check], sep: &str) -> String {
+        checks.iter().map(|c| c.word()).collect::<Vec<_>>().join(sep)
+    }
+}
 
 /// A Btotal limit as typed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,12 +54,22 @@ pub enum BLimit {
     Fraction(f64),
 }
 
-/// `--limits` parsed: each check's limit, `None` for a check turned off.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LimitSpec {
+/// The acceptance limits, `None` for a check turned off. As given (`Limits<BLimit>`, from
+/// [`parse_limits`] or [`LimitsGiven::spec`]): `g_fraction` and `dip_deg` set, `b` as typed,
+/// `g` unset and `b_units` empty. In the units of a check (`Limits`, from
+/// `field::apply::qc::limits`): `g` in the accelerometer's units and `b` a number in `b_units`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct Limits<B = f64> {
+    /// |g_total − G| limit as a fraction of G.
+    pub g_fraction: Option<f64>,
+    /// The same in the accelerometer's units, once G is known.
     pub g: Option<f64>,
-    pub b: Option<BLimit>,
+    /// |b_total − field| limit.
+    pub b: Option<B>,
+    /// The unit of `b` in a check (`nT` or `field units`).
+    pub b_units: String,
     pub dip_deg: Option<f64>,
+    /// The limits as given (`g=0.003,b=300,dip=0.25`).
     pub text: String,
 }
 
@@ -78,13 +119,13 @@ impl std::fmt::Display for LimitValue {
 
 impl LimitsGiven {
     /// The limits these give, each checked ([`parse_limits`] for a text).
-    pub fn spec(&self) -> Result<LimitSpec> {
+    pub fn spec(&self) -> Result<Limits<BLimit>> {
         match self {
             LimitsGiven::Text(t) => parse_limits(t),
             LimitsGiven::Values(v) => {
                 let given = [("g", &v.g), ("b", &v.b), ("dip", &v.dip)];
                 let text = given.iter().filter_map(|(k, x)| x.as_ref().map(|x| format!("{k}={x}"))).collect::<Vec<_>>().join(",");
-                let mut spec = LimitSpec { text, ..default_spec() };
+                let mut spec = Limits { text, ..default_spec() };
                 for (key, value) in given {
                     if let Some(value) = value {
                         set_limit(&mut spec, key, value)?;
@@ -96,14 +137,21 @@ impl LimitsGiven {
     }
 }
 
-fn default_spec() -> LimitSpec {
-    LimitSpec { g: Some(0.003), b: Some(BLimit::Plain(300.0)), dip_deg: Some(0.25), text: DEFAULT_LIMITS.into() }
+fn default_spec() -> Limits<BLimit> {
+    Limits {
+        g_fraction: Some(0.003),
+        g: None,
+        b: Some(BLimit::Plain(300.0)),
+        b_units: String::new(),
+        dip_deg: Some(0.25),
+        text: DEFAULT_LIMITS.into(),
+    }
 }
 
 /// Parses `g=0.003,b=300,dip=0.25` (any subset; the others keep their defaults; `off`
 /// turns a check off). Every error names the key.
-pub fn parse_limits(text: &str) -> Result<LimitSpec> {
-    let mut spec = LimitSpec { text: text.trim().to_string(), ..default_spec() };
+pub fn parse_limits(text: &str) -> Result<Limits<BLimit>> {
+    let mut spec = Limits { text: text.trim().to_string(), ..default_spec() };
     let mut seen: Vec<&str> = Vec::new();
     for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let Some((key, value)) = item.split_once('=') else {
@@ -126,12 +174,12 @@ pub fn parse_limits(text: &str) -> Result<LimitSpec> {
 }
 
 /// Sets check `key` (`g`, `b` or `dip`) of `spec` from one value.
-fn set_limit(spec: &mut LimitSpec, key: &str, given: &LimitValue) -> Result<()> {
+fn set_limit(spec: &mut Limits<BLimit>, key: &str, given: &LimitValue) -> Result<()> {
     let what = format!("limits {key}");
     let value = given.to_string();
     if matches!(value.to_ascii_lowercase().as_str(), "off" | "none") {
         match key {
-            "g" => spec.g = None,
+            "g" => spec.g_fraction = None,
             "b" => spec.b = None,
             _ => spec.dip_deg = None,
         }
@@ -164,7 +212,7 @@ fn set_limit(spec: &mut LimitSpec, key: &str, given: &LimitValue) -> Result<()> 
             if x >= 0.1 {
                 return Err(Error::input(&what, format!("{value:?} is {:.0} % of G: g is a fraction of G (0.003 = 3 mg)", x * 100.0)));
             }
-            spec.g = Some(x);
+            spec.g_fraction = Some(x);
         }
         "b" => {
             spec.b = Some(match (given, text.strip_suffix('%')) {

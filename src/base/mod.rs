@@ -13,6 +13,7 @@ pub mod geometry;
 pub mod information;
 pub mod iscwsa;
 pub mod limits;
+pub mod line_list;
 pub mod model;
 pub mod params;
 pub mod rng;

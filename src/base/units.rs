@@ -20,6 +20,38 @@ use serde::Serialize;
 /// Standard gravity (m/s²).
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
+/// How a triad's unit was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UnitSource {
+    /// Given by the user (`--h-units`, the page's field).
+    Given,
+    /// The calibration's meta (`h_units`, `g_units`).
+    Meta,
+    /// Inferred from the triad's field.
+    Inferred,
+    /// Not known: the check is made in field units.
+    Unknown,
+}
+
+impl UnitSource {
+    /// Whether nobody said the unit (inferred, or unknown).
+    pub fn assumed(self) -> bool {
+        matches!(self, UnitSource::Inferred | UnitSource::Unknown)
+    }
+}
+
+impl std::fmt::Display for UnitSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            UnitSource::Given => "given",
+            UnitSource::Meta => "meta",
+            UnitSource::Inferred => "inferred",
+            UnitSource::Unknown => "unknown",
+        })
+    }
+}
+
 /// The unit of one triad's corrected readings and of its `field`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FieldUnit {
@@ -27,8 +59,8 @@ pub struct FieldUnit {
     pub name: String,
     /// One unit in SI: nT (magnetometer) or m/s² (accelerometer); `None` when unknown.
     pub si: Option<f64>,
-    /// `given`, `meta`, `inferred` or `unknown`.
-    pub source: &'static str,
+    /// Given, meta, inferred or unknown.
+    pub source: UnitSource,
     /// How the unit was found, in words (always present for `inferred` and `unknown`).
     pub note: Option<String>,
 }
@@ -146,14 +178,15 @@ pub fn resolve(sensor: Sensor, field: f64, given: Option<&str>, meta: Option<&st
     };
     if let Some(t) = given.filter(|t| !t.trim().is_empty()) {
         let si = parse_unit(t, sensor, flag)?;
-        return Ok(FieldUnit { name: describe(si, sensor), si: Some(si), source: "given", note: None });
+        return Ok(FieldUnit { name: describe(si, sensor), si: Some(si), source: UnitSource::Given, note: None });
     }
     if let Some(t) = meta.filter(|t| !t.trim().is_empty()) {
         let key = format!("meta {}_units", sensor.letter());
         let si = parse_unit(t, sensor, &key)?;
-        return Ok(FieldUnit { name: describe(si, sensor), si: Some(si), source: "meta", note: None });
+        return Ok(FieldUnit { name: describe(si, sensor), si: Some(si), source: UnitSource::Meta, note: None });
     }
-    let inferred = |si: f64, why: String| FieldUnit { name: describe(si, sensor), si: Some(si), source: "inferred", note: Some(why) };
+    let inferred =
+        |si: f64, why: String| FieldUnit { name: describe(si, sensor), si: Some(si), source: UnitSource::Inferred, note: Some(why) };
     let f = short(field);
     Ok(match sensor {
         Sensor::Magnetometer if (1000.0..=100_000.0).contains(&field) => {
@@ -170,7 +203,7 @@ pub fn resolve(sensor: Sensor, field: f64, given: Option<&str>, meta: Option<&st
             _ => FieldUnit {
                 name: "field units".into(),
                 si: None,
-                source: "unknown",
+                source: UnitSource::Unknown,
                 note: Some(format!(
                     "the magnetometer's unit is unknown (field {f}{}): give the magnetometer's unit, e.g. nT, or 48500nT for a calibration normalized at a 48 500 nT lab",
                     if field == 1.0 { ", normalized" } else { "" }
@@ -187,7 +220,7 @@ pub fn resolve(sensor: Sensor, field: f64, given: Option<&str>, meta: Option<&st
         Sensor::Accelerometer => FieldUnit {
             name: "field units".into(),
             si: None,
-            source: "unknown",
+            source: UnitSource::Unknown,
             note: Some(format!("the accelerometer's unit is unknown (field {f}): give the accelerometer's unit, e.g. m/s2 or g")),
         },
     })

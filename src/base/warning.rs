@@ -1,7 +1,10 @@
-//! What a result says besides its numbers (reading a file, calibrating, applying). Each warning is data (a `code` and the
-//! figures behind it) with a neutral message; the CLI and the page add their own words
-//! for what the user should change (a flag, a field).
+//! What a result says besides its numbers (reading a file, calibrating, applying,
+//! correcting a survey). Each warning is data (a `code` and the figures behind it) with a
+//! neutral message; the CLI and the page add their own words for what the user should
+//! change (a flag, a field). A survey correction's warnings write only `code`, `run`,
+//! `lines`, `terms` and `message`: their other figures are `#[serde(skip)]`.
 
+use crate::base::line_list::{line_list, LineStyle};
 use crate::base::params::Sensor;
 use serde::{Deserialize, Serialize, Serializer};
 
@@ -104,6 +107,68 @@ pub enum Warning {
     NoPrediction,
     /// Applying: predicted errors without the shots' own reading noise.
     PredictionWithoutNoise,
+    /// Correcting: shots (`lines`) whose best axial component still misses the reference
+    /// total field and dip by more than `limit_sigma` σ.
+    AxialMisfit {
+        lines: Vec<usize>,
+        #[serde(skip)]
+        limit_sigma: f64,
+    },
+    /// Correcting: shots kept as measured (marked failed), the `reason`, and the reference
+    /// (`field` in field units, `dip_deg`) they were corrected against.
+    NotCorrected {
+        lines: Vec<usize>,
+        #[serde(skip)]
+        reason: String,
+        #[serde(skip)]
+        field: f64,
+        #[serde(skip)]
+        dip_deg: f64,
+    },
+    /// Correcting: MSA of a run stopped after `iterations` without converging.
+    MsaNotConverged {
+        run: String,
+        lines: Vec<usize>,
+        #[serde(skip)]
+        iterations: usize,
+    },
+    /// Correcting: all shots of a run within `span_deg` of one tool face (`toolface_deg`).
+    OneToolface {
+        run: String,
+        lines: Vec<usize>,
+        #[serde(skip)]
+        span_deg: f64,
+        #[serde(skip)]
+        toolface_deg: f64,
+    },
+    /// Correcting: MSA terms a run's shots do not resolve (posterior σ above half the
+    /// prior's), with the run's attitudes and per term why.
+    MsaUnresolved {
+        run: String,
+        lines: Vec<usize>,
+        terms: Vec<String>,
+        #[serde(skip)]
+        inclination_deg: [f64; 2],
+        #[serde(skip)]
+        azimuth_span_deg: f64,
+        #[serde(skip)]
+        azimuth_mid_deg: f64,
+        /// Per term in `terms`: `b_x (posterior σ 0.93 × prior): …`.
+        #[serde(skip)]
+        reasons: Vec<String>,
+    },
+    /// Correcting: shots corrected with an azimuth σ above `limit_deg`.
+    WeakAzimuth {
+        lines: Vec<usize>,
+        #[serde(skip)]
+        limit_deg: f64,
+    },
+    /// Correcting, a note: what the axial correction keeps and what it fits.
+    AxialKeepsTransverse,
+    /// Correcting, a note: MSA's b_z takes the run's axial interference.
+    MsaBzAbsorbsAxial,
+    /// Correcting, a note: the corrected azimuths' σ leaves the shots' noise out.
+    CorrectionWithoutNoise,
     /// A warning a calibration file carries that this version does not know (written by
     /// a newer drillcal), kept with its code and message.
     Other { original_code: String, text: String },
@@ -183,7 +248,7 @@ impl std::fmt::Display for Warning {
             Warning::GrossErrorsKept { lines, limit_sigma } => write!(
                 f,
                 "suspected gross errors kept in the fit (residuals beyond {limit_sigma:.1} robust σ) at {}",
-                line_list(lines)
+                line_list(lines, LineStyle::Ranges)
             ),
             Warning::NotStatic { rows_beyond, rows, limit_sigma } => write!(
                 f,
@@ -193,10 +258,10 @@ impl std::fmt::Display for Warning {
             Warning::Untestable { lines, max_leverage } => write!(
                 f,
                 "{}: cannot be checked for gross errors — the fit rests on these readings alone (leverage above {max_leverage}), so an error there is absorbed instead of showing; more orientations or repeated readings give the check redundancy",
-                line_list(lines)
+                line_list(lines, LineStyle::Ranges)
             ),
             Warning::ExclusionFailed { lines, reason } => {
-                write!(f, "leaving out the suspected gross error at {} would leave no usable fit ({reason}): kept", line_list(lines))
+                write!(f, "leaving out the suspected gross error at {} would leave no usable fit ({reason}): kept", line_list(lines, LineStyle::Ranges))
             }
             Warning::IgnoredColumns { columns } => write!(f, "columns kept and ignored: {}", columns.join(", ")),
             Warning::TemperatureOutOfRange { range_c, rows, lines } => write!(
@@ -204,7 +269,7 @@ impl std::fmt::Display for Warning {
                 "{rows} rows outside the calibration's temperature range {}–{} °C, corrected by extrapolating its model: {}",
                 range_c[0],
                 range_c[1],
-                line_list(lines)
+                line_list(lines, LineStyle::Ranges)
             ),
             Warning::FarFromReference { sensor, median, reference, units } => write!(
                 f,
@@ -214,18 +279,18 @@ impl std::fmt::Display for Warning {
                 significant(*reference)
             ),
             Warning::Preamble { lines } => {
-                write!(f, "{} above the header skipped: neither column names nor readings", line_list(lines))
+                write!(f, "{} above the header skipped: neither column names nor readings", line_list(lines, LineStyle::Ranges))
             }
             Warning::ColumnsReadAs { sensor, line, columns } => {
                 let l = sensor.letter();
                 write!(f, "line {line}: {} read as the {sensor} ({l}x, {l}y, {l}z)", columns.join(", "))
             }
-            Warning::UnitsRow { lines } => write!(f, "{} under the header skipped: every cell non-numeric (units)", line_list(lines)),
+            Warning::UnitsRow { lines } => write!(f, "{} under the header skipped: every cell non-numeric (units)", line_list(lines, LineStyle::Ranges)),
             Warning::DecimalComma { separator, line } => {
                 let sep = if separator == "\t" { "tabs".to_string() } else { format!("'{separator}'") };
                 write!(f, "numbers with a decimal comma read as decimals (columns separated by {sep}), from line {line}")
             }
-            Warning::RepeatedHeader { lines } => write!(f, "{} repeating the header skipped", line_list(lines)),
+            Warning::RepeatedHeader { lines } => write!(f, "{} repeating the header skipped", line_list(lines, LineStyle::Ranges)),
             Warning::TemperatureConstant { low_c, high_c, min_span_c } => {
                 if low_c == high_c {
                     write!(f, "temperature {low_c:.1} °C throughout: no temperature model")
@@ -269,6 +334,50 @@ impl std::fmt::Display for Warning {
             }
             Warning::PredictionWithoutNoise => {
                 f.write_str("predicted errors without the shots' reading noise: the calibration has no noise estimate")
+            }
+            Warning::AxialMisfit { lines, limit_sigma } => write!(
+                f,
+                "line(s) {}: even the best axial component misses the reference total field and dip by more than {limit_sigma}σ: interference across the tool, or a wrong reference; the QC after correction says which",
+                line_list(lines, LineStyle::Numbers)
+            ),
+            Warning::NotCorrected { lines, reason, field, dip_deg } => write!(
+                f,
+                "line(s) {} not corrected (kept as measured, marked failed): {reason}; reference {field} field units, dip {dip_deg}°",
+                line_list(lines, LineStyle::Numbers)
+            ),
+            Warning::MsaNotConverged { run, iterations, .. } => write!(
+                f,
+                "run {run}: MSA stopped after {iterations} iterations without converging: its terms and corrected shots are the last iterate"
+            ),
+            Warning::OneToolface { run, lines, span_deg, toolface_deg } => write!(
+                f,
+                "run {run} (lines {}): all {} shots within {span_deg:.1}° of tool face {toolface_deg:.1}°: a transverse bias or scale factor cannot be told from the Earth field's transverse component without turning the tool",
+                line_list(lines, LineStyle::Numbers),
+                lines.len()
+            ),
+            Warning::MsaUnresolved { run, lines, terms, inclination_deg, azimuth_span_deg, azimuth_mid_deg, reasons } => write!(
+                f,
+                "run {run}: {} not resolved by its {} shots (inclination {:.1}–{:.1}°, azimuth within {azimuth_span_deg:.1}° of {azimuth_mid_deg:.1}°); kept near the calibration's values by the prior — {}",
+                terms.join(", "),
+                lines.len(),
+                inclination_deg[0],
+                inclination_deg[1],
+                reasons.join("; ")
+            ),
+            Warning::WeakAzimuth { lines, limit_deg } => write!(
+                f,
+                "{} shot(s) corrected with an azimuth σ above {limit_deg}° (lines {}): weak, not to be trusted as corrected",
+                lines.len(),
+                line_list(lines, LineStyle::Numbers)
+            ),
+            Warning::AxialKeepsTransverse => f.write_str(
+                "axial correction: per shot, gravity and the transverse field are kept and the axial component is the one that best fits the reference total field and dip",
+            ),
+            Warning::MsaBzAbsorbsAxial => f.write_str(
+                "MSA: b_z absorbs the run's axial interference (the drill string's field along the tool is a constant Bz bias along a run), so its estimate is the sensor's residual b_z plus that field and its prior σ includes the axial allowance",
+            ),
+            Warning::CorrectionWithoutNoise => {
+                f.write_str("the calibration has no reading-noise estimate: the corrected azimuths' σ leaves the shots' own noise out")
             }
             Warning::Other { text, .. } => f.write_str(text),
         }
@@ -317,21 +426,6 @@ fn float_round(x: f64, n: i32) -> f64 {
     (x * p).round() / p
 }
 
-/// `line 4`, `lines 1–3, 7`: consecutive lines as ranges, at most eight ranges shown.
-fn line_list(lines: &[usize]) -> String {
-    let mut runs: Vec<(usize, usize)> = vec![];
-    for &n in lines {
-        match runs.last_mut() {
-            Some((_, end)) if *end + 1 == n => *end = n,
-            _ => runs.push((n, n)),
-        }
-    }
-    let shown: Vec<String> = runs.iter().take(8).map(|&(a, b)| if a == b { a.to_string() } else { format!("{a}–{b}") }).collect();
-    let more = if runs.len() > 8 { format!(" … ({} lines in all)", lines.len()) } else { String::new() };
-    let word = if lines.len() == 1 { "line" } else { "lines" };
-    format!("{word} {}{more}", shown.join(", "))
-}
-
 /// Serializes warnings as objects: `code`, the warning's figures, and `message`.
 pub fn serialize_all<S: Serializer>(warnings: &[Warning], s: S) -> Result<S::Ok, S::Error> {
     #[derive(Serialize)]
@@ -341,6 +435,11 @@ pub fn serialize_all<S: Serializer>(warnings: &[Warning], s: S) -> Result<S::Ok,
         message: String,
     }
     s.collect_seq(warnings.iter().map(|w| WithMessage { warning: w, message: w.to_string() }))
+}
+
+/// Serializes notes as their messages alone (a list of strings).
+pub fn serialize_messages<S: Serializer>(notes: &[Warning], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(notes.iter().map(ToString::to_string))
 }
 
 /// Reads `warnings[]` back: each entry by its `code` (its `message` is derived and not

@@ -22,7 +22,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1e-3)]
     noise_h: f64,
     /// Output format
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = super::TABLE_JSON, default_value = "table")]
     format: Format,
 }
 

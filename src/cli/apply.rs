@@ -2,18 +2,14 @@
 //! against the reference field, as a table, JSON or CSV.
 
 use super::io::{open_file, print, print_json, read_text, PlaceArgs};
+use super::{Format, Formats};
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use drillcal::base::limits::Check;
 use drillcal::base::limits::DEFAULT_LIMITS;
 use drillcal::field::apply::{apply_parsed, ApplyOptions, ApplyReport};
+use drillcal::field::correct::Method;
 use drillcal::{base::dip, field::calfile};
 use std::fmt::Write;
-
-/// Output format of `apply`.
-#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ApplyFormat {
-    Table,
-    Json,
-    Csv,
-}
 
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
@@ -43,11 +39,11 @@ pub struct Args {
     #[arg(long)]
     g_units: Option<String>,
     /// Output format
-    #[arg(long, value_enum, default_value_t = ApplyFormat::Table)]
-    format: ApplyFormat,
+    #[arg(long, value_parser = Formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
+    format: Format,
     /// Survey correction against the reference: axial (per shot, the axial field) or msa (per run, the magnetometer's residual errors) [default: none]
-    #[arg(long, value_parser = ["axial", "msa"])]
-    correct: Option<String>,
+    #[arg(long, value_parser = PossibleValuesParser::new(["axial", "msa"]).try_map(|s| s.parse::<Method>()))]
+    correct: Option<Method>,
     /// The reference's 1σ: f (nT, or a share of the field: 0.27%) and dip (degrees) common to a run, f_random and dip_random per shot
     #[arg(long, value_name = "KEY=VALUE,…", default_value = drillcal::field::correct::sigma::DEFAULT_REFERENCE_SIGMA)]
     reference_sigma: String,
@@ -89,9 +85,9 @@ pub fn run(a: Args) -> Result<(), String> {
         other => super::io::error_line(&other),
     })?;
     match a.format {
-        ApplyFormat::Json => print_json(&r)?,
-        ApplyFormat::Csv => print(&r.csv()),
-        ApplyFormat::Table => print(&(table(&r) + &super::correction::table(&r))),
+        Format::Json => print_json(&r)?,
+        Format::Csv => print(&r.csv()),
+        _ => print(&(table(&r) + &super::correction::table(&r))), // table: the parser takes table, json and csv only
     }
     Ok(())
 }
@@ -165,7 +161,7 @@ fn table(r: &ApplyReport) -> String {
         "Δdip"
     );
     for row in &r.rows {
-        let result = if row.pass { "pass".to_string() } else { format!("FAIL {}", row.failed.join(", ")) };
+        let result = if row.pass { "pass".to_string() } else { format!("FAIL {}", Check::join(&row.failed, ", ")) };
         let _ = writeln!(
             o,
             "{:>6} {:>7} {:>8} {:>7} {:>7} {:>9} {:>11} {:>8} {:>9} {:>10} {:>7}  {result}",

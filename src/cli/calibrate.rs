@@ -27,7 +27,7 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true)]
     h_axes: Option<String>,
     /// Output format
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = super::TABLE_JSON, default_value = "table")]
     format: Format,
     /// Also write the corrected readings to this CSV
     #[arg(long, value_name = "OUT.csv")]
@@ -104,7 +104,7 @@ pub fn run(a: Args) -> Result<(), String> {
     }
     match a.format {
         Format::Json => print_json(&r)?,
-        Format::Table => print(&table(&r)),
+        _ => print(&table(&r)), // the parser takes table and json only
     }
     Ok(())
 }

@@ -13,7 +13,7 @@ pub struct Args {
     /// The later calibration file
     new: String,
     /// Output format
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = super::TABLE_JSON, default_value = "table")]
     format: Format,
 }
 
@@ -23,7 +23,7 @@ pub fn run(a: Args) -> Result<(), String> {
     let c = compare(&old, &new).map_err(|x| x.to_string())?;
     match a.format {
         Format::Json => print_json(&c)?,
-        Format::Table => print(&table(&c, &a.old, &a.new)),
+        _ => print(&table(&c, &a.old, &a.new)), // the parser takes table and json only
     }
     Ok(())
 }

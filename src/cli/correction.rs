@@ -32,7 +32,7 @@ pub fn table(r: &ApplyReport) -> String {
         let result = match (k.pass, k.weak) {
             (true, false) => "pass".to_string(),
             (true, true) => "pass, WEAK".to_string(),
-            (false, w) => format!("FAIL {}{}", k.failed.join(", "), if w { ", WEAK" } else { "" }),
+            (false, w) => format!("FAIL {}{}", drillcal::base::limits::Check::join(&k.failed, ", "), if w { ", WEAK" } else { "" }),
         };
         let _ = writeln!(
             o,
@@ -71,7 +71,7 @@ pub fn table(r: &ApplyReport) -> String {
         let _ = writeln!(o, "note: {n}");
     }
     for w in &c.warnings {
-        let _ = writeln!(o, "warning: {}", w.message);
+        let _ = writeln!(o, "warning: {w}");
     }
     o
 }

@@ -2,17 +2,11 @@
 //! this module's sensor terms, as a table, JSON or IPM text.
 
 use super::io::{print, print_json, read_text};
+use super::{Format, Formats};
 use drillcal::field::calfile;
 use drillcal::field::calfile::UnitOptions;
 use drillcal::field::well::model::ErrorModel;
 use std::fmt::Write;
-
-#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ModelFormat {
-    Table,
-    Json,
-    Ipm,
-}
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -28,8 +22,8 @@ pub struct Args {
     #[arg(long)]
     g_units: Option<String>,
     /// Output format
-    #[arg(long, value_enum, default_value_t = ModelFormat::Table)]
-    format: ModelFormat,
+    #[arg(long, value_parser = Formats(&[Format::Table, Format::Json, Format::Ipm]), default_value = "table")]
+    format: Format,
 }
 
 pub fn run(a: Args) -> Result<(), String> {
@@ -39,9 +33,9 @@ pub fn run(a: Args) -> Result<(), String> {
     let o = UnitOptions { g_units: a.g_units, h_units: a.h_units, lab: None };
     let m = ErrorModel::from_calibration(&cal, previous.as_ref(), &o).map_err(|x| super::io::error_line(&x))?;
     match a.format {
-        ModelFormat::Json => print_json(&m.to_json())?,
-        ModelFormat::Ipm => print(&m.to_ipm()),
-        ModelFormat::Table => print(&table(&m)),
+        Format::Json => print_json(&m.to_json())?,
+        Format::Ipm => print(&m.to_ipm()),
+        _ => print(&table(&m)), // table: the parser takes table, json and ipm only
     }
     Ok(())
 }

@@ -12,6 +12,7 @@ mod simulate;
 mod simulate_survey;
 mod uncertainty;
 
+use clap::builder::TypedValueParser;
 use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 use std::process::ExitCode;
 
@@ -54,11 +55,34 @@ enum Command {
     },
 }
 
-/// Output format of the commands that print a result.
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+/// Output format of the commands that print a result; each command takes those it can
+/// write, as its `--format` parser ([`Formats`]) says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Table,
     Json,
+    Csv,
+    Ipm,
+}
+
+/// Formats every command with `--format` writes.
+pub const TABLE_JSON: Formats = Formats(&[Format::Table, Format::Json]);
+
+/// A `--format` parser that takes only these formats (and lists only them in `--help` and
+/// in the error for another value).
+#[derive(Clone, Copy)]
+pub struct Formats(pub &'static [Format]);
+
+impl TypedValueParser for Formats {
+    type Value = Format;
+    fn parse_ref(&self, cmd: &clap::Command, arg: Option<&clap::Arg>, value: &std::ffi::OsStr) -> Result<Format, clap::Error> {
+        let words: Vec<clap::builder::PossibleValue> = self.0.iter().filter_map(ValueEnum::to_possible_value).collect();
+        let word = clap::builder::PossibleValuesParser::new(words).parse_ref(cmd, arg, value)?;
+        Format::from_str(&word, false).map_err(|_| clap::Error::new(clap::error::ErrorKind::InvalidValue).with_cmd(cmd))
+    }
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        Some(Box::new(self.0.iter().filter_map(ValueEnum::to_possible_value)))
+    }
 }
 
 /// glibc maps a buffer of at least `M_MMAP_THRESHOLD` bytes on its own and unmaps it when

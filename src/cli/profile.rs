@@ -37,7 +37,7 @@ pub struct Args {
     #[arg(long, default_value_t = 4, requires = "optimize")]
     rolls: usize,
     /// Output format
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = super::TABLE_JSON, default_value = "table")]
     format: Format,
 }
 

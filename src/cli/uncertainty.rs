@@ -2,17 +2,11 @@
 //! positions and the ISCWSA position uncertainty at every station.
 
 use super::io::{print, print_json, read_text, PlaceArgs};
+use super::{Format, Formats};
 use drillcal::field::well::model::ErrorModel;
 use drillcal::field::well::survey::{self, HeaderOptions};
 use drillcal::field::well::{csv, uncertainty, Uncertainty};
 use std::fmt::Write;
-
-#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum UncertaintyFormat {
-    Table,
-    Json,
-    Csv,
-}
 
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
@@ -37,8 +31,8 @@ pub struct Args {
     #[command(flatten)]
     place: PlaceArgs,
     /// Output format
-    #[arg(long, value_enum, default_value_t = UncertaintyFormat::Table)]
-    format: UncertaintyFormat,
+    #[arg(long, value_parser = Formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
+    format: Format,
 }
 
 pub fn run(a: Args) -> Result<(), String> {
@@ -61,9 +55,9 @@ pub fn run(a: Args) -> Result<(), String> {
     let s = survey::parse(&read_text(&a.survey)?, &o).map_err(|x| format!("{}: {}", a.survey, super::io::error_line(&x)))?;
     let u = uncertainty(&s, &m.terms, &m.short_name, a.sigma).map_err(|x| x.to_string())?;
     match a.format {
-        UncertaintyFormat::Json => print_json(&u)?,
-        UncertaintyFormat::Csv => print(&csv(&u)),
-        UncertaintyFormat::Table => print(&table(&u)),
+        Format::Json => print_json(&u)?,
+        Format::Csv => print(&csv(&u)),
+        _ => print(&table(&u)), // table: the parser takes table, json and csv only
     }
     Ok(())
 }

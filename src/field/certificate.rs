@@ -9,10 +9,11 @@
 
 use crate::base::error::Result;
 use crate::base::iscwsa::{ErrorModelRatios, ERROR_MODEL};
+use crate::base::limits::Limits;
 use crate::base::params::{Sensor, PARAM_NAMES};
 use crate::base::units::FieldUnit;
 use crate::calibrate::report::DipSource;
-use crate::field::apply::{ApplyReport, Limits, Reference, TableErrors};
+use crate::field::apply::{ApplyReport, Reference, TableErrors};
 use crate::field::calfile::{lab_units, Calibration, LabUnits, TriadFile, UnitOptions};
 use serde::Serialize;
 use std::collections::BTreeMap;

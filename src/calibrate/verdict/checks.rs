@@ -3,7 +3,8 @@
 //! temperature and the error model.
 
 use super::{Code, Reason, Status, ACCEPTANCE_SHARE, B_FRACTION_UNKNOWN_UNIT, DIP_MIN_DEG, DIP_SIGMA, ERROR_MODEL_RATIO, MIN_DOF};
-use crate::base::limits::{BLimit, LimitSpec};
+use crate::base::limits::{BLimit, Limits};
+use crate::base::line_list::{line_list, LineStyle};
 use crate::base::params::Sensor;
 use crate::base::units;
 use crate::base::warning::Warning;
@@ -15,13 +16,6 @@ fn triads(r: &Report) -> impl Iterator<Item = (Sensor, &TriadReport)> {
     [(Sensor::Accelerometer, &r.accelerometer), (Sensor::Magnetometer, &r.magnetometer)]
         .into_iter()
         .filter_map(|(s, t)| Some((s, t.as_ref()?)))
-}
-
-/// `line 4`, `lines 3, 7, 9` (the first eight, then how many in all).
-fn lines_text(lines: &[usize]) -> String {
-    let shown: Vec<String> = lines.iter().take(8).map(|l| l.to_string()).collect();
-    let more = if lines.len() > 8 { format!(" … ({} in all)", lines.len()) } else { String::new() };
-    format!("{} {}{more}", if lines.len() == 1 { "line" } else { "lines" }, shown.join(", "))
 }
 
 /// Non-convergence and unobservable parameters (fail); nearly unobservable ones (review).
@@ -84,7 +78,7 @@ pub fn gross_errors(r: &Report, many_rows: bool) -> Vec<Reason> {
         let worst = r.excluded_rows.iter().map(|e| e.residual_sigma).fold(0.0, f64::max);
         let m = format!(
             "{} left out as suspected gross errors (up to {worst:.1} robust σ) — check the table at those orientations, or read them again",
-            lines_text(&lines)
+            line_list(&lines, LineStyle::Each)
         );
         let mut reason = Reason::new(Code::GrossErrors, Status::Review, m).measured(lines.len() as f64, 0.0);
         reason.lines = lines.into_iter().take(100).collect();
@@ -111,7 +105,7 @@ pub fn gross_errors(r: &Report, many_rows: bool) -> Vec<Reason> {
                 Code::GrossErrors,
                 Status::Review,
                 lines,
-                format!("{} suspected gross errors, kept in the fit — check them", lines_text(lines)),
+                format!("{} suspected gross errors, kept in the fit — check them", line_list(lines, LineStyle::Each)),
             ),
             Warning::Untestable { lines, .. } => (
                 Code::Untestable,
@@ -119,14 +113,17 @@ pub fn gross_errors(r: &Report, many_rows: bool) -> Vec<Reason> {
                 lines,
                 format!(
                     "{} cannot be checked for gross errors (the fit rests on them alone) — repeat those orientations or add others",
-                    lines_text(lines)
+                    line_list(lines, LineStyle::Each)
                 ),
             ),
             Warning::ExclusionFailed { lines, .. } => (
                 Code::Untestable,
                 Status::Review,
                 lines,
-                format!("{} look like gross errors but the fit cannot do without them — read them again", lines_text(lines)),
+                format!(
+                    "{} look like gross errors but the fit cannot do without them — read them again",
+                    line_list(lines, LineStyle::Each)
+                ),
             ),
             _ => continue,
         };
@@ -159,7 +156,7 @@ pub fn redundancy(r: &Report) -> Vec<Reason> {
 type BLimitInField = (f64, Option<String>);
 
 /// The Btotal acceptance limit in the magnetometer's own field units.
-fn b_limit_in_field_units(r: &Report, spec: &LimitSpec) -> Option<BLimitInField> {
+fn b_limit_in_field_units(r: &Report, spec: &Limits<BLimit>) -> Option<BLimitInField> {
     let (t, b) = r.magnetometer.as_ref().zip(spec.b)?;
     let meta = r.meta.get("h_units").map(String::as_str);
     let si = units::resolve(Sensor::Magnetometer, t.field, None, meta, None).ok().and_then(|u| u.si);
@@ -175,9 +172,9 @@ fn b_limit_in_field_units(r: &Report, spec: &LimitSpec) -> Option<BLimitInField>
 }
 
 /// The module on its own calibration data against half the field acceptance limits.
-pub fn acceptance(r: &Report, spec: &LimitSpec) -> Vec<Reason> {
+pub fn acceptance(r: &Report, spec: &Limits<BLimit>) -> Vec<Reason> {
     let mut out = Vec::new();
-    let (g, b, dip) = (spec.g, b_limit_in_field_units(r, spec), spec.dip_deg);
+    let (g, b, dip) = (spec.g_fraction, b_limit_in_field_units(r, spec), spec.dip_deg);
     if let (Some(lim), Some(std)) = (dip, r.quality.dip_std_deg.filter(|_| r.accelerometer.is_some() && r.magnetometer.is_some())) {
         let half = ACCEPTANCE_SHARE * lim;
         if std > half {

@@ -20,7 +20,7 @@ pub use reason::{Code, Reason, Status, Verdict};
 
 use super::report::Report;
 use super::Options;
-use crate::base::limits::LimitSpec;
+use crate::base::limits::{BLimit, Limits};
 use crate::base::samples::Samples;
 
 /// Motion: the lag-1 autocorrelation of the modulus residual over consecutive readings
@@ -54,7 +54,7 @@ pub const MAPPING_ROWS: usize = 4000;
 
 /// Judges the finished report `r` of the calibration of `s` and puts the verdict in it;
 /// the warnings that suggest an axis mapping then suggest the joint one.
-pub fn attach(s: &Samples, o: &Options, limits: &LimitSpec, r: &mut Report) {
+pub fn attach(s: &Samples, o: &Options, limits: &Limits<BLimit>, r: &mut Report) {
     let d = mapping::diagnose(s, o, r);
     r.verdict = judge_with(s, limits, r, &d);
     mapping::reconcile(&mut r.warnings, &d);
@@ -62,11 +62,11 @@ pub fn attach(s: &Samples, o: &Options, limits: &LimitSpec, r: &mut Report) {
 
 /// Judges a finished calibration of `s` (every row of the file) made with options `o`;
 /// `limits` are the field acceptance limits (`--limits`, as for `apply`).
-pub fn judge(s: &Samples, o: &Options, limits: &LimitSpec, r: &Report) -> Verdict {
+pub fn judge(s: &Samples, o: &Options, limits: &Limits<BLimit>, r: &Report) -> Verdict {
     judge_with(s, limits, r, &mapping::diagnose(s, o, r))
 }
 
-fn judge_with(s: &Samples, limits: &LimitSpec, r: &Report, mapping: &mapping::Diagnosis) -> Verdict {
+fn judge_with(s: &Samples, limits: &Limits<BLimit>, r: &Report, mapping: &mapping::Diagnosis) -> Verdict {
     let mut reasons = checks::fit(r);
     if mapping.clean {
         // a mapping fault makes the data's dip, its residuals and its gross errors meaningless

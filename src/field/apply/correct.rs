@@ -6,9 +6,10 @@
 //! every nT figure of `--reference-sigma` and `--msa-drift` is used as written), in field
 //! units otherwise (then those sizes must be shares of the field, `f=0.27%`).
 
-use super::{ApplyOptions, Limits, Reference, Row, Used};
+use super::{ApplyOptions, Basis, Row, Triads, Used};
 use crate::base::samples::Samples;
-use crate::field::correct::{self, sigma, Correction, Method, Mode, Setup, Shot};
+use crate::base::warning::Warning;
+use crate::field::correct::{self, sigma, Correction, Method, MsaPrior, Setup, Shot};
 use crate::{Error, Result};
 use nalgebra::Vector3;
 
@@ -41,22 +42,11 @@ fn sensor_se(t: Option<Used>, scale: f64) -> [Option<f64>; 6] {
     [bias[0], bias[1], bias[2], sc[0], sc[1], sc[2]]
 }
 
-/// Runs the correction `o.correct` asks for over `rows` (none without it).
-#[allow(clippy::too_many_arguments)]
-pub(super) fn run(
-    o: &ApplyOptions,
-    s: &Samples,
-    rows: &[Row],
-    g: Option<Used>,
-    h: Option<Used>,
-    reference: &Reference,
-    limits: &Limits,
-    unit_known: bool,
-    h_scale: f64,
-    noise: (Option<f64>, Option<f64>),
-) -> Result<Option<Correction>> {
-    let Some(mode) = o.correct.as_deref() else { return Ok(None) };
-    let mode: Mode = mode.parse()?;
+/// Runs the correction `o.correct` asks for over `rows` (none without it), against the
+/// reference and limits of `basis`, with the triads' calibrations and noise.
+pub(super) fn run(o: &ApplyOptions, s: &Samples, rows: &[Row], t: &Triads, basis: &Basis) -> Result<Option<Correction>> {
+    let Some(method) = o.correct else { return Ok(None) };
+    let (g, h, reference) = (t.g, t.h, &basis.reference);
     if g.is_none() || h.is_none() {
         return Err(Error::input(
             "correct",
@@ -74,16 +64,25 @@ pub(super) fn run(
             return Err(Error::csv(s.line(i), None, Some("md"), format!("measured depth {} must be a number ≥ 0", md[i])));
         }
     }
-    let nt = unit_known.then_some(1.0);
+    let nt = basis.h_unit.as_ref().is_some_and(|u| u.si.is_some()).then_some(1.0);
     let sigma = sigma::parse_reference_sigma(o.reference_sigma.as_ref().map(sigma::SizesGiven::text).as_deref())?.resolve(field, nt)?;
+    let msa = match method {
+        Method::Axial => None,
+        Method::Msa => {
+            let drift = sigma::parse_drift(o.msa_drift.as_ref().map(sigma::SizesGiven::text).as_deref())?.resolve(field, nt)?;
+            Some(MsaPrior { sd: sigma::prior_sd(sensor_se(h, basis.h_scale), &drift), drift: Some(drift) })
+        }
+    };
     let setup = Setup {
         field,
         dip_deg,
         sigma,
-        noise_g: corrected_noise(g, noise.0, 1.0),
-        noise_h: corrected_noise(h, noise.1, h_scale),
+        noise_g: corrected_noise(g, t.noise_g, 1.0),
+        noise_h: corrected_noise(h, t.noise_h, basis.h_scale),
         weak_azimuth_deg: o.weak_azimuth_deg.unwrap_or(WEAK_AZIMUTH_DEG),
-        limits: correct::Limits { g_ref: reference.g, g: limits.g, b: limits.b, dip_deg: limits.dip_deg },
+        g_ref: reference.g,
+        limits: basis.limits.clone(),
+        msa,
     };
     let mut shots = Vec::with_capacity(rows.len());
     for r in rows {
@@ -93,16 +92,9 @@ pub(super) fn run(
         shots.push(Shot { line: r.line, g: Vector3::from(gv), h: Vector3::from(hv) });
     }
     let runs: Option<Vec<String>> = s.run.as_ref().map(|_| (0..s.len()).map(|i| s.run_of(i).unwrap_or("").to_string()).collect());
-    let method = match mode {
-        Mode::Axial => Method::Axial,
-        Mode::Msa => {
-            let drift = sigma::parse_drift(o.msa_drift.as_ref().map(sigma::SizesGiven::text).as_deref())?.resolve(field, nt)?;
-            Method::Msa { prior: sigma::prior_sd(sensor_se(h, h_scale), &drift), drift: Some(drift) }
-        }
-    };
     let mut c = correct::correct(&shots, runs.as_deref(), &setup, method)?;
-    if noise.0.is_none() || noise.1.is_none() {
-        c.notes.push("the calibration has no reading-noise estimate: the corrected azimuths' σ leaves the shots' own noise out".into());
+    if t.noise_g.is_none() || t.noise_h.is_none() {
+        c.notes.push(Warning::CorrectionWithoutNoise);
     }
     Ok(Some(c))
 }

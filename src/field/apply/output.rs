@@ -1,6 +1,7 @@
 //! An applied run as CSV (`drillcal apply --format csv`, the page's download).
 
 use super::ApplyReport;
+use crate::base::limits::Check;
 use std::fmt::Write;
 
 fn opt(x: Option<f64>) -> String {
@@ -57,7 +58,7 @@ impl ApplyReport {
                 opt(row.b_total_diff),
                 opt(row.dip_diff_deg),
                 row.pass.to_string(),
-                row.failed.join(";"),
+                Check::join(&row.failed, ";"),
                 opt(row.inclination_error_deg),
                 opt(row.azimuth_error_deg),
                 opt(row.toolface_error_deg),
@@ -81,7 +82,7 @@ impl ApplyReport {
                     opt(c.and_then(|c| c.b_total)),
                     opt(c.and_then(|c| c.dip_deg)),
                     c.is_some_and(|c| c.pass),
-                    c.map(|c| c.failed.join(";")).unwrap_or_default()
+                    c.map(|c| Check::join(&c.failed, ";")).unwrap_or_default()
                 );
             }
             s.push('\n');

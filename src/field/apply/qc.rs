@@ -4,7 +4,7 @@
 
 use super::ApplyOptions;
 use crate::base::error::{Error, Result};
-use crate::base::limits::{BLimit, LimitSpec};
+use crate::base::limits::{BLimit, Limits};
 use crate::base::params::Sensor;
 use crate::base::units::{self, FieldUnit};
 use crate::field::calfile::Calibration;
@@ -30,41 +30,61 @@ pub struct WmmReference {
     pub field: crate::base::dip::FieldAt,
 }
 
+/// Where a reference figure came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Source {
+    /// Given by the user.
+    #[serde(rename = "user")]
+    User,
+    /// The World Magnetic Model at the survey's place and date.
+    #[serde(rename = "WMM")]
+    Wmm,
+    /// The calibration's own field or dip (a check in the same lab).
+    #[serde(rename = "calibration")]
+    Calibration,
+    /// No such figure: the check is not made.
+    #[serde(rename = "none")]
+    Missing,
+}
+
+impl Source {
+    /// The word the JSON and the CSV write.
+    pub fn word(self) -> &'static str {
+        match self {
+            Source::User => "user",
+            Source::Wmm => "WMM",
+            Source::Calibration => "calibration",
+            Source::Missing => "none",
+        }
+    }
+}
+
+impl std::fmt::Display for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.word())
+    }
+}
+
 /// What each row is checked against.
 #[derive(Debug, Clone, Serialize)]
 pub struct Reference {
     /// Gravity G, in the accelerometer's units.
     pub g: Option<f64>,
-    /// `user` or `calibration` (the field the accelerometer was calibrated to).
-    pub g_source: &'static str,
+    /// User or calibration (the field the accelerometer was calibrated to).
+    pub g_source: Source,
     /// Total magnetic field, in `field_units`.
     pub field: Option<f64>,
     /// `nT` or `field units`.
     pub field_units: String,
-    /// `user`, `WMM`, `calibration` (the field the magnetometer was calibrated to) or `none`.
-    pub field_source: &'static str,
+    /// User, WMM, calibration (the field the magnetometer was calibrated to) or none.
+    pub field_source: Source,
     pub dip_deg: Option<f64>,
-    /// `user`, `WMM`, `calibration` (the dip the calibration used) or `none`.
-    pub dip_source: &'static str,
+    /// User, WMM, calibration (the dip the calibration used) or none.
+    pub dip_source: Source,
     pub wmm: Option<WmmReference>,
     /// Why the field is missing although a magnetometer is there.
     #[serde(skip)]
     pub field_missing: Option<String>,
-}
-
-/// The acceptance limits in the units of the check.
-#[derive(Debug, Clone, Serialize)]
-pub struct Limits {
-    /// |g_total − G| limit as a fraction of G; `None`: not checked.
-    pub g_fraction: Option<f64>,
-    /// The same in the accelerometer's units.
-    pub g: Option<f64>,
-    /// |b_total − field| limit, in `b_units`.
-    pub b: Option<f64>,
-    pub b_units: String,
-    pub dip_deg: Option<f64>,
-    /// The limits as given (`g=0.003,b=300,dip=0.25`).
-    pub text: String,
 }
 
 /// The reference: the user's figures, else the World Magnetic Model at `o.place`, else
@@ -72,12 +92,12 @@ pub struct Limits {
 pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>) -> Result<Reference> {
     let g_field = cal.accelerometer.as_ref().map(|t| t.field);
     let (g, g_source) = match (o.reference_g, g_field) {
-        (_, None) => (None, "none"),
+        (_, None) => (None, Source::Missing),
         (Some(x), Some(_)) => {
             crate::base::validate::field_modulus(x, "reference-g")?;
-            (Some(x), "user")
+            (Some(x), Source::User)
         }
-        (None, Some(f)) => (Some(f), "calibration"),
+        (None, Some(f)) => (Some(f), Source::Calibration),
     };
     let wmm = match &o.place {
         Some(p) => Some(WmmReference { place: p.clone(), field: crate::base::dip::field_at(p.lat_deg, p.lon_deg, p.height_m, &p.date)? }),
@@ -92,21 +112,21 @@ pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>
     };
     let mut field_missing = None;
     let (field, field_source) = match (cal.magnetometer.as_ref(), &o.reference_field) {
-        (None, _) => (None, "none"),
+        (None, _) => (None, Source::Missing),
         (Some(_), Some(text)) => match units::parse_quantity(text, Sensor::Magnetometer, "reference-field")? {
-            (x, None) => (Some(x), "user"),
+            (x, None) => (Some(x), Source::User),
             (x, Some(x_si)) => match si {
-                Some(_) => (Some(x * x_si), "user"),
+                Some(_) => (Some(x * x_si), Source::User),
                 None => return Err(Error::input("reference-field", unknown(format!("{text:?}")))),
             },
         },
         (Some(t), None) => match (&wmm, si) {
-            (Some(w), Some(_)) => (Some(w.field.total_field_nt), "WMM"),
+            (Some(w), Some(_)) => (Some(w.field.total_field_nt), Source::Wmm),
             (Some(w), None) => {
                 field_missing = Some(unknown(format!("the World Magnetic Model's field {:.0} nT", w.field.total_field_nt)));
-                (None, "none")
+                (None, Source::Missing)
             }
-            (None, _) => (Some(t.field * si.unwrap_or(1.0)), "calibration"),
+            (None, _) => (Some(t.field * si.unwrap_or(1.0)), Source::Calibration),
         },
     };
     // the calibration's own dip: the one it was given, else its calibrated rows' mean — not
@@ -118,11 +138,11 @@ pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>
     let (dip_deg, dip_source) = match (o.reference_dip_deg, &wmm, own_dip) {
         (Some(d), _, _) => {
             crate::base::validate::dip(d).map_err(|_| Error::input("reference-dip", format!("must be between -90° and 90°, got {d}")))?;
-            (Some(d), "user")
+            (Some(d), Source::User)
         }
-        (None, Some(w), _) => (Some(w.field.dip_deg), "WMM"),
-        (None, None, Some(d)) => (Some(d), "calibration"),
-        (None, None, None) => (None, "none"),
+        (None, Some(w), _) => (Some(w.field.dip_deg), Source::Wmm),
+        (None, None, Some(d)) => (Some(d), Source::Calibration),
+        (None, None, None) => (None, Source::Missing),
     };
     let both = cal.accelerometer.is_some() && cal.magnetometer.is_some();
     Ok(Reference {
@@ -132,7 +152,7 @@ pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>
         field_units: if si.is_some() { "nT".into() } else { "field units".into() },
         field_source,
         dip_deg: if both { dip_deg } else { None },
-        dip_source: if both { dip_source } else { "none" },
+        dip_source: if both { dip_source } else { Source::Missing },
         wmm,
         field_missing,
     })
@@ -140,7 +160,7 @@ pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>
 
 /// The limits in the units of the check; refuses a Btotal limit that cannot mean what it
 /// says (nT on a calibration of unknown unit, or a limit of 5 % of the field or more).
-pub fn limits(spec: &LimitSpec, r: &Reference, h_unit: Option<&FieldUnit>) -> Result<Limits> {
+pub fn limits(spec: &Limits<BLimit>, r: &Reference, h_unit: Option<&FieldUnit>) -> Result<Limits> {
     let si = h_unit.and_then(|u| u.si);
     let units_note = || h_unit.and_then(|u| u.note.clone()).unwrap_or_default();
     let b = match (spec.b, h_unit) {
@@ -189,8 +209,8 @@ pub fn limits(spec: &LimitSpec, r: &Reference, h_unit: Option<&FieldUnit>) -> Re
         }
     };
     Ok(Limits {
-        g_fraction: spec.g.filter(|_| r.g.is_some()),
-        g: spec.g.zip(r.g).map(|(f, g)| f * g),
+        g_fraction: spec.g_fraction.filter(|_| r.g.is_some()),
+        g: spec.g_fraction.zip(r.g).map(|(f, g)| f * g),
         b,
         b_units: r.field_units.clone(),
         dip_deg: spec.dip_deg.filter(|_| r.dip_deg.is_some()),

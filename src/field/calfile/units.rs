@@ -71,7 +71,7 @@ pub fn lab_units(cal: &Calibration, o: &UnitOptions) -> Result<LabUnits> {
         };
         let unit =
             units::resolve(t.sensor, t.field, given, cal.meta.get(&key).map(String::as_str), lab_field.as_ref().map(|f| f.total_field_nt))?;
-        if let Some(n) = unit.note.clone().filter(|_| unit.source != "given" && unit.source != "meta") {
+        if let Some(n) = unit.note.clone().filter(|_| unit.source.assumed()) {
             notes.push(n);
         }
         out.push(unit);

@@ -16,7 +16,8 @@
 //! σ grows without bound: such a shot is weak, and named.
 
 use super::angles::{self, Graded};
-use super::{lines_text, Corrected, Notice, Setup, Shot, SIGMA_FLOOR};
+use super::{Corrected, Setup, Shot, SIGMA_FLOOR};
+use crate::base::warning::Warning;
 use nalgebra::Vector3;
 
 /// Scan points over the search interval for the minima of J (each then refined).
@@ -64,7 +65,7 @@ fn eval(g: &Vector3<f64>, h: &Vector3<f64>, z: f64, field: f64, dip_ref: f64, w:
 
 /// The fitted axial component of a shot.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Fit {
+pub struct AxialFit {
     /// The corrected h_z (field units).
     pub z: f64,
     /// Gauss–Newton information `I` on z (1/field units²).
@@ -74,7 +75,7 @@ pub struct Fit {
 }
 
 /// The minimum of J nearest the measured h_z, or why there is none worth taking.
-pub fn fit(g: &Vector3<f64>, h: &Vector3<f64>, s: &Setup) -> Result<Fit, String> {
+pub fn fit(g: &Vector3<f64>, h: &Vector3<f64>, s: &Setup) -> Result<AxialFit, String> {
     let w = Weights::new(s, g);
     let (field, dip_ref) = (s.field, s.dip_ref());
     let bh = h.x.hypot(h.y);
@@ -110,7 +111,7 @@ pub fn fit(g: &Vector3<f64>, h: &Vector3<f64>, s: &Setup) -> Result<Fit, String>
             "its axial component is not determined: neither the total field nor the dip changes with it (the tool points magnetic east–west, near horizontal)".into(),
         );
     }
-    Ok(Fit { z, info, cost: e.r[0] * e.r[0] + e.r[1] * e.r[1] })
+    Ok(AxialFit { z, info, cost: e.r[0] * e.r[0] + e.r[1] * e.r[1] })
 }
 
 /// A root of a slope that is negative at `a` and not negative at `b`, to the last bits.
@@ -170,7 +171,7 @@ pub fn azimuth_variance(grad: &[f64; 7], s: &Setup) -> f64 {
 /// One shot's outcome.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AxialShot {
-    pub fit: Result<Fit, String>,
+    pub fit: Result<AxialFit, String>,
     /// Corrected azimuth and its σ (degrees); σ infinite where the azimuth is not defined.
     pub azimuth: Option<(f64, f64)>,
 }
@@ -199,7 +200,7 @@ impl AxialShot {
 }
 
 /// The shots that were not corrected, with why, as one warning per reason.
-pub(super) fn notices(shots: &[Shot], results: &[AxialShot], s: &Setup, out: &mut Vec<Notice>) {
+pub(super) fn notices(shots: &[Shot], results: &[AxialShot], s: &Setup, out: &mut Vec<Warning>) {
     let mut by_reason: Vec<(String, Vec<usize>)> = Vec::new();
     for (shot, r) in shots.iter().zip(results) {
         if let Err(why) = &r.fit {
@@ -217,29 +218,9 @@ pub(super) fn notices(shots: &[Shot], results: &[AxialShot], s: &Setup, out: &mu
     let misfit: Vec<usize> =
         shots.iter().zip(results).filter(|(_, r)| r.fit.as_ref().is_ok_and(|f| f.cost > MISFIT * MISFIT)).map(|(s, _)| s.line).collect();
     if !misfit.is_empty() {
-        out.push(Notice {
-            code: "axial_misfit",
-            run: None,
-            message: format!(
-                "line(s) {}: even the best axial component misses the reference total field and dip by more than {MISFIT}σ: interference across the tool, or a wrong reference; the QC after correction says which",
-                lines_text(&misfit)
-            ),
-            lines: misfit,
-            terms: Vec::new(),
-        });
+        out.push(Warning::AxialMisfit { lines: misfit, limit_sigma: MISFIT });
     }
-    for (why, lines) in by_reason {
-        out.push(Notice {
-            code: "not_corrected",
-            run: None,
-            message: format!(
-                "line(s) {} not corrected (kept as measured, marked failed): {why}; reference {} field units, dip {}°",
-                lines_text(&lines),
-                s.field,
-                s.dip_deg
-            ),
-            lines,
-            terms: Vec::new(),
-        });
+    for (reason, lines) in by_reason {
+        out.push(Warning::NotCorrected { lines, reason, field: s.field, dip_deg: s.dip_deg });
     }
 }

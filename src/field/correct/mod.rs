@@ -28,9 +28,11 @@ pub mod msa;
 mod resolve;
 pub mod sigma;
 
+use crate::base::limits::{Check, Limits};
+use crate::base::warning::{self, Warning};
 use crate::{Error, Result};
 use nalgebra::Vector3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 pub use sigma::{Drift, ReferenceSigma};
 
 /// One survey shot after the calibration: its file line, gravity and field (body frame).
@@ -41,38 +43,43 @@ pub struct Shot {
     pub h: Vector3<f64>,
 }
 
-/// The correction asked for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Mode {
+/// The correction asked for: `axial` or `msa` (the words of `--correct`, the page's
+/// options and the JSON's `mode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", try_from = "String")]
+pub enum Method {
     Axial,
     Msa,
 }
 
-impl std::str::FromStr for Mode {
+impl std::str::FromStr for Method {
     type Err = Error;
-    fn from_str(s: &str) -> Result<Mode> {
+    fn from_str(s: &str) -> Result<Method> {
         match s.trim().to_ascii_lowercase().as_str() {
-            "axial" => Ok(Mode::Axial),
-            "msa" => Ok(Mode::Msa),
+            "axial" => Ok(Method::Axial),
+            "msa" => Ok(Method::Msa),
             _ => Err(Error::input("correct", format!("{s:?} is not a correction: axial or msa"))),
         }
     }
 }
 
-/// QC limits of a corrected shot (those of `apply`, in the same units; `None`: not checked).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Limits {
-    /// Reference gravity and its limit (accelerometer units).
-    pub g_ref: Option<f64>,
-    pub g: Option<f64>,
-    /// Btotal limit (field units) and dip limit (degrees).
-    pub b: Option<f64>,
-    pub dip_deg: Option<f64>,
+impl TryFrom<String> for Method {
+    type Error = Error;
+    fn try_from(s: String) -> Result<Method> {
+        s.parse()
+    }
+}
+
+/// What MSA needs beyond [`Setup`]: the prior σ of `b_x b_y b_z s_x s_y s_z`
+/// ([`sigma::prior_sd`]) and the drift it was made with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MsaPrior {
+    pub sd: [f64; 6],
+    pub drift: Option<Drift>,
 }
 
 /// What both corrections need besides the shots.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Setup {
     /// Reference total field (field units) and dip (degrees).
     pub field: f64,
@@ -83,7 +90,12 @@ pub struct Setup {
     pub noise_h: f64,
     /// A corrected azimuth whose 1σ exceeds this (degrees) is weak.
     pub weak_azimuth_deg: f64,
+    /// Reference gravity (accelerometer units) for the Gtotal check.
+    pub g_ref: Option<f64>,
+    /// QC limits of a corrected shot: those of `apply`, in the same units.
     pub limits: Limits,
+    /// MSA's prior (`None`: only the axial correction can run).
+    pub msa: Option<MsaPrior>,
 }
 
 /// The smallest σ a misfit is divided by, relative to the field (or 1 rad): an exact
@@ -129,20 +141,20 @@ impl Setup {
         SIGMA_FLOOR * self.field
     }
     /// QC of a corrected shot: whether it passes and which checks failed.
-    fn qc(&self, g: &Vector3<f64>, h: &Vector3<f64>) -> (bool, Vec<&'static str>) {
+    fn qc(&self, g: &Vector3<f64>, h: &Vector3<f64>) -> (bool, Vec<Check>) {
         let l = &self.limits;
         let mut failed = Vec::new();
-        if let (Some(r), Some(lim)) = (l.g_ref, l.g) {
+        if let (Some(r), Some(lim)) = (self.g_ref, l.g) {
             if (g.norm() - r).abs() > lim {
-                failed.push("g_total");
+                failed.push(Check::GTotal);
             }
         }
         if l.b.is_some_and(|lim| (h.norm() - self.field).abs() > lim) {
-            failed.push("b_total");
+            failed.push(Check::BTotal);
         }
         if let Some(lim) = l.dip_deg {
             if (crate::base::geometry::dip(g, h).to_degrees() - self.dip_deg).abs() > lim {
-                failed.push("dip");
+                failed.push(Check::Dip);
             }
         }
         (failed.is_empty(), failed)
@@ -166,7 +178,7 @@ pub struct Corrected {
     pub weak: bool,
     /// QC of the corrected shot against the reference and limits.
     pub pass: bool,
-    pub failed: Vec<&'static str>,
+    pub failed: Vec<Check>,
 }
 
 impl Corrected {
@@ -181,7 +193,7 @@ impl Corrected {
             delta_bz: None,
             weak: true,
             pass: false,
-            failed: vec!["not_corrected"],
+            failed: vec![Check::NotCorrected],
         }
     }
     fn new(line: usize, s: &Setup, g: &Vector3<f64>, h: Vector3<f64>, az: Option<(f64, f64)>) -> Corrected {
@@ -238,18 +250,6 @@ pub struct Run {
     pub iterations: Option<usize>,
 }
 
-/// A warning of a correction: its code, the run and lines it is about, and in words.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Notice {
-    pub code: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub run: Option<String>,
-    pub lines: Vec<usize>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub terms: Vec<&'static str>,
-    pub message: String,
-}
-
 /// QC of the corrected shots, as section 7's QC counts it for the shots before correction.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CorrectedQc {
@@ -282,7 +282,7 @@ impl CorrectedQc {
 /// shot, their QC, and what the user must know.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Correction {
-    pub mode: Mode,
+    pub mode: Method,
     pub reference_sigma: ReferenceSigma,
     pub weak_azimuth_deg: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -290,19 +290,12 @@ pub struct Correction {
     pub runs: Vec<Run>,
     pub shots: Vec<Corrected>,
     pub qc: CorrectedQc,
-    pub warnings: Vec<Notice>,
-    pub notes: Vec<String>,
-}
-
-/// Which correction, with what it needs beyond [`Setup`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Method {
-    Axial,
-    /// The prior σ of `b_x b_y b_z s_x s_y s_z` ([`sigma::prior_sd`]) and the drift it used.
-    Msa {
-        prior: [f64; 6],
-        drift: Option<Drift>,
-    },
+    /// Each with `code`, `run`, `lines`, `terms` (MSA's unresolved ones) and `message`.
+    #[serde(serialize_with = "warning::serialize_all")]
+    pub warnings: Vec<Warning>,
+    /// What the method did, in words (written as the messages alone).
+    #[serde(serialize_with = "warning::serialize_messages")]
+    pub notes: Vec<Warning>,
 }
 
 /// Runs in the order they first appear: (label, indices of their shots).
@@ -332,10 +325,7 @@ pub fn correct(shots: &[Shot], runs: Option<&[String]>, setup: &Setup, method: M
     let groups = group_runs(shots.len(), runs);
     let mut out = vec![Corrected::uncorrected(0); shots.len()];
     let (mut run_reports, mut warnings, mut notes) = (Vec::new(), Vec::new(), Vec::new());
-    let (mode, drift) = match method {
-        Method::Axial => (Mode::Axial, None),
-        Method::Msa { drift, .. } => (Mode::Msa, drift),
-    };
+    let mut drift = None;
     match method {
         Method::Axial => {
             let results: Vec<axial::AxialShot> = shots.iter().map(|s| axial::axial_shot(s, setup)).collect();
@@ -365,42 +355,31 @@ pub fn correct(shots: &[Shot], runs: Option<&[String]>, setup: &Setup, method: M
                 out[i] = r.corrected(&shots[i], setup);
             }
             axial::notices(shots, &results, setup, &mut warnings);
-            notes.push(
-                "axial correction: per shot, gravity and the transverse field are kept and the axial component is the one that best fits the reference total field and dip".into(),
-            );
+            notes.push(Warning::AxialKeepsTransverse);
         }
-        Method::Msa { prior, .. } => {
+        Method::Msa => {
+            let Some(prior) = &setup.msa else {
+                return Err(Error::input("correct", "MSA needs the prior σ of the magnetometer's terms"));
+            };
+            drift = prior.drift;
             for (label, idx) in &groups {
                 let run_shots: Vec<Shot> = idx.iter().map(|&i| shots[i]).collect();
-                let r = msa::run(label, &run_shots, setup, &prior)?;
+                let r = msa::run(label, &run_shots, setup, &prior.sd)?;
                 for (k, &i) in idx.iter().enumerate() {
                     out[i] = r.shots[k].clone();
                 }
                 warnings.extend(resolve::notices(label, &run_shots, &r));
                 run_reports.push(r.report);
             }
-            notes.push(
-                "MSA: b_z absorbs the run's axial interference (the drill string's field along the tool is a constant Bz bias along a run), so its estimate is the sensor's residual b_z plus that field and its prior σ includes the axial allowance".into(),
-            );
+            notes.push(Warning::MsaBzAbsorbsAxial);
         }
     }
     let weak: Vec<usize> = out.iter().filter(|c| c.weak && c.azimuth_deg.is_some()).map(|c| c.line).collect();
     if !weak.is_empty() {
-        warnings.push(Notice {
-            code: "weak_azimuth",
-            run: None,
-            message: format!(
-                "{} shot(s) corrected with an azimuth σ above {}° (lines {}): weak, not to be trusted as corrected",
-                weak.len(),
-                setup.weak_azimuth_deg,
-                lines_text(&weak)
-            ),
-            lines: weak,
-            terms: Vec::new(),
-        });
+        warnings.push(Warning::WeakAzimuth { lines: weak, limit_deg: setup.weak_azimuth_deg });
     }
     Ok(Correction {
-        mode,
+        mode: method,
         reference_sigma: setup.sigma,
         weak_azimuth_deg: setup.weak_azimuth_deg,
         drift,
@@ -410,13 +389,4 @@ pub fn correct(shots: &[Shot], runs: Option<&[String]>, setup: &Setup, method: M
         warnings,
         notes,
     })
-}
-
-/// Lines in words: `3, 7, 12` (the first 20, then how many more).
-pub(crate) fn lines_text(lines: &[usize]) -> String {
-    let mut s: Vec<String> = lines.iter().take(20).map(|l| l.to_string()).collect();
-    if lines.len() > 20 {
-        s.push(format!("… {} more", lines.len() - 20));
-    }
-    s.join(", ")
 }

@@ -13,8 +13,9 @@
 //! the axial row, as a user leaves them out; MSA counts every shot.
 
 use super::sigma::{parse_drift, parse_reference_sigma, prior_sd};
-use super::{correct, Limits, Method, Setup, Shot};
+use super::{correct, Method, MsaPrior, Setup, Shot};
 use crate::base::geometry::wrap_deg;
+use crate::base::limits::Limits;
 use crate::simulate::survey::{survey, ReferenceError, SurveyOptions};
 use crate::simulate::TriadTruth;
 use crate::{Error, Result};
@@ -54,8 +55,17 @@ pub fn monte_carlo(levels_nt: &[f64], runs: usize, shots: usize, seed: u64) -> R
     let mag = TriadTruth::new(Matrix3::identity(), [0.0; 3], 30.0, F_NT);
     let sigma = parse_reference_sigma(None)?.resolve(F_NT, Some(1.0))?;
     let prior = prior_sd([None; 6], &parse_drift(None)?.resolve(F_NT, Some(1.0))?);
-    let setup =
-        Setup { field: F_NT, dip_deg: DIP_DEG, sigma, noise_g: 1e-3, noise_h: 30.0, weak_azimuth_deg: 1.0, limits: Limits::default() };
+    let setup = Setup {
+        field: F_NT,
+        dip_deg: DIP_DEG,
+        sigma,
+        noise_g: 1e-3,
+        noise_h: 30.0,
+        weak_azimuth_deg: 1.0,
+        g_ref: None,
+        limits: Limits::default(),
+        msa: Some(MsaPrior { sd: prior, drift: None }),
+    };
     let mut out = Vec::new();
     for &level in levels_nt {
         let (mut before, mut after_msa, mut before_ax, mut after_ax, mut weak) = (vec![], vec![], vec![], vec![], 0);
@@ -79,7 +89,7 @@ pub fn monte_carlo(levels_nt: &[f64], runs: usize, shots: usize, seed: u64) -> R
                 .map(|(i, s)| Shot { line: i + 1, g: Vector3::from(s.g_raw), h: Vector3::from(s.h_raw) })
                 .collect();
             let ax = correct(&list, None, &setup, Method::Axial)?;
-            let ms = correct(&list, None, &setup, Method::Msa { prior, drift: None })?;
+            let ms = correct(&list, None, &setup, Method::Msa)?;
             for (k, s) in sv.shots.iter().enumerate() {
                 let err = |a: Option<f64>| a.map(|a| wrap_deg(a - s.azimuth_deg, 360.0));
                 let Some(b) = err(crate::base::geometry::azimuth(&list[k].g, &list[k].h).map(f64::to_degrees)) else { continue };

@@ -83,7 +83,7 @@ pub fn prior8(prior: &[f64; 6], s: &Setup) -> [f64; 8] {
 
 /// The MAP estimate of a run.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Fit {
+pub struct MsaFit {
     /// θ (Δδ in radians).
     pub theta: [f64; 8],
     /// Its posterior covariance.
@@ -114,7 +114,7 @@ fn normal(u: &Vec8, p: &[f64; 8], shots: &[Shot], s: &Setup) -> (f64, Mat8, Vec8
 }
 
 /// The MAP estimate by Levenberg–Marquardt from θ = 0 (the calibration's values).
-pub fn fit(shots: &[Shot], s: &Setup, prior: &[f64; 6]) -> Fit {
+pub fn fit(shots: &[Shot], s: &Setup, prior: &[f64; 6]) -> MsaFit {
     let p = prior8(prior, s);
     let mut u = Vec8::zeros();
     let mut lambda = 1e-3;
@@ -145,7 +145,7 @@ pub fn fit(shots: &[Shot], s: &Setup, prior: &[f64; 6]) -> Fit {
     }
     let cov_u = n.cholesky().map(|c| c.inverse()).unwrap_or_else(Mat8::identity);
     let d = Mat8::from_diagonal(&Vec8::from(p));
-    Fit { theta: std::array::from_fn(|k| u[k] * p[k]), cov: d * cov_u * d, cost, misfits, iterations, converged }
+    MsaFit { theta: std::array::from_fn(|k| u[k] * p[k]), cov: d * cov_u * d, cost, misfits, iterations, converged }
 }
 
 /// A run's result: its report, its shots corrected, and the fit.
@@ -153,7 +153,7 @@ pub fn fit(shots: &[Shot], s: &Setup, prior: &[f64; 6]) -> Fit {
 pub struct RunResult {
     pub report: Run,
     pub shots: Vec<Corrected>,
-    pub fit: Fit,
+    pub fit: MsaFit,
     /// The prior σ of the eight terms (Δδ in radians).
     pub prior: [f64; 8],
 }
@@ -191,7 +191,7 @@ pub fn run(label: &str, shots: &[Shot], s: &Setup, prior: &[f64; 6]) -> Result<R
             Some("run"),
             format!(
                 "run {label} (lines {}) has {} shot(s): MSA needs at least {MIN_SHOTS} shots per run (8 terms from 2 misfits a shot, with one shot to spare); join runs or use the axial correction",
-                super::lines_text(&lines),
+                crate::base::line_list::line_list(&lines, crate::base::line_list::LineStyle::Numbers),
                 shots.len()
             ),
         ));

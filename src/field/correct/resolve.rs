@@ -3,7 +3,8 @@
 //! user is told which shots' attitudes failed to separate it.
 
 use super::msa::{RunResult, NAMES};
-use super::{lines_text, Notice, Shot};
+use super::Shot;
+use crate::base::warning::Warning;
 
 /// Tool faces spanning less than this (degrees) count as one tool face.
 const ONE_TOOLFACE_DEG: f64 = 30.0;
@@ -31,44 +32,22 @@ fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
     v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)))
 }
 
-/// The notices of one MSA run.
-pub(super) fn notices(label: &str, shots: &[Shot], r: &RunResult) -> Vec<Notice> {
+/// The warnings of one MSA run.
+pub(super) fn notices(label: &str, shots: &[Shot], r: &RunResult) -> Vec<Warning> {
     let mut out = Vec::new();
     let lines: Vec<usize> = shots.iter().map(|s| s.line).collect();
-    let notice = |code, terms: Vec<&'static str>, message: String| Notice {
-        code,
-        run: Some(label.to_string()),
-        lines: lines.clone(),
-        terms,
-        message,
-    };
+    let run = label.to_string();
     if !r.fit.converged {
-        out.push(notice(
-            "msa_not_converged",
-            Vec::new(),
-            format!(
-                "run {label}: MSA stopped after {} iterations without converging: its terms and corrected shots are the last iterate",
-                r.fit.iterations
-            ),
-        ));
+        out.push(Warning::MsaNotConverged { run: run.clone(), lines: lines.clone(), iterations: r.fit.iterations });
     }
     let (tf_span, tf_mid) = span(shots.iter().map(|s| s.g.y.atan2(-s.g.x).to_degrees()).collect());
     let one_tf = tf_span < ONE_TOOLFACE_DEG;
     if one_tf {
-        out.push(notice(
-            "one_toolface",
-            Vec::new(),
-            format!(
-                "run {label} (lines {}): all {} shots within {tf_span:.1}° of tool face {tf_mid:.1}°: a transverse bias or scale factor cannot be told from the Earth field's transverse component without turning the tool",
-                lines_text(&lines),
-                shots.len()
-            ),
-        ));
+        out.push(Warning::OneToolface { run: run.clone(), lines: lines.clone(), span_deg: tf_span, toolface_deg: tf_mid });
     }
     let incl = range(shots.iter().map(|s| (s.g.z / s.g.norm()).clamp(-1.0, 1.0).acos().to_degrees()));
     let azimuths: Vec<f64> = r.shots.iter().filter_map(|c| c.azimuth_deg).collect();
     let (az_span, az_mid) = span(azimuths);
-    let attitudes = format!("inclination {:.1}–{:.1}°, azimuth within {az_span:.1}° of {az_mid:.1}°", incl.0, incl.1);
     let corr = r.report.correlations.as_ref().map(|c| &c.matrix);
     let mut unresolved = Vec::new();
     let mut reasons = Vec::new();
@@ -76,7 +55,7 @@ pub(super) fn notices(label: &str, shots: &[Shot], r: &RunResult) -> Vec<Notice>
         if t.resolved {
             continue;
         }
-        unresolved.push(NAMES[k]);
+        unresolved.push(NAMES[k].to_string());
         let partner = corr
             .and_then(|m| (0..8).filter(|&j| j != k).map(|j| (j, m[k][j])).max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())))
             .filter(|(_, c)| c.abs() > CONFOUNDED);
@@ -90,16 +69,15 @@ pub(super) fn notices(label: &str, shots: &[Shot], r: &RunResult) -> Vec<Notice>
         reasons.push(format!("{} (posterior σ {:.2} × prior): {why}", NAMES[k], t.std / t.prior_std));
     }
     if !unresolved.is_empty() {
-        out.push(notice(
-            "msa_unresolved",
-            unresolved.clone(),
-            format!(
-                "run {label}: {} not resolved by its {} shots ({attitudes}); kept near the calibration's values by the prior — {}",
-                unresolved.join(", "),
-                shots.len(),
-                reasons.join("; ")
-            ),
-        ));
+        out.push(Warning::MsaUnresolved {
+            run,
+            lines,
+            terms: unresolved,
+            inclination_deg: [incl.0, incl.1],
+            azimuth_span_deg: az_span,
+            azimuth_mid_deg: az_mid,
+            reasons,
+        });
     }
     out
 }
