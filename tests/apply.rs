@@ -9,11 +9,12 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use drillcal::base::geometry::{wrap_deg, Orientation};
-use drillcal::base::limits::{parse_limits, BLimit, LimitSpec, LimitsGiven};
+use drillcal::base::limits::{parse_limits, BLimit, Limits, LimitsGiven};
 use drillcal::base::rng::Rng;
+use drillcal::base::units::UnitSource;
 use drillcal::base::warning::Warning;
 use drillcal::calibrate::{calibrate, Options};
-use drillcal::field::apply::{apply, ApplyOptions, ApplyReport, Place};
+use drillcal::field::apply::{apply, ApplyOptions, ApplyReport, Place, Source};
 use drillcal::field::calfile::UnitOptions;
 use drillcal::field::calfile::{self, Calibration};
 use drillcal::field::certificate::certificate;
@@ -98,7 +99,7 @@ fn interference_fails_qc_and_clean_shots_pass() {
     let worst_clean = r.rows.iter().filter(|x| x.pass).map(|x| x.b_total_diff.expect("b").abs()).fold(0.0, f64::max);
     let worst_dip = r.rows.iter().filter(|x| x.pass).map(|x| x.dip_diff_deg.expect("dip").abs()).fold(0.0, f64::max);
     eprintln!("clean shots: worst |ΔB| {worst_clean:.0} nT, worst |Δdip| {worst_dip:.3}°; failed {:?}", r.qc.failed_lines);
-    assert_eq!(r.qc.reference.field_source, "calibration");
+    assert_eq!(r.qc.reference.field_source, Source::Calibration);
     assert_eq!(r.units.h_output, "nT");
     assert!(r.table_errors.is_some());
 }
@@ -113,7 +114,7 @@ fn reference_and_limits_from_the_world_magnetic_model() {
     let r = apply(&cal, &sv.samples(false), &o).expect("applies");
     let q = &r.qc;
     assert_eq!((q.reference.field, q.reference.dip_deg), (Some(f.total_field_nt), Some(f.dip_deg)));
-    assert_eq!((q.reference.field_source, q.reference.dip_source, q.reference.field_units.as_str()), ("WMM", "WMM", "nT"));
+    assert_eq!((q.reference.field_source, q.reference.dip_source, q.reference.field_units.as_str()), (Source::Wmm, Source::Wmm, "nT"));
     assert_eq!(q.reference.wmm.as_ref().map(|w| w.field.model.as_str()), Some("WMM2025"));
     assert_eq!((q.limits.g, q.limits.b, q.limits.dip_deg), (Some(0.003), Some(300.0), Some(0.25)));
     assert!(q.pass, "failed {:?}", q.failed_lines);
@@ -135,9 +136,9 @@ fn reference_and_limits_from_the_world_magnetic_model() {
 #[test]
 fn limits_parse_and_refuse_what_cannot_be_checked() {
     let d = parse_limits("g=0.003,b=300,dip=0.25").expect("default");
-    assert_eq!((d.g, d.b, d.dip_deg), (Some(0.003), Some(BLimit::Plain(300.0)), Some(0.25)));
+    assert_eq!((d.g_fraction, d.b, d.dip_deg), (Some(0.003), Some(BLimit::Plain(300.0)), Some(0.25)));
     let l = parse_limits("b=0.6%, dip=off, g=3mg").expect("parts");
-    assert_eq!((l.g, l.b, l.dip_deg), (Some(0.003), Some(BLimit::Fraction(0.006)), None));
+    assert_eq!((l.g_fraction, l.b, l.dip_deg), (Some(0.003), Some(BLimit::Fraction(0.006)), None));
     assert_eq!(parse_limits("b=0.3uT").expect("unit").b, Some(BLimit::Nt(300.0)));
     for (text, want) in [
         ("x=3", "limits: unknown key \"x\" in \"x=3\""),
@@ -154,11 +155,14 @@ fn limits_parse_and_refuse_what_cannot_be_checked() {
     // the page's values per check: numbers, texts with units, off; one error names its key
     let given = |json: &str| serde_json::from_str::<LimitsGiven>(json).expect(json).spec();
     let v = given(r#"{"g": 0.002, "b": "0.6%", "dip": "off"}"#).expect("values");
-    assert_eq!((v.g, v.b, v.dip_deg, v.text.as_str()), (Some(0.002), Some(BLimit::Fraction(0.006)), None, "g=0.002,b=0.6%,dip=off"));
+    assert_eq!(
+        (v.g_fraction, v.b, v.dip_deg, v.text.as_str()),
+        (Some(0.002), Some(BLimit::Fraction(0.006)), None, "g=0.002,b=0.6%,dip=off")
+    );
     assert_eq!(given(r#"{"b": 250}"#).expect("b").b, Some(BLimit::Plain(250.0)));
     assert_eq!(
         given(r#"{"b": "0.3uT", "g": "3mg"}"#).expect("units"),
-        parse_limits("b=0.3uT,g=3mg").map(|l| LimitSpec { text: "g=3mg,b=0.3uT".into(), ..l }).expect("text")
+        parse_limits("b=0.3uT,g=3mg").map(|l| Limits { text: "g=3mg,b=0.3uT".into(), ..l }).expect("text")
     );
     assert!(err(given(r#"{"dip": -1}"#).expect_err("negative")).starts_with("limits dip: must be a number > 0"));
     assert!(err(given(r#"{"g": 0.5}"#).expect_err("half of G")).starts_with("limits g: \"0.5\" is 50 % of G"));
@@ -383,7 +387,7 @@ fn certificate_ratios_against_a_hand_computation() {
     }
     assert_eq!(h.bias_ratio_max, Some(0.5));
     assert!((h.scale_ratio_max.expect("scale") - 0.5).abs() < 1e-12);
-    assert_eq!(c.triads[1].unit.source, "inferred");
+    assert_eq!(c.triads[1].unit.source, UnitSource::Inferred);
     // the common profile at the calibration's dip: its table time, computed
     let p = Profile::new(73.0, &Timing::default()).expect("profile");
     assert_eq!((c.profile.orientations, c.profile.table_time_s), (Some(p.times.common_count), Some(p.times.common_s)));

@@ -9,8 +9,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use drillcal::base::geometry::{wrap_deg, Orientation};
+use drillcal::base::limits::Limits;
+use drillcal::base::warning::Warning;
 use drillcal::field::correct::sigma::{parse_drift, parse_reference_sigma, prior_sd};
-use drillcal::field::correct::{angles, axial, correct, msa, Correction, Limits, Method, ReferenceSigma, Setup, Shot};
+use drillcal::field::correct::{angles, axial, correct, msa, Correction, Method, MsaPrior, ReferenceSigma, Setup, Shot};
 use drillcal::simulate::survey::{survey, ReferenceError, Survey, SurveyOptions, WellPath};
 use drillcal::simulate::TriadTruth;
 use nalgebra::{Matrix3, Vector3};
@@ -32,7 +34,17 @@ fn runs(sv: &Survey) -> Vec<String> {
 }
 
 fn setup(sigma: ReferenceSigma, noise_g: f64, noise_h: f64) -> Setup {
-    Setup { field: F, dip_deg: DIP, sigma, noise_g, noise_h, weak_azimuth_deg: 1.0, limits: Limits::default() }
+    Setup {
+        field: F,
+        dip_deg: DIP,
+        sigma,
+        noise_g,
+        noise_h,
+        weak_azimuth_deg: 1.0,
+        g_ref: None,
+        limits: Limits::default(),
+        msa: Some(MsaPrior { sd: prior(), drift: None }),
+    }
 }
 
 fn default_sigma() -> ReferenceSigma {
@@ -121,7 +133,7 @@ fn gradients_match_central_differences() {
     let steps = [1.0, 1e-5, 1e-6, 1e-6, 1e-6, 1.0, 1.0];
     for j in 0..7 {
         let e = steps[j];
-        let (mut sp, mut sm, mut gp, mut gm, mut hp, mut hm) = (s, s, g, g, h, h);
+        let (mut sp, mut sm, mut gp, mut gm, mut hp, mut hm) = (s.clone(), s.clone(), g, g, h, h);
         match j {
             0 => (sp.field, sm.field) = (F + e, F - e),
             1 => (sp.dip_deg, sm.dip_deg) = (DIP + e.to_degrees(), DIP - e.to_degrees()),
@@ -159,7 +171,7 @@ fn exact_readings_give_the_true_azimuth() {
     let o = SurveyOptions { residual_bias: 70.0, residual_scale: 0.0016, seed: 4, ..o };
     let sv = survey(&acc, &mag, &o).expect("survey");
     let s = setup(ZERO, 0.0, 0.0);
-    let c = correct(&shots(&sv), None, &s, Method::Msa { prior: prior(), drift: None }).expect("msa");
+    let c = correct(&shots(&sv), None, &s, Method::Msa).expect("msa");
     let worst = sv
         .shots
         .iter()
@@ -190,7 +202,7 @@ fn ratios(mode: &str, seeds: std::ops::Range<u64>) -> (Vec<f64>, usize) {
             ..Default::default()
         };
         let sv = survey(&acc, &mag, &o).expect("survey");
-        let method = if mode == "msa" { Method::Msa { prior: prior(), drift: None } } else { Method::Axial };
+        let method = if mode == "msa" { Method::Msa } else { Method::Axial };
         let c: Correction = correct(&shots(&sv), Some(&runs(&sv)), &s, method).expect("correct");
         for (k, sh) in sv.shots.iter().enumerate() {
             let cs = &c.shots[k];
@@ -249,7 +261,14 @@ fn weak_shots_point_east_west_at_high_inclination() {
     }
     assert!(weak >= 5, "{weak} weak shots");
     // weak: corrected with a σ above the limit, or not determined at all (not corrected)
-    let named: usize = c.warnings.iter().filter(|w| w.code == "weak_azimuth" || w.code == "not_corrected").map(|w| w.lines.len()).sum();
+    let named: usize = c
+        .warnings
+        .iter()
+        .map(|w| match w {
+            Warning::WeakAzimuth { lines, .. } | Warning::NotCorrected { lines, .. } => lines.len(),
+            _ => 0,
+        })
+        .sum();
     assert_eq!(named, weak);
 }
 
@@ -271,7 +290,7 @@ fn msa_recovers_planted_terms() {
             ..Default::default()
         };
         let sv = survey(&acc, &mag, &o).expect("survey");
-        let c = correct(&shots(&sv), None, &s, Method::Msa { prior: prior(), drift: None }).expect("msa");
+        let c = correct(&shots(&sv), None, &s, Method::Msa).expect("msa");
         let r = &sv.runs[0];
         let truth = [r.terms[0], r.terms[1], r.terms[2], r.terms[3], r.terms[4], r.terms[5], r.delta_f, r.delta_dip_deg];
         let run = &c.runs[0];
@@ -303,12 +322,19 @@ fn unresolved_terms_stay_within_their_prior() {
             ..Default::default()
         };
         let sv = survey(&acc, &mag, &o).expect("survey");
-        let c = correct(&shots(&sv), None, &s, Method::Msa { prior: prior(), drift: None }).expect("msa");
-        assert!(c.warnings.iter().any(|w| w.code == "one_toolface" && w.lines.len() == 12), "{:?}", c.warnings);
-        let w = c.warnings.iter().find(|w| w.code == "msa_unresolved").expect("unresolved warning");
+        let c = correct(&shots(&sv), None, &s, Method::Msa).expect("msa");
+        assert!(c.warnings.iter().any(|w| matches!(w, Warning::OneToolface { lines, .. } if lines.len() == 12)), "{:?}", c.warnings);
+        let terms = c
+            .warnings
+            .iter()
+            .find_map(|w| match w {
+                Warning::MsaUnresolved { terms, .. } => Some(terms),
+                _ => None,
+            })
+            .expect("unresolved warning");
         for t in c.runs[0].terms.iter().filter(|t| !t.resolved) {
             unresolved += 1;
-            assert!(w.terms.contains(&t.name));
+            assert!(terms.iter().any(|n| n == t.name));
             // what the data can move a term by: the MAP's spread is √(prior² − posterior²)
             let reach = (t.prior_std.powi(2) - t.std.powi(2)).max(0.0).sqrt();
             assert!(
@@ -333,12 +359,12 @@ fn bad_inputs_are_named() {
     let (acc, mag) = module(1e-3, 30.0);
     let sv = survey(&acc, &mag, &SurveyOptions { shots: 4, seed: 5, dip_deg: DIP, ..Default::default() }).expect("survey");
     let s = setup(default_sigma(), 1e-3, 30.0);
-    let e = correct(&shots(&sv), None, &s, Method::Msa { prior: prior(), drift: None }).expect_err("too few").to_string();
+    let e = correct(&shots(&sv), None, &s, Method::Msa).expect_err("too few").to_string();
     assert!(e.starts_with("line 2") && e.contains("4 shot(s): MSA needs at least 5 shots per run"), "{e}");
     // a reference far below the field the shots see: no axial component fits any shot
-    let e = correct(&shots(&sv), None, &Setup { field: 5_000.0, ..s }, Method::Axial).expect_err("degenerate").to_string();
+    let e = correct(&shots(&sv), None, &Setup { field: 5_000.0, ..s.clone() }, Method::Axial).expect_err("degenerate").to_string();
     assert!(e.starts_with("line 2") && e.contains("degenerate for every shot") && e.contains("transverse field"), "{e}");
-    let e = correct(&shots(&sv), None, &Setup { dip_deg: 90.0, ..s }, Method::Axial).expect_err("dip 90").to_string();
+    let e = correct(&shots(&sv), None, &Setup { dip_deg: 90.0, ..s.clone() }, Method::Axial).expect_err("dip 90").to_string();
     assert!(e.contains("no horizontal component"), "{e}");
     // one shot exactly horizontal, magnetic east: its axial component is not determined
     let at = Orientation::new(0.0, 90.0, 90.0);
@@ -347,9 +373,10 @@ fn bad_inputs_are_named() {
     let c = correct(&list, None, &s, Method::Axial).expect("axial");
     let last = c.shots.last().expect("shot");
     assert!(last.azimuth_deg.is_none() && last.weak && !last.pass);
-    let w = c.warnings.iter().find(|w| w.code == "not_corrected").expect("not corrected");
-    assert_eq!(w.lines, [9]);
-    assert!(w.message.contains("line(s) 9 not corrected") && w.message.contains("not determined"), "{}", w.message);
+    let w = c.warnings.iter().find(|w| matches!(w, Warning::NotCorrected { .. })).expect("not corrected");
+    assert!(matches!(w, Warning::NotCorrected { lines, .. } if lines == &[9]), "{w:?}");
+    let message = w.to_string();
+    assert!(message.contains("line(s) 9 not corrected") && message.contains("not determined"), "{message}");
     for (text, want) in [("f=abc", "\"abc\" is not a number"), ("x=1", "unknown key \"x\""), ("f=130", "needs the magnetometer's unit")] {
         let r = parse_reference_sigma(Some(text)).and_then(|s| s.resolve(1.0, None));
         assert!(r.expect_err(text).to_string().contains(want), "{text}");
@@ -388,7 +415,7 @@ fn apply_corrects_a_survey_file_end_to_end() {
     assert!((plain.rows[0].md_m.expect("md") - 300.0).abs() < 1e-6, "feet read as metres: {:?}", plain.rows[0].md_m);
     let before: Vec<f64> = plain.rows.iter().zip(&sv.shots).filter_map(|(r, s)| err_deg(r.azimuth_deg, s.azimuth_deg)).collect();
     for mode in ["axial", "msa"] {
-        let r = apply_csv(&cal, &csv, &ApplyOptions { correct: Some(mode.into()), ..Default::default() }).expect(mode);
+        let r = apply_csv(&cal, &csv, &ApplyOptions { correct: Some(mode.parse().expect(mode)), ..Default::default() }).expect(mode);
         let c = r.correction.as_ref().expect("correction");
         assert_eq!(c.runs.len(), 1);
         assert_eq!(c.runs[0].terms.len(), if mode == "msa" { 8 } else { 0 });
@@ -408,13 +435,18 @@ fn apply_corrects_a_survey_file_end_to_end() {
         assert!(r.csv().lines().nth(2).is_some_and(|h| h.ends_with("corrected_pass,corrected_failed")));
     }
     // bad input, named
-    let e = apply_csv(&cal, &csv, &ApplyOptions { correct: Some("both".into()), ..Default::default() }).expect_err("mode").to_string();
+    let e = "both".parse::<Method>().expect_err("mode").to_string();
     assert!(e.contains("not a correction: axial or msa"), "{e}");
+    // the page's options name the correction by the same words, read once
+    let e = serde_json::from_str::<ApplyOptions>(r#"{"correct": "both"}"#).expect_err("page's mode").to_string();
+    assert!(e.contains("not a correction: axial or msa"), "{e}");
+    let o: ApplyOptions = serde_json::from_str(r#"{"correct": "msa"}"#).expect("page's msa");
+    assert_eq!(o.correct, Some(Method::Msa));
     let broken = csv.replacen(&format!("\n{},", 300.0 / 0.3048), "\nNaN,", 1);
-    let e = apply_csv(&cal, &broken, &ApplyOptions { correct: Some("axial".into()), ..Default::default() }).expect_err("md").to_string();
+    let e = apply_csv(&cal, &broken, &ApplyOptions { correct: Some(Method::Axial), ..Default::default() }).expect_err("md").to_string();
     assert!(e.starts_with("line 3, column 1 (MD [ft])"), "{e}");
     let short: String = csv.lines().take(6).map(|l| format!("{l}\n")).collect();
-    let e = apply_csv(&cal, &short, &ApplyOptions { correct: Some("msa".into()), ..Default::default() }).expect_err("few").to_string();
+    let e = apply_csv(&cal, &short, &ApplyOptions { correct: Some(Method::Msa), ..Default::default() }).expect_err("few").to_string();
     assert!(e.contains("4 shot(s): MSA needs at least 5"), "{e}");
 }
 
