@@ -148,14 +148,7 @@ pub enum Warning {
         lines: Vec<usize>,
         terms: Vec<String>,
         #[serde(skip)]
-        inclination_deg: [f64; 2],
-        #[serde(skip)]
-        azimuth_span_deg: f64,
-        #[serde(skip)]
-        azimuth_mid_deg: f64,
-        /// Per term in `terms`: `b_x (posterior σ 0.93 × prior): …`.
-        #[serde(skip)]
-        reasons: Vec<String>,
+        why: Box<Unresolved>,
     },
     /// Correcting: shots corrected with an azimuth σ above `limit_deg`.
     WeakAzimuth {
@@ -172,6 +165,17 @@ pub enum Warning {
     /// A warning a calibration file carries that this version does not know (written by
     /// a newer drillcal), kept with its code and message.
     Other { original_code: String, text: String },
+}
+
+/// Why MSA terms are not resolved: the run's attitudes, and per term the reason.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Unresolved {
+    /// The run's lowest and highest inclination, and the arc its azimuths span and its middle.
+    pub inclination_deg: [f64; 2],
+    pub azimuth_span_deg: f64,
+    pub azimuth_mid_deg: f64,
+    /// Per unresolved term: `b_x (posterior σ 0.93 × prior): the shots are at one tool face`.
+    pub reasons: Vec<String>,
 }
 
 impl Warning {
@@ -355,14 +359,16 @@ impl std::fmt::Display for Warning {
                 line_list(lines, LineStyle::Numbers),
                 lines.len()
             ),
-            Warning::MsaUnresolved { run, lines, terms, inclination_deg, azimuth_span_deg, azimuth_mid_deg, reasons } => write!(
+            Warning::MsaUnresolved { run, lines, terms, why } => write!(
                 f,
-                "run {run}: {} not resolved by its {} shots (inclination {:.1}–{:.1}°, azimuth within {azimuth_span_deg:.1}° of {azimuth_mid_deg:.1}°); kept near the calibration's values by the prior — {}",
+                "run {run}: {} not resolved by its {} shots (inclination {:.1}–{:.1}°, azimuth within {:.1}° of {:.1}°); kept near the calibration's values by the prior — {}",
                 terms.join(", "),
                 lines.len(),
-                inclination_deg[0],
-                inclination_deg[1],
-                reasons.join("; ")
+                why.inclination_deg[0],
+                why.inclination_deg[1],
+                why.azimuth_span_deg,
+                why.azimuth_mid_deg,
+                why.reasons.join("; ")
             ),
             Warning::WeakAzimuth { lines, limit_deg } => write!(
                 f,

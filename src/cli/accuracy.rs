@@ -36,7 +36,7 @@ pub fn run(a: Args) -> Result<(), String> {
         #[derive(serde::Serialize)]
         struct Out<'a> {
             #[serde(flatten)]
-            c: &'a drillcal::design::accuracy::Comparison,
+            c: &'a drillcal::design::accuracy::DualVersusCommon,
             monte_carlo: Option<drillcal::design::accuracy::MonteCarlo>,
         }
         print_json(&Out { c: &c, monte_carlo: mc })?;

@@ -3,7 +3,7 @@
 use super::io::{print, print_json, read_text};
 use super::Format;
 use drillcal::field::calfile;
-use drillcal::field::compare::{compare, Comparison};
+use drillcal::field::compare::{compare, CalibrationChange};
 use std::fmt::Write;
 
 #[derive(clap::Args)]
@@ -36,7 +36,7 @@ fn g(x: f64) -> String {
     }
 }
 
-fn table(c: &Comparison, old: &str, new: &str) -> String {
+fn table(c: &CalibrationChange, old: &str, new: &str) -> String {
     let mut o = String::new();
     for (label, path, m) in [("old", old, &c.old_meta), ("new", new, &c.new_meta)] {
         let meta: Vec<String> = m.iter().map(|(k, v)| format!("{k}={v}")).collect();

@@ -2,7 +2,7 @@
 
 use super::io::{mmss, print, print_json, PlaceArgs};
 use super::Format;
-use drillcal::design::optimize::{compare, Comparison, OptimizeOptions};
+use drillcal::design::optimize::{compare, OptimizeOptions, OptimizedVersusCandidates};
 use drillcal::profile::{Pairing, Profile, Timing};
 use drillcal::{base::dip, Error};
 use std::fmt::Write;
@@ -102,7 +102,7 @@ fn value<T: serde::Serialize>(x: &T) -> Result<serde_json::Value, String> {
     serde_json::to_value(x).map_err(|x| format!("internal: {x}"))
 }
 
-fn optimized_table(c: &Comparison, t: &Timing) -> String {
+fn optimized_table(c: &OptimizedVersusCandidates, t: &Timing) -> String {
     let mut o = String::new();
     let opt = &c.optimized;
     let _ = writeln!(o, "optimized common profile: {} roll stations × {} rolls (α_I, α_M, α_O):", opt.stations, opt.rolls);

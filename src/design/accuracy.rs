@@ -188,7 +188,7 @@ impl Default for AccuracyOptions {
 
 /// Dual versus common at one dip, both ways of being fair.
 #[derive(Debug, Clone, Serialize)]
-pub struct Comparison {
+pub struct DualVersusCommon {
     pub dip_deg: f64,
     pub pairing: crate::profile::Pairing,
     pub parameters: Vec<&'static str>,
@@ -225,14 +225,14 @@ fn ratios(c: &Prediction, d: &Prediction) -> Ratios {
 }
 
 /// The prediction for the dual and the common profile at `dip`.
-pub fn compare(dip: f64, o: &AccuracyOptions) -> Result<Comparison> {
+pub fn compare(dip: f64, o: &AccuracyOptions) -> Result<DualVersusCommon> {
     let p = Profile::new(dip, &Timing::default())?;
     let (dual_st, common_st) = (orientations(&p.profiles.dual), orientations(&p.profiles.common));
     let dual = predict(&dual_st, dip, o.noise_g, o.noise_h)?;
     let common_equal_dwell = predict(&common_st, dip, o.noise_g, o.noise_h)?;
     let f = (common_st.len() as f64 / dual_st.len() as f64).sqrt();
     let common_equal_time = predict(&common_st, dip, o.noise_g * f, o.noise_h * f)?;
-    Ok(Comparison {
+    Ok(DualVersusCommon {
         dip_deg: dip,
         pairing: p.pairing,
         parameters: PARAM_NAMES.to_vec(),
@@ -390,7 +390,7 @@ pub struct MonteCarlo {
 pub const RATIO_TOLERANCE: f64 = 0.1;
 
 /// Turns sums into RMS next to the comparison's equal-dwell predictions.
-pub fn summarize(sums: &McSums, c: &Comparison) -> MonteCarlo {
+pub fn summarize(sums: &McSums, c: &DualVersusCommon) -> MonteCarlo {
     summarize_over(sums, [&c.dual, &c.common_equal_dwell])
 }
 

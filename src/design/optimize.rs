@@ -294,7 +294,7 @@ pub struct Candidate {
 
 /// The optimized, dual and common profiles side by side.
 #[derive(Debug, Clone, Serialize)]
-pub struct Comparison {
+pub struct OptimizedVersusCandidates {
     pub dip_deg: f64,
     pub optimized: Optimized,
     pub candidates: Vec<Candidate>,
@@ -337,7 +337,7 @@ fn candidate(
 
 /// Optimizes and compares with the dual and the common (pairing in use) and the paper's
 /// common profiles (those that are observable at this dip).
-pub fn compare(dip: f64, o: &OptimizeOptions, t: &crate::profile::Timing) -> Result<Comparison> {
+pub fn compare(dip: f64, o: &OptimizeOptions, t: &crate::profile::Timing) -> Result<OptimizedVersusCandidates> {
     let opt = optimize(dip, o)?;
     let p = crate::profile::Profile::new(dip, t)?;
     let list = |l: &[crate::profile::Station]| l.iter().map(|s| s.orientation()).collect::<Vec<_>>();
@@ -351,7 +351,7 @@ pub fn compare(dip: f64, o: &OptimizeOptions, t: &crate::profile::Timing) -> Res
             candidates.push(c);
         }
     }
-    Ok(Comparison { dip_deg: dip, optimized: opt, candidates })
+    Ok(OptimizedVersusCandidates { dip_deg: dip, optimized: opt, candidates })
 }
 
 /// Worst-case std (equal total time, σ) of the optimized, dual and common profiles at

@@ -29,9 +29,9 @@ pub struct Parameter {
     pub flagged: bool,
 }
 
-/// The comparison.
+/// Two calibrations of one module compared: each parameter's change in its own uncertainty.
 #[derive(Debug, Clone, Serialize)]
-pub struct Comparison {
+pub struct CalibrationChange {
     pub old_meta: BTreeMap<String, String>,
     pub new_meta: BTreeMap<String, String>,
     pub parameters: Vec<Parameter>,
@@ -85,7 +85,7 @@ fn parameter(sensor: Sensor, name: String, old: f64, new: f64, se: (Option<f64>,
 }
 
 /// Compares every parameter of the triads both calibrations have (see the module docs).
-pub fn compare(old: &Calibration, new: &Calibration) -> Result<Comparison> {
+pub fn compare(old: &Calibration, new: &Calibration) -> Result<CalibrationChange> {
     let mut parameters = Vec::new();
     let mut notes = Vec::new();
     for sensor in Sensor::BOTH {
@@ -136,7 +136,7 @@ pub fn compare(old: &Calibration, new: &Calibration) -> Result<Comparison> {
         return Err(refuse("the two calibrations have no triad in common".into()));
     }
     let zs: Vec<f64> = parameters.iter().filter_map(|p| p.z).collect();
-    Ok(Comparison {
+    Ok(CalibrationChange {
         old_meta: old.meta.clone(),
         new_meta: new.meta.clone(),
         compared: zs.len(),

@@ -4,7 +4,7 @@
 
 use super::msa::{RunResult, NAMES};
 use super::Shot;
-use crate::base::warning::Warning;
+use crate::base::warning::{Unresolved, Warning};
 
 /// Tool faces spanning less than this (degrees) count as one tool face.
 const ONE_TOOLFACE_DEG: f64 = 30.0;
@@ -73,10 +73,7 @@ pub(super) fn notices(label: &str, shots: &[Shot], r: &RunResult) -> Vec<Warning
             run,
             lines,
             terms: unresolved,
-            inclination_deg: [incl.0, incl.1],
-            azimuth_span_deg: az_span,
-            azimuth_mid_deg: az_mid,
-            reasons,
+            why: Box::new(Unresolved { inclination_deg: [incl.0, incl.1], azimuth_span_deg: az_span, azimuth_mid_deg: az_mid, reasons }),
         });
     }
     out
