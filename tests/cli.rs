@@ -169,6 +169,26 @@ fn bad_input_exits_2_with_one_line() {
     }
 }
 
+/// One format type, each command's own values: a format another command writes is refused
+/// with the list this command takes.
+#[test]
+fn each_command_takes_its_own_formats() {
+    for (command, other, listed) in [
+        ("profile", "csv", "table, json"),
+        ("calibrate", "ipm", "table, json"),
+        ("apply", "ipm", "table, json, csv"),
+        ("errormodel", "csv", "table, json, ipm"),
+        ("uncertainty", "ipm", "table, json, csv"),
+    ] {
+        let (code, _, err) = drillcal(&[command, "--format", other]);
+        assert_eq!(code, 2, "{command}");
+        assert!(err.starts_with(&format!("drillcal: invalid value '{other}' for '--format <FORMAT>'")), "{command}: {err}");
+        assert!(err.contains(&format!("[possible values: {listed}]")), "{command}: {err}");
+        let (_, help, _) = drillcal(&[command, "--help"]);
+        assert!(help.contains(&format!("[default: table] [possible values: {listed}]")), "{command}: {help}");
+    }
+}
+
 #[test]
 fn calibrate_reports_csv_errors_with_the_file() {
     let p = std::env::temp_dir().join(format!("drillcal-bad-{}.csv", std::process::id()));

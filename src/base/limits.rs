@@ -235,3 +235,22 @@ fn set_limit(spec: &mut Limits<BLimit>, key: &str, given: &LimitValue) -> Result
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checks_write_their_json_words() {
+        for c in [Check::GTotal, Check::BTotal, Check::Dip, Check::NotCorrected] {
+            assert_eq!(serde_json::to_value(c).ok(), Some(serde_json::Value::from(c.word())));
+        }
+        assert_eq!(Check::join(&[Check::GTotal, Check::Dip], ";"), "g_total;dip");
+    }
+
+    #[test]
+    fn limits_as_given_keep_the_fraction_of_g() {
+        let l = parse_limits("g=3mg,b=off").ok();
+        assert_eq!(l.as_ref().map(|l| (l.g_fraction, l.g, l.b, l.dip_deg)), Some((Some(0.003), None, None, Some(0.25))));
+    }
+}

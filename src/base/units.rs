@@ -225,3 +225,16 @@ pub fn resolve(sensor: Sensor, field: f64, given: Option<&str>, meta: Option<&st
         },
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::UnitSource;
+
+    #[test]
+    fn unit_sources_write_their_json_words() {
+        for s in [UnitSource::Given, UnitSource::Meta, UnitSource::Inferred, UnitSource::Unknown] {
+            assert_eq!(serde_json::to_value(s).ok(), Some(serde_json::Value::from(s.to_string())));
+        }
+        assert!(UnitSource::Inferred.assumed() && !UnitSource::Meta.assumed());
+    }
+}

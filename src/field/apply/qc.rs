@@ -217,3 +217,16 @@ pub fn limits(spec: &Limits<BLimit>, r: &Reference, h_unit: Option<&FieldUnit>) 
         text: spec.text.clone(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Source;
+
+    #[test]
+    fn sources_write_their_json_words() {
+        for s in [Source::User, Source::Wmm, Source::Calibration, Source::Missing] {
+            assert_eq!(serde_json::to_value(s).ok(), Some(serde_json::Value::from(s.word())));
+            assert_eq!(s.to_string(), s.word());
+        }
+    }
+}

@@ -390,3 +390,44 @@ pub fn correct(shots: &[Shot], runs: Option<&[String]>, setup: &Setup, method: M
         notes,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn warnings_and_notes_keep_their_json() {
+        let why = crate::base::warning::Unresolved {
+            inclination_deg: [10.0, 20.0],
+            azimuth_span_deg: 5.0,
+            azimuth_mid_deg: 90.0,
+            reasons: vec!["b_x (posterior σ 0.90 × prior): the shots are at one tool face".into()],
+        };
+        let c = Correction {
+            mode: Method::Msa,
+            reference_sigma: ReferenceSigma { f: 130.0, dip_deg: 0.2, f_random: 60.0, dip_random_deg: 0.08 },
+            weak_azimuth_deg: 1.0,
+            drift: None,
+            runs: Vec::new(),
+            shots: Vec::new(),
+            qc: CorrectedQc::of(&[]),
+            warnings: vec![
+                Warning::WeakAzimuth { lines: vec![3, 4], limit_deg: 1.0 },
+                Warning::MsaUnresolved { run: "2".into(), lines: vec![5, 6], terms: vec!["b_x".into()], why: Box::new(why) },
+            ],
+            notes: vec![Warning::MsaBzAbsorbsAxial],
+        };
+        let json = serde_json::to_string(&c).unwrap_or_default();
+        assert!(json.starts_with(r#"{"mode":"msa","#), "{json}");
+        assert!(json.contains(r#"{"code":"weak_azimuth","lines":[3,4],"message":"2 shot(s) corrected with an azimuth σ above 1° (lines 3, 4): weak, not to be trusted as corrected"}"#), "{json}");
+        assert!(json.contains(r#"{"code":"msa_unresolved","run":"2","lines":[5,6],"terms":["b_x"],"message":"run 2: b_x not resolved by its 2 shots (inclination 10.0–20.0°, azimuth within 5.0° of 90.0°); kept near the calibration's values by the prior — b_x (posterior σ 0.90 × prior): the shots are at one tool face"}"#), "{json}");
+        assert!(json.contains(r#""notes":["MSA: b_z absorbs the run's axial interference"#), "{json}");
+    }
+
+    #[test]
+    fn the_method_reads_its_words() {
+        assert_eq!(" MSA ".parse::<Method>().ok(), Some(Method::Msa));
+        assert_eq!(serde_json::from_str::<Method>(r#""axial""#).ok(), Some(Method::Axial));
+        assert!("both".parse::<Method>().is_err());
+    }
+}
