@@ -14,6 +14,7 @@ pub mod information;
 pub mod iscwsa;
 pub mod levenberg;
 pub mod limits;
+pub mod line_list;
 pub mod model;
 pub mod params;
 pub mod rng;

@@ -3,7 +3,7 @@
 use super::io::{print, print_json, read_text};
 use super::Format;
 use drillcal::field::calfile;
-use drillcal::field::compare::{compare, Comparison};
+use drillcal::field::compare::{compare, CalibrationChange};
 use std::fmt::Write;
 
 #[derive(clap::Args)]
@@ -13,7 +13,7 @@ pub struct Args {
     /// The later calibration file
     new: String,
     /// Output format
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = super::TABLE_JSON, default_value = "table")]
     format: Format,
 }
 
@@ -23,7 +23,7 @@ pub fn run(a: Args) -> Result<(), String> {
     let c = compare(&old, &new).map_err(|x| x.to_string())?;
     match a.format {
         Format::Json => print_json(&c)?,
-        Format::Table => print(&table(&c, &a.old, &a.new)),
+        _ => print(&table(&c, &a.old, &a.new)), // the parser takes table and json only
     }
     Ok(())
 }
@@ -36,7 +36,7 @@ fn g(x: f64) -> String {
     }
 }
 
-fn table(c: &Comparison, old: &str, new: &str) -> String {
+fn table(c: &CalibrationChange, old: &str, new: &str) -> String {
     let mut o = String::new();
     for (label, path, m) in [("old", old, &c.old_meta), ("new", new, &c.new_meta)] {
         let meta: Vec<String> = m.iter().map(|(k, v)| format!("{k}={v}")).collect();
