@@ -1,6 +1,6 @@
 //! Axis mappings: which signed raw column carries each body axis (docs/MODEL.md §5).
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 
 /// A signed axis permutation: body axis k = `sign[k]`·raw column `src[k]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -13,8 +13,8 @@ impl AxisMap {
     pub const IDENTITY: AxisMap = AxisMap { src: [0, 1, 2], sign: [1, 1, 1] };
 
     /// Parses `+X+Y-Z`, `-Y-X+Z`, … (signs optional, case-insensitive).
-    pub fn parse(text: &str, what: &str) -> Result<Self> {
-        let bad = |why: &str| Error::input(what, format!("{text:?} is not an axis mapping ({why}); write e.g. +X+Y-Z or -Y+Z-X"));
+    pub fn parse(text: &str, what: Parameter) -> Result<Self> {
+        let bad = |why: &str| Error::input(what.clone(), format!("{text:?} is not an axis mapping ({why}); write e.g. +X+Y-Z or -Y+Z-X"));
         let mut src = [0; 3];
         let mut sign = [1i8; 3];
         let mut k = 0;
@@ -120,6 +120,6 @@ impl<'de> serde::Deserialize<'de> for AxisMap {
         if text.trim().is_empty() {
             return Ok(AxisMap::IDENTITY);
         }
-        AxisMap::parse(&text, "axes").map_err(serde::de::Error::custom)
+        AxisMap::parse(&text, Parameter::Axes).map_err(serde::de::Error::custom)
     }
 }

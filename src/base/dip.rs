@@ -1,7 +1,7 @@
 //! Dip input: angle text (`61.8333`, `61°50'`, `61d50m`, `-35°30'15"`, `61 50`) and
 //! latitude / longitude / date → dip with the World Magnetic Model.
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use serde::Serialize;
 use world_magnetic_model::time::{Date, Month};
 use world_magnetic_model::uom::si::angle::degree;
@@ -15,9 +15,9 @@ use world_magnetic_model::GeomagneticField;
 /// (`61 50 30`); a leading `-` (or a trailing `S`) means south of the magnetic equator.
 /// A decimal comma (`73,5`) is a decimal point, as in the CSV intake.
 /// `what` names the parameter in the error.
-pub fn parse_angle(text: &str, what: &str) -> Result<f64> {
+pub fn parse_angle(text: &str, what: Parameter) -> Result<f64> {
     let t = text.trim();
-    let bad = |why: &str| Error::input(what, format!("cannot read {t:?} as an angle: {why} (examples: 73, -35.5, 61°50', 61d50m)"));
+    let bad = |why: &str| Error::input(what.clone(), format!("cannot read {t:?} as an angle: {why} (examples: 73, -35.5, 61°50', 61d50m)"));
     if t.is_empty() {
         return Err(bad("it is empty"));
     }
@@ -84,7 +84,7 @@ pub fn parse_angle(text: &str, what: &str) -> Result<f64> {
 
 /// Parses a dip and checks it is in [−90°, 90°].
 pub fn parse_dip(text: &str) -> Result<f64> {
-    let d = parse_angle(text, "dip")?;
+    let d = parse_angle(text, Parameter::Dip)?;
     crate::base::validate::dip(d)?;
     Ok(d)
 }
@@ -108,7 +108,7 @@ pub struct FieldAt {
 pub const WMM_VALID: (&str, &str) = ("2020-01-01", "2029-12-31");
 
 fn parse_date(text: &str) -> Result<Date> {
-    let bad = || Error::input("date", format!("cannot read {text:?} as a date: use YYYY-MM-DD"));
+    let bad = || Error::input(Parameter::Date, format!("cannot read {text:?} as a date: use YYYY-MM-DD"));
     let parts: Vec<&str> = text.trim().split('-').collect();
     if parts.len() != 3 {
         return Err(bad());
@@ -125,13 +125,13 @@ fn parse_date(text: &str) -> Result<Date> {
 /// gives the window.
 pub fn field_at(lat_deg: f64, lon_deg: f64, height_m: f64, date: &str) -> Result<FieldAt> {
     if !lat_deg.is_finite() || !(-90.0..=90.0).contains(&lat_deg) {
-        return Err(Error::input("latitude", format!("must be between -90° and 90°, got {lat_deg}")));
+        return Err(Error::input(Parameter::Latitude, format!("must be between -90° and 90°, got {lat_deg}")));
     }
     if !lon_deg.is_finite() || !(-180.0..=180.0).contains(&lon_deg) {
-        return Err(Error::input("longitude", format!("must be between -180° and 180°, got {lon_deg}")));
+        return Err(Error::input(Parameter::Longitude, format!("must be between -180° and 180°, got {lon_deg}")));
     }
     if !height_m.is_finite() || !(-1000.0..=850_000.0).contains(&height_m) {
-        return Err(Error::input("height", format!("must be between -1000 m and 850 km, got {height_m} m")));
+        return Err(Error::input(Parameter::Height, format!("must be between -1000 m and 850 km, got {height_m} m")));
     }
     let day = parse_date(date)?;
     let f = GeomagneticField::new(
@@ -142,9 +142,9 @@ pub fn field_at(lat_deg: f64, lon_deg: f64, height_m: f64, date: &str) -> Result
     )
     .map_err(|e| match e {
         world_magnetic_model::Error::DateOutsideOfValidityRange { min_date, max_date } => {
-            Error::input("date", format!("{date} is outside the World Magnetic Model's validity ({min_date} to {max_date})"))
+            Error::input(Parameter::Date, format!("{date} is outside the World Magnetic Model's validity ({min_date} to {max_date})"))
         }
-        other => Error::input("location", other.to_string()),
+        other => Error::input(Parameter::Location, other.to_string()),
     })?;
     let model = if day.year() >= 2025 { "WMM2025" } else { "WMM2020" };
     let (from, to) = if day.year() >= 2025 { ("2025-01-01", "2029-12-31") } else { ("2020-01-01", "2024-12-31") };

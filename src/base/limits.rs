@@ -3,7 +3,7 @@
 //! the units of a check, the calibration's verdict holds the module's own residuals to
 //! half of each.
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::params::Sensor;
 use crate::base::units;
 use serde::Deserialize;
@@ -107,17 +107,17 @@ pub fn parse_limits(text: &str) -> Result<LimitSpec> {
     let mut seen: Vec<&str> = Vec::new();
     for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let Some((key, value)) = item.split_once('=') else {
-            return Err(Error::input("limits", format!("{item:?} is not KEY=VALUE; the keys are {KEYS}")));
+            return Err(Error::input(Parameter::Limits, format!("{item:?} is not KEY=VALUE; the keys are {KEYS}")));
         };
         let key = key.trim().to_ascii_lowercase();
         let key = match key.as_str() {
             "g" | "gtotal" | "g_total" => "g",
             "b" | "btotal" | "b_total" => "b",
             "dip" | "dip_deg" => "dip",
-            _ => return Err(Error::input("limits", format!("unknown key {key:?} in {item:?}; the keys are {KEYS}"))),
+            _ => return Err(Error::input(Parameter::Limits, format!("unknown key {key:?} in {item:?}; the keys are {KEYS}"))),
         };
         if seen.contains(&key) {
-            return Err(Error::input("limits", format!("{key} is given twice")));
+            return Err(Error::input(Parameter::Limits, format!("{key} is given twice")));
         }
         seen.push(key);
         set_limit(&mut spec, key, &LimitValue::Text(value.trim().into()))?;
@@ -127,7 +127,11 @@ pub fn parse_limits(text: &str) -> Result<LimitSpec> {
 
 /// Sets check `key` (`g`, `b` or `dip`) of `spec` from one value.
 fn set_limit(spec: &mut LimitSpec, key: &str, given: &LimitValue) -> Result<()> {
-    let what = format!("limits {key}");
+    let what = match key {
+        "g" => Parameter::LimitsG,
+        "b" => Parameter::LimitsB,
+        _ => Parameter::LimitsDip,
+    };
     let value = given.to_string();
     if matches!(value.to_ascii_lowercase().as_str(), "off" | "none") {
         match key {
@@ -141,13 +145,15 @@ fn set_limit(spec: &mut LimitSpec, key: &str, given: &LimitValue) -> Result<()> 
         if x.is_finite() && x > 0.0 {
             Ok(x)
         } else {
-            Err(Error::input(&what, format!("must be a number > 0 (or off), got {value:?}")))
+            Err(Error::input(what.clone(), format!("must be a number > 0 (or off), got {value:?}")))
         }
     };
     let number = |t: &str| -> Result<f64> {
         match given {
             LimitValue::Number(x) => Ok(*x),
-            LimitValue::Text(_) => t.trim().parse::<f64>().map_err(|_| Error::input(&what, format!("cannot read {value:?} as a number"))),
+            LimitValue::Text(_) => {
+                t.trim().parse::<f64>().map_err(|_| Error::input(what.clone(), format!("cannot read {value:?} as a number")))
+            }
         }
     };
     let text = value.as_str();
@@ -162,7 +168,10 @@ fn set_limit(spec: &mut LimitSpec, key: &str, given: &LimitValue) -> Result<()> 
             };
             let x = positive(x)?;
             if x >= 0.1 {
-                return Err(Error::input(&what, format!("{value:?} is {:.0} % of G: g is a fraction of G (0.003 = 3 mg)", x * 100.0)));
+                return Err(Error::input(
+                    what.clone(),
+                    format!("{value:?} is {:.0} % of G: g is a fraction of G (0.003 = 3 mg)", x * 100.0),
+                ));
             }
             spec.g = Some(x);
         }
@@ -170,7 +179,7 @@ fn set_limit(spec: &mut LimitSpec, key: &str, given: &LimitValue) -> Result<()> 
             spec.b = Some(match (given, text.strip_suffix('%')) {
                 (LimitValue::Number(x), _) => BLimit::Plain(positive(*x)?),
                 (LimitValue::Text(_), Some(p)) => BLimit::Fraction(positive(number(p)? / 100.0)?),
-                (LimitValue::Text(_), None) => match units::parse_quantity(text, Sensor::Magnetometer, &what)? {
+                (LimitValue::Text(_), None) => match units::parse_quantity(text, Sensor::Magnetometer, what.clone())? {
                     (x, None) => BLimit::Plain(positive(x)?),
                     (x, Some(si)) => BLimit::Nt(positive(x * si)?),
                 },
@@ -180,7 +189,7 @@ fn set_limit(spec: &mut LimitSpec, key: &str, given: &LimitValue) -> Result<()> 
             let t = text.trim_end_matches(['°']).trim_end_matches("deg");
             let x = positive(number(t)?)?;
             if x >= 10.0 {
-                return Err(Error::input(&what, format!("{x}° checks nothing: the usual limit is 0.25°")));
+                return Err(Error::input(what.clone(), format!("{x}° checks nothing: the usual limit is 0.25°")));
             }
             spec.dip_deg = Some(x);
         }

@@ -14,6 +14,7 @@ pub mod information;
 pub mod iscwsa;
 pub mod limits;
 pub mod model;
+pub mod parameter;
 pub mod params;
 pub mod rng;
 pub mod samples;

@@ -13,7 +13,7 @@
 //! An inferred unit always says so in its `note`, so a wrong guess shows next to the
 //! numbers it changes.
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::params::Sensor;
 use serde::Serialize;
 
@@ -45,7 +45,7 @@ impl FieldUnit {
 
 /// A number with an optional unit (`48500`, `48500nT`, `48.5 uT`): the number and, for
 /// a unit, its SI value (nT or m/s² per unit). `what` names the option in errors.
-pub fn parse_quantity(text: &str, sensor: Sensor, what: &str) -> Result<(f64, Option<f64>)> {
+pub fn parse_quantity(text: &str, sensor: Sensor, what: Parameter) -> Result<(f64, Option<f64>)> {
     let t = text.trim();
     let split = t.find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E'))).unwrap_or(t.len());
     // an exponent's `e` must not swallow a unit that starts with e: there is none
@@ -53,20 +53,21 @@ pub fn parse_quantity(text: &str, sensor: Sensor, what: &str) -> Result<(f64, Op
     let x: f64 = if num.is_empty() && !unit.is_empty() {
         1.0
     } else {
-        num.parse()
-            .map_err(|_| Error::input(what, format!("cannot read {t:?} as a number (with an optional unit: {})", examples(sensor))))?
+        num.parse().map_err(|_| {
+            Error::input(what.clone(), format!("cannot read {t:?} as a number (with an optional unit: {})", examples(sensor)))
+        })?
     };
     if !x.is_finite() {
-        return Err(Error::input(what, format!("{t:?} is not a finite number")));
+        return Err(Error::input(what.clone(), format!("{t:?} is not a finite number")));
     }
     if unit.is_empty() {
         return Ok((x, None));
     }
     let si = unit_si(unit, sensor).ok_or_else(|| {
         if num.is_empty() {
-            Error::input(what, format!("cannot read {t:?} as a number (with an optional unit: {})", examples(sensor)))
+            Error::input(what.clone(), format!("cannot read {t:?} as a number (with an optional unit: {})", examples(sensor)))
         } else {
-            Error::input(what, format!("unknown unit {unit:?} in {t:?}: use {}", examples(sensor)))
+            Error::input(what.clone(), format!("unknown unit {unit:?} in {t:?}: use {}", examples(sensor)))
         }
     })?;
     Ok((x, Some(si)))
@@ -104,12 +105,12 @@ fn unit_si(unit: &str, sensor: Sensor) -> Option<f64> {
 
 /// The unit of one unit of a triad's field: `48500nT` means "one unit is 48 500 nT"
 /// (a normalized calibration made at a 48 500 nT lab), `nT` means nanotesla.
-pub fn parse_unit(text: &str, sensor: Sensor, what: &str) -> Result<f64> {
-    let (x, si) = parse_quantity(text, sensor, what)?;
+pub fn parse_unit(text: &str, sensor: Sensor, what: Parameter) -> Result<f64> {
+    let (x, si) = parse_quantity(text, sensor, what.clone())?;
     match si {
         Some(si) if x > 0.0 => Ok(x * si),
-        Some(_) => Err(Error::input(what, format!("{text:?}: one unit must be a positive amount"))),
-        None => Err(Error::input(what, format!("{text:?} has no unit: write e.g. {}", examples(sensor)))),
+        Some(_) => Err(Error::input(what.clone(), format!("{text:?}: one unit must be a positive amount"))),
+        None => Err(Error::input(what.clone(), format!("{text:?} has no unit: write e.g. {}", examples(sensor)))),
     }
 }
 
@@ -141,16 +142,15 @@ pub fn short(x: f64) -> String {
 /// unit that field over F.
 pub fn resolve(sensor: Sensor, field: f64, given: Option<&str>, meta: Option<&str>, lab_nt: Option<f64>) -> Result<FieldUnit> {
     let flag = match sensor {
-        Sensor::Magnetometer => "h-units",
-        Sensor::Accelerometer => "g-units",
+        Sensor::Magnetometer => Parameter::HUnits,
+        Sensor::Accelerometer => Parameter::GUnits,
     };
     if let Some(t) = given.filter(|t| !t.trim().is_empty()) {
         let si = parse_unit(t, sensor, flag)?;
         return Ok(FieldUnit { name: describe(si, sensor), si: Some(si), source: "given", note: None });
     }
     if let Some(t) = meta.filter(|t| !t.trim().is_empty()) {
-        let key = format!("meta {}_units", sensor.letter());
-        let si = parse_unit(t, sensor, &key)?;
+        let si = parse_unit(t, sensor, Parameter::MetaUnits(sensor))?;
         return Ok(FieldUnit { name: describe(si, sensor), si: Some(si), source: "meta", note: None });
     }
     let inferred = |si: f64, why: String| FieldUnit { name: describe(si, sensor), si: Some(si), source: "inferred", note: Some(why) };

@@ -2,6 +2,7 @@
 //! figures behind it) with a neutral message; the CLI and the page add their own words
 //! for what the user should change (a flag, a field).
 
+use crate::base::axes::AxisMap;
 use crate::base::params::Sensor;
 use serde::{Deserialize, Serialize, Serializer};
 
@@ -11,7 +12,7 @@ use serde::{Deserialize, Serialize, Serializer};
 pub enum Warning {
     /// The roll groups turn the field about an axis far from the triad's z axis; `mapping`
     /// (of the raw columns) puts that axis on body z.
-    RollAxisTilted { sensor: Sensor, tilt_deg: f64, mapping: String },
+    RollAxisTilted { sensor: Sensor, tilt_deg: f64, mapping: AxisMap },
     /// Step 2 could not run for this triad.
     ZAlignSkipped { sensor: Sensor, reason: String },
     /// Step 3 of the magnetometer needs the dip, and none was given.
@@ -25,16 +26,16 @@ pub enum Warning {
         dip_std_deg: f64,
         dip_mean_deg: f64,
         rows: usize,
-        mapping: String,
+        mapping: AxisMap,
         mapped_dip_mean_deg: f64,
         mapped_dip_std_deg: f64,
     },
     /// The mean dip has the opposite sign of the given dip: one triad is reversed.
-    ReversedTriad { sensor: Sensor, dip_mean_deg: f64, given_dip_deg: f64, mapping: String, mapped_dip_mean_deg: f64 },
+    ReversedTriad { sensor: Sensor, dip_mean_deg: f64, given_dip_deg: f64, mapping: AxisMap, mapped_dip_mean_deg: f64 },
     /// The triad is left-handed relative to the table; `mapping` fixes it.
-    Mirrored { sensor: Sensor, mapping: String },
+    Mirrored { sensor: Sensor, mapping: AxisMap },
     /// The triad's axes are far from the body axes; `mapping` puts them there.
-    AxesOffBody { sensor: Sensor, angle_deg: f64, mapping: String },
+    AxesOffBody { sensor: Sensor, angle_deg: f64, mapping: AxisMap },
     /// The orientations barely separate some parameters (fitted, but weak).
     NearlyUnobservable { sensor: Sensor, parameters: Vec<String>, condition_number_scaled: f64 },
     /// The sensor-frame solver stopped at its iteration limit.
@@ -112,19 +113,19 @@ pub enum Warning {
 impl Warning {
     /// The triad whose axis mapping would change, and the mapping, where the warning
     /// suggests one.
-    pub fn suggested_mapping(&self) -> Option<(Sensor, &str)> {
+    pub fn suggested_mapping(&self) -> Option<(Sensor, AxisMap)> {
         match self {
             Warning::RollAxisTilted { sensor, mapping, .. }
             | Warning::AxesNotShared { sensor, mapping, .. }
             | Warning::ReversedTriad { sensor, mapping, .. }
             | Warning::Mirrored { sensor, mapping }
-            | Warning::AxesOffBody { sensor, mapping, .. } => Some((*sensor, mapping)),
+            | Warning::AxesOffBody { sensor, mapping, .. } => Some((*sensor, *mapping)),
             _ => None,
         }
     }
     /// The same, to be rewritten (the verdict's joint mapping replaces each triad's own);
     /// the variants are those of [`Warning::suggested_mapping`].
-    pub fn suggested_mapping_mut(&mut self) -> Option<(Sensor, &mut String)> {
+    pub fn suggested_mapping_mut(&mut self) -> Option<(Sensor, &mut AxisMap)> {
         match self {
             Warning::RollAxisTilted { sensor, mapping, .. }
             | Warning::AxesNotShared { sensor, mapping, .. }

@@ -29,7 +29,7 @@ pub fn check(triads: &[Triad], x: &Expected, temps: Option<&[f64]>) -> Vec<Warni
         let svd = w.svd(true, true);
         let (Some(u), Some(vt)) = (svd.u, svd.v_t) else { continue };
         let q = u * vt;
-        let mapping = AxisMap::nearest(&(q * t.axes.matrix())).to_string();
+        let mapping = AxisMap::nearest(&(q * t.axes.matrix()));
         if q.determinant() < 0.0 {
             warnings.push(Warning::Mirrored { sensor: t.sensor, mapping });
             continue;

@@ -68,8 +68,8 @@ pub fn fit<'a>(samples: &Cow<'a, Samples>, o: &Options) -> Result<Frames<'a>> {
     };
     let column = |sensor| file.and_then(|f| f.triad(sensor));
     let inputs = [
-        (Sensor::Accelerometer, mapped(s.triad(Sensor::Accelerometer), column(Sensor::Accelerometer), &o.g_axes, "g-axes")?, o.g),
-        (Sensor::Magnetometer, mapped(s.triad(Sensor::Magnetometer), column(Sensor::Magnetometer), &o.h_axes, "h-axes")?, o.h),
+        (Sensor::Accelerometer, mapped(s.triad(Sensor::Accelerometer), column(Sensor::Accelerometer), o.g_axes), o.g),
+        (Sensor::Magnetometer, mapped(s.triad(Sensor::Magnetometer), column(Sensor::Magnetometer), o.h_axes), o.h),
     ];
     // a temperature column whose span allows no terms: read, said, and no model
     let mut warnings = vec![];
@@ -91,13 +91,13 @@ pub fn fit<'a>(samples: &Cow<'a, Samples>, o: &Options) -> Result<Frames<'a>> {
     });
     let one = |(sensor, input, field): (Sensor, Option<(Readings<'a>, AxisMap)>, f64)| -> Result<Option<Triad<'a>>> {
         let Some((raw, axes)) = input else { return Ok(None) };
-        let mut sf = sensor_frame::fit(&raw, Poly { order: 0, x: None }, field, sensor.name(), None)?;
+        let mut sf = sensor_frame::fit(&raw, Poly { order: 0, x: None }, field, sensor, None)?;
         let mut order_choice = None;
         let mut x_ref = 0.0;
         if let Some(tp) = &temps {
             let span = tp.range_c[1] - tp.range_c[0];
             let inputs = temperature::OrderInputs { x: &tp.x, requested: o.temp_order, setpoints: tp.setpoints.len(), span_c: span };
-            let (fit, choice) = temperature::fit_order(&raw, field, sensor.name(), sf, &inputs)?;
+            let (fit, choice) = temperature::fit_order(&raw, field, sensor, sf, &inputs)?;
             (sf, order_choice, x_ref) = (fit, Some(choice), tp.basis.x(tp.ref_c));
         }
         let at_ref = Poly { order: sf.order, x: Some(std::slice::from_ref(&x_ref)) }.at(&sf.theta, 0);

@@ -30,6 +30,7 @@ pub mod verdict;
 pub(crate) mod x_align;
 pub(crate) mod z_align;
 
+use crate::base::axes::AxisMap;
 use crate::base::error::Result;
 use crate::base::params::Step;
 use crate::base::samples::Samples;
@@ -43,15 +44,19 @@ use std::borrow::Cow;
 #[derive(Debug, Clone, serde::Deserialize)]
 #[serde(default)]
 pub struct Options {
-    /// The user's dip (degrees; as data also `dip`, a number or a text such as `61°50'`);
-    /// if none, the mean of the rows' dips.
-    #[serde(alias = "dip", deserialize_with = "crate::base::dip::deserialize_dip")]
+    /// The user's dip (degrees; as data `dip` or `dip_deg`, a number or a text such as
+    /// `61°50'`, read where it enters); if none, the mean of the rows' dips.
+    #[serde(skip)]
     pub dip_deg: Option<f64>,
     /// Field moduli F (1 = normalized).
     pub g: f64,
     pub h: f64,
-    pub g_axes: Option<String>,
-    pub h_axes: Option<String>,
+    /// The axis mappings of the raw columns (`None`: as the file has them). As data (the
+    /// page's options) they are read where they enter, as the dip is: see `wasm::calibrate`.
+    #[serde(skip)]
+    pub g_axes: Option<AxisMap>,
+    #[serde(skip)]
+    pub h_axes: Option<AxisMap>,
     /// Include the corrected CSV in the result.
     pub corrected_csv: bool,
     /// What the user says about the run (module serial, operator, place, date, profile …),
@@ -88,13 +93,16 @@ impl Default for Options {
 
 impl Options {
     fn validate(&self) -> Result<()> {
-        crate::base::validate::field_modulus(self.g, "g")?;
-        crate::base::validate::field_modulus(self.h, "h")?;
+        crate::base::validate::field_modulus(self.g, crate::base::error::Parameter::G)?;
+        crate::base::validate::field_modulus(self.h, crate::base::error::Parameter::H)?;
         if let Some(d) = self.dip_deg {
             crate::base::validate::dip(d)?;
         }
         if !self.temp_ref_c.is_finite() || self.temp_ref_c.abs() > 1000.0 {
-            return Err(crate::Error::input("temperature reference", format!("must be a temperature in °C, got {}", self.temp_ref_c)));
+            return Err(crate::Error::input(
+                crate::base::error::Parameter::TemperatureReference,
+                format!("must be a temperature in °C, got {}", self.temp_ref_c),
+            ));
         }
         Ok(())
     }
@@ -175,7 +183,7 @@ pub fn steps<'a>(rows: Cow<'a, Samples>, o: &'a Options) -> Result<Fit<'a>> {
             // the magnetometer's own roll-axis warning then suggests the same mapping
             for w in &mut warnings {
                 if let Warning::RollAxisTilted { sensor: crate::base::params::Sensor::Magnetometer, mapping: m, .. } = w {
-                    *m = mapping.clone();
+                    *m = mapping;
                 }
             }
         }

@@ -31,7 +31,7 @@ pub struct Relation {
     pub warnings: Vec<Warning>,
     /// The magnetometer mapping that makes the dip most constant, where the triads do not
     /// share axes (the magnetometer's roll-axis warning should then suggest the same).
-    pub magnetometer_mapping: Option<String>,
+    pub magnetometer_mapping: Option<AxisMap>,
     /// Without table angles: the magnetometer's angles (φ, θ, ψ, radians) once aligned to
     /// the accelerometer, and the alignment.
     pub aligned: Option<([f64; 3], Relative)>,
@@ -53,15 +53,15 @@ pub fn check_and_align(g: &Triad, h: &Triad, x: Option<&[f64]>, has_angles: bool
         let fix_g = g.roll_fix.unwrap_or(AxisMap::IDENTITY).matrix();
         let g_fixed: Vec<Vector3<f64>> = g.ortho(x).iter().map(|v| fix_g * v).collect();
         let (map, std_best, mean_best) = best_relative_mapping(&g_fixed, &h.ortho(x), user_dip);
-        let mapping = AxisMap::nearest(&(map.matrix() * h.axes.matrix())).to_string();
+        let mapping = AxisMap::nearest(&(map.matrix() * h.axes.matrix()));
         if std > SHARED_AXES_MAX_DIP_STD && std_best < 0.5 * std {
-            out.magnetometer_mapping = Some(mapping.clone());
+            out.magnetometer_mapping = Some(mapping);
             out.warnings.push(Warning::AxesNotShared {
                 sensor: Sensor::Magnetometer,
                 dip_std_deg: std,
                 dip_mean_deg: mean,
                 rows: n,
-                mapping: mapping.clone(),
+                mapping,
                 mapped_dip_mean_deg: mean_best,
                 mapped_dip_std_deg: std_best,
             });

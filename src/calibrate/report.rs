@@ -226,7 +226,7 @@ fn triad_report(t: &Triad, fit: &Fit) -> TriadReport {
             range_c: tp.range_c,
             coefficients: SF_NAMES.iter().enumerate().map(|(a, n)| (n.to_string(), (0..w).map(|j| coef[a * w + j]).collect())).collect(),
             std_err: SF_NAMES.iter().enumerate().map(|(a, n)| (n.to_string(), (0..w).map(|j| se(a * w + j)).collect())).collect(),
-            setpoints: temperature::setpoint_fits(&t.raw, &tp.setpoints, t.field, t.sensor.name(), sigma2_field),
+            setpoints: temperature::setpoint_fits(&t.raw, &tp.setpoints, t.field, t.sensor, sigma2_field),
             curves: temperature::curves(&coef, &(&jtj_inv * sigma2_field), tp.ref_c, tp.range_c, t.sf.order),
         }
     });

@@ -9,10 +9,11 @@
 //! reported and checked).
 
 use super::ellipsoid;
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 pub use crate::base::information::Poly;
 use crate::base::information::{accumulate, normal_equations, Moments};
 use crate::base::model::SF_NAMES;
+use crate::base::params::Sensor;
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DMatrix, DVectorView, DefaultAllocator, Dim, Dyn, OVector, SMatrix, SymmetricEigen, Vector3};
 
@@ -123,7 +124,7 @@ fn strings(names: &[&str]) -> Vec<String> {
 }
 
 /// Why the data cannot pin an ellipsoid: the parameters a sphere start cannot resolve.
-fn not_an_ellipsoid(r: &[[f64; 3]], field: f64, sensor: &str, directions: usize) -> Error {
+fn not_an_ellipsoid(r: &[[f64; 3]], field: f64, sensor: Sensor, directions: usize) -> Error {
     let n = r.len();
     let (c0, s0) = ellipsoid::centre_and_spread(r);
     let sc = field / s0.max(1e-300);
@@ -137,13 +138,13 @@ fn not_an_ellipsoid(r: &[[f64; 3]], field: f64, sensor: &str, directions: usize)
     } else {
         "the readings lie on a plane or a cone (coplanar orientations): no unique ellipsoid passes through them; add orientations out of that plane".to_string()
     };
-    Error::Unobservable { sensor: sensor.into(), parameters: names, reason }
+    Error::Unobservable { sensor, parameters: names, reason }
 }
 
 /// Fits the sensor frame of one triad; `poly` gives the temperature polynomials (order 0:
 /// none), `start` the coefficients to start from (the ellipsoid fit when `None`, order 0
 /// only). `sensor` names the triad in errors.
-pub fn fit(r: &[[f64; 3]], poly: Poly, field: f64, sensor: &str, start: Option<&[f64]>) -> Result<SfFit> {
+pub fn fit(r: &[[f64; 3]], poly: Poly, field: f64, sensor: Sensor, start: Option<&[f64]>) -> Result<SfFit> {
     let n = r.len();
     let q = poly.len();
     if n < q {
@@ -152,12 +153,12 @@ pub fn fit(r: &[[f64; 3]], poly: Poly, field: f64, sensor: &str, start: Option<&
         } else {
             format!("{q} coefficients (order {})", poly.order)
         };
-        return Err(Error::input(format!("{sensor} readings"), format!("fewer rows than parameters: {n} rows for {what}")));
+        return Err(Error::input(Parameter::Readings(sensor), format!("fewer rows than parameters: {n} rows for {what}")));
     }
     let k = distinct_directions(r, 9);
     if k <= 1 {
         return Err(Error::Unobservable {
-            sensor: sensor.into(),
+            sensor,
             parameters: strings(&SF_NAMES),
             reason: format!("all {n} rows are at one orientation (their readings point within 1° of each other); the sensor frame needs at least 9 distinct orientations"),
         });
@@ -184,7 +185,7 @@ pub fn fit(r: &[[f64; 3]], poly: Poly, field: f64, sensor: &str, start: Option<&
     let jtj_inv = inverse(&jtj);
     let Some(jtj_inv) = jtj_inv.filter(|_| unobservable.is_empty()) else {
         return Err(Error::Unobservable {
-            sensor: sensor.into(),
+            sensor,
             parameters: if unobservable.is_empty() { names() } else { unobservable },
             reason: format!("the information matrix JᵀJ is singular (condition number {condition_number:.1e}): the orientations do not separate these parameters"),
         });

@@ -3,8 +3,9 @@
 //! and the coefficients in the reported form `p(T) = Σ_j p_j (T − T_ref)^j`.
 
 use super::sensor_frame::{self, SfFit};
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::information::Poly;
+use crate::base::params::Sensor;
 use crate::base::params::SF_NAMES;
 use crate::base::tempmodel::TemperatureModel;
 use nalgebra::DMatrix;
@@ -116,7 +117,7 @@ pub struct OrderInputs<'a> {
 /// Fits the sensor frame with temperature polynomials: the user's order, or automatically
 /// — raise the order while some new coefficient exceeds 3 standard errors and the order
 /// is below min(3, set-points − 1). Starts from the order-0 fit `fit0`.
-pub fn fit_order(r: &[[f64; 3]], field: f64, sensor: &str, fit0: SfFit, o: &OrderInputs) -> Result<(SfFit, OrderChoice)> {
+pub fn fit_order(r: &[[f64; 3]], field: f64, sensor: Sensor, fit0: SfFit, o: &OrderInputs) -> Result<(SfFit, OrderChoice)> {
     let OrderInputs { x, requested, setpoints, span_c } = *o;
     let most = MAX_ORDER.min(setpoints.saturating_sub(1));
     let refit = |order: usize, from: &SfFit| {
@@ -135,11 +136,11 @@ pub fn fit_order(r: &[[f64; 3]], field: f64, sensor: &str, fit0: SfFit, o: &Orde
     };
     if let Some(k) = requested {
         if k > MAX_ORDER {
-            return Err(Error::input("temperature order", format!("must be 0 to {MAX_ORDER}, got {k}")));
+            return Err(Error::input(Parameter::TemperatureOrder, format!("must be 0 to {MAX_ORDER}, got {k}")));
         }
         if k > 0 && k > most.max(setpoints.saturating_sub(1)) {
             return Err(Error::input(
-                "temperature order",
+                Parameter::TemperatureOrder,
                 format!("order {k} needs at least {} distinct temperatures ({SETPOINT_WIDTH_C} °C apart); the file has {setpoints}", k + 1),
             ));
         }
@@ -270,7 +271,7 @@ pub fn coefficient_map(basis: &Basis, ref_c: f64, order: usize) -> DMatrix<f64> 
 
 /// Each set-point fitted alone (order 0), where its orientations allow it; standard errors
 /// from the whole calibration's pooled noise `sigma2_field` (field units). At most 50.
-pub fn setpoint_fits(raw: &[[f64; 3]], setpoints: &[(f64, Vec<usize>)], field: f64, sensor: &str, sigma2_field: f64) -> Vec<Setpoint> {
+pub fn setpoint_fits(raw: &[[f64; 3]], setpoints: &[(f64, Vec<usize>)], field: f64, sensor: Sensor, sigma2_field: f64) -> Vec<Setpoint> {
     let mut out = Vec::new();
     for (temp_c, rows) in setpoints.iter().take(50) {
         let r: Vec<[f64; 3]> = rows.iter().map(|&i| raw[i]).collect();

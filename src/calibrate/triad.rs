@@ -5,7 +5,6 @@ use super::sensor_frame::SfFit;
 use super::temperature::{Basis, OrderChoice};
 use super::uncertainty::Analysis;
 use crate::base::axes::AxisMap;
-use crate::base::error::Result;
 use crate::base::information::Poly;
 use crate::base::model::{ortho, TriadCal};
 use crate::base::params::Sensor;
@@ -143,20 +142,12 @@ pub type Readings<'a> = Cow<'a, [[f64; 3]]>;
 
 /// A triad's readings with its axis mapping applied: `borrowed`, the file's own column
 /// where the mapping is the identity, else `raw` mapped into a copy.
-pub fn mapped<'a>(
-    raw: Option<&[[f64; 3]]>,
-    borrowed: Option<&'a [[f64; 3]]>,
-    axes: &Option<String>,
-    what: &str,
-) -> Result<Option<(Readings<'a>, AxisMap)>> {
-    let map = match axes {
-        Some(t) if !t.trim().is_empty() => AxisMap::parse(t, what)?,
-        _ => AxisMap::IDENTITY,
-    };
-    Ok(raw.map(|r| match borrowed {
+pub fn mapped<'a>(raw: Option<&[[f64; 3]]>, borrowed: Option<&'a [[f64; 3]]>, axes: Option<AxisMap>) -> Option<(Readings<'a>, AxisMap)> {
+    let map = axes.unwrap_or(AxisMap::IDENTITY);
+    raw.map(|r| match borrowed {
         Some(b) if map == AxisMap::IDENTITY => (Cow::Borrowed(b), map),
         _ => (Cow::Owned(r.iter().map(|x| map.apply(x)).collect()), map),
-    }))
+    })
 }
 
 /// Applies (φ, θ, ψ) to sensor-frame outputs: `Rz(ψ)·Ry(θ)·Rx(φ)·c`, the matrix formed once.

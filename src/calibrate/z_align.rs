@@ -7,8 +7,9 @@
 use super::expected::Expected;
 use super::triad::Triad;
 use crate::base::axes::AxisMap;
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::{rx, wrap_deg};
+use crate::base::params::Sensor;
 use crate::base::samples::Samples;
 use crate::base::warning::Warning;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
@@ -57,7 +58,7 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
             let lines = || rows.iter().map(|&i| s.line(i).to_string()).collect::<Vec<_>>().join(", ");
             if rows.len() < 3 {
                 return Err(Error::input(
-                    "group",
+                    Parameter::Group,
                     format!(
                         "roll group {label:?} has {} row(s) (lines {}); a roll group needs at least 3 rows at distinct roll angles",
                         rows.len(),
@@ -69,7 +70,7 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
                 let d = distinct_ai(&rows, a);
                 if d < 3 {
                     return Err(Error::input(
-                        "group",
+                        Parameter::Group,
                         format!("roll group {label:?} has only {d} distinct α_I (lines {}); a roll group needs at least 3", lines()),
                     ));
                 }
@@ -136,8 +137,7 @@ pub fn roll_groups(s: &Samples) -> Result<Vec<RollGroup>> {
             ),
             None => "there are no rows".into(),
         };
-        return Err(Error::input(
-            "roll groups",
+        return Err(Error::input(Parameter::RollGroups,
             format!("Z-axis alignment needs a roll group — rows sharing (α_M, α_O) within 0.5° with at least 3 distinct α_I, or a `group` column; {detail}"),
         ));
     }
@@ -157,7 +157,7 @@ pub fn solve(
     n: usize,
     groups: &[RollGroup],
     expected_z: Option<&[f64]>,
-    sensor: &str,
+    sensor: Sensor,
 ) -> Result<(f64, f64, Vector3<f64>)> {
     let mut scatter = Matrix3::zeros();
     for g in groups {
@@ -179,7 +179,7 @@ pub fn solve(
     let (l0, l1) = (eig.eigenvalues[order[0]], eig.eigenvalues[order[1]]);
     if l1.is_nan() || l1 <= 100.0 * l0.max(0.0) || l1 <= 0.0 {
         return Err(Error::Unobservable {
-            sensor: sensor.into(),
+            sensor,
             parameters: vec!["phi".into(), "theta".into()],
             reason:
                 "the roll groups do not move the field around a single axis (the field is along the roll axis, or the rolls are too small)"
@@ -227,12 +227,12 @@ pub fn align(
     for t in triads {
         let n = t.raw.len();
         let expected_z: Option<Vec<f64>> = expected.and_then(|x| (0..n).map(|i| x.of(t.sensor, i).map(|v| v.z)).collect());
-        match solve(t.ortho_at(x), n, groups, expected_z.as_deref(), t.sensor.name()) {
+        match solve(t.ortho_at(x), n, groups, expected_z.as_deref(), t.sensor) {
             Ok((phi, theta, u)) => {
                 let tilt_deg = u.z.clamp(-1.0, 1.0).acos().to_degrees();
                 let roll_fix = (tilt_deg > ROLL_AXIS_TILTED_DEG).then(|| AxisMap::with_z_along(&u));
                 if let Some(fix) = roll_fix {
-                    let mapping = AxisMap::nearest(&(fix.matrix() * t.axes.matrix())).to_string();
+                    let mapping = AxisMap::nearest(&(fix.matrix() * t.axes.matrix()));
                     warnings.push(Warning::RollAxisTilted { sensor: t.sensor, tilt_deg, mapping });
                 }
                 out.push(Outcome::Aligned { phi, theta, roll_fix });

@@ -70,7 +70,7 @@ pub fn run(a: Args) -> Result<(), String> {
         reference_dip_deg: a
             .reference_dip
             .as_deref()
-            .map(|d| dip::parse_angle(d, "reference-dip"))
+            .map(|d| dip::parse_angle(d, drillcal::base::error::Parameter::ReferenceDip))
             .transpose()
             .map_err(|x| x.to_string())?,
         reference_g: a.reference_g,

@@ -2,7 +2,9 @@
 
 use super::io::{open_file, print, print_json, warning_line, write_file};
 use super::Format;
+use drillcal::base::axes::AxisMap;
 use drillcal::base::dip;
+use drillcal::base::error::Parameter;
 use drillcal::calibrate::outliers::OutlierMode;
 use drillcal::calibrate::{self, Options, Report};
 use std::fmt::Write;
@@ -80,12 +82,18 @@ fn key_value(s: &str) -> Result<(String, String), String> {
 
 pub fn run(a: Args) -> Result<(), String> {
     let file = open_file(&a.file)?;
+    // the mappings are read once, here; a bad one is the file's command's error, as the core's are
+    let axes = |t: &Option<String>, p: Parameter| {
+        t.as_deref().filter(|t| !t.trim().is_empty()).map(|t| AxisMap::parse(t, p)).transpose().map_err(|x| format!("{}: {x}", a.file))
+    };
+    let dip_deg = a.dip.as_deref().map(dip::parse_dip).transpose().map_err(|x| x.to_string())?;
+    let (g_axes, h_axes) = (axes(&a.g_axes, Parameter::GAxes)?, axes(&a.h_axes, Parameter::HAxes)?);
     let o = Options {
-        dip_deg: a.dip.as_deref().map(dip::parse_dip).transpose().map_err(|x| x.to_string())?,
+        dip_deg,
         g: a.g,
         h: a.h,
-        g_axes: a.g_axes,
-        h_axes: a.h_axes,
+        g_axes,
+        h_axes,
         corrected_csv: a.corrected.is_some(),
         meta: a.meta.into_iter().collect(),
         temp_order: a.temp_order.0,

@@ -1,5 +1,6 @@
 //! Files, JSON and the small text formats the commands share.
 
+use drillcal::base::error::Parameter;
 use drillcal::base::params::Sensor;
 use drillcal::calibrate::Warning;
 
@@ -92,11 +93,11 @@ pub fn warning_line(w: &Warning) -> String {
 /// An error with the flags that change what it names (the core names them in words).
 pub fn error_line(e: &drillcal::Error) -> String {
     let flags = match e {
-        drillcal::Error::Input { parameter, .. } => match parameter.as_str() {
-            "limits b" => " [--h-units for the magnetometer's unit, --reference-field, or --limits b=…]",
-            "correct" => " [--reference-field and --reference-dip, or --lat/--lon/--date]",
-            "errormodel" => " [--g-units / --h-units]",
-            "survey header" => " [or --lat --lon --date]",
+        drillcal::Error::Input { parameter, .. } => match parameter {
+            Parameter::LimitsB => " [--h-units for the magnetometer's unit, --reference-field, or --limits b=…]",
+            Parameter::Correct => " [--reference-field and --reference-dip, or --lat/--lon/--date]",
+            Parameter::Errormodel => " [--g-units / --h-units]",
+            Parameter::SurveyHeader => " [or --lat --lon --date]",
             _ => "",
         },
         _ => "",
@@ -142,8 +143,8 @@ impl PlaceArgs {
     pub fn place(&self) -> Result<Option<drillcal::field::apply::Place>, String> {
         let (Some(lat), Some(lon)) = (&self.lat, &self.lon) else { return Ok(None) };
         Ok(Some(drillcal::field::apply::Place {
-            lat_deg: drillcal::base::dip::parse_angle(lat, "lat").map_err(|x| x.to_string())?,
-            lon_deg: drillcal::base::dip::parse_angle(lon, "lon").map_err(|x| x.to_string())?,
+            lat_deg: drillcal::base::dip::parse_angle(lat, Parameter::Lat).map_err(|x| x.to_string())?,
+            lon_deg: drillcal::base::dip::parse_angle(lon, Parameter::Lon).map_err(|x| x.to_string())?,
             height_m: self.height,
             date: self.date.clone().unwrap_or_else(today),
         }))

@@ -2,6 +2,7 @@
 //! positions and the ISCWSA position uncertainty at every station.
 
 use super::io::{print, print_json, read_text, PlaceArgs};
+use drillcal::base::error::Parameter;
 use drillcal::field::well::model::ErrorModel;
 use drillcal::field::well::survey::{self, HeaderOptions};
 use drillcal::field::well::{csv, uncertainty, Uncertainty};
@@ -46,13 +47,13 @@ pub fn run(a: Args) -> Result<(), String> {
         "rev5" => ErrorModel::rev5(),
         path => ErrorModel::from_json(&read_text(path)?).map_err(|x| format!("{path}: {x}"))?,
     };
-    let angle = |t: &Option<String>, what: &str| {
+    let angle = |t: &Option<String>, what: Parameter| {
         t.as_deref().map(|d| drillcal::base::dip::parse_angle(d, what)).transpose().map_err(|x| x.to_string())
     };
     let o = HeaderOptions {
         total_field_nt: a.total_field,
-        dip_deg: angle(&a.dip, "dip")?,
-        declination_deg: angle(&a.declination, "declination")?,
+        dip_deg: angle(&a.dip, Parameter::Dip)?,
+        declination_deg: angle(&a.declination, Parameter::Declination)?,
         latitude_deg: None,
         g_ms2: None,
         depth_unit: None,

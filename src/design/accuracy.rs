@@ -13,7 +13,7 @@
 //! dwells N_dual/N_common times longer per orientation, so its noise is
 //! σ·√(N_common/N_dual)); dwell time only, moves not counted.
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::{azimuth, inclination, toolface, wrap_deg, Orientation};
 use crate::base::model::{TriadCal, PARAM_NAMES};
 use crate::base::params::Step;
@@ -101,20 +101,20 @@ fn unit_cov(t: &Option<TriadReport>) -> Result<SMatrix<f64, 12, 12>> {
     let c = t
         .as_ref()
         .and_then(|t| t.unit_covariance.as_ref())
-        .ok_or_else(|| Error::input("profile", "the calibration did not estimate this triad"))?;
+        .ok_or_else(|| Error::input(Parameter::Profile, "the calibration did not estimate this triad"))?;
     Ok(SMatrix::<f64, 12, 12>::from_fn(|i, j| c[(i, j)]))
 }
 
 /// Predicts the accuracy of calibrating over `stations` at `dip` with reading noise
 /// σ_g, σ_h (field units, unit field). An unobservable profile is an error naming why.
 pub fn predict(stations: &[Orientation], dip: f64, noise_g: f64, noise_h: f64) -> Result<Prediction> {
-    crate::base::validate::noise(noise_g, "noise-g")?;
-    crate::base::validate::noise(noise_h, "noise-h")?;
+    crate::base::validate::noise(noise_g, Parameter::NoiseG)?;
+    crate::base::validate::noise(noise_h, Parameter::NoiseH)?;
     let o = Options { dip_deg: Some(dip), outliers: crate::calibrate::outliers::OutlierMode::Off, ..Default::default() };
     let r = calibrate(&nominal_samples(stations, dip), &o)?;
     let not_run: Vec<String> = [Step::Za, Step::Xa].into_iter().filter(|s| !r.steps_run.contains(s)).map(|s| s.to_string()).collect();
     if !not_run.is_empty() {
-        return Err(Error::input("profile", format!("the profile does not allow step(s) {}", not_run.join(", "))));
+        return Err(Error::input(Parameter::Profile, format!("the profile does not allow step(s) {}", not_run.join(", "))));
     }
     let cov_g = unit_cov(&r.accelerometer)? * (noise_g * noise_g);
     let cov_h = unit_cov(&r.magnetometer)? * (noise_h * noise_h);
@@ -260,7 +260,7 @@ pub struct RatioSweep {
 /// [`RatioSweep`] at `n` dips evenly spaced over [−90°, 90°].
 pub fn ratio_sweep(n: usize, o: &AccuracyOptions) -> Result<RatioSweep> {
     if !(2..=1000).contains(&n) {
-        return Err(Error::input("points", format!("must be between 2 and 1000, got {n}")));
+        return Err(Error::input(Parameter::Points, format!("must be between 2 and 1000, got {n}")));
     }
     let mut s =
         RatioSweep { dip_deg: vec![], g_worst_ratio: vec![], h_worst_ratio: vec![], azimuth_ratio: vec![], inclination_ratio: vec![] };
@@ -320,11 +320,11 @@ pub fn monte_carlo(dip: f64, o: &AccuracyOptions, first: u64, count: usize) -> R
 
 /// [`monte_carlo`] over any orientation lists (the same modules read over each list).
 pub fn monte_carlo_over(lists: &[Vec<Orientation>], dip: f64, o: &AccuracyOptions, first: u64, count: usize) -> Result<McSums> {
-    crate::base::validate::noise(o.noise_g, "noise-g")?;
-    crate::base::validate::noise(o.noise_h, "noise-h")?;
+    crate::base::validate::noise(o.noise_g, Parameter::NoiseG)?;
+    crate::base::validate::noise(o.noise_h, Parameter::NoiseH)?;
     crate::base::validate::dip(dip)?;
     if count > 1_000_000 {
-        return Err(Error::input("runs", format!("at most 1000000, got {count}")));
+        return Err(Error::input(Parameter::Runs, format!("at most 1000000, got {count}")));
     }
     let sim = SimOptions { dip_deg: dip, noise_g: o.noise_g, noise_h: o.noise_h, ..Default::default() };
     // the estimator the prediction describes: every reading kept
@@ -338,7 +338,7 @@ pub fn monte_carlo_over(lists: &[Vec<Orientation>], dip: f64, o: &AccuracyOption
             let s = read_module(&sim, acc.clone(), mag.clone(), list, &mut rng);
             let r = calibrate(&s.samples(), &copts)?;
             let (Some(g), Some(h)) = (&r.accelerometer, &r.magnetometer) else {
-                return Err(Error::input("monte carlo", "a triad was not calibrated"));
+                return Err(Error::input(Parameter::AccuracyMonteCarlo, "a triad was not calibrated"));
             };
             for (si, (t, truth)) in [(g, &acc), (h, &mag)].into_iter().enumerate() {
                 let (e, w) = (t.cal.params(), truth.cal.params());

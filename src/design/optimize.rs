@@ -6,7 +6,7 @@
 //! ([`crate::calibrate::uncertainty::analyze`]) on a nominal module. Deterministic:
 //! seeded multi-start Nelder–Mead.
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::{toolface, Orientation};
 use crate::base::information::Poly;
 use crate::base::information::{normal_equations, worst_sf_std};
@@ -207,13 +207,13 @@ fn worst(s: &[[f64; 12]; 2], scale: f64) -> (f64, f64, f64) {
 pub fn optimize(dip: f64, o: &OptimizeOptions) -> Result<Optimized> {
     crate::base::validate::dip(dip)?;
     if !(2..=8).contains(&o.stations) {
-        return Err(Error::input("stations", format!("must be between 2 and 8, got {}", o.stations)));
+        return Err(Error::input(Parameter::Stations, format!("must be between 2 and 8, got {}", o.stations)));
     }
     if !(3..=12).contains(&o.rolls) {
-        return Err(Error::input("rolls", format!("must be between 3 and 12 (the Z-axis step needs 3), got {}", o.rolls)));
+        return Err(Error::input(Parameter::Rolls, format!("must be between 3 and 12 (the Z-axis step needs 3), got {}", o.rolls)));
     }
     if !(1..=64).contains(&o.starts) {
-        return Err(Error::input("starts", format!("must be between 1 and 64, got {}", o.starts)));
+        return Err(Error::input(Parameter::Starts, format!("must be between 1 and 64, got {}", o.starts)));
     }
     let f = |x: &[f64]| objective(x, o.rolls, dip);
     let f_sf = |x: &[f64]| sf_objective(x, o.rolls, dip);
@@ -240,10 +240,10 @@ pub fn optimize(dip: f64, o: &OptimizeOptions) -> Result<Optimized> {
     let (x, v) = nelder_mead(&f, &best.0, 3.0, 30 * 3 * o.stations);
     best = (x, v);
     if !best.1.is_finite() {
-        return Err(Error::input("optimize", "no observable profile found"));
+        return Err(Error::input(Parameter::Optimize, "no observable profile found"));
     }
     let list = expand(&best.0, o.rolls);
-    let s = stds(&list, o.rolls, dip).ok_or_else(|| Error::input("optimize", "the optimized profile is not observable"))?;
+    let s = stds(&list, o.rolls, dip).ok_or_else(|| Error::input(Parameter::Optimize, "the optimized profile is not observable"))?;
     let scale = (list.len() as f64 / 24.0).sqrt();
     let (wg, wh, wa) = worst(&s, scale);
     Ok(Optimized {
@@ -343,7 +343,8 @@ pub fn compare(dip: f64, o: &OptimizeOptions, t: &crate::profile::Timing) -> Res
     let list = |l: &[crate::profile::Station]| l.iter().map(|s| s.orientation()).collect::<Vec<_>>();
     let ol: Vec<Orientation> = opt.orientations.iter().map(|s| Orientation::new(s.alpha_i_deg, s.alpha_m_deg, s.alpha_o_deg)).collect();
     let mut candidates = Vec::new();
-    let first = candidate("optimized", &ol, Some(o.rolls), dip, t, None).ok_or_else(|| Error::input("optimize", "not observable"))?;
+    let first =
+        candidate("optimized", &ol, Some(o.rolls), dip, t, None).ok_or_else(|| Error::input(Parameter::Optimize, "not observable"))?;
     let target = first.worst_equal_dwell;
     candidates.push(first);
     for (name, l) in [("dual", &p.profiles.dual), ("common", &p.profiles.common), ("paper common", &p.profiles.paper_common)] {

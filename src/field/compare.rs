@@ -44,7 +44,7 @@ pub struct Comparison {
 }
 
 fn refuse(message: String) -> Error {
-    Error::input("compare", message)
+    Error::input(crate::base::error::Parameter::Compare, message)
 }
 
 /// Refuses triads whose numbers do not mean the same thing.

@@ -2,7 +2,7 @@
 //! header (docs/FORMATS.md "CSV input").
 
 use super::limits;
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Oversized, Result, SizeUnit};
 use crate::base::params::Sensor;
 use crate::base::warning::Warning;
 
@@ -140,9 +140,11 @@ impl Header {
         }
         if names.len() > limits::MAX_COLUMNS {
             return Err(Error::TooLarge {
-                what: format!("the header (line {line})"),
-                limit: format!("{} columns", limits::MAX_COLUMNS),
-                found: format!("{} columns", names.len()),
+                what: Oversized::Header,
+                line: Some(line),
+                limit: limits::MAX_COLUMNS as f64,
+                found: Some(names.len() as f64),
+                unit: SizeUnit::Columns,
             });
         }
         let keys: Vec<String> = names.iter().map(|n| key(n)).collect();

@@ -21,7 +21,7 @@ mod reader;
 mod records;
 mod rows;
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 pub use crate::base::samples::Samples;
 use crate::base::warning::Warning;
 pub use reader::Stream;
@@ -42,9 +42,11 @@ pub mod limits {
     /// The refusal of line `line`, longer than [`MAX_LINE`].
     pub(crate) fn long_line(line: usize) -> crate::Error {
         crate::Error::TooLarge {
-            what: format!("line {line}"),
-            limit: format!("{MAX_LINE} bytes"),
-            found: format!("more than {MAX_LINE} bytes"),
+            what: crate::base::error::Oversized::Line,
+            line: Some(line),
+            limit: MAX_LINE as f64,
+            found: None,
+            unit: crate::base::error::SizeUnit::Bytes,
         }
     }
 }
@@ -60,11 +62,7 @@ pub struct Parsed {
 /// Parses CSV text.
 pub fn parse(text: &str) -> Result<Parsed> {
     if text.len() > limits::MAX_BYTES {
-        return Err(Error::TooLarge {
-            what: "the CSV file".into(),
-            limit: format!("{} MiB", limits::MAX_BYTES >> 20),
-            found: format!("{:.1} MiB", text.len() as f64 / 1048576.0),
-        });
+        return Err(Error::file_too_large(Some(text.len() as f64), limits::MAX_BYTES));
     }
     let mut s = Stream::with_len_hint(text.len());
     s.push(text.as_bytes())?;
@@ -81,7 +79,7 @@ pub fn read<R: std::io::Read>(mut r: R, len: usize) -> Result<Parsed> {
             Ok(0) => return s.finish(),
             Ok(n) => s.push(&buf[..n])?,
             Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-            Err(e) => return Err(Error::input("file", format!("cannot read: {e}"))),
+            Err(e) => return Err(Error::input(Parameter::File, format!("cannot read: {e}"))),
         }
     }
 }

@@ -85,11 +85,7 @@ impl Stream {
         } else if let Some(kind) = binary(start, bytes) {
             Err(Error::csv(1, None, None, format!("not a text file: {kind}; expected CSV text (a header row such as gx,gy,gz,hx,hy,hz)")))
         } else if self.bytes > limits::MAX_BYTES {
-            Err(Error::TooLarge {
-                what: "the CSV file".into(),
-                limit: format!("{} MiB", limits::MAX_BYTES >> 20),
-                found: format!("more than {} MiB", limits::MAX_BYTES >> 20),
-            })
+            Err(Error::file_too_large(None, limits::MAX_BYTES))
         } else {
             self.take(bytes)
         };

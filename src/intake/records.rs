@@ -7,7 +7,7 @@ use super::lines::Csv;
 use super::numbers::{self, Decimals};
 use super::rows::Rows;
 use super::{limits, Parsed};
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Oversized, Result, SizeUnit};
 use crate::base::warning::Warning;
 use csv_core::ReadRecordResult;
 
@@ -162,9 +162,11 @@ impl Data {
         }
         if self.rows.len() >= limits::MAX_ROWS {
             return Err(Error::TooLarge {
-                what: "the CSV file".into(),
-                limit: format!("{} rows", limits::MAX_ROWS),
-                found: format!("more rows (line {line})"),
+                what: Oversized::File,
+                line: Some(line),
+                limit: limits::MAX_ROWS as f64,
+                found: None,
+                unit: SizeUnit::Rows,
             });
         }
         let (out, ends) = (&self.out, &self.ends);

@@ -3,7 +3,7 @@
 use super::sensitivity::{accel_optima, Curve, Sensor};
 use super::stations::{best_over, group_max_of, paired_stations, pairings, Pairing};
 use super::{parameter_profile, GroupMax, ParameterProfile};
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::params::PARAM_NAMES;
 use serde::Serialize;
 
@@ -27,7 +27,7 @@ pub struct DipSweep {
 /// Group-maximum dilution at `n` dips evenly spaced over [−90°, 90°].
 pub fn dilution_sweep(n: usize) -> Result<DipSweep> {
     if !(2..=10_000).contains(&n) {
-        return Err(Error::input("points", format!("must be between 2 and 10000, got {n}")));
+        return Err(Error::input(Parameter::Points, format!("must be between 2 and 10000, got {n}")));
     }
     let optima = accel_optima();
     let mut s = DipSweep {
@@ -75,7 +75,7 @@ pub struct CurveSet {
 pub fn curves(dip_deg: f64, n: usize) -> Result<Vec<CurveSet>> {
     crate::base::validate::dip(dip_deg)?;
     if !(2..=100_000).contains(&n) {
-        return Err(Error::input("points", format!("must be between 2 and 100000, got {n}")));
+        return Err(Error::input(Parameter::Points, format!("must be between 2 and 100000, got {n}")));
     }
     let optima = accel_optima();
     let xs: Vec<f64> = (0..n).map(|i| 360.0 * i as f64 / (n - 1) as f64).collect();

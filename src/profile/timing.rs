@@ -1,7 +1,7 @@
 //! How long a list of orientations takes on the table (docs/MODEL.md §4.4).
 
 use super::Station;
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::{wrap_deg, Orientation};
 use serde::Serialize;
 
@@ -35,16 +35,16 @@ impl Timing {
 impl Timing {
     pub fn validate(&self) -> Result<()> {
         if !(self.dwell_s.is_finite() && self.dwell_s >= 0.0) {
-            return Err(Error::input("dwell", format!("must be a finite number of seconds ≥ 0, got {}", self.dwell_s)));
+            return Err(Error::input(Parameter::Dwell, format!("must be a finite number of seconds ≥ 0, got {}", self.dwell_s)));
         }
         if !(self.move_rate_deg_s.is_finite() && self.move_rate_deg_s > 0.0) {
-            return Err(Error::input("move rate", format!("must be a finite rate > 0 °/s, got {}", self.move_rate_deg_s)));
+            return Err(Error::input(Parameter::MoveRate, format!("must be a finite rate > 0 °/s, got {}", self.move_rate_deg_s)));
         }
         if !(1..=100).contains(&self.setpoints) {
-            return Err(Error::input("set-points", format!("must be 1 to 100, got {}", self.setpoints)));
+            return Err(Error::input(Parameter::SetPoints, format!("must be 1 to 100, got {}", self.setpoints)));
         }
         if !(self.settle_min.is_finite() && (0.0..=10_000.0).contains(&self.settle_min)) {
-            return Err(Error::input("settle", format!("must be 0 to 10000 minutes, got {}", self.settle_min)));
+            return Err(Error::input(Parameter::Settle, format!("must be 0 to 10000 minutes, got {}", self.settle_min)));
         }
         Ok(())
     }

@@ -5,7 +5,7 @@
 
 use super::{read_module, Rng, SimOptions, Simulation, TriadTruth};
 use crate::base::axes::AxisMap;
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::Orientation;
 use crate::base::validate;
 
@@ -14,7 +14,7 @@ use crate::base::validate;
 /// residual a static run keeps however many times an orientation is read.
 pub fn with_orientation_residual(sim: &mut Simulation, size: f64, seed: u64) -> Result<()> {
     if !(size.is_finite() && size >= 0.0) {
-        return Err(Error::input("residual", format!("must be a finite size ≥ 0, got {size}")));
+        return Err(Error::input(Parameter::Residual, format!("must be a finite size ≥ 0, got {size}")));
     }
     let mut rng = Rng::new(seed);
     let (fg, fh) = (sim.accelerometer.field, sim.magnetometer.field);
@@ -51,7 +51,7 @@ pub fn mislabelled(
     super::check(o)?;
     validate::dip(o.dip_deg)?;
     if k >= stations.len() {
-        return Err(Error::input("mislabelled", format!("orientation {k} of {}", stations.len())));
+        return Err(Error::input(Parameter::Mislabelled, format!("orientation {k} of {}", stations.len())));
     }
     let mut read_at = stations.to_vec();
     read_at[k] = actual;

@@ -10,7 +10,7 @@
 //! No table angles: a hand-held log has none.
 
 use super::{ErrorSizes, Rng, TriadTruth};
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::{field_lab, gravity_lab};
 use crate::base::samples::Samples;
 use nalgebra::{Matrix3, Rotation3, Vector3};
@@ -110,12 +110,12 @@ pub fn handheld(o: &HandheldOptions) -> Result<HandheldLog> {
     crate::base::validate::dip(o.dip_deg)?;
     let n = o.rate_hz * o.duration_s;
     if !(o.rate_hz > 0.0 && n.is_finite() && (10.0..=2e6).contains(&n)) {
-        return Err(Error::input("handheld", format!("rate × duration must give 10 to 2,000,000 rows, got {n}")));
+        return Err(Error::input(Parameter::Handheld, format!("rate × duration must give 10 to 2,000,000 rows, got {n}")));
     }
     let positive = [o.accel_time_s, o.turn_time_s].iter().all(|t| t.is_finite() && *t > 0.0);
     let sizes = [o.accel_rms_g, o.turn_rate_deg_s, o.noise_g, o.noise_h].iter().all(|x| x.is_finite() && *x >= 0.0);
     if !(positive && sizes) {
-        return Err(Error::input("handheld", "times must be > 0 and sizes ≥ 0"));
+        return Err(Error::input(Parameter::Handheld, "times must be > 0 and sizes ≥ 0"));
     }
     let n = n as usize;
     let dt = 1.0 / o.rate_hz;

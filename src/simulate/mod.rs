@@ -12,7 +12,7 @@ pub mod handheld;
 pub mod survey;
 pub mod truth;
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::Orientation;
 pub use crate::base::rng::Rng;
 use serde::{Deserialize, Serialize};
@@ -148,30 +148,30 @@ pub fn read_module(o: &SimOptions, acc: TriadTruth, mag: TriadTruth, stations: &
 /// Checks the options of a simulation.
 pub fn check(o: &SimOptions) -> Result<()> {
     crate::base::validate::dip(o.dip_deg)?;
-    for (v, what) in [(o.noise_g, "noise-g"), (o.noise_h, "noise-h")] {
+    for (v, what) in [(o.noise_g, Parameter::NoiseG), (o.noise_h, Parameter::NoiseH)] {
         if !(v.is_finite() && v >= 0.0) {
             return Err(Error::input(what, format!("must be a finite number ≥ 0, got {v}")));
         }
     }
-    for (v, what) in [(o.g, "g"), (o.h, "h")] {
+    for (v, what) in [(o.g, Parameter::G), (o.h, Parameter::H)] {
         if !(v.is_finite() && v > 0.0) {
             return Err(Error::input(what, format!("must be a finite number > 0, got {v}")));
         }
     }
     if !(1..=100_000).contains(&o.repeats) {
-        return Err(Error::input("repeats", format!("must be between 1 and 100000, got {}", o.repeats)));
+        return Err(Error::input(Parameter::Repeats, format!("must be between 1 and 100000, got {}", o.repeats)));
     }
     let temps = o.temps.iter().chain(o.cooling.iter().flatten()).chain(std::iter::once(&o.temp_ref_c));
     if let Some(t) = temps.into_iter().find(|t| !(t.is_finite() && (-100.0..=400.0).contains(*t))) {
-        return Err(Error::input("temps", format!("temperatures must be between -100 °C and 400 °C, got {t}")));
+        return Err(Error::input(Parameter::Temps, format!("temperatures must be between -100 °C and 400 °C, got {t}")));
     }
     if o.temps.len() > 100 || (!o.temps.is_empty() && o.cooling.is_some()) {
-        return Err(Error::input("temps", "give at most 100 set-points, or a cooling record, not both"));
+        return Err(Error::input(Parameter::Temps, "give at most 100 set-points, or a cooling record, not both"));
     }
     let c = &o.tempco;
     if c.order > 3 || ![c.scale, c.misalignment, c.bias, c.curvature].iter().all(|v| v.is_finite() && *v >= 0.0) {
         return Err(Error::input(
-            "tempco",
+            Parameter::Tempco,
             format!("order 0 to 3 and sizes ≥ 0, got order {} sizes {} {} {} {}", c.order, c.scale, c.misalignment, c.bias, c.curvature),
         ));
     }
@@ -185,7 +185,7 @@ pub fn simulate(o: &SimOptions) -> Result<Simulation> {
         "dual" => &p.profiles.dual,
         "common" => &p.profiles.common,
         "paper" => &p.profiles.paper_common,
-        other => return Err(Error::input("profile", format!("must be dual, common or paper, got {other:?}"))),
+        other => return Err(Error::input(Parameter::Profile, format!("must be dual, common or paper, got {other:?}"))),
     };
     let stations: Vec<Orientation> = list.iter().map(|s| s.orientation()).collect();
     simulate_over(o, &stations)

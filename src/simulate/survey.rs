@@ -17,7 +17,7 @@
 //! common draw per run and an independent one per shot).
 
 use super::TriadTruth;
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::{dip, toolface, Orientation};
 use crate::base::rng::Rng;
 use crate::base::samples::Samples;
@@ -169,37 +169,38 @@ pub struct Survey {
 fn check(o: &SurveyOptions) -> Result<()> {
     crate::base::validate::dip(o.dip_deg)?;
     if !(1..=1_000_000).contains(&o.shots) {
-        return Err(Error::input("shots", format!("must be between 1 and 1000000, got {}", o.shots)));
+        return Err(Error::input(Parameter::Shots, format!("must be between 1 and 1000000, got {}", o.shots)));
     }
-    for (v, what) in [(o.g, "g"), (o.h, "h")] {
+    for (v, what) in [(o.g, Parameter::G), (o.h, Parameter::H)] {
         if let Some(v) = v {
             crate::base::validate::field_modulus(v, what)?;
         }
     }
-    for (v, what) in [(o.noise_g, "noise-g"), (o.noise_h, "noise-h"), (Some(o.interference), "interference")] {
+    for (v, what) in [(o.noise_g, Parameter::NoiseG), (o.noise_h, Parameter::NoiseH), (Some(o.interference), Parameter::Interference)] {
         if v.is_some_and(|v| !(v.is_finite() && v >= 0.0)) {
             return Err(Error::input(what, format!("must be a finite number ≥ 0, got {v:?}")));
         }
     }
     let [lo, hi] = o.inclination_range_deg;
     if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi <= 180.0) {
-        return Err(Error::input("inclination range", format!("must be 0 ≤ low ≤ high ≤ 180°, got {lo}, {hi}")));
+        return Err(Error::input(Parameter::InclinationRange, format!("must be 0 ≤ low ≤ high ≤ 180°, got {lo}, {hi}")));
     }
     if !(1..=o.shots).contains(&o.runs) {
-        return Err(Error::input("runs", format!("must be between 1 and the {} shots, got {}", o.shots, o.runs)));
+        return Err(Error::input(Parameter::Runs, format!("must be between 1 and the {} shots, got {}", o.shots, o.runs)));
     }
     let e = o.reference_error.unwrap_or_default();
     for (v, what) in [
-        (o.axial, "axial"),
-        (o.residual_bias, "residual-bias"),
-        (o.residual_scale, "residual-scale"),
-        (e.f, "reference-error f"),
-        (e.dip_deg, "reference-error dip"),
-        (e.f_random, "reference-error f_random"),
-        (e.dip_random_deg, "reference-error dip_random"),
+        (o.axial, Parameter::Axial),
+        (o.residual_bias, Parameter::ResidualBias),
+        (o.residual_scale, Parameter::ResidualScale),
+        (e.f, Parameter::ReferenceErrorF),
+        (e.dip_deg, Parameter::ReferenceErrorDip),
+        (e.f_random, Parameter::ReferenceErrorFRandom),
+        (e.dip_random_deg, Parameter::ReferenceErrorDipRandom),
     ] {
-        if !v.is_finite() || (what != "axial" && v < 0.0) {
-            return Err(Error::input(what, format!("must be a finite number{}, got {v}", if what == "axial" { "" } else { " ≥ 0" })));
+        let axial = what == Parameter::Axial;
+        if !v.is_finite() || (!axial && v < 0.0) {
+            return Err(Error::input(what, format!("must be a finite number{}, got {v}", if axial { "" } else { " ≥ 0" })));
         }
     }
     if let Some(p) = &o.path {
@@ -207,11 +208,11 @@ fn check(o: &SurveyOptions) -> Result<()> {
             && p.inclination_deg.iter().all(|v| v.is_finite() && (0.0..=180.0).contains(v))
             && p.azimuth_deg.iter().all(|v| v.is_finite());
         if !ok {
-            return Err(Error::input("path", format!("md ≥ 0, inclination 0–180°, finite azimuth, got {p:?}")));
+            return Err(Error::input(Parameter::Path, format!("md ≥ 0, inclination 0–180°, finite azimuth, got {p:?}")));
         }
     }
     if let Some(&k) = o.interference_shots.iter().find(|&&k| k >= o.shots) {
-        return Err(Error::input("interference shots", format!("shot {k} is beyond the {} shots (0-based)", o.shots)));
+        return Err(Error::input(Parameter::InterferenceShots, format!("shot {k} is beyond the {} shots (0-based)", o.shots)));
     }
     Ok(())
 }

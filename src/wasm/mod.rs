@@ -94,11 +94,7 @@ pub fn limits() -> Result<JsValue, JsError> {
 pub fn check_size(bytes: f64) -> Result<(), JsError> {
     let max = crate::intake::limits::MAX_BYTES as f64;
     if bytes.is_nan() || bytes > max {
-        return Err(err(crate::Error::TooLarge {
-            what: "the CSV file".into(),
-            limit: format!("{} MiB", crate::intake::limits::MAX_BYTES >> 20),
-            found: format!("{:.1} MiB", bytes / 1048576.0),
-        }));
+        return Err(crate::Error::file_too_large(Some(bytes), crate::intake::limits::MAX_BYTES).into());
     }
     Ok(())
 }

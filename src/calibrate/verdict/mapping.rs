@@ -40,7 +40,7 @@ fn index(s: Sensor) -> usize {
 
 /// The faults a fit's warnings report: triad and the mapping each suggests.
 fn suggestions(warnings: &[Warning]) -> Vec<(Sensor, AxisMap)> {
-    warnings.iter().filter_map(|w| w.suggested_mapping()).filter_map(|(s, m)| AxisMap::parse(m, "mapping").ok().map(|m| (s, m))).collect()
+    warnings.iter().filter_map(|w| w.suggested_mapping()).collect()
 }
 
 /// How a triad's fault shows, in words, from the first warning about it.
@@ -76,13 +76,8 @@ fn symptom(warnings: &[Warning], sensor: Sensor) -> String {
 /// A refit with mappings `axes` (every row's test off): how many faults it still reports
 /// and the dip's spread (degrees; 0 with one triad).
 fn refit(s: &Samples, o: &Options, axes: [AxisMap; 2]) -> Option<(usize, f64)> {
-    let o2 = Options {
-        g_axes: Some(axes[0].to_string()),
-        h_axes: Some(axes[1].to_string()),
-        outliers: outliers::OutlierMode::Off,
-        corrected_csv: false,
-        ..o.clone()
-    };
+    let o2 =
+        Options { g_axes: Some(axes[0]), h_axes: Some(axes[1]), outliers: outliers::OutlierMode::Off, corrected_csv: false, ..o.clone() };
     let fit: Fit = crate::calibrate::steps(Cow::Borrowed(s), &o2).ok()?;
     let faults = suggestions(&fit.warnings).len();
     let spread = match fit.triads.as_slice() {
@@ -153,7 +148,7 @@ pub fn diagnose(s: &Samples, o: &Options, r: &Report) -> Diagnosis {
                     axes[k]
                 );
                 let mut reason = Reason::new(Code::AxisMapping, Status::Fail, m).of(sensor);
-                reason.mapping = Some(axes[k].to_string());
+                reason.mapping = Some(axes[k]);
                 d.reasons.push(reason);
             }
         }
@@ -187,7 +182,7 @@ pub fn reconcile(warnings: &mut Vec<Warning>, d: &Diagnosis) {
         match w.suggested_mapping_mut() {
             Some((sensor, mapping)) => match d.fix[index(sensor)] {
                 Some(m) => {
-                    *mapping = m.to_string();
+                    *mapping = m;
                     true
                 }
                 None => false,

@@ -1,6 +1,7 @@
 //! What a verdict is, as data (the calibration file's `verdict`): its word, its reasons
 //! and what each is about. The judgement that makes one is the rest of [`super`].
 
+use crate::base::axes::AxisMap;
 use crate::base::params::Sensor;
 use serde::{Deserialize, Serialize};
 
@@ -84,7 +85,7 @@ pub struct Reason {
     pub sensor: Option<Sensor>,
     /// The axis mapping (of the raw columns) that fixes it (`axis_mapping`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mapping: Option<String>,
+    pub mapping: Option<AxisMap>,
     /// The file's lines it is about (the first 100).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub lines: Vec<usize>,

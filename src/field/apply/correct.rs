@@ -7,6 +7,7 @@
 //! units otherwise (then those sizes must be shares of the field, `f=0.27%`).
 
 use super::{ApplyOptions, Limits, Reference, Row, Used};
+use crate::base::error::Parameter;
 use crate::base::samples::Samples;
 use crate::field::correct::{self, sigma, Correction, Method, Mode, Setup, Shot};
 use crate::{Error, Result};
@@ -59,13 +60,13 @@ pub(super) fn run(
     let mode: Mode = mode.parse()?;
     if g.is_none() || h.is_none() {
         return Err(Error::input(
-            "correct",
+            Parameter::Correct,
             "a survey correction needs both triads: the file and the calibration must have gx, gy, gz and hx, hy, hz",
         ));
     }
     let (Some(field), Some(dip_deg)) = (reference.field, reference.dip_deg) else {
         return Err(Error::input(
-            "correct",
+            Parameter::Correct,
             "a survey correction needs the reference total field and dip: give them, or the place and date for the World Magnetic Model",
         ));
     };

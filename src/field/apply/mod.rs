@@ -15,7 +15,7 @@ pub mod output;
 pub mod predict;
 pub mod qc;
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::{dip, inclination, toolface, wrap_deg, Orientation};
 use crate::base::limits::{parse_limits, LimitsGiven, DEFAULT_LIMITS};
 use crate::base::params::Sensor;
@@ -217,10 +217,10 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     let n = s.len();
     let lengths = [s.g.as_ref().map(Vec::len), s.h.as_ref().map(Vec::len), s.angles.as_ref().map(Vec::len), s.temp.as_ref().map(Vec::len)];
     if lengths.iter().flatten().any(|&l| l != n) {
-        return Err(Error::input("samples", format!("{n} lines but columns of {lengths:?} rows")));
+        return Err(Error::input(Parameter::Samples, format!("{n} lines but columns of {lengths:?} rows")));
     }
     if n == 0 {
-        return Err(Error::input("file", "no rows to apply the calibration to"));
+        return Err(Error::input(Parameter::File, "no rows to apply the calibration to"));
     }
     let mut notes = Vec::new();
     let mut warnings = Vec::new();
@@ -228,7 +228,7 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     let h = triad(s, cal, Sensor::Magnetometer, &mut notes)?;
     if g.is_none() && h.is_none() {
         return Err(Error::input(
-            "file",
+            Parameter::File,
             "the file has no triad the calibration calibrates (gx, gy, gz for an accelerometer, hx, hy, hz for a magnetometer)",
         ));
     }

@@ -3,7 +3,7 @@
 //! calibration's field units otherwise; gravity always relative to G.
 
 use super::ApplyOptions;
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::limits::{BLimit, LimitSpec};
 use crate::base::params::Sensor;
 use crate::base::units::{self, FieldUnit};
@@ -74,7 +74,7 @@ pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>
     let (g, g_source) = match (o.reference_g, g_field) {
         (_, None) => (None, "none"),
         (Some(x), Some(_)) => {
-            crate::base::validate::field_modulus(x, "reference-g")?;
+            crate::base::validate::field_modulus(x, Parameter::ReferenceG)?;
             (Some(x), "user")
         }
         (None, Some(f)) => (Some(f), "calibration"),
@@ -93,11 +93,11 @@ pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>
     let mut field_missing = None;
     let (field, field_source) = match (cal.magnetometer.as_ref(), &o.reference_field) {
         (None, _) => (None, "none"),
-        (Some(_), Some(text)) => match units::parse_quantity(text, Sensor::Magnetometer, "reference-field")? {
+        (Some(_), Some(text)) => match units::parse_quantity(text, Sensor::Magnetometer, Parameter::ReferenceField)? {
             (x, None) => (Some(x), "user"),
             (x, Some(x_si)) => match si {
                 Some(_) => (Some(x * x_si), "user"),
-                None => return Err(Error::input("reference-field", unknown(format!("{text:?}")))),
+                None => return Err(Error::input(Parameter::ReferenceField, unknown(format!("{text:?}")))),
             },
         },
         (Some(t), None) => match (&wmm, si) {
@@ -117,7 +117,8 @@ pub fn reference(cal: &Calibration, o: &ApplyOptions, h_unit: Option<&FieldUnit>
     };
     let (dip_deg, dip_source) = match (o.reference_dip_deg, &wmm, own_dip) {
         (Some(d), _, _) => {
-            crate::base::validate::dip(d).map_err(|_| Error::input("reference-dip", format!("must be between -90° and 90°, got {d}")))?;
+            crate::base::validate::dip(d)
+                .map_err(|_| Error::input(Parameter::ReferenceDip, format!("must be between -90° and 90°, got {d}")))?;
             (Some(d), "user")
         }
         (None, Some(w), _) => (Some(w.field.dip_deg), "WMM"),
@@ -148,7 +149,7 @@ pub fn limits(spec: &LimitSpec, r: &Reference, h_unit: Option<&FieldUnit>) -> Re
         (Some(b), Some(_)) => {
             let Some(field) = r.field else {
                 return Err(Error::input(
-                    "limits b",
+                    Parameter::LimitsB,
                     format!(
                         "{}; give the reference field in the calibration's units, or turn the Btotal check off",
                         r.field_missing.clone().unwrap_or_else(|| "no reference field".into())
@@ -160,7 +161,7 @@ pub fn limits(spec: &LimitSpec, r: &Reference, h_unit: Option<&FieldUnit>) -> Re
                 (BLimit::Plain(x), _) | (BLimit::Nt(x), Some(_)) => x,
                 (BLimit::Nt(x), None) => {
                     return Err(Error::input(
-                        "limits b",
+                        Parameter::LimitsB,
                         format!("{x} nT cannot be checked: {}; or give b as a share of the field (b=0.6%)", units_note()),
                     ));
                 }
@@ -175,7 +176,7 @@ pub fn limits(spec: &LimitSpec, r: &Reference, h_unit: Option<&FieldUnit>) -> Re
                     "the usual limit is 300 nT".into()
                 };
                 return Err(Error::input(
-                    "limits b",
+                    Parameter::LimitsB,
                     format!(
                         "{} {} is {:.0} % of the reference field {}: it checks nothing; {why}",
                         units::short(x),

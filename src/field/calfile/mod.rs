@@ -8,7 +8,7 @@
 //! angles constant, with `m` and `bias` the values at T_ref.
 
 use crate::base::axes::AxisMap;
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::model::TriadCal;
 use crate::base::params::Step;
 use crate::base::params::{Sensor, PARAM_NAMES, SF_NAMES};
@@ -101,10 +101,10 @@ impl Calibration {
     /// whose low end is above its high end (or not a number) is refused.
     pub fn temperature_coverage(&self, low_c: f64, high_c: f64) -> Result<Vec<String>> {
         if !(low_c.is_finite() && high_c.is_finite()) {
-            return Err(Error::input("job temperatures", format!("must be numbers, got {low_c} and {high_c}")));
+            return Err(Error::input(Parameter::JobTemperatures, format!("must be numbers, got {low_c} and {high_c}")));
         }
         if low_c > high_c {
-            return Err(Error::input("job temperatures", format!("the low end ({low_c} °C) is above the high end ({high_c} °C)")));
+            return Err(Error::input(Parameter::JobTemperatures, format!("the low end ({low_c} °C) is above the high end ({high_c} °C)")));
         }
         let mut out = Vec::new();
         for t in [&self.accelerometer, &self.magnetometer].into_iter().flatten() {
@@ -155,7 +155,7 @@ impl Calibration {
 }
 
 fn bad(message: impl Into<String>) -> Error {
-    Error::input("calibration", message)
+    Error::input(Parameter::Calibration, message)
 }
 
 /// How to make a calibration file with this version.
@@ -201,7 +201,7 @@ pub fn load(text: &str) -> Result<Calibration> {
     let Report { meta, accelerometer, magnetometer, steps_run, warnings, dip_used_deg, dip_source, rows, quality, verdict, .. } = report;
     let triad = |sensor: Sensor, t: Option<TriadReport>| -> Result<Option<TriadFile>> {
         t.map(|t| triad_file(sensor, t)).transpose().map_err(|e| match e {
-            Error::Input { message, .. } => bad(format!("{sensor}: {message}")),
+            Error::Input { reason, .. } => bad(format!("{sensor}: {reason}")),
             other => other,
         })
     };
@@ -240,7 +240,7 @@ fn triad_file(sensor: Sensor, mut r: TriadReport) -> Result<TriadFile> {
     }
     let angles = [finite(r.phi_deg, "phi_deg")?, finite(r.theta_deg, "theta_deg")?, finite(r.psi_deg, "psi_deg")?];
     let cal = TriadCal { m, b: r.bias, phi: angles[0].to_radians(), theta: angles[1].to_radians(), psi: angles[2].to_radians() };
-    crate::base::validate::field_modulus(r.field, "field")
+    crate::base::validate::field_modulus(r.field, Parameter::Field)
         .map_err(|_| bad(format!("field must be a finite number > 0, got {}", r.field)))?;
     if let Some(a) = r.matrix {
         let want = cal.a_matrix();

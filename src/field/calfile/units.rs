@@ -34,8 +34,8 @@ impl Calibration {
 /// The lab's place: the options', else the meta's `lat`, `lon`, `date` (and `height`).
 fn lab_place(cal: &Calibration, o: &UnitOptions) -> Option<Place> {
     o.lab.clone().or_else(|| {
-        let lat = crate::base::dip::parse_angle(cal.meta.get("lat")?, "lat").ok()?;
-        let lon = crate::base::dip::parse_angle(cal.meta.get("lon")?, "lon").ok()?;
+        let lat = crate::base::dip::parse_angle(cal.meta.get("lat")?, crate::base::error::Parameter::Lat).ok()?;
+        let lon = crate::base::dip::parse_angle(cal.meta.get("lon")?, crate::base::error::Parameter::Lon).ok()?;
         Some(Place { lat_deg: lat, lon_deg: lon, height_m: cal.meta_number("height").unwrap_or(0.0), date: cal.meta.get("date")?.clone() })
     })
 }

@@ -28,6 +28,7 @@ pub mod msa;
 mod resolve;
 pub mod sigma;
 
+use crate::base::error::Parameter;
 use crate::{Error, Result};
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -55,7 +56,7 @@ impl std::str::FromStr for Mode {
         match s.trim().to_ascii_lowercase().as_str() {
             "axial" => Ok(Mode::Axial),
             "msa" => Ok(Mode::Msa),
-            _ => Err(Error::input("correct", format!("{s:?} is not a correction: axial or msa"))),
+            _ => Err(Error::input(Parameter::Correct, format!("{s:?} is not a correction: axial or msa"))),
         }
     }
 }
@@ -93,11 +94,14 @@ pub(crate) const SIGMA_FLOOR: f64 = 1e-9;
 impl Setup {
     fn check(&self) -> Result<()> {
         if !(self.field.is_finite() && self.field > 0.0) {
-            return Err(Error::input("reference", format!("the total field must be a number > 0 to correct against, got {}", self.field)));
+            return Err(Error::input(
+                Parameter::Reference,
+                format!("the total field must be a number > 0 to correct against, got {}", self.field),
+            ));
         }
         if !(self.dip_deg.is_finite() && self.dip_deg.abs() < 90.0) {
             return Err(Error::input(
-                "reference",
+                Parameter::Reference,
                 format!(
                     "dip {}°: the reference field has no horizontal component, so no azimuth can be corrected against it",
                     self.dip_deg
@@ -114,11 +118,11 @@ impl Setup {
             (self.noise_h, "noise_h"),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(Error::input("reference-sigma", format!("{what} must be a number ≥ 0, got {v}")));
+                return Err(Error::input(Parameter::ReferenceSigma, format!("{what} must be a number ≥ 0, got {v}")));
             }
         }
         if !(self.weak_azimuth_deg.is_finite() && self.weak_azimuth_deg > 0.0) {
-            return Err(Error::input("weak-azimuth", format!("must be a number of degrees > 0, got {}", self.weak_azimuth_deg)));
+            return Err(Error::input(Parameter::WeakAzimuth, format!("must be a number of degrees > 0, got {}", self.weak_azimuth_deg)));
         }
         Ok(())
     }
@@ -322,11 +326,11 @@ fn group_runs(n: usize, runs: Option<&[String]>) -> Vec<(String, Vec<usize>)> {
 pub fn correct(shots: &[Shot], runs: Option<&[String]>, setup: &Setup, method: Method) -> Result<Correction> {
     setup.check()?;
     if shots.is_empty() {
-        return Err(Error::input("correct", "no shots to correct"));
+        return Err(Error::input(Parameter::Correct, "no shots to correct"));
     }
     if let Some(r) = runs {
         if r.len() != shots.len() {
-            return Err(Error::input("run", format!("{} run labels for {} shots", r.len(), shots.len())));
+            return Err(Error::input(Parameter::Run, format!("{} run labels for {} shots", r.len(), shots.len())));
         }
     }
     let groups = group_runs(shots.len(), runs);

@@ -14,6 +14,7 @@
 
 use super::sigma::{parse_drift, parse_reference_sigma, prior_sd};
 use super::{correct, Limits, Method, Setup, Shot};
+use crate::base::error::Parameter;
 use crate::base::geometry::wrap_deg;
 use crate::simulate::survey::{survey, ReferenceError, SurveyOptions};
 use crate::simulate::TriadTruth;
@@ -48,7 +49,7 @@ fn rms(v: &[f64]) -> f64 {
 /// The Monte Carlo at each of `levels_nt`, `runs` runs of `shots` shots each from `seed`.
 pub fn monte_carlo(levels_nt: &[f64], runs: usize, shots: usize, seed: u64) -> Result<Vec<McRow>> {
     if !(1..=10_000).contains(&runs) || !(crate::field::correct::msa::MIN_SHOTS..=1000).contains(&shots) {
-        return Err(Error::input("monte-carlo", format!("1–10000 runs of 5–1000 shots, got {runs} of {shots}")));
+        return Err(Error::input(Parameter::MonteCarlo, format!("1–10000 runs of 5–1000 shots, got {runs} of {shots}")));
     }
     let acc = TriadTruth::new(Matrix3::identity(), [0.0; 3], 1e-3, 1.0);
     let mag = TriadTruth::new(Matrix3::identity(), [0.0; 3], 30.0, F_NT);

@@ -4,6 +4,7 @@
 //! Rev5 sensor magnitudes). Field sizes are written in nT (`130`, `130nT`, `0.13uT`) or
 //! as a share of the reference field (`0.27%`), and resolved to the check's field units.
 
+use crate::base::error::Parameter;
 use crate::{Error, Result};
 
 /// σ_F 130 nT and σ_δ 0.20° common to a run, 60 nT and 0.08° per shot (OWSG MWD+AX).
@@ -45,7 +46,7 @@ pub enum FieldSize {
 }
 
 impl FieldSize {
-    fn parse(key: &str, v: &str) -> Result<FieldSize> {
+    fn parse(key: Parameter, v: &str) -> Result<FieldSize> {
         let v = v.trim();
         let (num, make): (&str, fn(f64) -> FieldSize) = if let Some(n) = v.strip_suffix('%') {
             (n, |x| FieldSize::Share(x / 100.0))
@@ -60,7 +61,7 @@ impl FieldSize {
     }
     /// In field units: nT over `nt_per_unit` (the magnetometer's unit in nT, `None` when
     /// unknown), or the share of `field`.
-    pub fn resolve(self, key: &str, field: f64, nt_per_unit: Option<f64>) -> Result<f64> {
+    pub fn resolve(self, key: Parameter, field: f64, nt_per_unit: Option<f64>) -> Result<f64> {
         match (self, nt_per_unit) {
             (FieldSize::Share(p), _) => Ok(p * field),
             (FieldSize::Nt(x), Some(u)) if u > 0.0 => Ok(x / u),
@@ -72,7 +73,7 @@ impl FieldSize {
     }
 }
 
-fn number(key: &str, v: &str) -> Result<f64> {
+fn number(key: Parameter, v: &str) -> Result<f64> {
     match v.trim().parse::<f64>() {
         Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
         _ => Err(Error::input(key, format!("{v:?} is not a number ≥ 0"))),
@@ -80,15 +81,15 @@ fn number(key: &str, v: &str) -> Result<f64> {
 }
 
 /// `key=value` pairs separated by commas; every key must be one of `keys`.
-fn pairs<'a>(what: &str, text: &'a str, keys: &[&str]) -> Result<Vec<(&'a str, &'a str)>> {
+fn pairs<'a>(what: Parameter, text: &'a str, keys: &[&str]) -> Result<Vec<(&'a str, &'a str)>> {
     let mut out = Vec::new();
     for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         let Some((k, v)) = part.split_once('=') else {
-            return Err(Error::input(what, format!("{part:?} is not key=value (keys: {})", keys.join(", "))));
+            return Err(Error::input(what.clone(), format!("{part:?} is not key=value (keys: {})", keys.join(", "))));
         };
         let k = k.trim();
         if !keys.contains(&k) {
-            return Err(Error::input(what, format!("unknown key {k:?} (keys: {})", keys.join(", "))));
+            return Err(Error::input(what.clone(), format!("unknown key {k:?} (keys: {})", keys.join(", "))));
         }
         out.push((k, v));
     }
@@ -116,7 +117,7 @@ pub struct ReferenceSigma {
 
 /// Reads `f=…,dip=…,f_random=…,dip_random=…`; keys not given keep their defaults.
 pub fn parse_reference_sigma(text: Option<&str>) -> Result<ReferenceSigmaSpec> {
-    const KEY: &str = "reference-sigma";
+    const KEY: Parameter = Parameter::ReferenceSigma;
     let mut s = ReferenceSigmaSpec { f: FieldSize::Nt(130.0), dip_deg: 0.20, f_random: FieldSize::Nt(60.0), dip_random_deg: 0.08 };
     for (k, v) in pairs(KEY, text.unwrap_or(DEFAULT_REFERENCE_SIGMA), &["f", "dip", "f_random", "dip_random"])? {
         match k {
@@ -132,9 +133,9 @@ pub fn parse_reference_sigma(text: Option<&str>) -> Result<ReferenceSigmaSpec> {
 impl ReferenceSigmaSpec {
     pub fn resolve(&self, field: f64, nt_per_unit: Option<f64>) -> Result<ReferenceSigma> {
         Ok(ReferenceSigma {
-            f: self.f.resolve("reference-sigma f", field, nt_per_unit)?,
+            f: self.f.resolve(Parameter::ReferenceSigmaF, field, nt_per_unit)?,
             dip_deg: self.dip_deg,
-            f_random: self.f_random.resolve("reference-sigma f_random", field, nt_per_unit)?,
+            f_random: self.f_random.resolve(Parameter::ReferenceSigmaFRandom, field, nt_per_unit)?,
             dip_random_deg: self.dip_random_deg,
         })
     }
@@ -163,7 +164,7 @@ pub struct Drift {
 
 /// Reads `mbxy=…,mbz=…,msxy=…,msz=…,axial=…`; keys not given keep their defaults.
 pub fn parse_drift(text: Option<&str>) -> Result<DriftSpec> {
-    const KEY: &str = "msa-drift";
+    const KEY: Parameter = Parameter::MsaDrift;
     let mut d = DriftSpec { bxy: FieldSize::Nt(70.0), bz: FieldSize::Nt(70.0), sxy: 0.0016, sz: 0.0016, axial: FieldSize::Nt(1000.0) };
     for (k, v) in pairs(KEY, text.unwrap_or(DEFAULT_MSA_DRIFT), &["mbxy", "mbz", "msxy", "msz", "axial"])? {
         match k {
@@ -180,11 +181,11 @@ pub fn parse_drift(text: Option<&str>) -> Result<DriftSpec> {
 impl DriftSpec {
     pub fn resolve(&self, field: f64, nt_per_unit: Option<f64>) -> Result<Drift> {
         Ok(Drift {
-            bxy: self.bxy.resolve("msa-drift mbxy", field, nt_per_unit)?,
-            bz: self.bz.resolve("msa-drift mbz", field, nt_per_unit)?,
+            bxy: self.bxy.resolve(Parameter::MsaDriftMbxy, field, nt_per_unit)?,
+            bz: self.bz.resolve(Parameter::MsaDriftMbz, field, nt_per_unit)?,
             sxy: self.sxy,
             sz: self.sz,
-            axial: self.axial.resolve("msa-drift axial", field, nt_per_unit)?,
+            axial: self.axial.resolve(Parameter::MsaDriftAxial, field, nt_per_unit)?,
         })
     }
 }

@@ -31,6 +31,7 @@ pub mod survey;
 pub mod terms;
 pub mod weighting;
 
+use crate::base::error::Parameter;
 use crate::{Error, Result};
 use serde::Serialize;
 
@@ -65,7 +66,7 @@ pub struct Uncertainty {
 /// Every station's position, NEV covariance, σ HLA and horizontal ellipse at `k` σ.
 pub fn uncertainty(s: &survey::Survey, terms: &[terms::Term], model: &str, k: f64) -> Result<Uncertainty> {
     if !(k.is_finite() && k > 0.0) {
-        return Err(Error::input("sigma", format!("must be a positive number, got {k}")));
+        return Err(Error::input(Parameter::Sigma, format!("must be a positive number, got {k}")));
     }
     let at = s.stations_at();
     let cov = propagate::total_covariance(terms, &at);

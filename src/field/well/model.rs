@@ -12,6 +12,7 @@
 
 use super::propagate::XCL_TORTUOSITY;
 use super::terms::{self, Term, Weighting};
+use crate::base::error::Parameter;
 use crate::base::params::Sensor;
 use crate::field::calfile::{lab_units, Calibration, UnitOptions};
 use crate::field::compare::compare;
@@ -81,10 +82,11 @@ impl ErrorModel {
                 m.notes.push(format!("no {sensor} in the calibration: its terms stay at Rev5"));
                 continue;
             };
-            let what =
-                |k: &str| Error::input("errormodel", format!("the {sensor} has no standard error for {k}: its ISCWSA terms cannot be set"));
+            let what = |k: &str| {
+                Error::input(Parameter::Errormodel, format!("the {sensor} has no standard error for {k}: its ISCWSA terms cannot be set"))
+            };
             let si = unit.si.ok_or_else(|| {
-                Error::input("errormodel", format!("the {sensor}'s field unit is unknown ({}): give its unit", unit.name))
+                Error::input(Parameter::Errormodel, format!("the {sensor}'s field unit is unknown ({}): give its unit", unit.name))
             })?;
             let terms = t.sensor_terms(unit);
             let bias: Vec<f64> = (0..3).map(|i| terms.bias_std[i].ok_or_else(|| what(["b_x", "b_y", "b_z"][i]))).collect::<Result<_>>()?;
@@ -165,7 +167,7 @@ impl ErrorModel {
     /// Reads drillcal's error-model JSON; another schema, an unknown weighting function or
     /// a magnitude in the wrong unit is an error naming the term.
     pub fn from_json(text: &str) -> Result<ErrorModel> {
-        let bad = |m: String| Error::input("model", m);
+        let bad = |m: String| Error::input(Parameter::Model, m);
         let v: Value = serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
         match v.get("schema").and_then(Value::as_str) {
             Some(SCHEMA) => {}

@@ -3,6 +3,7 @@
 //! reference well they are shown on first (ISCWSA example well #1).
 
 use super::Uncertainty;
+use crate::base::error::Parameter;
 use crate::{Error, Result};
 use serde::Serialize;
 
@@ -36,10 +37,10 @@ pub struct AtTd {
 /// Compares `module` with `generic` at TD; both must be of the same survey at the same k.
 pub fn at_td(generic: &Uncertainty, module: &Uncertainty) -> Result<AtTd> {
     let (Some(g), Some(m)) = (generic.stations.last(), module.stations.last()) else {
-        return Err(Error::input("survey", "no stations to compare"));
+        return Err(Error::input(Parameter::Survey, "no stations to compare"));
     };
     if generic.stations.len() != module.stations.len() || g.md != m.md || generic.sigma != module.sigma {
-        return Err(Error::input("models", "the two uncertainties are not of one survey at one k"));
+        return Err(Error::input(Parameter::Models, "the two uncertainties are not of one survey at one k"));
     }
     let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { f64::NAN };
     Ok(AtTd {

@@ -8,6 +8,7 @@
 //! csv-core (quotes, `,` `;` or tab).
 
 use super::weighting::At;
+use crate::base::error::Parameter;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
@@ -91,13 +92,13 @@ impl Survey {
     pub fn new(header: Header, stations: Vec<Station>) -> Result<Survey> {
         check_header(&header)?;
         if stations.len() < 2 {
-            return Err(Error::input("survey", format!("needs a tie-on and at least one station, got {} row(s)", stations.len())));
+            return Err(Error::input(Parameter::Survey, format!("needs a tie-on and at least one station, got {} row(s)", stations.len())));
         }
         for (k, s) in stations.iter().enumerate() {
             check_station(s, k + 1)?;
             if k > 0 && s.md <= stations[k - 1].md {
                 return Err(Error::input(
-                    "survey",
+                    Parameter::Survey,
                     format!("md must increase: station {} has md {} after {}", k + 1, s.md, stations[k - 1].md),
                 ));
             }
@@ -131,7 +132,7 @@ impl Survey {
 }
 
 fn check_station(s: &Station, row: usize) -> Result<()> {
-    let bad = |m: String| Error::input("survey", format!("station {row}: {m}"));
+    let bad = |m: String| Error::input(Parameter::Survey, format!("station {row}: {m}"));
     if !(s.md.is_finite() && s.inc_deg.is_finite() && s.azi_deg.is_finite()) {
         return Err(bad("md, inc and azi must be finite numbers".into()));
     }
@@ -142,19 +143,19 @@ fn check_station(s: &Station, row: usize) -> Result<()> {
 }
 
 fn check_header(h: &Header) -> Result<()> {
-    let range = |name: &str, v: f64, lo: f64, hi: f64, unit: &str| {
+    let range = |name: Parameter, v: f64, lo: f64, hi: f64, unit: &str| {
         if v.is_finite() && (lo..=hi).contains(&v) {
             Ok(())
         } else {
             Err(Error::input(name, format!("must be between {lo} and {hi} {unit}, got {v}")))
         }
     };
-    range("total field", h.total_field_nt, 1000.0, 100_000.0, "nT (a field in µT or gauss: give it in nT)")?;
-    range("dip", h.dip_deg, -89.9, 89.9, "degrees")?;
-    range("declination", h.declination_deg, -180.0, 180.0, "degrees")?;
-    range("g", h.g_ms2, 9.7, 9.9, "m/s²")?;
+    range(Parameter::TotalField, h.total_field_nt, 1000.0, 100_000.0, "nT (a field in µT or gauss: give it in nT)")?;
+    range(Parameter::Dip, h.dip_deg, -89.9, 89.9, "degrees")?;
+    range(Parameter::Declination, h.declination_deg, -180.0, 180.0, "degrees")?;
+    range(Parameter::G, h.g_ms2, 9.7, 9.9, "m/s²")?;
     if let Some(l) = h.latitude_deg {
-        range("latitude", l, -90.0, 90.0, "degrees")?;
+        range(Parameter::Latitude, l, -90.0, 90.0, "degrees")?;
     }
     Ok(())
 }
@@ -299,7 +300,7 @@ pub fn parse(text: &str, o: &HeaderOptions) -> Result<Survey> {
         match &vals[h as usize] {
             Some((line, v)) => {
                 let v = v.trim().trim_end_matches("nT").trim_end_matches('°').trim();
-                crate::base::dip::parse_angle(v, what)
+                crate::base::dip::parse_angle(v, Parameter::SurveyHeader)
                     .map(Some)
                     .map_err(|_| Error::csv(*line, Some(2), Some(what), format!("cannot read {v:?}")))
             }
@@ -327,8 +328,7 @@ pub fn parse(text: &str, o: &HeaderOptions) -> Result<Survey> {
     let missing: Vec<&str> =
         [("total field (nT)", field), ("dip", dip), ("declination", dec)].iter().filter(|(_, v)| v.is_none()).map(|(n, _)| *n).collect();
     if !missing.is_empty() {
-        return Err(Error::input(
-            "survey header",
+        return Err(Error::input(Parameter::SurveyHeader,
             format!(
                 "missing {}: add header lines such as `total field,50000` `dip,72` `declination,-4` before the md,inc,azi header, or give the place and date for the World Magnetic Model",
                 missing.join(", ")

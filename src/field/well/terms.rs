@@ -2,6 +2,7 @@
 //! unit ISCWSA prints, propagation mode. [`rev5`] is the MWD Rev5 term set at the
 //! Rev 5.11 magnitudes.
 
+use crate::base::error::Parameter;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
@@ -230,7 +231,7 @@ pub struct Term {
 impl Term {
     /// A term, its unit checked against what its weighting function takes.
     pub fn new(code: &str, weighting: &str, magnitude: f64, unit: &str, propagation: &str, description: &str) -> Result<Term> {
-        let bad = |m: String| Error::input(format!("error model term {code}"), m);
+        let bad = |m: String| Error::input(Parameter::ErrorModelTerm(code.to_string()), m);
         let w = Weighting::parse(weighting, code).ok_or_else(|| bad(format!("unknown weighting function {weighting:?}")))?;
         let u = Unit::parse(unit).ok_or_else(|| bad(format!("unknown unit {unit:?} (ISCWSA writes {})", w.unit().text())))?;
         if u != w.unit() {
