@@ -11,6 +11,11 @@ use drillcal::calibrate::Warning;
 use drillcal::calibrate::{calibrate, calibrate_csv, Options, Report, TriadReport};
 use drillcal::simulate::{simulate, SimOptions, TriadTruth};
 
+/// A mapping as the CLI reads `--g-axes`.
+fn axes(text: &str) -> drillcal::base::axes::AxisMap {
+    drillcal::base::axes::AxisMap::parse(text, drillcal::base::error::Parameter::GAxes).expect("a mapping")
+}
+
 /// Normalized errors (estimate − truth)/σ̂ of the twelve parameters of a triad.
 fn z_scores(t: &TriadReport, truth: &TriadTruth) -> Vec<f64> {
     let (est, tr) = (t.cal.params(), truth.cal.params());
@@ -120,10 +125,10 @@ fn mirrored_triad_is_reported_with_its_fix() {
         g.iter_mut().for_each(|r| *r = r.map(|x| -x));
     }
     let r = calibrate(&s, &Options { dip_deg: Some(73.0), ..Default::default() }).expect("runs");
-    let mirrored = Warning::Mirrored { sensor: Sensor::Accelerometer, mapping: "-X-Y-Z".into() };
+    let mirrored = Warning::Mirrored { sensor: Sensor::Accelerometer, mapping: axes("-X-Y-Z") };
     assert!(r.warnings.contains(&mirrored), "{:?}", r.warnings);
     assert!(mirrored.to_string().starts_with("accelerometer: the triad is mirrored (left-handed)"), "{mirrored}");
-    let fixed = calibrate(&s, &Options { dip_deg: Some(73.0), g_axes: Some("-X-Y-Z".into()), ..Default::default() }).expect("fixed");
+    let fixed = calibrate(&s, &Options { dip_deg: Some(73.0), g_axes: Some(axes("-X-Y-Z")), ..Default::default() }).expect("fixed");
     assert!(fixed.warnings.is_empty(), "{:?}", fixed.warnings);
     assert!(fixed.quality.toolface_error_rms_deg.expect("tf") < 1e-6);
 }
@@ -137,7 +142,7 @@ const SAP6_HC: &str = include_str!("data/sap6/HC.csv");
 #[test]
 fn sap6_with_mappings() {
     for text in [SAP6_BB, SAP6_HC] {
-        let o = Options { g_axes: Some("-Y+Z-X".into()), h_axes: Some("+X-Z+Y".into()), ..Default::default() };
+        let o = Options { g_axes: Some(axes("-Y+Z-X")), h_axes: Some(axes("+X-Z+Y")), ..Default::default() };
         let r = calibrate_csv(text, &o).expect("calibrates");
         assert_eq!(r.steps_run, [Step::Sf, Step::Za, Step::Relative]);
         let q = &r.quality;
@@ -165,13 +170,12 @@ fn sap6_without_mappings_warns_and_suggests() {
     assert!(std > 10.0, "dip std {std}");
     let w = r.warnings.iter().find(|w| matches!(w, Warning::AxesNotShared { .. })).expect("warning");
     assert!(w.to_string().contains("do not share axes. Mapping the magnetometer by"), "{w}");
-    let suggested = |s: Sensor| {
-        r.warnings.iter().filter_map(|w| w.suggested_mapping()).filter(|m| m.0 == s).map(|m| m.1.to_string()).collect::<Vec<_>>()
-    };
+    let suggested =
+        |s: Sensor| r.warnings.iter().filter_map(|w| w.suggested_mapping()).filter(|m| m.0 == s).map(|m| m.1).collect::<Vec<_>>();
     let (g, h) = (suggested(Sensor::Accelerometer), suggested(Sensor::Magnetometer));
     assert_eq!(g.len(), 1, "{g:?}");
     assert!(h.len() == 2 && h[0] == h[1], "the magnetometer's warnings agree: {h:?}");
-    let o = Options { g_axes: Some(g[0].clone()), h_axes: Some(h[0].clone()), ..Default::default() };
+    let o = Options { g_axes: Some(g[0]), h_axes: Some(h[0]), ..Default::default() };
     let fixed = calibrate_csv(SAP6_BB, &o).expect("with the suggestions");
     assert!(fixed.warnings.iter().all(|w| matches!(w, Warning::Untestable { .. })), "{:?}", fixed.warnings);
     let dip = fixed.quality.dip_mean_deg.expect("dip");

@@ -101,12 +101,12 @@ fn accepted_dialects() {
 
 #[test]
 fn axis_mappings() {
-    let m = AxisMap::parse("-Y+Z-X", "g-axes").expect("valid");
+    let m = AxisMap::parse("-Y+Z-X", drillcal::base::error::Parameter::GAxes).expect("valid");
     assert_eq!(m.apply(&[1.0, 2.0, 3.0]), [-2.0, 3.0, -1.0]);
     assert_eq!(m.to_string(), "-Y+Z-X");
-    assert_eq!(AxisMap::parse("xyz", "g-axes").expect("plain").to_string(), "+X+Y+Z");
+    assert_eq!(AxisMap::parse("xyz", drillcal::base::error::Parameter::GAxes).expect("plain").to_string(), "+X+Y+Z");
     for bad in ["+X+X+Z", "+X+Y", "+X+Y+Z+X", "+A+B+C"] {
-        let e = AxisMap::parse(bad, "h-axes").expect_err("invalid").to_string();
+        let e = AxisMap::parse(bad, drillcal::base::error::Parameter::HAxes).expect_err("invalid").to_string();
         assert!(e.starts_with("h-axes: "), "{e}");
     }
 }
@@ -181,7 +181,9 @@ fn oversized_input_is_refused_with_its_size() {
 fn bad_options() {
     let text = sim_csv("dual");
     assert_eq!(cal_err(&text, &Options { g: 0.0, ..Default::default() }), "g: the field modulus must be a finite number > 0, got 0");
-    assert!(cal_err(&text, &Options { g_axes: Some("+X+Y".into()), ..Default::default() })
-        .starts_with("g-axes: \"+X+Y\" is not an axis mapping"));
+    // a mapping is read where it enters (the CLI, the page): the refusal names the option
+    let e = drillcal::base::axes::AxisMap::parse("+X+Y", drillcal::base::error::Parameter::GAxes).expect_err("two axes");
+    assert!(e.to_string().starts_with("g-axes: \"+X+Y\" is not an axis mapping"), "{e}");
+    assert_eq!(e.parameter(), Some(&drillcal::base::error::Parameter::GAxes));
     assert!(cal_err(&text, &Options { dip_deg: Some(100.0), ..Default::default() }).starts_with("dip: must be between"));
 }

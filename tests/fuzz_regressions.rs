@@ -75,13 +75,13 @@ fn cross_entry_points_never_panic() {
 #[test]
 fn calibrate_header_round_trips() {
     let h = harness::header_for(Some(73.0), Some("-Y+Z-X"), Some("+X-Z+Y"), true);
-    let o = harness::options(&h);
+    let o = harness::options(&h).expect("options");
     assert_eq!(o.dip_deg, Some(73.0));
-    assert_eq!(o.g_axes.as_deref(), Some("-Y+Z-X"));
-    assert_eq!(o.h_axes.as_deref(), Some("+X-Z+Y"));
+    assert_eq!(o.g_axes.map(|m| m.to_string()).as_deref(), Some("-Y+Z-X"));
+    assert_eq!(o.h_axes.map(|m| m.to_string()).as_deref(), Some("+X-Z+Y"));
     assert!(o.corrected_csv);
     assert_eq!((o.g, o.h), (1.0, 1.0));
-    let o = harness::options(&[0; harness::HEADER]);
+    let o = harness::options(&[0; harness::HEADER]).expect("options");
     assert_eq!((o.dip_deg, o.g_axes, o.h_axes, o.corrected_csv), (None, None, None, false));
 }
 

@@ -9,6 +9,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
+use drillcal::base::axes::AxisMap;
+use drillcal::base::error::Parameter;
 use drillcal::calibrate::{calibrate_csv, Options};
 use drillcal::profile::{Profile, Timing};
 use std::collections::BTreeMap;
@@ -30,8 +32,8 @@ fn values() -> BTreeMap<String, f64> {
         // the numerics with every row kept: the same as before gross errors were looked for
         let o = Options {
             dip_deg: if dip.is_nan() { None } else { Some(dip) },
-            g_axes: axes.map(|a| a.0.to_string()),
-            h_axes: axes.map(|a| a.1.to_string()),
+            g_axes: axes.map(|a| AxisMap::parse(a.0, Parameter::GAxes).expect("g-axes")),
+            h_axes: axes.map(|a| AxisMap::parse(a.1, Parameter::HAxes).expect("h-axes")),
             outliers: drillcal::calibrate::outliers::OutlierMode::Keep,
             ..Default::default()
         };

@@ -14,6 +14,11 @@ use drillcal::calibrate::outliers::OutlierMode;
 use drillcal::calibrate::{calibrate, Options, Report, TriadReport, Warning};
 use drillcal::simulate::{simulate, SimOptions};
 
+/// A mapping as the CLI reads `--g-axes`.
+fn axes(text: &str) -> drillcal::base::axes::AxisMap {
+    drillcal::base::axes::AxisMap::parse(text, drillcal::base::error::Parameter::GAxes).expect("a mapping")
+}
+
 const SEEDS: u64 = if cfg!(target_arch = "wasm32") { 8 } else { 40 };
 
 fn run(s: &Samples, dip: f64, outliers: OutlierMode) -> Report {
@@ -194,7 +199,7 @@ fn off_tests_nothing_and_fits_every_row() {
 #[test]
 fn without_angles_the_modulus_and_the_dip_catch_a_bump() {
     let text = include_str!("data/sap6/BB.csv");
-    let o = Options { g_axes: Some("-Y+Z-X".into()), h_axes: Some("+X-Z+Y".into()), ..Default::default() };
+    let o = Options { g_axes: Some(axes("-Y+Z-X")), h_axes: Some(axes("+X-Z+Y")), ..Default::default() };
     let clean = drillcal::calibrate::calibrate_csv(text, &o).expect("clean");
     assert!(clean.excluded_rows.is_empty(), "{:?}", clean.excluded_rows);
     let mut s = drillcal::intake::parse(text).expect("parse").samples;

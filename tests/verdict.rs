@@ -9,7 +9,6 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use drillcal::base::axes::AxisMap;
 use drillcal::base::geometry::Orientation;
 use drillcal::base::params::Sensor;
 use drillcal::base::samples::Samples;
@@ -18,6 +17,11 @@ use drillcal::calibrate::verdict::{Code, Status, Verdict};
 use drillcal::calibrate::{calibrate, Options, Report};
 use drillcal::simulate::handheld::{handheld, HandheldOptions};
 use drillcal::simulate::{faults, simulate, simulate_over, Rng, SimOptions, TriadTruth};
+
+/// A mapping as the CLI reads `--g-axes`.
+fn axes(text: &str) -> drillcal::base::axes::AxisMap {
+    drillcal::base::axes::AxisMap::parse(text, drillcal::base::error::Parameter::GAxes).expect("a mapping")
+}
 
 /// Reading noise of a module fit for the MWD error model: 10⁻⁴ g and 10⁻⁴ of the field
 /// (5 nT at 50,000 nT) per reading, what a dwell of a few seconds gives.
@@ -127,7 +131,7 @@ fn a_mislabelled_orientation_is_named() {
 /// the mapping that undoes it, and nothing said about the accelerometer.
 #[test]
 fn a_permuted_magnetometer_fails_with_its_mapping() {
-    let map = AxisMap::parse("-X+Z+Y", "test").expect("map");
+    let map = axes("-X+Z+Y");
     for (angles, dip) in [(true, Some(73.0)), (false, None)] {
         let mut sim = simulate(&clean("dual", 3)).expect("sim");
         faults::permute_magnetometer(&mut sim, map);
@@ -140,9 +144,9 @@ fn a_permuted_magnetometer_fails_with_its_mapping() {
         let m: Vec<_> = r.verdict.reasons.iter().filter(|x| x.code == Code::AxisMapping).collect();
         assert_eq!(m.len(), 1, "angles {angles}: {}", describe(&r.verdict));
         assert_eq!(m[0].sensor, Some(Sensor::Magnetometer));
-        let fix = AxisMap::parse(m[0].mapping.as_deref().unwrap_or(""), "fix").expect("a mapping");
+        let fix = m[0].mapping.expect("a mapping");
         // applied once, it gives a clean calibration
-        let again = calibrate(&s, &Options { dip_deg: dip, h_axes: Some(fix.to_string()), ..Default::default() }).expect("calibrates");
+        let again = calibrate(&s, &Options { dip_deg: dip, h_axes: Some(fix), ..Default::default() }).expect("calibrates");
         assert!(!again.verdict.has(Code::AxisMapping), "angles {angles}, fix {fix}: {}", describe(&again.verdict));
         assert!(again.quality.dip_std_deg.unwrap_or(9.0) < 0.05, "{:?}", again.quality.dip_std_deg);
     }
@@ -164,14 +168,14 @@ fn a_mirrored_accelerometer_axis_gets_one_mapping() {
         assert_eq!(r.verdict.status, Status::Fail);
         assert_eq!(r.verdict.reasons.len(), 1, "{}", describe(&r.verdict));
         let m = &r.verdict.reasons[0];
-        assert_eq!((m.code, m.sensor, m.mapping.as_deref()), (Code::AxisMapping, Some(Sensor::Accelerometer), Some("-X+Y+Z")));
+        assert_eq!((m.code, m.sensor, m.mapping), (Code::AxisMapping, Some(Sensor::Accelerometer), Some(axes("-X+Y+Z"))));
         // the warnings suggest the same, and only that; no row is called a gross error
         let suggested: Vec<_> = r.warnings.iter().filter_map(|w| w.suggested_mapping()).collect();
-        assert_eq!(suggested, vec![(Sensor::Accelerometer, "-X+Y+Z")], "{:?}", r.warnings);
+        assert_eq!(suggested, vec![(Sensor::Accelerometer, axes("-X+Y+Z"))], "{:?}", r.warnings);
         assert!(r.excluded_rows.is_empty(), "{:?}", r.excluded_rows);
         assert!(r.warnings.iter().all(|w| !matches!(w, Warning::NotStatic { .. } | Warning::GrossError { .. })), "{:?}", r.warnings);
         let fixed =
-            calibrate(&s, &Options { dip_deg: Some(73.0), g_axes: Some("-X+Y+Z".into()), ..Default::default() }).expect("calibrates");
+            calibrate(&s, &Options { dip_deg: Some(73.0), g_axes: Some(axes("-X+Y+Z")), ..Default::default() }).expect("calibrates");
         assert!(!fixed.verdict.has(Code::AxisMapping), "{}", describe(&fixed.verdict));
         assert!(fixed.quality.dip_std_deg.unwrap_or(9.0) < 0.2, "{:?}", fixed.quality.dip_std_deg);
     }

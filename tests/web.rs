@@ -8,9 +8,14 @@ use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
-fn message(e: wasm_bindgen::JsError) -> String {
+fn message(e: wasm::Failure) -> String {
     let v: JsValue = e.into();
     v.dyn_into::<js_sys::Error>().map(|e| String::from(e.message())).unwrap_or_else(|_| "not an Error".into())
+}
+
+/// The `detail` of the JS `Error` a failure becomes.
+fn detail(e: wasm::Failure) -> JsValue {
+    get(&e.into(), "detail")
 }
 
 fn get(v: &JsValue, k: &str) -> JsValue {
@@ -65,6 +70,35 @@ fn bad_inputs_are_js_errors() {
     assert!(message(wasm::calibrate_csv(&csv, opts).expect_err("axes")).starts_with("g-axes:"));
     let opts = js_sys::JSON::parse("{\"g\": \"one\"}").unwrap_or(JsValue::NULL);
     assert!(message(wasm::calibrate_csv(&csv, opts).expect_err("type")).starts_with("options:"));
+}
+
+/// The thrown error carries the error as data: the page reads `detail`, not the message.
+#[wasm_bindgen_test]
+fn errors_carry_their_data() {
+    let d = detail(wasm::parse_dip("abc").expect_err("dip"));
+    assert_eq!((get(&d, "kind").as_string(), get(&d, "parameter").as_string()), (Some("input".into()), Some("dip".into())));
+    assert!(get(&d, "message").as_string().is_some_and(|m| m.starts_with("dip: cannot read")));
+    let sim = wasm::simulate(JsValue::UNDEFINED).expect("simulate");
+    let csv = get(&sim, "csv").as_string().unwrap_or_default();
+    for (options, parameter) in [("{\"dip\": \"95\"}", "dip"), ("{\"h_axes\": \"+X+Y\"}", "h_axes"), ("{\"g\": \"one\"}", "options")] {
+        let opts = js_sys::JSON::parse(options).unwrap_or(JsValue::NULL);
+        let d = detail(wasm::calibrate_csv(&csv, opts).expect_err(options));
+        assert_eq!(
+            (get(&d, "kind").as_string(), get(&d, "parameter").as_string()),
+            (Some("input".into()), Some(parameter.into())),
+            "{options}"
+        );
+    }
+    let d = detail(wasm::calibrate_csv("gx,gy,gz\n1,x,3\n", JsValue::UNDEFINED).expect_err("csv"));
+    assert_eq!(
+        (get(&d, "kind").as_string(), get(&d, "line").as_f64(), get(&d, "column_name").as_string()),
+        (Some("csv".into()), Some(2.0), Some("gy".into()))
+    );
+    let d = detail(wasm::check_size(200.0 * 1048576.0).expect_err("size"));
+    assert_eq!(
+        (get(&d, "kind").as_string(), get(&d, "unit").as_string(), get(&d, "limit").as_f64()),
+        (Some("too_large".into()), Some("MiB".into()), Some(128.0))
+    );
 }
 
 #[wasm_bindgen_test]

@@ -7,6 +7,7 @@
 
 use drillcal::base::axes::AxisMap;
 use drillcal::base::dip::{parse_angle, parse_dip};
+use drillcal::base::error::Parameter;
 use drillcal::calibrate::{calibrate_csv, Options};
 use drillcal::intake::parse;
 
@@ -60,12 +61,12 @@ pub fn dip_parse(data: &[u8]) {
     if let Ok(d) = parse_dip(&text) {
         assert!((-90.0..=90.0).contains(&d), "parse_dip({text:?}) = {d}, outside [-90, 90]");
     }
-    if let Ok(a) = parse_angle(&text, "angle") {
+    if let Ok(a) = parse_angle(&text, Parameter::Dip) {
         assert!(a.is_finite(), "parse_angle({text:?}) = {a}");
     }
-    if let Ok(m) = AxisMap::parse(&text, "g-axes") {
+    if let Ok(m) = AxisMap::parse(&text, Parameter::GAxes) {
         // a mapping prints as text that parses back to itself
-        let back = AxisMap::parse(&m.to_string(), "g-axes");
+        let back = AxisMap::parse(&m.to_string(), Parameter::GAxes);
         assert_eq!(back.ok(), Some(m), "AxisMap {text:?} → {m} does not round-trip");
     }
 }
@@ -74,10 +75,12 @@ pub fn dip_parse(data: &[u8]) {
 const ODD_AXES: [&str; 16] =
     ["", " ", "+X+X+Z", "XYZ", "xyz", "-x-y-z", "+X+Y", "+X+Y+Z+X", "−Y−X+Z", "+Q+Y+Z", "++X+Y+Z", "X Y Z", "+X+Y-", "-", "+Z+Y+X", "é"];
 
-fn axes(b: u8) -> Option<String> {
+/// The mapping byte `b` picks, read as the CLI reads `--g-axes` (an empty text: none).
+fn axes(b: u8, p: Parameter) -> drillcal::Result<Option<AxisMap>> {
     let all = AxisMap::all();
     let k = b as usize % 64;
-    Some(if k < all.len() { all[k].to_string() } else { ODD_AXES[k - all.len()].to_string() })
+    let text = if k < all.len() { all[k].to_string() } else { ODD_AXES[k - all.len()].to_string() };
+    Some(text).filter(|t| !t.trim().is_empty()).map(|t| AxisMap::parse(&t, p)).transpose()
 }
 
 /// A field modulus from one byte: 2^(v/8) for most values, plus 0, −1, NaN and ∞.
@@ -101,29 +104,31 @@ fn field(b: u8) -> f64 {
 /// | 5, 6 | g, h: 2^(i8/8), or 0 (−128), −1 (−127), ∞ (126), NaN (127) |
 /// | 7 | reserved |
 ///
-/// The rest is the CSV text (UTF-8, lossy).
-pub fn options(head: &[u8; HEADER]) -> Options {
+/// The rest is the CSV text (UTF-8, lossy). A malformed mapping is refused here, where
+/// it enters, as the CLI and the page refuse it.
+pub fn options(head: &[u8; HEADER]) -> drillcal::Result<Options> {
     let f = head[0];
     let bit = |k: u8| f >> k & 1 == 1;
     let dip = if bit(6) { f64::NAN } else { i16::from_le_bytes([head[1], head[2]]) as f64 / 256.0 };
-    Options {
+    Ok(Options {
         dip_deg: bit(0).then_some(dip),
         g: if bit(4) { field(head[5]) } else { 1.0 },
         h: if bit(5) { field(head[6]) } else { 1.0 },
-        g_axes: if bit(1) { axes(head[3]) } else { None },
-        h_axes: if bit(2) { axes(head[4]) } else { None },
+        g_axes: if bit(1) { axes(head[3], Parameter::GAxes)? } else { None },
+        h_axes: if bit(2) { axes(head[4], Parameter::HAxes)? } else { None },
         corrected_csv: bit(3),
         ..Default::default()
-    }
+    })
 }
 
 /// Length of the option header of the `calibrate` target.
 pub const HEADER: usize = 8;
 
-/// Splits a `calibrate` input into options and CSV text (`None` when shorter than the header).
+/// Splits a `calibrate` input into options and CSV text (`None` when shorter than the
+/// header, or its mapping is refused).
 pub fn calibrate_input(data: &[u8]) -> Option<(Options, String)> {
     let head: &[u8; HEADER] = data.get(..HEADER)?.try_into().ok()?;
-    Some((options(head), String::from_utf8_lossy(&data[HEADER..]).into_owned()))
+    Some((options(head).ok()?, String::from_utf8_lossy(&data[HEADER..]).into_owned()))
 }
 
 /// `calibrate`: options from the first bytes, the rest as CSV text → `calibrate_csv`.
@@ -140,7 +145,8 @@ pub fn calibrate(data: &[u8]) {
 /// The option header that encodes `o` (the inverse of [`options`] for the values it can
 /// express), used to write seeds: `dip` in 1/256°, axis maps among the 48 permutations.
 pub fn header_for(dip: Option<f64>, g_axes: Option<&str>, h_axes: Option<&str>, corrected: bool) -> [u8; HEADER] {
-    let index = |t: &str| AxisMap::parse(t, "axes").ok().and_then(|m| AxisMap::all().iter().position(|x| *x == m)).unwrap_or(0) as u8;
+    let index =
+        |t: &str| AxisMap::parse(t, Parameter::Axes).ok().and_then(|m| AxisMap::all().iter().position(|x| *x == m)).unwrap_or(0) as u8;
     let mut h = [0u8; HEADER];
     if let Some(d) = dip {
         h[0] |= 1;

@@ -160,20 +160,3 @@ pub fn field_at(lat_deg: f64, lon_deg: f64, height_m: f64, date: &str) -> Result
         warning: f.declination_warning().map(|w| format!("{w:?}")),
     })
 }
-
-/// A dip in options that come as data (the page's): a number of degrees, a text as
-/// [`parse_dip`] reads it, or nothing (null, an empty text).
-pub fn deserialize_dip<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<f64>, D::Error> {
-    #[derive(serde::Deserialize)]
-    #[serde(untagged)]
-    enum Given {
-        Degrees(f64),
-        Text(String),
-    }
-    match <Option<Given> as serde::Deserialize>::deserialize(d)? {
-        None => Ok(None),
-        Some(Given::Degrees(x)) => crate::base::validate::dip(x).map(|()| Some(x)).map_err(serde::de::Error::custom),
-        Some(Given::Text(t)) if t.trim().is_empty() => Ok(None),
-        Some(Given::Text(t)) => parse_dip(&t).map(Some).map_err(serde::de::Error::custom),
-    }
-}

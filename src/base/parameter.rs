@@ -173,6 +173,15 @@ parameters! {
     /// The options of the survey a certificate applies.
     ApplyOptions => "apply options", "apply_options";
     Seed => "seed", "seed";
+    /// How a profile's lists are timed.
+    Timing => "timing", "timing";
+    /// The first Monte Carlo run of a chunk.
+    First => "first", "first";
+    /// Merged Monte Carlo sums.
+    Sums => "sums", "sums";
+    /// The two Monte Carlo sums a merge takes.
+    FirstSums => "a", "a";
+    SecondSums => "b", "b";
 }
 
 impl Parameter {

@@ -1,20 +1,36 @@
 //! Calibration: CSV text or a file streamed in chunks, and the simulated examples.
 
-use super::{err, from_js, to_js};
+use super::{dip_of, err, from_js, given, to_js, Failure};
+use crate::base::axes::AxisMap;
+use crate::base::error::Parameter;
 use crate::calibrate::{calibrate_csv as calibrate_text, calibrate_parsed, Options};
 use crate::intake;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-/// The page's options are the core's [`Options`] as data (the dip as a number or a text).
-fn options(v: JsValue) -> Result<Options, JsError> {
-    from_js(v, "options")
+/// The page's options are the core's [`Options`] as data; the dip (`dip` or `dip_deg`, a
+/// number or a text) and the axis mappings (`g_axes`, `h_axes`, texts such as `-Y+Z-X`)
+/// are read here, once, so that a bad one is refused naming its parameter as data.
+fn options(v: JsValue) -> Result<Options, Failure> {
+    let mut o: Options = from_js(v.clone(), Parameter::Options)?;
+    o.dip_deg = given(&v, "dip").or_else(|| given(&v, "dip_deg")).map(|d| dip_of(&d)).transpose()?;
+    let axes = |key: &str, p: Parameter| -> Result<Option<AxisMap>, Failure> {
+        given(&v, key)
+            .map(|m| match m.as_string() {
+                Some(t) => AxisMap::parse(&t, p).map_err(Failure::from),
+                None => Err(Failure::input(p, "must be a text such as +X+Y-Z or -Y+Z-X")),
+            })
+            .transpose()
+    };
+    o.g_axes = axes("g_axes", Parameter::GAxes)?;
+    o.h_axes = axes("h_axes", Parameter::HAxes)?;
+    Ok(o)
 }
 
 /// Parses and calibrates a CSV text; options `{dip, g, h, g_axes, h_axes, corrected_csv,
 /// meta, temp_order, temp_ref_c, outliers, limits}`; the result carries its `verdict`.
 #[wasm_bindgen(js_name = calibrateCsv)]
-pub fn calibrate_csv(text: &str, options_js: JsValue) -> Result<JsValue, JsError> {
+pub fn calibrate_csv(text: &str, options_js: JsValue) -> Result<JsValue, Failure> {
     to_js(&calibrate_text(text, &options(options_js)?).map_err(err)?)
 }
 
@@ -37,8 +53,8 @@ impl CsvStream {
         CsvStream { inner: Some(intake::Stream::with_len_hint(len)), bytes: 0.0 }
     }
     /// The next chunk of the file's bytes (any boundary).
-    pub fn push(&mut self, chunk: &[u8]) -> Result<(), JsError> {
-        let s = self.inner.as_mut().ok_or_else(|| JsError::new("the file was already calibrated"))?;
+    pub fn push(&mut self, chunk: &[u8]) -> Result<(), Failure> {
+        let s = self.inner.as_mut().ok_or_else(|| Failure::Internal("the file was already calibrated".into()))?;
         self.bytes += chunk.len() as f64;
         s.push(chunk).map_err(err)
     }
@@ -47,9 +63,9 @@ impl CsvStream {
         self.bytes
     }
     /// Ends the file and calibrates it (options as [`calibrate_csv`]).
-    pub fn calibrate(&mut self, options_js: JsValue) -> Result<JsValue, JsError> {
+    pub fn calibrate(&mut self, options_js: JsValue) -> Result<JsValue, Failure> {
         let o = options(options_js)?;
-        let s = self.inner.take().ok_or_else(|| JsError::new("the file was already calibrated"))?;
+        let s = self.inner.take().ok_or_else(|| Failure::Internal("the file was already calibrated".into()))?;
         to_js(&calibrate_parsed(s.finish().map_err(err)?, &o).map_err(err)?)
     }
 }
@@ -74,10 +90,10 @@ struct SimulationView<'a> {
     truth: &'a crate::simulate::Simulation,
 }
 
-fn seed(x: Option<f64>) -> Result<u64, JsError> {
+fn seed(x: Option<f64>) -> Result<u64, Failure> {
     let s = x.unwrap_or(1.0);
     if !(s.is_finite() && s >= 0.0 && s.fract() == 0.0 && s < 9.0e15) {
-        return Err(JsError::new(&format!("seed: must be a non-negative integer, got {s}")));
+        return Err(Failure::input(Parameter::Seed, format!("must be a non-negative integer, got {s}")));
     }
     Ok(s as u64)
 }
@@ -85,8 +101,8 @@ fn seed(x: Option<f64>) -> Result<u64, JsError> {
 /// A simulated module's readings `{csv, truth}`; options `{dip, profile, seed, noise_g,
 /// noise_h, repeats, temps, cooling, tempco}`.
 #[wasm_bindgen(js_name = simulate)]
-pub fn simulate(options_js: JsValue) -> Result<JsValue, JsError> {
-    let o: SimulateOptionsJs = from_js(options_js, "options")?;
+pub fn simulate(options_js: JsValue) -> Result<JsValue, Failure> {
+    let o: SimulateOptionsJs = from_js(options_js, Parameter::Options)?;
     let d = crate::simulate::SimOptions::default();
     let so = crate::simulate::SimOptions {
         dip_deg: crate::base::dip::parse_dip(o.dip.as_deref().unwrap_or("73")).map_err(err)?,

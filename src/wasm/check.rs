@@ -2,20 +2,22 @@
 //! a certificate, the coefficient CSV, and the Check view's example. Calibrations cross
 //! as the JS object of a calibration report (or a loaded calibration file).
 
-use super::{err, from_js, to_js};
+use super::{err, from_js, to_js, Failure};
+use crate::base::error::Parameter;
 use crate::field::{apply, calfile, certificate, compare};
 use wasm_bindgen::prelude::*;
 
-/// A calibration object from the page → the core's calibration file.
-pub(super) fn calibration(v: &JsValue, what: &str) -> Result<calfile::Calibration, JsError> {
+/// A calibration object from the page → the core's calibration file; `what` is the
+/// page's name for it.
+pub(super) fn calibration(v: &JsValue, what: Parameter) -> Result<calfile::Calibration, Failure> {
     let text = match v.as_string() {
         Some(t) => t,
-        None => js_sys::JSON::stringify(v).map_err(|_| JsError::new(&format!("{what}: not a calibration")))?.into(),
+        None => js_sys::JSON::stringify(v).map_err(|_| Failure::input(what.clone(), "not a calibration"))?.into(),
     };
     // the core names the file "calibration": the page's name for it replaces that, once
     calfile::load(&text).map_err(|e| match e {
-        crate::base::error::Error::Input { message, .. } => JsError::new(&format!("{what}: {message}")),
-        other => JsError::new(&format!("{what}: {other}")),
+        crate::Error::Input { reason, .. } => Failure::input(what, reason),
+        other => Failure::input(what, other.to_string()),
     })
 }
 
@@ -25,49 +27,50 @@ pub(super) fn calibration(v: &JsValue, what: &str) -> Result<calfile::Calibratio
 /// `msa_drift`); with `csv: true` the result carries `csv`, the applied (and corrected)
 /// survey as `drillcal apply --format csv` writes it.
 #[wasm_bindgen(js_name = applyCsv)]
-pub fn apply_csv(cal: JsValue, csv: &str, options: JsValue) -> Result<JsValue, JsError> {
+pub fn apply_csv(cal: JsValue, csv: &str, options: JsValue) -> Result<JsValue, Failure> {
     #[derive(serde::Deserialize, Default)]
     #[serde(default)]
     struct Extra {
         csv: bool,
     }
-    let extra: Extra = from_js(options.clone(), "options")?;
-    let o: apply::ApplyOptions = from_js(options, "options")?;
-    let r = apply::apply_csv(&calibration(&cal, "calibration")?, csv, &o).map_err(err)?;
+    let extra: Extra = from_js(options.clone(), Parameter::Options)?;
+    let o: apply::ApplyOptions = from_js(options, Parameter::Options)?;
+    let r = apply::apply_csv(&calibration(&cal, Parameter::Calibration)?, csv, &o).map_err(err)?;
     let out = to_js(&r)?;
     if extra.csv {
-        js_sys::Reflect::set(&out, &"csv".into(), &r.csv().into()).map_err(|_| JsError::new("internal: cannot convert the CSV"))?;
+        js_sys::Reflect::set(&out, &"csv".into(), &r.csv().into())
+            .map_err(|_| Failure::Internal("internal: cannot convert the CSV".into()))?;
     }
     Ok(out)
 }
 
 /// Every parameter's change from `old` to `new` in its own uncertainty.
 #[wasm_bindgen(js_name = compareCalibrations)]
-pub fn compare_calibrations(old: JsValue, new: JsValue) -> Result<JsValue, JsError> {
-    to_js(&compare::compare(&calibration(&old, "previous calibration")?, &calibration(&new, "calibration")?).map_err(err)?)
+pub fn compare_calibrations(old: JsValue, new: JsValue) -> Result<JsValue, Failure> {
+    to_js(&compare::compare(&calibration(&old, Parameter::PreviousCalibration)?, &calibration(&new, Parameter::Calibration)?).map_err(err)?)
 }
 
 /// What the certificate shows; with a survey (CSV text and apply options) its QC too.
 #[wasm_bindgen(js_name = certificate)]
-pub fn certificate_js(cal: JsValue, survey_csv: Option<String>, apply_options: JsValue, options: JsValue) -> Result<JsValue, JsError> {
-    let c = calibration(&cal, "calibration")?;
-    let ao: apply::ApplyOptions = from_js(apply_options, "apply options")?;
+pub fn certificate_js(cal: JsValue, survey_csv: Option<String>, apply_options: JsValue, options: JsValue) -> Result<JsValue, Failure> {
+    let c = calibration(&cal, Parameter::Calibration)?;
+    let ao: apply::ApplyOptions = from_js(apply_options, Parameter::ApplyOptions)?;
     let applied = survey_csv.map(|t| apply::apply_csv(&c, &t, &ao)).transpose().map_err(err)?;
-    let o: crate::field::calfile::UnitOptions = from_js(options, "options")?;
+    let o: crate::field::calfile::UnitOptions = from_js(options, Parameter::Options)?;
     to_js(&certificate::certificate(&c, applied.as_ref(), &o).map_err(err)?)
 }
 
 /// The coefficients as CSV (one row per sensor and parameter).
 #[wasm_bindgen(js_name = coefficientsCsv)]
-pub fn coefficients_csv(cal: JsValue) -> Result<String, JsError> {
-    Ok(calfile::coefficients_csv(&calibration(&cal, "calibration")?))
+pub fn coefficients_csv(cal: JsValue) -> Result<String, Failure> {
+    Ok(calfile::coefficients_csv(&calibration(&cal, Parameter::Calibration)?))
 }
 
 /// The Check view's example: `{calibration, previous, survey_csv, interference_shots}`.
 #[wasm_bindgen(js_name = checkExample)]
-pub fn check_example(seed: f64) -> Result<JsValue, JsError> {
+pub fn check_example(seed: f64) -> Result<JsValue, Failure> {
     if !(seed.is_finite() && seed >= 0.0 && seed.fract() == 0.0 && seed < 9.0e15) {
-        return Err(JsError::new(&format!("seed: must be a non-negative integer, got {seed}")));
+        return Err(Failure::input(Parameter::Seed, format!("must be a non-negative integer, got {seed}")));
     }
     to_js(&crate::simulate::examples::check_example(seed as u64).map_err(err)?)
 }
@@ -75,7 +78,7 @@ pub fn check_example(seed: f64) -> Result<JsValue, JsError> {
 /// Where a job's temperatures (°C, lowest and highest) leave a calibration's temperature
 /// range: one sentence per triad whose model does not cover them (none: covered).
 #[wasm_bindgen(js_name = temperatureCoverage)]
-pub fn temperature_coverage(cal: JsValue, low_c: f64, high_c: f64) -> Result<JsValue, JsError> {
-    let c = calibration(&cal, "calibration")?;
+pub fn temperature_coverage(cal: JsValue, low_c: f64, high_c: f64) -> Result<JsValue, Failure> {
+    let c = calibration(&cal, Parameter::Calibration)?;
     to_js(&c.temperature_coverage(low_c, high_c).map_err(err)?)
 }

@@ -1,7 +1,8 @@
 //! The well: position uncertainty of a survey (CSV text) under the Rev5 model or a
 //! module's own, and that model from a calibration as JSON and IPM text.
 
-use super::{err, from_js, to_js};
+use super::{err, from_js, to_js, Failure};
+use crate::base::error::Parameter;
 use crate::field::calfile::UnitOptions;
 use crate::field::well::model::ErrorModel;
 use crate::field::well::survey::{self, HeaderOptions};
@@ -17,13 +18,13 @@ struct Options {
 }
 
 /// A model from the page: `undefined` or `"rev5"` is Rev5; else a model JSON (object or text).
-fn model(v: &JsValue) -> Result<ErrorModel, JsError> {
+fn model(v: &JsValue) -> Result<ErrorModel, Failure> {
     if v.is_undefined() || v.is_null() || v.as_string().as_deref() == Some("rev5") {
         return Ok(ErrorModel::rev5());
     }
     let text = match v.as_string() {
         Some(t) => t,
-        None => js_sys::JSON::stringify(v).map_err(|_| JsError::new("model: not an error model"))?.into(),
+        None => js_sys::JSON::stringify(v).map_err(|_| Failure::input(Parameter::Model, "not an error model"))?.into(),
     };
     ErrorModel::from_json(&text).map_err(err)
 }
@@ -32,8 +33,8 @@ fn model(v: &JsValue) -> Result<ErrorModel, JsError> {
 /// `model` as [`model`], options `{header: {total_field_nt, dip_deg, declination_deg,
 /// place, …}, sigma}`.
 #[wasm_bindgen(js_name = uncertaintyCsv)]
-pub fn uncertainty_csv(csv: &str, model_js: JsValue, options: JsValue) -> Result<JsValue, JsError> {
-    let o: Options = from_js(options, "options")?;
+pub fn uncertainty_csv(csv: &str, model_js: JsValue, options: JsValue) -> Result<JsValue, Failure> {
+    let o: Options = from_js(options, Parameter::Options)?;
     let m = model(&model_js)?;
     let s = survey::parse(csv, &o.header).map_err(err)?;
     to_js(&crate::field::well::uncertainty(&s, &m.terms, &m.short_name, o.sigma.unwrap_or(2.0)).map_err(err)?)
@@ -41,26 +42,26 @@ pub fn uncertainty_csv(csv: &str, model_js: JsValue, options: JsValue) -> Result
 
 /// `{json, ipm}` of a module's error model from its calibration (and a previous one).
 #[wasm_bindgen(js_name = errorModel)]
-pub fn error_model(cal: JsValue, previous: JsValue, options: JsValue) -> Result<JsValue, JsError> {
+pub fn error_model(cal: JsValue, previous: JsValue, options: JsValue) -> Result<JsValue, Failure> {
     #[derive(Serialize)]
     struct Out {
         json: serde_json::Value,
         ipm: String,
     }
-    let c = super::check::calibration(&cal, "calibration")?;
+    let c = super::check::calibration(&cal, Parameter::Calibration)?;
     let p = if previous.is_undefined() || previous.is_null() {
         None
     } else {
-        Some(super::check::calibration(&previous, "previous calibration")?)
+        Some(super::check::calibration(&previous, Parameter::PreviousCalibration)?)
     };
-    let o: UnitOptions = from_js(options, "options")?;
+    let o: UnitOptions = from_js(options, Parameter::Options)?;
     let m = ErrorModel::from_calibration(&c, p.as_ref(), &o).map_err(err)?;
     to_js(&Out { json: m.to_json(), ipm: m.to_ipm() })
 }
 
 /// `{json, ipm}` of the ISCWSA MWD Rev5 model.
 #[wasm_bindgen(js_name = rev5Model)]
-pub fn rev5_model() -> Result<JsValue, JsError> {
+pub fn rev5_model() -> Result<JsValue, Failure> {
     #[derive(Serialize)]
     struct Out {
         json: serde_json::Value,
@@ -82,7 +83,7 @@ pub fn example_well() -> String {
 /// Options as [`uncertainty_csv`]'s plus `ellipses` (about how many in the plan view) and
 /// `units` (the calibration's unit options, as [`error_model`]'s).
 #[wasm_bindgen(js_name = wellSideBySide)]
-pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: JsValue) -> Result<JsValue, JsError> {
+pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: JsValue) -> Result<JsValue, Failure> {
     #[derive(Deserialize, Default)]
     #[serde(default)]
     struct PanelOptions {
@@ -105,16 +106,16 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
         generic_model: Model,
         module_model: Option<Model>,
     }
-    let o: PanelOptions = from_js(options, "options")?;
+    let o: PanelOptions = from_js(options, Parameter::Options)?;
     let s = survey::parse(csv, &o.header).map_err(err)?;
     let module = if cal.is_undefined() || cal.is_null() {
         None
     } else {
-        let c = super::check::calibration(&cal, "calibration")?;
+        let c = super::check::calibration(&cal, Parameter::Calibration)?;
         let p = if previous.is_undefined() || previous.is_null() {
             None
         } else {
-            Some(super::check::calibration(&previous, "previous calibration")?)
+            Some(super::check::calibration(&previous, Parameter::PreviousCalibration)?)
         };
         Some(ErrorModel::from_calibration(&c, p.as_ref(), &o.units).map_err(err)?)
     };
