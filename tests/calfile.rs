@@ -82,3 +82,16 @@ fn a_bad_figure_names_its_triad() {
     let e = calfile::load(&v.to_string()).expect_err("refused").to_string();
     assert!(e.contains("magnetometer") && e.contains("invalid type"), "{e}");
 }
+
+/// A mapping in a file is its text (`-X-Y-Z`): read into the typed warning, written back
+/// as the same text; a text that is no mapping keeps the warning's message as `Other`.
+#[test]
+fn mappings_in_a_file_read_as_written() {
+    let entry = serde_json::json!({"code": "mirrored", "sensor": "accelerometer", "mapping": "-X-Y-Z", "message": "m"});
+    let w: Warning = serde_json::from_value(entry).expect("typed");
+    assert_eq!(w.suggested_mapping().map(|m| m.1.to_string()).as_deref(), Some("-X-Y-Z"));
+    assert_eq!(serde_json::to_value(&w).expect("json")["mapping"], "-X-Y-Z");
+    let bad = serde_json::json!([{"code": "mirrored", "sensor": "accelerometer", "mapping": "+X+X+Z", "message": "kept"}]);
+    let read = drillcal::base::warning::deserialize_all(bad).expect("read");
+    assert_eq!(read, [Warning::Other { original_code: "mirrored".into(), text: "kept".into() }]);
+}
