@@ -18,6 +18,7 @@
 //! bench/scipy_baseline.py; `calibrate_*` is the whole product path (two triads, three
 //! steps, uncertainties, quality report).
 use criterion::{black_box, criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
+use drillcal::base::params::Sensor;
 use drillcal::calibrate::sensor_frame::{fit, Poly};
 use drillcal::calibrate::{calibrate, calibrate_csv, Options};
 use drillcal::simulate::{simulate, SimOptions};
@@ -85,9 +86,9 @@ fn calibrate_24(c: &mut Criterion) {
     assert_eq!(r.steps_run.len(), 3, "the 24-row data must run all three steps");
     record("calibrate_24", report_json(&r));
     let g_raw = samples.g.clone().expect("g");
-    record("sf_fit_24", sf_json(&fit(&g_raw, Poly { order: 0, x: None }, 1.0, "accelerometer", None).expect("fit"), g_raw.len()));
+    record("sf_fit_24", sf_json(&fit(&g_raw, Poly { order: 0, x: None }, 1.0, Sensor::Accelerometer, None).expect("fit"), g_raw.len()));
     c.bench_function("sf_fit/24", |b| {
-        b.iter(|| fit(black_box(&g_raw), Poly { order: 0, x: None }, 1.0, "accelerometer", None).expect("fit"))
+        b.iter(|| fit(black_box(&g_raw), Poly { order: 0, x: None }, 1.0, Sensor::Accelerometer, None).expect("fit"))
     });
     let mut g = c.benchmark_group("calibrate_24");
     g.bench_function("parse_calibrate", |b| b.iter(|| calibrate_csv(black_box(&text), &o).expect("calibrate")));
@@ -119,7 +120,7 @@ fn rows_1m(c: &mut Criterion) {
     record("calibrate_1m", report_json(&calibrate(&samples, &o).expect("calibrate")));
     let g_raw = samples.g.clone().expect("g");
     drop(samples);
-    record("sf_fit_1m", sf_json(&fit(&g_raw, Poly { order: 0, x: None }, 1.0, "accelerometer", None).expect("fit"), rows));
+    record("sf_fit_1m", sf_json(&fit(&g_raw, Poly { order: 0, x: None }, 1.0, Sensor::Accelerometer, None).expect("fit"), rows));
     let mut g = c.benchmark_group("rows_1m");
     g.sample_size(10).sampling_mode(SamplingMode::Flat).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(12));
     g.throughput(Throughput::Elements(rows as u64));
@@ -128,7 +129,9 @@ fn rows_1m(c: &mut Criterion) {
     let one = one_thread();
     g.bench_function("parse_calibrate_1thread", |b| b.iter(|| one.install(|| calibrate_csv(black_box(&text), &o)).expect("calibrate")));
     g.bench_function("parse", |b| b.iter(|| drillcal::intake::parse(black_box(&text)).expect("parse")));
-    g.bench_function("sf_fit", |b| b.iter(|| fit(black_box(&g_raw), Poly { order: 0, x: None }, 1.0, "accelerometer", None).expect("fit")));
+    g.bench_function("sf_fit", |b| {
+        b.iter(|| fit(black_box(&g_raw), Poly { order: 0, x: None }, 1.0, Sensor::Accelerometer, None).expect("fit"))
+    });
     g.finish();
 }
 
