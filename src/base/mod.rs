@@ -16,6 +16,7 @@ pub mod levenberg;
 pub mod limits;
 pub mod line_list;
 pub mod model;
+pub mod parameter;
 pub mod params;
 pub mod rng;
 pub mod samples;

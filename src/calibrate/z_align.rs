@@ -8,11 +8,11 @@ use super::expected::Expected;
 use super::rolls::RollGroup;
 use super::triad::Triad;
 use crate::base::axes::AxisMap;
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::rx;
+use crate::base::params::Sensor;
 use crate::base::warning::Warning;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
-
 /// The sum of a vector or matrix over blocks of `0..n` (in parallel natively; zero for none).
 fn sum_over<T: std::ops::AddAssign + Send>(n: usize, zero: T, f: impl Fn(std::ops::Range<usize>) -> T + Sync + Send) -> T {
     crate::base::blocks::fold(n, f, |a, b| *a += b).unwrap_or(zero)
@@ -26,7 +26,7 @@ pub fn solve(
     n: usize,
     groups: &[RollGroup],
     expected_z: Option<&[f64]>,
-    sensor: &str,
+    sensor: Sensor,
 ) -> Result<(f64, f64, Vector3<f64>)> {
     let mut scatter = Matrix3::zeros();
     for g in groups {
@@ -48,7 +48,7 @@ pub fn solve(
     let (l0, l1) = (eig.eigenvalues[order[0]], eig.eigenvalues[order[1]]);
     if l1.is_nan() || l1 <= 100.0 * l0.max(0.0) || l1 <= 0.0 {
         return Err(Error::Unobservable {
-            sensor: sensor.into(),
+            sensor,
             parameters: vec!["phi".into(), "theta".into()],
             reason:
                 "the roll groups do not move the field around a single axis (the field is along the roll axis, or the rolls are too small)"
@@ -96,12 +96,12 @@ pub fn align(
     for t in triads {
         let n = t.raw.len();
         let expected_z: Option<Vec<f64>> = expected.and_then(|x| (0..n).map(|i| x.of(t.sensor, i).map(|v| v.z)).collect());
-        match solve(t.ortho_at(x), n, groups, expected_z.as_deref(), t.sensor.name()) {
+        match solve(t.ortho_at(x), n, groups, expected_z.as_deref(), t.sensor) {
             Ok((phi, theta, u)) => {
                 let tilt_deg = u.z.clamp(-1.0, 1.0).acos().to_degrees();
                 let roll_fix = (tilt_deg > ROLL_AXIS_TILTED_DEG).then(|| AxisMap::with_z_along(&u));
                 if let Some(fix) = roll_fix {
-                    let mapping = AxisMap::nearest(&(fix.matrix() * t.axes.matrix())).to_string();
+                    let mapping = AxisMap::nearest(&(fix.matrix() * t.axes.matrix()));
                     warnings.push(Warning::RollAxisTilted { sensor: t.sensor, tilt_deg, mapping });
                 }
                 out.push(Outcome::Aligned { phi, theta, roll_fix });

@@ -16,7 +16,7 @@ pub mod predict;
 pub mod qc;
 mod rows;
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::limits::{parse_limits, Check, Limits, LimitsGiven, DEFAULT_LIMITS};
 use crate::base::params::Sensor;
 use crate::base::samples::Samples;
@@ -275,10 +275,10 @@ fn check_columns(s: &Samples) -> Result<()> {
     let n = s.len();
     let lengths = [s.g.as_ref().map(Vec::len), s.h.as_ref().map(Vec::len), s.angles.as_ref().map(Vec::len), s.temp.as_ref().map(Vec::len)];
     if lengths.iter().flatten().any(|&l| l != n) {
-        return Err(Error::input("samples", format!("{n} lines but columns of {lengths:?} rows")));
+        return Err(Error::input(Parameter::Samples, format!("{n} lines but columns of {lengths:?} rows")));
     }
     if n == 0 {
-        return Err(Error::input("file", "no rows to apply the calibration to"));
+        return Err(Error::input(Parameter::File, "no rows to apply the calibration to"));
     }
     Ok(())
 }
@@ -289,7 +289,7 @@ fn triads<'a>(cal: &'a Calibration, s: &'a Samples, o: &ApplyOptions, notes: &mu
     let h = triad(s, cal, Sensor::Magnetometer, notes);
     if g.is_none() && h.is_none() {
         return Err(Error::input(
-            "file",
+            Parameter::File,
             "the file has no triad the calibration calibrates (gx, gy, gz for an accelerometer, hx, hy, hz for a magnetometer)",
         ));
     }
