@@ -92,84 +92,30 @@ fn against_table(a: [f64; 3], dip_deg: f64, inc: Option<f64>, az: Option<f64>, g
 
 /// Every row corrected and checked (`predict`: with the predicted errors).
 pub(super) fn check(s: &Samples, t: &Triads, b: &Basis, temps: &Temperatures, predict: bool) -> Checked {
-    let (reference, limits) = (&b.reference, &b.limits);
     let (mut ie, mut ae, mut te) = (RmsMax::default(), RmsMax::default(), RmsMax::default());
     let mut outside: Vec<usize> = Vec::new();
-    let mut rows = Vec::with_capacity(s.len());
     let mut failed_by = FailedBy::default();
-    let table_dip = reference.dip_deg.unwrap_or(60.0);
+    let mut rows = Vec::with_capacity(s.len());
     for i in 0..s.len() {
         let t_c = temps.temps.map(|t| t[i]);
-        if let Some(x) = t_c {
-            if temps.models.iter().any(|m| !m.contains(x)) {
-                outside.push(i);
+        if t_c.is_some_and(|x| temps.models.iter().any(|m| !m.contains(x))) {
+            outside.push(i);
+        }
+        let r = row(s, i, t_c, t, b, predict);
+        for c in &r.failed {
+            match c {
+                Check::GTotal => failed_by.g_total += 1,
+                Check::BTotal => failed_by.b_total += 1,
+                Check::Dip => failed_by.dip += 1,
+                Check::NotCorrected => {} // a corrected shot's, never a row's
             }
         }
-        let (sg, sh) = (side(t.g, i, t_c, t.noise_g), side(t.h, i, t_c, t.noise_h));
-        let cg = sg.as_ref().map(|x| x.cal.apply(&x.raw));
-        let ch = sh.as_ref().map(|x| x.cal.apply(&x.raw) * b.h_scale);
-        let [inc, az, gtf, mtf] = predict::angles(cg.as_ref(), ch.as_ref());
-        let std = if predict { predict::std_devs(sg.as_ref(), sh.as_ref()) } else { [None; 4] };
-        let g_total = cg.map(|v| v.norm());
-        let b_total = ch.map(|v| v.norm());
-        let dip_deg = cg.zip(ch).map(|(a, b)| dip(&a, &b).to_degrees());
-        let g_diff = g_total.zip(reference.g).map(|(x, r)| x - r);
-        let b_diff = b_total.zip(reference.field).map(|(x, r)| x - r);
-        let dip_diff = dip_deg.zip(reference.dip_deg).map(|(x, r)| x - r);
-        let ok = |d: Option<f64>, l: Option<f64>| d.zip(l).map(|(d, l)| d.abs() <= l);
-        let (g_ok, b_ok, dip_ok) = (ok(g_diff, limits.g), ok(b_diff, limits.b), ok(dip_diff, limits.dip_deg));
-        let mut failed = Vec::new();
-        for (flag, check, count) in [
-            (g_ok, Check::GTotal, &mut failed_by.g_total),
-            (b_ok, Check::BTotal, &mut failed_by.b_total),
-            (dip_ok, Check::Dip, &mut failed_by.dip),
-        ] {
-            if flag == Some(false) {
-                failed.push(check);
-                *count += 1;
-            }
+        if s.angles.is_some() {
+            ie.add(r.inclination_error_deg);
+            ae.add(r.azimuth_error_deg);
+            te.add(r.toolface_error_deg);
         }
-        let e = match s.angles.as_ref().map(|a| a[i]) {
-            Some(a) => {
-                let e = against_table(a, table_dip, inc, az, gtf);
-                ie.add(e.inclination);
-                ae.add(e.azimuth);
-                te.add(e.toolface);
-                e
-            }
-            None => TableRow::default(),
-        };
-        rows.push(Row {
-            line: s.line(i),
-            temp_c: t_c,
-            g: cg.map(Into::into),
-            h: ch.map(Into::into),
-            inclination_deg: inc,
-            azimuth_deg: az,
-            toolface_gravity_deg: gtf,
-            toolface_magnetic_deg: mtf,
-            g_total,
-            b_total,
-            dip_deg,
-            g_total_diff: g_diff,
-            b_total_diff: b_diff,
-            dip_diff_deg: dip_diff,
-            g_ok,
-            b_ok,
-            dip_ok,
-            pass: failed.is_empty(),
-            failed,
-            inclination_error_deg: e.inclination,
-            azimuth_error_deg: e.azimuth,
-            toolface_error_deg: e.toolface,
-            inclination_std_deg: std[0],
-            azimuth_std_deg: std[1],
-            toolface_gravity_std_deg: std[2],
-            toolface_magnetic_std_deg: std[3],
-            md_m: s.md.as_ref().map(|m| m[i]),
-            run: s.run_of(i).map(str::to_string),
-            corrected: None,
-        });
+        rows.push(r);
     }
     let table_errors = s.angles.is_some().then(|| TableErrors {
         inclination_rms_deg: ie.rms(),
@@ -180,4 +126,61 @@ pub(super) fn check(s: &Samples, t: &Triads, b: &Basis, temps: &Temperatures, pr
         toolface_max_deg: te.max(),
     });
     Checked { rows, failed_by, table_errors, outside }
+}
+
+/// Row `i` (at temperature `t_c`) corrected, its angles and totals, checked against the
+/// reference and limits, and against its table angles where the file has them.
+fn row(s: &Samples, i: usize, t_c: Option<f64>, t: &Triads, b: &Basis, predict: bool) -> Row {
+    let (reference, limits) = (&b.reference, &b.limits);
+    let (sg, sh) = (side(t.g, i, t_c, t.noise_g), side(t.h, i, t_c, t.noise_h));
+    let cg = sg.as_ref().map(|x| x.cal.apply(&x.raw));
+    let ch = sh.as_ref().map(|x| x.cal.apply(&x.raw) * b.h_scale);
+    let [inc, az, gtf, mtf] = predict::angles(cg.as_ref(), ch.as_ref());
+    let std = if predict { predict::std_devs(sg.as_ref(), sh.as_ref()) } else { [None; 4] };
+    let g_total = cg.map(|v| v.norm());
+    let b_total = ch.map(|v| v.norm());
+    let dip_deg = cg.zip(ch).map(|(a, b)| dip(&a, &b).to_degrees());
+    let g_diff = g_total.zip(reference.g).map(|(x, r)| x - r);
+    let b_diff = b_total.zip(reference.field).map(|(x, r)| x - r);
+    let dip_diff = dip_deg.zip(reference.dip_deg).map(|(x, r)| x - r);
+    let ok = |d: Option<f64>, l: Option<f64>| d.zip(l).map(|(d, l)| d.abs() <= l);
+    let (g_ok, b_ok, dip_ok) = (ok(g_diff, limits.g), ok(b_diff, limits.b), ok(dip_diff, limits.dip_deg));
+    let failed: Vec<Check> = [(g_ok, Check::GTotal), (b_ok, Check::BTotal), (dip_ok, Check::Dip)]
+        .into_iter()
+        .filter(|(f, _)| *f == Some(false))
+        .map(|(_, c)| c)
+        .collect();
+    let table_dip = reference.dip_deg.unwrap_or(60.0);
+    let e = s.angles.as_ref().map_or_else(TableRow::default, |a| against_table(a[i], table_dip, inc, az, gtf));
+    Row {
+        line: s.line(i),
+        temp_c: t_c,
+        g: cg.map(Into::into),
+        h: ch.map(Into::into),
+        inclination_deg: inc,
+        azimuth_deg: az,
+        toolface_gravity_deg: gtf,
+        toolface_magnetic_deg: mtf,
+        g_total,
+        b_total,
+        dip_deg,
+        g_total_diff: g_diff,
+        b_total_diff: b_diff,
+        dip_diff_deg: dip_diff,
+        g_ok,
+        b_ok,
+        dip_ok,
+        pass: failed.is_empty(),
+        failed,
+        inclination_error_deg: e.inclination,
+        azimuth_error_deg: e.azimuth,
+        toolface_error_deg: e.toolface,
+        inclination_std_deg: std[0],
+        azimuth_std_deg: std[1],
+        toolface_gravity_std_deg: std[2],
+        toolface_magnetic_std_deg: std[3],
+        md_m: s.md.as_ref().map(|m| m[i]),
+        run: s.run_of(i).map(str::to_string),
+        corrected: None,
+    }
 }
