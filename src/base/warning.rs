@@ -167,17 +167,6 @@ pub enum Warning {
     Other { original_code: String, text: String },
 }
 
-/// Why MSA terms are not resolved: the run's attitudes, and per term the reason.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Unresolved {
-    /// The run's lowest and highest inclination, and the arc its azimuths span and its middle.
-    pub inclination_deg: [f64; 2],
-    pub azimuth_span_deg: f64,
-    pub azimuth_mid_deg: f64,
-    /// Per unresolved term: `b_x (posterior σ 0.93 × prior): the shots are at one tool face`.
-    pub reasons: Vec<String>,
-}
-
 impl Warning {
     /// The triad whose axis mapping would change, and the mapping, where the warning
     /// suggests one.
@@ -430,6 +419,17 @@ fn how_far(ratio: f64) -> String {
 fn float_round(x: f64, n: i32) -> f64 {
     let p = 10f64.powi(n - 1 - x.abs().log10().floor() as i32);
     (x * p).round() / p
+}
+
+/// Why MSA terms are not resolved: the run's attitudes, and per term the reason.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Unresolved {
+    /// The run's lowest and highest inclination, and the arc its azimuths span and its middle.
+    pub inclination_deg: [f64; 2],
+    pub azimuth_span_deg: f64,
+    pub azimuth_mid_deg: f64,
+    /// Per unresolved term: `b_x (posterior σ 0.93 × prior): the shots are at one tool face`.
+    pub reasons: Vec<String>,
 }
 
 /// Serializes warnings as objects: `code`, the warning's figures, and `message`.
