@@ -3,7 +3,7 @@
 //! quality figures list, and that the profile optimizer (`design::optimize`) builds for
 //! its planned stations.
 
-use crate::base::error::{Error, Result};
+use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::wrap_deg;
 use crate::base::samples::Samples;
 use std::collections::HashMap;
@@ -75,7 +75,7 @@ fn labelled(s: &Samples) -> Result<Vec<RollGroup>> {
         let lines = || rows.iter().map(|&i| s.line(i).to_string()).collect::<Vec<_>>().join(", ");
         if rows.len() < 3 {
             return Err(Error::input(
-                "group",
+                Parameter::Group,
                 format!(
                     "roll group {label:?} has {} row(s) (lines {}); a roll group needs at least 3 rows at distinct roll angles",
                     rows.len(),
@@ -87,7 +87,7 @@ fn labelled(s: &Samples) -> Result<Vec<RollGroup>> {
             let d = distinct_ai(&rows, a);
             if d < 3 {
                 return Err(Error::input(
-                    "group",
+                    Parameter::Group,
                     format!("roll group {label:?} has only {d} distinct α_I (lines {}); a roll group needs at least 3", lines()),
                 ));
             }
@@ -153,7 +153,7 @@ fn no_roll_group(s: &Samples, clusters: &[Cluster], a: &[[f64; 3]]) -> Error {
         None => "there are no rows".into(),
     };
     Error::input(
-        "roll groups",
+        Parameter::RollGroups,
         format!("Z-axis alignment needs a roll group — rows sharing (α_M, α_O) within 0.5° with at least 3 distinct α_I, or a `group` column; {detail}"),
     )
 }

@@ -8,7 +8,7 @@ use super::expected::Expected;
 use super::rolls::RollGroup;
 use super::triad::Triad;
 use crate::base::axes::AxisMap;
-use crate::base::error::{Error, Parameter, Result};
+use crate::base::error::{Error, Result};
 use crate::base::geometry::rx;
 use crate::base::params::Sensor;
 use crate::base::warning::Warning;

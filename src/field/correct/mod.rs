@@ -363,7 +363,7 @@ pub fn correct(shots: &[Shot], runs: Option<&[String]>, setup: &Setup, method: M
         }
         Method::Msa => {
             let Some(prior) = &setup.msa else {
-                return Err(Error::input("correct", "MSA needs the prior σ of the magnetometer's terms"));
+                return Err(Error::input(Parameter::Correct, "MSA needs the prior σ of the magnetometer's terms"));
             };
             drift = prior.drift;
             for (label, idx) in &groups {
