@@ -1,7 +1,8 @@
 // Long work off the main thread, driven by lib/worker-client.js. Messages in:
 // {type: 'init', wasm} (the single file's bytes), {type: 'task', task, id, ...args},
 // {type: 'cancel', id}; out: progress {fraction, stage}, result {result, ms}, cancelled,
-// error {message, fatal}. Chunked tasks stop at a cancel between chunks; calibration reads
+// error {message, detail, fatal} (an Error's own properties, such as the core's `detail`, do
+// not survive postMessage: they are sent as data). Chunked tasks stop at a cancel between chunks; calibration reads
 // the File here, streamed into the core's reader, so that a large file is never one text,
 // then is one call into the core (the page restarts the worker to cancel it).
 import * as core from './pkg/drillcal.js';
@@ -144,6 +145,11 @@ self.onmessage = async ({ data: msg }) => {
     if (err instanceof Cancelled) return post({ type: 'cancelled' });
     cancelled.delete(msg.id);
     // a trap (panic) leaves the instance unusable: the page starts a fresh worker
-    post({ type: 'error', message: err?.message || String(err), fatal: err instanceof WebAssembly.RuntimeError });
+    post({
+      type: 'error',
+      message: err?.message || String(err),
+      detail: err?.detail,
+      fatal: err instanceof WebAssembly.RuntimeError,
+    });
   }
 };

@@ -161,7 +161,7 @@ describe('calibrate view', () => {
       renderWarnings(
         el,
         [
-          'accelerometer: check the axis mapping (--g-axes)',
+          { code: 'untestable', message: 'lines 7–8: cannot be checked for gross errors', lines: [7, 8] },
           {
             code: 'axes_mirrored',
             message: 'accelerometer: the triad is mirrored',
@@ -188,11 +188,7 @@ describe('calibrate view', () => {
       r.text,
       /accelerometer: the triad is mirrored \(CSV lines 4, 5\) — set Accelerometer axes to -X-Y-Z\. Apply/,
     );
-    assert.match(
-      r.text,
-      /--g-axes and --h-axes are the Accelerometer axes and Magnetometer axes fields above/,
-      'strings still get the footnote',
-    );
+    assert.match(r.text, /lines 7–8: cannot be checked for gross errors(?! \(CSV)/, 'a code whose message lists its lines');
     assert.deepEqual(r.applied, [{ sensor: 'g', mapping: '-X-Y-Z' }]);
   });
 

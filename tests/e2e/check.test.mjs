@@ -284,10 +284,20 @@ describe('check view', () => {
     await applied();
     // a normalized calibration (field 1) has no unit for the 300 nT rule: the core says how to give one
     assert.match(await page.textContent('#chk-error'), /limits b: 300 field units is .* it checks nothing/);
-    assert.match(
-      await page.textContent('#chk-error'),
-      /\(the Magnetometer unit, the Typed reference or the Limits fields\)/,
-    );
+    // the fields to change, named from the error's detail (its parameter) where the core gives one
+    const detailed = await page.evaluate(async () => {
+      const c = await import('./pkg/drillcal.js');
+      await c.default();
+      try {
+        c.parseDip('not a dip');
+      } catch (err) {
+        return err?.detail != null;
+      }
+      return false;
+    });
+    const hint = /\(the Magnetometer unit, the Typed reference or the Limits fields\)/;
+    if (detailed) assert.match(await page.textContent('#chk-error'), hint);
+    else assert.doesNotMatch(await page.textContent('#chk-error'), hint, 'no detail: the message alone');
     await page.fill('#chk-lim-b', '0.6%');
     await page.click('#chk-apply');
     await page.waitForFunction(

@@ -1,24 +1,53 @@
-// The calibration report's warnings: plain strings, or objects {code, message, sensor?,
-// mapping?, lines?} whose axis-mapping suggestion gets an Apply button.
+// The core's warnings {code, message, sensor?, mapping?, lines?, …} as a list, and the Apply
+// button of a suggested axis mapping (here and in the verdict's reasons). What is shown is
+// decided by a warning's code and fields, never by its message's words.
 import { esc } from './format.js';
 
-const FIELDS = { g: 'Accelerometer axes', h: 'Magnetometer axes' };
-const sensorKey = (s) => (/^(g|acc)/i.test(s ?? '') ? 'g' : /^(h|mag)/i.test(s ?? '') ? 'h' : null);
+/** The axes field of each triad (the core's `sensor` words): its key for onApply and its label. */
+export const AXES_FIELDS = {
+  accelerometer: { key: 'g', label: 'Accelerometer axes' },
+  magnetometer: { key: 'h', label: 'Magnetometer axes' },
+};
+// the codes whose message lists their lines already (base/warning.rs's Display): no second list
+const LISTS_ITS_LINES = new Set([
+  'gross_errors_kept',
+  'untestable',
+  'exclusion_failed',
+  'temperature_out_of_range',
+  'preamble',
+  'units_row',
+  'repeated_header',
+]);
 const MAX_LINES = 8;
 
+/** The Apply button of `mapping` for `sensor`'s axes field (its text `label`), or '' without one. */
+export function applyButton(sensor, mapping, label = 'Apply') {
+  const field = AXES_FIELDS[sensor];
+  if (!field || !mapping) return '';
+  return `<button type="button" class="apply" data-apply="${field.key}" data-mapping="${esc(mapping)}">${esc(label)}</button>`;
+}
+
+/** Apply buttons inside `el` call onApply({ sensor: 'g' | 'h', mapping }). */
+export function wireApply(el, onApply) {
+  for (const b of el.querySelectorAll('button[data-apply]')) {
+    b.addEventListener('click', () => onApply?.({ sensor: b.dataset.apply, mapping: b.dataset.mapping }));
+  }
+}
+
+function linesText(w) {
+  if (!w.lines?.length || LISTS_ITS_LINES.has(w.code)) return '';
+  const more = w.lines.length > MAX_LINES ? ', …' : '';
+  const word = w.lines.length === 1 ? 'line' : 'lines';
+  return ` <span class="muted small">(CSV ${word} ${w.lines.slice(0, MAX_LINES).join(', ')}${more})</span>`;
+}
+
 function item(w) {
-  if (typeof w === 'string') return `<li>${esc(w)}</li>`;
-  // the core's newer messages name their lines already: no second list
-  const lines =
-    Array.isArray(w.lines) && w.lines.length && !/\blines? \d/.test(w.message ?? '')
-      ? ` <span class="muted small">(CSV ${w.lines.length === 1 ? 'line' : 'lines'} ${w.lines.slice(0, MAX_LINES).join(', ')}${w.lines.length > MAX_LINES ? ', …' : ''})</span>`
-      : '';
-  const s = sensorKey(w.sensor);
-  const fix =
-    s && w.mapping
-      ? ` <span class="suggest">${/[.!?]$/.test(w.message ?? '') ? 'Set' : '— set'} ${FIELDS[s]} to <code>${esc(w.mapping)}</code>.</span> <button type="button" class="apply" data-apply="${s}" data-mapping="${esc(w.mapping)}">Apply</button>`
-      : '';
-  return `<li${w.code ? ` data-code="${esc(w.code)}"` : ''}>${esc(w.message ?? '')}${lines}${fix}</li>`;
+  const button = applyButton(w.sensor, w.mapping);
+  // no suggesting message ends in a full stop: the page's words follow as a clause
+  const fix = button
+    ? ` <span class="suggest">— set ${AXES_FIELDS[w.sensor].label} to <code>${esc(w.mapping)}</code>.</span> ${button}`
+    : '';
+  return `<li${w.code ? ` data-code="${esc(w.code)}"` : ''}>${esc(w.message ?? '')}${linesText(w)}${fix}</li>`;
 }
 
 /**
@@ -26,14 +55,8 @@ function item(w) {
  * onApply({ sensor: 'g' | 'h', mapping }).
  */
 export function renderWarnings(el, warnings = [], { onApply } = {}) {
-  // string warnings name the CLI's flags: say which fields those are
-  const flags = warnings.some((w) => typeof w === 'string' && /--[gh]-axes/.test(w))
-    ? '<p class="small">--g-axes and --h-axes are the Accelerometer axes and Magnetometer axes fields above.</p>'
-    : '';
   el.innerHTML = warnings.length
-    ? `<strong>⚠ ${warnings.length === 1 ? 'Warning' : `${warnings.length} warnings`}</strong><ul>${warnings.map(item).join('')}</ul>${flags}`
+    ? `<strong>⚠ ${warnings.length === 1 ? 'Warning' : `${warnings.length} warnings`}</strong><ul>${warnings.map(item).join('')}</ul>`
     : '';
-  for (const b of el.querySelectorAll('button[data-apply]')) {
-    b.addEventListener('click', () => onApply?.({ sensor: b.dataset.apply, mapping: b.dataset.mapping }));
-  }
+  wireApply(el, onApply);
 }

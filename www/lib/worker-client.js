@@ -67,7 +67,7 @@ export class WorkerClient {
     if (m.type === 'result') return t.resolve({ result: m.result, ms: m.ms });
     if (m.type === 'cancelled') return t.reject(cancelledError());
     if (m.fatal) this.#restart(); // a trap leaves the wasm instance unusable
-    t.reject(new Error(m.message));
+    t.reject(Object.assign(new Error(m.message), { detail: m.detail })); // the core's data, as it threw it
   }
 
   // a fresh worker for the tasks still pending (they start over)

@@ -49,20 +49,20 @@ function options() {
   return o;
 }
 
-// the fields of this view that change what an error names (the core's messages begin
-// with the name of what is wrong; they say what to give in words)
+// the fields of this view that change what an error names, by the core's `detail.parameter`
 const ERROR_CONTROLS = {
-  'limits b': 'the Magnetometer unit, the Typed reference or the Limits fields',
+  limits_b: 'the Magnetometer unit, the Typed reference or the Limits fields',
   correct: 'the Typed reference, or the location and date',
 };
 
 /**
- * Shows `message` (a sentence, with the fields that change what it names) and `after`
- * (the page's own sentence), or clears the alert.
+ * Shows `what` (a sentence, or the core's error: its message with the fields that change
+ * what its detail names) and `after` (the page's own sentence), or clears the alert.
  */
-export function error(message, after = '') {
-  const key = Object.keys(ERROR_CONTROLS).find((k) => message?.startsWith(`${k}:`));
-  const hint = key ? ` (${ERROR_CONTROLS[key]})` : '';
+export function error(what, after = '') {
+  const message = typeof what === 'string' ? what : what?.message;
+  const controls = ERROR_CONTROLS[what?.detail?.parameter];
+  const hint = controls ? ` (${controls})` : '';
   showAlert($('#chk-error'), message ? `${sentence(message + hint)}${after ? ` ${sentence(after)}` : ''}` : '');
 }
 
@@ -137,7 +137,7 @@ export async function choose(view) {
   } catch (err) {
     if (req !== view.seq.cal) return;
     $('#chk-cal-info').innerHTML = `<strong>${esc(view.cal.name)}</strong>: not usable (see the message below).`;
-    error(err.message);
+    error(err);
     return buttons(view);
   }
   buttons(view);
@@ -153,7 +153,7 @@ export async function apply(view) {
     o = options();
   } catch (err) {
     staleResults(view);
-    return error(err.message);
+    return error(err);
   }
   view.job?.cancel();
   const req = ++view.seq.apply;
@@ -179,7 +179,7 @@ export async function apply(view) {
     render(view, result, ms);
   } catch (err) {
     if (req !== view.seq.apply || err.cancelled) return;
-    error(err.message, view.report ? 'The results below are from the previous run' : '');
+    error(err, view.report ? 'The results below are from the previous run' : '');
     staleResults(view);
   } finally {
     if (view.job === job) {

@@ -2,6 +2,7 @@
 // word, then each reason the core gave with what to do about it. The words of each
 // reason are the core's; the advice per code is the page's (fields and buttons it has).
 import { esc } from '../lib/format.js';
+import { AXES_FIELDS, applyButton, wireApply } from '../lib/warnings.js';
 
 const WORD = { pass: '✓ PASS', review: '⚠ REVIEW', fail: '✗ FAIL' };
 const MEANS = {
@@ -9,7 +10,6 @@ const MEANS = {
   review: 'usable, but look at the reasons below before you issue it.',
   fail: 'not fit for use: fix the reason and calibrate again.',
 };
-const FIELDS = { accelerometer: ['g', 'Accelerometer axes'], magnetometer: ['h', 'Magnetometer axes'] };
 
 /** What to do about a reason, by its code (the page's fields and buttons). */
 const TODO = {
@@ -31,10 +31,8 @@ const TODO = {
 };
 
 function reason(r) {
-  const field = r.code === 'axis_mapping' && r.mapping ? FIELDS[r.sensor] : null;
-  const apply = field
-    ? ` <button type="button" class="apply" data-apply="${field[0]}" data-mapping="${esc(r.mapping)}">Apply ${esc(field[1])} = ${esc(r.mapping)}</button>`
-    : '';
+  const field = r.code === 'axis_mapping' && r.mapping ? AXES_FIELDS[r.sensor] : null;
+  const apply = field ? ` ${applyButton(r.sensor, r.mapping, `Apply ${field.label} = ${r.mapping}`)}` : '';
   const todo = TODO[r.code] ? `<br><span class="small">What to do: ${esc(TODO[r.code])}</span>` : '';
   return `<li data-code="${esc(r.code)}" data-status="${esc(r.status)}"><strong>${esc(r.status)}</strong>: ${esc(r.message)}${apply}${todo}</li>`;
 }
@@ -59,9 +57,7 @@ export function renderVerdict(el, verdict, { onApply } = {}) {
   el.innerHTML =
     `<span class="verdict-word">${WORD[status] ?? esc(status)}</span> — ${esc(MEANS[status] ?? '')}` +
     (reasons.length ? `<ul class="verdict-reasons">${reasons.map(reason).join('')}</ul>` : '');
-  for (const b of el.querySelectorAll('button[data-apply]')) {
-    b.addEventListener('click', () => onApply?.({ sensor: b.dataset.apply, mapping: b.dataset.mapping }));
-  }
+  wireApply(el, onApply);
 }
 
 /** The banner's element, made once above `#calib-warnings` (the numbers come after it). */
