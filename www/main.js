@@ -54,7 +54,7 @@ async function start() {
   const tasks = new WorkerClient(core); // accuracy, Monte Carlo, optimizer
   optimize.start(tasks);
   views.accuracy.start(core, tasks);
-  views.calibrate.start(new WorkerClient(core, 'calibration worker'), core.wasm.limits());
+  views.calibrate.start(core, new WorkerClient(core, 'calibration worker'));
   views.check.start(core, new WorkerClient(core, 'check worker')); // started at its first task
   views.well.start(core);
   const build = core.wasm.buildInfo();

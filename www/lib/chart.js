@@ -4,9 +4,10 @@
 // reference lines widen the range so that they are drawn; long series are thinned to the
 // extremes of each pixel column (their spread and their spikes stay), marked rows never.
 
+import { MINUS } from './format.js';
+
 export const COLORS = ['#0072b2', '#d55e00', '#009e73']; // Okabe–Ito: distinct for colour-blind readers too
 export const GROUP_COLORS = { scale: '#1f6fb4', misalignment: '#c8423b', bias: '#2a8a4a', alignment: '#8a5ac2' };
-export const MINUS = '\u2212';
 
 const FONT = '11px system-ui, sans-serif';
 let uPlot; // set by loadCharts(), which main.js awaits before the first chart

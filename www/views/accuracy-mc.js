@@ -1,15 +1,21 @@
 // The Accuracy view's Monte Carlo check: N simulated modules calibrated in the worker
 // (chunked, cancellable), their observed RMS errors next to the predicted σ and the ratio
 // the core gives, marked where it is further from 1 than the core's tolerance.
-import { $, showAlert } from '../lib/dom.js';
+import { $, numberIn, showAlert } from '../lib/dom.js';
 import { deg, esc, fixed, paramHtml, pct, plain, seconds, sentence, sig } from '../lib/format.js';
 
 /** What a prediction was made for: dip and noise (a Monte Carlo of another is greyed). */
 export const accKey = (a) => `${a.c.dip_deg}/${a.options.noise_g}/${a.options.noise_h}`;
 export const noiseText = (o) => `σ_g = ${plain(o.noise_g)}, σ_h = ${plain(o.noise_h)}`;
 
+/** The dip (the shared state's) and the noise the fields say. */
+export const inputs = (view) => ({
+  dip: view.state.get('dip'),
+  options: { noise_g: numberIn('#noise-g'), noise_h: numberIn('#noise-h') },
+});
+
 export function runMonteCarlo(view) {
-  const { dip, options } = view.inputs();
+  const { dip, options } = inputs(view);
   const raw = $('#mc-runs').value.trim();
   const runs = raw === '' ? NaN : Number(raw);
   showAlert($('#mc-error'), '');

@@ -1,5 +1,6 @@
 // The Calibrate view's downloads: the calibration JSON, the coefficient CSV and the
 // corrected CSV (for a long file written on request: the same file and options once more).
+import { calibrationOf } from '../lib/calibration.js';
 import { $, showAlert } from '../lib/dom.js';
 import { download } from '../lib/download.js';
 import { coefficientsCsvOf } from './temperature.js';
@@ -8,13 +9,13 @@ import { coefficientsCsvOf } from './temperature.js';
 export function wireDownloads(view, baseName) {
   $('#download-json').addEventListener('click', () => {
     if (!view.lastReport) return;
-    const { corrected_csv, ...report } = view.lastReport;
-    download(`${baseName()}-calibration.json`, `${JSON.stringify(report, null, 2)}\n`, 'application/json');
+    const calibration = calibrationOf(view.lastReport);
+    download(`${baseName()}-calibration.json`, `${JSON.stringify(calibration, null, 2)}\n`, 'application/json');
   });
   const coefficients = () => {
     if (!view.lastReport) return;
     try {
-      download(`${baseName()}-coefficients.csv`, coefficientsCsvOf(view.lastReport));
+      download(`${baseName()}-coefficients.csv`, coefficientsCsvOf(view.core, view.lastReport));
     } catch (err) {
       showAlert($('#calib-error'), `Cannot write the coefficients: ${err.message}`);
     }

@@ -8,7 +8,7 @@ import { NB, sentence, today } from '../lib/format.js';
 import { wireDownloads } from './calibrate-downloads.js';
 import { drawQuality } from './calibrate-plots.js';
 import { renderReport } from './calibrate-report.js';
-import { temperaturePanel } from './temperature.js';
+import { showTemperature, wireTemperature } from './temperature.js';
 import { renderVerdict, verdictBox } from './verdict.js';
 
 const NOISE = { dip: '73', profile: 'common', seed: 1, noise_g: 0.001, noise_h: 0.001 };
@@ -59,11 +59,11 @@ function options() {
 }
 
 // the file input, the drop zone and the examples start a run
-function wireInputs(run) {
+function wireInputs(view) {
   const input = $('#file');
   input.addEventListener('change', () => {
     const file = input.files[0];
-    if (file) run({ kind: 'file', file, name: file.name });
+    if (file) run(view, { kind: 'file', file, name: file.name });
     input.value = ''; // choosing the same file again still triggers a run
   });
   const drop = $('#drop');
@@ -76,7 +76,7 @@ function wireInputs(run) {
     e.preventDefault();
     drop.classList.remove('over');
     const file = e.dataTransfer.files[0];
-    if (file) run({ kind: 'file', file, name: file.name });
+    if (file) run(view, { kind: 'file', file, name: file.name });
   });
   // a file dropped elsewhere must not navigate away (and lose the inputs)
   window.addEventListener('dragover', (e) => e.preventDefault());
@@ -86,139 +86,154 @@ function wireInputs(run) {
   });
   $('#load-example').addEventListener('click', () => {
     const example = $('#example-kind').value;
-    run({ kind: 'example', example, name: EXAMPLES[example].name });
+    run(view, { kind: 'example', example, name: EXAMPLES[example].name });
   });
+}
+
+function setProgress(view, stage, fraction) {
+  $('#progress').hidden = false;
+  const k = STAGES.indexOf(stage);
+  $$('#progress [data-stage]').forEach((li, i) => {
+    li.classList.toggle('done', i < k);
+    li.classList.toggle('active', i === k);
+  });
+  const bar = $('#progress-bar');
+  const name = view.job?.source.name ?? '';
+  if (stage === 'reading') {
+    bar.value = 0.4 * (fraction ?? 0);
+    $('#progress-label').textContent = `Reading + parsing ${name}… ${Math.round(100 * (fraction ?? 0))}${NB}%`;
+  } else if (stage === 'calibrating') {
+    bar.removeAttribute('value'); // indeterminate: one call into the core
+    $('#progress-label').textContent =
+      view.job?.source.kind === 'example' ? 'Simulating and calibrating…' : 'Calibrating…';
+  } else {
+    bar.value = 0.9;
+    $('#progress-label').textContent = 'Drawing…';
+  }
+}
+
+/** Calibrates `source` (a file or an example) in the worker; a newer run replaces a running one. */
+function run(view, source) {
+  if (!view.worker) return showAlert($('#calib-error'), 'The calculation core is not loaded (yet).');
+  view.job?.promise.cancel();
+  const job = { source, t0: performance.now() };
+  view.job = job;
+  view.lastSource = source;
+  showAlert($('#calib-error'), '');
+  setProgress(view, 'reading', 0);
+  job.options = {
+    ...options(),
+    corrected_csv: source.kind === 'example' || source.file.size <= INLINE_CORRECTED_BYTES,
+  };
+  const args = {
+    options: job.options,
+    ...(source.kind === 'example' ? { simulate: EXAMPLES[source.example].simulate } : { file: source.file }),
+  };
+  job.promise = view.worker.run('calibrate', args, {
+    cancel: 'terminate', // one long call into the core: only a new worker stops it
+    progress: (fraction, stage) => view.job === job && setProgress(view, stage, fraction),
+  });
+  job.promise.then(
+    ({ result }) => finish(view, job, result),
+    (err) => view.job === job && !err.cancelled && fail(view, err.message),
+  );
+}
+
+// the worker's answer to `job`, drawn unless a newer run replaced it
+async function finish(view, job, result) {
+  if (view.job !== job) return;
+  const source = job.source;
+  if (result.csv) source.exampleCsv = result.csv;
+  [view.reportOptions, view.reportSource] = [job.options, source]; // what the report shown came from
+  setProgress(view, 'drawing');
+  await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
+  if (view.job !== job) return;
+  try {
+    show(view, result.report, source, performance.now() - job.t0);
+  } catch (err) {
+    return fail(view, `Cannot show the report: ${err.message}`);
+  }
+  view.job = null;
+  $('#progress').hidden = true;
+  $('#recalibrate').disabled = false;
+}
+
+function fail(view, message) {
+  view.job = null;
+  $('#progress').hidden = true;
+  const keep = view.lastReport ? ' The results below are from the previous run.' : '';
+  showAlert($('#calib-error'), sentence(message) + keep);
+  $('#calib-results').classList.toggle('stale', !!view.lastReport); // greyed: not what was asked for
+  $('#recalibrate').disabled = !view.lastSource;
+}
+
+// an axis mapping the core suggests, taken from its warning
+function applyMapping(view, { sensor, mapping }) {
+  $(sensor === 'g' ? '#c-g-axes' : '#c-h-axes').value = mapping;
+  if (view.lastSource) run(view, view.lastSource);
+}
+
+function show(view, r, source, ms) {
+  view.lastReport = r;
+  view.state?.set('calibration', r, 'calibrate');
+  $('#calib-results').hidden = false;
+  $('#calib-results').classList.remove('stale');
+  const onApply = (suggested) => applyMapping(view, suggested);
+  renderReport(r, source, ms, { onApply });
+  renderVerdict(verdictBox(), r.verdict, { onApply });
+  $('#download-example')?.addEventListener('click', () => download(`${baseName(view)}.csv`, source.exampleCsv));
+  $('#download-corrected').disabled = typeof r.corrected_csv !== 'string' && source.kind !== 'file';
+  drawQuality(r);
+  showTemperature(view, r);
+}
+
+/** The name the downloads start with: the file's, or the example's. */
+function baseName(view) {
+  const s = view.lastSource;
+  return s?.kind === 'file' ? s.name.replace(/\.[^.]*$/, '') : EXAMPLES[s?.example ?? 'table'].file;
+}
+
+function cancel(view) {
+  const job = view.job;
+  view.job = null;
+  job?.promise.cancel();
+  $('#progress').hidden = true;
+  showAlert($('#calib-error'), 'Cancelled.');
+}
+
+function wire(view) {
+  wireInputs(view);
+  const again = () => view.lastSource && run(view, view.lastSource);
+  $('#recalibrate').addEventListener('click', again);
+  // a choice (not a typed number) takes effect at once on the last file
+  for (const id of ['#c-outliers', '#c-temp-order']) $(id).addEventListener('change', again);
+  $('#cancel').addEventListener('click', () => cancel(view));
+  wireDownloads(view, () => baseName(view));
+  wireTemperature(view);
+  $('#c-date').value = today();
 }
 
 /** Mounts the view; calibrations run in `start`'s worker client. Each report is published
  * as the shared `calibration` (the Check view applies it). */
 export function calibrateView({ state } = {}) {
   const view = {
+    state,
+    core: null,
     worker: null,
-    job: null, // { promise, source, t0 } of the running calibration
+    job: null, // { promise, source, t0, options } of the running calibration
     lastSource: null,
     lastReport: null,
-    temperature: {}, // the temperature panel's (temperature.js)
+    reportOptions: null, // the options and source of the report shown
+    reportSource: null,
+    temperature: { report: null, charts: [] }, // the temperature panel's (temperature.js)
   };
-  const temperature = temperaturePanel(view);
-
-  function setProgress(stage, fraction) {
-    $('#progress').hidden = false;
-    const k = STAGES.indexOf(stage);
-    $$('#progress [data-stage]').forEach((li, i) => {
-      li.classList.toggle('done', i < k);
-      li.classList.toggle('active', i === k);
-    });
-    const bar = $('#progress-bar');
-    const name = view.job?.source.name ?? '';
-    if (stage === 'reading') {
-      bar.value = 0.4 * (fraction ?? 0);
-      $('#progress-label').textContent = `Reading + parsing ${name}… ${Math.round(100 * (fraction ?? 0))}${NB}%`;
-    } else if (stage === 'calibrating') {
-      bar.removeAttribute('value'); // indeterminate: one call into the core
-      $('#progress-label').textContent =
-        view.job?.source.kind === 'example' ? 'Simulating and calibrating…' : 'Calibrating…';
-    } else {
-      bar.value = 0.9;
-      $('#progress-label').textContent = 'Drawing…';
-    }
-  }
-
-  function run(source) {
-    if (!view.worker) return showAlert($('#calib-error'), 'The calculation core is not loaded (yet).');
-    view.job?.promise.cancel(); // a newer request replaces a running one
-    const job = { source, t0: performance.now() };
-    view.job = job;
-    view.lastSource = source;
-    showAlert($('#calib-error'), '');
-    setProgress('reading', 0);
-    const opts = {
-      ...options(),
-      corrected_csv: source.kind === 'example' || source.file.size <= INLINE_CORRECTED_BYTES,
-    };
-    const args = {
-      options: opts,
-      ...(source.kind === 'example' ? { simulate: EXAMPLES[source.example].simulate } : { file: source.file }),
-    };
-    job.options = opts;
-    job.promise = view.worker.run('calibrate', args, {
-      cancel: 'terminate', // one long call into the core: only a new worker stops it
-      progress: (fraction, stage) => view.job === job && setProgress(stage, fraction),
-    });
-    job.promise.then(
-      async ({ result }) => {
-        if (view.job !== job) return;
-        if (result.csv) source.exampleCsv = result.csv;
-        [view.reportOptions, view.reportSource] = [job.options, source]; // what the report shown came from
-        setProgress('drawing');
-        await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
-        if (view.job !== job) return;
-        try {
-          show(result.report, source, performance.now() - job.t0);
-        } catch (err) {
-          return fail(`Cannot show the report: ${err.message}`);
-        }
-        view.job = null;
-        $('#progress').hidden = true;
-        $('#recalibrate').disabled = false;
-      },
-      (err) => {
-        if (view.job === job && !err.cancelled) fail(err.message);
-      },
-    );
-  }
-
-  function fail(message) {
-    view.job = null;
-    $('#progress').hidden = true;
-    const keep = view.lastReport ? ' The results below are from the previous run.' : '';
-    showAlert($('#calib-error'), sentence(message) + keep);
-    $('#calib-results').classList.toggle('stale', !!view.lastReport); // greyed: not what was asked for
-    $('#recalibrate').disabled = !view.lastSource;
-  }
-
-  // an axis mapping the core suggests, taken from its warning
-  function applyMapping({ sensor, mapping }) {
-    $(sensor === 'g' ? '#c-g-axes' : '#c-h-axes').value = mapping;
-    if (view.lastSource) run(view.lastSource);
-  }
-
-  function show(r, source, ms) {
-    view.lastReport = r;
-    state?.set('calibration', r, 'calibrate');
-    $('#calib-results').hidden = false;
-    $('#calib-results').classList.remove('stale');
-    renderReport(r, source, ms, { onApply: applyMapping });
-    renderVerdict(verdictBox(), r.verdict, { onApply: applyMapping });
-    $('#download-example')?.addEventListener('click', () => download(`${baseName()}.csv`, source.exampleCsv));
-    $('#download-corrected').disabled = typeof r.corrected_csv !== 'string' && source.kind !== 'file';
-    drawQuality(r);
-    temperature.show(r);
-  }
-
-  const baseName = () => {
-    const s = view.lastSource;
-    return s?.kind === 'file' ? s.name.replace(/\.[^.]*$/, '') : EXAMPLES[s?.example ?? 'table'].file;
-  };
-  wireInputs(run);
-  $('#recalibrate').addEventListener('click', () => view.lastSource && run(view.lastSource));
-  // a choice (not a typed number) takes effect at once on the last file
-  for (const id of ['#c-outliers', '#c-temp-order'])
-    $(id).addEventListener('change', () => view.lastSource && run(view.lastSource));
-  $('#cancel').addEventListener('click', () => {
-    const job = view.job;
-    view.job = null;
-    job?.promise.cancel();
-    $('#progress').hidden = true;
-    showAlert($('#calib-error'), 'Cancelled.');
-  });
-  wireDownloads(view, baseName);
-  $('#c-date').value = today();
-
+  wire(view);
   return {
-    /** The core is loaded: `worker` (a WorkerClient of its own) runs the calibrations; `limits` for the hint. */
-    start(worker, limits) {
+    /** The core is loaded: `worker` (a WorkerClient of its own) runs the calibrations. */
+    start(core, worker) {
+      view.core = core;
       view.worker = worker;
+      const limits = core.wasm.limits();
       $('#drop .hint').append(
         ` — up to ${Math.round(limits.max_bytes / 1048576)} MiB, ${limits.max_rows.toLocaleString('en-US')} rows`,
       );

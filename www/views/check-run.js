@@ -1,5 +1,6 @@
 // The Check view's runs: the chosen calibration checked by the core, applied to the survey
 // (summary, plots, shots) and compared with the previous one; `view` is check.js's state.
+import { calibrationOf } from '../lib/calibration.js';
 import { $, numberIn, showAlert } from '../lib/dom.js';
 import { esc, NB, sentence } from '../lib/format.js';
 import { renderWarnings } from '../lib/warnings.js';
@@ -16,8 +17,6 @@ import {
   unitsText,
   wmmText,
 } from './check-text.js';
-
-const withoutCsv = ({ corrected_csv, ...report }) => report; // the corrected CSV is no part of a calibration
 
 export const refKind = () => $('input[name="chk-ref"]:checked').value;
 export const calKind = () => $('input[name="chk-cal"]:checked')?.value;
@@ -103,7 +102,7 @@ export async function choose(view) {
   const made = view.state.get('calibration');
   view.cal =
     kind === 'made' && made
-      ? { calibration: withoutCsv(made), name: 'the calibration just made', kind }
+      ? { calibration: calibrationOf(made), name: 'the calibration just made', kind }
       : kind === 'loaded' && view.loaded
         ? { ...view.loaded, kind }
         : null;

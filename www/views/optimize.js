@@ -109,121 +109,111 @@ function candidates(c, p) {
       : `<tr class="absent"><th scope="row">Common <span class="hint">the paper’s same-axis</span></th><td colspan="5">not observable at this dip</td></tr>`);
 }
 
-/** Mounts the optimizer; it follows state 'profile' (dip and timing) while switched on. */
-export function optimizeView({ state }) {
-  const view = {
-    tasks: null,
-    last: null, // { c: optimize() result, ms, options }
-    req: 0,
-    worstSweeps: new Map(), // "S×R" → { sweep, ms }
-    worstTask: null, // { key, promise }
-  };
-  const profile = () => state.get('profile');
-  const stale = (on) => {
-    $('#opt-section').classList.toggle('stale', on);
-    $('.list[data-profile="optimized"]').classList.toggle('stale', on);
-  };
+const optimizedKey = (options) => `${options.stations}×${options.rolls}`;
 
-  function show(on) {
-    $('#opt-section').hidden = !on;
-    $('.list[data-profile="optimized"]').hidden = !on;
-    $('#profile-results').classList.toggle('with-optimized', on);
-    if (!on) $('#oven-optimized-item').hidden = true;
-  }
+// what is on screen is for other inputs: greyed
+function stale(on) {
+  $('#opt-section').classList.toggle('stale', on);
+  $('.list[data-profile="optimized"]').classList.toggle('stale', on);
+}
 
-  async function compute() {
-    const on = $('#opt-on').checked;
-    show(on);
-    const p = profile();
-    if (!on || !view.tasks || !p) {
-      view.worstTask?.promise.cancel();
-      return;
-    }
-    let options;
-    try {
-      options = { stations: wholeNumber('#opt-s', 'stations'), rolls: wholeNumber('#opt-r', 'rolls') };
-    } catch (err) {
-      failed(err.message);
-      return;
-    }
-    const req = ++view.req;
-    try {
-      // the profile's own dip (degrees) and timing, as the core returned them
-      const { result, ms } = await view.tasks.run('optimize', { dip: p.dip_deg, options, timing: p.timing });
-      if (req !== view.req) return;
-      view.last = { c: result, ms, options };
-      showAlert($('#opt-error'), '');
-      stale(false);
-      render(view.last, profile());
-    } catch (err) {
-      if (req !== view.req || err.cancelled) return;
-      failed(err.message);
-      return;
-    }
-    drawWorst(options);
-  }
+function showSection(on) {
+  $('#opt-section').hidden = !on;
+  $('.list[data-profile="optimized"]').hidden = !on;
+  $('#profile-results').classList.toggle('with-optimized', on);
+  if (!on) $('#oven-optimized-item').hidden = true;
+}
 
-  function failed(message) {
-    const l = view.last;
-    const keep = l
-      ? ` The optimized results below are still for δ = ${deg(l.c.dip_deg, 2)}, ${l.options.stations} × ${l.options.rolls}.`
-      : '';
-    showAlert($('#opt-error'), sentence(`Optimize: ${message}`) + keep);
-    stale(!!l);
-  }
-
-  function drawWorst(options) {
-    const key = `${options.stations}×${options.rolls}`;
-    $('#opt-chart-sr').textContent = `${options.stations} stations × ${options.rolls} rolls`;
-    const done = view.worstSweeps.get(key);
-    if (done) return drawWorstChart(profile()?.dip_deg, done, key);
-    if (view.worstTask?.key === key) return; // running: it draws when done
+/** Optimizes for the last profile's dip and timing when switched on (worker task). */
+async function compute(view) {
+  const on = $('#opt-on').checked;
+  showSection(on);
+  const p = view.state.get('profile');
+  if (!on || !view.tasks || !p) {
     view.worstTask?.promise.cancel();
-    emptyChart('chart-opt', `Computing the ${key} profile at ${WORST_DIPS.length} dips…`);
-    const bar = $('#opt-progress-bar');
-    const label = $('#opt-progress-label');
-    $('#opt-progress').hidden = false;
-    bar.value = 0;
-    label.textContent = `0 of ${WORST_DIPS.length} dips`;
-    const promise = view.tasks.run(
-      'worstSweep',
-      { dips: WORST_DIPS, options },
-      {
-        progress: (f) => {
-          bar.value = f;
-          label.textContent = `${Math.round(f * WORST_DIPS.length)} of ${WORST_DIPS.length} dips`;
-        },
-      },
-    );
-    view.worstTask = { key, promise };
-    promise
-      .then(
-        ({ result, ms }) => {
-          view.worstSweeps.set(key, { sweep: result, ms });
-          const l = view.last;
-          if (l && `${l.options.stations}×${l.options.rolls}` === key)
-            drawWorstChart(profile()?.dip_deg, view.worstSweeps.get(key), key);
-        },
-        (err) => {
-          if (!err.cancelled) emptyChart('chart-opt', `Cannot compute the chart: ${err.message}`);
-        },
-      )
-      .finally(() => {
-        if (view.worstTask?.promise !== promise) return;
-        view.worstTask = null;
-        $('#opt-progress').hidden = true;
-      });
+    return;
   }
+  let options;
+  try {
+    options = { stations: wholeNumber('#opt-s', 'stations'), rolls: wholeNumber('#opt-r', 'rolls') };
+  } catch (err) {
+    return failed(view, err.message);
+  }
+  const req = ++view.req;
+  try {
+    // the profile's own dip (degrees) and timing, as the core returned them
+    const { result, ms } = await view.tasks.run('optimize', { dip: p.dip_deg, options, timing: p.timing });
+    if (req !== view.req) return;
+    view.last = { c: result, ms, options };
+    showAlert($('#opt-error'), '');
+    stale(false);
+    render(view.last, view.state.get('profile'));
+  } catch (err) {
+    if (req !== view.req || err.cancelled) return;
+    return failed(view, err.message);
+  }
+  drawWorst(view, options);
+}
 
-  $('#opt-on').addEventListener('change', compute);
-  const later = debounce(compute, 300);
+function failed(view, message) {
+  const l = view.last;
+  const keep = l
+    ? ` The optimized results below are still for δ = ${deg(l.c.dip_deg, 2)}, ${l.options.stations} × ${l.options.rolls}.`
+    : '';
+  showAlert($('#opt-error'), sentence(`Optimize: ${message}`) + keep);
+  stale(!!l);
+}
+
+// the worst-σ chart of `options`: kept per S × R, computed once (worker task, with progress)
+function drawWorst(view, options) {
+  const key = optimizedKey(options);
+  $('#opt-chart-sr').textContent = `${options.stations} stations × ${options.rolls} rolls`;
+  const done = view.worstSweeps.get(key);
+  if (done) return drawWorstChart(view.state.get('profile')?.dip_deg, done, key);
+  if (view.worstTask?.key === key) return; // running: it draws when done
+  view.worstTask?.promise.cancel();
+  emptyChart('chart-opt', `Computing the ${key} profile at ${WORST_DIPS.length} dips…`);
+  const promise = view.tasks.run('worstSweep', { dips: WORST_DIPS, options }, { progress: worstProgress() });
+  view.worstTask = { key, promise };
+  promise
+    .then(
+      ({ result, ms }) => {
+        view.worstSweeps.set(key, { sweep: result, ms });
+        if (view.last && optimizedKey(view.last.options) === key)
+          drawWorstChart(view.state.get('profile')?.dip_deg, view.worstSweeps.get(key), key);
+      },
+      (err) => !err.cancelled && emptyChart('chart-opt', `Cannot compute the chart: ${err.message}`),
+    )
+    .finally(() => {
+      if (view.worstTask?.promise !== promise) return;
+      view.worstTask = null;
+      $('#opt-progress').hidden = true;
+    });
+}
+
+// the sweep's progress bar, shown at 0: its progress(fraction)
+function worstProgress() {
+  const bar = $('#opt-progress-bar');
+  const label = $('#opt-progress-label');
+  $('#opt-progress').hidden = false;
+  const show = (f) => {
+    bar.value = f;
+    label.textContent = `${Math.round(f * WORST_DIPS.length)} of ${WORST_DIPS.length} dips`;
+  };
+  show(0);
+  return show;
+}
+
+function wire(view) {
+  $('#opt-on').addEventListener('change', () => compute(view));
+  const later = debounce(() => compute(view), 300);
   for (const id of ['#opt-s', '#opt-r']) {
     $(id).addEventListener('input', () => {
       $('#opt-label').textContent = `${$('#opt-s').value || 'S'} stations × ${$('#opt-r').value || 'R'} rolls`;
       if ($('#opt-on').checked) later();
     });
   }
-  state.subscribe('profile', () => $('#opt-on').checked && compute(), 'optimize');
+  view.state.subscribe('profile', () => $('#opt-on').checked && compute(view), 'optimize');
   listButtons(
     'optimized',
     () =>
@@ -233,12 +223,24 @@ export function optimizeView({ state }) {
         filename: `drillcal-optimized-${view.last.options.stations}x${view.last.options.rolls}-dip${view.last.c.dip_deg.toFixed(2)}.csv`,
       },
   );
+}
 
+/** Mounts the optimizer; it follows state 'profile' (dip and timing) while switched on. */
+export function optimizeView({ state }) {
+  const view = {
+    state,
+    tasks: null,
+    last: null, // { c: optimize() result, ms, options }
+    req: 0,
+    worstSweeps: new Map(), // "S×R" → { sweep, ms }
+    worstTask: null, // { key, promise }
+  };
+  wire(view);
   return {
     /** Worker tasks are available: the optimizer may run. */
     start(tasks) {
       view.tasks = tasks;
-      compute();
+      compute(view);
     },
   };
 }

@@ -6,9 +6,8 @@
 import { drawChart, GROUP_COLORS } from '../lib/chart.js';
 import { $, debounce } from '../lib/dom.js';
 import { copyText } from '../lib/download.js';
+import { calibrationOf } from '../lib/calibration.js';
 import { esc, fixed, MINUS, NB, paramHtml, paramText, plain, sig } from '../lib/format.js';
-// the instance main.js initialised (one module, also in the single file): quick calls on a report
-import * as core from '../pkg/drillcal.js';
 
 const SENSORS = [
   ['accelerometer', 'Accelerometer'],
@@ -21,14 +20,8 @@ const GROUPS = [
 ];
 const SUPER = ['', '', '²', '³', '⁴', '⁵'];
 
-/** The calibration the core's calls take: the report without its bulky rows and corrected CSV. */
-function calibrationOf(r) {
-  const { corrected_csv, quality, ...rest } = r;
-  return { ...rest, quality: quality ? { ...quality, rows: [] } : undefined };
-}
-
-/** The core's coefficient CSV of report `r`. */
-export const coefficientsCsvOf = (r) => core.coefficientsCsv(calibrationOf(r));
+/** The core's coefficient CSV of report `r` (`core`: lib/core.js's). */
+export const coefficientsCsvOf = (core, r) => core.wasm.coefficientsCsv(calibrationOf(r));
 
 // a set-point's value and standard error of parameter `name`
 function setpointValue(sp, name) {
@@ -155,77 +148,77 @@ function coefficients(r) {
     .join('');
 }
 
-/** The panel, keeping its state in `view.temperature`. */
-export function temperaturePanel(view) {
-  const st = view.temperature; // { report, charts: [{ id, sensor, name }] }
-
-  function coverage() {
-    const r = st.report;
-    if (!r) return;
-    const [low, high] = [$('#job-low').value, $('#job-high').value].map((v) => (v.trim() === '' ? NaN : Number(v)));
-    const el = $('#temp-coverage');
-    el.classList.remove('warn-text', 'ok-text');
-    if (!Number.isFinite(low) || !Number.isFinite(high)) {
-      el.textContent = 'Enter the lowest and highest temperature of the job (°C).';
-      return;
-    }
-    try {
-      const said = core.temperatureCoverage(calibrationOf(r), low, high);
-      el.classList.add(said.length ? 'warn-text' : 'ok-text');
-      el.innerHTML = said.length
-        ? `⚠ ${said.map((s) => esc(s)).join('; ')}.`
-        : `✓ The job's ${plain(low)}–${plain(high)}${NB}°C lies inside the calibrated range of every triad.`;
-    } catch (err) {
-      el.classList.add('warn-text');
-      el.textContent = `Cannot check the job's temperatures: ${err.message}`;
-    }
+// whether the job's temperatures (the two fields) lie inside the calibrated range, by the core
+function coverage(view) {
+  const r = view.temperature.report;
+  if (!r) return;
+  const [low, high] = [$('#job-low').value, $('#job-high').value].map((v) => (v.trim() === '' ? NaN : Number(v)));
+  const el = $('#temp-coverage');
+  el.classList.remove('warn-text', 'ok-text');
+  if (!Number.isFinite(low) || !Number.isFinite(high)) {
+    el.textContent = 'Enter the lowest and highest temperature of the job (°C).';
+    return;
   }
+  try {
+    const said = view.core.wasm.temperatureCoverage(calibrationOf(r), low, high);
+    el.classList.add(said.length ? 'warn-text' : 'ok-text');
+    el.innerHTML = said.length
+      ? `⚠ ${said.map((s) => esc(s)).join('; ')}.`
+      : `✓ The job's ${plain(low)}–${plain(high)}${NB}°C lies inside the calibrated range of every triad.`;
+  } catch (err) {
+    el.classList.add('warn-text');
+    el.textContent = `Cannot check the job's temperatures: ${err.message}`;
+  }
+}
 
-  function summary(r) {
-    $('#temp-summary').innerHTML = SENSORS.map(([key, title]) => {
-      const t = r[key]?.temperature;
-      if (!t)
-        return r[key] ? `<div class="temp-triad"><h3>${title}</h3><p class="muted">no temperature model</p></div>` : '';
-      return `<div class="temp-triad" data-sensor="${key}"><h3>${title}</h3><dl class="kv">
+function summary(r) {
+  $('#temp-summary').innerHTML = SENSORS.map(([key, title]) => {
+    const t = r[key]?.temperature;
+    if (!t) return r[key] ? `<div class="temp-triad"><h3>${title}</h3><p class="muted">no temperature model</p></div>` : '';
+    return `<div class="temp-triad" data-sensor="${key}"><h3>${title}</h3><dl class="kv">
         <div><dt>Order</dt><dd data-key="order">${t.order}</dd></div>
         <div><dt>Why</dt><dd data-key="order_reason" class="reason">${esc(t.order_reason || '—')}</dd></div>
         <div><dt>Calibrated range</dt><dd data-key="range_c">${fixed(t.range_c?.[0], 1)} to ${fixed(t.range_c?.[1], 1)}${NB}°C</dd></div>
         <div><dt>T<sub>ref</sub></dt><dd data-key="ref_c">${fixed(t.ref_c, 1)}${NB}°C</dd></div>
         <div><dt>Set-points fitted alone</dt><dd>${t.setpoints?.length ?? 0}</dd></div></dl></div>`;
-    }).join('');
+  }).join('');
+}
+
+async function copyCoefficients(view) {
+  const r = view.temperature.report;
+  if (!r) return;
+  try {
+    await copyText(coefficientsCsvOf(view.core, r));
+    $('#temp-copy-status').textContent = 'Copied the coefficients (CSV) to the clipboard.';
+  } catch (err) {
+    $('#temp-copy-status').textContent = `Copy failed: ${err.message}`;
   }
+}
 
-  $('#job-low').addEventListener('input', debounce(coverage, 150));
-  $('#job-high').addEventListener('input', debounce(coverage, 150));
-  $('#copy-coefficients').addEventListener('click', async () => {
-    if (!st.report) return;
-    try {
-      await copyText(coefficientsCsvOf(st.report));
-      $('#temp-copy-status').textContent = 'Copied the coefficients (CSV) to the clipboard.';
-    } catch (err) {
-      $('#temp-copy-status').textContent = `Copy failed: ${err.message}`;
-    }
-  });
+/** Wires the panel's fields to `view` (calibrate.js's; the panel's state is `view.temperature`). */
+export function wireTemperature(view) {
+  $('#job-low').addEventListener('input', debounce(() => coverage(view), 150));
+  $('#job-high').addEventListener('input', debounce(() => coverage(view), 150));
+  $('#copy-coefficients').addEventListener('click', () => copyCoefficients(view));
+}
 
-  return {
-    /** Shows report `r`'s temperature models, or hides the panel when it has none. */
-    show(r) {
-      const has = SENSORS.some(([key]) => r[key]?.temperature);
-      st.report = has ? r : null;
-      st.charts = [];
-      $('#temperature').hidden = !has;
-      $('#temp-copy-status').textContent = '';
-      if (!has) return void $('#temp-charts').replaceChildren();
-      summary(r);
-      $('#temp-charts').innerHTML = chartsHtml(r);
-      for (const [key] of SENSORS) {
-        const t = r[key]?.temperature;
-        if (!t) continue;
-        for (const [group, , names, unit] of GROUPS)
-          for (const n of names) drawParam(st, `temp-${key}-${n}`, t, n, GROUP_COLORS[group], unit);
-      }
-      coefficients(r);
-      coverage();
-    },
-  };
+/** Shows report `r`'s temperature models, or hides the panel when it has none. */
+export function showTemperature(view, r) {
+  const st = view.temperature;
+  const has = SENSORS.some(([key]) => r[key]?.temperature);
+  st.report = has ? r : null;
+  st.charts = [];
+  $('#temperature').hidden = !has;
+  $('#temp-copy-status').textContent = '';
+  if (!has) return void $('#temp-charts').replaceChildren();
+  summary(r);
+  $('#temp-charts').innerHTML = chartsHtml(r);
+  for (const [key] of SENSORS) {
+    const t = r[key]?.temperature;
+    if (!t) continue;
+    for (const [group, , names, unit] of GROUPS)
+      for (const n of names) drawParam(st, `temp-${key}-${n}`, t, n, GROUP_COLORS[group], unit);
+  }
+  coefficients(r);
+  coverage(view);
 }
