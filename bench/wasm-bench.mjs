@@ -102,10 +102,10 @@ try {
         const dt = new DataTransfer();
         dt.items.add(file);
         document
-          .querySelector('#drop')
+          .querySelector('#cal-drop')
           .dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
         await new Promise((r) => requestAnimationFrame(r));
-        while (!document.querySelector('#progress').hidden) await new Promise((r) => setTimeout(r, 5));
+        while (!document.querySelector('#cal-progress').hidden) await new Promise((r) => setTimeout(r, 5));
         e2e.push(performance.now() - t0);
       }
       out.pageCalibrate100k = e2e;
@@ -125,17 +125,17 @@ try {
       const log = [];
       window.__stages = log;
       new MutationObserver(() => {
-        const label = document.querySelector('#progress-label').textContent.replace(/[\d\s]+%$/, '');
+        const label = document.querySelector('#cal-progress-label').textContent.replace(/[\d\s]+%$/, '');
         if (log.at(-1)?.[0] !== label) log.push([label, performance.now()]);
-      }).observe(document.querySelector('#progress'), {
+      }).observe(document.querySelector('#cal-progress'), {
         subtree: true,
         childList: true,
         characterData: true,
         attributes: true,
       });
     });
-    await p.setInputFiles('#file', big);
-    await p.waitForFunction(() => document.querySelector('#progress').hidden && window.__stages.length > 0, null, {
+    await p.setInputFiles('#cal-file', big);
+    await p.waitForFunction(() => document.querySelector('#cal-progress').hidden && window.__stages.length > 0, null, {
       timeout: 120000,
       polling: 10,
     });
@@ -148,7 +148,7 @@ try {
         return {
           total: performance.now() - t0,
           read: calibrating - t0,
-          rows: document.querySelector('#calib-source').textContent,
+          rows: document.querySelector('#cal-source').textContent,
         };
       }),
     );

@@ -3,7 +3,7 @@
 // Profile), lib/ holds what the views share, worker.js runs the long tasks.
 import { loadCharts } from './lib/chart.js';
 import { loadCore } from './lib/core.js';
-import { $, showAlert } from './lib/dom.js';
+import { $ } from './lib/dom.js';
 import { createState } from './lib/state.js';
 import { setupTabs } from './lib/tabs.js';
 import { WorkerClient } from './lib/worker-client.js';
@@ -29,8 +29,8 @@ function registerServiceWorker(core) {
 async function start() {
   const loading = loadCore(); // the wasm compiles off the main thread while the views mount
   const charts = loadCharts(); // and while uPlot is evaluated
-  const state = createState({ dip: $('#dip').value });
-  const shown = (name) => () => !document.getElementById(`view-${name}`).hidden;
+  const state = createState(); // the profile view sets its dip first
+  const shown = (name) => () => $(`#tab-${name}`).getAttribute('aria-selected') === 'true'; // its tab is selected
   const views = {
     profile: profileView({ state }),
     calibrate: calibrateView({ state }),
@@ -48,7 +48,7 @@ async function start() {
     performance.mark('drillcal:core-ready'); // the bench's breakdown of the first table
     views.profile.start(core);
   } catch (err) {
-    showAlert($('#profile-error'), `Cannot start the calculation core: ${err.message}`);
+    views.profile.fail(`Cannot start the calculation core: ${err.message}`);
     return;
   }
   const tasks = new WorkerClient(core); // accuracy, Monte Carlo, optimizer

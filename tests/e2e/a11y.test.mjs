@@ -33,7 +33,7 @@ describe('accessibility', () => {
 
   it('Profile view with the optimized profile has no serious or critical axe violations', async () => {
     await page.check('#opt-on');
-    await page.waitForFunction(() => document.querySelectorAll('#list-optimized tbody tr').length > 0);
+    await page.waitForFunction(() => document.querySelectorAll('#opt-list tbody tr').length > 0);
     await idle(page, '#opt-progress');
     assert.deepEqual(await axe('body'), []);
     await page.uncheck('#opt-on');
@@ -41,9 +41,9 @@ describe('accessibility', () => {
 
   it('Calibrate view with a report has no serious or critical axe violations', async () => {
     await page.click('#tab-calibrate');
-    await page.click('#load-example');
+    await page.click('#cal-load-example');
     await page.waitForFunction(
-      () => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden,
+      () => document.querySelector('#cal-progress').hidden && !document.querySelector('#cal-results').hidden,
       null,
       { timeout: 30000 },
     );
@@ -64,17 +64,17 @@ describe('accessibility', () => {
     assert.deepEqual(await axe('body'), []);
     for (const ref of ['#chk-ref-typed', '#chk-ref-wmm']) {
       await page.check(ref);
-      assert.deepEqual(await axe('#view-check'), [], ref);
+      assert.deepEqual(await axe('#chk-view'), [], ref);
     }
     await page.check('#chk-ref-cal');
   });
 
   it('Accuracy view with Monte Carlo results has no serious or critical axe violations', async () => {
     await page.click('#tab-accuracy');
-    await page.waitForSelector('#chart-ratio .uplot');
-    await page.fill('#mc-runs', '50');
-    await page.click('#mc-run');
-    await idle(page, '#mc-progress');
+    await page.waitForSelector('#acc-chart-ratio .uplot');
+    await page.fill('#acc-mc-runs', '50');
+    await page.click('#acc-mc-run');
+    await idle(page, '#acc-mc-progress');
     assert.deepEqual(await axe('body'), []);
   });
 

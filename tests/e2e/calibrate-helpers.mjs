@@ -10,7 +10,7 @@ const axeSource = readFileSync(createRequire(import.meta.url).resolve('axe-core/
 
 /** Waits until the running calibration is done (its progress box hidden). */
 export const settled = (page) =>
-  page.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
+  page.waitForFunction(() => document.querySelector('#cal-progress').hidden, null, { timeout: 60000 });
 
 /** The download a click on `sel` starts: { name, text }. */
 export async function readDownload(page, sel) {
@@ -28,7 +28,7 @@ export async function dropFile(page, path, name = basename(path)) {
       const dt = new DataTransfer();
       dt.items.add(new File([new Uint8Array(bytes)], name, { type: 'text/csv' }));
       document
-        .querySelector('#drop')
+        .querySelector('#cal-drop')
         .dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
     },
     { bytes, name },
@@ -36,11 +36,11 @@ export async function dropFile(page, path, name = basename(path)) {
 }
 
 /** The codes of the warnings shown, in order. */
-export const warningCodes = (page) => page.$$eval('#calib-warnings li', (li) => li.map((x) => x.dataset.code ?? ''));
+export const warningCodes = (page) => page.$$eval('#cal-warnings li', (li) => li.map((x) => x.dataset.code ?? ''));
 
 /** A parameter's cell of the parameters table: sensor 'g' or 'h'. */
 export const cell = (page, sensor, name) =>
-  page.textContent(`#calib-table tbody tr:has([data-param="${name}"]) td:nth-child(${sensor === 'g' ? 2 : 3})`);
+  page.textContent(`#cal-table tbody tr:has([data-param="${name}"]) td:nth-child(${sensor === 'g' ? 2 : 3})`);
 
 /** What uPlot in element `id` was given: x, and per series its label and values. */
 export function chartData(page, id) {

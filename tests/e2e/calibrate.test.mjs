@@ -30,13 +30,13 @@ after(async () => {
   rmSync(scratch, { recursive: true, force: true });
 });
 
-const done = () => page.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
+const done = () => page.waitForFunction(() => document.querySelector('#cal-progress').hidden, null, { timeout: 60000 });
 async function setOptions({ dip = '', g = '1', h = '1', gAxes = '', hAxes = '' } = {}) {
-  await page.fill('#c-dip', dip);
-  await page.fill('#c-g', g);
-  await page.fill('#c-h', h);
-  await page.fill('#c-g-axes', gAxes);
-  await page.fill('#c-h-axes', hAxes);
+  await page.fill('#cal-dip', dip);
+  await page.fill('#cal-g', g);
+  await page.fill('#cal-h', h);
+  await page.fill('#cal-g-axes', gAxes);
+  await page.fill('#cal-h-axes', hAxes);
 }
 // a download the click starts: { name, text }
 async function read(sel) {
@@ -45,14 +45,14 @@ async function read(sel) {
   for await (const c of await dl.createReadStream()) chunks.push(c);
   return { name: dl.suggestedFilename(), text: Buffer.concat(chunks).toString('utf8') };
 }
-const warningCodes = (p) => p.$$eval('#calib-warnings li', (li) => li.map((x) => x.dataset.code ?? ''));
+const warningCodes = (p) => p.$$eval('#cal-warnings li', (li) => li.map((x) => x.dataset.code ?? ''));
 const cell = (sensor, name) =>
-  page.textContent(`#calib-table tbody tr:has([data-param="${name}"]) td:nth-child(${sensor === 'g' ? 2 : 3})`);
+  page.textContent(`#cal-table tbody tr:has([data-param="${name}"]) td:nth-child(${sensor === 'g' ? 2 : 3})`);
 const num = (s) => parseFloat(String(s).replace('\u2212', '-'));
 
 async function assertPlotsDrew() {
-  const stats = await canvasStats(page, '#view-calibrate');
-  assert.deepEqual(stats.map((s) => s.id).sort(), ['chart-dip', 'chart-modulus', 'chart-residual', 'chart-roll']);
+  const stats = await canvasStats(page, '#cal-view');
+  assert.deepEqual(stats.map((s) => s.id).sort(), ['cal-chart-dip', 'cal-chart-modulus', 'cal-chart-residual', 'cal-chart-roll']);
   for (const s of stats) {
     assert.ok(s.width > 200 && s.height > 100, `${s.id} has size ${s.width}x${s.height}`);
     assert.ok(s.painted > 300 && s.colours > 5, `${s.id} looks blank: ${JSON.stringify(s)}`);
@@ -61,11 +61,11 @@ async function assertPlotsDrew() {
 
 describe('calibrate view', () => {
   it('calibrates the example (simulated, common profile, dip 73) in the worker', async () => {
-    await page.click('#load-example');
+    await page.click('#cal-load-example');
     await done();
-    assert.equal(await page.textContent('#calib-error'), '');
+    assert.equal(await page.textContent('#cal-error'), '');
     assert.match(
-      await page.textContent('#calib-source'),
+      await page.textContent('#cal-source'),
       /example \(simulated\) — 12 rows with table angles; steps run sf za xa; dip used 72\.\d\d°/,
     );
     for (const s of ['g', 'h']) {
@@ -73,36 +73,36 @@ describe('calibrate view', () => {
         assert.match(await cell(s, name), /^−?\d+\.\d+°? ± \d+\.\d+°?/, `${s} ${name}`);
     }
     assert.ok(Math.abs(num(await cell('g', 'm_xx')) - 1.017) < 0.003);
-    assert.match(await page.textContent('#quality'), /Dip from data73\.0\d° ± 0\.\d\d° \(1σ\)/);
+    assert.match(await page.textContent('#cal-quality'), /Dip from data73\.0\d° ± 0\.\d\d° \(1σ\)/);
     // the verdict, above the numbers: an MWD-grade module on the common profile passes
-    assert.equal(await page.getAttribute('#calib-verdict', 'data-status'), 'pass');
-    assert.match(await page.textContent('#calib-verdict'), /^✓ PASS — no reason found to doubt this calibration/);
+    assert.equal(await page.getAttribute('#cal-verdict', 'data-status'), 'pass');
+    assert.match(await page.textContent('#cal-verdict'), /^✓ PASS — no reason found to doubt this calibration/);
     await assertPlotsDrew();
     await page.screenshot({ path: screenshotPath('calibrate-example'), fullPage: true });
   });
 
   it('downloads the calibration JSON and the corrected CSV', async () => {
-    const json = await read('#download-json');
+    const json = await read('#cal-download-json');
     assert.equal(json.name, 'drillcal-example-calibration.json');
     const report = JSON.parse(json.text);
     for (const k of ['accelerometer', 'magnetometer', 'steps_run', 'warnings', 'quality']) assert.ok(k in report, k);
     assert.equal(report.corrected_csv, undefined);
     assert.equal(report.accelerometer.matrix.length, 3);
-    const csv = await read('#download-corrected');
+    const csv = await read('#cal-download-corrected');
     assert.equal(csv.name, 'drillcal-example-corrected.csv');
     assert.match(csv.text.split('\n')[0], /gx,gy,gz,hx,hy,hz/);
     assert.equal(csv.text.trim().split('\n').length, 13);
   });
 
   it('sends the calibration file fields as meta: in the JSON and the coefficients CSV', async () => {
-    assert.match(await page.inputValue('#c-date'), /^\d{4}-\d\d-\d\d$/, 'the date defaults to today');
+    assert.match(await page.inputValue('#cal-date'), /^\d{4}-\d\d-\d\d$/, 'the date defaults to today');
     const meta = { module: 'SN-4711', operator: 'A. Driller', place: 'Bay 3', date: '2025-03-14', profile: 'common' };
-    for (const k of ['module', 'operator', 'place', 'date']) await page.fill(`#c-${k}`, meta[k]);
-    await page.selectOption('#c-profile', 'common');
-    await page.click('#load-example');
+    for (const k of ['module', 'operator', 'place', 'date']) await page.fill(`#cal-${k}`, meta[k]);
+    await page.selectOption('#cal-profile', 'common');
+    await page.click('#cal-load-example');
     await done();
-    assert.deepEqual(JSON.parse((await read('#download-json')).text).meta, meta);
-    const coef = await read('#download-coefficients');
+    assert.deepEqual(JSON.parse((await read('#cal-download-json')).text).meta, meta);
+    const coef = await read('#cal-download-coefficients');
     assert.equal(coef.name, 'drillcal-example-coefficients.csv');
     const lines = coef.text.split('\n');
     assert.match(lines[0], /^# drillcal calibration coefficients/);
@@ -111,22 +111,22 @@ describe('calibrate view', () => {
     assert.ok(
       lines.some((l) => l.startsWith('accelerometer,m_xx,')) && lines.some((l) => l.startsWith('magnetometer,b_z,')),
     );
-    for (const k of ['module', 'operator', 'place']) await page.fill(`#c-${k}`, '');
-    await page.selectOption('#c-profile', '');
+    for (const k of ['module', 'operator', 'place']) await page.fill(`#cal-${k}`, '');
+    await page.selectOption('#cal-profile', '');
   });
 
   it('calibrates a real file uploaded through the file input (SAP6, axis mappings)', async () => {
     await setOptions({ g: '9.80665', gAxes: '-Y+Z-X', hAxes: '+X-Z+Y' });
-    await page.setInputFiles('#file', BB);
+    await page.setInputFiles('#cal-file', BB);
     await done();
-    assert.equal(await page.textContent('#calib-error'), '');
-    const source = await page.textContent('#calib-source');
+    assert.equal(await page.textContent('#cal-error'), '');
+    const source = await page.textContent('#cal-source');
     assert.match(source, /sap6-BB\.csv — 24 rows, no table angles; steps run sf za relative/);
-    const dip = num((await page.textContent('#quality')).match(/Dip from data(\S+)°/)[1]);
+    const dip = num((await page.textContent('#cal-quality')).match(/Dip from data(\S+)°/)[1]);
     assert.ok(dip > 66 && dip < 70, `SAP6 dip ${dip}`);
     assert.ok(Math.abs(num(await cell('g', 'm_xx')) - 1) < 0.05);
     assert.match(await cell('g', 'psi'), /not estimated/);
-    const groups = await page.$$eval('#roll-groups tbody tr', (trs) =>
+    const groups = await page.$$eval('#cal-roll-groups tbody tr', (trs) =>
       trs.map((tr) => [...tr.cells].map((c) => c.textContent)),
     );
     assert.deepEqual(
@@ -137,20 +137,20 @@ describe('calibrate view', () => {
       ],
     );
     for (const g of groups) for (const spread of g.slice(2)) assert.match(spread, /^0\.\d\d°$/);
-    assert.equal(await page.$$eval('#chart-roll .u-legend .u-series', (s) => s.length), 4, 'roll1 and roll2, G and H');
+    assert.equal(await page.$$eval('#cal-chart-roll .u-legend .u-series', (s) => s.length), 4, 'roll1 and roll2, G and H');
     await assertPlotsDrew();
     await page.screenshot({ path: screenshotPath('calibrate-sap6'), fullPage: true });
   });
 
   it('shows the core warnings prominently (SAP6 without axis mappings)', async () => {
     await setOptions({ g: '9.80665' });
-    await page.click('#recalibrate');
+    await page.click('#cal-recalibrate');
     await done();
-    const warnings = await page.textContent('#calib-warnings');
+    const warnings = await page.textContent('#cal-warnings');
     assert.match(warnings, /warnings/);
     assert.match(warnings, /check the axis mapping/);
-    assert.ok(await page.isVisible('#calib-warnings'));
-    await page.locator('#calib-warnings').screenshot({ path: screenshotPath('calibrate-warnings') });
+    assert.ok(await page.isVisible('#cal-warnings'));
+    await page.locator('#cal-warnings').screenshot({ path: screenshotPath('calibrate-warnings') });
   });
 
   it("renders structured warnings: the page's words for a suggested mapping, and Apply", async () => {
@@ -193,50 +193,50 @@ describe('calibrate view', () => {
   });
 
   it('applies a mapping the core suggests and calibrates again', async (t) => {
-    const apply = await page.$('#calib-warnings button[data-apply]');
+    const apply = await page.$('#cal-warnings button[data-apply]');
     if (!apply) return t.skip('the core gives its warnings as strings (no suggested mapping to apply)');
     const { apply: sensor, mapping } = await apply.evaluate((b) => ({ ...b.dataset }));
     await apply.click();
     await done();
-    assert.equal(await page.inputValue(sensor === 'g' ? '#c-g-axes' : '#c-h-axes'), mapping);
-    assert.equal(await page.textContent('#calib-error'), '');
-    assert.match(await page.textContent('#calib-source'), /^sap6-BB\.csv — 24 rows/);
+    assert.equal(await page.inputValue(sensor === 'g' ? '#cal-g-axes' : '#cal-h-axes'), mapping);
+    assert.equal(await page.textContent('#cal-error'), '');
+    assert.match(await page.textContent('#cal-source'), /^sap6-BB\.csv — 24 rows/);
   });
 
   it("follows the core's suggested mappings, one Apply at a time, to a calibration without warnings", async () => {
     const other = await browser({ serviceWorkers: 'block' });
     try {
       const { page: p, problems: pp } = await openPage(other.context, `${server.url}#calibrate`);
-      await p.fill('#c-g', '9.80665');
-      await p.setInputFiles('#file', BB);
+      await p.fill('#cal-g', '9.80665');
+      await p.setInputFiles('#cal-file', BB);
       const settled = () =>
-        p.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
+        p.waitForFunction(() => document.querySelector('#cal-progress').hidden, null, { timeout: 60000 });
       await settled();
       // both triads roll about an axis that is not their z: each warning has its own Apply
       assert.deepEqual(
-        await p.$$eval('#calib-warnings button[data-apply]', (b) => b.map((x) => x.dataset.apply).sort()),
+        await p.$$eval('#cal-warnings button[data-apply]', (b) => b.map((x) => x.dataset.apply).sort()),
         ['g', 'h', 'h'],
       );
       assert.match(
-        await p.textContent('#calib-warnings'),
+        await p.textContent('#cal-warnings'),
         /check the axis mapping — set Accelerometer axes to [+-][XYZ][+-][XYZ][+-][XYZ]\. Apply/,
       );
-      const g = await p.$eval('#calib-warnings button[data-apply="g"]', (b) => b.dataset.mapping);
-      await p.click('#calib-warnings button[data-apply="g"]');
+      const g = await p.$eval('#cal-warnings button[data-apply="g"]', (b) => b.dataset.mapping);
+      await p.click('#cal-warnings button[data-apply="g"]');
       await settled();
-      assert.equal(await p.inputValue('#c-g-axes'), g);
+      assert.equal(await p.inputValue('#cal-g-axes'), g);
       // the magnetometer's two warnings now agree on one mapping
-      const h = await p.$$eval('#calib-warnings button[data-apply="h"]', (b) => [
+      const h = await p.$$eval('#cal-warnings button[data-apply="h"]', (b) => [
         ...new Set(b.map((x) => x.dataset.mapping)),
       ]);
       assert.equal(h.length, 1, `one magnetometer mapping, got ${h}`);
-      await p.click('#calib-warnings button[data-apply="h"]');
+      await p.click('#cal-warnings button[data-apply="h"]');
       await settled();
-      assert.equal(await p.inputValue('#c-h-axes'), h[0]);
+      assert.equal(await p.inputValue('#cal-h-axes'), h[0]);
       // no axis warning left; the core says that two shots cannot be tested for gross errors
       assert.deepEqual(await warningCodes(p), ['untestable']);
       assert.match(
-        await p.textContent('#calib-source'),
+        await p.textContent('#cal-source'),
         /^sap6-BB\.csv — 24 rows, no table angles; steps run sf za relative/,
       );
       assert.deepEqual(pp, []);
@@ -252,45 +252,45 @@ describe('calibrate view', () => {
       const dt = new DataTransfer();
       dt.items.add(new File([t], 'dropped.csv', { type: 'text/csv' }));
       document
-        .querySelector('#drop')
+        .querySelector('#cal-drop')
         .dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
     }, text);
     await done();
-    assert.match(await page.textContent('#calib-source'), /^dropped\.csv — 24 rows/);
+    assert.match(await page.textContent('#cal-source'), /^dropped\.csv — 24 rows/);
     assert.deepEqual(await warningCodes(page), ['untestable']);
   });
 
   it('shows err.message for a malformed CSV, keeping the inputs and the previous results', async () => {
-    const before = await page.textContent('#calib-table tbody');
-    await page.setInputFiles('#file', {
+    const before = await page.textContent('#cal-table tbody');
+    await page.setInputFiles('#cal-file', {
       name: 'broken.csv',
       mimeType: 'text/csv',
       buffer: Buffer.from('gx,gy,gz\n0.1,0.2,0.9\n0.1,oops,0.9\n'),
     });
     await done();
-    const msg = await page.textContent('#calib-error');
+    const msg = await page.textContent('#cal-error');
     assert.match(msg, /^line 3, column 2 \(gy\): "oops" is not a number/);
     assert.match(msg, /results below are from the previous run/);
-    assert.ok(await page.isVisible('[role="alert"]#calib-error'));
-    assert.equal(await page.textContent('#calib-table tbody'), before);
-    assert.equal(await page.inputValue('#c-g-axes'), '-Y+Z-X');
-    assert.equal(await page.inputValue('#c-g'), '9.80665');
+    assert.ok(await page.isVisible('[role="alert"]#cal-error'));
+    assert.equal(await page.textContent('#cal-table tbody'), before);
+    assert.equal(await page.inputValue('#cal-g-axes'), '-Y+Z-X');
+    assert.equal(await page.inputValue('#cal-g'), '9.80665');
     await page.screenshot({ path: screenshotPath('calibrate-error'), clip: { x: 0, y: 0, width: 1360, height: 520 } });
 
-    await page.setInputFiles('#file', { name: 'empty.csv', mimeType: 'text/csv', buffer: Buffer.alloc(0) });
+    await page.setInputFiles('#cal-file', { name: 'empty.csv', mimeType: 'text/csv', buffer: Buffer.alloc(0) });
     await done();
-    assert.match(await page.textContent('#calib-error'), /^line 1: the file is empty/);
+    assert.match(await page.textContent('#cal-error'), /^line 1: the file is empty/);
   });
 
   it('reports bad options (dip, axis mapping) as messages', async () => {
     await setOptions({ dip: '95', g: '9.80665', gAxes: '-Y+Z-X', hAxes: '+X-Z+Y' });
-    await page.setInputFiles('#file', BB);
+    await page.setInputFiles('#cal-file', BB);
     await done();
-    assert.match(await page.textContent('#calib-error'), /^dip: must be between -90° and 90°/);
+    assert.match(await page.textContent('#cal-error'), /^dip: must be between -90° and 90°/);
     await setOptions({ g: '9.80665', gAxes: '-Y+Q-X', hAxes: '+X-Z+Y' });
-    await page.click('#recalibrate');
+    await page.click('#cal-recalibrate');
     await done();
-    assert.match(await page.textContent('#calib-error'), /axes|mapping/i);
+    assert.match(await page.textContent('#cal-error'), /axes|mapping/i);
   });
 
   it('stays responsive on a large file, with progress through the stages', async () => {
@@ -320,7 +320,7 @@ describe('calibrate view', () => {
       window.__watch = w;
       const tick = () => {
         const now = performance.now();
-        const active = document.querySelector('#progress:not([hidden]) .stages .active');
+        const active = document.querySelector('#cal-progress:not([hidden]) .stages .active');
         if (active) w.stages.add(active.dataset.stage);
         // a gap counts when it began and ended while the worker was reading or calibrating
         // (not the one that ends with the result received and drawn)
@@ -337,9 +337,9 @@ describe('calibrate view', () => {
         window.__watch.paused = p;
         window.__watch.last = performance.now();
       }, paused);
-    await page.setInputFiles('#file', file);
+    await page.setInputFiles('#cal-file', file);
     await page.waitForFunction(
-      () => document.querySelector('#progress-label').textContent.startsWith('Calibrating'),
+      () => document.querySelector('#cal-progress-label').textContent.startsWith('Calibrating'),
       null,
       { timeout: 30000 },
     );
@@ -360,8 +360,8 @@ describe('calibrate view', () => {
       window.__watch.on = false;
       return { maxGap: window.__watch.maxGap, stages: [...window.__watch.stages] };
     });
-    assert.equal(await page.textContent('#calib-error'), '');
-    assert.match(await page.textContent('#calib-source'), /large\.csv — 150000 rows/);
+    assert.equal(await page.textContent('#cal-error'), '');
+    assert.match(await page.textContent('#cal-source'), /large\.csv — 150000 rows/);
     assert.deepEqual(
       watch.stages.filter((s) => s !== 'reading'),
       ['calibrating', 'drawing'],
@@ -369,28 +369,28 @@ describe('calibrate view', () => {
     assert.ok(calibratingGap < 250, `main thread blocked ${calibratingGap.toFixed(0)} ms while reading/calibrating`);
     await assertPlotsDrew();
     // a file this long comes without its corrected CSV; the button writes it when asked
-    const report = await read('#download-json');
+    const report = await read('#cal-download-json');
     assert.equal(JSON.parse(report.text).corrected_csv, undefined);
-    const csv = await read('#download-corrected');
+    const csv = await read('#cal-download-corrected');
     assert.equal(csv.name, 'large-corrected.csv');
     const out = csv.text.trim().split('\n');
     assert.match(out[0], /^line,ai,am,ao,gx,gy,gz,hx,hy,hz$/);
     assert.equal(out.length, 150001);
     assert.equal(out[150000].split(',')[0], '150001'); // the file's last line
-    assert.equal(await page.textContent('#download-corrected'), 'Download corrected CSV');
+    assert.equal(await page.textContent('#cal-download-corrected'), 'Download corrected CSV');
   });
 
   it('cancels a running calibration and keeps working', async () => {
     const file = join(scratch, 'large.csv');
-    await page.setInputFiles('#file', file);
-    await page.waitForSelector('#progress:not([hidden])');
-    await page.click('#cancel');
-    assert.ok(await page.isHidden('#progress'));
-    assert.equal(await page.textContent('#calib-error'), 'Cancelled.');
-    await page.click('#load-example');
+    await page.setInputFiles('#cal-file', file);
+    await page.waitForSelector('#cal-progress:not([hidden])');
+    await page.click('#cal-cancel');
+    assert.ok(await page.isHidden('#cal-progress'));
+    assert.equal(await page.textContent('#cal-error'), 'Cancelled.');
+    await page.click('#cal-load-example');
     await done();
-    assert.equal(await page.textContent('#calib-error'), '');
-    assert.match(await page.textContent('#calib-source'), /^example \(simulated\)/);
+    assert.equal(await page.textContent('#cal-error'), '');
+    assert.match(await page.textContent('#cal-source'), /^example \(simulated\)/);
   });
 
   it('requested nothing outside its own origin and logged no errors', async () => {

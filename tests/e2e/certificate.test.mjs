@@ -106,9 +106,9 @@ describe('certificate', () => {
 
   it("prints the calibration just made without a survey (no QC, the core's notes) on one page", async () => {
     await page.click('#tab-calibrate');
-    await page.click('#load-example');
+    await page.click('#cal-load-example');
     await page.waitForFunction(
-      () => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden,
+      () => document.querySelector('#cal-progress').hidden && !document.querySelector('#cal-results').hidden,
       null,
       { timeout: 30000 },
     );

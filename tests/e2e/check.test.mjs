@@ -75,7 +75,7 @@ describe('check view', () => {
     await page.focus('#tab-calibrate');
     await page.keyboard.press('ArrowRight');
     assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-check');
-    assert.ok(await page.isVisible('#view-check'));
+    assert.ok(await page.isVisible('#chk-view'));
     assert.ok(await page.isDisabled('#chk-cal-made'), 'no calibration made yet');
     assert.match(await page.textContent('#chk-cal-made-hint'), /None yet/);
     assert.ok(await page.isDisabled('#chk-print'));
@@ -264,13 +264,13 @@ describe('check view', () => {
 
   it("applies the calibration just made (the Calibrate view's example) to its own example CSV", async () => {
     await page.click('#tab-calibrate');
-    await page.click('#load-example');
+    await page.click('#cal-load-example');
     await page.waitForFunction(
-      () => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden,
+      () => document.querySelector('#cal-progress').hidden && !document.querySelector('#cal-results').hidden,
       null,
       { timeout: 30000 },
     );
-    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#download-example')]);
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#cal-download-example')]);
     const chunks = [];
     for await (const c of await dl.createReadStream()) chunks.push(c);
     const csv = Buffer.concat(chunks);
@@ -325,7 +325,7 @@ describe('check view', () => {
   });
 
   it('is keyboard reachable: every control is focusable and labelled', async () => {
-    const unlabelled = await page.$$eval('#view-check input, #view-check button, #view-check select', (els) =>
+    const unlabelled = await page.$$eval('#chk-view input, #chk-view button, #chk-view select', (els) =>
       els
         .filter((e) => !(e.labels?.length || e.getAttribute('aria-label') || e.textContent.trim()))
         .map((e) => e.id || e.outerHTML),

@@ -18,20 +18,20 @@ before(async () => ({ server, chrome, page, problems } = await startPage('#calib
 after(() => stopPage({ server, chrome }));
 
 const excludedTable = () =>
-  page.$$eval('#excluded-rows tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+  page.$$eval('#cal-excluded-rows tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
 const labels = (c) => c.series.map((s) => s.label);
 
 describe('gross errors', () => {
   it('leaves the bumped reading out: the table of left-out rows, the source line and the quality figures say so', async () => {
-    assert.ok(await page.isChecked('#c-outliers'), 'leaving them out is the default');
-    await page.setInputFiles('#file', BUMPED);
+    assert.ok(await page.isChecked('#cal-outliers'), 'leaving them out is the default');
+    await page.setInputFiles('#cal-file', BUMPED);
     await settled(page);
-    assert.equal(await page.textContent('#calib-error'), '');
+    assert.equal(await page.textContent('#cal-error'), '');
     assert.match(
-      await page.textContent('#calib-source'),
+      await page.textContent('#cal-source'),
       /^bumped-gx\.csv — 24 rows, 23 used in the fit \(1 left out as a suspected gross error\) with table angles/,
     );
-    assert.ok(await page.isVisible('#excluded-rows'));
+    assert.ok(await page.isVisible('#cal-excluded-rows'));
     const rows = await excludedTable();
     assert.equal(rows.length, 1);
     assert.deepEqual(rows[0].slice(0, 2), ['10', 'accelerometer']);
@@ -39,14 +39,14 @@ describe('gross errors', () => {
     assert.ok(parseFloat(rows[0][2]) > 5, rows[0][2]);
     assert.deepEqual(await warningCodes(page), ['gross_error']);
     assert.match(
-      await page.textContent('#calib-warnings'),
+      await page.textContent('#cal-warnings'),
       /line 10: left out as a suspected gross error .* accelerometer residual is \d+\.\d robust σ \(limit 5\.\d\)/,
     );
-    assert.match(await page.textContent('#quality'), /Rows used in the fit23 of 24 \(1 left out\)/);
+    assert.match(await page.textContent('#cal-quality'), /Rows used in the fit23 of 24 \(1 left out\)/);
   });
 
   it('marks the row in the charts: a ring series in each legend, the residual chart with its limit, and in words', async () => {
-    const residual = await chartData(page, 'chart-residual');
+    const residual = await chartData(page, 'cal-chart-residual');
     assert.deepEqual(labels(residual), ['largest residual of the row', RING]);
     const all = pointsOf(residual, 'largest residual of the row');
     assert.equal(all.length, 24, 'every row has a residual');
@@ -61,7 +61,7 @@ describe('gross errors', () => {
       'only line 10 beyond 5 σ',
     );
     assert.equal(ring[0][1], all.find(([x]) => x === 10)[1]);
-    for (const id of ['chart-modulus', 'chart-dip']) {
+    for (const id of ['cal-chart-modulus', 'cal-chart-dip']) {
       const c = await chartData(page, id);
       assert.ok(labels(c).includes(RING), `${id}: ${labels(c)}`);
       assert.deepEqual(
@@ -71,22 +71,22 @@ describe('gross errors', () => {
       );
     }
     // the legends show the ring's entry; the notes name the row (colour is not the only carrier)
-    for (const id of ['chart-modulus', 'chart-residual', 'chart-dip']) {
+    for (const id of ['cal-chart-modulus', 'cal-chart-residual', 'cal-chart-dip']) {
       assert.match(await page.textContent(`#${id} .u-legend`), /left out of the fit ○/, id);
     }
-    for (const id of ['note-modulus', 'note-residual', 'note-dip']) {
+    for (const id of ['cal-note-modulus', 'cal-note-residual', 'cal-note-dip']) {
       assert.match(
         await page.textContent(`#${id}`),
         /○ left out of the fit: line 10 \(accelerometer, \d+\.\d\sσ\)/,
         id,
       );
     }
-    assert.match(await page.textContent('#note-residual'), /Dashed red: the 5\.\d\sσ limit/);
-    assert.deepEqual(await assertDrew(page, '#view-calibrate'), [
-      'chart-dip',
-      'chart-modulus',
-      'chart-residual',
-      'chart-roll',
+    assert.match(await page.textContent('#cal-note-residual'), /Dashed red: the 5\.\d\sσ limit/);
+    assert.deepEqual(await assertDrew(page, '#cal-view'), [
+      'cal-chart-dip',
+      'cal-chart-modulus',
+      'cal-chart-residual',
+      'cal-chart-roll',
     ]);
     await page.screenshot({ path: screenshotPath('gross-errors-left-out'), fullPage: true });
   });
@@ -96,28 +96,28 @@ describe('gross errors', () => {
   });
 
   it("keeps every row when the toggle is unchecked: runs again, with the core's gross_errors_kept warning", async () => {
-    await page.uncheck('#c-outliers');
-    await page.waitForSelector('#calib-warnings [data-code="gross_errors_kept"]', { timeout: 30000 });
+    await page.uncheck('#cal-outliers');
+    await page.waitForSelector('#cal-warnings [data-code="gross_errors_kept"]', { timeout: 30000 });
     await settled(page);
-    assert.match(await page.textContent('#calib-source'), /^bumped-gx\.csv — 24 rows with table angles/);
-    assert.ok(await page.isHidden('#excluded'));
+    assert.match(await page.textContent('#cal-source'), /^bumped-gx\.csv — 24 rows with table angles/);
+    assert.ok(await page.isHidden('#cal-excluded'));
     assert.match(
-      await page.textContent('#calib-warnings'),
+      await page.textContent('#cal-warnings'),
       /suspected gross errors kept in the fit \(residuals beyond 5\.\d robust σ\) at line 10/,
     );
-    assert.match(await page.textContent('#quality'), /Rows used in the fit24 of 24/);
-    const residual = await chartData(page, 'chart-residual');
+    assert.match(await page.textContent('#cal-quality'), /Rows used in the fit24 of 24/);
+    const residual = await chartData(page, 'cal-chart-residual');
     assert.deepEqual(labels(residual), ['largest residual of the row', KEPT]);
     assert.deepEqual(
       pointsOf(residual, KEPT).map(([x]) => x),
       [10],
     );
-    assert.ok(!labels(await chartData(page, 'chart-modulus')).includes(RING));
-    assert.match(await page.textContent('#note-residual'), /◆ beyond the limit but kept .*: line 10\./);
-    await page.locator('#view-calibrate .plots').screenshot({ path: screenshotPath('gross-errors-kept') });
+    assert.ok(!labels(await chartData(page, 'cal-chart-modulus')).includes(RING));
+    assert.match(await page.textContent('#cal-note-residual'), /◆ beyond the limit but kept .*: line 10\./);
+    await page.locator('#cal-view .plots').screenshot({ path: screenshotPath('gross-errors-kept') });
 
-    await page.check('#c-outliers');
-    await page.waitForSelector('#calib-warnings [data-code="gross_error"]', { timeout: 30000 });
+    await page.check('#cal-outliers');
+    await page.waitForSelector('#cal-warnings [data-code="gross_error"]', { timeout: 30000 });
     await settled(page);
     assert.equal((await excludedTable()).length, 1);
   });

@@ -116,8 +116,8 @@ const num = (s) => parseFloat(String(s).replace('\u2212', '-'));
 /** The profile results table and group maxima, as numbers. */
 export async function readProfile(page) {
   const raw = await page.evaluate(() => ({
-    dip: document.querySelector('#dip-shown').textContent,
-    rows: [...document.querySelectorAll('#params-table tbody tr')].map((tr) => ({
+    dip: document.querySelector('#prof-dip-shown').textContent,
+    rows: [...document.querySelectorAll('#prof-params-table tbody tr')].map((tr) => ({
       name: tr.dataset.param,
       common: tr.querySelector('[data-col="common"]').textContent,
       dilution: tr.querySelector('[data-col="dilution"]').textContent,
@@ -126,7 +126,7 @@ export async function readProfile(page) {
     maxima: Object.fromEntries(
       ['scale', 'misalignment', 'bias', 'alignment'].map((g) => [
         g,
-        document.querySelector(`#max-${g}`).firstChild.textContent,
+        document.querySelector(`#prof-max-${g}`).firstChild.textContent,
       ]),
     ),
   }));
@@ -165,14 +165,14 @@ export const idle = (page, selector, timeout = 60000) =>
 
 /** Sets the dip field and waits until the table shows that dip (or an error appears). */
 export async function enterDip(page, text) {
-  const before = await page.textContent('#params-table tbody');
-  await page.fill('#dip', text);
-  await page.press('#dip', 'Enter');
+  const before = await page.textContent('#prof-params-table tbody');
+  await page.fill('#prof-dip', text);
+  await page.press('#prof-dip', 'Enter');
   await page
     .waitForFunction(
       (b) =>
-        document.querySelector('#params-table tbody').textContent !== b ||
-        document.querySelector('#profile-error').textContent !== '',
+        document.querySelector('#prof-params-table tbody').textContent !== b ||
+        document.querySelector('#prof-error').textContent !== '',
       before,
       { timeout: 5000 },
     )

@@ -33,39 +33,39 @@ describe('real files (intake)', () => {
   it('takes a dropped logger file (preamble, time column, Gx…Bz): both triads, the interpretations said', async () => {
     await dropFile(page, LOGGER);
     await settled(page);
-    assert.equal(await page.textContent('#calib-error'), '');
+    assert.equal(await page.textContent('#cal-error'), '');
     assert.match(
-      await page.textContent('#calib-source'),
+      await page.textContent('#cal-source'),
       /^logger-Bx\.csv — 24 rows, no table angles; steps run sf relative/,
     );
     await bothTriads();
     assert.deepEqual(await warningCodes(page), ['preamble', 'columns_read_as', 'ignored_columns']);
-    const w = await page.textContent('#calib-warnings');
+    const w = await page.textContent('#cal-warnings');
     assert.match(w, /line 3: Bx, By, Bz read as the magnetometer \(hx, hy, hz\)/);
     assert.match(w, /lines 1–2 above the header skipped/);
     assert.match(w, /columns kept and ignored: Time \[s\]/);
     assert.doesNotMatch(w, /\(CSV lines? /, 'a message naming its lines gets no second list');
-    assert.ok(await page.isVisible('#calib-warnings'));
-    assert.deepEqual(await assertDrew(page, '#view-calibrate'), ['chart-dip', 'chart-modulus', 'chart-residual']);
+    assert.ok(await page.isVisible('#cal-warnings'));
+    assert.deepEqual(await assertDrew(page, '#cal-view'), ['cal-chart-dip', 'cal-chart-modulus', 'cal-chart-residual']);
     await page.screenshot({ path: screenshotPath('intake-logger-Bx'), fullPage: true });
   });
 
   it('takes a spreadsheet export (BOM, ";", decimal commas, CRLF) and reads the numbers as the plain file has them', async () => {
-    await page.setInputFiles('#file', EXCEL);
+    await page.setInputFiles('#cal-file', EXCEL);
     await settled(page);
-    assert.equal(await page.textContent('#calib-error'), '');
+    assert.equal(await page.textContent('#cal-error'), '');
     assert.match(
-      await page.textContent('#calib-source'),
+      await page.textContent('#cal-source'),
       /^excel-decimal-comma\.csv — 24 rows with table angles; steps run sf za xa/,
     );
     await bothTriads();
     assert.deepEqual(await warningCodes(page), ['decimal_comma']);
     assert.match(
-      await page.textContent('#calib-warnings'),
+      await page.textContent('#cal-warnings'),
       /numbers with a decimal comma read as decimals \(columns separated by ';'\), from line 2/,
     );
     await page.screenshot({ path: screenshotPath('intake-decimal-comma'), fullPage: true });
-    const table = await page.textContent('#calib-table tbody');
+    const table = await page.textContent('#cal-table tbody');
 
     // the same run as the simulator writes it: the same parameters to the last digit shown
     const text = readFileSync(EXCEL, 'utf8')
@@ -76,11 +76,11 @@ describe('real files (intake)', () => {
       .replace(/^,+\n/m, '');
     const plain = join(scratch, 'plain.csv');
     writeFileSync(plain, text);
-    await page.setInputFiles('#file', plain);
+    await page.setInputFiles('#cal-file', plain);
     await settled(page);
-    assert.match(await page.textContent('#calib-source'), /^plain\.csv — 24 rows/);
+    assert.match(await page.textContent('#cal-source'), /^plain\.csv — 24 rows/);
     assert.deepEqual(await warningCodes(page), []);
-    assert.equal(await page.textContent('#calib-table tbody'), table);
+    assert.equal(await page.textContent('#cal-table tbody'), table);
   });
 
   it('streams a file in chunks: a bad row far down is named by its line and column', async () => {
@@ -92,9 +92,9 @@ describe('real files (intake)', () => {
     rows[50000] = rows[50000].replace(/^([^,]*,[^,]*,[^,]*,)[^,]*/, '$1oops'); // gx of CSV line 50 002
     const file = join(scratch, 'bad-far-down.csv');
     writeFileSync(file, `${lines[0]}\n${rows.join('\n')}\n`);
-    await page.setInputFiles('#file', file);
+    await page.setInputFiles('#cal-file', file);
     await settled(page);
-    assert.match(await page.textContent('#calib-error'), /^line 50002, column 4 \(gx\): "oops" is not a number/);
+    assert.match(await page.textContent('#cal-error'), /^line 50002, column 4 \(gx\): "oops" is not a number/);
   });
 
   it('requested nothing outside its own origin and logged no errors', async () => {

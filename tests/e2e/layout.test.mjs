@@ -29,9 +29,9 @@ const overflow = (page) =>
 
 async function loadExamples(page) {
   await page.click('#tab-calibrate');
-  await page.click('#load-example');
+  await page.click('#cal-load-example');
   await page.waitForFunction(
-    () => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden,
+    () => document.querySelector('#cal-progress').hidden && !document.querySelector('#cal-results').hidden,
     null,
     { timeout: 60000 },
   );
@@ -122,7 +122,7 @@ describe('layout from 360 px to desktop', () => {
     for (const view of ['calibrate', 'check', 'well']) {
       await page.click(`#tab-${view}`);
       await page.waitForTimeout(150);
-      for (const s of await spreads(page, `#view-${view}`)) {
+      for (const s of await spreads(page, `#${await page.getAttribute(`#tab-${view}`, 'aria-controls')}`)) {
         // a constant series (a limit) has no spread to show; a hidden one is not drawn
         if (s.n < 2 || s.rel < 1e-9 || !s.show) continue;
         assert.ok(s.px >= 10, `${s.id} "${s.label}": data spread ${s.spread} drawn over ${s.px.toFixed(1)} px`);
@@ -133,17 +133,17 @@ describe('layout from 360 px to desktop', () => {
   it('gives g and h their own axes when H is in nT (the g errors are not flattened)', async () => {
     const { page } = ctx;
     await page.click('#tab-calibrate');
-    await page.fill('#c-h', '50000');
-    await page.click('#recalibrate');
-    await page.waitForFunction(() => document.querySelector('#progress').hidden, null, { timeout: 60000 });
-    await page.waitForFunction(() => /h after/.test(document.querySelector('#chart-modulus').textContent));
-    const s = (await spreads(page, '#view-calibrate')).filter((x) => x.id === 'chart-modulus' && /after/.test(x.label));
+    await page.fill('#cal-h', '50000');
+    await page.click('#cal-recalibrate');
+    await page.waitForFunction(() => document.querySelector('#cal-progress').hidden, null, { timeout: 60000 });
+    await page.waitForFunction(() => /h after/.test(document.querySelector('#cal-chart-modulus').textContent));
+    const s = (await spreads(page, '#cal-view')).filter((x) => x.id === 'cal-chart-modulus' && /after/.test(x.label));
     assert.equal(s.length, 2, JSON.stringify(s));
     for (const x of s) assert.ok(x.px >= 20, `${x.label} drawn over ${x.px} px`);
-    const ticks = await page.$$eval('#chart-dip .u-axis', (axes) => axes.map((a) => a.textContent));
+    const ticks = await page.$$eval('#cal-chart-dip .u-axis', (axes) => axes.map((a) => a.textContent));
     assert.ok(ticks.length >= 2, 'the dip chart has its axes');
-    await page.locator('#view-calibrate .plots').screenshot({ path: screenshotPath('layout-calibrate-nT-plots') });
-    await page.fill('#c-h', '1');
+    await page.locator('#cal-view .plots').screenshot({ path: screenshotPath('layout-calibrate-nT-plots') });
+    await page.fill('#cal-h', '1');
   });
 
   it('thins a long series to each pixel column’s extremes: a lone spike survives', async () => {

@@ -26,8 +26,8 @@ const drop = (page, sel, name, bytes) =>
 const calibrated = (page) =>
   page.waitForFunction(
     () =>
-      document.querySelector('#progress').hidden &&
-      (!document.querySelector('#calib-results').hidden || document.querySelector('#calib-error').textContent),
+      document.querySelector('#cal-progress').hidden &&
+      (!document.querySelector('#cal-results').hidden || document.querySelector('#cal-error').textContent),
     null,
     { timeout: 60000 },
   );
@@ -36,23 +36,23 @@ describe('messages and words', () => {
   it('reads a dip with a decimal comma, as the CSV intake does', async () => {
     const { page } = ctx;
     await enterDip(page, '73,5');
-    assert.equal(await page.textContent('#profile-error'), '');
-    assert.equal(await page.textContent('#dip-shown'), '73.50°');
+    assert.equal(await page.textContent('#prof-error'), '');
+    assert.equal(await page.textContent('#prof-dip-shown'), '73.50°');
   });
 
   it("quotes the paper's Table 1 notes at its dip only", async () => {
     const { page } = ctx;
     await enterDip(page, '73');
-    assert.match(await page.textContent('#params-table'), /differs from the paper's Table 1/);
+    assert.match(await page.textContent('#prof-params-table'), /differs from the paper's Table 1/);
     await enterDip(page, '0');
-    assert.doesNotMatch(await page.textContent('#params-table'), /Table 1/);
+    assert.doesNotMatch(await page.textContent('#prof-params-table'), /Table 1/);
   });
 
   it('lists every parameter the cross-axis common list serves, at −35°', async () => {
     const { page } = ctx;
     await enterDip(page, '-35');
-    const serves = await page.$$eval('#list-common tbody td.serves', (tds) => tds.map((t) => t.textContent).join(' '));
-    const steps = await page.$$eval('#list-common tbody tr td:nth-child(5)', (tds) =>
+    const serves = await page.$$eval('#prof-list-common tbody td.serves', (tds) => tds.map((t) => t.textContent).join(' '));
+    const steps = await page.$$eval('#prof-list-common tbody tr td:nth-child(5)', (tds) =>
       tds.map((t) => t.textContent).join(' '),
     );
     for (const p of ['mzz', 'bz', 'ψ']) assert.ok(serves.includes(p), `${p} in ${serves}`);
@@ -63,21 +63,21 @@ describe('messages and words', () => {
   it('calls a PNG dropped as a calibration run not a text file, and greys the results shown', async () => {
     const { page } = ctx;
     await page.click('#tab-calibrate');
-    await page.click('#load-example');
+    await page.click('#cal-load-example');
     await calibrated(page);
-    assert.ok(!(await page.$eval('#calib-results', (e) => e.classList.contains('stale'))));
+    assert.ok(!(await page.$eval('#cal-results', (e) => e.classList.contains('stale'))));
     // the scaled condition number first, the raw one in its tooltip
-    const cond = await page.$eval('#calib-table tr.stat:has(th:text-is("condition number (scaled)")) td span', (s) => [
+    const cond = await page.$eval('#cal-table tr.stat:has(th:text-is("condition number (scaled)")) td span', (s) => [
       s.textContent,
       s.title,
     ]);
     assert.match(cond[1], /^raw \(unscaled columns\): /);
-    await drop(page, '#drop', 'photo.png', PNG);
+    await drop(page, '#cal-drop', 'photo.png', PNG);
     await calibrated(page);
-    const msg = await page.textContent('#calib-error');
+    const msg = await page.textContent('#cal-error');
     assert.match(msg, /not a text file: a PNG image/);
     assert.match(msg, /The results below are from the previous run\./);
-    assert.ok(await page.$eval('#calib-results', (e) => e.classList.contains('stale')), 'greyed');
+    assert.ok(await page.$eval('#cal-results', (e) => e.classList.contains('stale')), 'greyed');
   });
 
   it('says a constant temperature column was read, with no panel', async () => {
@@ -92,24 +92,24 @@ describe('messages and words', () => {
         .map((l) => `${l},25.1`)
         .join('\n')}\n`;
     });
-    await drop(page, '#drop', 'constant-temp.csv', [...Buffer.from(csv)]);
+    await drop(page, '#cal-drop', 'constant-temp.csv', [...Buffer.from(csv)]);
     await page.waitForFunction(() =>
-      document.querySelector('#calib-source').textContent.startsWith('constant-temp.csv'),
+      document.querySelector('#cal-source').textContent.startsWith('constant-temp.csv'),
     );
-    assert.match(await page.textContent('#calib-warnings'), /temperature 25\.1 °C throughout: no temperature model/);
-    assert.ok(await page.isHidden('#temperature'), 'no temperature panel');
+    assert.match(await page.textContent('#cal-warnings'), /temperature 25\.1 °C throughout: no temperature model/);
+    assert.ok(await page.isHidden('#temp-panel'), 'no temperature panel');
   });
 
   it('refuses a job range whose low end is above its high end', async () => {
     const { page } = ctx;
-    await page.selectOption('#example-kind', 'oven');
-    await page.click('#load-example');
+    await page.selectOption('#cal-example-kind', 'oven');
+    await page.click('#cal-load-example');
     await calibrated(page);
-    await page.fill('#job-low', '120');
-    await page.fill('#job-high', '30');
+    await page.fill('#temp-job-low', '120');
+    await page.fill('#temp-job-high', '30');
     await page.waitForFunction(() => /above the high end/.test(document.querySelector('#temp-coverage').textContent));
     assert.doesNotMatch(await page.textContent('#temp-coverage'), /inside the calibrated range/);
-    await page.selectOption('#example-kind', 'table');
+    await page.selectOption('#cal-example-kind', 'table');
   });
 
   it('calls a foreign JSON what it is, with one prefix', async () => {

@@ -74,14 +74,14 @@ describe('offline and CSP', () => {
     );
     // the worker (module script + its import of the core) comes from the cache as well
     await page.click('#tab-calibrate');
-    await page.click('#load-example');
+    await page.click('#cal-load-example');
     await page.waitForFunction(
-      () => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden,
+      () => document.querySelector('#cal-progress').hidden && !document.querySelector('#cal-results').hidden,
       null,
       { timeout: 30000 },
     );
-    assert.equal(await page.textContent('#calib-error'), '');
-    assert.match(await page.textContent('#calib-source'), /^example \(simulated\) — 12 rows with table angles/);
+    assert.equal(await page.textContent('#cal-error'), '');
+    assert.match(await page.textContent('#cal-source'), /^example \(simulated\) — 12 rows with table angles/);
     await page.screenshot({
       path: screenshotPath('offline-calibrate'),
       clip: { x: 0, y: 0, width: 1360, height: 900 },

@@ -21,12 +21,12 @@ describe('optimized profile', () => {
   it('optimizes 3 stations × 4 rolls at dip 73: 12 orientations, worst sensor-frame σ ≤ 0.75', async (t) => {
     await enterDip(page, '73');
     await page.check('#opt-on');
-    await page.waitForFunction(() => document.querySelectorAll('#list-optimized tbody tr').length > 0);
-    assert.equal(await page.$$eval('#list-optimized tbody tr', (r) => r.length), 12);
-    const stations = await page.$$eval('#list-optimized tbody tr', (r) => r.map((tr) => tr.cells[1].textContent));
+    await page.waitForFunction(() => document.querySelectorAll('#opt-list tbody tr').length > 0);
+    assert.equal(await page.$$eval('#opt-list tbody tr', (r) => r.length), 12);
+    const stations = await page.$$eval('#opt-list tbody tr', (r) => r.map((tr) => tr.cells[1].textContent));
     assert.deepEqual(stations, ['1', '1', '1', '1', '2', '2', '2', '2', '3', '3', '3', '3']);
     assert.match(
-      await page.textContent('#count-optimized'),
+      await page.textContent('#opt-count'),
       /^12 orientations · \d+:\d\d \(min:s\) at 30 s dwell, 10 °\/s$/,
     );
     for (const s of ['g', 'h']) {
@@ -38,7 +38,7 @@ describe('optimized profile', () => {
   });
 
   it('compares optimized, dual and common side by side, times in min:s', async () => {
-    const rows = await page.$$eval('#cand-table tbody tr', (trs) =>
+    const rows = await page.$$eval('#opt-cand-table tbody tr', (trs) =>
       trs.map((tr) => ({
         name: tr.dataset.candidate,
         n: tr.cells[1].textContent,
@@ -70,13 +70,13 @@ describe('optimized profile', () => {
 
   it('draws the worst-case σ over dips −90…90 for the three profiles (worker, progress)', async (t) => {
     await idle(page, '#opt-progress');
-    const [s] = await canvasStats(page, '#chart-opt');
+    const [s] = await canvasStats(page, '#opt-chart');
     assert.ok(s && s.width > 300 && s.height > 150 && s.painted > 500 && s.colours > 5, JSON.stringify(s));
-    const legend = await page.$$eval('#chart-opt .u-legend .u-series', (x) =>
+    const legend = await page.$$eval('#opt-chart .u-legend .u-series', (x) =>
       x.map((e) => e.textContent.trim()).filter(Boolean),
     );
     assert.deepEqual(legend, ['optimized 3×4', 'dual', 'common']);
-    const note = await page.textContent('#chart-opt .chart-note');
+    const note = await page.textContent('#opt-chart .chart-note');
     assert.match(note, /^37 dips in /);
     t.diagnostic(`worst-case chart: ${note}`);
     await (await page.$('#opt-section')).scrollIntoViewIfNeeded();
@@ -87,7 +87,7 @@ describe('optimized profile', () => {
     await enterDip(page, '60');
     await page.waitForFunction(() => /δ = 60\.00°/.test(document.querySelector('#opt-subtitle').textContent));
     assert.ok(await page.isHidden('#opt-progress'), 'no recomputation of the 37 dips');
-    assert.equal(await page.$$eval('#list-optimized tbody tr', (r) => r.length), 12);
+    assert.equal(await page.$$eval('#opt-list tbody tr', (r) => r.length), 12);
     await enterDip(page, '73');
     await page.waitForFunction(() => /δ = 73\.00°/.test(document.querySelector('#opt-subtitle').textContent));
   });
@@ -112,8 +112,8 @@ describe('optimized profile', () => {
     }
     await page.emulateMedia({ media: 'print' });
     await page.setViewportSize({ width: 718, height: 1000 });
-    assert.ok(await page.isVisible('#list-optimized'));
-    assert.ok((await page.isVisible('#list-dual')) && (await page.isVisible('#list-common')));
+    assert.ok(await page.isVisible('#opt-list'));
+    assert.ok((await page.isVisible('#prof-list-dual')) && (await page.isVisible('#prof-list-common')));
     await page.screenshot({ path: screenshotPath('profile-print-optimized'), fullPage: true });
     await page.emulateMedia({ media: null });
     await page.setViewportSize({ width: 1360, height: 900 });
@@ -126,7 +126,7 @@ describe('optimized profile', () => {
       await page.textContent('#opt-error'),
       /^Optimize: stations: must be between 2 and 8, got 1\. The optimized results below are still for δ = 73\.00°, 3 × 4\.$/,
     );
-    assert.equal(await page.$$eval('#list-optimized tbody tr', (r) => r.length), 12);
+    assert.equal(await page.$$eval('#opt-list tbody tr', (r) => r.length), 12);
     await page.fill('#opt-s', '2.5');
     await page.waitForFunction(() => /whole number/.test(document.querySelector('#opt-error').textContent));
     await page.fill('#opt-s', '3');

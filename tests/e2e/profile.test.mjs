@@ -60,7 +60,7 @@ describe('profile view', () => {
       await enterDip(page, dip);
       const p = await readProfile(page);
       assert.deepEqual(p.maxima, maxima);
-      assert.equal(await page.textContent('#profile-error'), '');
+      assert.equal(await page.textContent('#prof-error'), '');
     });
   }
 
@@ -72,11 +72,11 @@ describe('profile view', () => {
 
   it('shows the three Table 1 notes and "−" for roll-invariant α_I', async () => {
     await enterDip(page, '73');
-    const notes = await page.$$eval('#params-table tbody tr', (trs) =>
+    const notes = await page.$$eval('#prof-params-table tbody tr', (trs) =>
       trs.filter((tr) => tr.querySelector('.note').textContent.trim()).map((tr) => tr.dataset.param),
     );
     assert.deepEqual(notes.sort(), ['b_x', 'm_yz', 'm_zz']);
-    const ai = await page.$$eval('#params-table tbody tr', (trs) =>
+    const ai = await page.$$eval('#prof-params-table tbody tr', (trs) =>
       Object.fromEntries(trs.map((tr) => [tr.dataset.param, tr.querySelector('[data-col="ai"]').textContent])),
     );
     assert.equal(ai.m_zz, '\u2212');
@@ -85,13 +85,13 @@ describe('profile view', () => {
   });
 
   it('lists the dual and common orientations with counts and min:s times', async () => {
-    const dual = await page.$$eval('#list-dual tbody tr', (r) => r.length);
-    const common = await page.$$eval('#list-common tbody tr', (r) => r.length);
+    const dual = await page.$$eval('#prof-list-dual tbody tr', (r) => r.length);
+    const common = await page.$$eval('#prof-list-common tbody tr', (r) => r.length);
     assert.equal(dual, 24);
     assert.equal(common, 12);
-    assert.match(await page.textContent('#count-dual'), /^24 orientations · 17:49/);
-    assert.match(await page.textContent('#count-common'), /^12 orientations · 8:51/);
-    assert.match(await page.textContent('#time-saving'), /8:58 \(50\.3\s%\)/);
+    assert.match(await page.textContent('#prof-count-dual'), /^24 orientations · 17:49/);
+    assert.match(await page.textContent('#prof-count-common'), /^12 orientations · 8:51/);
+    assert.match(await page.textContent('#prof-time-saving'), /8:58 \(50\.3\s%\)/);
   });
 
   it('downloads an orientation list as CSV (ai,am,ao,steps)', async () => {
@@ -106,20 +106,20 @@ describe('profile view', () => {
   });
 
   it('updates the timing when dwell and move rate change', async () => {
-    await page.fill('#dwell', '60');
-    await page.press('#dwell', 'Enter');
-    await page.waitForFunction(() => document.querySelector('#count-common').textContent.includes('60 s dwell'));
-    await page.fill('#dwell', '30');
-    await page.press('#dwell', 'Enter');
-    await page.waitForFunction(() => document.querySelector('#count-common').textContent.includes('30 s dwell'));
+    await page.fill('#prof-dwell', '60');
+    await page.press('#prof-dwell', 'Enter');
+    await page.waitForFunction(() => document.querySelector('#prof-count-common').textContent.includes('60 s dwell'));
+    await page.fill('#prof-dwell', '30');
+    await page.press('#prof-dwell', 'Enter');
+    await page.waitForFunction(() => document.querySelector('#prof-count-common').textContent.includes('30 s dwell'));
   });
 
   it("shows table + oven time for 5 set-points × 45 min at 73° (dual, common, optimized, saving: the core's figures)", async () => {
-    assert.ok(await page.isHidden('#oven-times'), 'one set-point: no oven line');
-    await page.fill('#setpoints', '5');
-    await page.fill('#settle', '45');
-    await page.press('#settle', 'Enter');
-    await page.waitForFunction(() => !document.querySelector('#oven-times').hidden);
+    assert.ok(await page.isHidden('#prof-oven-times'), 'one set-point: no oven line');
+    await page.fill('#prof-setpoints', '5');
+    await page.fill('#prof-settle', '45');
+    await page.press('#prof-settle', 'Enter');
+    await page.waitForFunction(() => !document.querySelector('#prof-oven-times').hidden);
     const core = (fn, ...args) => callCore(page, fn, ...args);
     const oven = { setpoints: 5, settle_min: 45 };
     const { times } = await core('profile', '73', { dwell_s: 30, move_rate_deg_s: 10, ...oven }, 2);
@@ -131,44 +131,44 @@ describe('profile view', () => {
       return h ? `${h}:${String(m).padStart(2, '0')}:${x}\u00a0h:mm:ss` : `${m}:${x}\u00a0min:s`;
     };
     assert.equal(times.oven.dual_s, 5 * 1069.3 + 5 * 45 * 60); // the core's sum, read back
-    assert.equal(await page.textContent('#oven-title'), 'Table + oven time: 5 set-points × 45 min settling');
-    assert.equal(await page.textContent('#oven-dual'), hms(times.oven.dual_s));
-    assert.equal(await page.textContent('#oven-common'), hms(times.oven.common_s));
-    assert.equal(await page.textContent('#oven-saving'), hms(times.oven.saving_s));
-    assert.equal(await page.textContent('#oven-dual'), '5:14:07\u00a0h:mm:ss');
-    assert.ok(await page.isHidden('#oven-optimized-item'), 'the optimizer is off');
+    assert.equal(await page.textContent('#prof-oven-title'), 'Table + oven time: 5 set-points × 45 min settling');
+    assert.equal(await page.textContent('#prof-oven-dual'), hms(times.oven.dual_s));
+    assert.equal(await page.textContent('#prof-oven-common'), hms(times.oven.common_s));
+    assert.equal(await page.textContent('#prof-oven-saving'), hms(times.oven.saving_s));
+    assert.equal(await page.textContent('#prof-oven-dual'), '5:14:07\u00a0h:mm:ss');
+    assert.ok(await page.isHidden('#opt-oven-item'), 'the optimizer is off');
     await page.check('#opt-on');
-    await page.waitForFunction(() => !document.querySelector('#oven-optimized-item').hidden, null, { timeout: 30000 });
+    await page.waitForFunction(() => !document.querySelector('#opt-oven-item').hidden, null, { timeout: 30000 });
     const o = await core('optimize', 73, { stations: 3, rolls: 4 }, { dwell_s: 30, move_rate_deg_s: 10, ...oven });
     assert.equal(
-      await page.textContent('#oven-optimized'),
+      await page.textContent('#opt-oven'),
       hms(o.candidates.find((c) => c.name === 'optimized').oven_s),
     );
     await page.uncheck('#opt-on');
-    assert.ok(await page.isHidden('#oven-optimized-item'));
-    await page.fill('#setpoints', '2.5');
-    await page.press('#setpoints', 'Enter');
-    await page.waitForFunction(() => document.querySelector('#profile-error').textContent !== '');
+    assert.ok(await page.isHidden('#opt-oven-item'));
+    await page.fill('#prof-setpoints', '2.5');
+    await page.press('#prof-setpoints', 'Enter');
+    await page.waitForFunction(() => document.querySelector('#prof-error').textContent !== '');
     assert.match(
-      await page.textContent('#profile-error'),
+      await page.textContent('#prof-error'),
       /^oven set-points: must be a whole number, got "2\.5"\. The results below are still for δ = 73\.00°\.$/,
     );
-    await page.fill('#setpoints', '1');
-    await page.press('#setpoints', 'Enter');
+    await page.fill('#prof-setpoints', '1');
+    await page.press('#prof-setpoints', 'Enter');
     await page.waitForFunction(
-      () => document.querySelector('#oven-times').hidden && document.querySelector('#profile-error').textContent === '',
+      () => document.querySelector('#prof-oven-times').hidden && document.querySelector('#prof-error').textContent === '',
     );
   });
 
   it('draws every plot (canvases with size and non-blank pixels)', async () => {
-    await page.waitForSelector('#chart-sweep canvas'); // drawn after the first table
-    const stats = await canvasStats(page, '#view-profile');
+    await page.waitForSelector('#prof-chart-sweep canvas'); // drawn after the first table
+    const stats = await canvasStats(page, '#prof-view');
     assert.deepEqual(stats.map((s) => s.id).sort(), [
-      'chart-alignment',
-      'chart-bias',
-      'chart-misalignment',
-      'chart-scale',
-      'chart-sweep',
+      'prof-chart-alignment',
+      'prof-chart-bias',
+      'prof-chart-misalignment',
+      'prof-chart-scale',
+      'prof-chart-sweep',
     ]);
     for (const s of stats) {
       assert.ok(s.width > 200 && s.height > 100, `${s.id} has size ${s.width}x${s.height}`);
@@ -179,15 +179,15 @@ describe('profile view', () => {
   for (const bad of ['abc', '95']) {
     it(`keeps the previous table and shows a readable message for dip "${bad}"`, async () => {
       await enterDip(page, '73');
-      const before = await page.textContent('#params-table tbody');
+      const before = await page.textContent('#prof-params-table tbody');
       await enterDip(page, bad);
-      const msg = await page.textContent('#profile-error');
+      const msg = await page.textContent('#prof-error');
       assert.match(msg, /dip/i);
       assert.match(msg, bad === '95' ? /between -90° and 90°/ : /cannot read "abc"/);
       assert.match(msg, /still for δ = 73\.00°/);
-      assert.equal(await page.textContent('#params-table tbody'), before);
-      assert.equal(await page.inputValue('#dip'), bad, 'the input keeps what the user typed');
-      assert.ok(await page.isVisible('#profile-error'));
+      assert.equal(await page.textContent('#prof-params-table tbody'), before);
+      assert.equal(await page.inputValue('#prof-dip'), bad, 'the input keeps what the user typed');
+      assert.ok(await page.isVisible('#prof-error'));
       await page.evaluate(() => window.scrollTo(0, 0));
       if (bad === 'abc')
         await page.screenshot({
@@ -195,29 +195,29 @@ describe('profile view', () => {
           clip: { x: 0, y: 0, width: 1360, height: 700 },
         });
       await enterDip(page, '73');
-      assert.equal(await page.textContent('#profile-error'), '');
+      assert.equal(await page.textContent('#prof-error'), '');
     });
   }
 
   it('fills the dip from a location and shows the model, validity, field and declination', async () => {
-    await page.fill('#date', '2026-06-01');
-    await page.click('#use-location');
-    await page.waitForFunction(() => /WMM/.test(document.querySelector('#field-info').textContent));
-    const info = await page.textContent('#field-info');
+    await page.fill('#prof-date', '2026-06-01');
+    await page.click('#prof-use-location');
+    await page.waitForFunction(() => /WMM/.test(document.querySelector('#prof-field-info').textContent));
+    const info = await page.textContent('#prof-field-info');
     assert.match(info, /WMM\d{4} \(valid \d{4}-\d\d-\d\d to \d{4}-\d\d-\d\d\)/);
     assert.match(info, /dip 7\d\.\d\d° ± /);
     assert.match(info, /total field [\d\u2009]+\s*nT/);
     assert.match(info, /declination \d+\.\d\d° [EW]/);
-    const dip = Number(await page.inputValue('#dip'));
+    const dip = Number(await page.inputValue('#prof-dip'));
     assert.ok(dip > 70 && dip < 76, `EGF dip ${dip}`);
     assert.equal((await readProfile(page)).dip, dip);
   });
 
   it('shows the model-validity message for a date outside the model', async () => {
-    await page.fill('#date', '2040-01-01');
-    await page.click('#use-location');
-    assert.match(await page.textContent('#profile-error'), /^Location: date: 2040-01-01 is outside/);
-    await page.fill('#date', '2026-06-01');
+    await page.fill('#prof-date', '2040-01-01');
+    await page.click('#prof-use-location');
+    assert.match(await page.textContent('#prof-error'), /^Location: date: 2040-01-01 is outside/);
+    await page.fill('#prof-date', '2026-06-01');
     await enterDip(page, '73');
   });
 
@@ -236,7 +236,7 @@ describe('profile view', () => {
   });
 
   it('is keyboard reachable: every control is focusable and labelled', async () => {
-    const unlabelled = await page.$$eval('#view-profile input, #view-profile button', (els) =>
+    const unlabelled = await page.$$eval('#prof-view input, #prof-view button', (els) =>
       els
         .filter((e) => !(e.labels?.length || e.getAttribute('aria-label') || e.textContent.trim()))
         .map((e) => e.id || e.outerHTML),
@@ -262,7 +262,7 @@ describe('profile view', () => {
       'lon',
       'height',
       'date',
-      'use-location',
+      'prof-use-location',
       'dwell',
       'rate',
       'opt-on',
@@ -275,9 +275,9 @@ describe('profile view', () => {
     await page.focus('#tab-profile');
     await page.keyboard.press('ArrowRight');
     assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-calibrate');
-    assert.ok(await page.isVisible('#view-calibrate'));
+    assert.ok(await page.isVisible('#cal-view'));
     await page.keyboard.press('ArrowLeft');
-    assert.ok(await page.isVisible('#view-profile'));
+    assert.ok(await page.isVisible('#prof-view'));
   });
 
   it('requested nothing outside its own origin and logged no errors', async () => {
@@ -292,15 +292,15 @@ describe('profile view, pairing of the two orientation sets', () => {
     const page2 = await chrome.context.newPage();
     await page2.goto(server.url);
     await page2.waitForSelector('html[data-ready="true"]');
-    assert.match(await page2.textContent('#pairing-info'), /same-axis/);
-    await page2.fill('#dip', '0');
-    await page2.press('#dip', 'Enter');
-    await page2.waitForFunction(() => document.querySelector('#pairing-info')?.textContent.includes('cross-axis'));
+    assert.match(await page2.textContent('#prof-pairing-info'), /same-axis/);
+    await page2.fill('#prof-dip', '0');
+    await page2.press('#prof-dip', 'Enter');
+    await page2.waitForFunction(() => document.querySelector('#prof-pairing-info')?.textContent.includes('cross-axis'));
     // the paper's rule dilutes the scale factors by 50 % at the equator; the cross-axis pairing by 0
-    assert.match(await page2.textContent('#max-scale'), /^50\.0\s%paired 0\.0\s%$/);
+    assert.match(await page2.textContent('#prof-max-scale'), /^50\.0\s%paired 0\.0\s%$/);
     assert.equal(await page2.textContent('tr[data-param="m_xx"] [data-col="paired-dilution"]'), '0.0\u00a0%');
-    await page2.waitForSelector('#chart-sweep .u-legend .u-series');
-    const legend = await page2.$$eval('#chart-sweep .u-legend .u-series', (s) => s.map((x) => x.textContent.trim()));
+    await page2.waitForSelector('#prof-chart-sweep .u-legend .u-series');
+    const legend = await page2.$$eval('#prof-chart-sweep .u-legend .u-series', (s) => s.map((x) => x.textContent.trim()));
     assert.ok(
       legend.some((l) => l.includes('(cross-axis pairing)')),
       legend.join(' | '),

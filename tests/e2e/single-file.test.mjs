@@ -35,7 +35,7 @@ describe('single-file build from file://', () => {
     await enterDip(page, "61°50'");
     assert.deepEqual((await readProfile(page)).maxima, { scale: 5.9, misalignment: 11.8, bias: 3.0, alignment: 3.0 });
     await enterDip(page, '73');
-    const stats = await canvasStats(page, '#view-profile');
+    const stats = await canvasStats(page, '#prof-view');
     assert.equal(stats.length, 5);
     for (const s of stats) assert.ok(s.width > 200 && s.painted > 500 && s.colours > 5, JSON.stringify(s));
     await page.screenshot({ path: screenshotPath('single-file-profile'), fullPage: true });
@@ -50,24 +50,24 @@ describe('single-file build from file://', () => {
 
   it('calibrates in its worker (Load example and an uploaded file)', async () => {
     await page.click('#tab-calibrate');
-    await page.click('#load-example');
+    await page.click('#cal-load-example');
     await page.waitForFunction(
-      () => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden,
+      () => document.querySelector('#cal-progress').hidden && !document.querySelector('#cal-results').hidden,
       null,
       { timeout: 30000 },
     );
-    assert.equal(await page.textContent('#calib-error'), '');
-    assert.match(await page.textContent('#calib-source'), /12 rows with table angles; steps run sf za xa/);
-    await page.fill('#c-g', '9.80665');
-    await page.fill('#c-g-axes', '-Y+Z-X');
-    await page.fill('#c-h-axes', '+X-Z+Y');
-    await page.setInputFiles('#file', `${FIXTURES}/sap6-BB.csv`);
+    assert.equal(await page.textContent('#cal-error'), '');
+    assert.match(await page.textContent('#cal-source'), /12 rows with table angles; steps run sf za xa/);
+    await page.fill('#cal-g', '9.80665');
+    await page.fill('#cal-g-axes', '-Y+Z-X');
+    await page.fill('#cal-h-axes', '+X-Z+Y');
+    await page.setInputFiles('#cal-file', `${FIXTURES}/sap6-BB.csv`);
     await page.waitForFunction(
-      () => document.querySelector('#calib-source').textContent.startsWith('sap6-BB.csv'),
+      () => document.querySelector('#cal-source').textContent.startsWith('sap6-BB.csv'),
       null,
       { timeout: 30000 },
     );
-    const stats = await canvasStats(page, '#view-calibrate');
+    const stats = await canvasStats(page, '#cal-view');
     assert.equal(stats.length, 4, 'modulus, residual, roll and dip');
     for (const s of stats) assert.ok(s.width > 200 && s.painted > 300 && s.colours > 5, JSON.stringify(s));
     await page.screenshot({ path: screenshotPath('single-file-calibrate'), fullPage: true });
@@ -76,14 +76,14 @@ describe('single-file build from file://', () => {
   it('runs the accuracy, Monte Carlo and optimizer tasks in its worker', async () => {
     await page.click('#tab-accuracy');
     await page.waitForFunction(() => document.querySelector('#acc-dip').textContent === '73.00°');
-    assert.equal(await page.textContent('#pred-table tr[data-param="m_xx"] [data-col="g-ratio-time"]'), '0.990');
-    await page.fill('#mc-runs', '50');
-    await page.click('#mc-run');
-    await page.waitForFunction(() => document.querySelector('#mc-progress').hidden, null, { timeout: 30000 });
-    assert.equal(await page.textContent('#mc-runs-done'), '50');
+    assert.equal(await page.textContent('#acc-pred-table tr[data-param="m_xx"] [data-col="g-ratio-time"]'), '0.990');
+    await page.fill('#acc-mc-runs', '50');
+    await page.click('#acc-mc-run');
+    await page.waitForFunction(() => document.querySelector('#acc-mc-progress').hidden, null, { timeout: 30000 });
+    assert.equal(await page.textContent('#acc-mc-runs-done'), '50');
     await page.click('#tab-profile');
     await page.check('#opt-on');
-    await page.waitForFunction(() => document.querySelectorAll('#list-optimized tbody tr').length === 12, null, {
+    await page.waitForFunction(() => document.querySelectorAll('#opt-list tbody tr').length === 12, null, {
       timeout: 30000,
     });
     await page.uncheck('#opt-on'); // stops the 37-dip chart

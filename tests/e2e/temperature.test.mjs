@@ -42,8 +42,8 @@ const coreReport = (options = {}) =>
   }, options);
 
 async function coverage(low, high) {
-  await page.fill('#job-low', String(low));
-  await page.fill('#job-high', String(high));
+  await page.fill('#temp-job-low', String(low));
+  await page.fill('#temp-job-high', String(high));
   await page.waitForFunction(
     ([l, h]) => document.querySelector('#temp-coverage').textContent.includes(`${l}–${h}`),
     [low, high],
@@ -54,17 +54,17 @@ async function coverage(low, high) {
 
 describe('temperature panel', () => {
   it('calibrates the oven example and shows the model the core chose: order and why, range, T_ref', async () => {
-    await page.selectOption('#example-kind', 'oven');
-    assert.match(await page.textContent('#example-hint'), /25, 60, 95, 130 and 165 °C/);
-    await page.click('#load-example');
+    await page.selectOption('#cal-example-kind', 'oven');
+    assert.match(await page.textContent('#cal-example-hint'), /25, 60, 95, 130 and 165 °C/);
+    await page.click('#cal-load-example');
     await settled(page);
-    assert.equal(await page.textContent('#calib-error'), '');
+    assert.equal(await page.textContent('#cal-error'), '');
     assert.match(
-      await page.textContent('#calib-source'),
+      await page.textContent('#cal-source'),
       /^oven example \(simulated, 5 set-points\) — 60 rows with table angles/,
     );
-    assert.ok(await page.isVisible('#temperature'));
-    assert.equal(await page.textContent('#temperature-title'), 'Temperature');
+    assert.ok(await page.isVisible('#temp-panel'));
+    assert.equal(await page.textContent('#temp-title'), 'Temperature');
     const t = await coreReport();
     for (const s of SENSORS) {
       assert.equal(await dd(s, 'order'), String(t[s].order));
@@ -117,14 +117,14 @@ describe('temperature panel', () => {
       }
     }
     assert.equal(charts, 18);
-    const drew = await assertDrew(page, '#temperature');
+    const drew = await assertDrew(page, '#temp-panel');
     assert.equal(drew.length, 18, drew.join(' '));
     assert.match(
       await page.getAttribute('#temp-accelerometer-m_xx', 'aria-label'),
       /Accelerometer m_xx \(field units \/ raw unit\) versus temperature/,
     );
     await page.screenshot({ path: screenshotPath('temperature-oven'), fullPage: true });
-    await page.locator('#temperature').screenshot({ path: screenshotPath('temperature-panel') });
+    await page.locator('#temp-panel').screenshot({ path: screenshotPath('temperature-panel') });
   });
 
   it("lists the coefficients p0…pk ± standard error; Copy and Download give the core's coefficient CSV", async () => {
@@ -142,7 +142,7 @@ describe('temperature panel', () => {
         for (const v of r.slice(1)) assert.match(v, /±/);
       }
     }
-    const dl = await readDownload(page, '#download-temp-coefficients');
+    const dl = await readDownload(page, '#temp-download');
     assert.equal(dl.name, 'drillcal-oven-example-coefficients.csv');
     const expected = await page.evaluate(async () => {
       const core = await import('./pkg/drillcal.js');
@@ -165,11 +165,11 @@ describe('temperature panel', () => {
       /,p1,p1_std_err/,
     );
     assert.equal(
-      (await readDownload(page, '#download-coefficients')).text,
+      (await readDownload(page, '#cal-download-coefficients')).text,
       expected,
       'the button beside Download JSON gives the same',
     );
-    await page.click('#copy-coefficients');
+    await page.click('#temp-copy');
     await page.waitForFunction(() => document.querySelector('#temp-copy-status').textContent !== '');
     assert.equal(await page.textContent('#temp-copy-status'), 'Copied the coefficients (CSV) to the clipboard.');
     assert.equal(await page.evaluate(() => navigator.clipboard.readText()), expected);
@@ -183,7 +183,7 @@ describe('temperature panel', () => {
     const inside = await coverage(30, 160);
     assert.doesNotMatch(inside, /outside/);
     assert.match(inside, /^✓ The job's 30–160\s°C lies inside the calibrated range/);
-    await page.locator('#temperature .temp-job').screenshot({ path: screenshotPath('temperature-job-inside') });
+    await page.locator('#temp-panel .temp-job').screenshot({ path: screenshotPath('temperature-job-inside') });
   });
 
   it('has no serious or critical axe violations with the panel shown', async () => {
@@ -191,7 +191,7 @@ describe('temperature panel', () => {
   });
 
   it('takes the temperature order and T_ref from the options', async () => {
-    await page.selectOption('#c-temp-order', '1'); // a choice: runs again at once
+    await page.selectOption('#cal-temp-order', '1'); // a choice: runs again at once
     await page.waitForFunction(
       () => document.querySelector('#temp-summary [data-key="order"]')?.textContent === '1',
       null,
@@ -203,28 +203,28 @@ describe('temperature panel', () => {
       4,
       'parameter, unit, p0, p1',
     );
-    await page.fill('#c-temp-ref', '95');
-    await page.click('#recalibrate');
+    await page.fill('#cal-temp-ref', '95');
+    await page.click('#cal-recalibrate');
     await page.waitForFunction(
       () => document.querySelector('#temp-summary [data-key="ref_c"]')?.textContent.startsWith('95.0'),
       null,
       { timeout: 30000 },
     );
     await settled(page);
-    assert.match(await page.textContent('#calib-table tbody'), /at Tref = 95\.0\s°C/);
+    assert.match(await page.textContent('#cal-table tbody'), /at Tref = 95\.0\s°C/);
     const t = await coreReport({ temp_order: 1, temp_ref_c: 95 });
     assert.equal(await dd('magnetometer', 'order_reason'), t.magnetometer.order_reason);
-    await page.selectOption('#c-temp-order', '');
-    await page.fill('#c-temp-ref', '25');
+    await page.selectOption('#cal-temp-order', '');
+    await page.fill('#cal-temp-ref', '25');
     await settled(page);
   });
 
   it('hides the panel for a run without temperatures (the table example)', async () => {
-    await page.selectOption('#example-kind', 'table');
-    await page.click('#load-example');
-    await page.waitForFunction(() => document.querySelector('#temperature').hidden, null, { timeout: 30000 });
+    await page.selectOption('#cal-example-kind', 'table');
+    await page.click('#cal-load-example');
+    await page.waitForFunction(() => document.querySelector('#temp-panel').hidden, null, { timeout: 30000 });
     await settled(page);
-    assert.match(await page.textContent('#calib-source'), /^example \(simulated\) — 12 rows/);
+    assert.match(await page.textContent('#cal-source'), /^example \(simulated\) — 12 rows/);
   });
 
   it('requested nothing outside its own origin and logged no errors', async () => {

@@ -65,7 +65,7 @@ describe('Well panel', () => {
     assert.equal(paths.length, 1 + 2 * n);
     assert.equal(paths.filter((p) => p.dash).length, n);
     assert.ok(paths.every((p) => p.n >= 2));
-    const drawn = await canvasStats(page, '#view-well');
+    const drawn = await canvasStats(page, '#well-view');
     assert.equal(drawn.length, 3, JSON.stringify(drawn));
     for (const c of drawn) assert.ok(c.colours > 3 && c.painted > 100, `${c.id} drawn: ${JSON.stringify(c)}`);
     // both models along MD: four series on the σ chart, two on the semi-major one

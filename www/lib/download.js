@@ -25,9 +25,10 @@ export async function copyText(text) {
 
 /**
  * Wires the [data-download=kind] and [data-copy=kind] buttons of an orientation list;
- * `get()` gives { rows, csv, filename }, or null while there is no list.
+ * `get()` gives { rows, csv, filename }, or null while there is no list; `status` (an
+ * element) says what a copy did.
  */
-export function listButtons(kind, get) {
+export function listButtons(kind, get, status) {
   $(`[data-download="${kind}"]`).addEventListener('click', () => {
     const l = get();
     if (l) download(l.filename, l.csv);
@@ -37,9 +38,9 @@ export function listButtons(kind, get) {
     if (!l) return;
     try {
       await copyText(l.csv);
-      $('#copy-status').textContent = `Copied the ${kind} list (${l.rows} rows, CSV) to the clipboard.`;
+      status.textContent = `Copied the ${kind} list (${l.rows} rows, CSV) to the clipboard.`;
     } catch (err) {
-      $('#copy-status').textContent = `Copy failed: ${err.message}`;
+      status.textContent = `Copy failed: ${err.message}`;
     }
   });
 }

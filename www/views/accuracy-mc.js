@@ -11,27 +11,27 @@ export const noiseText = (o) => `σ_g = ${plain(o.noise_g)}, σ_h = ${plain(o.no
 /** The dip (the shared state's) and the noise the fields say. */
 export const inputs = (view) => ({
   dip: view.state.get('dip'),
-  options: { noise_g: numberIn('#noise-g'), noise_h: numberIn('#noise-h') },
+  options: { noise_g: numberIn('#acc-noise-g'), noise_h: numberIn('#acc-noise-h') },
 });
 
 export function runMonteCarlo(view) {
   const { dip, options } = inputs(view);
-  const raw = $('#mc-runs').value.trim();
+  const raw = $('#acc-mc-runs').value.trim();
   const runs = raw === '' ? NaN : Number(raw);
-  showAlert($('#mc-error'), '');
+  showAlert($('#acc-mc-error'), '');
   if (!(Number.isInteger(runs) && runs >= 1))
-    return showAlert($('#mc-error'), `Runs: must be a whole number ≥ 1, got "${raw}".`);
+    return showAlert($('#acc-mc-error'), `Runs: must be a whole number ≥ 1, got "${raw}".`);
   let dipDeg;
   try {
     dipDeg = view.core.wasm.parseDip(dip);
   } catch (err) {
-    return showAlert($('#mc-error'), sentence(err.message));
+    return showAlert($('#acc-mc-error'), sentence(err.message));
   }
   view.mcTask?.cancel();
-  const bar = $('#mc-progress-bar');
-  const label = $('#mc-progress-label');
-  $('#mc-progress').hidden = false;
-  $('#mc-run').disabled = true;
+  const bar = $('#acc-mc-progress-bar');
+  const label = $('#acc-mc-progress-label');
+  $('#acc-mc-progress').hidden = false;
+  $('#acc-mc-run').disabled = true;
   bar.value = 0;
   label.textContent = `0 of ${runs} runs…`;
   const task = view.tasks.run(
@@ -54,14 +54,14 @@ export function runMonteCarlo(view) {
       },
       (err) => {
         if (view.mcTask !== task) return;
-        showAlert($('#mc-error'), err.cancelled ? 'Cancelled.' : sentence(err.message));
+        showAlert($('#acc-mc-error'), err.cancelled ? 'Cancelled.' : sentence(err.message));
       },
     )
     .finally(() => {
       if (view.mcTask !== task) return;
       view.mcTask = null;
-      $('#mc-progress').hidden = true;
-      $('#mc-run').disabled = false;
+      $('#acc-mc-progress').hidden = true;
+      $('#acc-mc-run').disabled = false;
     });
 }
 
@@ -69,12 +69,12 @@ function renderMonteCarlo(view) {
   const { r, ms, dipDeg, options } = view.lastMc;
   const names = view.last?.c.parameters ?? [];
   const attitudes = view.last?.c.attitudes ?? [];
-  $('#mc-empty').hidden = true;
-  $('#mc-results').hidden = false;
-  $('#mc-results').classList.toggle('stale', !!view.last && view.lastMc.key !== accKey(view.last));
-  $('#mc-summary').innerHTML =
-    `<strong id="mc-runs-done">${r.runs}</strong> runs at δ = ${deg(dipDeg, 2)}, ${noiseText(options)} in ${seconds(ms)}. ` +
-    `Worst |observed / predicted − 1| over the 48 parameter values: <strong id="mc-worst">${pct(100 * r.worst_relative_deviation)}</strong> ` +
+  $('#acc-mc-empty').hidden = true;
+  $('#acc-mc-results').hidden = false;
+  $('#acc-mc-results').classList.toggle('stale', !!view.last && view.lastMc.key !== accKey(view.last));
+  $('#acc-mc-summary').innerHTML =
+    `<strong id="acc-mc-runs-done">${r.runs}</strong> runs at δ = ${deg(dipDeg, 2)}, ${noiseText(options)} in ${seconds(ms)}. ` +
+    `Worst |observed / predicted − 1| over the 48 parameter values: <strong id="acc-mc-worst">${pct(100 * r.worst_relative_deviation)}</strong> ` +
     `<span class="hint">(sampling scatter of one ratio ≈ 1/√(2N) = ${pct(100 * r.ratio_scatter)})</span>`;
   const off = `more than ${pct(100 * r.ratio_tolerance)} from the prediction`;
   const ratio = (q, isOff) => (isOff ? `<span class="off" title="${off}">${fixed(q, 2)} ≠</span>` : fixed(q, 2));
@@ -97,12 +97,12 @@ function renderMonteCarlo(view) {
       );
     });
   }
-  $('#mc-table tbody').innerHTML = rows.join('');
+  $('#acc-mc-table tbody').innerHTML = rows.join('');
   const surveyCell = (p, i, j) => {
     const [o, q, isOff] = [r.survey_observed_rms_deg, r.survey_ratio, r.survey_ratio_off].map((a) => a[p][i][j]);
     return `<td${j === 0 ? ' class="sep"' : ''}${isOff ? ' class="off-cell"' : ''}>${sig(o, 3)}° <small>(${ratio(q, isOff)})</small></td>`;
   };
-  $('#mc-survey-table tbody').innerHTML = attitudes
+  $('#acc-mc-survey-table tbody').innerHTML = attitudes
     .map((a, i) => {
       const cells = [0, 1].map((p) => [0, 1, 2].map((j) => surveyCell(p, i, j)).join('')).join('');
       return `<tr><th scope="row">${fixed(a.inclination_deg, 0)}° / ${fixed(a.azimuth_deg, 0)}° / ${fixed(a.toolface_deg, 0)}°</th>${cells}</tr>`;

@@ -11,7 +11,7 @@ const ratioCell = (v, col) => `<td data-col="${col}" class="ratio${v > 1 ? ' up'
 function drawRatioChart(view, { result: w }) {
   const value = (_u, v) => (v == null ? '—' : fixed(v, 3));
   const dip = view.last.c.dip_deg;
-  drawChart('chart-ratio', {
+  drawChart('acc-chart-ratio', {
     series: [
       { label: 'accelerometer, worst sensor-frame σ', stroke: COLORS[0], width: 2.5, value },
       { label: 'magnetometer, worst sensor-frame σ', stroke: COLORS[1], width: 2.5, value },
@@ -69,9 +69,9 @@ function render(view) {
   $('#acc-dip').textContent = deg(c.dip_deg, 2);
   const [nd, nc] = [c.dual.orientations, c.common_equal_dwell.orientations];
   $('#acc-meta').textContent = `${noiseText(options)}; computed in ${seconds(ms)}`;
-  $('#fair-dwell').innerHTML =
+  $('#acc-fair-dwell').innerHTML =
     `The same time per orientation: the common profile (${c.pairing} pairing) takes ${nc} readings, the dual ${nd}, so its σ is larger — about √(${nd}/${nc}) when the dilution is small.`;
-  $('#fair-time').innerHTML =
+  $('#acc-fair-time').innerHTML =
     `The same total dwell: the common profile dwells ${plain(c.dwell_factor)}× longer per orientation, so its reading noise is σ·√(${nc}/${nd}). Table moves are not counted.`;
   const rows = [];
   c.parameters.forEach((name, k) => {
@@ -91,11 +91,11 @@ function render(view) {
       .join('');
     rows.push(`<tr data-param="${esc(name)}"><th scope="row">${paramHtml(name)}</th>${cells}</tr>`);
   });
-  $('#pred-table tbody').innerHTML = rows.join('');
+  $('#acc-pred-table tbody').innerHTML = rows.join('');
 
   const d3 = (v) => (v == null || !Number.isFinite(v) ? '—' : `${sig(v, 3)}°`);
   const trio = (a, cls = '') => a.map((v, i) => `<td${i === 0 ? ' class="sep"' : ''}${cls}>${d3(v)}</td>`).join('');
-  $('#survey-table tbody').innerHTML = c.attitudes
+  $('#acc-survey-table tbody').innerHTML = c.attitudes
     .map(
       (a, i) => `<tr data-attitude="${i}">
     <td>${deg(a.inclination_deg, 0)}</td><td>${deg(a.azimuth_deg, 0)}</td><td>${deg(a.toolface_deg, 0)}</td>
@@ -103,11 +103,11 @@ function render(view) {
     )
     .join('');
   const ratios = (r) => r.map((v, i) => `<td${i === 0 ? ' class="sep"' : ''}>${fixed(v, 3)}</td>`).join('');
-  $('#survey-table tfoot').innerHTML =
+  $('#acc-survey-table tfoot').innerHTML =
     `<tr><th scope="row" colspan="3">RMS over the attitudes</th>${trio(c.dual.survey_rms_deg)}${trio(c.common_equal_dwell.survey_rms_deg)}${trio(c.common_equal_time.survey_rms_deg)}</tr>` +
     `<tr data-row="survey-ratio"><th scope="row" colspan="3">Ratio common / dual (RMS)</th><td class="sep" colspan="3"></td>${ratios(c.ratio_equal_dwell.survey)}${ratios(c.ratio_equal_time.survey)}</tr>`;
   $('#acc-print-title').textContent = `drillcal accuracy — δ = ${deg(c.dip_deg, 2)}, ${noiseText(options)}`;
-  $('#mc-results').classList.toggle('stale', !!view.lastMc && view.lastMc.key !== accKey(view.last));
+  $('#acc-mc-results').classList.toggle('stale', !!view.lastMc && view.lastMc.key !== accKey(view.last));
 }
 
 function drawRatio(view, options) {
@@ -115,7 +115,7 @@ function drawRatio(view, options) {
   const have = view.ratioSweeps.get(key);
   if (have?.result) return drawRatioChart(view, have);
   if (have?.promise) return; // running: it draws when done
-  emptyChart('chart-ratio', 'Computing the ratio at 37 dips…');
+  emptyChart('acc-chart-ratio', 'Computing the ratio at 37 dips…');
   const promise = view.tasks.run('accuracySweep', { n: 37, options });
   view.ratioSweeps.set(key, { promise });
   promise.then(
@@ -126,34 +126,34 @@ function drawRatio(view, options) {
     },
     (err) => {
       view.ratioSweeps.delete(key);
-      emptyChart('chart-ratio', `Cannot compute the sweep: ${err.message}`);
+      emptyChart('acc-chart-ratio', `Cannot compute the sweep: ${err.message}`);
     },
   );
 }
 
 function wire(view) {
   const state = view.state;
-  $('#a-dip').value = state.get('dip');
+  $('#acc-dip-field').value = state.get('dip');
   const later = debounce(() => {
     view.dirty = true;
     if (view.isShown()) compute(view);
   }, 300);
-  $('#accuracy-form').addEventListener('submit', (e) => {
+  $('#acc-form').addEventListener('submit', (e) => {
     e.preventDefault();
     compute(view);
   });
-  $('#a-dip').addEventListener('input', () => {
-    state.set('dip', $('#a-dip').value, 'accuracy');
+  $('#acc-dip-field').addEventListener('input', () => {
+    state.set('dip', $('#acc-dip-field').value, 'accuracy');
     later();
   });
   const follow = (dip) => {
-    $('#a-dip').value = dip;
+    $('#acc-dip-field').value = dip;
     view.dirty = true;
   };
   state.subscribe('dip', follow, 'accuracy');
-  for (const id of ['#noise-g', '#noise-h']) $(id).addEventListener('input', later);
-  $('#mc-run').addEventListener('click', () => runMonteCarlo(view));
-  $('#mc-cancel').addEventListener('click', () => view.mcTask?.cancel());
+  for (const id of ['#acc-noise-g', '#acc-noise-h']) $(id).addEventListener('input', later);
+  $('#acc-mc-run').addEventListener('click', () => runMonteCarlo(view));
+  $('#acc-mc-cancel').addEventListener('click', () => view.mcTask?.cancel());
 }
 
 /** Mounts the view; its dip is state 'dip' (shared with Profile). isShown(): whether it is on screen. */

@@ -7,7 +7,7 @@ import { coefficientsCsvOf } from './temperature.js';
 
 /** Wires the download buttons to `view` (calibrate.js's state); baseName() names the files. */
 export function wireDownloads(view, baseName) {
-  $('#download-json').addEventListener('click', () => {
+  $('#cal-download-json').addEventListener('click', () => {
     if (!view.lastReport) return;
     const calibration = calibrationOf(view.lastReport);
     download(`${baseName()}-calibration.json`, `${JSON.stringify(calibration, null, 2)}\n`, 'application/json');
@@ -17,14 +17,14 @@ export function wireDownloads(view, baseName) {
     try {
       download(`${baseName()}-coefficients.csv`, coefficientsCsvOf(view.core, view.lastReport));
     } catch (err) {
-      showAlert($('#calib-error'), `Cannot write the coefficients: ${err.message}`);
+      showAlert($('#cal-error'), `Cannot write the coefficients: ${err.message}`);
     }
   };
-  $('#download-coefficients').addEventListener('click', coefficients);
-  $('#download-temp-coefficients').addEventListener('click', coefficients);
+  $('#cal-download-coefficients').addEventListener('click', coefficients);
+  $('#temp-download').addEventListener('click', coefficients);
   // the corrected CSV of a long file: the same file and options once more, with the CSV
-  $('#download-corrected').addEventListener('click', async () => {
-    const [report, source, button] = [view.lastReport, view.reportSource, $('#download-corrected')];
+  $('#cal-download-corrected').addEventListener('click', async () => {
+    const [report, source, button] = [view.lastReport, view.reportSource, $('#cal-download-corrected')];
     if (typeof report?.corrected_csv === 'string') return download(`${baseName()}-corrected.csv`, report.corrected_csv);
     if (source?.kind !== 'file' || !view.worker) return;
     const label = button.textContent;
@@ -38,7 +38,7 @@ export function wireDownloads(view, baseName) {
       );
       if (view.lastReport === report) download(`${baseName()}-corrected.csv`, result.report.corrected_csv);
     } catch (err) {
-      if (!err.cancelled) showAlert($('#calib-error'), `Cannot write the corrected CSV: ${err.message}`);
+      if (!err.cancelled) showAlert($('#cal-error'), `Cannot write the corrected CSV: ${err.message}`);
     } finally {
       button.textContent = label;
       button.disabled = false;

@@ -50,7 +50,7 @@ export function drawQuality(r) {
       series.push(markers(OUT, 13, dipText));
       data.push(atOut('dip_deg'));
     }
-    drawChart('chart-dip', {
+    drawChart('cal-chart-dip', {
       series,
       data,
       marks: { hlines: hl },
@@ -58,16 +58,16 @@ export function drawQuality(r) {
       y: { label: 'dip (°)' },
     });
     document
-      .getElementById('chart-dip')
+      .getElementById('cal-chart-dip')
       .insertAdjacentHTML(
         'beforeend',
         `<p class="chart-note"><span class="key-line dashed"></span>mean ${deg(q.dip_mean_deg, 2)} <span class="key-line"></span>used ${deg(r.dip_used_deg, 2)}</p>`,
       );
-    const [mean, used] = $$('#chart-dip .key-line');
+    const [mean, used] = $$('#cal-chart-dip .key-line');
     mean.style.borderColor = COLORS[2]; // CSSOM, not a style attribute: the CSP allows no inline styles
     used.style.borderColor = '#555';
-  } else emptyChart('chart-dip', 'The dip needs both sensors in the file.');
-  note('#note-dip', r);
+  } else emptyChart('cal-chart-dip', 'The dip needs both sensors in the file.');
+  note('#cal-note-dip', r);
 }
 
 // the rows left out, in words: the chart's marks are not the only carrier
@@ -85,8 +85,8 @@ function note(sel, r, how = '') {
 // every row's largest residual in robust σ against the limit the core tests with
 function drawResidual(r, _q, rows, lines, dots, xRow) {
   if (!rows.some((w) => w.residual_sigma != null)) {
-    emptyChart('chart-residual', 'The report has no per-row residuals.');
-    $('#note-residual').textContent = '';
+    emptyChart('cal-chart-residual', 'The report has no per-row residuals.');
+    $('#cal-note-residual').textContent = '';
     return;
   }
   const limit = r.gross_error_limit_sigma; // the core's limit for this file (5, higher in long files)
@@ -104,7 +104,7 @@ function drawResidual(r, _q, rows, lines, dots, xRow) {
     series.push(markers(KEPT, 10, sigmaText));
     data.push(rows.map((w) => (kept.has(w.line) ? (w.residual_sigma ?? null) : null)));
   }
-  drawChart('chart-residual', {
+  drawChart('cal-chart-residual', {
     series,
     data,
     marks: {
@@ -124,8 +124,8 @@ function drawResidual(r, _q, rows, lines, dots, xRow) {
   const keptText = kept.size
     ? ` ◆ beyond the limit but kept (“Leave suspected gross errors out” unchecked): line${kept.size > 1 ? 's' : ''} ${[...kept].slice(0, 8).join(', ')}.`
     : '';
-  note('#note-residual', r);
-  $('#note-residual').insertAdjacentHTML(
+  note('#cal-note-residual', r);
+  $('#cal-note-residual').insertAdjacentHTML(
     'beforeend',
     `${keptText}${untested ? ` ${untested} row${untested > 1 ? 's' : ''} without a residual (the fit rests on ${untested > 1 ? 'them' : 'it'} alone: untestable).` : ''}${limit == null ? '' : ` Dashed red: the ${fixed(limit, 1)}${NB}σ limit.`}`,
   );
@@ -135,7 +135,7 @@ function drawResidual(r, _q, rows, lines, dots, xRow) {
 function drawRoll(q, rows, lines) {
   const byLine = new Map(rows.map((w, i) => [lines[i], w]));
   const groups = q.roll_groups ?? [];
-  if (!groups.length) return emptyChart('chart-roll', 'No roll groups in this file (a group column marks roll tests).');
+  if (!groups.length) return emptyChart('cal-chart-roll', 'No roll groups in this file (a group column marks roll tests).');
   const n = Math.max(...groups.map((g) => g.lines.length));
   const rs = [];
   const rd = [Array.from({ length: n }, (_, i) => i + 1)];
@@ -160,12 +160,12 @@ function drawRoll(q, rows, lines) {
       if (out.some((v) => v != null)) rings.push(out);
     }
   }
-  if (!rs.length) return emptyChart('chart-roll', 'The roll groups have no inclinations.');
+  if (!rs.length) return emptyChart('cal-chart-roll', 'The roll groups have no inclinations.');
   for (const out of rings) {
     rs.push(markers(OUT, 13, degText));
     rd.push(out);
   }
-  drawChart('chart-roll', {
+  drawChart('cal-chart-roll', {
     series: rs,
     data: rd,
     marks: { hlines: [{ y: 0, color: '#888' }] },
@@ -203,8 +203,8 @@ function drawModulus(r, q, rows, lines, dots, xRow) {
   add('h_modulus_error_raw', 'h before', '#efb27f', 1.2, [4, 3], hScale);
   add('h_modulus_error', 'h after', COLORS[1], 2.2, undefined, hScale);
   if (!s.length || !rows.length) {
-    emptyChart('chart-modulus', 'No modulus errors in the report.');
-    return note('#note-modulus', r);
+    emptyChart('cal-chart-modulus', 'No modulus errors in the report.');
+    return note('#cal-note-modulus', r);
   }
   // the ring sits on the corrected modulus of the triad the row was left out for
   const triadOf = new Map((r.excluded_rows ?? []).map((e) => [e.line, e.triad]));
@@ -222,7 +222,7 @@ function drawModulus(r, q, rows, lines, dots, xRow) {
     y: { label: g ? '|g| − G (units of G)' : '|h| − H (units of H)' },
     ...(g && h ? { y2: { label: '|h| − H (units of H)' } } : {}),
   };
-  drawChart('chart-modulus', {
+  drawChart('cal-chart-modulus', {
     series: s,
     data: d,
     marks: { hlines: [{ y: 0, color: '#888' }, ...(g && h ? [{ y: 0, color: '#888', scale: 'y2' }] : [])] },
@@ -230,6 +230,6 @@ function drawModulus(r, q, rows, lines, dots, xRow) {
     ...axes,
   });
   const sides = `${g && h ? ' g against the left axis, h against the right;' : ''} “before” hidden: its legend entry shows it.`;
-  note('#note-modulus', r, 'ring on the corrected modulus error of the triad it was left out for');
-  $('#note-modulus').insertAdjacentText('beforeend', sides);
+  note('#cal-note-modulus', r, 'ring on the corrected modulus error of the triad it was left out for');
+  $('#cal-note-modulus').insertAdjacentText('beforeend', sides);
 }

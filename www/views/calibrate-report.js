@@ -39,14 +39,14 @@ function triadCell(t, name) {
 function sourceLine(r, source, ms) {
   const steps = (r.steps_run ?? []).map((s) => `<span class="badge">${esc(s)}</span>`).join(' ');
   const exampleLink = source.exampleCsv
-    ? ' <button type="button" class="linkish" id="download-example">download the example input</button>'
+    ? ' <button type="button" class="linkish" id="cal-download-example">download the example input</button>'
     : '';
   const out = r.excluded_rows?.length ?? 0;
   const used =
     r.rows_used != null && r.rows_used !== r.rows
       ? `, ${r.rows_used} used in the fit (${out} left out${out > 1 ? ' as suspected gross errors' : out ? ' as a suspected gross error' : ''})`
       : '';
-  $('#calib-source').innerHTML =
+  $('#cal-source').innerHTML =
     `<strong>${esc(source.name)}</strong> — ${r.rows} rows${used}${r.has_angles ? ' with table angles' : ', no table angles'}; steps run ${steps || '<span class="muted">none</span>'}; dip used ${deg(r.dip_used_deg, 2)}; ${(ms / 1000).toFixed(2)}${NB}s.${exampleLink}`;
 }
 
@@ -57,7 +57,7 @@ function parameters(r) {
     `<tr class="stat"><th scope="row">${label}</th>${[acc, mag].map((t) => `<td>${t ? f(t) : '—'}</td>`).join('')}</tr>`;
   const ref = [acc, mag].map((t) => t?.temperature?.ref_c).find((v) => v != null);
   const at = ref == null ? '' : ` <span class="muted small">(at T<sub>ref</sub> = ${fixed(ref, 1)}${NB}°C)</span>`;
-  $('#calib-table tbody').innerHTML =
+  $('#cal-table tbody').innerHTML =
     `<tr class="sub"><th colspan="3">scale and misalignment M (field units per raw unit)${at}</th></tr>` +
     M_NAMES.map((n) => row(paramHtml(n), n)).join('') +
     `<tr class="sub"><th colspan="3">bias b (raw units)${at}</th></tr>` +
@@ -118,10 +118,10 @@ function quality(r) {
       ['Azimuth error RMS', deg(q.azimuth_error_rms_deg, 3)],
     );
   }
-  $('#quality').innerHTML = kv.map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`).join('');
+  $('#cal-quality').innerHTML = kv.map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`).join('');
 
-  $('#excluded').hidden = !out.length;
-  $('#excluded-rows tbody').innerHTML = out
+  $('#cal-excluded').hidden = !out.length;
+  $('#cal-excluded-rows tbody').innerHTML = out
     .map(
       (e) =>
         `<tr data-line="${e.line}"><td>${e.line}</td><td>${esc(e.triad)}</td><td>${fixed(e.residual_sigma, 1)}${NB}σ</td></tr>`,
@@ -129,7 +129,7 @@ function quality(r) {
     .join('');
 
   const groups = q.roll_groups ?? [];
-  $('#roll-groups').innerHTML = groups.length
+  $('#cal-roll-groups').innerHTML = groups.length
     ? `<thead><tr><th scope="col">Roll group</th><th scope="col">rows</th><th scope="col">G spread</th><th scope="col">H spread</th></tr></thead><tbody>${groups
         .map(
           (g) =>
@@ -137,7 +137,7 @@ function quality(r) {
         )
         .join('')}</tbody>`
     : '';
-  $('#matrices').innerHTML = SENSORS.map((s) =>
+  $('#cal-matrices').innerHTML = SENSORS.map((s) =>
     r[s]?.matrix
       ? `<p>${s}</p><table class="data matrix">${r[s].matrix.map((rw) => `<tr>${rw.map((v) => `<td>${sig(v, 6)}</td>`).join('')}</tr>`).join('')}</table>`
       : '',
@@ -147,7 +147,7 @@ function quality(r) {
 /** Shows report `r` of `source` (run in `ms`); onApply takes a warning's suggested mapping. */
 export function renderReport(r, source, ms, { onApply } = {}) {
   sourceLine(r, source, ms);
-  renderWarnings($('#calib-warnings'), r.warnings ?? [], { onApply });
+  renderWarnings($('#cal-warnings'), r.warnings ?? [], { onApply });
   parameters(r);
   quality(r);
 }

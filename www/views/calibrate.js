@@ -39,20 +39,20 @@ function options() {
   const text = (id) => $(id).value.trim() || undefined;
   const num = (id) => ($(id).value.trim() === '' ? 1 : Number($(id).value));
   const meta = Object.fromEntries(
-    ['module', 'operator', 'place', 'date', 'profile'].map((k) => [k, $(`#c-${k}`).value.trim()]).filter(([, v]) => v),
+    ['module', 'operator', 'place', 'date', 'profile'].map((k) => [k, $(`#cal-${k}`).value.trim()]).filter(([, v]) => v),
   );
-  const order = $('#c-temp-order').value;
+  const order = $('#cal-temp-order').value;
   const o = {
-    dip: text('#c-dip'),
-    g: num('#c-g'),
-    h: num('#c-h'),
-    g_axes: text('#c-g-axes'),
-    h_axes: text('#c-h-axes'),
+    dip: text('#cal-dip'),
+    g: num('#cal-g'),
+    h: num('#cal-h'),
+    g_axes: text('#cal-g-axes'),
+    h_axes: text('#cal-h-axes'),
     corrected_csv: true,
     meta,
     temp_order: order === '' ? null : Number(order), // null: the core chooses
-    temp_ref_c: $('#c-temp-ref').value.trim() === '' ? undefined : Number($('#c-temp-ref').value),
-    outliers: $('#c-outliers').checked ? 'exclude' : 'keep',
+    temp_ref_c: $('#cal-temp-ref').value.trim() === '' ? undefined : Number($('#cal-temp-ref').value),
+    outliers: $('#cal-outliers').checked ? 'exclude' : 'keep',
   };
   // the core's Options as data: what is not given is left out (its default)
   return Object.fromEntries(Object.entries(o).filter(([, v]) => v !== undefined));
@@ -60,13 +60,13 @@ function options() {
 
 // the file input, the drop zone and the examples start a run
 function wireInputs(view) {
-  const input = $('#file');
+  const input = $('#cal-file');
   input.addEventListener('change', () => {
     const file = input.files[0];
     if (file) run(view, { kind: 'file', file, name: file.name });
     input.value = ''; // choosing the same file again still triggers a run
   });
-  const drop = $('#drop');
+  const drop = $('#cal-drop');
   drop.addEventListener('dragover', (e) => {
     e.preventDefault();
     drop.classList.add('over');
@@ -81,45 +81,45 @@ function wireInputs(view) {
   // a file dropped elsewhere must not navigate away (and lose the inputs)
   window.addEventListener('dragover', (e) => e.preventDefault());
   window.addEventListener('drop', (e) => e.preventDefault());
-  $('#example-kind').addEventListener('change', () => {
-    $('#example-hint').textContent = EXAMPLES[$('#example-kind').value].hint;
+  $('#cal-example-kind').addEventListener('change', () => {
+    $('#cal-example-hint').textContent = EXAMPLES[$('#cal-example-kind').value].hint;
   });
-  $('#load-example').addEventListener('click', () => {
-    const example = $('#example-kind').value;
+  $('#cal-load-example').addEventListener('click', () => {
+    const example = $('#cal-example-kind').value;
     run(view, { kind: 'example', example, name: EXAMPLES[example].name });
   });
 }
 
 function setProgress(view, stage, fraction) {
-  $('#progress').hidden = false;
+  $('#cal-progress').hidden = false;
   const k = STAGES.indexOf(stage);
-  $$('#progress [data-stage]').forEach((li, i) => {
+  $$('#cal-progress [data-stage]').forEach((li, i) => {
     li.classList.toggle('done', i < k);
     li.classList.toggle('active', i === k);
   });
-  const bar = $('#progress-bar');
+  const bar = $('#cal-progress-bar');
   const name = view.job?.source.name ?? '';
   if (stage === 'reading') {
     bar.value = 0.4 * (fraction ?? 0);
-    $('#progress-label').textContent = `Reading + parsing ${name}… ${Math.round(100 * (fraction ?? 0))}${NB}%`;
+    $('#cal-progress-label').textContent = `Reading + parsing ${name}… ${Math.round(100 * (fraction ?? 0))}${NB}%`;
   } else if (stage === 'calibrating') {
     bar.removeAttribute('value'); // indeterminate: one call into the core
-    $('#progress-label').textContent =
+    $('#cal-progress-label').textContent =
       view.job?.source.kind === 'example' ? 'Simulating and calibrating…' : 'Calibrating…';
   } else {
     bar.value = 0.9;
-    $('#progress-label').textContent = 'Drawing…';
+    $('#cal-progress-label').textContent = 'Drawing…';
   }
 }
 
 /** Calibrates `source` (a file or an example) in the worker; a newer run replaces a running one. */
 function run(view, source) {
-  if (!view.worker) return showAlert($('#calib-error'), 'The calculation core is not loaded (yet).');
+  if (!view.worker) return showAlert($('#cal-error'), 'The calculation core is not loaded (yet).');
   view.job?.promise.cancel();
   const job = { source, t0: performance.now() };
   view.job = job;
   view.lastSource = source;
-  showAlert($('#calib-error'), '');
+  showAlert($('#cal-error'), '');
   setProgress(view, 'reading', 0);
   job.options = {
     ...options(),
@@ -154,35 +154,35 @@ async function finish(view, job, result) {
     return fail(view, `Cannot show the report: ${err.message}`);
   }
   view.job = null;
-  $('#progress').hidden = true;
-  $('#recalibrate').disabled = false;
+  $('#cal-progress').hidden = true;
+  $('#cal-recalibrate').disabled = false;
 }
 
 function fail(view, message) {
   view.job = null;
-  $('#progress').hidden = true;
+  $('#cal-progress').hidden = true;
   const keep = view.lastReport ? ' The results below are from the previous run.' : '';
-  showAlert($('#calib-error'), sentence(message) + keep);
-  $('#calib-results').classList.toggle('stale', !!view.lastReport); // greyed: not what was asked for
-  $('#recalibrate').disabled = !view.lastSource;
+  showAlert($('#cal-error'), sentence(message) + keep);
+  $('#cal-results').classList.toggle('stale', !!view.lastReport); // greyed: not what was asked for
+  $('#cal-recalibrate').disabled = !view.lastSource;
 }
 
 // an axis mapping the core suggests, taken from its warning
 function applyMapping(view, { sensor, mapping }) {
-  $(sensor === 'g' ? '#c-g-axes' : '#c-h-axes').value = mapping;
+  $(sensor === 'g' ? '#cal-g-axes' : '#cal-h-axes').value = mapping;
   if (view.lastSource) run(view, view.lastSource);
 }
 
 function show(view, r, source, ms) {
   view.lastReport = r;
   view.state?.set('calibration', r, 'calibrate');
-  $('#calib-results').hidden = false;
-  $('#calib-results').classList.remove('stale');
+  $('#cal-results').hidden = false;
+  $('#cal-results').classList.remove('stale');
   const onApply = (suggested) => applyMapping(view, suggested);
   renderReport(r, source, ms, { onApply });
   renderVerdict(verdictBox(), r.verdict, { onApply });
-  $('#download-example')?.addEventListener('click', () => download(`${baseName(view)}.csv`, source.exampleCsv));
-  $('#download-corrected').disabled = typeof r.corrected_csv !== 'string' && source.kind !== 'file';
+  $('#cal-download-example')?.addEventListener('click', () => download(`${baseName(view)}.csv`, source.exampleCsv));
+  $('#cal-download-corrected').disabled = typeof r.corrected_csv !== 'string' && source.kind !== 'file';
   drawQuality(r);
   showTemperature(view, r);
 }
@@ -197,20 +197,20 @@ function cancel(view) {
   const job = view.job;
   view.job = null;
   job?.promise.cancel();
-  $('#progress').hidden = true;
-  showAlert($('#calib-error'), 'Cancelled.');
+  $('#cal-progress').hidden = true;
+  showAlert($('#cal-error'), 'Cancelled.');
 }
 
 function wire(view) {
   wireInputs(view);
   const again = () => view.lastSource && run(view, view.lastSource);
-  $('#recalibrate').addEventListener('click', again);
+  $('#cal-recalibrate').addEventListener('click', again);
   // a choice (not a typed number) takes effect at once on the last file
-  for (const id of ['#c-outliers', '#c-temp-order']) $(id).addEventListener('change', again);
-  $('#cancel').addEventListener('click', () => cancel(view));
+  for (const id of ['#cal-outliers', '#cal-temp-order']) $(id).addEventListener('change', again);
+  $('#cal-cancel').addEventListener('click', () => cancel(view));
   wireDownloads(view, () => baseName(view));
   wireTemperature(view);
-  $('#c-date').value = today();
+  $('#cal-date').value = today();
 }
 
 /** Mounts the view; calibrations run in `start`'s worker client. Each report is published
@@ -234,7 +234,7 @@ export function calibrateView({ state } = {}) {
       view.core = core;
       view.worker = worker;
       const limits = core.wasm.limits();
-      $('#drop .hint').append(
+      $('#cal-drop .hint').append(
         ` — up to ${Math.round(limits.max_bytes / 1048576)} MiB, ${limits.max_rows.toLocaleString('en-US')} rows`,
       );
     },

@@ -28,7 +28,7 @@ function optimizedCsv(list) {
 // the worst σ of the three profiles versus dip, at `dip` a mark
 function drawWorstChart(dip, { sweep: w, ms }, key) {
   const value = (_u, v) => (v == null ? 'not observable' : sig(v, 3));
-  drawChart('chart-opt', {
+  drawChart('opt-chart', {
     series: [
       { label: `optimized ${key}`, stroke: COLORS[2], width: 2.5, points: { show: true, size: 5 }, value },
       { label: 'dual', stroke: COLORS[0], width: 2, value },
@@ -49,7 +49,7 @@ function drawWorstChart(dip, { sweep: w, ms }, key) {
     },
   });
   const gaps = [w.optimized, w.dual, w.common].some((v) => v.includes(null)) ? '; gaps: not observable there' : '';
-  $('#chart-opt').insertAdjacentHTML(
+  $('#opt-chart').insertAdjacentHTML(
     'beforeend',
     `<p class="chart-note">${w.dip_deg.length} dips in ${seconds(ms)}${gaps}</p>`,
   );
@@ -62,16 +62,16 @@ function render({ c, ms }, p) {
   const cand = Object.fromEntries(c.candidates.map((x) => [x.name, x]));
   $('#opt-label').textContent = sr;
   $('#opt-subtitle').textContent = `δ = ${deg(c.dip_deg, 2)}, ${sr}, optimized in ${seconds(ms)}`;
-  $('#count-optimized').textContent =
+  $('#opt-count').textContent =
     `${o.orientations.length} orientations · ${minSec(cand.optimized?.time_s)} (min:s) at ${plain(p.timing.dwell_s)} s dwell, ${plain(p.timing.move_rate_deg_s)} °/s`;
-  $('#optimized-hint').textContent =
+  $('#opt-list-hint').textContent =
     `${o.stations} roll stations × ${o.rolls} rolls, α_I spaced ${plain(o.roll_spacing_deg)}°; every orientation serves all steps`;
   const oven = p.timing.setpoints > 1 && cand.optimized?.oven_s != null;
-  $('#oven-optimized-item').hidden = !oven;
-  if (oven) $('#oven-optimized').textContent = duration(cand.optimized.oven_s);
+  $('#opt-oven-item').hidden = !oven;
+  if (oven) $('#opt-oven').textContent = duration(cand.optimized.oven_s);
   $('#opt-worst').innerHTML =
     `Worst σ at equal total time, per unit reading noise: sensor frame <strong data-worst="g">${sig(o.worst_sf_std_g, 3)}</strong> (accelerometer), <strong data-worst="h">${sig(o.worst_sf_std_h, 3)}</strong> (magnetometer); alignment <strong>${sig(o.worst_alignment_std_deg, 3)}°</strong>.`;
-  $('#list-optimized tbody').innerHTML = o.orientations
+  $('#opt-list tbody').innerHTML = o.orientations
     .map(
       (s, i) =>
         `<tr class="${i > 0 && s.station !== o.orientations[i - 1].station ? 'new-station' : ''}"><td>${i + 1}</td><td>${s.station}</td><td>${deg(s.alpha_i_deg, 2)}</td><td>${deg(s.alpha_m_deg, 2)}</td><td>${deg(s.alpha_o_deg, 2)}</td></tr>`,
@@ -95,7 +95,7 @@ function candidates(c, p) {
       common: `Common${p.pairing ? ` <span class="hint">${p.pairing}${same(cand['paper common'], x) ? ', the paper’s' : ''}</span>` : ''}`,
       'paper common': 'Common <span class="hint">the paper’s same-axis</span>',
     })[x.name] ?? esc(x.name);
-  $('#cand-table tbody').innerHTML =
+  $('#opt-cand-table tbody').innerHTML =
     rows
       .map(
         (x) => `<tr data-candidate="${esc(x.name)}"${x.name === 'optimized' ? ' class="strong"' : ''}>
@@ -120,8 +120,8 @@ function stale(on) {
 function showSection(on) {
   $('#opt-section').hidden = !on;
   $('.list[data-profile="optimized"]').hidden = !on;
-  $('#profile-results').classList.toggle('with-optimized', on);
-  if (!on) $('#oven-optimized-item').hidden = true;
+  $('#prof-results').classList.toggle('with-optimized', on);
+  if (!on) $('#opt-oven-item').hidden = true;
 }
 
 /** Optimizes for the last profile's dip and timing when switched on (worker task). */
@@ -172,7 +172,7 @@ function drawWorst(view, options) {
   if (done) return drawWorstChart(view.state.get('profile')?.dip_deg, done, key);
   if (view.worstTask?.key === key) return; // running: it draws when done
   view.worstTask?.promise.cancel();
-  emptyChart('chart-opt', `Computing the ${key} profile at ${WORST_DIPS.length} dips…`);
+  emptyChart('opt-chart', `Computing the ${key} profile at ${WORST_DIPS.length} dips…`);
   const promise = view.tasks.run('worstSweep', { dips: WORST_DIPS, options }, { progress: worstProgress() });
   view.worstTask = { key, promise };
   promise
@@ -182,7 +182,7 @@ function drawWorst(view, options) {
         if (view.last && optimizedKey(view.last.options) === key)
           drawWorstChart(view.state.get('profile')?.dip_deg, view.worstSweeps.get(key), key);
       },
-      (err) => !err.cancelled && emptyChart('chart-opt', `Cannot compute the chart: ${err.message}`),
+      (err) => !err.cancelled && emptyChart('opt-chart', `Cannot compute the chart: ${err.message}`),
     )
     .finally(() => {
       if (view.worstTask?.promise !== promise) return;
@@ -222,6 +222,7 @@ function wire(view) {
         csv: optimizedCsv(view.last.c.optimized.orientations),
         filename: `drillcal-optimized-${view.last.options.stations}x${view.last.options.rolls}-dip${view.last.c.dip_deg.toFixed(2)}.csv`,
       },
+    $('#prof-copy-status'),
   );
 }
 

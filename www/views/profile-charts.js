@@ -32,7 +32,7 @@ export function drawCurves(group, p) {
       vlines.push({ x: q.alpha_m_common_deg + k * P, color: `${color}80`, width: 1, dash: [2, 3] });
     }
   }
-  drawChart(`chart-${group}`, {
+  drawChart(`prof-chart-${group}`, {
     series,
     data,
     marks: { vlines, points },
@@ -56,7 +56,7 @@ export function drawSweep(sweep, p) {
     }
   }
   const points = GROUPS.map((g) => ({ x: p.dip_deg, y: p.dilution_pct_max[g], color: GROUP_COLORS[g], shape: 'dot' }));
-  drawChart('chart-sweep', {
+  drawChart('prof-chart-sweep', {
     series,
     data,
     height: 250,

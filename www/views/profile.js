@@ -8,10 +8,10 @@ import { drawCurves, drawSweep, GROUPS } from './profile-charts.js';
 
 // the oven inputs as the core's timing takes them; a fractional set-point count is refused here in words
 function ovenOptions() {
-  const raw = $('#setpoints').value.trim();
+  const raw = $('#prof-setpoints').value.trim();
   const setpoints = raw === '' ? NaN : Number(raw);
   if (!Number.isInteger(setpoints)) throw new Error(`oven set-points: must be a whole number, got "${raw}"`);
-  return { setpoints, settle_min: numberIn('#settle') };
+  return { setpoints, settle_min: numberIn('#prof-settle') };
 }
 
 // a duration with its unit: h:mm:ss from an hour on, min:s below
@@ -27,16 +27,16 @@ function compute(view) {
   if (!view.core) return; // still loading
   let p;
   try {
-    const timing = { dwell_s: numberIn('#dwell'), move_rate_deg_s: numberIn('#rate'), ...ovenOptions() };
-    p = view.core.wasm.profile($('#dip').value, timing, 361);
+    const timing = { dwell_s: numberIn('#prof-dwell'), move_rate_deg_s: numberIn('#prof-rate'), ...ovenOptions() };
+    p = view.core.wasm.profile($('#prof-dip').value, timing, 361);
   } catch (err) {
     const keep = view.last ? ` The results below are still for δ = ${deg(view.last.dip_deg, 2)}.` : '';
-    showAlert($('#profile-error'), sentence(err.message) + keep);
-    $('#profile-results').classList.toggle('stale', !!view.last);
+    showAlert($('#prof-error'), sentence(err.message) + keep);
+    $('#prof-results').classList.toggle('stale', !!view.last);
     return;
   }
-  showAlert($('#profile-error'), '');
-  $('#profile-results').classList.remove('stale');
+  showAlert($('#prof-error'), '');
+  $('#prof-results').classList.remove('stale');
   view.last = p;
   render(view, p);
   view.state.set('profile', p, 'profile');
@@ -56,28 +56,28 @@ function pairingText(p) {
 }
 
 function summary(p, differs) {
-  $('#dip-shown').textContent = deg(p.dip_deg, 2);
+  $('#prof-dip-shown').textContent = deg(p.dip_deg, 2);
   for (const g of GROUPS) {
-    const dd = $(`#max-${g}`);
+    const dd = $(`#prof-max-${g}`);
     dd.textContent = pct(p.dilution_pct_max[g]);
     if (differs(p.dilution_paired_pct_max?.[g], p.dilution_pct_max[g], pct)) {
       dd.insertAdjacentHTML('beforeend', `<small>paired ${esc(pct(p.dilution_paired_pct_max[g]))}</small>`);
     }
   }
-  const info = $('#pairing-info');
+  const info = $('#prof-pairing-info');
   info.hidden = !p.pairing;
   if (p.pairing) info.textContent = pairingText(p);
-  $('#time-dual').textContent = `${p.times.dual_count} orientations · ${minSec(p.times.dual_s)}`;
-  $('#time-common').textContent = `${p.times.common_count} orientations · ${minSec(p.times.common_s)}`;
-  $('#time-saving').textContent = `${minSec(p.times.saving_s)} (${pct(p.times.saving_pct)})`;
+  $('#prof-time-dual').textContent = `${p.times.dual_count} orientations · ${minSec(p.times.dual_s)}`;
+  $('#prof-time-common').textContent = `${p.times.common_count} orientations · ${minSec(p.times.common_s)}`;
+  $('#prof-time-saving').textContent = `${minSec(p.times.saving_s)} (${pct(p.times.saving_pct)})`;
   const oven = p.times.oven;
-  $('#oven-times').hidden = !(oven?.setpoints > 1);
+  $('#prof-oven-times').hidden = !(oven?.setpoints > 1);
   if (oven?.setpoints > 1) {
-    $('#oven-title').textContent =
+    $('#prof-oven-title').textContent =
       `Table + oven time: ${oven.setpoints} set-points × ${plain(oven.settle_min)} min settling`;
-    $('#oven-dual').textContent = duration(oven.dual_s);
-    $('#oven-common').textContent = duration(oven.common_s);
-    $('#oven-saving').textContent = duration(oven.saving_s);
+    $('#prof-oven-dual').textContent = duration(oven.dual_s);
+    $('#prof-oven-common').textContent = duration(oven.common_s);
+    $('#prof-oven-saving').textContent = duration(oven.saving_s);
   }
 }
 
@@ -104,8 +104,8 @@ function lists(p) {
   for (const kind of ['dual', 'common']) {
     const list = p.profiles[kind];
     const total = kind === 'dual' ? p.times.dual_s : p.times.common_s;
-    $(`#count-${kind}`).textContent = `${list.length} orientations · ${minSec(total)} (min:s) ${at}`;
-    $(`#list-${kind} tbody`).innerHTML = list
+    $(`#prof-count-${kind}`).textContent = `${list.length} orientations · ${minSec(total)} (min:s) ${at}`;
+    $(`#prof-list-${kind} tbody`).innerHTML = list
       .map(
         (s, i) =>
           `<tr><td>${i + 1}</td><td>${deg(s.alpha_i_deg)}</td><td>${deg(s.alpha_m_deg)}</td><td>${deg(s.alpha_o_deg)}</td>` +
@@ -114,7 +114,7 @@ function lists(p) {
       .join('');
   }
   const date = new Date().toISOString().slice(0, 10);
-  $('#print-title').textContent =
+  $('#prof-print-title').textContent =
     `drillcal calibration profile — δ = ${deg(p.dip_deg, 2)} — dwell ${plain(p.timing.dwell_s)} s, move rate ${plain(p.timing.move_rate_deg_s)} °/s — ${date}`;
 }
 
@@ -127,7 +127,7 @@ function render(view, p) {
   );
   summary(p, differs);
   for (const th of $$('.paired-col')) th.hidden = !paired;
-  $('#params-table tbody').innerHTML = p.parameters.map((q) => parameterRow(q, paired)).join('');
+  $('#prof-params-table tbody').innerHTML = p.parameters.map((q) => parameterRow(q, paired)).join('');
   if (view.firstTable) {
     view.firstTable = false;
     performance.mark('drillcal:first-table');
@@ -138,11 +138,11 @@ function render(view, p) {
 }
 
 function useLocation(view) {
-  const info = $('#field-info');
+  const info = $('#prof-field-info');
   try {
-    const f = view.core.wasm.fieldAt(numberIn('#lat'), numberIn('#lon'), numberIn('#height'), $('#date').value);
-    $('#dip').value = f.dip_deg.toFixed(2);
-    view.state.set('dip', $('#dip').value, 'profile');
+    const f = view.core.wasm.fieldAt(numberIn('#prof-lat'), numberIn('#prof-lon'), numberIn('#prof-height'), $('#prof-date').value);
+    $('#prof-dip').value = f.dip_deg.toFixed(2);
+    view.state.set('dip', $('#prof-dip').value, 'profile');
     const nT = (v) => `${Math.round(v).toLocaleString('en-US').replace(/,/g, '\u2009')}${NB}nT`;
     const dec = `${fixed(Math.abs(f.declination_deg), 2)}° ${f.declination_deg < 0 ? 'W' : 'E'}`;
     info.innerHTML =
@@ -151,28 +151,28 @@ function useLocation(view) {
       (f.warning ? `<br><span class="warn-text">⚠ ${esc(f.warning)}</span>` : '');
     compute(view);
   } catch (err) {
-    showAlert($('#profile-error'), `Location: ${err.message}`);
+    showAlert($('#prof-error'), `Location: ${err.message}`);
   }
 }
 
 function wire(view) {
-  $('#date').value = today();
+  $('#prof-date').value = today();
   const later = debounce(() => compute(view), 300);
-  $('#profile-form').addEventListener('submit', (e) => {
+  $('#prof-form').addEventListener('submit', (e) => {
     e.preventDefault();
     compute(view);
   });
-  for (const id of ['#dwell', '#rate', '#setpoints', '#settle']) $(id).addEventListener('input', later);
-  $('#dip').addEventListener('input', () => {
-    view.state.set('dip', $('#dip').value, 'profile');
+  for (const id of ['#prof-dwell', '#prof-rate', '#prof-setpoints', '#prof-settle']) $(id).addEventListener('input', later);
+  $('#prof-dip').addEventListener('input', () => {
+    view.state.set('dip', $('#prof-dip').value, 'profile');
     later();
   });
   const follow = (dip) => {
-    $('#dip').value = dip;
+    $('#prof-dip').value = dip;
     later();
   };
   view.state.subscribe('dip', follow, 'profile');
-  $('#use-location').addEventListener('click', () => useLocation(view));
+  $('#prof-use-location').addEventListener('click', () => useLocation(view));
   for (const kind of ['dual', 'common']) {
     const list = () =>
       view.last && {
@@ -180,15 +180,20 @@ function wire(view) {
         csv: stationsCsv(view.last.profiles[kind]),
         filename: `drillcal-${kind}-dip${view.last.dip_deg.toFixed(2)}.csv`,
       };
-    listButtons(kind, list);
+    listButtons(kind, list, $('#prof-copy-status'));
   }
 }
 
 /** Mounts the view; publishes state 'profile' (the last profile()) and follows state 'dip'. */
 export function profileView({ state }) {
   const view = { state, core: null, sweep: null, last: null, firstTable: true };
+  state.set('dip', $('#prof-dip').value, 'profile'); // the views that share it start from it
   wire(view);
   return {
+    /** The page could not start the core: say so where the first results would be. */
+    fail(message) {
+      showAlert($('#prof-error'), message);
+    },
     /** The core is loaded: compute the profile for the dip in the field. */
     start(core) {
       view.core = core;
@@ -198,7 +203,7 @@ export function profileView({ state }) {
         try {
           view.sweep = core.wasm.dilutionSweep(181);
         } catch (err) {
-          showAlert($('#profile-error'), `Cannot compute the dilution sweep: ${err.message}`);
+          showAlert($('#prof-error'), `Cannot compute the dilution sweep: ${err.message}`);
           return;
         }
         if (view.last) drawSweep(view.sweep, view.last);

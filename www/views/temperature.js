@@ -152,7 +152,7 @@ function coefficients(r) {
 function coverage(view) {
   const r = view.temperature.report;
   if (!r) return;
-  const [low, high] = [$('#job-low').value, $('#job-high').value].map((v) => (v.trim() === '' ? NaN : Number(v)));
+  const [low, high] = [$('#temp-job-low').value, $('#temp-job-high').value].map((v) => (v.trim() === '' ? NaN : Number(v)));
   const el = $('#temp-coverage');
   el.classList.remove('warn-text', 'ok-text');
   if (!Number.isFinite(low) || !Number.isFinite(high)) {
@@ -197,9 +197,9 @@ async function copyCoefficients(view) {
 
 /** Wires the panel's fields to `view` (calibrate.js's; the panel's state is `view.temperature`). */
 export function wireTemperature(view) {
-  $('#job-low').addEventListener('input', debounce(() => coverage(view), 150));
-  $('#job-high').addEventListener('input', debounce(() => coverage(view), 150));
-  $('#copy-coefficients').addEventListener('click', () => copyCoefficients(view));
+  $('#temp-job-low').addEventListener('input', debounce(() => coverage(view), 150));
+  $('#temp-job-high').addEventListener('input', debounce(() => coverage(view), 150));
+  $('#temp-copy').addEventListener('click', () => copyCoefficients(view));
 }
 
 /** Shows report `r`'s temperature models, or hides the panel when it has none. */
@@ -208,7 +208,7 @@ export function showTemperature(view, r) {
   const has = SENSORS.some(([key]) => r[key]?.temperature);
   st.report = has ? r : null;
   st.charts = [];
-  $('#temperature').hidden = !has;
+  $('#temp-panel').hidden = !has;
   $('#temp-copy-status').textContent = '';
   if (!has) return void $('#temp-charts').replaceChildren();
   summary(r);

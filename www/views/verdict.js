@@ -60,14 +60,14 @@ export function renderVerdict(el, verdict, { onApply } = {}) {
   wireApply(el, onApply);
 }
 
-/** The banner's element, made once above `#calib-warnings` (the numbers come after it). */
+/** The banner's element, made once above `#cal-warnings` (the numbers come after it). */
 export function verdictBox() {
-  let el = document.getElementById('calib-verdict');
+  let el = document.getElementById('cal-verdict');
   if (!el) {
     el = document.createElement('div');
-    el.id = 'calib-verdict';
+    el.id = 'cal-verdict';
     el.setAttribute('role', 'status');
-    const warnings = document.getElementById('calib-warnings');
+    const warnings = document.getElementById('cal-warnings');
     warnings.parentNode.insertBefore(el, warnings);
   }
   return el;
