@@ -119,7 +119,12 @@ function quality(r) {
     );
   }
   $('#cal-quality').innerHTML = kv.map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`).join('');
+}
 
+// the rows left out of the fit, the roll groups and the matrices
+function tables(r) {
+  const q = r.quality ?? {};
+  const out = r.excluded_rows ?? [];
   $('#cal-excluded').hidden = !out.length;
   $('#cal-excluded-rows tbody').innerHTML = out
     .map(
@@ -150,4 +155,5 @@ export function renderReport(r, source, ms, { onApply } = {}) {
   renderWarnings($('#cal-warnings'), r.warnings ?? [], { onApply });
   parameters(r);
   quality(r);
+  tables(r);
 }

@@ -121,11 +121,9 @@ function verdictBlock(v) {
   return `<section class="cert-verdict-block" data-status="${esc(v.status)}"><p class="cert-verdict ${v.status === 'pass' ? 'pass' : 'fail'}">Verdict: ${word}</p>${reasons ? `<ul>${reasons}</ul>` : ''}</section>`;
 }
 
-/** Fills #certificate from certificate() result `c`; `names` {calibration, survey}. */
-export function fillCertificate(c, names) {
+// the calibration's own lines: what it is of, how it was made, its file
+function calibrationPairs(c, names) {
   const m = c.meta ?? {};
-  const gUnit = c.triads.find((t) => t.sensor === 'accelerometer')?.unit?.name ?? 'field units';
-  const q = c.quality ?? {};
   const p = c.profile ?? {};
   const other = Object.entries(m)
     .filter(([k]) => !NOT_SHOWN.has(k))
@@ -138,6 +136,38 @@ export function fillCertificate(c, names) {
         ? `${esc(p.profile)} <span class="muted">(${esc(p.source)})</span>`
         : `<span class="muted">${esc(p.source)}</span>`
       : `${esc(p.profile ?? '—')}, ${p.orientations ?? '—'} orientations, table time ${minSec(p.table_time_s)}${NB}min:s <span class="muted">(${esc(p.source)})</span>`;
+  return [
+    ...META.map(([k, label]) => [label, m[k] ? esc(m[k]) : notRecorded]),
+    ['Other', other || null],
+    ['Steps run', (c.steps_run ?? []).map(esc).join(' ') || '—'],
+    ['Rows', c.rows == null ? null : `${c.rows}`],
+    ['Dip used', c.dip_used_deg == null ? null : `${deg(c.dip_used_deg, 2)} (${esc(source(c.dip_source))})`],
+    ['Lab field', lab],
+    ['Profile', profile],
+    ['File', esc(names.calibration ?? '')],
+  ];
+}
+
+// the fit's quality figures, each in its unit
+function qualityPairs(c, gUnit) {
+  const q = c.quality ?? {};
+  const hUnit = c.triads.find((t) => t.sensor === 'magnetometer')?.unit?.name ?? 'field units';
+  const degrees = (v, d) => (v == null ? null : deg(v, d));
+  return [
+    ['Dip from data', q.dip_mean_deg == null ? null : `${deg(q.dip_mean_deg, 2)} ± ${fixed(q.dip_std_deg, 2)}° (1σ)`],
+    ['|g| error RMS', q.g_modulus_error_rms == null ? null : `${sig(q.g_modulus_error_rms, 3)}${NB}${esc(gUnit)}`],
+    ['|h| error RMS', q.h_modulus_error_rms == null ? null : `${sig(q.h_modulus_error_rms, 3)}${NB}${esc(hUnit)}`],
+    ['Roll-test spread, max', degrees(q.roll_inclination_spread_deg_max, 3)],
+    ['Inclination error RMS', degrees(q.inclination_error_rms_deg, 3)],
+    ['Tool-face error RMS', degrees(q.toolface_error_rms_deg, 3)],
+    ['Azimuth error RMS', degrees(q.azimuth_error_rms_deg, 3)],
+  ];
+}
+
+/** Fills #certificate from certificate() result `c`; `names` {calibration, survey}. */
+export function fillCertificate(c, names) {
+  const m = c.meta ?? {};
+  const gUnit = c.triads.find((t) => t.sensor === 'accelerometer')?.unit?.name ?? 'field units';
   $('#certificate').innerHTML = `
     <header class="cert-head">
       <h1 id="cert-title">${esc(c.title ?? 'Calibration certificate')}</h1>
@@ -145,36 +175,8 @@ export function fillCertificate(c, names) {
     </header>
     ${verdictBlock(c.verdict)}
     <div class="cert-cols">
-      <section><h2>Calibration</h2>${kv([
-        ...META.map(([k, label]) => [label, m[k] ? esc(m[k]) : notRecorded]),
-        ['Other', other || null],
-        ['Steps run', (c.steps_run ?? []).map(esc).join(' ') || '—'],
-        ['Rows', c.rows == null ? null : `${c.rows}`],
-        ['Dip used', c.dip_used_deg == null ? null : `${deg(c.dip_used_deg, 2)} (${esc(source(c.dip_source))})`],
-        ['Lab field', lab],
-        ['Profile', profile],
-        ['File', esc(names.calibration ?? '')],
-      ])}</section>
-      <section><h2>Quality of the fit</h2>${kv([
-        [
-          'Dip from data',
-          q.dip_mean_deg == null ? null : `${deg(q.dip_mean_deg, 2)} ± ${fixed(q.dip_std_deg, 2)}° (1σ)`,
-        ],
-        ['|g| error RMS', q.g_modulus_error_rms == null ? null : `${sig(q.g_modulus_error_rms, 3)}${NB}${esc(gUnit)}`],
-        [
-          '|h| error RMS',
-          q.h_modulus_error_rms == null
-            ? null
-            : `${sig(q.h_modulus_error_rms, 3)}${NB}${esc(c.triads.find((t) => t.sensor === 'magnetometer')?.unit?.name ?? 'field units')}`,
-        ],
-        [
-          'Roll-test spread, max',
-          q.roll_inclination_spread_deg_max == null ? null : deg(q.roll_inclination_spread_deg_max, 3),
-        ],
-        ['Inclination error RMS', q.inclination_error_rms_deg == null ? null : deg(q.inclination_error_rms_deg, 3)],
-        ['Tool-face error RMS', q.toolface_error_rms_deg == null ? null : deg(q.toolface_error_rms_deg, 3)],
-        ['Azimuth error RMS', q.azimuth_error_rms_deg == null ? null : deg(q.azimuth_error_rms_deg, 3)],
-      ])}</section>
+      <section><h2>Calibration</h2>${kv(calibrationPairs(c, names))}</section>
+      <section><h2>Quality of the fit</h2>${kv(qualityPairs(c, gUnit))}</section>
     </div>
     <section><h2>Coefficients ± standard error (1σ) <span class="cert-sub">corrected = R·M·(raw − b)</span></h2>${coefficientsTable(c.triads)}</section>
     <section><h2>QC of the applied run${names.survey ? ` <span class="cert-sub">${esc(names.survey)}</span>` : ''}</h2>${qcBlock(c.qc, gUnit)}</section>
