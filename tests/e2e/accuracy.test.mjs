@@ -75,7 +75,10 @@ describe('accuracy view', () => {
   it('follows a dip typed here in the Profile view too, and says what is wrong with bad input', async () => {
     await page.fill('#acc-dip-field', '45');
     await page.waitForFunction(() => document.querySelector('#acc-dip').textContent === '45.00°');
-    assert.ok(await page.$('#acc-chart-ratio .uplot canvas'), 'the ratio chart is kept (it does not depend on the dip)');
+    assert.ok(
+      await page.$('#acc-chart-ratio .uplot canvas'),
+      'the ratio chart is kept (it does not depend on the dip)',
+    );
     assert.equal(await page.inputValue('#prof-dip'), '45');
     await page.waitForFunction(() => document.querySelector('#prof-dip-shown').textContent === '45.00°');
     await page.fill('#acc-noise-g', '0');

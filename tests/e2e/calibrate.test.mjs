@@ -52,7 +52,12 @@ const num = (s) => parseFloat(String(s).replace('\u2212', '-'));
 
 async function assertPlotsDrew() {
   const stats = await canvasStats(page, '#cal-view');
-  assert.deepEqual(stats.map((s) => s.id).sort(), ['cal-chart-dip', 'cal-chart-modulus', 'cal-chart-residual', 'cal-chart-roll']);
+  assert.deepEqual(stats.map((s) => s.id).sort(), [
+    'cal-chart-dip',
+    'cal-chart-modulus',
+    'cal-chart-residual',
+    'cal-chart-roll',
+  ]);
   for (const s of stats) {
     assert.ok(s.width > 200 && s.height > 100, `${s.id} has size ${s.width}x${s.height}`);
     assert.ok(s.painted > 300 && s.colours > 5, `${s.id} looks blank: ${JSON.stringify(s)}`);
@@ -137,7 +142,11 @@ describe('calibrate view', () => {
       ],
     );
     for (const g of groups) for (const spread of g.slice(2)) assert.match(spread, /^0\.\d\d°$/);
-    assert.equal(await page.$$eval('#cal-chart-roll .u-legend .u-series', (s) => s.length), 4, 'roll1 and roll2, G and H');
+    assert.equal(
+      await page.$$eval('#cal-chart-roll .u-legend .u-series', (s) => s.length),
+      4,
+      'roll1 and roll2, G and H',
+    );
     await assertPlotsDrew();
     await page.screenshot({ path: screenshotPath('calibrate-sap6'), fullPage: true });
   });
@@ -188,7 +197,11 @@ describe('calibrate view', () => {
       r.text,
       /accelerometer: the triad is mirrored \(CSV lines 4, 5\) — set Accelerometer axes to -X-Y-Z\. Apply/,
     );
-    assert.match(r.text, /lines 7–8: cannot be checked for gross errors(?! \(CSV)/, 'a code whose message lists its lines');
+    assert.match(
+      r.text,
+      /lines 7–8: cannot be checked for gross errors(?! \(CSV)/,
+      'a code whose message lists its lines',
+    );
     assert.deepEqual(r.applied, [{ sensor: 'g', mapping: '-X-Y-Z' }]);
   });
 

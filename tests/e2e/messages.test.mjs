@@ -51,7 +51,9 @@ describe('messages and words', () => {
   it('lists every parameter the cross-axis common list serves, at −35°', async () => {
     const { page } = ctx;
     await enterDip(page, '-35');
-    const serves = await page.$$eval('#prof-list-common tbody td.serves', (tds) => tds.map((t) => t.textContent).join(' '));
+    const serves = await page.$$eval('#prof-list-common tbody td.serves', (tds) =>
+      tds.map((t) => t.textContent).join(' '),
+    );
     const steps = await page.$$eval('#prof-list-common tbody tr td:nth-child(5)', (tds) =>
       tds.map((t) => t.textContent).join(' '),
     );
@@ -93,9 +95,7 @@ describe('messages and words', () => {
         .join('\n')}\n`;
     });
     await drop(page, '#cal-drop', 'constant-temp.csv', [...Buffer.from(csv)]);
-    await page.waitForFunction(() =>
-      document.querySelector('#cal-source').textContent.startsWith('constant-temp.csv'),
-    );
+    await page.waitForFunction(() => document.querySelector('#cal-source').textContent.startsWith('constant-temp.csv'));
     assert.match(await page.textContent('#cal-warnings'), /temperature 25\.1 °C throughout: no temperature model/);
     assert.ok(await page.isHidden('#temp-panel'), 'no temperature panel');
   });

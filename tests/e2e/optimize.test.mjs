@@ -25,10 +25,7 @@ describe('optimized profile', () => {
     assert.equal(await page.$$eval('#opt-list tbody tr', (r) => r.length), 12);
     const stations = await page.$$eval('#opt-list tbody tr', (r) => r.map((tr) => tr.cells[1].textContent));
     assert.deepEqual(stations, ['1', '1', '1', '1', '2', '2', '2', '2', '3', '3', '3', '3']);
-    assert.match(
-      await page.textContent('#opt-count'),
-      /^12 orientations · \d+:\d\d \(min:s\) at 30 s dwell, 10 °\/s$/,
-    );
+    assert.match(await page.textContent('#opt-count'), /^12 orientations · \d+:\d\d \(min:s\) at 30 s dwell, 10 °\/s$/);
     for (const s of ['g', 'h']) {
       const w = num(await page.textContent(`#opt-worst [data-worst="${s}"]`));
       assert.ok(w > 0 && w <= 0.75, `worst ${s} ${w}`);

@@ -140,10 +140,7 @@ describe('profile view', () => {
     await page.check('#opt-on');
     await page.waitForFunction(() => !document.querySelector('#opt-oven-item').hidden, null, { timeout: 30000 });
     const o = await core('optimize', 73, { stations: 3, rolls: 4 }, { dwell_s: 30, move_rate_deg_s: 10, ...oven });
-    assert.equal(
-      await page.textContent('#opt-oven'),
-      hms(o.candidates.find((c) => c.name === 'optimized').oven_s),
-    );
+    assert.equal(await page.textContent('#opt-oven'), hms(o.candidates.find((c) => c.name === 'optimized').oven_s));
     await page.uncheck('#opt-on');
     assert.ok(await page.isHidden('#opt-oven-item'));
     await page.fill('#prof-setpoints', '2.5');
@@ -156,7 +153,8 @@ describe('profile view', () => {
     await page.fill('#prof-setpoints', '1');
     await page.press('#prof-setpoints', 'Enter');
     await page.waitForFunction(
-      () => document.querySelector('#prof-oven-times').hidden && document.querySelector('#prof-error').textContent === '',
+      () =>
+        document.querySelector('#prof-oven-times').hidden && document.querySelector('#prof-error').textContent === '',
     );
   });
 
@@ -300,7 +298,9 @@ describe('profile view, pairing of the two orientation sets', () => {
     assert.match(await page2.textContent('#prof-max-scale'), /^50\.0\s%paired 0\.0\s%$/);
     assert.equal(await page2.textContent('tr[data-param="m_xx"] [data-col="paired-dilution"]'), '0.0\u00a0%');
     await page2.waitForSelector('#prof-chart-sweep .u-legend .u-series');
-    const legend = await page2.$$eval('#prof-chart-sweep .u-legend .u-series', (s) => s.map((x) => x.textContent.trim()));
+    const legend = await page2.$$eval('#prof-chart-sweep .u-legend .u-series', (s) =>
+      s.map((x) => x.textContent.trim()),
+    );
     assert.ok(
       legend.some((l) => l.includes('(cross-axis pairing)')),
       legend.join(' | '),

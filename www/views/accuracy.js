@@ -1,7 +1,7 @@
 // Accuracy view: predicted σ of the dual and common profiles (worker task), their ratio
 // versus dip, and the Monte Carlo check of the prediction (chunked worker task, cancellable).
 import { COLORS, drawChart, emptyChart } from '../lib/chart.js';
-import { $, debounce, numberIn, showAlert } from '../lib/dom.js';
+import { $, debounce, showAlert } from '../lib/dom.js';
 import { deg, esc, fixed, paramHtml, plain, seconds, sentence, sig } from '../lib/format.js';
 import { accKey, inputs, noiseText, runMonteCarlo } from './accuracy-mc.js';
 

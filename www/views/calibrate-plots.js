@@ -135,7 +135,8 @@ function drawResidual(r, _q, rows, lines, dots, xRow) {
 function drawRoll(q, rows, lines) {
   const byLine = new Map(rows.map((w, i) => [lines[i], w]));
   const groups = q.roll_groups ?? [];
-  if (!groups.length) return emptyChart('cal-chart-roll', 'No roll groups in this file (a group column marks roll tests).');
+  if (!groups.length)
+    return emptyChart('cal-chart-roll', 'No roll groups in this file (a group column marks roll tests).');
   const n = Math.max(...groups.map((g) => g.lines.length));
   const rs = [];
   const rd = [Array.from({ length: n }, (_, i) => i + 1)];

@@ -39,7 +39,9 @@ function options() {
   const text = (id) => $(id).value.trim() || undefined;
   const num = (id) => ($(id).value.trim() === '' ? 1 : Number($(id).value));
   const meta = Object.fromEntries(
-    ['module', 'operator', 'place', 'date', 'profile'].map((k) => [k, $(`#cal-${k}`).value.trim()]).filter(([, v]) => v),
+    ['module', 'operator', 'place', 'date', 'profile']
+      .map((k) => [k, $(`#cal-${k}`).value.trim()])
+      .filter(([, v]) => v),
   );
   const order = $('#cal-temp-order').value;
   const o = {

@@ -140,7 +140,12 @@ function render(view, p) {
 function useLocation(view) {
   const info = $('#prof-field-info');
   try {
-    const f = view.core.wasm.fieldAt(numberIn('#prof-lat'), numberIn('#prof-lon'), numberIn('#prof-height'), $('#prof-date').value);
+    const f = view.core.wasm.fieldAt(
+      numberIn('#prof-lat'),
+      numberIn('#prof-lon'),
+      numberIn('#prof-height'),
+      $('#prof-date').value,
+    );
     $('#prof-dip').value = f.dip_deg.toFixed(2);
     view.state.set('dip', $('#prof-dip').value, 'profile');
     const nT = (v) => `${Math.round(v).toLocaleString('en-US').replace(/,/g, '\u2009')}${NB}nT`;
@@ -162,7 +167,8 @@ function wire(view) {
     e.preventDefault();
     compute(view);
   });
-  for (const id of ['#prof-dwell', '#prof-rate', '#prof-setpoints', '#prof-settle']) $(id).addEventListener('input', later);
+  for (const id of ['#prof-dwell', '#prof-rate', '#prof-setpoints', '#prof-settle'])
+    $(id).addEventListener('input', later);
   $('#prof-dip').addEventListener('input', () => {
     view.state.set('dip', $('#prof-dip').value, 'profile');
     later();

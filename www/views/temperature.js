@@ -3,10 +3,11 @@
 // its ±1σ band and the set-points fitted alone (error bars), the coefficients ± standard
 // error (Copy / Download through the core's coefficientsCsv), and whether a job's
 // temperatures stay inside the calibrated range (the core's temperatureCoverage).
+
+import { calibrationOf } from '../lib/calibration.js';
 import { drawChart, GROUP_COLORS } from '../lib/chart.js';
 import { $, debounce } from '../lib/dom.js';
 import { copyText } from '../lib/download.js';
-import { calibrationOf } from '../lib/calibration.js';
 import { esc, fixed, MINUS, NB, paramHtml, paramText, plain, sig } from '../lib/format.js';
 
 const SENSORS = [
@@ -152,7 +153,9 @@ function coefficients(r) {
 function coverage(view) {
   const r = view.temperature.report;
   if (!r) return;
-  const [low, high] = [$('#temp-job-low').value, $('#temp-job-high').value].map((v) => (v.trim() === '' ? NaN : Number(v)));
+  const [low, high] = [$('#temp-job-low').value, $('#temp-job-high').value].map((v) =>
+    v.trim() === '' ? NaN : Number(v),
+  );
   const el = $('#temp-coverage');
   el.classList.remove('warn-text', 'ok-text');
   if (!Number.isFinite(low) || !Number.isFinite(high)) {
@@ -174,7 +177,8 @@ function coverage(view) {
 function summary(r) {
   $('#temp-summary').innerHTML = SENSORS.map(([key, title]) => {
     const t = r[key]?.temperature;
-    if (!t) return r[key] ? `<div class="temp-triad"><h3>${title}</h3><p class="muted">no temperature model</p></div>` : '';
+    if (!t)
+      return r[key] ? `<div class="temp-triad"><h3>${title}</h3><p class="muted">no temperature model</p></div>` : '';
     return `<div class="temp-triad" data-sensor="${key}"><h3>${title}</h3><dl class="kv">
         <div><dt>Order</dt><dd data-key="order">${t.order}</dd></div>
         <div><dt>Why</dt><dd data-key="order_reason" class="reason">${esc(t.order_reason || '—')}</dd></div>
@@ -197,8 +201,14 @@ async function copyCoefficients(view) {
 
 /** Wires the panel's fields to `view` (calibrate.js's; the panel's state is `view.temperature`). */
 export function wireTemperature(view) {
-  $('#temp-job-low').addEventListener('input', debounce(() => coverage(view), 150));
-  $('#temp-job-high').addEventListener('input', debounce(() => coverage(view), 150));
+  $('#temp-job-low').addEventListener(
+    'input',
+    debounce(() => coverage(view), 150),
+  );
+  $('#temp-job-high').addEventListener(
+    'input',
+    debounce(() => coverage(view), 150),
+  );
   $('#temp-copy').addEventListener('click', () => copyCoefficients(view));
 }
 
