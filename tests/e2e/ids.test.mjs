@@ -56,6 +56,24 @@ describe('element ids', () => {
     assert.ok(all.length > 250, numbers); // the sources were read
   });
 
+  it('are what the labels and ARIA references of the markup name', () => {
+    const written = scripts.flatMap((f) => writtenIds(read('views', f)));
+    const all = new Set([...pageIds, ...Object.values(templates).flat(), ...written]);
+    for (const [name, html] of [
+      ['page.html', read('page.html')],
+      ...Object.keys(VIEWS).map((v) => [`views/${v}.html`, read('views', `${v}.html`)]),
+    ]) {
+      const named = [...html.matchAll(/\s(?:for|aria-labelledby|aria-describedby|aria-controls)="([^"]+)"/g)].flatMap(
+        (m) => m[1].split(' '),
+      );
+      assert.deepEqual(
+        named.filter((id) => !all.has(id)),
+        [],
+        `${name}: references to no element`,
+      );
+    }
+  });
+
   it("are reached by each view's scripts only in its own template", () => {
     for (const file of scripts) {
       const [view, spec] = Object.entries(VIEWS).find(([, v]) => v.scripts.test(file)) ?? [];
