@@ -1,10 +1,11 @@
 // Long work off the main thread, driven by lib/worker-client.js. Messages in:
 // {type: 'init', wasm} (the single file's bytes), {type: 'task', task, id, ...args},
 // {type: 'cancel', id}; out: progress {fraction, stage}, result {result, ms}, cancelled,
-// error {message, detail, fatal} (an Error's own properties, such as the core's `detail`, do
-// not survive postMessage: they are sent as data). Chunked tasks stop at a cancel between chunks; calibration reads
-// the File here, streamed into the core's reader, so that a large file is never one text,
-// then is one call into the core (the page restarts the worker to cancel it).
+// error {message, detail, fatal} (an Error's own properties, such as the core's `detail`,
+// do not survive postMessage: they are sent as data). Chunked tasks stop at a cancel
+// between chunks; calibration reads the File here, streamed into the core's reader, so
+// that a large file is never one text, then is one call into the core (the page restarts
+// the worker to cancel it).
 import * as core from './pkg/drillcal.js';
 
 let ready;
