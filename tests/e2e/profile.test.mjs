@@ -255,14 +255,14 @@ describe('profile view', () => {
       );
     }
     for (const id of [
-      'dip',
-      'lat',
-      'lon',
-      'height',
-      'date',
+      'prof-dip',
+      'prof-lat',
+      'prof-lon',
+      'prof-height',
+      'prof-date',
       'prof-use-location',
-      'dwell',
-      'rate',
+      'prof-dwell',
+      'prof-rate',
       'opt-on',
       'opt-s',
       'opt-r',
