@@ -324,6 +324,37 @@ describe('check view', () => {
     await page.fill('#chk-lim-b', '300');
   });
 
+  it("names the fields to change from an error's detail, carried across the worker", async () => {
+    const r = await page.evaluate(async () => {
+      const { WorkerClient } = await import('./lib/worker-client.js');
+      const { error } = await import('./views/check-run.js');
+      const detail = { kind: 'input', parameter: 'limits_b', message: '300 field units checks nothing' };
+      // a worker answering every task as worker.js answers a core error: {message, detail}
+      const worker = {
+        postMessage(m) {
+          const data = { id: m.id, type: 'error', message: 'limits b: 300 field units checks nothing', detail };
+          if (m.type === 'task') setTimeout(() => this.onmessage({ data }));
+        },
+        terminate() {},
+      };
+      const err = await new WorkerClient({ startWorker: () => worker }).run('apply').catch((e) => e);
+      const text = () => document.querySelector('#chk-error').textContent;
+      error(err);
+      const withDetail = text();
+      error(new Error(err.message)); // a core without details
+      const without = text();
+      error('');
+      return { isError: err instanceof Error, detail: err.detail, withDetail, without };
+    });
+    assert.ok(r.isError);
+    assert.deepEqual(r.detail, { kind: 'input', parameter: 'limits_b', message: '300 field units checks nothing' });
+    assert.equal(
+      r.withDetail,
+      'limits b: 300 field units checks nothing (the Magnetometer unit, the Typed reference or the Limits fields).',
+    );
+    assert.equal(r.without, 'limits b: 300 field units checks nothing.');
+  });
+
   it('is keyboard reachable: every control is focusable and labelled', async () => {
     const unlabelled = await page.$$eval('#chk-view input, #chk-view button, #chk-view select', (els) =>
       els
