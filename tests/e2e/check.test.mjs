@@ -75,7 +75,7 @@ describe('check view', () => {
     await page.focus('#tab-calibrate');
     await page.keyboard.press('ArrowRight');
     assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-check');
-    assert.ok(await page.isVisible('#view-check'));
+    assert.ok(await page.isVisible('#chk-view'));
     assert.ok(await page.isDisabled('#chk-cal-made'), 'no calibration made yet');
     assert.match(await page.textContent('#chk-cal-made-hint'), /None yet/);
     assert.ok(await page.isDisabled('#chk-print'));
@@ -264,13 +264,13 @@ describe('check view', () => {
 
   it("applies the calibration just made (the Calibrate view's example) to its own example CSV", async () => {
     await page.click('#tab-calibrate');
-    await page.click('#load-example');
+    await page.click('#cal-load-example');
     await page.waitForFunction(
-      () => document.querySelector('#progress').hidden && !document.querySelector('#calib-results').hidden,
+      () => document.querySelector('#cal-progress').hidden && !document.querySelector('#cal-results').hidden,
       null,
       { timeout: 30000 },
     );
-    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#download-example')]);
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#cal-download-example')]);
     const chunks = [];
     for await (const c of await dl.createReadStream()) chunks.push(c);
     const csv = Buffer.concat(chunks);
@@ -284,10 +284,20 @@ describe('check view', () => {
     await applied();
     // a normalized calibration (field 1) has no unit for the 300 nT rule: the core says how to give one
     assert.match(await page.textContent('#chk-error'), /limits b: 300 field units is .* it checks nothing/);
-    assert.match(
-      await page.textContent('#chk-error'),
-      /\(the Magnetometer unit, the Typed reference or the Limits fields\)/,
-    );
+    // the fields to change, named from the error's detail (its parameter) where the core gives one
+    const detailed = await page.evaluate(async () => {
+      const c = await import('./pkg/drillcal.js');
+      await c.default();
+      try {
+        c.parseDip('not a dip');
+      } catch (err) {
+        return err?.detail != null;
+      }
+      return false;
+    });
+    const hint = /\(the Magnetometer unit, the Typed reference or the Limits fields\)/;
+    if (detailed) assert.match(await page.textContent('#chk-error'), hint);
+    else assert.doesNotMatch(await page.textContent('#chk-error'), hint, 'no detail: the message alone');
     await page.fill('#chk-lim-b', '0.6%');
     await page.click('#chk-apply');
     await page.waitForFunction(
@@ -314,8 +324,39 @@ describe('check view', () => {
     await page.fill('#chk-lim-b', '300');
   });
 
+  it("names the fields to change from an error's detail, carried across the worker", async () => {
+    const r = await page.evaluate(async () => {
+      const { WorkerClient } = await import('./lib/worker-client.js');
+      const { error } = await import('./views/check-run.js');
+      const detail = { kind: 'input', parameter: 'limits_b', message: '300 field units checks nothing' };
+      // a worker answering every task as worker.js answers a core error: {message, detail}
+      const worker = {
+        postMessage(m) {
+          const data = { id: m.id, type: 'error', message: 'limits b: 300 field units checks nothing', detail };
+          if (m.type === 'task') setTimeout(() => this.onmessage({ data }));
+        },
+        terminate() {},
+      };
+      const err = await new WorkerClient({ startWorker: () => worker }).run('apply').catch((e) => e);
+      const text = () => document.querySelector('#chk-error').textContent;
+      error(err);
+      const withDetail = text();
+      error(new Error(err.message)); // a core without details
+      const without = text();
+      error('');
+      return { isError: err instanceof Error, detail: err.detail, withDetail, without };
+    });
+    assert.ok(r.isError);
+    assert.deepEqual(r.detail, { kind: 'input', parameter: 'limits_b', message: '300 field units checks nothing' });
+    assert.equal(
+      r.withDetail,
+      'limits b: 300 field units checks nothing (the Magnetometer unit, the Typed reference or the Limits fields).',
+    );
+    assert.equal(r.without, 'limits b: 300 field units checks nothing.');
+  });
+
   it('is keyboard reachable: every control is focusable and labelled', async () => {
-    const unlabelled = await page.$$eval('#view-check input, #view-check button, #view-check select', (els) =>
+    const unlabelled = await page.$$eval('#chk-view input, #chk-view button, #chk-view select', (els) =>
       els
         .filter((e) => !(e.labels?.length || e.getAttribute('aria-label') || e.textContent.trim()))
         .map((e) => e.id || e.outerHTML),

@@ -1,5 +1,6 @@
 // The Check view's runs: the chosen calibration checked by the core, applied to the survey
 // (summary, plots, shots) and compared with the previous one; `view` is check.js's state.
+import { calibrationOf } from '../lib/calibration.js';
 import { $, numberIn, showAlert } from '../lib/dom.js';
 import { esc, NB, sentence } from '../lib/format.js';
 import { renderWarnings } from '../lib/warnings.js';
@@ -16,8 +17,6 @@ import {
   unitsText,
   wmmText,
 } from './check-text.js';
-
-const withoutCsv = ({ corrected_csv, ...report }) => report; // the corrected CSV is no part of a calibration
 
 export const refKind = () => $('input[name="chk-ref"]:checked').value;
 export const calKind = () => $('input[name="chk-cal"]:checked')?.value;
@@ -49,20 +48,20 @@ function options() {
   return o;
 }
 
-// the fields of this view that change what an error names (the core's messages begin
-// with the name of what is wrong; they say what to give in words)
+// the fields of this view that change what an error names, by the core's `detail.parameter`
 const ERROR_CONTROLS = {
-  'limits b': 'the Magnetometer unit, the Typed reference or the Limits fields',
+  limits_b: 'the Magnetometer unit, the Typed reference or the Limits fields',
   correct: 'the Typed reference, or the location and date',
 };
 
 /**
- * Shows `message` (a sentence, with the fields that change what it names) and `after`
- * (the page's own sentence), or clears the alert.
+ * Shows `what` (a sentence, or the core's error: its message with the fields that change
+ * what its detail names) and `after` (the page's own sentence), or clears the alert.
  */
-export function error(message, after = '') {
-  const key = Object.keys(ERROR_CONTROLS).find((k) => message?.startsWith(`${k}:`));
-  const hint = key ? ` (${ERROR_CONTROLS[key]})` : '';
+export function error(what, after = '') {
+  const message = typeof what === 'string' ? what : what?.message;
+  const controls = ERROR_CONTROLS[what?.detail?.parameter];
+  const hint = controls ? ` (${controls})` : '';
   showAlert($('#chk-error'), message ? `${sentence(message + hint)}${after ? ` ${sentence(after)}` : ''}` : '');
 }
 
@@ -103,7 +102,7 @@ export async function choose(view) {
   const made = view.state.get('calibration');
   view.cal =
     kind === 'made' && made
-      ? { calibration: withoutCsv(made), name: 'the calibration just made', kind }
+      ? { calibration: calibrationOf(made), name: 'the calibration just made', kind }
       : kind === 'loaded' && view.loaded
         ? { ...view.loaded, kind }
         : null;
@@ -137,7 +136,7 @@ export async function choose(view) {
   } catch (err) {
     if (req !== view.seq.cal) return;
     $('#chk-cal-info').innerHTML = `<strong>${esc(view.cal.name)}</strong>: not usable (see the message below).`;
-    error(err.message);
+    error(err);
     return buttons(view);
   }
   buttons(view);
@@ -153,7 +152,7 @@ export async function apply(view) {
     o = options();
   } catch (err) {
     staleResults(view);
-    return error(err.message);
+    return error(err);
   }
   view.job?.cancel();
   const req = ++view.seq.apply;
@@ -179,7 +178,7 @@ export async function apply(view) {
     render(view, result, ms);
   } catch (err) {
     if (req !== view.seq.apply || err.cancelled) return;
-    error(err.message, view.report ? 'The results below are from the previous run' : '');
+    error(err, view.report ? 'The results below are from the previous run' : '');
     staleResults(view);
   } finally {
     if (view.job === job) {
