@@ -4,6 +4,7 @@ use crate::base::error::{Error, Result};
 
 /// A signed axis permutation: body axis k = `sign[k]`·raw column `src[k]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, type = "string"))]
 pub struct AxisMap {
     pub src: [usize; 3],
     pub sign: [i8; 3],

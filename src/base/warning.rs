@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize, Serializer};
 
 /// One warning of a report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 #[serde(tag = "code", rename_all = "snake_case")]
 pub enum Warning {
     /// The roll groups turn the field about an axis far from the triad's z axis; `mapping`
@@ -341,6 +342,16 @@ pub fn serialize_all<S: Serializer>(warnings: &[Warning], s: S) -> Result<S::Ok,
         message: String,
     }
     s.collect_seq(warnings.iter().map(|w| WithMessage { warning: w, message: w.to_string() }))
+}
+
+/// A warning as [`serialize_all`] writes it, for the page's TypeScript declarations.
+#[cfg(feature = "ts")]
+#[derive(ts_rs::TS)]
+#[ts(export)]
+pub struct WarningWithMessage {
+    #[ts(flatten)]
+    pub warning: Warning,
+    pub message: String,
 }
 
 /// Reads `warnings[]` back: each entry by its `code` (its `message` is derived and not

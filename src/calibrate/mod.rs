@@ -41,11 +41,13 @@ use std::borrow::Cow;
 
 /// Calibration options (`drillcal calibrate`, the page's Calibrate view).
 #[derive(Debug, Clone, serde::Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 #[serde(default)]
 pub struct Options {
     /// The user's dip (degrees; as data also `dip`, a number or a text such as `61°50'`);
     /// if none, the mean of the rows' dips.
     #[serde(alias = "dip", deserialize_with = "crate::base::dip::deserialize_dip")]
+    #[cfg_attr(feature = "ts", ts(rename = "dip", type = "number | string | null"))]
     pub dip_deg: Option<f64>,
     /// Field moduli F (1 = normalized).
     pub g: f64,

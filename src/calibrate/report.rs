@@ -25,6 +25,7 @@ use std::collections::BTreeMap;
 /// and what `apply`, `compare` and the certificate read back (`field::calfile` checks it).
 /// Figures an older file lacks read as NaN (shown as absent), never as zero.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct TriadReport {
     pub bias: [f64; 3],
     pub m: BTreeMap<String, f64>,
@@ -109,6 +110,7 @@ impl TriadReport {
 
 /// A covariance matrix with the name of each row (and column).
 #[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct NamedCovariance {
     pub names: Vec<String>,
     pub matrix: Vec<Vec<f64>>,
@@ -139,6 +141,7 @@ pub const SCHEMA: &str = "drillcal.calibration/1";
 /// json`, the page's JSON download): one type written here and read back by
 /// `field::calfile`, which checks `schema` and the figures.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Report {
     /// [`SCHEMA`]: what `apply` and `compare` accept.
     pub schema: String,
@@ -155,6 +158,7 @@ pub struct Report {
     #[serde(default)]
     pub steps_run: Vec<Step>,
     #[serde(default, serialize_with = "warning::serialize_all", deserialize_with = "warning::deserialize_all")]
+    #[cfg_attr(feature = "ts", ts(as = "Vec<warning::WarningWithMessage>"))]
     pub warnings: Vec<Warning>,
     #[serde(default)]
     pub dip_used_deg: Option<f64>,

@@ -7,6 +7,7 @@ use serde::Serialize;
 
 /// How the orientation lists are timed.
 #[derive(Debug, Clone, Copy, Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 #[serde(default)]
 pub struct Timing {
     /// Dwell per orientation (s).

@@ -65,6 +65,7 @@ impl Default for SimOptions {
 
 /// The simulated module and its readings.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Simulation {
     pub dip_deg: f64,
     pub profile: String,

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// The verdict's word.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
     /// Fit for use.
@@ -35,6 +36,7 @@ impl std::fmt::Display for Status {
 
 /// What a reason is about (`code` in JSON).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 #[serde(rename_all = "snake_case")]
 pub enum Code {
     /// The sensor-frame solver stopped at its iteration limit.
@@ -71,6 +73,7 @@ pub enum Code {
 
 /// One reason: what was measured (`value`) against what (`limit`), in words.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Reason {
     pub code: Code,
     /// How bad this reason is on its own.
@@ -106,6 +109,7 @@ impl Reason {
 
 /// The verdict: its status (the worst reason's) and the reasons, worst first.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Verdict {
     pub status: Status,
     pub reasons: Vec<Reason>,

@@ -31,6 +31,7 @@ use std::collections::BTreeMap;
 
 /// Settings of `drillcal apply` (and the page's Check view).
 #[derive(Debug, Clone, Default, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 #[serde(default)]
 pub struct ApplyOptions {
     /// Reference total field: a bare number in the check's unit (nT when the
@@ -68,6 +69,7 @@ pub const MAX_PREDICTED_ROWS: usize = 100_000;
 /// One row: corrected readings, survey angles (degrees), totals, QC and, with table
 /// angles, the errors against the table; `None` where not applicable.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, rename = "AppliedRow"))]
 pub struct Row {
     pub line: usize,
     pub temp_c: Option<f64>,
@@ -112,6 +114,7 @@ pub struct Row {
 
 /// Rows failed per check.
 #[derive(Debug, Clone, Default, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct FailedBy {
     pub g_total: usize,
     pub b_total: usize,
@@ -120,6 +123,7 @@ pub struct FailedBy {
 
 /// The QC summary.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Qc {
     pub reference: Reference,
     pub limits: Limits,
@@ -132,6 +136,7 @@ pub struct Qc {
 
 /// RMS and largest |error| against the table angles (degrees).
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct TableErrors {
     pub inclination_rms_deg: Option<f64>,
     pub inclination_max_deg: Option<f64>,
@@ -143,6 +148,7 @@ pub struct TableErrors {
 
 /// The unit of each triad and of the magnetic output.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Units {
     pub g: Option<FieldUnit>,
     pub h: Option<FieldUnit>,
@@ -152,6 +158,7 @@ pub struct Units {
 
 /// The result of applying a calibration.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct ApplyReport {
     /// The calibration's meta (module, operator, place, date, profile …).
     pub meta: BTreeMap<String, String>,
@@ -162,8 +169,10 @@ pub struct ApplyReport {
     /// Whether the rows carry predicted errors.
     pub predicted: bool,
     #[serde(serialize_with = "warning::serialize_all")]
+    #[cfg_attr(feature = "ts", ts(as = "Vec<warning::WarningWithMessage>"))]
     pub warnings: Vec<Warning>,
     #[serde(serialize_with = "warning::serialize_all")]
+    #[cfg_attr(feature = "ts", ts(as = "Vec<warning::WarningWithMessage>"))]
     pub notes: Vec<Warning>,
     /// The survey correction, with `--correct`.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -43,6 +43,7 @@ pub struct Shot {
 
 /// The correction asked for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 #[serde(rename_all = "lowercase")]
 pub enum Mode {
     Axial,
@@ -151,6 +152,7 @@ impl Setup {
 
 /// A shot after correction; `None` where it could not be corrected (a warning says why).
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Corrected {
     pub line: usize,
     /// The corrected field (field units).
@@ -204,6 +206,7 @@ impl Corrected {
 
 /// One estimated term of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Term {
     pub name: &'static str,
     pub estimate: f64,
@@ -215,6 +218,7 @@ pub struct Term {
 
 /// The posterior correlations of a run's terms.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Correlations {
     pub names: Vec<&'static str>,
     pub matrix: Vec<Vec<f64>>,
@@ -222,6 +226,7 @@ pub struct Correlations {
 
 /// A run's result.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Run {
     pub run: String,
     pub shots: usize,
@@ -240,6 +245,7 @@ pub struct Run {
 
 /// A warning of a correction: its code, the run and lines it is about, and in words.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Notice {
     pub code: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -252,6 +258,7 @@ pub struct Notice {
 
 /// QC of the corrected shots, as section 7's QC counts it for the shots before correction.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct CorrectedQc {
     pub shots_passed: usize,
     pub shots_failed: usize,
@@ -281,6 +288,7 @@ impl CorrectedQc {
 /// The result of a correction: per run its terms, per shot (input order) the corrected
 /// shot, their QC, and what the user must know.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
 pub struct Correction {
     pub mode: Mode,
     pub reference_sigma: ReferenceSigma,
