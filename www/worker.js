@@ -4,6 +4,8 @@
 // error {message, fatal}. Chunked tasks stop at a cancel between chunks; calibration reads
 // the File here, streamed into the core's reader, so that a large file is never one text,
 // then is one call into the core (the page restarts the worker to cancel it).
+// biome-ignore lint/suspicious/noTsIgnore: www/pkg is there after scripts/build-web.sh only (its .d.ts then types it)
+// @ts-ignore
 import * as core from './pkg/drillcal.js';
 
 let ready;

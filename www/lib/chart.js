@@ -171,6 +171,7 @@ function markHook(marks) {
   return (u) => {
     const { ctx, bbox } = u;
     const px = devicePixelRatio || 1;
+    /** @type {[number, number]} */
     const xr = [u.scales.x.min, u.scales.x.max];
     ctx.save();
     ctx.beginPath();
@@ -263,6 +264,10 @@ function axisOf(a, scale, side) {
  * fmt, scale, size } (a series with `scale: 'y2'` is drawn against y2, the right-hand
  * axis; `marked: true` for a points-only series of marked rows, never thinned out); bands:
  * uPlot's ([{series: [upper, lower], fill}]); legend: false hides it (the page gives a key).
+ * @param {string} id
+ * @param {{series: object[], data: ArrayLike<number | null>[], x?: object, y?: object, y2?: object,
+ *   marks?: {vlines?: object[], hlines?: object[], errorBars?: object[], paths?: object[], points?: object[]},
+ *   height?: number, bands?: object[], legend?: boolean}} spec
  */
 export function drawChart(id, { series, data, x, y, y2, marks = {}, height = 240, bands, legend = true }) {
   const el = document.getElementById(id);

@@ -1,7 +1,109 @@
 // Loads the wasm core: from pkg/ on the served page, or from the blocks that
 // scripts/single-file.mjs inlines into dist/drillcal.html (recognized by #drillcal-wasm).
 // The glue is bundled into app.js (and into the single file) with the page's modules.
+// biome-ignore lint/suspicious/noTsIgnore: www/pkg is there after scripts/build-web.sh only
+// @ts-ignore -- then its .d.ts types the glue (`any`): the exports' types are Bindings below
 import * as wasm from '../pkg/drillcal.js';
+
+// The types of what the core sends and takes: www/types, generated from the Rust types by
+// scripts/types.sh (ts-rs). Each export maps to them here, once; the shapes that src/wasm
+// assembles itself (marked "wasm:") are spelled from those types.
+/**
+ * @typedef {import('../types/Options').Options} CalibrationOptions
+ * @typedef {import('../types/Report').Report} CalibrationReport
+ * @typedef {import('../types/ApplyOptions').ApplyOptions} ApplyOptions
+ * @typedef {import('../types/ApplyReport').ApplyReport} ApplyReport
+ * @typedef {import('../types/CalibrationComparison').CalibrationComparison} CalibrationComparison
+ * @typedef {import('../types/Certificate').Certificate} Certificate
+ * @typedef {import('../types/UnitOptions').UnitOptions} UnitOptions
+ * @typedef {import('../types/CheckExample').CheckExample} CheckExample
+ * @typedef {import('../types/FieldAt').FieldAt} FieldAt
+ * @typedef {import('../types/Profile').Profile} Profile
+ * @typedef {import('../types/Timing').Timing} Timing
+ * @typedef {import('../types/DipSweep').DipSweep} DipSweep
+ * @typedef {import('../types/AccuracyOptions').AccuracyOptions} AccuracyOptions
+ * @typedef {import('../types/AccuracyComparison').AccuracyComparison} AccuracyComparison
+ * @typedef {import('../types/RatioSweep').RatioSweep} RatioSweep
+ * @typedef {import('../types/McSums').McSums} McSums
+ * @typedef {import('../types/MonteCarlo').MonteCarlo} MonteCarlo
+ * @typedef {import('../types/OptimizeOptions').OptimizeOptions} OptimizeOptions
+ * @typedef {import('../types/OptimizeComparison').OptimizeComparison} OptimizeComparison
+ * @typedef {import('../types/HeaderOptions').HeaderOptions} HeaderOptions
+ * @typedef {import('../types/Uncertainty').Uncertainty} Uncertainty
+ * @typedef {import('../types/SideBySide').SideBySide} SideBySide
+ * @typedef {import('../types/Simulation').Simulation} Simulation
+ * @typedef {import('../types/TempCo').TempCo} TempCo
+ * @typedef {import('../types/WarningWithMessage').WarningWithMessage} Warning
+ */
+/**
+ * What the page sends where the core takes a type: any field may be left out, also inside
+ * (serde's defaults; a field the core needs and does not get is named in its error).
+ * @template T
+ * @typedef {{[K in keyof T]?: T[K] extends object ? Input<T[K]> : T[K]}} Input
+ */
+/**
+ * A calibration as the exports take it: a report (the calibration file's JSON) or its text.
+ * @typedef {CalibrationReport | string} CalibrationIn
+ * wasm: a calibration's options as the page sends them (every field has its default).
+ * @typedef {Input<CalibrationOptions>} CalibrationOptionsIn
+ * wasm: `simulate`'s options and result.
+ * @typedef {{dip?: string, profile?: string, seed?: number, noise_g?: number, noise_h?: number,
+ *   repeats?: number, temps?: number[], cooling?: [number, number], tempco?: TempCo}} SimulateOptions
+ * @typedef {{csv: string, truth: Simulation}} SimulationResult
+ * wasm: `profile` adds the normalized curves as Float64Arrays.
+ * @typedef {{name: string, alpha_m_deg: Float64Array, g_norm: Float64Array, h_norm: Float64Array}} ProfileCurves
+ * @typedef {Profile & {curves: ProfileCurves[]}} ProfileResult
+ * wasm: an error model as JSON and IPM text (`notes`, `bench_only` in `wellSideBySide`).
+ * @typedef {{json: object, ipm: string}} ModelText
+ * @typedef {ModelText & {notes: string[], bench_only: boolean}} ModelWithNotes
+ * wasm: the Well panel's options and result.
+ * @typedef {{header?: Input<HeaderOptions>, sigma?: number, ellipses?: number, units?: Input<UnitOptions>}} WellOptions
+ * @typedef {SideBySide & {generic_model: ModelWithNotes, module_model: ModelWithNotes | null}} WellResult
+ * wasm: the input limits.
+ * @typedef {{max_bytes: number, max_rows: number, max_line: number, max_field: number, max_columns: number}} Limits
+ * @typedef {{push(chunk: Uint8Array): void, bytes(): number, calibrate(options?: CalibrationOptionsIn): CalibrationReport, free(): void}} CsvStream
+ * An error model for `uncertaintyCsv`: 'rev5' (or none) or a model's JSON (object or text).
+ * @typedef {'rev5' | object | string | null} ModelIn
+ */
+
+/**
+ * The core's exports (src/wasm/*.rs), with what each takes and returns.
+ * @typedef {object} Bindings
+ * @property {() => {version: string, commit: string}} buildInfo
+ * @property {(text: string) => number} parseDip
+ * @property {(latDeg: number, lonDeg: number, heightM: number, date: string) => FieldAt} fieldAt
+ * @property {() => Limits} limits
+ * @property {(bytes: number) => void} checkSize
+ * @property {(text: string, options?: CalibrationOptionsIn) => CalibrationReport} calibrateCsv
+ * @property {new (size?: number) => CsvStream} CsvStream
+ * @property {(options?: SimulateOptions) => SimulationResult} simulate
+ * @property {(cal: CalibrationIn, csv: string, options?: Input<ApplyOptions> & {csv?: boolean}) => ApplyReport & {csv?: string}} applyCsv
+ * @property {(old: CalibrationIn, next: CalibrationIn) => CalibrationComparison} compareCalibrations
+ * @property {(cal: CalibrationIn, surveyCsv?: string | null, applyOptions?: Input<ApplyOptions>, options?: Input<UnitOptions>) => Certificate} certificate
+ * @property {(cal: CalibrationIn) => string} coefficientsCsv
+ * @property {(seed: number) => CheckExample} checkExample
+ * @property {(cal: CalibrationIn, lowC: number, highC: number) => string[]} temperatureCoverage
+ * @property {(dip: number | string, timing: Input<Timing> | null | undefined, curvePoints: number) => ProfileResult} profile
+ * @property {(n: number) => DipSweep} dilutionSweep
+ * @property {(dip: number | string, options?: Input<AccuracyOptions>) => AccuracyComparison} accuracy
+ * @property {(n: number, options?: Input<AccuracyOptions>) => RatioSweep} accuracySweep
+ * @property {(dip: number, options: Input<AccuracyOptions> | undefined, first: number, count: number) => McSums} monteCarloChunk
+ * @property {(dip: number, options: Input<AccuracyOptions> | undefined, sums: McSums) => MonteCarlo} monteCarloSummary
+ * @property {(dip: number, options?: Input<OptimizeOptions>, timing?: Input<Timing>) => OptimizeComparison} optimize
+ * @property {(dip: number, options?: Input<OptimizeOptions>) => [number | null, number | null, number | null]} optimizeWorstAt
+ * @property {(a: McSums | null, b: McSums) => McSums} monteCarloMerge
+ * @property {(csv: string, model?: ModelIn, options?: {header?: Input<HeaderOptions>, sigma?: number}) => Uncertainty} uncertaintyCsv
+ * @property {(cal: CalibrationIn, previous?: CalibrationIn | null, options?: Input<UnitOptions>) => ModelText} errorModel
+ * @property {() => ModelText} rev5Model
+ * @property {() => string} exampleWell
+ * @property {(csv: string, cal: CalibrationIn | null, previous: CalibrationIn | null, options?: WellOptions) => WellResult} wellSideBySide
+ *
+ * The object loadCore() gives the views.
+ * @typedef {{wasm: Bindings, singleFile: boolean, startWorker: () => Worker}} Core
+ */
+
+/** The bindings, typed (the glue's own types say `any`). */
+const bindings = /** @type {Bindings} */ (/** @type {unknown} */ (wasm));
 
 function base64Bytes(b64) {
   const text = b64.replace(/\s+/g, '');
@@ -16,6 +118,7 @@ function base64Bytes(b64) {
  * The core: `wasm` (the bindings), `startWorker()` (a worker.js ready to take tasks) and
  * `singleFile` (true in dist/drillcal.html). The fetch and the compilation start before the
  * first await, so they run on other threads while the caller goes on.
+ * @returns {Promise<Core>}
  */
 export async function loadCore() {
   const inline = document.getElementById('drillcal-wasm');
@@ -23,7 +126,7 @@ export async function loadCore() {
     // named from the page, not from this module: www/app.js bundles it at another depth
     await wasm.default({ module_or_path: new URL('pkg/drillcal_bg.wasm', document.baseURI) });
     const url = new URL('worker.js', document.baseURI);
-    return { wasm, singleFile: false, startWorker: () => new Worker(url, { type: 'module' }) };
+    return { wasm: bindings, singleFile: false, startWorker: () => new Worker(url, { type: 'module' }) };
   }
   const bytes = base64Bytes(inline.textContent);
   await wasm.default({ module_or_path: bytes });
@@ -32,7 +135,7 @@ export async function loadCore() {
     new Blob([document.getElementById('drillcal-worker').textContent], { type: 'text/javascript' }),
   );
   return {
-    wasm,
+    wasm: bindings,
     singleFile: true,
     startWorker() {
       const w = new Worker(url);

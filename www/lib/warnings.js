@@ -25,6 +25,11 @@ function item(w) {
  * Shows `warnings` in `el` (nothing when there are none); Apply calls
  * onApply({ sensor: 'g' | 'h', mapping }).
  */
+/**
+ * @param {Element} el
+ * @param {(import('./core.js').Warning | string)[]} [warnings]
+ * @param {{onApply?: (fix: {sensor: string, mapping: string}) => void}} [how]
+ */
 export function renderWarnings(el, warnings = [], { onApply } = {}) {
   // string warnings name the CLI's flags: say which fields those are
   const flags = warnings.some((w) => typeof w === 'string' && /--[gh]-axes/.test(w))
@@ -33,7 +38,7 @@ export function renderWarnings(el, warnings = [], { onApply } = {}) {
   el.innerHTML = warnings.length
     ? `<strong>⚠ ${warnings.length === 1 ? 'Warning' : `${warnings.length} warnings`}</strong><ul>${warnings.map(item).join('')}</ul>${flags}`
     : '';
-  for (const b of el.querySelectorAll('button[data-apply]')) {
+  for (const b of /** @type {NodeListOf<HTMLButtonElement>} */ (el.querySelectorAll('button[data-apply]'))) {
     b.addEventListener('click', () => onApply?.({ sensor: b.dataset.apply, mapping: b.dataset.mapping }));
   }
 }

@@ -42,8 +42,8 @@ function drawRatioChart(view, { result: w }) {
 /** Mounts the view; its dip is state 'dip' (shared with Profile). isShown(): whether it is on screen. */
 export function accuracyView({ state, isShown }) {
   const view = {
-    tasks: null,
-    core: null,
+    tasks: /** @type {import('../lib/worker-client.js').WorkerClient} */ (null),
+    core: /** @type {import('../lib/core.js').Core} */ (null),
     dirty: true, // the inputs changed since the last prediction
     last: null, // { c: accuracy() result, ms, options }
     req: 0,

@@ -139,6 +139,7 @@ function drawRoll(q, rows, lines) {
   const n = Math.max(...groups.map((g) => g.lines.length));
   const rs = [];
   const rd = [Array.from({ length: n }, (_, i) => i + 1)];
+  /** @type {[string, string, string, number[] | undefined][]} */
   const sensors = [
     ['roll_inclination_dev_deg', 'G', 'g_inclination_spread_deg', undefined],
     ['roll_inclination_h_dev_deg', 'H', 'h_inclination_spread_deg', [6, 4]],

@@ -144,7 +144,13 @@ function quality(r) {
   ).join('');
 }
 
-/** Shows report `r` of `source` (run in `ms`); onApply takes a warning's suggested mapping. */
+/**
+ * Shows report `r` of `source` (run in `ms`); onApply takes a warning's suggested mapping.
+ * @param {import('../lib/core.js').CalibrationReport} r
+ * @param {{name: string, exampleCsv?: string}} source
+ * @param {number} ms
+ * @param {{onApply?: (fix: {sensor: string, mapping: string}) => void}} [how]
+ */
 export function renderReport(r, source, ms, { onApply } = {}) {
   sourceLine(r, source, ms);
   renderWarnings($('#calib-warnings'), r.warnings ?? [], { onApply });

@@ -92,9 +92,10 @@ function wireInputs(run) {
 
 /** Mounts the view; calibrations run in `start`'s worker client. Each report is published
  * as the shared `calibration` (the Check view applies it). */
+/** @param {{state?: ReturnType<typeof import('../lib/state.js').createState>}} [deps] */
 export function calibrateView({ state } = {}) {
   const view = {
-    worker: null,
+    worker: /** @type {import('../lib/worker-client.js').WorkerClient} */ (null),
     job: null, // { promise, source, t0 } of the running calibration
     lastSource: null,
     lastReport: null,

@@ -18,7 +18,7 @@ const SIGMA_KEYS = [
 
 /** The correction options of the controls: {} for none, else `correct`, `reference_sigma`, `weak_azimuth_deg`. */
 export function correctionOptions() {
-  const mode = document.querySelector('input[name="chk-correct"]:checked')?.value;
+  const mode = /** @type {HTMLInputElement} */ (document.querySelector('input[name="chk-correct"]:checked'))?.value;
   $('#chk-sigma-fields').hidden = !mode;
   if (!mode) return {};
   const reference_sigma = {};

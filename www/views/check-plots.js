@@ -50,6 +50,7 @@ function plot(r, id, { key, ok, limit, unit, what, fmt }, none) {
   const u = unit === '°' ? '°' : `${NB}${unit}`;
   const value = (x) => (x == null ? '—' : `${fmt(x)}${u}`);
   const dots = { show: rows.length <= 2000, size: 4 }; // per-point markers cost too much on big files
+  /** @type {object[]} */
   const series = [
     { label: `${what} − reference`, stroke: COLORS[0], width: 1.5, points: dots, value: (_p, x) => value(x) },
   ];
@@ -92,6 +93,7 @@ function plot(r, id, { key, ok, limit, unit, what, fmt }, none) {
     );
 }
 
+/** @returns {[string, string, (v: number) => string, string?][]} the shots' columns: key, heading, format, flag */
 const COLUMNS = (r) => {
   const gU = esc(unitOf(r.units, 'g'));
   const hU = esc(r.units?.h_output ?? 'field units');
@@ -117,7 +119,7 @@ export const resultText = (w) =>
 /** Fills the table of shots; `onlyFailed` lists the failed ones only. Returns the hint text. */
 export function renderShots(r, onlyFailed) {
   const cols = COLUMNS(r).filter(([k]) => r.rows.some((w) => w[k] != null));
-  const table = document.getElementById('chk-table');
+  const table = /** @type {HTMLTableElement} */ (document.getElementById('chk-table'));
   table.tHead.innerHTML = `<tr><th scope="col">Line</th>${cols.map(([, h]) => `<th scope="col">${h}</th>`).join('')}<th scope="col">Result</th></tr>`;
   const all = onlyFailed ? r.rows.filter((w) => !w.pass) : r.rows;
   const shown = all.slice(0, MAX_TABLE_ROWS);

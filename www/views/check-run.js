@@ -35,6 +35,7 @@ function options() {
     const v = $(id).value.trim();
     if (v !== '') limits[k] = v;
   }
+  /** @type {import('../lib/core.js').Input<import('../lib/core.js').ApplyOptions>} */
   const o = { limits, h_units: hUnits(), ...correctionOptions() };
   if (refKind() === 'typed') {
     const f = $('#chk-ref-field').value.trim();

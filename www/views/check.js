@@ -23,8 +23,8 @@ function madeChanged(view, report) {
 export function checkView({ state }) {
   const view = {
     state,
-    core: null,
-    worker: null,
+    core: /** @type {import('../lib/core.js').Core} */ (null),
+    worker: /** @type {import('../lib/worker-client.js').WorkerClient} */ (null),
     loaded: null, // { calibration (object or JSON text), name } from a file or the example
     previous: null, // { calibration, name }
     survey: null, // { file } or { text }, with name

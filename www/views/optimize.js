@@ -112,7 +112,7 @@ function candidates(c, p) {
 /** Mounts the optimizer; it follows state 'profile' (dip and timing) while switched on. */
 export function optimizeView({ state }) {
   const view = {
-    tasks: null,
+    tasks: /** @type {import('../lib/worker-client.js').WorkerClient} */ (null),
     last: null, // { c: optimize() result, ms, options }
     req: 0,
     worstSweeps: new Map(), // "S×R" → { sweep, ms }

@@ -186,7 +186,13 @@ function wire(view) {
 
 /** Mounts the view; publishes state 'profile' (the last profile()) and follows state 'dip'. */
 export function profileView({ state }) {
-  const view = { state, core: null, sweep: null, last: null, firstTable: true };
+  const view = {
+    state,
+    core: /** @type {import('../lib/core.js').Core} */ (null),
+    sweep: null,
+    last: null,
+    firstTable: true,
+  };
   wire(view);
   return {
     /** The core is loaded: compute the profile for the dip in the field. */

@@ -8,12 +8,15 @@ import { $, debounce } from '../lib/dom.js';
 import { copyText } from '../lib/download.js';
 import { esc, fixed, MINUS, NB, paramHtml, paramText, plain, sig } from '../lib/format.js';
 // the instance main.js initialised (one module, also in the single file): quick calls on a report
+// biome-ignore lint/suspicious/noTsIgnore: www/pkg is there after scripts/build-web.sh only
+// @ts-ignore
 import * as core from '../pkg/drillcal.js';
 
 const SENSORS = [
   ['accelerometer', 'Accelerometer'],
   ['magnetometer', 'Magnetometer'],
 ];
+/** @type {[string, string, string[], string, string][]} group, its heading, parameters, unit, unit in the CSV */
 const GROUPS = [
   ['scale', 'Scale factors', ['m_xx', 'm_yy', 'm_zz'], 'field units / raw unit', 'field/raw'],
   ['misalignment', 'Misalignments', ['m_xy', 'm_xz', 'm_yz'], 'field units / raw unit', 'field/raw'],

@@ -42,6 +42,9 @@ function reason(r) {
 /**
  * Shows `verdict` {status, reasons[]} in `el` (a calibration from before verdicts: nothing);
  * an axis-mapping reason's Apply calls onApply({ sensor: 'g' | 'h', mapping }).
+ * @param {any} el
+ * @param {import('../lib/core.js').CalibrationReport['verdict']} verdict
+ * @param {{onApply?: (fix: {sensor: string, mapping: string}) => void}} [how]
  */
 export function renderVerdict(el, verdict, { onApply } = {}) {
   if (!verdict?.status) {

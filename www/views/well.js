@@ -161,7 +161,13 @@ function example(view) {
 
 /** Mounts the panel; follows state 'check-calibration' (the Check view's chosen calibration). */
 export function wellView({ state }) {
-  const view = { state, core: null, survey: null, result: null, userChose: false };
+  const view = {
+    state,
+    core: /** @type {import('../lib/core.js').Core} */ (null),
+    survey: null,
+    result: null,
+    userChose: false,
+  };
   wire(view);
   state.subscribe('check-calibration', (cal) => moduleChanged(view, cal), 'well');
   return {
