@@ -30,16 +30,19 @@ cargo test --release --all-targets --no-fail-fast 2>&1 | tee "$LOG/native.txt" |
 cargo test --release --doc 2>&1 | tee "$LOG/doc.txt" | grep -E '^test result' || true
 suite "native" 40 "$(($(count "$LOG/native.txt" passed) + $(count "$LOG/doc.txt" passed)))" "$(($(count "$LOG/native.txt" failed) + $(count "$LOG/doc.txt" failed)))"
 
-echo "== format and lints (cargo fmt --check; clippy -D warnings natively and for wasm32; no-panic in library code; Biome for the page)"
+echo "== format and lints (cargo fmt --check; clippy -D warnings natively and for wasm32; no-panic in library code; Biome and tsc for the page)"
 lint() { # name, command...
   local name=$1; shift
   if "$@" > "$LOG/lint.txt" 2>&1; then echo "ok    $name"; else
-    grep -E '^(error|warning|Diff in)' -A6 "$LOG/lint.txt" | head -40
+    grep -E '^(error|warning|Diff in|types)|error TS' -A6 "$LOG/lint.txt" | head -40
     echo "FAIL  $name"; status=1
   fi
 }
 lint "cargo fmt --check" cargo fmt --check
 lint "biome check (page JS: format + lint, biome.json)" biome check --error-on-warnings
+lint "www/types matches the Rust types (scripts/types.sh --check)" bash scripts/types.sh --check
+lint "tsc (page JS checked against the core's types, tsconfig.json)" tsc -p tsconfig.json
+lint "the type check bites (a wrong field planted in a view: scripts/types-bite.mjs)" node scripts/types-bite.mjs
 lint "clippy, all targets" cargo clippy --release --all-targets --quiet -- -D warnings
 lint "clippy, wasm32 (library and its tests)" cargo clippy --release --target wasm32-unknown-unknown --lib --tests --quiet -- -D warnings
 lint "clippy no-panic (unwrap/expect/panic denied in library code)" cargo clippy --release --lib --quiet -- -D warnings \
