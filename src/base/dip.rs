@@ -91,7 +91,7 @@ pub fn parse_dip(text: &str) -> Result<f64> {
 
 /// The Earth field at a place and date, from the World Magnetic Model.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct FieldAt {
     pub dip_deg: f64,
     pub dip_uncertainty_deg: f64,

@@ -26,7 +26,7 @@ pub const ISCWSA_MAG_SCALE: f64 = 0.0016;
 
 /// A triad's uncertainty against the error model's terms.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct ErrorModelRatios {
     /// `m/s²` or `nT`.
     pub si_unit: &'static str,

@@ -37,7 +37,7 @@ const KEYS: &str = "g (fraction of G: 0.003, 3mg or 0.3%), b (nT: 300, 300nT, or
 /// Limits as given: the command line's text (`g=0.003,b=300,dip=0.25`, any part of it), or
 /// the page's values per check (`{g: 0.003, b: "0.6%", dip: "off"}`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(untagged)]
 pub enum LimitsGiven {
     Text(String),
@@ -52,7 +52,7 @@ impl From<&str> for LimitsGiven {
 
 /// One value per check; an absent one keeps its default.
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default, deny_unknown_fields)]
 pub struct LimitValues {
     pub g: Option<LimitValue>,
@@ -63,7 +63,7 @@ pub struct LimitValues {
 /// A limit: a number (g a fraction of G, b in nT or field units, dip in degrees), or a text
 /// as `--limits` writes it (`3mg`, `0.3%`, `300nT`, `0.6%`, `0.25°`, `off`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(untagged)]
 pub enum LimitValue {
     Number(f64),

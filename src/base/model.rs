@@ -60,7 +60,7 @@ pub fn xa_residual<T: Real>(psi: T, c: &[T; 3], expected_toolface: f64) -> T {
 
 /// Calibration of one triad: `c = R·M·(raw − b)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct TriadCal {
     /// `[m_xx, m_xy, m_xz, m_yy, m_yz, m_zz]`.
     pub m: [f64; 6],

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// Which triad of the module.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase")]
 pub enum Sensor {
     Accelerometer,
@@ -39,7 +39,7 @@ impl std::fmt::Display for Sensor {
 
 /// A calibration step (docs/MODEL.md §3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase")]
 pub enum Step {
     /// Sensor frame: scale factors, misalignments, biases.
@@ -65,7 +65,7 @@ impl std::fmt::Display for Step {
 
 /// Parameter group, for the dilution maxima.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase")]
 pub enum ParamGroup {
     Scale,

@@ -22,7 +22,7 @@ pub const STANDARD_GRAVITY: f64 = 9.80665;
 
 /// The unit of one triad's corrected readings and of its `field`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct FieldUnit {
     /// `nT`, `µT`, `48500 nT`, `m/s²`, `g` … or `field units` when unknown.
     pub name: String,

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize, Serializer};
 
 /// One warning of a report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(tag = "code", rename_all = "snake_case")]
 pub enum Warning {
     /// The roll groups turn the field about an axis far from the triad's z axis; `mapping`
@@ -347,7 +347,7 @@ pub fn serialize_all<S: Serializer>(warnings: &[Warning], s: S) -> Result<S::Ok,
 /// A warning as [`serialize_all`] writes it, for the page's TypeScript declarations.
 #[cfg(feature = "ts")]
 #[derive(ts_rs::TS)]
-#[ts(export)]
+#[ts(export, optional_fields = nullable)]
 pub struct WarningWithMessage {
     #[ts(flatten)]
     pub warning: Warning,

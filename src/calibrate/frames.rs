@@ -21,7 +21,7 @@ use std::sync::OnceLock;
 
 /// Where the dip the calibration used came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "snake_case")]
 pub enum DipSource {
     /// Typed by the user (`--dip`, the page's dip field).

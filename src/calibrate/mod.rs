@@ -41,7 +41,7 @@ use std::borrow::Cow;
 
 /// Calibration options (`drillcal calibrate`, the page's Calibrate view).
 #[derive(Debug, Clone, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default)]
 pub struct Options {
     /// The user's dip (degrees; as data also `dip`, a number or a text such as `61°50'`);

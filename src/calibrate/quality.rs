@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 /// Per-row quality figures (degrees; field units); `None` where not applicable.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, rename = "QualityRow"))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable, rename = "QualityRow"))]
 pub struct Row {
     pub line: usize,
     pub group: Option<String>,
@@ -41,7 +41,7 @@ pub struct Row {
 
 /// One roll group's inclination spread (max − min).
 #[derive(Debug, Clone, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct GroupSpread {
     pub label: String,
     pub lines: Vec<usize>,
@@ -52,7 +52,7 @@ pub struct GroupSpread {
 
 /// Summary and rows.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default)]
 pub struct Quality {
     pub dip_mean_deg: Option<f64>,

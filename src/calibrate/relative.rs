@@ -15,7 +15,7 @@ use serde::Serialize;
 
 /// Relative alignment of the magnetometer to the accelerometer (no table angles).
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Relative {
     /// (φ, θ, ψ) of the extra rotation applied to the magnetometer, degrees.
     pub rotation_deg: [f64; 3],

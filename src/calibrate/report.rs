@@ -25,7 +25,7 @@ use std::collections::BTreeMap;
 /// and what `apply`, `compare` and the certificate read back (`field::calfile` checks it).
 /// Figures an older file lacks read as NaN (shown as absent), never as zero.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct TriadReport {
     pub bias: [f64; 3],
     pub m: BTreeMap<String, f64>,
@@ -110,7 +110,7 @@ impl TriadReport {
 
 /// A covariance matrix with the name of each row (and column).
 #[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct NamedCovariance {
     pub names: Vec<String>,
     pub matrix: Vec<Vec<f64>>,
@@ -141,7 +141,7 @@ pub const SCHEMA: &str = "drillcal.calibration/1";
 /// json`, the page's JSON download): one type written here and read back by
 /// `field::calfile`, which checks `schema` and the figures.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Report {
     /// [`SCHEMA`]: what `apply` and `compare` accept.
     pub schema: String,

@@ -18,7 +18,7 @@ use nalgebra::{Const, DMatrix, DVectorView, DefaultAllocator, Dim, Dyn, OVector,
 
 /// Why the solver stopped (a non-converging solve is reported, not an error).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "snake_case")]
 pub enum Termination {
     /// Relative change of the cost below 1e-14, or a step far below the standard errors.

@@ -178,7 +178,7 @@ pub fn fit_order(r: &[[f64; 3]], field: f64, sensor: &str, fit0: SfFit, o: &Orde
 
 /// A triad's temperature model in the reported form (docs/FORMATS.md).
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct TemperatureReport {
     pub ref_c: f64,
     pub order: usize,
@@ -199,7 +199,7 @@ pub struct TemperatureReport {
 
 /// One parameter's polynomial over the calibrated range.
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Curve {
     pub name: String,
     pub temp_c: Vec<f64>,
@@ -250,7 +250,7 @@ impl TemperatureReport {
 
 /// One set-point fitted alone: the points the polynomials should pass through.
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Setpoint {
     pub temp_c: f64,
     pub rows: usize,

@@ -27,7 +27,7 @@ use serde::Serialize;
 
 /// A survey attitude: inclination, azimuth (from magnetic north), gravity tool face.
 #[derive(Debug, Clone, Copy, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Attitude {
     pub inclination_deg: f64,
     pub azimuth_deg: f64,
@@ -71,7 +71,7 @@ fn survey_error(a: &Attitude, cg: &TriadCal, ch: &TriadCal, rg: &Vector3<f64>, r
 
 /// Predicted standard deviations of one profile.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Prediction {
     pub orientations: usize,
     pub noise_g: f64,
@@ -176,7 +176,7 @@ fn orientations(list: &[Station]) -> Vec<Orientation> {
 
 /// Settings of `drillcal accuracy`.
 #[derive(Debug, Clone, Copy, Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default)]
 pub struct AccuracyOptions {
     pub noise_g: f64,
@@ -191,7 +191,7 @@ impl Default for AccuracyOptions {
 
 /// Dual versus common at one dip, both ways of being fair.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, rename = "AccuracyComparison"))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable, rename = "AccuracyComparison"))]
 pub struct Comparison {
     pub dip_deg: f64,
     pub pairing: crate::profile::Pairing,
@@ -213,7 +213,7 @@ pub struct Comparison {
 
 /// Ratios common/dual.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Ratios {
     pub g: Vec<f64>,
     pub h: Vec<f64>,
@@ -254,7 +254,7 @@ pub fn compare(dip: f64, o: &AccuracyOptions) -> Result<Comparison> {
 /// Common/dual worst-parameter std ratio versus dip (equal total time), per sensor,
 /// and the survey azimuth ratio.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct RatioSweep {
     pub dip_deg: Vec<f64>,
     pub g_worst_ratio: Vec<f64>,
@@ -285,7 +285,7 @@ pub fn ratio_sweep(n: usize, o: &AccuracyOptions) -> Result<RatioSweep> {
 
 /// Sums of squared errors of a batch of Monte Carlo runs (mergeable, for progress).
 #[derive(Debug, Clone, Serialize, serde::Deserialize, Default)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct McSums {
     pub runs: usize,
     /// `[profile][sensor][parameter]` (for [`monte_carlo`] profile 0 is the dual, 1 the
@@ -370,7 +370,7 @@ pub fn monte_carlo_over(lists: &[Vec<Orientation>], dip: f64, o: &AccuracyOption
 
 /// Observed RMS errors next to the prediction.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct MonteCarlo {
     pub runs: usize,
     /// `[profile: dual, common][sensor: g, h][parameter]`: observed RMS / predicted std.

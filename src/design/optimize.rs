@@ -135,7 +135,7 @@ fn nelder_mead(f: &dyn Fn(&[f64]) -> f64, x0: &[f64], step: f64, iters: usize) -
 
 /// Optimizer settings.
 #[derive(Debug, Clone, Copy, Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default)]
 pub struct OptimizeOptions {
     pub stations: usize,
@@ -152,7 +152,7 @@ impl Default for OptimizeOptions {
 
 /// One optimized orientation.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct OptimizedStation {
     pub alpha_i_deg: f64,
     pub alpha_m_deg: f64,
@@ -163,7 +163,7 @@ pub struct OptimizedStation {
 
 /// A parameter's predicted standard deviation (σ units; angles in degrees per σ).
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct ParamStd {
     pub name: &'static str,
     pub sensor: Sensor,
@@ -172,7 +172,7 @@ pub struct ParamStd {
 
 /// The optimized profile.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Optimized {
     pub stations: usize,
     pub rolls: usize,
@@ -278,7 +278,7 @@ fn round6(x: f64) -> f64 {
 
 /// One profile in the side-by-side comparison.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Candidate {
     pub name: &'static str,
     pub orientations: usize,
@@ -299,7 +299,7 @@ pub struct Candidate {
 
 /// The optimized, dual and common profiles side by side.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, rename = "OptimizeComparison"))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable, rename = "OptimizeComparison"))]
 pub struct Comparison {
     pub dip_deg: f64,
     pub optimized: Optimized,

@@ -19,7 +19,7 @@ use std::collections::BTreeMap;
 
 /// One coefficient ± its standard error.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Coefficient {
     pub name: String,
     pub value: f64,
@@ -30,7 +30,7 @@ pub struct Coefficient {
 
 /// One triad on the certificate.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct TriadCertificate {
     pub sensor: Sensor,
     pub axes: String,
@@ -48,7 +48,7 @@ pub struct TriadCertificate {
 
 /// The profile used and its table time.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct ProfileTime {
     pub profile: Option<String>,
     pub orientations: Option<usize>,
@@ -59,7 +59,7 @@ pub struct ProfileTime {
 
 /// The QC of an applied check run.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct QcSummary {
     pub reference: Reference,
     pub limits: Limits,
@@ -74,7 +74,7 @@ pub struct QcSummary {
 
 /// The figures of the calibration's own quality report that a certificate shows.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct QualitySummary {
     pub dip_mean_deg: Option<f64>,
     pub dip_std_deg: Option<f64>,
@@ -103,7 +103,7 @@ impl From<&crate::calibrate::quality::Quality> for QualitySummary {
 
 /// Everything the certificate shows that is computation.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Certificate {
     pub meta: BTreeMap<String, String>,
     pub schema: &'static str,

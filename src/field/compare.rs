@@ -15,7 +15,7 @@ pub const Z_FLAG: f64 = 3.0;
 
 /// One parameter's change.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Parameter {
     pub sensor: Sensor,
     /// `m_xx` … `b_z`, `phi_deg` …, and temperature coefficients as `m_xx_t1` (per °C).
@@ -32,7 +32,7 @@ pub struct Parameter {
 
 /// The comparison.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, rename = "CalibrationComparison"))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable, rename = "CalibrationComparison"))]
 pub struct Comparison {
     pub old_meta: BTreeMap<String, String>,
     pub new_meta: BTreeMap<String, String>,

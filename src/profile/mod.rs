@@ -31,7 +31,7 @@ pub use timing::Timing;
 
 /// Result for one parameter (its JSON keys are documented in docs/FORMATS.md).
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct ParameterProfile {
     pub name: &'static str,
     pub step: Step,
@@ -69,7 +69,7 @@ pub struct ParameterProfile {
 
 /// Dilution maxima per parameter group (%).
 #[derive(Debug, Clone, Copy, Serialize, Default)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct GroupMax {
     pub scale: f64,
     pub misalignment: f64,
@@ -100,7 +100,7 @@ impl GroupMax {
 
 /// The orientation lists.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Profiles {
     pub accelerometer: Vec<Station>,
     pub magnetometer: Vec<Station>,
@@ -113,7 +113,7 @@ pub struct Profiles {
 
 /// Counts and setup times of the dual and common lists.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Times {
     pub dual_count: usize,
     pub common_count: usize,
@@ -127,7 +127,7 @@ pub struct Times {
 
 /// Table and oven time of a temperature calibration: each list at every set-point.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct OvenTimes {
     pub setpoints: usize,
     pub settle_min: f64,
@@ -138,7 +138,7 @@ pub struct OvenTimes {
 
 /// The profile for one dip (docs/MODEL.md §4).
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Profile {
     pub dip_deg: f64,
     pub parameters: Vec<ParameterProfile>,

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 /// One orientation of a profile, with the parameters it serves.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, rename = "ProfileStation"))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable, rename = "ProfileStation"))]
 pub struct Station {
     pub alpha_i_deg: f64,
     pub alpha_m_deg: f64,
@@ -69,7 +69,7 @@ pub(super) fn station_list(params: &[ParameterProfile], alpha_m: impl Fn(&Parame
 /// How the accelerometer's and the magnetometer's optimal orientations are merged into
 /// one common set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "kebab-case")]
 pub enum Pairing {
     /// The paper's rule: each parameter's two optima, midpoint (19).

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 /// Worst dilution per group versus dip.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct DipSweep {
     pub dip_deg: Vec<f64>,
     pub scale: Vec<f64>,

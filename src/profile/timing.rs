@@ -7,7 +7,7 @@ use serde::Serialize;
 
 /// How the orientation lists are timed.
 #[derive(Debug, Clone, Copy, Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default)]
 pub struct Timing {
     /// Dwell per orientation (s).

@@ -12,7 +12,7 @@ use serde::Serialize;
 /// A module calibrated on the table, a survey of it later, and its calibration of a year
 /// before: for the Check view (apply, QC, compare, certificate).
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct CheckExample {
     /// Today's calibration (magnetometer in nT, accelerometer in g).
     pub calibration: Report,

@@ -65,7 +65,7 @@ impl Default for SimOptions {
 
 /// The simulated module and its readings.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Simulation {
     pub dip_deg: f64,
     pub profile: String,

@@ -25,7 +25,7 @@ impl Default for ErrorSizes {
 
 /// One simulated triad: its forward model and the calibration that inverts it.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct TriadTruth {
     /// `K·Q_sᵀ` (row-major), the forward sensitivity matrix.
     pub forward: [[f64; 3]; 3],
@@ -47,7 +47,7 @@ pub struct TriadTruth {
 /// Sizes (1σ) of a simulated triad's temperature coefficients: per °C for the linear term,
 /// each higher power `curvature` per °C smaller than the one before (docs/MODEL.md §6).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default)]
 pub struct TempCo {
     /// m_xx, m_yy, m_zz (relative, per °C).
@@ -70,7 +70,7 @@ impl Default for TempCo {
 /// The calibration of a simulated triad as polynomials in ΔT = T − `ref_c`: the nine
 /// sensor-frame parameters move, the angles do not.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct TempTruth {
     pub ref_c: f64,
     pub order: usize,

@@ -5,32 +5,32 @@ import type { Corrected } from "./Corrected";
  * One row: corrected readings, survey angles (degrees), totals, QC and, with table
  * angles, the errors against the table; `None` where not applicable.
  */
-export type AppliedRow = { line: number, temp_c: number | null, 
+export type AppliedRow = { line: number, temp_c?: number | null, 
 /**
  * Corrected gravity (accelerometer's units).
  */
-g: [number, number, number] | null, 
+g?: [number, number, number] | null, 
 /**
  * Corrected field (the check's unit: nT when known).
  */
-h: [number, number, number] | null, inclination_deg: number | null, azimuth_deg: number | null, toolface_gravity_deg: number | null, toolface_magnetic_deg: number | null, g_total: number | null, b_total: number | null, dip_deg: number | null, 
+h?: [number, number, number] | null, inclination_deg?: number | null, azimuth_deg?: number | null, toolface_gravity_deg?: number | null, toolface_magnetic_deg?: number | null, g_total?: number | null, b_total?: number | null, dip_deg?: number | null, 
 /**
  * `g_total − G`, `b_total − field`, `dip − δ` of the reference.
  */
-g_total_diff: number | null, b_total_diff: number | null, dip_diff_deg: number | null, g_ok: boolean | null, b_ok: boolean | null, dip_ok: boolean | null, pass: boolean, 
+g_total_diff?: number | null, b_total_diff?: number | null, dip_diff_deg?: number | null, g_ok?: boolean | null, b_ok?: boolean | null, dip_ok?: boolean | null, pass: boolean, 
 /**
  * The checks that failed: `g_total`, `b_total`, `dip`.
  */
-failed: Array<string>, inclination_error_deg: number | null, azimuth_error_deg: number | null, toolface_error_deg: number | null, 
+failed: Array<string>, inclination_error_deg?: number | null, azimuth_error_deg?: number | null, toolface_error_deg?: number | null, 
 /**
  * Predicted 1σ errors (calibration uncertainty and the shot's reading noise).
  */
-inclination_std_deg: number | null, azimuth_std_deg: number | null, toolface_gravity_std_deg: number | null, toolface_magnetic_std_deg: number | null, 
+inclination_std_deg?: number | null, azimuth_std_deg?: number | null, toolface_gravity_std_deg?: number | null, toolface_magnetic_std_deg?: number | null, 
 /**
  * Measured depth (metres) and survey run, where the file has them.
  */
-md_m: number | null, run: string | null, 
+md_m?: number | null, run?: string | null, 
 /**
  * The shot after `--correct`.
  */
-corrected: Corrected | null, };
+corrected?: Corrected | null, };

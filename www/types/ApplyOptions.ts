@@ -11,46 +11,46 @@ export type ApplyOptions = {
  * Reference total field: a bare number in the check's unit (nT when the
  * magnetometer's unit is known), or with a unit (`48500nT`, `48.5uT`).
  */
-reference_field: string | null, reference_dip_deg: number | null, 
+reference_field?: string | null, reference_dip_deg?: number | null, 
 /**
  * Reference gravity in the accelerometer calibration's units (default: its field).
  */
-reference_g: number | null, 
+reference_g?: number | null, 
 /**
  * Survey place and date for the World Magnetic Model's field and dip.
  */
-place: Place | null, 
+place?: Place | null, 
 /**
  * `g=0.003,b=300,dip=0.25` or any part of it, or the values per check
  * ([`DEFAULT_LIMITS`] when `None`).
  */
-limits: LimitsGiven | null, 
+limits?: LimitsGiven | null, 
 /**
  * The magnetometer's unit (`nT`, `uT`, `48500nT` …; default: meta `h_units`, else inferred).
  */
-h_units: string | null, 
+h_units?: string | null, 
 /**
  * The accelerometer's unit (`m/s2`, `g` …; default: meta `g_units`, else inferred).
  */
-g_units: string | null, 
+g_units?: string | null, 
 /**
  * Reading noise σ of a shot per triad (raw units) for the predicted errors; default
  * the calibration's noise estimate.
  */
-shot_noise_g: number | null, shot_noise_h: number | null, 
+shot_noise_g?: number | null, shot_noise_h?: number | null, 
 /**
  * Survey correction: `axial` or `msa` (docs/MODEL.md §8); `None`: none.
  */
-correct: string | null, 
+correct?: string | null, 
 /**
  * The reference's uncertainty, `f=130,dip=0.20,f_random=60,dip_random=0.08` or part of it.
  */
-reference_sigma: SizesGiven | null, 
+reference_sigma?: SizesGiven | null, 
 /**
  * A corrected azimuth with a larger 1σ (degrees) is weak (default 1°).
  */
-weak_azimuth_deg: number | null, 
+weak_azimuth_deg?: number | null, 
 /**
  * MSA's drift allowance, `mbxy=70,mbz=70,msxy=0.0016,msz=0.0016,axial=1000` or part of it.
  */
-msa_drift: SizesGiven | null, };
+msa_drift?: SizesGiven | null, };

@@ -13,7 +13,7 @@ export type ApplyReport = {
 /**
  * The calibration's meta (module, operator, place, date, profile …).
  */
-meta: { [key in string]: string }, units: Units, rows: Array<AppliedRow>, qc: Qc, table_errors: TableErrors | null, 
+meta: { [key in string]: string }, units: Units, rows: Array<AppliedRow>, qc: Qc, table_errors?: TableErrors | null, 
 /**
  * Whether the rows carry predicted errors.
  */
@@ -21,4 +21,4 @@ predicted: boolean, warnings: Array<WarningWithMessage>, notes: Array<WarningWit
 /**
  * The survey correction, with `--correct`.
  */
-correction: Correction | null, };
+correction?: Correction | null, };

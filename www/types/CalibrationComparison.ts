@@ -8,4 +8,4 @@ export type CalibrationComparison = { old_meta: { [key in string]: string }, new
 /**
  * Parameters with a z, and those flagged.
  */
-compared: number, flagged: number, max_abs_z: number | null, z_flag: number, notes: Array<string>, };
+compared: number, flagged: number, max_abs_z?: number | null, z_flag: number, notes: Array<string>, };

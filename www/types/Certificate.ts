@@ -16,11 +16,11 @@ export type Certificate = { meta: { [key in string]: string }, schema: string,
 /**
  * `drillcal <version> (<commit>)`.
  */
-generated_by: string, steps_run: Array<Step>, rows: number | null, dip_used_deg: number | null, dip_source: DipSource, 
+generated_by: string, steps_run: Array<Step>, rows?: number | null, dip_used_deg?: number | null, dip_source: DipSource, 
 /**
  * The World Magnetic Model at the lab, where its place and date are known.
  */
-lab_field: FieldAt | null, profile: ProfileTime, triads: Array<TriadCertificate>, quality: QualitySummary, warnings: Array<string>, 
+lab_field?: FieldAt | null, profile: ProfileTime, triads: Array<TriadCertificate>, quality: QualitySummary, warnings: Array<string>, 
 /**
  * The calibration's verdict and its reasons; a `fail` is in the certificate's title.
  */
@@ -28,7 +28,7 @@ verdict: Verdict,
 /**
  * `Calibration certificate`, or `Calibration certificate — FAILED` for a `fail`.
  */
-title: string, qc: QcSummary | null, 
+title: string, qc?: QcSummary | null, 
 /**
  * The terms the ratios are against, in words.
  */
@@ -37,4 +37,4 @@ error_model: string,
  * This module's ISCWSA error model (its sensor terms beside Rev5's) and what it
  * gives on a stated reference well; `None` where the triads' units are unknown.
  */
-module_error_model: OnReferenceWell | null, notes: Array<string>, };
+module_error_model?: OnReferenceWell | null, notes: Array<string>, };

@@ -3,7 +3,7 @@
 /**
  * One coefficient ± its standard error.
  */
-export type Coefficient = { name: string, value: number, std_err: number | null, 
+export type Coefficient = { name: string, value: number, std_err?: number | null, 
 /**
  * `field/raw`, `raw` or `deg`.
  */

@@ -7,15 +7,15 @@ export type Corrected = { line: number,
 /**
  * The corrected field (field units).
  */
-h: [number, number, number] | null, b_total: number | null, dip_deg: number | null, azimuth_deg: number | null, 
+h?: [number, number, number] | null, b_total?: number | null, dip_deg?: number | null, azimuth_deg?: number | null, 
 /**
  * 1σ of the corrected azimuth; `None` where it is unbounded (not determined).
  */
-azimuth_std_deg: number | null, 
+azimuth_std_deg?: number | null, 
 /**
  * Axial mode: measured minus corrected h_z (field units).
  */
-delta_bz: number | null, weak: boolean, 
+delta_bz?: number | null, weak: boolean, 
 /**
  * QC of the corrected shot against the reference and limits.
  */

@@ -11,4 +11,4 @@ import type { Run } from "./Run";
  * The result of a correction: per run its terms, per shot (input order) the corrected
  * shot, their QC, and what the user must know.
  */
-export type Correction = { mode: Mode, reference_sigma: ReferenceSigma, weak_azimuth_deg: number, drift: Drift | null, runs: Array<Run>, shots: Array<Corrected>, qc: CorrectedQc, warnings: Array<Notice>, notes: Array<string>, };
+export type Correction = { mode: Mode, reference_sigma: ReferenceSigma, weak_azimuth_deg: number, drift?: Drift | null, runs: Array<Run>, shots: Array<Corrected>, qc: CorrectedQc, warnings: Array<Notice>, notes: Array<string>, };

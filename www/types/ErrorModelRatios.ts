@@ -11,11 +11,11 @@ si_unit: string,
 /**
  * Per corrected axis x, y, z: the calibration's bias 1σ in `si_unit`.
  */
-bias_std: [number | null, number | null, number | null], bias_term: number, bias_ratio: [number | null, number | null, number | null], bias_ratio_max: number | null, 
+bias_std: [number | null, number | null, number | null], bias_term: number, bias_ratio: [number | null, number | null, number | null], bias_ratio_max?: number | null, 
 /**
  * Per axis: σ(m_ii)/m_ii.
  */
-scale_std: [number | null, number | null, number | null], scale_term: number, scale_ratio: [number | null, number | null, number | null], scale_ratio_max: number | null, 
+scale_std: [number | null, number | null, number | null], scale_term: number, scale_ratio: [number | null, number | null, number | null], scale_ratio_max?: number | null, 
 /**
  * How the bias was converted, in words.
  */

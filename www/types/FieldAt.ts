@@ -7,4 +7,4 @@ export type FieldAt = { dip_deg: number, dip_uncertainty_deg: number, declinatio
 /**
  * Blackout / caution zone near the magnetic poles, if any.
  */
-warning: string | null, };
+warning?: string | null, };

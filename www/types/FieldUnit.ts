@@ -11,7 +11,7 @@ name: string,
 /**
  * One unit in SI: nT (magnetometer) or m/s² (accelerometer); `None` when unknown.
  */
-si: number | null, 
+si?: number | null, 
 /**
  * `given`, `meta`, `inferred` or `unknown`.
  */
@@ -19,4 +19,4 @@ source: string,
 /**
  * How the unit was found, in words (always present for `inferred` and `unknown`).
  */
-note: string | null, };
+note?: string | null, };

@@ -3,4 +3,4 @@
 /**
  * One roll group's inclination spread (max − min).
  */
-export type GroupSpread = { label: string, lines: Array<number>, g_inclination_mean_deg: number | null, g_inclination_spread_deg: number | null, h_inclination_spread_deg: number | null, };
+export type GroupSpread = { label: string, lines: Array<number>, g_inclination_mean_deg?: number | null, g_inclination_spread_deg?: number | null, h_inclination_spread_deg?: number | null, };

@@ -4,7 +4,7 @@ import type { DepthUnit } from "./DepthUnit";
 /**
  * The reference field and place of a survey.
  */
-export type Header = { latitude_deg: number | null, g_ms2: number, total_field_nt: number, dip_deg: number, 
+export type Header = { latitude_deg?: number | null, g_ms2: number, total_field_nt: number, dip_deg: number, 
 /**
  * East positive: magnetic azimuth = true azimuth − declination.
  */

@@ -7,4 +7,4 @@ import type { Place } from "./Place";
  * the file's. `place` (`lat`, `lon`, `date`) fills total field, dip and declination that
  * neither gives from the World Magnetic Model.
  */
-export type HeaderOptions = { latitude_deg: number | null, g_ms2: number | null, total_field_nt: number | null, dip_deg: number | null, declination_deg: number | null, depth_unit: DepthUnit | null, place: Place | null, };
+export type HeaderOptions = { latitude_deg?: number | null, g_ms2?: number | null, total_field_nt?: number | null, dip_deg?: number | null, declination_deg?: number | null, depth_unit?: DepthUnit | null, place?: Place | null, };

@@ -4,4 +4,4 @@ import type { LimitValue } from "./LimitValue";
 /**
  * One value per check; an absent one keeps its default.
  */
-export type LimitValues = { g: LimitValue | null, b: LimitValue | null, dip: LimitValue | null, };
+export type LimitValues = { g?: LimitValue | null, b?: LimitValue | null, dip?: LimitValue | null, };

@@ -7,15 +7,15 @@ export type Limits = {
 /**
  * |g_total − G| limit as a fraction of G; `None`: not checked.
  */
-g_fraction: number | null, 
+g_fraction?: number | null, 
 /**
  * The same in the accelerometer's units.
  */
-g: number | null, 
+g?: number | null, 
 /**
  * |b_total − field| limit, in `b_units`.
  */
-b: number | null, b_units: string, dip_deg: number | null, 
+b?: number | null, b_units: string, dip_deg?: number | null, 
 /**
  * The limits as given (`g=0.003,b=300,dip=0.25`).
  */

@@ -3,4 +3,4 @@
 /**
  * A warning of a correction: its code, the run and lines it is about, and in words.
  */
-export type Notice = { code: string, run: string | null, lines: Array<number>, terms: Array<string>, message: string, };
+export type Notice = { code: string, run?: string | null, lines: Array<number>, terms?: Array<string>, message: string, };

@@ -14,7 +14,7 @@ dip: number | string | null,
 /**
  * Field moduli F (1 = normalized).
  */
-g: number, h: number, g_axes: string | null, h_axes: string | null, 
+g: number, h: number, g_axes?: string | null, h_axes?: string | null, 
 /**
  * Include the corrected CSV in the result.
  */
@@ -27,7 +27,7 @@ meta: { [key in string]: string },
 /**
  * Order of the temperature polynomials (0–3); `None`: chosen from the data.
  */
-temp_order: number | null, 
+temp_order?: number | null, 
 /**
  * Reference temperature T_ref (°C) of the polynomials.
  */
@@ -40,4 +40,4 @@ outliers: OutlierMode,
  * The field acceptance limits the verdict holds the module's own residuals to, as
  * `apply --limits` takes them (`g=0.003,b=300,dip=0.25` or any part; `None`: those).
  */
-limits: LimitsGiven | null, };
+limits?: LimitsGiven | null, };

@@ -16,4 +16,4 @@ diff: number,
 /**
  * `√(se_old² + se_new²)`; `None` where either calibration has no standard error.
  */
-se: number | null, z: number | null, flagged: boolean, };
+se?: number | null, z?: number | null, flagged: boolean, };

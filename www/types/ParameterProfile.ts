@@ -44,4 +44,4 @@ dilution_paired_pct: number,
  * Where the printed Table 1 of the paper differs, why (one line); only at the paper's
  * dip ([`PAPER_DIP_DEG`]), the one its Table 1 is printed for.
  */
-table1_note: string | null, };
+table1_note?: string | null, };

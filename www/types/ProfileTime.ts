@@ -3,7 +3,7 @@
 /**
  * The profile used and its table time.
  */
-export type ProfileTime = { profile: string | null, orientations: number | null, table_time_s: number | null, 
+export type ProfileTime = { profile?: string | null, orientations?: number | null, table_time_s?: number | null, 
 /**
  * `meta` (recorded) or how it was computed.
  */

@@ -10,4 +10,4 @@ export type QcSummary = { reference: Reference, limits: Limits, rows: number, ro
 /**
  * The first 50.
  */
-failed_lines: Array<number>, pass: boolean, table_errors: TableErrors | null, };
+failed_lines: Array<number>, pass: boolean, table_errors?: TableErrors | null, };

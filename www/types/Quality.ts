@@ -5,11 +5,11 @@ import type { QualityRow } from "./QualityRow";
 /**
  * Summary and rows.
  */
-export type Quality = { dip_mean_deg: number | null, dip_std_deg: number | null, g_modulus_error_rms: number | null, g_modulus_error_max: number | null, h_modulus_error_rms: number | null, h_modulus_error_max: number | null, 
+export type Quality = { dip_mean_deg?: number | null, dip_std_deg?: number | null, g_modulus_error_rms?: number | null, g_modulus_error_max?: number | null, h_modulus_error_rms?: number | null, h_modulus_error_max?: number | null, 
 /**
  * RMS of the modulus error before calibration (raw scaled to the field).
  */
-g_modulus_error_raw_rms: number | null, h_modulus_error_raw_rms: number | null, roll_inclination_spread_deg_max: number | null, inclination_error_rms_deg: number | null, toolface_error_rms_deg: number | null, azimuth_error_rms_deg: number | null, roll_groups: Array<GroupSpread>, 
+g_modulus_error_raw_rms?: number | null, h_modulus_error_raw_rms?: number | null, roll_inclination_spread_deg_max?: number | null, inclination_error_rms_deg?: number | null, toolface_error_rms_deg?: number | null, azimuth_error_rms_deg?: number | null, roll_groups: Array<GroupSpread>, 
 /**
  * Per-row figures; above [`MAX_ROWS_REPORTED`] rows every `rows_stride`-th row only
  * and every row left out (the summary figures use every row the fit used).

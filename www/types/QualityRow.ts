@@ -3,11 +3,11 @@
 /**
  * Per-row quality figures (degrees; field units); `None` where not applicable.
  */
-export type QualityRow = { line: number, group: string | null, g_modulus_error: number | null, h_modulus_error: number | null, 
+export type QualityRow = { line: number, group?: string | null, g_modulus_error?: number | null, h_modulus_error?: number | null, 
 /**
  * Before calibration: `|raw|·F/mean|raw| − F` (raw scaled to the field).
  */
-g_modulus_error_raw: number | null, h_modulus_error_raw: number | null, dip_deg: number | null, inclination_deg: number | null, inclination_h_deg: number | null, inclination_error_deg: number | null, toolface_error_deg: number | null, azimuth_error_deg: number | null, 
+g_modulus_error_raw?: number | null, h_modulus_error_raw?: number | null, dip_deg?: number | null, inclination_deg?: number | null, inclination_h_deg?: number | null, inclination_error_deg?: number | null, toolface_error_deg?: number | null, azimuth_error_deg?: number | null, 
 /**
  * Left out of the fit as a suspected gross error.
  */
@@ -15,12 +15,12 @@ excluded: boolean,
 /**
  * The row's largest residual in robust σ (the gross-error test; its limit: `gross_error_limit_sigma`).
  */
-residual_sigma: number | null, 
+residual_sigma?: number | null, 
 /**
  * The share of the row's own reading the fit absorbs (above 0.9 it cannot be tested).
  */
-leverage: number | null, 
+leverage?: number | null, 
 /**
  * Inclination from gravity (from the field) minus its roll group's mean: the roll test.
  */
-roll_inclination_dev_deg: number | null, roll_inclination_h_dev_deg: number | null, };
+roll_inclination_dev_deg?: number | null, roll_inclination_h_dev_deg?: number | null, };

@@ -3,4 +3,4 @@
 /**
  * The figures of the calibration's own quality report that a certificate shows.
  */
-export type QualitySummary = { dip_mean_deg: number | null, dip_std_deg: number | null, g_modulus_error_rms: number | null, h_modulus_error_rms: number | null, roll_inclination_spread_deg_max: number | null, inclination_error_rms_deg: number | null, toolface_error_rms_deg: number | null, azimuth_error_rms_deg: number | null, };
+export type QualitySummary = { dip_mean_deg?: number | null, dip_std_deg?: number | null, g_modulus_error_rms?: number | null, h_modulus_error_rms?: number | null, roll_inclination_spread_deg_max?: number | null, inclination_error_rms_deg?: number | null, toolface_error_rms_deg?: number | null, azimuth_error_rms_deg?: number | null, };

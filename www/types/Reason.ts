@@ -14,7 +14,7 @@ status: Status, message: string,
 /**
  * What was measured; `None` where the reason is not a number.
  */
-value: number | null, limit: number | null, 
+value?: number | null, limit?: number | null, 
 /**
  * The triad it is about, if one.
  */

@@ -8,7 +8,7 @@ export type Reference = {
 /**
  * Gravity G, in the accelerometer's units.
  */
-g: number | null, 
+g?: number | null, 
 /**
  * `user` or `calibration` (the field the accelerometer was calibrated to).
  */
@@ -16,7 +16,7 @@ g_source: string,
 /**
  * Total magnetic field, in `field_units`.
  */
-field: number | null, 
+field?: number | null, 
 /**
  * `nT` or `field units`.
  */
@@ -24,8 +24,8 @@ field_units: string,
 /**
  * `user`, `WMM`, `calibration` (the field the magnetometer was calibrated to) or `none`.
  */
-field_source: string, dip_deg: number | null, 
+field_source: string, dip_deg?: number | null, 
 /**
  * `user`, `WMM`, `calibration` (the dip the calibration used) or `none`.
  */
-dip_source: string, wmm: WmmReference | null, };
+dip_source: string, wmm?: WmmReference | null, };

@@ -25,7 +25,7 @@ meta: { [key in string]: string },
 /**
  * Whether the calibration can be trusted, and why (docs/MODEL.md §3.9).
  */
-verdict: Verdict, accelerometer: TriadReport | null, magnetometer: TriadReport | null, steps_run: Array<Step>, warnings: Array<WarningWithMessage>, dip_used_deg: number | null, dip_source: DipSource, has_angles: boolean, 
+verdict: Verdict, accelerometer?: TriadReport | null, magnetometer?: TriadReport | null, steps_run: Array<Step>, warnings: Array<WarningWithMessage>, dip_used_deg?: number | null, dip_source: DipSource, has_angles: boolean, 
 /**
  * Rows in the file, and rows the fit used (the others: `excluded_rows`).
  */
@@ -38,4 +38,4 @@ excluded_rows: Array<ExcludedRow>,
  * The gross-error limit for this file in robust σ (~5, higher in long and in short files); `None`
  * when the rows were not tested (`--outliers off`).
  */
-gross_error_limit_sigma: number | null, relative_alignment: Relative | null, quality: Quality, corrected_csv?: string | null, };
+gross_error_limit_sigma?: number | null, relative_alignment?: Relative | null, quality: Quality, corrected_csv?: string | null, };

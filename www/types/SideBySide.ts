@@ -7,4 +7,4 @@ import type { Uncertainty } from "./Uncertainty";
  * A survey under the generic model and, given one, the module's: each uncertainty with
  * its table (CSV) and plan view, and the comparison at TD.
  */
-export type SideBySide = { generic: Uncertainty, generic_plan: Plan, generic_csv: string, module: Uncertainty | null, module_plan: Plan | null, module_csv: string | null, at_td: AtTd | null, };
+export type SideBySide = { generic: Uncertainty, generic_plan: Plan, generic_csv: string, module?: Uncertainty | null, module_plan?: Plan | null, module_csv?: string | null, at_td?: AtTd | null, };

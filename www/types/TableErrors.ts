@@ -3,4 +3,4 @@
 /**
  * RMS and largest |error| against the table angles (degrees).
  */
-export type TableErrors = { inclination_rms_deg: number | null, inclination_max_deg: number | null, azimuth_rms_deg: number | null, azimuth_max_deg: number | null, toolface_rms_deg: number | null, toolface_max_deg: number | null, };
+export type TableErrors = { inclination_rms_deg?: number | null, inclination_max_deg?: number | null, azimuth_rms_deg?: number | null, azimuth_max_deg?: number | null, toolface_rms_deg?: number | null, toolface_max_deg?: number | null, };

@@ -7,8 +7,8 @@ import type { Sensor } from "./Sensor";
 /**
  * One triad on the certificate.
  */
-export type TriadCertificate = { sensor: Sensor, axes: string, field: number, unit: FieldUnit, coefficients: Array<Coefficient>, residual_rms: number | null, noise_estimate: number | null, condition_number_scaled: number | null, unobservable: Array<string>, 
+export type TriadCertificate = { sensor: Sensor, axes: string, field: number, unit: FieldUnit, coefficients: Array<Coefficient>, residual_rms?: number | null, noise_estimate?: number | null, condition_number_scaled?: number | null, unobservable: Array<string>, 
 /**
  * `[ref_c, order, range low, range high]` of a temperature model.
  */
-temperature: [number, number, number, number] | null, error_model: ErrorModelRatios, };
+temperature?: [number, number, number, number] | null, error_model: ErrorModelRatios, };

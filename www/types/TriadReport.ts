@@ -13,7 +13,7 @@ export type TriadReport = { bias: [number, number, number], m: { [key in string]
 /**
  * A = R·M, row-major.
  */
-matrix: [[number, number, number], [number, number, number], [number, number, number]] | null, 
+matrix?: [[number, number, number], [number, number, number], [number, number, number]] | null, 
 /**
  * Standard errors (field units; angles in degrees as `phi_deg` …); null where not estimated.
  */
@@ -49,4 +49,4 @@ temperature?: TemperatureReport | null,
 /**
  * Covariance of the parameters (raw units of the file; angles in degrees).
  */
-covariance: NamedCovariance | null, };
+covariance?: NamedCovariance | null, };

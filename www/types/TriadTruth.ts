@@ -16,4 +16,4 @@ m: [number, number, number, number, number, number], phi_deg: number, theta_deg:
 /**
  * How the calibration moves with temperature, if it does.
  */
-temperature: TempTruth | null, };
+temperature?: TempTruth | null, };

@@ -4,9 +4,9 @@ import type { Place } from "./Place";
 /**
  * What the units need beyond the file (the certificate's and the error model's options).
  */
-export type UnitOptions = { g_units: string | null, h_units: string | null, 
+export type UnitOptions = { g_units?: string | null, h_units?: string | null, 
 /**
  * The lab's place and date: its World Magnetic Model field gives a normalized
  * magnetometer's unit (default: meta `lat`, `lon`, `date`, `height`).
  */
-lab: Place | null, };
+lab?: Place | null, };

@@ -4,7 +4,7 @@ import type { FieldUnit } from "./FieldUnit";
 /**
  * The unit of each triad and of the magnetic output.
  */
-export type Units = { g: FieldUnit | null, h: FieldUnit | null, 
+export type Units = { g?: FieldUnit | null, h?: FieldUnit | null, 
 /**
  * The unit of corrected h, `b_total`, the reference field and the Btotal limit.
  */

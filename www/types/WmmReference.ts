@@ -11,4 +11,4 @@ date: string, dip_deg: number, dip_uncertainty_deg: number, declination_deg: num
 /**
  * Blackout / caution zone near the magnetic poles, if any.
  */
-warning: string | null, };
+warning?: string | null, };

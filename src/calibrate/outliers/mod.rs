@@ -92,7 +92,7 @@ pub struct RowTest {
 
 /// What flagged a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase")]
 pub enum Suspect {
     Accelerometer,
@@ -121,7 +121,7 @@ impl std::fmt::Display for Suspect {
 
 /// A row left out of the fit (`excluded_rows[]`).
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct ExcludedRow {
     pub line: usize,
     pub triad: Suspect,
@@ -132,7 +132,7 @@ pub struct ExcludedRow {
 /// not test the rows at all (`off`: simulated modules of the accuracy prediction, where
 /// every reading is good by construction and the test would only cost time).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase")]
 pub enum OutlierMode {
     #[default]

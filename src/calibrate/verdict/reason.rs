@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// The verdict's word.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, Default)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
     /// Fit for use.
@@ -36,7 +36,7 @@ impl std::fmt::Display for Status {
 
 /// What a reason is about (`code` in JSON).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "snake_case")]
 pub enum Code {
     /// The sensor-frame solver stopped at its iteration limit.
@@ -73,7 +73,7 @@ pub enum Code {
 
 /// One reason: what was measured (`value`) against what (`limit`), in words.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Reason {
     pub code: Code,
     /// How bad this reason is on its own.
@@ -90,6 +90,7 @@ pub struct Reason {
     pub mapping: Option<String>,
     /// The file's lines it is about (the first 100).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[cfg_attr(feature = "ts", ts(as = "Option<_>", optional))]
     pub lines: Vec<usize>,
 }
 
@@ -109,7 +110,7 @@ impl Reason {
 
 /// The verdict: its status (the worst reason's) and the reasons, worst first.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Verdict {
     pub status: Status,
     pub reasons: Vec<Reason>,

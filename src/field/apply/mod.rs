@@ -31,7 +31,7 @@ use std::collections::BTreeMap;
 
 /// Settings of `drillcal apply` (and the page's Check view).
 #[derive(Debug, Clone, Default, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default)]
 pub struct ApplyOptions {
     /// Reference total field: a bare number in the check's unit (nT when the
@@ -69,7 +69,7 @@ pub const MAX_PREDICTED_ROWS: usize = 100_000;
 /// One row: corrected readings, survey angles (degrees), totals, QC and, with table
 /// angles, the errors against the table; `None` where not applicable.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, rename = "AppliedRow"))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable, rename = "AppliedRow"))]
 pub struct Row {
     pub line: usize,
     pub temp_c: Option<f64>,
@@ -114,7 +114,7 @@ pub struct Row {
 
 /// Rows failed per check.
 #[derive(Debug, Clone, Default, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct FailedBy {
     pub g_total: usize,
     pub b_total: usize,
@@ -123,7 +123,7 @@ pub struct FailedBy {
 
 /// The QC summary.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Qc {
     pub reference: Reference,
     pub limits: Limits,
@@ -136,7 +136,7 @@ pub struct Qc {
 
 /// RMS and largest |error| against the table angles (degrees).
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct TableErrors {
     pub inclination_rms_deg: Option<f64>,
     pub inclination_max_deg: Option<f64>,
@@ -148,7 +148,7 @@ pub struct TableErrors {
 
 /// The unit of each triad and of the magnetic output.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Units {
     pub g: Option<FieldUnit>,
     pub h: Option<FieldUnit>,
@@ -158,7 +158,7 @@ pub struct Units {
 
 /// The result of applying a calibration.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct ApplyReport {
     /// The calibration's meta (module, operator, place, date, profile …).
     pub meta: BTreeMap<String, String>,

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 /// Where a survey was taken, for the World Magnetic Model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Place {
     pub lat_deg: f64,
     pub lon_deg: f64,
@@ -24,7 +24,7 @@ pub struct Place {
 
 /// The World Magnetic Model's figures used as the reference.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct WmmReference {
     #[serde(flatten)]
     pub place: Place,
@@ -34,7 +34,7 @@ pub struct WmmReference {
 
 /// What each row is checked against.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Reference {
     /// Gravity G, in the accelerometer's units.
     pub g: Option<f64>,
@@ -57,7 +57,7 @@ pub struct Reference {
 
 /// The acceptance limits in the units of the check.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Limits {
     /// |g_total − G| limit as a fraction of G; `None`: not checked.
     pub g_fraction: Option<f64>,

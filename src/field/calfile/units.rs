@@ -15,7 +15,7 @@ use serde::Deserialize;
 
 /// What the units need beyond the file (the certificate's and the error model's options).
 #[derive(Debug, Clone, Default, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default)]
 pub struct UnitOptions {
     pub g_units: Option<String>,

@@ -43,7 +43,7 @@ pub struct Shot {
 
 /// The correction asked for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase")]
 pub enum Mode {
     Axial,
@@ -152,7 +152,7 @@ impl Setup {
 
 /// A shot after correction; `None` where it could not be corrected (a warning says why).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Corrected {
     pub line: usize,
     /// The corrected field (field units).
@@ -206,7 +206,7 @@ impl Corrected {
 
 /// One estimated term of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Term {
     pub name: &'static str,
     pub estimate: f64,
@@ -218,7 +218,7 @@ pub struct Term {
 
 /// The posterior correlations of a run's terms.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Correlations {
     pub names: Vec<&'static str>,
     pub matrix: Vec<Vec<f64>>,
@@ -226,7 +226,7 @@ pub struct Correlations {
 
 /// A run's result.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Run {
     pub run: String,
     pub shots: usize,
@@ -245,20 +245,21 @@ pub struct Run {
 
 /// A warning of a correction: its code, the run and lines it is about, and in words.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Notice {
     pub code: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub run: Option<String>,
     pub lines: Vec<usize>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[cfg_attr(feature = "ts", ts(as = "Option<_>", optional))]
     pub terms: Vec<&'static str>,
     pub message: String,
 }
 
 /// QC of the corrected shots, as section 7's QC counts it for the shots before correction.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct CorrectedQc {
     pub shots_passed: usize,
     pub shots_failed: usize,
@@ -288,7 +289,7 @@ impl CorrectedQc {
 /// The result of a correction: per run its terms, per shot (input order) the corrected
 /// shot, their QC, and what the user must know.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Correction {
     pub mode: Mode,
     pub reference_sigma: ReferenceSigma,

@@ -15,7 +15,7 @@ pub const DEFAULT_MSA_DRIFT: &str = "mbxy=70,mbz=70,msxy=0.0016,msz=0.0016,axial
 /// Sizes as given: the command line's text (`f=130,dip=0.20`), or the page's values per
 /// key (a number, or a text with its unit or `%`: `{f: 130, f_random: "0.12%"}`).
 #[derive(Debug, Clone, PartialEq, serde::Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(untagged)]
 pub enum SizesGiven {
     Text(String),
@@ -108,7 +108,7 @@ pub struct ReferenceSigmaSpec {
 /// The reference's 1σ in field units and degrees: `f`, `dip_deg` common to the shots of a
 /// run, `f_random`, `dip_random_deg` independent per shot.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct ReferenceSigma {
     pub f: f64,
     pub dip_deg: f64,
@@ -155,7 +155,7 @@ pub struct DriftSpec {
 /// The drift allowance in field units: magnetometer biases `bxy`, `bz`, scale factors
 /// `sxy`, `sz` (fractions), and `axial`, the drill string's axial field b_z absorbs.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Drift {
     pub bxy: f64,
     pub bz: f64,

@@ -16,7 +16,7 @@ pub fn sigma_hla(cov: &Matrix3<f64>, inc: f64, azi: f64) -> [f64; 3] {
 
 /// The horizontal error ellipse at k σ.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Ellipse {
     /// k √λ₁ of the north-east block (m).
     pub semi_major: f64,

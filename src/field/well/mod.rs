@@ -36,7 +36,7 @@ use serde::Serialize;
 
 /// One station's result.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct StationResult {
     /// md, north, east, TVD in the survey's depth unit.
     pub md: f64,
@@ -55,7 +55,7 @@ pub struct StationResult {
 
 /// The position uncertainty of a survey.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Uncertainty {
     pub model: String,
     /// The ellipse's k (semi-axes are k σ).

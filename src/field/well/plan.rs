@@ -14,7 +14,7 @@ pub fn example_well_csv() -> String {
 
 /// The two models at the last station (TD); ratios are module over generic.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct AtTd {
     /// md of TD in the survey's depth unit (`depth_unit`).
     pub md: f64,
@@ -61,7 +61,7 @@ pub fn at_td(generic: &Uncertainty, module: &Uncertainty) -> Result<AtTd> {
 
 /// One ellipse of the plan view: its station's md and the outline (survey depth unit).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Outline {
     pub md: f64,
     pub north: Vec<f64>,
@@ -72,7 +72,7 @@ pub struct Outline {
 /// drawn `magnify` times its size so that the largest is about a twentieth of the path's
 /// horizontal extent (1, 2 or 5 × 10ⁿ, at least 1).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Plan {
     pub magnify: f64,
     pub ellipses: Vec<Outline>,
@@ -137,7 +137,7 @@ pub fn with_magnify(u: &Uncertainty, count: usize, points: usize, magnify: f64) 
 /// A survey under the generic model and, given one, the module's: each uncertainty with
 /// its table (CSV) and plan view, and the comparison at TD.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct SideBySide {
     pub generic: Uncertainty,
     pub generic_plan: Plan,

@@ -15,7 +15,7 @@ pub const WELL1_NAME: &str = "ISCWSA example well #1";
 
 /// One sensor term: this module's magnitude beside the generic one.
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct TermMagnitude {
     pub code: String,
     pub units: String,
@@ -27,7 +27,7 @@ pub struct TermMagnitude {
 
 /// Both models at the reference well's last station (2σ ellipses).
 #[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct OnReferenceWell {
     pub well: &'static str,
     pub md: f64,

@@ -18,7 +18,7 @@ pub const FT: f64 = 0.3048;
 
 /// The unit of md, north, east and TVD.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase")]
 pub enum DepthUnit {
     #[default]
@@ -45,7 +45,7 @@ impl DepthUnit {
 
 /// The reference field and place of a survey.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Header {
     pub latitude_deg: Option<f64>,
     pub g_ms2: f64,
@@ -60,7 +60,7 @@ pub struct Header {
 /// the file's. `place` (`lat`, `lon`, `date`) fills total field, dip and declination that
 /// neither gives from the World Magnetic Model.
 #[derive(Debug, Clone, Default, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default)]
 pub struct HeaderOptions {
     pub latitude_deg: Option<f64>,
@@ -76,7 +76,7 @@ pub use crate::field::apply::Place;
 
 /// One survey station: md in the survey's depth unit, angles in degrees.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, rename = "SurveyStation"))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable, rename = "SurveyStation"))]
 pub struct Station {
     pub md: f64,
     pub inc_deg: f64,
