@@ -43,6 +43,7 @@ lint "biome check (page JS: format + lint, biome.json)" biome check --error-on-w
 lint "www/types matches the Rust types (scripts/types.sh --check)" bash scripts/types.sh --check
 lint "tsc (page JS checked against the core's types, tsconfig.json)" tsc -p tsconfig.json
 lint "the type check bites (a wrong field planted in a view: scripts/types-bite.mjs)" node scripts/types-bite.mjs
+lint "the core's JSON matches www/types (the CLI's on the fixtures: scripts/types-json.mjs)" node scripts/types-json.mjs
 lint "clippy, all targets" cargo clippy --release --all-targets --quiet -- -D warnings
 lint "clippy, wasm32 (library and its tests)" cargo clippy --release --target wasm32-unknown-unknown --lib --tests --quiet -- -D warnings
 lint "clippy no-panic (unwrap/expect/panic denied in library code)" cargo clippy --release --lib --quiet -- -D warnings \
