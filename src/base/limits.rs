@@ -15,6 +15,7 @@ pub const DEFAULT_LIMITS: &str = "g=0.003,b=300,dip=0.25";
 /// A check a survey row (or corrected shot) can fail, by the words the JSON, the CSV and
 /// the page use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "snake_case")]
 pub enum Check {
     /// |g_total − G| beyond the g limit.
@@ -59,6 +60,7 @@ pub enum BLimit {
 /// `g` unset and `b_units` empty. In the units of a check (`Limits`, from
 /// `field::apply::qc::limits`): `g` in the accelerometer's units and `b` a number in `b_units`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Limits<B = f64> {
     /// |g_total − G| limit as a fraction of G.
     pub g_fraction: Option<f64>,
@@ -78,6 +80,7 @@ const KEYS: &str = "g (fraction of G: 0.003, 3mg or 0.3%), b (nT: 300, 300nT, or
 /// Limits as given: the command line's text (`g=0.003,b=300,dip=0.25`, any part of it), or
 /// the page's values per check (`{g: 0.003, b: "0.6%", dip: "off"}`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(untagged)]
 pub enum LimitsGiven {
     Text(String),
@@ -92,6 +95,7 @@ impl From<&str> for LimitsGiven {
 
 /// One value per check; an absent one keeps its default.
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default, deny_unknown_fields)]
 pub struct LimitValues {
     pub g: Option<LimitValue>,
@@ -102,6 +106,7 @@ pub struct LimitValues {
 /// A limit: a number (g a fraction of G, b in nT or field units, dip in degrees), or a text
 /// as `--limits` writes it (`3mg`, `0.3%`, `300nT`, `0.6%`, `0.25°`, `off`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(untagged)]
 pub enum LimitValue {
     Number(f64),

@@ -22,6 +22,7 @@ pub const STANDARD_GRAVITY: f64 = 9.80665;
 
 /// How a triad's unit was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase")]
 pub enum UnitSource {
     /// Given by the user (`--h-units`, the page's field).
@@ -54,6 +55,7 @@ impl std::fmt::Display for UnitSource {
 
 /// The unit of one triad's corrected readings and of its `field`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct FieldUnit {
     /// `nT`, `µT`, `48500 nT`, `m/s²`, `g` … or `field units` when unknown.
     pub name: String,

@@ -43,6 +43,7 @@ use std::borrow::Cow;
 
 /// Calibration options (`drillcal calibrate`, the page's Calibrate view).
 #[derive(Debug, Clone, serde::Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(default)]
 pub struct Options {
     /// The user's dip (degrees; as data `dip` or `dip_deg`, a number or a text such as

@@ -179,6 +179,7 @@ pub fn fit_order(r: &[[f64; 3]], field: f64, sensor: Sensor, fit0: SfFit, o: &Or
 
 /// A triad's temperature model in the reported form (docs/FORMATS.md).
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct TemperatureReport {
     pub ref_c: f64,
     pub order: usize,
@@ -199,6 +200,7 @@ pub struct TemperatureReport {
 
 /// One parameter's polynomial over the calibrated range.
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Curve {
     pub name: String,
     pub temp_c: Vec<f64>,
@@ -249,6 +251,7 @@ impl TemperatureReport {
 
 /// One set-point fitted alone: the points the polynomials should pass through.
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Setpoint {
     pub temp_c: f64,
     pub rows: usize,

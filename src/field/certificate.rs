@@ -20,6 +20,7 @@ use std::collections::BTreeMap;
 
 /// One coefficient ± its standard error.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Coefficient {
     pub name: String,
     pub value: f64,
@@ -30,6 +31,7 @@ pub struct Coefficient {
 
 /// One triad on the certificate.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct TriadCertificate {
     pub sensor: Sensor,
     pub axes: String,
@@ -47,6 +49,7 @@ pub struct TriadCertificate {
 
 /// The profile used and its table time.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct ProfileTime {
     pub profile: Option<String>,
     pub orientations: Option<usize>,
@@ -57,6 +60,7 @@ pub struct ProfileTime {
 
 /// The QC of an applied check run.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct QcSummary {
     pub reference: Reference,
     pub limits: Limits,
@@ -71,6 +75,7 @@ pub struct QcSummary {
 
 /// The figures of the calibration's own quality report that a certificate shows.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct QualitySummary {
     pub dip_mean_deg: Option<f64>,
     pub dip_std_deg: Option<f64>,
@@ -99,6 +104,7 @@ impl From<&crate::calibrate::quality::Quality> for QualitySummary {
 
 /// Everything the certificate shows that is computation.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Certificate {
     pub meta: BTreeMap<String, String>,
     pub schema: &'static str,

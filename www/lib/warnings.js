@@ -54,6 +54,11 @@ function item(w) {
  * Shows `warnings` in `el` (nothing when there are none); Apply calls
  * onApply({ sensor: 'g' | 'h', mapping }).
  */
+/**
+ * @param {Element} el
+ * @param {(import('./core.js').Warning | string)[]} [warnings]
+ * @param {{onApply?: (fix: {sensor: string, mapping: string}) => void}} [how]
+ */
 export function renderWarnings(el, warnings = [], { onApply } = {}) {
   el.innerHTML = warnings.length
     ? `<strong>⚠ ${warnings.length === 1 ? 'Warning' : `${warnings.length} warnings`}</strong><ul>${warnings.map(item).join('')}</ul>`

@@ -161,8 +161,8 @@ export function accuracyView({ state, isShown }) {
   const view = {
     state,
     isShown,
-    tasks: null,
-    core: null,
+    tasks: /** @type {import('../lib/worker-client.js').WorkerClient} */ (null),
+    core: /** @type {import('../lib/core.js').Core} */ (null),
     dirty: true, // the inputs changed since the last prediction
     last: null, // { c: accuracy() result, ms, options }
     req: 0,

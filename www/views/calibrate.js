@@ -217,11 +217,12 @@ function wire(view) {
 
 /** Mounts the view; calibrations run in `start`'s worker client. Each report is published
  * as the shared `calibration` (the Check view applies it). */
+/** @param {{state?: ReturnType<typeof import('../lib/state.js').createState>}} [deps] */
 export function calibrateView({ state } = {}) {
   const view = {
     state,
-    core: null,
-    worker: null,
+    core: /** @type {import('../lib/core.js').Core} */ (null),
+    worker: /** @type {import('../lib/worker-client.js').WorkerClient} */ (null),
     job: null, // { promise, source, t0, options } of the running calibration
     lastSource: null,
     lastReport: null,

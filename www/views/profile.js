@@ -192,7 +192,13 @@ function wire(view) {
 
 /** Mounts the view; publishes state 'profile' (the last profile()) and follows state 'dip'. */
 export function profileView({ state }) {
-  const view = { state, core: null, sweep: null, last: null, firstTable: true };
+  const view = {
+    state,
+    core: /** @type {import('../lib/core.js').Core} */ (null),
+    sweep: null,
+    last: null,
+    firstTable: true,
+  };
   state.set('dip', $('#prof-dip').value, 'profile'); // the views that share it start from it
   wire(view);
   return {

@@ -14,6 +14,7 @@ const SENSORS = [
   ['accelerometer', 'Accelerometer'],
   ['magnetometer', 'Magnetometer'],
 ];
+/** @type {[string, string, string[], string, string][]} group, its heading, parameters, unit, unit in the CSV */
 const GROUPS = [
   ['scale', 'Scale factors', ['m_xx', 'm_yy', 'm_zz'], 'field units / raw unit', 'field/raw'],
   ['misalignment', 'Misalignments', ['m_xy', 'm_xz', 'm_yz'], 'field units / raw unit', 'field/raw'],

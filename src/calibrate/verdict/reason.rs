@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 /// The verdict's word.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
     /// Fit for use.
@@ -36,6 +37,7 @@ impl std::fmt::Display for Status {
 
 /// What a reason is about (`code` in JSON).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "snake_case")]
 pub enum Code {
     /// The sensor-frame solver stopped at its iteration limit.
@@ -72,6 +74,7 @@ pub enum Code {
 
 /// One reason: what was measured (`value`) against what (`limit`), in words.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Reason {
     pub code: Code,
     /// How bad this reason is on its own.
@@ -88,6 +91,7 @@ pub struct Reason {
     pub mapping: Option<AxisMap>,
     /// The file's lines it is about (the first 100).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[cfg_attr(feature = "ts", ts(as = "Option<_>", optional))]
     pub lines: Vec<usize>,
 }
 
@@ -107,6 +111,7 @@ impl Reason {
 
 /// The verdict: its status (the worst reason's) and the reasons, worst first.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Verdict {
     pub status: Status,
     pub reasons: Vec<Reason>,

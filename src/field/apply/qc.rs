@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 /// Where a survey was taken, for the World Magnetic Model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Place {
     pub lat_deg: f64,
     pub lon_deg: f64,
@@ -23,6 +24,7 @@ pub struct Place {
 
 /// The World Magnetic Model's figures used as the reference.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct WmmReference {
     #[serde(flatten)]
     pub place: Place,
@@ -32,6 +34,7 @@ pub struct WmmReference {
 
 /// Where a reference figure came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub enum Source {
     /// Given by the user.
     #[serde(rename = "user")]
@@ -67,6 +70,7 @@ impl std::fmt::Display for Source {
 
 /// What each row is checked against.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Reference {
     /// Gravity G, in the accelerometer's units.
     pub g: Option<f64>,

@@ -47,6 +47,7 @@ pub struct Shot {
 /// The correction asked for: `axial` or `msa` (the words of `--correct`, the page's
 /// options and the JSON's `mode`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(rename_all = "lowercase", try_from = "String")]
 pub enum Method {
     Axial,
@@ -167,6 +168,7 @@ impl Setup {
 
 /// A shot after correction; `None` where it could not be corrected (a warning says why).
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Corrected {
     pub line: usize,
     /// The corrected field (field units).
@@ -220,6 +222,7 @@ impl Corrected {
 
 /// One estimated term of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Term {
     pub name: &'static str,
     pub estimate: f64,
@@ -231,6 +234,7 @@ pub struct Term {
 
 /// The posterior correlations of a run's terms.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Correlations {
     pub names: Vec<&'static str>,
     pub matrix: Vec<Vec<f64>>,
@@ -238,6 +242,7 @@ pub struct Correlations {
 
 /// A run's result.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Run {
     pub run: String,
     pub shots: usize,
@@ -256,6 +261,7 @@ pub struct Run {
 
 /// QC of the corrected shots, as section 7's QC counts it for the shots before correction.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct CorrectedQc {
     pub shots_passed: usize,
     pub shots_failed: usize,
@@ -285,6 +291,7 @@ impl CorrectedQc {
 /// The result of a correction: per run its terms, per shot (input order) the corrected
 /// shot, their QC, and what the user must know.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Correction {
     pub mode: Method,
     pub reference_sigma: ReferenceSigma,
