@@ -68,7 +68,10 @@ fn world_magnetic_model() {
 #[test]
 fn options_take_the_dip_as_number_or_text() {
     use drillcal::calibrate::Options;
-    let dip = |json: &str| serde_json::from_str::<Options>(json).map(|o| o.dip_deg).map_err(|e| e.to_string());
+    let dip = |json: &str| {
+        let v: serde_json::Value = serde_json::from_str(json).map_err(|e| e.to_string())?;
+        Options::from_data(&v).map(|o| o.dip_deg).map_err(|e| e.to_string())
+    };
     assert_eq!(dip(r#"{"dip": "61°50'"}"#), Ok(Some(61.0 + 50.0 / 60.0)));
     assert_eq!(dip(r#"{"dip": -35.5}"#), Ok(Some(-35.5)));
     assert_eq!(dip(r#"{"dip_deg": 73}"#), Ok(Some(73.0)));

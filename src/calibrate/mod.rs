@@ -18,6 +18,7 @@ pub(crate) mod ellipsoid;
 pub(crate) mod expected;
 pub(crate) mod fit;
 pub(crate) mod frames;
+mod options_data;
 pub mod outliers;
 pub mod quality;
 pub(crate) mod relative;

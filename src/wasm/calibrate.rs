@@ -1,30 +1,17 @@
 //! Calibration: CSV text or a file streamed in chunks, and the simulated examples.
 
-use super::{dip_of, err, from_js, given, to_js, Failure};
-use crate::base::axes::AxisMap;
+use super::{err, from_js, to_js, Failure};
 use crate::base::error::Parameter;
 use crate::calibrate::{calibrate_csv as calibrate_text, calibrate_parsed, Options};
 use crate::intake;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-/// The page's options are the core's [`Options`] as data; the dip (`dip` or `dip_deg`, a
-/// number or a text) and the axis mappings (`g_axes`, `h_axes`, texts such as `-Y+Z-X`)
-/// are read here, once, so that a bad one is refused naming its parameter as data.
+/// The page's options, read by the core ([`Options::from_data`]: the dip and the axis
+/// mappings once, a bad one named as data).
 fn options(v: JsValue) -> Result<Options, Failure> {
-    let mut o: Options = from_js(v.clone(), Parameter::Options)?;
-    o.dip_deg = given(&v, "dip").or_else(|| given(&v, "dip_deg")).map(|d| dip_of(&d)).transpose()?;
-    let axes = |key: &str, p: Parameter| -> Result<Option<AxisMap>, Failure> {
-        given(&v, key)
-            .map(|m| match m.as_string() {
-                Some(t) => AxisMap::parse(&t, p).map_err(Failure::from),
-                None => Err(Failure::input(p, "must be a text such as +X+Y-Z or -Y+Z-X")),
-            })
-            .transpose()
-    };
-    o.g_axes = axes("g_axes", Parameter::GAxes)?;
-    o.h_axes = axes("h_axes", Parameter::HAxes)?;
-    Ok(o)
+    let data: serde_json::Value = from_js(v, Parameter::Options)?;
+    Options::from_data(&data).map_err(Failure::from)
 }
 
 /// Parses and calibrates a CSV text; options `{dip, g, h, g_axes, h_axes, corrected_csv,

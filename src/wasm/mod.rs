@@ -93,17 +93,6 @@ fn from_js<T: serde::de::DeserializeOwned + Default>(v: JsValue, what: Parameter
     })
 }
 
-/// The property `key` of an options object, where it is given (not undefined, null or an
-/// empty text).
-fn given(v: &JsValue, key: &str) -> Option<JsValue> {
-    if !v.is_object() {
-        return None;
-    }
-    js_sys::Reflect::get(v, &key.into())
-        .ok()
-        .filter(|x| !(x.is_undefined() || x.is_null() || x.as_string().is_some_and(|t| t.trim().is_empty())))
-}
-
 /// Version and commit of this build: `{version, commit}`.
 #[wasm_bindgen(js_name = buildInfo)]
 pub fn build_info() -> Result<JsValue, Failure> {

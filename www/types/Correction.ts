@@ -5,7 +5,7 @@ import type { Drift } from "./Drift";
 import type { Method } from "./Method";
 import type { ReferenceSigma } from "./ReferenceSigma";
 import type { Run } from "./Run";
-import type { Warning } from "./Warning";
+import type { WarningWithMessage } from "./WarningWithMessage";
 
 /**
  * The result of a correction: per run its terms, per shot (input order) the corrected
@@ -15,8 +15,8 @@ export type Correction = { mode: Method, reference_sigma: ReferenceSigma, weak_a
 /**
  * Each with `code`, `run`, `lines`, `terms` (MSA's unresolved ones) and `message`.
  */
-warnings: Array<Warning>, 
+warnings: Array<WarningWithMessage>, 
 /**
  * What the method did, in words (written as the messages alone).
  */
-notes: Array<Warning>, };
+notes: Array<string>, };

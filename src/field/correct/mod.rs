@@ -303,9 +303,11 @@ pub struct Correction {
     pub qc: CorrectedQc,
     /// Each with `code`, `run`, `lines`, `terms` (MSA's unresolved ones) and `message`.
     #[serde(serialize_with = "warning::serialize_all")]
+    #[cfg_attr(feature = "ts", ts(as = "Vec<warning::WarningWithMessage>"))]
     pub warnings: Vec<Warning>,
     /// What the method did, in words (written as the messages alone).
     #[serde(serialize_with = "warning::serialize_messages")]
+    #[cfg_attr(feature = "ts", ts(as = "Vec<String>"))]
     pub notes: Vec<Warning>,
 }
 
