@@ -22,6 +22,7 @@
 //! ```
 
 pub mod ellipse;
+pub mod library;
 pub mod min_curvature;
 pub mod model;
 pub mod plan;

@@ -90,6 +90,21 @@ pub enum Weighting {
     XYM4L,
     XCLH,
     XCLL,
+    // the axial-corrected (OWSG `+AX`) family and the dip / field terms it adds
+    ABIXY_TI1,
+    ABIXY_TI2,
+    ABIZ,
+    ASIXY_TI1,
+    ASIXY_TI2,
+    ASIXY_TI3,
+    ASIZ,
+    MBIXY_TI1,
+    MBIXY_TI2,
+    MSIXY_TI1,
+    MSIXY_TI2,
+    MSIXY_TI3,
+    MDI,
+    MFI,
 }
 
 /// The unit of a magnitude, as ISCWSA writes it.
@@ -145,11 +160,13 @@ impl Unit {
     }
 }
 
-const ALL: [Weighting; 30] = {
+/// Every weighting function, in the order of the enum.
+pub const ALL: [Weighting; 44] = {
     use Weighting::*;
     [
         DREF, DSF, DST, ABXY_TI1, ABXY_TI2, ABZ, ASXY_TI1, ASXY_TI2, ASXY_TI3, ASZ, MBXY_TI1, MBXY_TI2, MBZ, MSXY_TI1, MSXY_TI2, MSXY_TI3,
-        MSZ, AZ, DBH, AMIL, SAG, SAGE, XYM1, XYM2, XYM3, XYM4, XYM3L, XYM4L, XCLH, XCLL,
+        MSZ, AZ, DBH, AMIL, SAG, SAGE, XYM1, XYM2, XYM3, XYM4, XYM3L, XYM4L, XCLH, XCLL, ABIXY_TI1, ABIXY_TI2, ABIZ, ASIXY_TI1, ASIXY_TI2,
+        ASIXY_TI3, ASIZ, MBIXY_TI1, MBIXY_TI2, MSIXY_TI1, MSIXY_TI2, MSIXY_TI3, MDI, MFI,
     ]
 };
 
@@ -187,12 +204,33 @@ impl Weighting {
             XYM3L => "XYM3L",
             XYM4L => "XYM4L",
             XCLH | XCLL => "XCL",
+            ABIXY_TI1 => "ABIXY-TI1",
+            ABIXY_TI2 => "ABIXY-TI2",
+            ABIZ => "ABIZ",
+            ASIXY_TI1 => "ASIXY-TI1",
+            ASIXY_TI2 => "ASIXY-TI2",
+            ASIXY_TI3 => "ASIXY-TI3",
+            ASIZ => "ASIZ",
+            MBIXY_TI1 => "MBIXY-TI1",
+            MBIXY_TI2 => "MBIXY-TI2",
+            MSIXY_TI1 => "MSIXY-TI1",
+            MSIXY_TI2 => "MSIXY-TI2",
+            MSIXY_TI3 => "MSIXY-TI3",
+            MDI => "MDI",
+            MFI => "MFI",
         }
     }
     /// The weighting function of a printed name; `XCL` needs the term's code to say which
-    /// (a code ending in `L` or `A` is lateral, as the sheets' XCLL / XCLA).
+    /// (a code ending in `L` or `A` is lateral, as the sheets' XCLL / XCLA). The Rev5
+    /// library's names `XYM3E` / `XYM4E` are this project's `XYM3L` / `XYM4L` (the
+    /// course-length-limited forms).
     pub fn parse(name: &str, code: &str) -> Option<Self> {
         let n = name.trim().to_ascii_uppercase().replace('_', "-");
+        match n.as_str() {
+            "XYM3E" => return Some(Weighting::XYM3L),
+            "XYM4E" => return Some(Weighting::XYM4L),
+            _ => {}
+        }
         if n == "XCL" || n == "XCLH" || n == "XCLL" || n == "XCLA" {
             let c = if n == "XCL" { code.trim().to_ascii_uppercase() } else { n };
             return Some(if c.ends_with('L') || c.ends_with('A') { Weighting::XCLL } else { Weighting::XCLH });
@@ -205,11 +243,12 @@ impl Weighting {
         match self {
             DREF => Unit::M,
             DST => Unit::PerM,
-            ABXY_TI1 | ABXY_TI2 | ABZ => Unit::Ms2,
-            MBXY_TI1 | MBXY_TI2 | MBZ | AMIL => Unit::NT,
-            AZ | SAG | SAGE | XYM1 | XYM2 | XYM3 | XYM4 | XYM3L | XYM4L => Unit::Deg,
+            ABXY_TI1 | ABXY_TI2 | ABZ | ABIXY_TI1 | ABIXY_TI2 | ABIZ => Unit::Ms2,
+            MBXY_TI1 | MBXY_TI2 | MBZ | AMIL | MBIXY_TI1 | MBIXY_TI2 | MFI => Unit::NT,
+            AZ | SAG | SAGE | XYM1 | XYM2 | XYM3 | XYM4 | XYM3L | XYM4L | MDI => Unit::Deg,
             DBH => Unit::DegNT,
-            DSF | ASXY_TI1 | ASXY_TI2 | ASXY_TI3 | ASZ | MSXY_TI1 | MSXY_TI2 | MSXY_TI3 | MSZ | XCLH | XCLL => Unit::None,
+            DSF | ASXY_TI1 | ASXY_TI2 | ASXY_TI3 | ASZ | MSXY_TI1 | MSXY_TI2 | MSXY_TI3 | MSZ | XCLH | XCLL | ASIXY_TI1 | ASIXY_TI2
+            | ASIXY_TI3 | ASIZ | MSIXY_TI1 | MSIXY_TI2 | MSIXY_TI3 => Unit::None,
         }
     }
 }

@@ -94,5 +94,54 @@ pub fn weight(w: Weighting, s: &At) -> [f64; 3] {
             [0.0, cI.abs() * sA * c, cI.abs() * cA * c]
         }
         XCLH | XCLL => [0.0; 3],
+        // axial-corrected (SPE 63275, Rev5 library): the azimuth is fitted to the two
+        // transverse magnetometers with the reference field and dip, so every azimuth weight
+        // is divided by q = 1 − sin²I sin²Aₘ (the fit's sensitivity), singular horizontal
+        // magnetic east / west; the inclination weights are those of the uncorrected terms
+        ABIXY_TI1 | ABIXY_TI2 | ABIZ | ASIXY_TI1 | ASIXY_TI2 | ASIXY_TI3 | ASIZ | MBIXY_TI1 | MBIXY_TI2 | MSIXY_TI1 | MSIXY_TI2
+        | MSIXY_TI3 | MDI | MFI => axial_corrected(w, s),
     }
+}
+
+/// 1 − sin²I sin²Aₘ: the axial correction's sensitivity of the transverse field to the
+/// azimuth (over B cos Θ, squared); 0 horizontal magnetic east or west.
+pub fn axial_sensitivity(inc: f64, azi_mag: f64) -> f64 {
+    1.0 - (inc.sin() * azi_mag.sin()).powi(2)
+}
+
+/// The axial-corrected family (docs/MODEL.md "The OWSG MWD family"), as (∂D, ∂I, sin I·∂A).
+#[allow(non_snake_case)]
+fn axial_corrected(w: Weighting, s: &At) -> [f64; 3] {
+    use Weighting::*;
+    let (sI, cI) = s.inc.sin_cos();
+    let (sAm, cAm) = s.azi_mag.sin_cos();
+    let tD = s.dip.tan();
+    let (G, B, Bh) = (s.g, s.b_nt, s.b_nt * s.dip.cos());
+    let q = axial_sensitivity(s.inc, s.azi_mag);
+    // how a change of the along-hole field component moves the fitted azimuth
+    let p = sAm * (tD * cI + sI * cAm);
+    let r2 = 2f64.sqrt();
+    let [i, a] = match w {
+        ABIXY_TI1 => [-cI / G, cI * cI * p / (G * q)],
+        // ∂A = (cot I − tan Θ cos Aₘ)/(G q): sin I·∂A is finite at a vertical station, where it
+        // is 1/G along the station's lateral (the library's north / east singularity forms)
+        ABIXY_TI2 => [0.0, (cI - sI * tD * cAm) / (G * q)],
+        ABIZ => [-sI / G, sI * cI * p / (G * q)],
+        ASIXY_TI1 => [sI * cI / r2, -sI * cI * cI * p / (r2 * q)],
+        ASIXY_TI2 => [sI * cI / 2.0, -sI * cI * cI * p / (2.0 * q)],
+        ASIXY_TI3 => [0.0, (tD * sI * cAm - cI) / (2.0 * q)],
+        ASIZ => [-sI * cI, sI * cI * cI * p / q],
+        MBIXY_TI1 => [0.0, -cI * sAm / (Bh * q)],
+        MBIXY_TI2 => [0.0, cAm / (Bh * q)],
+        MSIXY_TI1 => [0.0, sI * p / (r2 * q)],
+        MSIXY_TI2 => [0.0, sAm * (tD * sI * cI - cI * cI * cAm - cAm) / (2.0 * q)],
+        MSIXY_TI3 => [0.0, (cI * cAm * cAm - cI * sAm * sAm - tD * sI * cAm) / (2.0 * q)],
+        // the reference dip and total field the fit uses (per radian of dip, per nT)
+        MDI => [0.0, -sI * sAm * (cI - tD * sI * cAm) / q],
+        MFI => [0.0, -sI * p / (q * B)],
+        _ => [0.0, 0.0],
+    };
+    // ABIXY-TI2's is already sin I·∂A (its ∂A ∝ 1/sin I); the others are ∂A
+    let lateral = if matches!(w, ABIXY_TI2) { a } else { sI * a };
+    [0.0, i, lateral]
 }

@@ -1,0 +1,210 @@
+//! The ISCWSA model library: the Rev5 term library (`iscwsa:rev5`) and the OWSG set A
+//! MWD-family models in ISCWSA's model JSON, embedded (`models/`, with its PROVENANCE.md),
+//! and the reader of any model in that JSON over the Rev5 library.
+//!
+//! A model lists `terms[]` {`term`, `magnitude`}; the library gives each term its
+//! weighting function, unit and propagation. A term the library does not define, a
+//! weighting function or unit drillcal does not evaluate, a propagation it cannot apply
+//! (`Bias`), a library capability it lacks or a malformed magnitude is refused naming the
+//! term or field: ISCWSA's conformance rule 1, never skipped, never zero (docs/MODEL.md
+//! "The OWSG MWD family").
+
+use super::model::ErrorModel;
+use super::propagate::XCL_TORTUOSITY;
+use super::terms::{Propagation, Term, Unit, Weighting};
+use crate::base::error::Parameter;
+use crate::{Error, Result};
+use serde_json::Value;
+
+/// The Rev5 term library as ISCWSA publishes it.
+pub const REV5_LIBRARY: &str = include_str!("models/rev5.json");
+/// The library id and hash the models pin.
+pub const REV5_ID: &str = "iscwsa:rev5";
+
+/// The embedded OWSG models: (file, text).
+pub const OWSG: [(&str, &str); 18] = [
+    ("A001Mc.json", include_str!("models/A001Mc.json")),
+    ("A002Mc.json", include_str!("models/A002Mc.json")),
+    ("A003Mc.json", include_str!("models/A003Mc.json")),
+    ("A004Mc.json", include_str!("models/A004Mc.json")),
+    ("A005Mc.json", include_str!("models/A005Mc.json")),
+    ("A006Mc.json", include_str!("models/A006Mc.json")),
+    ("A007Mc.json", include_str!("models/A007Mc.json")),
+    ("A008Mc.json", include_str!("models/A008Mc.json")),
+    ("A009Mc.json", include_str!("models/A009Mc.json")),
+    ("A010Mc.json", include_str!("models/A010Mc.json")),
+    ("A011Mc.json", include_str!("models/A011Mc.json")),
+    ("A012Mc.json", include_str!("models/A012Mc.json")),
+    ("A013Mc.json", include_str!("models/A013Mc.json")),
+    ("A014Mc.json", include_str!("models/A014Mc.json")),
+    ("A015Mc.json", include_str!("models/A015Mc.json")),
+    ("A016Mc.json", include_str!("models/A016Mc.json")),
+    ("A017Mc.json", include_str!("models/A017Mc.json")),
+    ("B001Mc.json", include_str!("models/B001Mc.json")),
+];
+
+/// The capabilities of a library's `requires` this engine has.
+const CAPABILITIES: [&str; 1] = ["xcl_position_direct"];
+
+fn short_name(text: &str) -> Option<String> {
+    let v: Value = serde_json::from_str(text).ok()?;
+    v.pointer("/metadata/short_name").and_then(Value::as_str).map(String::from)
+}
+
+/// The embedded models' short names (`MWD+SRGM`, `MWD+IFR1+AX`, …), in file order.
+pub fn owsg_names() -> Vec<String> {
+    OWSG.iter().filter_map(|(_, t)| short_name(t)).collect()
+}
+
+/// The embedded model of a short name (case-insensitive), read.
+pub fn owsg(name: &str) -> Option<Result<ErrorModel>> {
+    let want = name.trim().to_ascii_uppercase();
+    OWSG.iter().find(|(_, t)| short_name(t).is_some_and(|n| n.to_ascii_uppercase() == want)).map(|(_, t)| read(t))
+}
+
+/// A model by name or text: `rev5`, an OWSG short name, drillcal's own model JSON
+/// (`"schema"`) or ISCWSA's model JSON.
+pub fn model(name_or_text: &str) -> Result<ErrorModel> {
+    let s = name_or_text.trim();
+    if s == "rev5" {
+        return Ok(ErrorModel::rev5());
+    }
+    if let Some(m) = owsg(s) {
+        return m;
+    }
+    let v: Value = serde_json::from_str(s).map_err(|e| Error::input(Parameter::Model, format!("not JSON: {e}")))?;
+    if v.get("schema").is_some() || v.get("libraries").is_none() {
+        return ErrorModel::from_json(s);
+    }
+    read(s)
+}
+
+/// A term's definition in the library: weighting function, units, propagation, requires.
+fn library_term<'a>(lib: &'a Value, code: &str) -> Option<&'a Value> {
+    lib.get("terms").and_then(|t| t.get(code))
+}
+
+/// Reads a model in ISCWSA's model JSON over the Rev5 library (see the module docs).
+pub fn read(text: &str) -> Result<ErrorModel> {
+    let bad = |m: String| Error::input(Parameter::Model, m);
+    let v: Value = serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
+    let lib: Value = serde_json::from_str(REV5_LIBRARY).map_err(|e| bad(format!("the embedded Rev5 library: {e}")))?;
+    let libs = v.get("libraries").and_then(Value::as_array).ok_or_else(|| bad("no \"libraries\" list".into()))?;
+    let hash = lib.get("hash_value").and_then(Value::as_str).unwrap_or("");
+    for l in libs {
+        let id = l.get("id").and_then(Value::as_str).unwrap_or("");
+        if id != REV5_ID {
+            return Err(bad(format!("libraries: {id:?} is not a library drillcal has (it has {REV5_ID})")));
+        }
+        if let Some(h) = l.get("hash_value").and_then(Value::as_str) {
+            if h != hash {
+                return Err(bad(format!("libraries: {REV5_ID} with hash {h}, but drillcal's is {hash}")));
+            }
+        }
+    }
+    check_parameters(&v)?;
+    let meta = &v["metadata"];
+    let text_of = |t: &Value, k: &str| t.get(k).and_then(Value::as_str).unwrap_or("").to_string();
+    let list = v.get("terms").and_then(Value::as_array).ok_or_else(|| bad("no \"terms\" list".into()))?;
+    let mut terms = Vec::with_capacity(list.len());
+    for (k, t) in list.iter().enumerate() {
+        let code = t.get("term").and_then(Value::as_str).ok_or_else(|| bad(format!("terms[{k}]: no \"term\" name")))?;
+        let term_err = |m: String| Error::input(Parameter::ErrorModelTerm(code.to_string()), m);
+        let magnitude = match t.get("magnitude") {
+            Some(Value::Number(n)) => n.as_f64().filter(|x| x.is_finite() && *x >= 0.0),
+            _ => None,
+        }
+        .ok_or_else(|| term_err(format!("\"magnitude\" must be a number ≥ 0, got {}", t.get("magnitude").unwrap_or(&Value::Null))))?;
+        let def = library_term(&lib, code).ok_or_else(|| term_err(format!("not a term of the {REV5_ID} library")))?;
+        for r in def.get("requires").and_then(Value::as_array).into_iter().flatten() {
+            let r = r.as_str().unwrap_or("");
+            if !CAPABILITIES.contains(&r) {
+                return Err(term_err(format!("needs the capability {r:?}, which drillcal's MWD engine does not have")));
+            }
+        }
+        let wf = text_of(def, "weighting_function");
+        let w = Weighting::parse(&wf, code).ok_or_else(|| term_err(format!("weighting function {wf:?} is not one drillcal evaluates")))?;
+        let units = text_of(def, "units");
+        let unit = Unit::parse(&units).ok_or_else(|| term_err(format!("unit {units:?} is not one drillcal knows")))?;
+        if unit != w.unit() {
+            return Err(term_err(format!("unit {units:?}, but drillcal's {} takes {}", w.name(), w.unit().text())));
+        }
+        let prop = text_of(def, "propagation");
+        let propagation =
+            Propagation::parse(&prop).ok_or_else(|| term_err(format!("propagation {prop:?} is not one drillcal applies (R, S, W or G)")))?;
+        terms.push(Term { code: code.to_string(), weighting: w, magnitude, unit, propagation, description: text_of(def, "description") });
+    }
+    if terms.is_empty() {
+        return Err(bad("the model has no terms".into()));
+    }
+    Ok(ErrorModel {
+        short_name: text_of(meta, "short_name"),
+        long_name: text_of(meta, "long_name"),
+        measured: vec![None; terms.len()],
+        terms,
+        bench_only: false,
+        notes: vec![],
+    })
+}
+
+/// The parameters the engine fixes: XCL tortuosity 1°/100 ft and the misalignment's 10 m
+/// minimum course length. A model with other values is refused rather than misread.
+fn check_parameters(v: &Value) -> Result<()> {
+    let bad = |m: String| Error::input(Parameter::Model, m);
+    let Some(p) = v.get("parameters").and_then(Value::as_object) else { return Ok(()) };
+    for (name, value) in p {
+        let x = value.get("value").and_then(Value::as_f64);
+        let unit = value.get("unit").and_then(Value::as_str).unwrap_or("");
+        let ok = match name.as_str() {
+            "XCLTortuosity" => {
+                unit == "deg/100ft" && x.is_some_and(|x| (x.to_radians() / 30.48 - XCL_TORTUOSITY).abs() < 1e-12 * XCL_TORTUOSITY)
+            }
+            "MisalignmentMinCourseLength" => unit == "m" && x == Some(10.0),
+            // Rev5's misalignment alternative 3 (SPE 90408 Table 9): the XYM1-XYM4 terms
+            "MisalignmentAlt" => x == Some(3.0),
+            _ => false,
+        };
+        if !ok {
+            return Err(bad(format!("parameters.{name}: {value} is not a value drillcal's engine applies")));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_embedded_model_reads_and_names_are_distinct() {
+        let names = owsg_names();
+        assert_eq!(names.len(), 18);
+        for n in &names {
+            let m = owsg(n).expect(n).expect(n);
+            assert_eq!(&m.short_name, n);
+            assert!(names.iter().filter(|x| *x == n).count() == 1, "{n}");
+        }
+        let ax = owsg("mwd+ifr1+ax").expect("AX").expect("AX");
+        assert!(ax.terms.iter().any(|t| t.code == "MDI-CI" && t.weighting == Weighting::MDI));
+        assert!(ax.terms.iter().any(|t| t.code == "XCLA" && t.weighting == Weighting::XCLL));
+    }
+
+    #[test]
+    fn a_model_with_what_drillcal_cannot_evaluate_is_refused_naming_it() {
+        let base = OWSG[0].1;
+        let swap = |from: &str, to: &str| read(&base.replacen(from, to, 1)).expect_err(to).to_string();
+        let e = swap("\"term\": \"DRFR\"", "\"term\": \"NOPE\"");
+        assert!(e.contains("NOPE") && e.contains("not a term"), "{e}");
+        let e = swap("\"magnitude\": 0.35", "\"magnitude\": \"0.35\"");
+        assert!(e.contains("DRFR") && e.contains("magnitude"), "{e}");
+        let e = swap("\"magnitude\": 0.35", "\"magnitude\": -1");
+        assert!(e.contains("DRFR"), "{e}");
+        let e = swap("\"id\": \"iscwsa:rev5\"", "\"id\": \"iscwsa:rev0\"");
+        assert!(e.contains("iscwsa:rev0"), "{e}");
+        let e = swap("\"unit\": \"deg/100ft\"", "\"unit\": \"deg/30m\"");
+        assert!(e.contains("XCLTortuosity"), "{e}");
+        // a gyro term of the library: its capability is refused, not skipped
+        let e = swap("\"term\": \"DRFR\"", "\"term\": \"GXY-B1R\"");
+        assert!(e.contains("GXY-B1R") && e.contains("gyro_modes"), "{e}");
+    }
+}
