@@ -1,9 +1,12 @@
-//! `drillcal uncertainty SURVEY.csv [--model rev5|MODEL.json] [--sigma K]`: minimum-curvature
-//! positions and the ISCWSA position uncertainty at every station.
+//! `drillcal uncertainty SURVEY.csv [--model rev5|NAME|MODEL.json] [--sigma K]`: minimum-curvature
+//! positions and the ISCWSA position uncertainty at every station. NAME is an OWSG model's
+//! short name (`MWD+SRGM`, `MWD+IFR1+AX`, …); MODEL.json is ISCWSA's model JSON over the
+//! Rev5 library or drillcal's own model JSON.
 
 use super::io::{print, print_json, read_text, PlaceArgs};
 use super::{Format, Formats};
 use drillcal::base::error::Parameter;
+use drillcal::field::well::library;
 use drillcal::field::well::model::ErrorModel;
 use drillcal::field::well::survey::{self, HeaderOptions};
 use drillcal::field::well::{csv, uncertainty, Uncertainty};
@@ -14,7 +17,7 @@ use std::fmt::Write;
 pub struct Args {
     /// Survey CSV: header lines (total field, dip, declination; latitude, g, depth units) then md,inc,azi columns, azimuth true north
     survey: String,
-    /// The error model: rev5 (ISCWSA MWD Rev5, Rev 5.11 magnitudes) or a model JSON of drillcal errormodel --format json
+    /// The error model: rev5 (ISCWSA MWD Rev5, Rev 5.11 magnitudes), an OWSG model's short name (MWD+SRGM, MWD+IFR1, MWD+IFR1+AX, MWD+IFR2+SAG+MS, …), a model in ISCWSA's model JSON, or a model JSON of drillcal errormodel --format json
     #[arg(long, default_value = "rev5")]
     model: String,
     /// The ellipse's semi-axes are this many σ
@@ -39,7 +42,8 @@ pub struct Args {
 pub fn run(a: Args) -> Result<(), String> {
     let m = match a.model.as_str() {
         "rev5" => ErrorModel::rev5(),
-        path => ErrorModel::from_json(&read_text(path)?).map_err(|x| format!("{path}: {x}"))?,
+        name if library::owsg(name).is_some() => library::model(name).map_err(|x| format!("{name}: {x}"))?,
+        path => library::model(&read_text(path)?).map_err(|x| format!("{path}: {x}"))?,
     };
     let angle = |t: &Option<String>, what: Parameter| {
         t.as_deref().map(|d| drillcal::base::dip::parse_angle(d, what)).transpose().map_err(|x| x.to_string())

@@ -4,6 +4,7 @@
 use super::{err, from_js, to_js, Failure};
 use crate::base::error::Parameter;
 use crate::field::calfile::UnitOptions;
+use crate::field::well::library;
 use crate::field::well::model::ErrorModel;
 use crate::field::well::survey::{self, HeaderOptions};
 use serde::{Deserialize, Serialize};
@@ -17,16 +18,24 @@ struct Options {
     sigma: Option<f64>,
 }
 
-/// A model from the page: `undefined` or `"rev5"` is Rev5; else a model JSON (object or text).
+/// A model from the page: `undefined` or `"rev5"` is Rev5; an OWSG short name
+/// (`"MWD+IFR1+AX"`) that model; else a model JSON (object or text), ISCWSA's or drillcal's.
 fn model(v: &JsValue) -> Result<ErrorModel, Failure> {
-    if v.is_undefined() || v.is_null() || v.as_string().as_deref() == Some("rev5") {
+    if v.is_undefined() || v.is_null() {
         return Ok(ErrorModel::rev5());
     }
     let text = match v.as_string() {
         Some(t) => t,
         None => js_sys::JSON::stringify(v).map_err(|_| Failure::input(Parameter::Model, "not an error model"))?.into(),
     };
-    ErrorModel::from_json(&text).map_err(err)
+    library::model(&text).map_err(err)
+}
+
+/// The short names of the OWSG models the core has (`MWD+SRGM`, `MWD+IFR1+AX`, …), for the
+/// Well tab's choice of the generic model.
+#[wasm_bindgen(js_name = owsgModels)]
+pub fn owsg_models() -> Vec<String> {
+    library::owsg_names()
 }
 
 /// Positions and the position uncertainty at every station of a survey (CSV text);
@@ -91,6 +100,8 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
         sigma: Option<f64>,
         ellipses: Option<usize>,
         units: UnitOptions,
+        /// The generic model: `rev5` (the default) or an OWSG short name.
+        generic: Option<String>,
     }
     #[derive(Serialize)]
     struct Model {
@@ -119,7 +130,14 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
         };
         Some(ErrorModel::from_calibration(&c, p.as_ref(), &o.units).map_err(err)?)
     };
-    let both = crate::field::well::plan::side_by_side(&s, module.as_ref(), o.sigma.unwrap_or(2.0), o.ellipses.unwrap_or(8)).map_err(err)?;
+    let generic = match o.generic.as_deref() {
+        None | Some("rev5") => ErrorModel::rev5(),
+        Some(name) => library::owsg(name)
+            .ok_or_else(|| Failure::input(Parameter::Model, &format!("{name:?} is not rev5 or an OWSG model the core has")))?
+            .map_err(err)?,
+    };
+    let both = crate::field::well::plan::side_by_side_with(&s, &generic, module.as_ref(), o.sigma.unwrap_or(2.0), o.ellipses.unwrap_or(8))
+        .map_err(err)?;
     let text = |m: &ErrorModel| Model { json: m.to_json(), ipm: m.to_ipm(), notes: m.notes.clone(), bench_only: m.bench_only };
-    to_js(&Out { both, generic_model: text(&ErrorModel::rev5()), module_model: module.as_ref().map(text) })
+    to_js(&Out { both, generic_model: text(&generic), module_model: module.as_ref().map(text) })
 }

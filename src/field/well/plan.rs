@@ -152,7 +152,17 @@ pub struct SideBySide {
 /// [`SideBySide`] of survey `s` at `k` σ, the plan views with about `ellipses` ellipses each
 /// (the module's drawn at the generic's magnification, so that sizes compare).
 pub fn side_by_side(s: &super::survey::Survey, module: Option<&super::model::ErrorModel>, k: f64, ellipses: usize) -> Result<SideBySide> {
-    let g = super::model::ErrorModel::rev5();
+    side_by_side_with(s, &super::model::ErrorModel::rev5(), module, k, ellipses)
+}
+
+/// [`side_by_side`] with another generic model (an OWSG model, say) in place of Rev5.
+pub fn side_by_side_with(
+    s: &super::survey::Survey,
+    g: &super::model::ErrorModel,
+    module: Option<&super::model::ErrorModel>,
+    k: f64,
+    ellipses: usize,
+) -> Result<SideBySide> {
     let generic = super::uncertainty(s, &g.terms, &g.short_name, k)?;
     let generic_plan = plan(&generic, ellipses, 72);
     let module = module.map(|m| super::uncertainty(s, &m.terms, &m.short_name, k)).transpose()?;
