@@ -73,6 +73,13 @@ pub fn uncertainty(s: &survey::Survey, terms: &[terms::Term], model: &str, k: f6
     }
     let at = s.stations_at();
     let cov = propagate::total_covariance(terms, &at);
+    if let Some(j) = cov.iter().position(|c| c.iter().any(|x| !x.is_finite())) {
+        // an axial-corrected term exactly horizontal magnetic east / west (docs/MODEL.md)
+        return Err(Error::input(
+            Parameter::Model,
+            format!("the covariance at md {} is not finite: the model cannot be evaluated at that station", s.stations[j].md),
+        ));
+    }
     let unit = s.header.depth_unit.metres();
     let md: Vec<f64> = at.iter().map(|a| a.md).collect();
     let inc: Vec<f64> = at.iter().map(|a| a.inc).collect();
