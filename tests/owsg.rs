@@ -218,8 +218,7 @@ fn three_owsg_models_by_name_match_welleng_within_1e_3() {
     for (name, text) in WELLENG {
         let m = library::model(name).expect(name);
         let u = uncertainty(&s, &m.terms, &m.short_name, 2.0).expect(name);
-        let rows: Vec<Vec<f64>> =
-            text.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect()).collect();
+        let rows: Vec<Vec<f64>> = text.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect()).collect();
         assert_eq!(rows.len(), u.stations.len(), "{name}");
         let mut worst = 0.0f64;
         for (r, st) in rows.iter().zip(&u.stations).skip(1) {

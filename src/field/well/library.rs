@@ -130,8 +130,8 @@ pub fn read(text: &str) -> Result<ErrorModel> {
             return Err(term_err(format!("unit {units:?}, but drillcal's {} takes {}", w.name(), w.unit().text())));
         }
         let prop = text_of(def, "propagation");
-        let propagation =
-            Propagation::parse(&prop).ok_or_else(|| term_err(format!("propagation {prop:?} is not one drillcal applies (R, S, W or G)")))?;
+        let propagation = Propagation::parse(&prop)
+            .ok_or_else(|| term_err(format!("propagation {prop:?} is not one drillcal applies (R, S, W or G)")))?;
         terms.push(Term { code: code.to_string(), weighting: w, magnitude, unit, propagation, description: text_of(def, "description") });
     }
     if terms.is_empty() {

@@ -271,9 +271,19 @@ fn formulas(w: Weighting) -> [&'static str; 3] {
         XCLL => ["0", "0", "dmd*max(abs(sin(inc)*(azt-azt_prev)),xcltortuosity*dmd)/sin(inc)"],
         ABIXY_TI1 => ["0", "-cos(inc)/gtot", "cos(inc)^2*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(gtot*(1-sin(inc)^2*sin(azm)^2))"],
         ABIXY_TI2 => ["0", "0", "(1/tan(inc)-tan(dip)*cos(azm))/(gtot*(1-sin(inc)^2*sin(azm)^2))"],
-        ABIZ => ["0", "-sin(inc)/gtot", "sin(inc)*cos(inc)*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(gtot*(1-sin(inc)^2*sin(azm)^2))"],
-        ASIXY_TI1 => ["0", "sin(inc)*cos(inc)/sqrt(2)", "-sin(inc)*cos(inc)^2*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(sqrt(2)*(1-sin(inc)^2*sin(azm)^2))"],
-        ASIXY_TI2 => ["0", "sin(inc)*cos(inc)/2", "-sin(inc)*cos(inc)^2*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(2*(1-sin(inc)^2*sin(azm)^2))"],
+        ABIZ => {
+            ["0", "-sin(inc)/gtot", "sin(inc)*cos(inc)*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(gtot*(1-sin(inc)^2*sin(azm)^2))"]
+        }
+        ASIXY_TI1 => [
+            "0",
+            "sin(inc)*cos(inc)/sqrt(2)",
+            "-sin(inc)*cos(inc)^2*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(sqrt(2)*(1-sin(inc)^2*sin(azm)^2))",
+        ],
+        ASIXY_TI2 => [
+            "0",
+            "sin(inc)*cos(inc)/2",
+            "-sin(inc)*cos(inc)^2*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(2*(1-sin(inc)^2*sin(azm)^2))",
+        ],
         ASIXY_TI3 => ["0", "0", "(tan(dip)*sin(inc)*cos(azm)-cos(inc))/(2*(1-sin(inc)^2*sin(azm)^2))"],
         ASIZ => ["0", "-sin(inc)*cos(inc)", "sin(inc)*cos(inc)^2*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(1-sin(inc)^2*sin(azm)^2)"],
         MBIXY_TI1 => ["0", "0", "-cos(inc)*sin(azm)/(mtot*cos(dip)*(1-sin(inc)^2*sin(azm)^2))"],
