@@ -57,12 +57,13 @@ import * as wasm from '../pkg/drillcal.js';
  * @typedef {{json: object, ipm: string}} ModelText
  * @typedef {ModelText & {notes: string[], bench_only: boolean}} ModelWithNotes
  * wasm: the Well panel's options and result.
- * @typedef {{header?: Input<HeaderOptions>, sigma?: number, ellipses?: number, units?: Input<UnitOptions>}} WellOptions
+ * @typedef {{header?: Input<HeaderOptions>, sigma?: number, ellipses?: number, units?: Input<UnitOptions>, generic?: string}} WellOptions
  * @typedef {SideBySide & {generic_model: ModelWithNotes, module_model: ModelWithNotes | null}} WellResult
  * wasm: the input limits.
  * @typedef {{max_bytes: number, max_rows: number, max_line: number, max_field: number, max_columns: number}} Limits
  * @typedef {{push(chunk: Uint8Array): void, bytes(): number, calibrate(options?: CalibrationOptionsIn): CalibrationReport, free(): void}} CsvStream
- * An error model for `uncertaintyCsv`: 'rev5' (or none) or a model's JSON (object or text).
+ * An error model for `uncertaintyCsv`: 'rev5' (or none), an OWSG short name ('MWD+IFR1+AX'),
+ * or a model's JSON (object or text), ISCWSA's or drillcal's.
  * @typedef {'rev5' | object | string | null} ModelIn
  */
 
@@ -96,6 +97,7 @@ import * as wasm from '../pkg/drillcal.js';
  * @property {(cal: CalibrationIn, previous?: CalibrationIn | null, options?: Input<UnitOptions>) => ModelText} errorModel
  * @property {() => ModelText} rev5Model
  * @property {() => string} exampleWell
+ * @property {() => string[]} owsgModels
  * @property {(csv: string, cal: CalibrationIn | null, previous: CalibrationIn | null, options?: WellOptions) => WellResult} wellSideBySide
  *
  * The object loadCore() gives the views.

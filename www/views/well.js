@@ -15,7 +15,7 @@ function ratioText(r) {
   const unit = r.generic.header.depth_unit;
   if (!a) {
     const td = r.generic.stations.at(-1);
-    return `Generic ISCWSA MWD Rev5: semi-major axis ${plain(td.ellipse.semi_major)}${NB}m at ${thousands(td.md)}${NB}${unit} (${plain(r.generic.sigma)}σ). Choose a calibration in the Check view to compare this module's.`;
+    return `Generic ${r.generic.model}: semi-major axis ${plain(td.ellipse.semi_major)}${NB}m at ${thousands(td.md)}${NB}${unit} (${plain(r.generic.sigma)}σ). Choose a calibration in the Check view to compare this module's.`;
   }
   return `This module: ${fixed(a.semi_major_ratio, 2)}× the generic MWD ellipse at ${thousands(a.md)}${NB}${unit} (semi-major ${fixed(a.module_semi_major, 1)}${NB}m against ${fixed(a.generic_semi_major, 1)}${NB}m at ${plain(a.sigma)}σ).`;
 }
@@ -32,6 +32,7 @@ function summary(r) {
       `total field ${thousands(r.generic.header.total_field_nt)}${NB}nT, dip ${plain(r.generic.header.dip_deg)}°, declination ${plain(r.generic.header.declination_deg)}°`,
     ],
   ];
+  rows.push(['Generic model', esc(r.generic.model)]);
   if (a) {
     rows.push(
       [
@@ -55,7 +56,7 @@ function compute(view) {
   const module = model() === 'module' && cal;
   let r;
   try {
-    const options = { sigma: numberIn('#well-sigma'), units: cal?.units ?? {} };
+    const options = { sigma: numberIn('#well-sigma'), units: cal?.units ?? {}, generic: $('#well-generic').value };
     r = view.core.wasm.wellSideBySide(view.survey.text, cal?.calibration ?? null, cal?.previous ?? null, options);
   } catch (err) {
     showAlert($('#well-error'), sentence(err.message));
@@ -74,6 +75,19 @@ function compute(view) {
   for (const id of ['#well-model-json', '#well-model-ipm', '#well-table-csv']) $(id).disabled = false;
 }
 
+// the generic model's file names: iscwsa-mwd-rev5, owsg-mwd-ifr1-ax, …
+function genericBase() {
+  const v = $('#well-generic').value;
+  return v === 'rev5' ? 'iscwsa-mwd-rev5' : `owsg-${v.toLowerCase().replace(/\+/g, '-')}`;
+}
+
+// the generic model's choice: Rev5 and the OWSG models the core has, by short name
+function fillGeneric(core) {
+  const select = $('#well-generic');
+  if (select.options.length > 1) return;
+  for (const name of core.wasm.owsgModels()) select.add(new Option(`OWSG ${name}`, name));
+}
+
 // the chosen model's files (the core's text)
 function files(view) {
   const r = view.result;
@@ -81,7 +95,7 @@ function files(view) {
   return {
     model: mine ? r.module_model : r?.generic_model,
     csv: mine ? r.module_csv : r?.generic_csv,
-    base: mine ? 'drillcal-module-model' : 'iscwsa-mwd-rev5',
+    base: mine ? 'drillcal-module-model' : genericBase(),
   };
 }
 
@@ -132,6 +146,7 @@ function wire(view) {
     });
   }
   $('#well-sigma').addEventListener('change', () => compute(view));
+  $('#well-generic').addEventListener('change', () => compute(view));
   const save = (ext, pick, type) => () => {
     const f = files(view);
     if (f.model) download(`${f.base}.${ext}`, pick(f), type);
@@ -174,6 +189,7 @@ export function wellView({ state }) {
     /** The core is loaded: the example survey is shown on first open. */
     start(core) {
       view.core = core;
+      fillGeneric(core);
       if (!view.survey) example(view);
     },
     show() {
