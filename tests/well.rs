@@ -183,6 +183,26 @@ mod cli {
     }
 
     #[test]
+    fn uncertainty_takes_owsg_models_by_name_and_iscwsa_json() {
+        let s = file("s3.csv", &format!("{}md,inc,azi\n0,0,0\n300,10,40\n600,20,45\n", super::HEAD));
+        let (code, out, err) = drillcal(&["uncertainty", &s, "--model", "MWD+IFR1+AX", "--format", "csv"]);
+        assert_eq!(code, 0, "{err}");
+        let named = out;
+        let text = drillcal::field::well::library::OWSG[5].1;
+        let m = file("a006.json", text);
+        let (code, out, err) = drillcal(&["uncertainty", &s, "--model", &m, "--format", "csv"]);
+        assert_eq!((code, &out), (0, &named), "{err}");
+        let (_, table, _) = drillcal(&["uncertainty", &s, "--model", "MWD+IFR1+AX"]);
+        assert!(table.starts_with("model: MWD+IFR1+AX;"), "{table}");
+        let bad = file("bad-term.json", &text.replacen("\"term\": \"MDI-CI\"", "\"term\": \"MDI-XX\"", 1));
+        let (code, _, err) = drillcal(&["uncertainty", &s, "--model", &bad]);
+        assert_eq!((code, err.lines().count()), (2, 1), "{err}");
+        assert!(err.contains("MDI-XX") && err.contains("not a term of the iscwsa:rev5 library"), "{err}");
+        let (code, _, err) = drillcal(&["uncertainty", &s, "--model", "MWD+NOPE"]);
+        assert_eq!(code, 2, "{err}");
+    }
+
+    #[test]
     fn errormodel_formats() {
         let cal = file("cal2.json", super::CAL);
         let (code, out, err) = drillcal(&["errormodel", &cal]);
