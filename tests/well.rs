@@ -200,6 +200,7 @@ mod cli {
         assert!(err.contains("MDI-XX") && err.contains("not a term of the iscwsa:rev5 library"), "{err}");
         let (code, _, err) = drillcal(&["uncertainty", &s, "--model", "MWD+NOPE"]);
         assert_eq!(code, 2, "{err}");
+        assert!(err.contains("\"MWD+NOPE\" is neither rev5, an OWSG model (MWD+SRGM, "), "{err}");
     }
 
     #[test]

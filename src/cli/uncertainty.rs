@@ -43,6 +43,9 @@ pub fn run(a: Args) -> Result<(), String> {
     let m = match a.model.as_str() {
         "rev5" => ErrorModel::rev5(),
         name if library::owsg(name).is_some() => library::model(name).map_err(|x| format!("{name}: {x}"))?,
+        path if !std::path::Path::new(path).exists() && !path.ends_with(".json") => {
+            return Err(format!("model: {path:?} is neither rev5, an OWSG model ({}) nor a model file", library::owsg_names().join(", ")));
+        }
         path => library::model(&read_text(path)?).map_err(|x| format!("{path}: {x}"))?,
     };
     let angle = |t: &Option<String>, what: Parameter| {
