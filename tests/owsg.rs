@@ -241,3 +241,11 @@ fn the_rev0_models_of_spe67616_table3_are_refused_naming_the_library() {
     let e = library::model(include_str!("data/owsg/MWD_Rev0.json")).expect_err("rev0").to_string();
     assert!(e.contains("iscwsa:rev0"), "{e}");
 }
+
+#[test]
+fn the_gyro_models_of_spe90408_appendix_e_are_refused_naming_the_library() {
+    // Appendix E checks gyro models (SPE 90408 Ex1-Ex6, library iscwsa:spe90408 and the
+    // gyro survey modes): not applicable to this MWD engine, and refused rather than misread
+    let e = library::model(include_str!("data/owsg/SPE90408_Ex1.json")).expect_err("gyro").to_string();
+    assert!(e.contains("iscwsa:spe90408"), "{e}");
+}

@@ -73,7 +73,8 @@ pub fn model(name_or_text: &str) -> Result<ErrorModel> {
         return m;
     }
     let v: Value = serde_json::from_str(s).map_err(|e| Error::input(Parameter::Model, format!("not JSON: {e}")))?;
-    if v.get("schema").is_some() || v.get("libraries").is_none() {
+    let iscwsa_layout = v.get("libraries").is_some() || v.pointer("/terms/0/term").is_some();
+    if v.get("schema").is_some() || !iscwsa_layout {
         return ErrorModel::from_json(s);
     }
     read(s)
@@ -90,6 +91,9 @@ pub fn read(text: &str) -> Result<ErrorModel> {
     let v: Value = serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
     let lib: Value = serde_json::from_str(REV5_LIBRARY).map_err(|e| bad(format!("the embedded Rev5 library: {e}")))?;
     let libs = v.get("libraries").and_then(Value::as_array).ok_or_else(|| bad("no \"libraries\" list".into()))?;
+    if libs.is_empty() {
+        return Err(bad(format!("libraries: empty, the model names no library (drillcal has {REV5_ID})")));
+    }
     let hash = lib.get("hash_value").and_then(Value::as_str).unwrap_or("");
     for l in libs {
         let id = l.get("id").and_then(Value::as_str).unwrap_or("");
@@ -199,6 +203,8 @@ mod tests {
         assert!(e.contains("DRFR") && e.contains("magnitude"), "{e}");
         let e = swap("\"magnitude\": 0.35", "\"magnitude\": -1");
         assert!(e.contains("DRFR"), "{e}");
+        let e = model(&base.replacen("\"libraries\"", "\"no_libraries\"", 1)).expect_err("no libraries").to_string();
+        assert!(e.contains("no \"libraries\" list"), "{e}");
         let e = swap("\"id\": \"iscwsa:rev5\"", "\"id\": \"iscwsa:rev0\"");
         assert!(e.contains("iscwsa:rev0"), "{e}");
         let e = swap("\"unit\": \"deg/100ft\"", "\"unit\": \"deg/30m\"");
