@@ -133,7 +133,7 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
     let generic = match o.generic.as_deref() {
         None | Some("rev5") => ErrorModel::rev5(),
         Some(name) => library::owsg(name)
-            .ok_or_else(|| Failure::input(Parameter::Model, &format!("{name:?} is not rev5 or an OWSG model the core has")))?
+            .ok_or_else(|| Failure::input(Parameter::Model, format!("{name:?} is not rev5 or an OWSG model the core has")))?
             .map_err(err)?,
     };
     let both = crate::field::well::plan::side_by_side_with(&s, &generic, module.as_ref(), o.sigma.unwrap_or(2.0), o.ellipses.unwrap_or(8))
