@@ -1,7 +1,7 @@
 //! The OWSG MWD family (SPE 63275 axial correction; ISCWSA Rev5 library): the
 //! axial-corrected weighting functions against finite differences of an axial-corrected
 //! azimuth computed from simulated readings; every term the OWSG set A models use known;
-//! three OWSG models by name against an independent engine (welleng 0.30.0, its figures
+//! 17 OWSG models by name against an independent engine (welleng 0.30.0, its figures
 //! recorded by tests/oracle/welleng_owsg.py) on a well that is not an ISCWSA example,
 //! within 1e-3 relative at every station; the Rev0 models of SPE 67616 Table 3 refused,
 //! naming what is missing. Natively and in wasm (fixtures by `include_str!`).
@@ -204,14 +204,28 @@ fn oracle_well() -> survey::Survey {
     survey::parse(include_str!("data/owsg/oracle_well.csv"), &HeaderOptions::default()).expect("oracle well")
 }
 
-const WELLENG: [(&str, &str); 3] = [
+const WELLENG: [(&str, &str); 17] = [
     ("MWD+SRGM", include_str!("data/owsg/welleng_MWD+SRGM.csv")),
+    ("MWD+SRGM+SAG", include_str!("data/owsg/welleng_MWD+SRGM+SAG.csv")),
+    ("MWD+SRGM+AX", include_str!("data/owsg/welleng_MWD+SRGM+AX.csv")),
+    ("MWD+SRGM+AX+SAG", include_str!("data/owsg/welleng_MWD+SRGM+AX+SAG.csv")),
     ("MWD+IFR1", include_str!("data/owsg/welleng_MWD+IFR1.csv")),
     ("MWD+IFR1+AX", include_str!("data/owsg/welleng_MWD+IFR1+AX.csv")),
+    ("MWD+IFR1+AX+SAG", include_str!("data/owsg/welleng_MWD+IFR1+AX+SAG.csv")),
+    ("MWD+IFR1+MS", include_str!("data/owsg/welleng_MWD+IFR1+MS.csv")),
+    ("MWD+IFR1+SAG", include_str!("data/owsg/welleng_MWD+IFR1+SAG.csv")),
+    ("MWD+IFR1+SAG+MS", include_str!("data/owsg/welleng_MWD+IFR1+SAG+MS.csv")),
+    ("MWD+IFR2+AX+SAG", include_str!("data/owsg/welleng_MWD+IFR2+AX+SAG.csv")),
+    ("MWD+IFR2+SAG", include_str!("data/owsg/welleng_MWD+IFR2+SAG.csv")),
+    ("MWD+IFR2+SAG+MS", include_str!("data/owsg/welleng_MWD+IFR2+SAG+MS.csv")),
+    ("EMS+SRGM", include_str!("data/owsg/welleng_EMS+SRGM.csv")),
+    ("EMS+SRGM+AX", include_str!("data/owsg/welleng_EMS+SRGM+AX.csv")),
+    ("EMS+SRGM+AX+SAG", include_str!("data/owsg/welleng_EMS+SRGM+AX+SAG.csv")),
+    ("EMS+SRGM+SAG", include_str!("data/owsg/welleng_EMS+SRGM+SAG.csv")),
 ];
 
 #[test]
-fn three_owsg_models_by_name_match_welleng_within_1e_3() {
+fn the_owsg_models_by_name_match_welleng_within_1e_3() {
     // every station below the tie-on (welleng seeds the slot with DRFR, drillcal's tie-on
     // carries no error), every element within 1e-3 of the station's largest element
     let s = oracle_well();

@@ -1,4 +1,4 @@
-"""welleng's ISCWSA/OWSG covariances for three OWSG models on tests/data/owsg/oracle_well.csv.
+"""welleng's ISCWSA/OWSG covariances for the OWSG models on tests/data/owsg/oracle_well.csv.
 
 Run by tests/oracle/welleng_owsg.sh (which makes the pinned venv). Writes, per model,
 tests/data/owsg/welleng_<short name>.csv: md, nn, ee, vv, ne, nv, ev (m²), the oracle
@@ -14,7 +14,26 @@ import welleng as we
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 WELL = ROOT / "tests/data/owsg/oracle_well.csv"
-MODELS = ["MWD+SRGM", "MWD+IFR1", "MWD+IFR1+AX"]
+# every embedded OWSG model welleng knows by name (it has no MWD+HRGM)
+MODELS = [
+    "MWD+SRGM",
+    "MWD+SRGM+SAG",
+    "MWD+SRGM+AX",
+    "MWD+SRGM+AX+SAG",
+    "MWD+IFR1",
+    "MWD+IFR1+AX",
+    "MWD+IFR1+AX+SAG",
+    "MWD+IFR1+MS",
+    "MWD+IFR1+SAG",
+    "MWD+IFR1+SAG+MS",
+    "MWD+IFR2+AX+SAG",
+    "MWD+IFR2+SAG",
+    "MWD+IFR2+SAG+MS",
+    "EMS+SRGM",
+    "EMS+SRGM+AX",
+    "EMS+SRGM+AX+SAG",
+    "EMS+SRGM+SAG",
+]
 
 
 def read_well(path):

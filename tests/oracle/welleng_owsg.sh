@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# welleng's covariances for three OWSG models on the oracle well (tests/oracle/welleng_owsg.py),
+# welleng's covariances for the OWSG models on the oracle well (tests/oracle/welleng_owsg.py),
 # in a pinned venv under target/ (tests/oracle/welleng_venv.sh); then the Rust comparison.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
