@@ -263,3 +263,22 @@ fn the_gyro_models_of_spe90408_appendix_e_are_refused_naming_the_library() {
     let e = library::model(include_str!("data/owsg/SPE90408_Ex1.json")).expect_err("gyro").to_string();
     assert!(e.contains("iscwsa:spe90408"), "{e}");
 }
+
+#[test]
+fn mwd_srgm_from_iscwsas_files_is_the_rev5_model_on_example_well_1() {
+    // OWSG MWD+SRGM has Rev 5.11's magnitudes; read from the library it gives the hand-typed
+    // Rev5 set's covariance at every station (DEC-U / DBH-U per well there, global in the
+    // Rev5 set: the same along one well), to rounding
+    use drillcal::field::well::reference::WELL1_CSV;
+    use drillcal::field::well::terms;
+    let s = survey::parse(WELL1_CSV, &HeaderOptions::default()).expect("well 1");
+    let m = library::model("MWD+SRGM").expect("MWD+SRGM");
+    let a = uncertainty(&s, &m.terms, "owsg", 2.0).expect("owsg");
+    let b = uncertainty(&s, &terms::rev5(), "rev5", 2.0).expect("rev5");
+    for (x, y) in a.stations.iter().zip(&b.stations) {
+        let scale = y.cov_nev.iter().flatten().fold(1e-12f64, |m, v| m.max(v.abs()));
+        for (p, q) in x.cov_nev.iter().flatten().zip(y.cov_nev.iter().flatten()) {
+            assert!((p - q).abs() <= 1e-12 * scale, "md {}: {p} against {q}", y.md);
+        }
+    }
+}
