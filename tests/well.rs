@@ -192,8 +192,13 @@ mod cli {
         let m = file("a006.json", text);
         let (code, out, err) = drillcal(&["uncertainty", &s, "--model", &m, "--format", "csv"]);
         assert_eq!((code, &out), (0, &named), "{err}");
-        let (_, table, _) = drillcal(&["uncertainty", &s, "--model", "MWD+IFR1+AX"]);
-        assert!(table.starts_with("model: MWD+IFR1+AX;"), "{table}");
+        let (_, table, err) = drillcal(&["uncertainty", &s, "--model", "MWD+IFR1+AX"]);
+        assert!(table.starts_with("model: MWD+IFR1+AX;") && err.is_empty(), "{table}{err}");
+        let ew = file("ew.csv", &format!("{}md,inc,azi\n0,0,0\n300,10,90\n600,85,88\n900,89,92\n", super::HEAD));
+        let (code, _, err) = drillcal(&["uncertainty", &ew, "--model", "MWD+IFR1+AX"]);
+        assert_eq!(code, 0, "{err}");
+        assert!(err.starts_with("drillcal: warning: 2 stations (md 600 to 900) are within 15° of horizontal magnetic east/west"), "{err}");
+        assert!(drillcal(&["uncertainty", &ew, "--model", "MWD+IFR1"]).2.is_empty());
         let bad = file("bad-term.json", &text.replacen("\"term\": \"MDI-CI\"", "\"term\": \"MDI-XX\"", 1));
         let (code, _, err) = drillcal(&["uncertainty", &s, "--model", &bad]);
         assert_eq!((code, err.lines().count()), (2, 1), "{err}");

@@ -40,13 +40,21 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<(), String> {
+    let mut exclusion = 0.0;
     let m = match a.model.as_str() {
         "rev5" => ErrorModel::rev5(),
-        name if library::owsg(name).is_some() => library::model(name).map_err(|x| format!("{name}: {x}"))?,
+        name if library::owsg(name).is_some() => {
+            exclusion = library::hor_ew_exclusion_deg(name);
+            library::model(name).map_err(|x| format!("{name}: {x}"))?
+        }
         path if !std::path::Path::new(path).exists() && !path.ends_with(".json") => {
             return Err(format!("model: {path:?} is neither rev5, an OWSG model ({}) nor a model file", library::owsg_names().join(", ")));
         }
-        path => library::model(&read_text(path)?).map_err(|x| format!("{path}: {x}"))?,
+        path => {
+            let text = read_text(path)?;
+            exclusion = library::hor_ew_exclusion_deg(&text);
+            library::model(&text).map_err(|x| format!("{path}: {x}"))?
+        }
     };
     let angle = |t: &Option<String>, what: Parameter| {
         t.as_deref().map(|d| drillcal::base::dip::parse_angle(d, what)).transpose().map_err(|x| x.to_string())
@@ -62,6 +70,20 @@ pub fn run(a: Args) -> Result<(), String> {
     };
     let s = survey::parse(&read_text(&a.survey)?, &o).map_err(|x| format!("{}: {}", a.survey, super::io::error_line(&x)))?;
     let u = uncertainty(&s, &m.terms, &m.short_name, a.sigma).map_err(|x| x.to_string())?;
+    let near: Vec<f64> = s
+        .stations_at()
+        .iter()
+        .zip(&s.stations)
+        .filter(|(at, _)| library::near_horizontal_east_west(at.inc, at.azi_mag, exclusion))
+        .map(|(_, st)| st.md)
+        .collect();
+    if let (Some(first), Some(last)) = (near.first(), near.last()) {
+        eprintln!(
+            "drillcal: warning: {} stations (md {first} to {last}) are within {exclusion}° of horizontal magnetic east/west, where {}'s axial correction does not apply (its hor_ew_exclusion)",
+            near.len(),
+            m.short_name
+        );
+    }
     match a.format {
         Format::Json => print_json(&u)?,
         Format::Csv => print(&csv(&u)),

@@ -80,6 +80,26 @@ pub fn model(name_or_text: &str) -> Result<ErrorModel> {
     read(s)
 }
 
+/// A model's `applicability.hor_ew_exclusion` in degrees (0 when it has none), by short name
+/// or text: the axial-corrected models do not apply within it of horizontal magnetic east /
+/// west.
+pub fn hor_ew_exclusion_deg(name_or_text: &str) -> f64 {
+    let text = OWSG
+        .iter()
+        .find(|(_, t)| short_name(t).is_some_and(|n| n.eq_ignore_ascii_case(name_or_text.trim())))
+        .map_or(name_or_text, |(_, t)| t);
+    let v: Value = serde_json::from_str(text).unwrap_or(Value::Null);
+    v.pointer("/applicability/hor_ew_exclusion/value").and_then(Value::as_f64).unwrap_or(0.0)
+}
+
+/// Whether a station (inclination, magnetic azimuth, radians) is within `limit_deg` of
+/// horizontal magnetic east / west: the angle between the hole and that line,
+/// acos |sin I sin Aₘ|, below the limit (where the axial correction's sensitivity
+/// 1 − sin²I sin²Aₘ goes to 0).
+pub fn near_horizontal_east_west(inc: f64, azi_mag: f64, limit_deg: f64) -> bool {
+    limit_deg > 0.0 && (inc.sin() * azi_mag.sin()).abs().min(1.0).acos() < limit_deg.to_radians()
+}
+
 /// A term's definition in the library: weighting function, units, propagation, requires.
 fn library_term<'a>(lib: &'a Value, code: &str) -> Option<&'a Value> {
     lib.get("terms").and_then(|t| t.get(code))
@@ -191,6 +211,17 @@ mod tests {
         let ax = owsg("mwd+ifr1+ax").expect("AX").expect("AX");
         assert!(ax.terms.iter().any(|t| t.code == "MDI-CI" && t.weighting == Weighting::MDI));
         assert!(ax.terms.iter().any(|t| t.code == "XCLA" && t.weighting == Weighting::XCLL));
+    }
+
+    #[test]
+    fn the_axial_models_name_their_east_west_exclusion() {
+        assert_eq!(hor_ew_exclusion_deg("MWD+IFR1+AX"), 15.0);
+        assert_eq!(hor_ew_exclusion_deg("MWD+IFR1"), 0.0);
+        assert_eq!(hor_ew_exclusion_deg(OWSG[2].1), 15.0);
+        let d = std::f64::consts::FRAC_PI_2;
+        assert!(near_horizontal_east_west(d, d, 15.0) && near_horizontal_east_west(80f64.to_radians(), -d, 15.0));
+        assert!(!near_horizontal_east_west(d, 0.0, 15.0) && !near_horizontal_east_west(70f64.to_radians(), d, 15.0));
+        assert!(!near_horizontal_east_west(d, d, 0.0));
     }
 
     #[test]
