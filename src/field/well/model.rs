@@ -269,5 +269,29 @@ fn formulas(w: Weighting) -> [&'static str; 3] {
         XYM4L => ["0", "abs(cos(inc))*sin(azt)*max(1,sqrt(10/dmd))", "abs(cos(inc))*cos(azt)/sin(inc)*max(1,sqrt(10/dmd))"],
         XCLH => ["0", "dmd*max(abs(inc-inc_prev),xcltortuosity*dmd)", "0"],
         XCLL => ["0", "0", "dmd*max(abs(sin(inc)*(azt-azt_prev)),xcltortuosity*dmd)/sin(inc)"],
+        ABIXY_TI1 => ["0", "-cos(inc)/gtot", "cos(inc)^2*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(gtot*(1-sin(inc)^2*sin(azm)^2))"],
+        ABIXY_TI2 => ["0", "0", "(1/tan(inc)-tan(dip)*cos(azm))/(gtot*(1-sin(inc)^2*sin(azm)^2))"],
+        ABIZ => {
+            ["0", "-sin(inc)/gtot", "sin(inc)*cos(inc)*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(gtot*(1-sin(inc)^2*sin(azm)^2))"]
+        }
+        ASIXY_TI1 => [
+            "0",
+            "sin(inc)*cos(inc)/sqrt(2)",
+            "-sin(inc)*cos(inc)^2*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(sqrt(2)*(1-sin(inc)^2*sin(azm)^2))",
+        ],
+        ASIXY_TI2 => [
+            "0",
+            "sin(inc)*cos(inc)/2",
+            "-sin(inc)*cos(inc)^2*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(2*(1-sin(inc)^2*sin(azm)^2))",
+        ],
+        ASIXY_TI3 => ["0", "0", "(tan(dip)*sin(inc)*cos(azm)-cos(inc))/(2*(1-sin(inc)^2*sin(azm)^2))"],
+        ASIZ => ["0", "-sin(inc)*cos(inc)", "sin(inc)*cos(inc)^2*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(1-sin(inc)^2*sin(azm)^2)"],
+        MBIXY_TI1 => ["0", "0", "-cos(inc)*sin(azm)/(mtot*cos(dip)*(1-sin(inc)^2*sin(azm)^2))"],
+        MBIXY_TI2 => ["0", "0", "cos(azm)/(mtot*cos(dip)*(1-sin(inc)^2*sin(azm)^2))"],
+        MSIXY_TI1 => ["0", "0", "sin(inc)*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/(sqrt(2)*(1-sin(inc)^2*sin(azm)^2))"],
+        MSIXY_TI2 => ["0", "0", "sin(azm)*(tan(dip)*sin(inc)*cos(inc)-cos(inc)^2*cos(azm)-cos(azm))/(2*(1-sin(inc)^2*sin(azm)^2))"],
+        MSIXY_TI3 => ["0", "0", "(cos(inc)*cos(azm)^2-cos(inc)*sin(azm)^2-tan(dip)*sin(inc)*cos(azm))/(2*(1-sin(inc)^2*sin(azm)^2))"],
+        MDI => ["0", "0", "-sin(inc)*sin(azm)*(cos(inc)-tan(dip)*sin(inc)*cos(azm))/(1-sin(inc)^2*sin(azm)^2)"],
+        MFI => ["0", "0", "-sin(inc)*sin(azm)*(tan(dip)*cos(inc)+sin(inc)*cos(azm))/((1-sin(inc)^2*sin(azm)^2)*mtot)"],
     }
 }
