@@ -95,10 +95,10 @@ fn model_json_round_trips_and_other_schemas_are_refused() {
     bad["terms"][12]["units"] = Value::from("deg");
     let e = ErrorModel::from_json(&bad.to_string()).expect_err("unit");
     assert!(e.to_string().contains("MBZ") && e.to_string().contains("takes nT"), "{e}");
-    let ipm = m.to_ipm();
+    let ipm = m.to_ipm().expect("ipm");
     assert!(ipm.starts_with("#ShortName:\tdrillcal MWD TEMP-1\n"), "{ipm}");
     assert!(ipm.contains("#Note:\tbench only: no drift allowance\n"));
-    assert!(ipm.contains("\nDRFR\te\tr\t0.35\tm\t1\n") && ipm.contains("\nDEC-OH\ta\tg\t0.21\tdeg\t1\n"), "{ipm}");
+    assert!(ipm.contains("\nDRFR\te\tr\tm\t0.35\t1\n") && ipm.contains("\nDEC-OH\ta\tg\td\t0.21\t1\n"), "{ipm}");
     // ABZ has an inclination and an azimuth row of one name
     assert_eq!(ipm.lines().filter(|l| l.starts_with("ABZ\t")).count(), 2);
 }

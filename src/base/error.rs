@@ -145,6 +145,10 @@ impl serde::Serialize for Error {
                 parameter: &'a Parameter,
                 #[serde(skip_serializing_if = "Option::is_none")]
                 term: Option<&'a str>,
+                #[serde(skip_serializing_if = "Option::is_none")]
+                line: Option<usize>,
+                #[serde(skip_serializing_if = "Option::is_none")]
+                field: Option<&'a str>,
                 reason: &'a str,
                 message: String,
             },
@@ -173,7 +177,11 @@ impl serde::Serialize for Error {
                     Parameter::ErrorModelTerm(code) => Some(code.as_str()),
                     _ => None,
                 };
-                Data::Input { parameter, term, reason, message }
+                let (line, field) = match parameter {
+                    Parameter::IpmRow { line, field } => (Some(*line), Some(*field)),
+                    _ => (None, None),
+                };
+                Data::Input { parameter, term, line, field, reason, message }
             }
             Error::Unobservable { sensor, parameters, reason } => Data::Unobservable { sensor: *sensor, parameters, reason, message },
             Error::TooLarge { what, line, limit, found, unit } => {

@@ -19,6 +19,8 @@ macro_rules! parameters {
             MetaUnits(Sensor),
             /// One term of an error model, by its ISCWSA code (`error model term ABXY-TI1S`).
             ErrorModelTerm(String),
+            /// A field of a row of an IPM file, by its line (`IPM line 12, Unit`).
+            IpmRow { line: usize, field: &'static str },
         }
 
         impl Parameter {
@@ -30,6 +32,7 @@ macro_rules! parameters {
                 "meta_g_units",
                 "meta_h_units",
                 "error_model_term",
+                "ipm_row",
             ];
             /// The JSON word.
             pub fn word(&self) -> &'static str {
@@ -40,6 +43,7 @@ macro_rules! parameters {
                     Parameter::MetaUnits(Sensor::Accelerometer) => "meta_g_units",
                     Parameter::MetaUnits(Sensor::Magnetometer) => "meta_h_units",
                     Parameter::ErrorModelTerm(_) => "error_model_term",
+                    Parameter::IpmRow { .. } => "ipm_row",
                 }
             }
             fn text(&self) -> Option<&'static str> {
@@ -207,6 +211,7 @@ impl std::fmt::Display for Parameter {
             Parameter::Readings(s) => write!(f, "{s} readings"),
             Parameter::MetaUnits(s) => write!(f, "meta {}_units", s.letter()),
             Parameter::ErrorModelTerm(code) => write!(f, "error model term {code}"),
+            Parameter::IpmRow { line, field } => write!(f, "IPM line {line}, {field}"),
             other => f.write_str(other.text().unwrap_or_default()),
         }
     }

@@ -34,7 +34,7 @@ pub fn run(a: Args) -> Result<(), String> {
     let m = ErrorModel::from_calibration(&cal, previous.as_ref(), &o).map_err(|x| super::io::error_line(&x))?;
     match a.format {
         Format::Json => print_json(&m.to_json())?,
-        Format::Ipm => print(&m.to_ipm()),
+        Format::Ipm => print(&m.to_ipm().map_err(|x| super::io::error_line(&x))?),
         _ => print(&table(&m)), // table: the parser takes table, json and ipm only
     }
     Ok(())

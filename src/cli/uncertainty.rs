@@ -1,4 +1,4 @@
-//! `drillcal uncertainty SURVEY.csv [--model rev5|MODEL.json] [--sigma K]`: minimum-curvature
+//! `drillcal uncertainty SURVEY.csv [--model rev5|MODEL.json|MODEL.ipm] [--sigma K]`: minimum-curvature
 //! positions and the ISCWSA position uncertainty at every station.
 
 use super::io::{print, print_json, read_text, PlaceArgs};
@@ -14,7 +14,7 @@ use std::fmt::Write;
 pub struct Args {
     /// Survey CSV: header lines (total field, dip, declination; latitude, g, depth units) then md,inc,azi columns, azimuth true north
     survey: String,
-    /// The error model: rev5 (ISCWSA MWD Rev5, Rev 5.11 magnitudes) or a model JSON of drillcal errormodel --format json
+    /// The error model: rev5 (ISCWSA MWD Rev5, Rev 5.11 magnitudes), a model JSON of drillcal errormodel --format json, or an IPM file (.ipm)
     #[arg(long, default_value = "rev5")]
     model: String,
     /// The ellipse's semi-axes are this many σ
@@ -39,7 +39,12 @@ pub struct Args {
 pub fn run(a: Args) -> Result<(), String> {
     let m = match a.model.as_str() {
         "rev5" => ErrorModel::rev5(),
-        path => ErrorModel::from_json(&read_text(path)?).map_err(|x| format!("{path}: {x}"))?,
+        path => {
+            let text = read_text(path)?;
+            // an IPM file by its name or its `#`-header; else a model JSON
+            let ipm = path.to_ascii_lowercase().ends_with(".ipm") || text.trim_start().starts_with('#');
+            if ipm { ErrorModel::from_ipm(&text) } else { ErrorModel::from_json(&text) }.map_err(|x| format!("{path}: {x}"))?
+        }
     };
     let angle = |t: &Option<String>, what: Parameter| {
         t.as_deref().map(|d| drillcal::base::dip::parse_angle(d, what)).transpose().map_err(|x| x.to_string())

@@ -17,7 +17,8 @@ struct Options {
     sigma: Option<f64>,
 }
 
-/// A model from the page: `undefined` or `"rev5"` is Rev5; else a model JSON (object or text).
+/// A model from the page: `undefined` or `"rev5"` is Rev5; IPM text (its `#`-header); else a
+/// model JSON (object or text).
 fn model(v: &JsValue) -> Result<ErrorModel, Failure> {
     if v.is_undefined() || v.is_null() || v.as_string().as_deref() == Some("rev5") {
         return Ok(ErrorModel::rev5());
@@ -26,7 +27,7 @@ fn model(v: &JsValue) -> Result<ErrorModel, Failure> {
         Some(t) => t,
         None => js_sys::JSON::stringify(v).map_err(|_| Failure::input(Parameter::Model, "not an error model"))?.into(),
     };
-    ErrorModel::from_json(&text).map_err(err)
+    if text.trim_start().starts_with('#') { ErrorModel::from_ipm(&text) } else { ErrorModel::from_json(&text) }.map_err(err)
 }
 
 /// Positions and the position uncertainty at every station of a survey (CSV text);
@@ -56,7 +57,7 @@ pub fn error_model(cal: JsValue, previous: JsValue, options: JsValue) -> Result<
     };
     let o: UnitOptions = from_js(options, Parameter::Options)?;
     let m = ErrorModel::from_calibration(&c, p.as_ref(), &o).map_err(err)?;
-    to_js(&Out { json: m.to_json(), ipm: m.to_ipm() })
+    to_js(&Out { json: m.to_json(), ipm: m.to_ipm().map_err(err)? })
 }
 
 /// `{json, ipm}` of the ISCWSA MWD Rev5 model.
@@ -68,7 +69,7 @@ pub fn rev5_model() -> Result<JsValue, Failure> {
         ipm: String,
     }
     let m = ErrorModel::rev5();
-    to_js(&Out { json: m.to_json(), ipm: m.to_ipm() })
+    to_js(&Out { json: m.to_json(), ipm: m.to_ipm().map_err(err)? })
 }
 
 /// ISCWSA example well #1 as a survey CSV (header lines and stations): the panel's example.
@@ -120,6 +121,8 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
         Some(ErrorModel::from_calibration(&c, p.as_ref(), &o.units).map_err(err)?)
     };
     let both = crate::field::well::plan::side_by_side(&s, module.as_ref(), o.sigma.unwrap_or(2.0), o.ellipses.unwrap_or(8)).map_err(err)?;
-    let text = |m: &ErrorModel| Model { json: m.to_json(), ipm: m.to_ipm(), notes: m.notes.clone(), bench_only: m.bench_only };
-    to_js(&Out { both, generic_model: text(&ErrorModel::rev5()), module_model: module.as_ref().map(text) })
+    let text = |m: &ErrorModel| -> Result<Model, Failure> {
+        Ok(Model { json: m.to_json(), ipm: m.to_ipm().map_err(err)?, notes: m.notes.clone(), bench_only: m.bench_only })
+    };
+    to_js(&Out { both, generic_model: text(&ErrorModel::rev5())?, module_model: module.as_ref().map(text).transpose()? })
 }

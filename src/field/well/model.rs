@@ -1,7 +1,7 @@
 //! An error model: the Rev5 term set, or the module's own — its 14 sensor terms replaced
 //! by what its calibration measured — written as JSON (the ISCWSA error-model JSON
 //! layout: `metadata`, `parameters`, `terms[]` with `name`, `value`, `units`,
-//! `propagation_mode` and the weighting formulas) and as IPM text.
+//! `propagation_mode` and the weighting formulas) and as IPM text ([`super::ipm`]).
 //!
 //! A sensor term of this module is √(se² + drift²): se the calibration's standard error
 //! as the certificate takes it for its ISCWSA ratios (a bias as its effect on the
@@ -207,35 +207,27 @@ impl ErrorModel {
         })
     }
 
-    /// The model as IPM text: `#` header lines, then one row per term and vector (`e`
-    /// depth, `i` inclination, `a` azimuth; a term with two vectors has two rows of one
-    /// name) with tie `r` / `s` / `w` / `g`, value, unit and formula, tab separated.
-    pub fn to_ipm(&self) -> String {
-        let mut o = format!(
-            "#ShortName:\t{}\n#Description:\t{}\n#Source:\tdrillcal {} ({})\n#Inclination Range Min:\t0 deg\n#Inclination Range Max:\t180 deg\n#XCL Tortuosity:\t1 deg/100ft\n",
-            self.short_name,
-            self.long_name,
-            crate::build::VERSION,
-            crate::build::COMMIT
-        );
-        for n in &self.notes {
-            o += &format!("#Note:\t{n}\n");
-        }
-        o += "#Name\tVector\tTie\tValue\tUnit\tFormula\n";
-        for t in &self.terms {
-            let tie = t.propagation.letter().to_ascii_lowercase();
-            for (vector, f) in ["e", "i", "a"].iter().zip(formulas(t.weighting)) {
-                if f != "0" {
-                    o += &format!("{}\t{vector}\t{tie}\t{}\t{}\t{f}\n", t.code, t.magnitude, t.unit.text());
-                }
-            }
-        }
-        o
+    /// The model as IPM text in the industry layout ([`super::ipm`], docs/FORMATS.md "IPM").
+    pub fn to_ipm(&self) -> Result<String> {
+        super::ipm::write(&self.short_name, &self.long_name, &self.notes, &self.terms)
+    }
+
+    /// A model from IPM text ([`super::ipm::read`]); a note [`BENCH_ONLY`] makes it bench only.
+    pub fn from_ipm(text: &str) -> Result<ErrorModel> {
+        let m = super::ipm::read(text)?;
+        Ok(ErrorModel {
+            short_name: m.short_name,
+            long_name: m.long_name,
+            measured: vec![None; m.terms.len()],
+            terms: m.terms,
+            bench_only: m.notes.iter().any(|n| n == BENCH_ONLY),
+            notes: m.notes,
+        })
     }
 }
 
-/// The weighting formulas (depth, inclination, azimuth) in the IPM variables: inc, azt
-/// (true), azm (magnetic), tmd, tvd, dmd (course length), gtot, mtot, dip.
+/// The weighting formulas (depth, inclination, azimuth) of the JSON: inc, azt (true), azm
+/// (magnetic), tmd, tvd, dmd (course length), gtot, mtot, dip (the IPM's are [`super::ipm::rows`]).
 fn formulas(w: Weighting) -> [&'static str; 3] {
     use Weighting::*;
     match w {

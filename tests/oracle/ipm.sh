@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# welleng (PyPI, pinned; an independent oracle, test-only, never a dependency of drillcal)
+# reads drillcal's IPM export and propagates it on a well that is not an ISCWSA example;
+# the covariance must match drillcal's within 2 % at every station.
+# usage: bash tests/oracle/ipm.sh [DRILLCAL_BINARY]   (default: builds target/debug/drillcal)
+# The venv is made once under target/oracle-venv (idempotent); prints the rows welleng took
+# and the worst difference per station; exit 1 on a mismatch.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+WELLENG=0.30.0
+VENV=target/oracle-venv
+if [ ! -x "$VENV/bin/python" ] || ! "$VENV/bin/python" -c "import importlib.metadata as m, sys; sys.exit(m.version('welleng') != '$WELLENG')" 2>/dev/null; then
+  python3 -m venv "$VENV"
+  "$VENV/bin/pip" install --quiet --disable-pip-version-check "welleng==$WELLENG"
+fi
+BIN=${1:-}
+if [ -z "$BIN" ]; then cargo build --quiet --bin drillcal; BIN=target/debug/drillcal; fi
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+"$BIN" errormodel tests/data/cal-temperature.json --format ipm > "$T/module.ipm"
+# the rows welleng can read: XCL needs the previous station and is a header line it skips
+grep -v '^#XCL Term:' "$T/module.ipm" > "$T/rows.ipm"
+FIELD=49500; DIP=66.5; DEC=3.2
+python3 - "$T/well.csv" <<'PY'
+import sys
+# vertical to 300 m, a build and turn to 62 deg, a hold, a drop, on 30 m stations
+rows = []
+for k in range(101):
+    if k <= 10: inc, azi = 0.0, 0.0
+    elif k <= 30: inc, azi = 3.1 * (k - 10), 20.0 + 4.0 * (k - 10)
+    elif k <= 70: inc, azi = 62.0, 100.0
+    else: inc, azi = 62.0 - 1.2 * (k - 70), 100.0 - 0.5 * (k - 70)
+    rows.append(f"{30.0 * k},{inc},{azi}")
+open(sys.argv[1], "w").write("md,inc,azi\n" + "\n".join(rows) + "\n")
+PY
+{ printf 'total field (nT),%s\ndip,%s\ndeclination,%s\n' $FIELD $DIP $DEC; cat "$T/well.csv"; } > "$T/survey.csv"
+"$BIN" uncertainty "$T/survey.csv" --model "$T/rows.ipm" --format csv > "$T/drillcal.csv"
+"$BIN" uncertainty "$T/survey.csv" --model "$T/module.ipm" --format csv > "$T/drillcal-xcl.csv"
+"$VENV/bin/python" tests/oracle/ipm_welleng.py "$T/rows.ipm" "$T/well.csv" $FIELD $DIP $DEC > "$T/welleng.json"
+python3 - "$T" <<'PY'
+import csv, json, math, sys
+t = sys.argv[1]
+w = json.load(open(f"{t}/welleng.json"))
+def nev(path):
+    out = []
+    for r in csv.DictReader(open(path)):
+        f = {k: float(v) for k, v in r.items()}
+        out.append([[f["nn"], f["ne"], f["nv"]], [f["ne"], f["ee"], f["ev"]], [f["nv"], f["ev"], f["vv"]]])
+    return out
+def worst(a, b):
+    # per station: the largest relative difference of sigma N, E, V and of the
+    # horizontal ellipse's semi-major axis (stations past the first)
+    out = []
+    for k, (x, y) in enumerate(zip(a, b)):
+        if k == 0: continue
+        d = 0.0
+        for i in range(3):
+            sx, sy = math.sqrt(max(x[i][i], 0)), math.sqrt(max(y[i][i], 0))
+            d = max(d, abs(sx - sy) / sy)
+        def major(c):
+            a, b, h = c[0][0], c[1][1], c[0][1]
+            return math.sqrt((a + b) / 2 + math.sqrt(((a - b) / 2) ** 2 + h * h))
+        d = max(d, abs(major(x) - major(y)) / major(y))
+        out.append((d, k))
+    return out
+we_cov = [s["cov"] for s in w["stations"]]
+d = worst(we_cov, nev(f"{t}/drillcal.csv"))
+dx = worst(we_cov, nev(f"{t}/drillcal-xcl.csv"))
+print(f"welleng took {w['rows_taken']} of {w['rows_in_file']} rows ({w['terms']} terms), {len(w['warnings'])} warnings")
+for m in w["warnings"]: print("  warning:", m)
+worst_d, at = max(d)
+print(f"worst difference against drillcal (the same terms): {100 * worst_d:.2e} % at station {at} (md {w['stations'][at]['md']})")
+print(f"median over stations: {100 * sorted(x for x, _ in d)[len(d) // 2]:.2e} %")
+print(f"against drillcal with XCL (header lines welleng skips): worst {100 * max(dx)[0]:.2f} %")
+ok = w["rows_taken"] == w["rows_in_file"] and not w["warnings"] and worst_d < 0.02
+print("ok" if ok else "FAIL"); sys.exit(0 if ok else 1)
+PY
