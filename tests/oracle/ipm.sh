@@ -3,8 +3,9 @@
 # reads drillcal's IPM export and propagates it on a well that is not an ISCWSA example;
 # the covariance must match drillcal's within 2 % at every station.
 # usage: bash tests/oracle/ipm.sh [DRILLCAL_BINARY]   (default: builds target/debug/drillcal)
-# The venv is made once under target/oracle-venv (idempotent); prints the rows welleng took
-# and the worst difference per station; exit 1 on a mismatch.
+# The venv is made once under target/oracle-venv (idempotent; ~3 min cold, ~5 s warm);
+# prints the rows welleng took and the worst difference over the stations; exit 1 on a
+# mismatch. Not in scripts/test.sh (the cold install is too slow).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 WELLENG=0.30.0
@@ -20,23 +21,30 @@ T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 # the rows welleng can read: XCL needs the previous station and is a header line it skips
 grep -v '^#XCL Term:' "$T/module.ipm" > "$T/rows.ipm"
 FIELD=49500; DIP=66.5; DEC=3.2
-python3 - "$T/well.csv" <<'PY'
+status=0
+# two wells: vertical stations at azimuth 0 on 30 m courses; at azimuth 45 on 30-44 m courses
+for well in "0 0" "45 7"; do
+read -r AZ0 JITTER <<< "$well"
+echo "== well: vertical azimuth $AZ0, courses 30 m + 0/$JITTER/$((2 * JITTER)) m"
+python3 - "$T/well.csv" "$AZ0" "$JITTER" <<'PY'
 import sys
-# vertical to 300 m, a build and turn to 62 deg, a hold, a drop, on 30 m stations
+az0, jitter = float(sys.argv[2]), float(sys.argv[3])
+# vertical to 300 m (azimuth az0), a build and turn to 62 deg, a hold, a drop, on 30 m
+# stations (plus 0, jitter or 2 jitter m)
 rows = []
 for k in range(101):
-    if k <= 10: inc, azi = 0.0, 0.0
+    if k <= 10: inc, azi = 0.0, az0
     elif k <= 30: inc, azi = 3.1 * (k - 10), 20.0 + 4.0 * (k - 10)
     elif k <= 70: inc, azi = 62.0, 100.0
     else: inc, azi = 62.0 - 1.2 * (k - 70), 100.0 - 0.5 * (k - 70)
-    rows.append(f"{30.0 * k},{inc},{azi}")
+    rows.append(f"{30.0 * k + (jitter * (k % 3) if k else 0)},{inc},{azi}")
 open(sys.argv[1], "w").write("md,inc,azi\n" + "\n".join(rows) + "\n")
 PY
 { printf 'total field (nT),%s\ndip,%s\ndeclination,%s\n' $FIELD $DIP $DEC; cat "$T/well.csv"; } > "$T/survey.csv"
 "$BIN" uncertainty "$T/survey.csv" --model "$T/rows.ipm" --format csv > "$T/drillcal.csv"
 "$BIN" uncertainty "$T/survey.csv" --model "$T/module.ipm" --format csv > "$T/drillcal-xcl.csv"
 "$VENV/bin/python" tests/oracle/ipm_welleng.py "$T/rows.ipm" "$T/well.csv" $FIELD $DIP $DEC > "$T/welleng.json"
-python3 - "$T" <<'PY'
+python3 - "$T" <<'PY' || status=1
 import csv, json, math, sys
 t = sys.argv[1]
 w = json.load(open(f"{t}/welleng.json"))
@@ -74,3 +82,5 @@ print(f"against drillcal with XCL (header lines welleng skips): worst {100 * max
 ok = w["rows_taken"] == w["rows_in_file"] and not w["warnings"] and worst_d < 0.02
 print("ok" if ok else "FAIL"); sys.exit(0 if ok else 1)
 PY
+done
+exit $status
