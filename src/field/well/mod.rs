@@ -8,7 +8,7 @@
 //! - [`propagate`]: random / systematic / per-well / global propagation to the NEV covariance;
 //! - [`ellipse`]: σ along high side / lateral / along hole, the horizontal ellipse;
 //! - [`model`]: an error model (Rev5, or a calibration's), its JSON and IPM text;
-//! - [`ipm`]: IPM text in the industry layout, written and read;
+//! - [`ipm`]: IPM text in the industry layout, written and read; [`formula`] its grammar;
 //! - [`plan`]: two models side by side on one survey (ratios at TD, plan view).
 //!
 //! ```
@@ -23,6 +23,7 @@
 //! ```
 
 pub mod ellipse;
+pub mod formula;
 pub mod ipm;
 pub mod min_curvature;
 pub mod model;
