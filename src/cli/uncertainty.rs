@@ -1,7 +1,7 @@
-//! `drillcal uncertainty SURVEY.csv [--model rev5|NAME|MODEL.json] [--sigma K]`: minimum-curvature
-//! positions and the ISCWSA position uncertainty at every station. NAME is an OWSG model's
-//! short name (`MWD+SRGM`, `MWD+IFR1+AX`, …); MODEL.json is ISCWSA's model JSON over the
-//! Rev5 library or drillcal's own model JSON.
+//! `drillcal uncertainty SURVEY.csv [--model rev5|NAME|MODEL.json|MODEL.ipm] [--sigma K]`:
+//! minimum-curvature positions and the ISCWSA position uncertainty at every station. NAME
+//! is an OWSG model's short name (`MWD+SRGM`, `MWD+IFR1+AX`, …); MODEL.json is ISCWSA's
+//! model JSON over the Rev5 library or drillcal's own model JSON; MODEL.ipm an IPM file.
 
 use super::io::{print, print_json, read_text, PlaceArgs};
 use super::{Format, Formats};
@@ -17,7 +17,7 @@ use std::fmt::Write;
 pub struct Args {
     /// Survey CSV: header lines (total field, dip, declination; latitude, g, depth units) then md,inc,azi columns, azimuth true north
     survey: String,
-    /// The error model: rev5 (ISCWSA MWD Rev5, Rev 5.11 magnitudes), an OWSG model's short name (MWD+SRGM, MWD+IFR1, MWD+IFR1+AX, MWD+IFR2+SAG+MS, …), a model in ISCWSA's model JSON, or a model JSON of drillcal errormodel --format json
+    /// The error model: rev5 (ISCWSA MWD Rev5, Rev 5.11 magnitudes), an OWSG model's short name (MWD+SRGM, MWD+IFR1, MWD+IFR1+AX, MWD+IFR2+SAG+MS, …), a model in ISCWSA's model JSON, a model JSON of drillcal errormodel --format json, or an IPM file (.ipm)
     #[arg(long, default_value = "rev5")]
     model: String,
     /// The ellipse's semi-axes are this many σ
@@ -53,7 +53,9 @@ pub fn run(a: Args) -> Result<(), String> {
         path => {
             let text = read_text(path)?;
             exclusion = library::hor_ew_exclusion_deg(&text);
-            library::model(&text).map_err(|x| format!("{path}: {x}"))?
+            // an IPM file by its name or its `#`-header; else a model JSON
+            let ipm = path.to_ascii_lowercase().ends_with(".ipm") || text.trim_start().starts_with('#');
+            if ipm { ErrorModel::from_ipm(&text) } else { library::model(&text) }.map_err(|x| format!("{path}: {x}"))?
         }
     };
     let angle = |t: &Option<String>, what: Parameter| {

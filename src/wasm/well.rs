@@ -19,7 +19,8 @@ struct Options {
 }
 
 /// A model from the page: `undefined` or `"rev5"` is Rev5; an OWSG short name
-/// (`"MWD+IFR1+AX"`) that model; else a model JSON (object or text), ISCWSA's or drillcal's.
+/// (`"MWD+IFR1+AX"`) that model; IPM text (its `#`-header); else a model JSON (object or
+/// text), ISCWSA's or drillcal's.
 fn model(v: &JsValue) -> Result<ErrorModel, Failure> {
     if v.is_undefined() || v.is_null() {
         return Ok(ErrorModel::rev5());
@@ -28,7 +29,7 @@ fn model(v: &JsValue) -> Result<ErrorModel, Failure> {
         Some(t) => t,
         None => js_sys::JSON::stringify(v).map_err(|_| Failure::input(Parameter::Model, "not an error model"))?.into(),
     };
-    library::model(&text).map_err(err)
+    if text.trim_start().starts_with('#') { ErrorModel::from_ipm(&text) } else { library::model(&text) }.map_err(err)
 }
 
 /// The short names of the OWSG models the core has (`MWD+SRGM`, `MWD+IFR1+AX`, …), for the
@@ -65,7 +66,7 @@ pub fn error_model(cal: JsValue, previous: JsValue, options: JsValue) -> Result<
     };
     let o: UnitOptions = from_js(options, Parameter::Options)?;
     let m = ErrorModel::from_calibration(&c, p.as_ref(), &o).map_err(err)?;
-    to_js(&Out { json: m.to_json(), ipm: m.to_ipm() })
+    to_js(&Out { json: m.to_json(), ipm: m.to_ipm().map_err(err)? })
 }
 
 /// `{json, ipm}` of the ISCWSA MWD Rev5 model.
@@ -77,7 +78,7 @@ pub fn rev5_model() -> Result<JsValue, Failure> {
         ipm: String,
     }
     let m = ErrorModel::rev5();
-    to_js(&Out { json: m.to_json(), ipm: m.to_ipm() })
+    to_js(&Out { json: m.to_json(), ipm: m.to_ipm().map_err(err)? })
 }
 
 /// ISCWSA example well #1 as a survey CSV (header lines and stations): the panel's example.
@@ -106,7 +107,8 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
     #[derive(Serialize)]
     struct Model {
         json: serde_json::Value,
-        ipm: String,
+        ipm: Option<String>,
+        ipm_error: Option<String>,
         notes: Vec<String>,
         bench_only: bool,
     }
@@ -138,6 +140,13 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
     };
     let both = crate::field::well::plan::side_by_side_with(&s, &generic, module.as_ref(), o.sigma.unwrap_or(2.0), o.ellipses.unwrap_or(8))
         .map_err(err)?;
-    let text = |m: &ErrorModel| Model { json: m.to_json(), ipm: m.to_ipm(), notes: m.notes.clone(), bench_only: m.bench_only };
+    // a model IPM cannot carry (a term without an IPM formula) has no IPM text: the reason instead
+    let text = |m: &ErrorModel| {
+        let (ipm, ipm_error) = match m.to_ipm() {
+            Ok(t) => (Some(t), None),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        Model { json: m.to_json(), ipm, ipm_error, notes: m.notes.clone(), bench_only: m.bench_only }
+    };
     to_js(&Out { both, generic_model: text(&generic), module_model: module.as_ref().map(text) })
 }

@@ -54,7 +54,7 @@ import * as wasm from '../pkg/drillcal.js';
  * @typedef {{name: string, alpha_m_deg: Float64Array, g_norm: Float64Array, h_norm: Float64Array}} ProfileCurves
  * @typedef {Profile & {curves: ProfileCurves[]}} ProfileResult
  * wasm: an error model as JSON and IPM text (`notes`, `bench_only` in `wellSideBySide`).
- * @typedef {{json: object, ipm: string}} ModelText
+ * @typedef {{json: object, ipm: string | null, ipm_error?: string | null}} ModelText
  * @typedef {ModelText & {notes: string[], bench_only: boolean}} ModelWithNotes
  * wasm: the Well panel's options and result.
  * @typedef {{header?: Input<HeaderOptions>, sigma?: number, ellipses?: number, units?: Input<UnitOptions>, generic?: string}} WellOptions

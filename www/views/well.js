@@ -72,7 +72,10 @@ function compute(view) {
   $('#well-ratio').textContent = ratioText(r);
   summary(r);
   drawWell(r, module ? 'module' : 'generic');
-  for (const id of ['#well-model-json', '#well-model-ipm', '#well-table-csv']) $(id).disabled = false;
+  for (const id of ['#well-model-json', '#well-table-csv']) $(id).disabled = false;
+  const shown = files(view).model;
+  $('#well-model-ipm').disabled = !shown?.ipm;
+  $('#well-model-ipm').title = shown?.ipm_error ?? '';
 }
 
 // the generic model's file names: iscwsa-mwd-rev5, owsg-mwd-ifr1-ax, …
