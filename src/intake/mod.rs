@@ -57,6 +57,9 @@ pub struct Parsed {
     pub samples: Samples,
     /// Lines skipped, aliases and decimal commas read, a last line dropped.
     pub warnings: Vec<Warning>,
+    /// A `declination` line above the header (`declination,-4.2`, `# declination: -4.2`,
+    /// as the Well survey reads it): its line and value text, read by `apply`.
+    pub declination: Option<(usize, String)>,
 }
 
 /// Parses CSV text.

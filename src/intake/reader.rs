@@ -23,6 +23,8 @@ pub struct Stream {
     /// The first line that is not a comment (for the message when no header is found).
     first: Option<(usize, Vec<String>)>,
     preamble: Vec<usize>,
+    /// A `declination` line above the header ([`Parsed::declination`]).
+    declination: Option<(usize, String)>,
     /// After the header.
     data: Option<Box<Data>>,
     /// The first error: every later call returns it.
@@ -69,7 +71,18 @@ impl Stream {
 
     /// A stream of `len` bytes in all (0: unknown), to make room for the rows once.
     pub fn with_len_hint(len: usize) -> Self {
-        Stream { bytes: 0, head_bytes: 0, len_hint: len, line: vec![], line_no: 1, first: None, preamble: vec![], data: None, failed: None }
+        Stream {
+            bytes: 0,
+            head_bytes: 0,
+            len_hint: len,
+            line: vec![],
+            line_no: 1,
+            first: None,
+            preamble: vec![],
+            declination: None,
+            data: None,
+            failed: None,
+        }
     }
 
     /// Reads the next bytes of the file.
@@ -114,7 +127,9 @@ impl Stream {
         if !self.preamble.is_empty() {
             warnings.push(Warning::Preamble { lines: self.preamble });
         }
-        d.finish(warnings)
+        let mut parsed = d.finish(warnings)?;
+        parsed.declination = self.declination;
+        Ok(parsed)
     }
 
     fn take(&mut self, mut bytes: &[u8]) -> Result<()> {
@@ -157,6 +172,10 @@ impl Stream {
             }
         }
         let t = l.trim_ascii();
+        if let Some(value) = declination_line(t) {
+            self.declination = Some((n, value));
+            return Ok(());
+        }
         if t.is_empty() || t[0] == b'#' || t.iter().all(|c| b",;\t ".contains(c)) {
             return Ok(());
         }
@@ -173,5 +192,33 @@ impl Stream {
             }
         }
         Ok(())
+    }
+}
+
+/// The value of a `declination` header line (`declination,-4.2`, `declination: -4.2`,
+/// `# dec = 3°`; names as the Well survey reader's), if `t` is one.
+fn declination_line(t: &[u8]) -> Option<String> {
+    let text = std::str::from_utf8(t).ok()?.trim_start_matches('#').trim();
+    let k = text.find([',', ';', '\t', ':', '='])?;
+    let name: String = text[..k].chars().filter(char::is_ascii_alphanumeric).collect::<String>().to_ascii_lowercase();
+    if !matches!(name.as_str(), "declination" | "dec" | "magneticdeclination") {
+        return None;
+    }
+    let value = text[k + 1..].trim().trim_matches([',', ';', '\t']).trim();
+    (!value.is_empty()).then(|| value.trim_end_matches('°').trim().to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::declination_line;
+
+    #[test]
+    fn a_declination_line_gives_its_value() {
+        assert_eq!(declination_line(b"declination,-4.2").as_deref(), Some("-4.2"));
+        assert_eq!(declination_line(b"# Declination: 3.5\xc2\xb0").as_deref(), Some("3.5"));
+        assert_eq!(declination_line(b"dec;12,,").as_deref(), Some("12"));
+        assert_eq!(declination_line(b"dip,72"), None);
+        assert_eq!(declination_line(b"declination,"), None);
+        assert_eq!(declination_line(b"gx,gy,gz"), None);
     }
 }

@@ -248,7 +248,7 @@ impl Data {
             warnings.push(Warning::RepeatedHeader { lines: self.repeated });
         }
         warnings.extend(self.truncated);
-        Ok(Parsed { samples: self.rows.into_samples(&self.header), warnings })
+        Ok(Parsed { samples: self.rows.into_samples(&self.header), warnings, declination: None })
     }
 }
 

@@ -25,7 +25,7 @@ use crate::base::units::{self, FieldUnit};
 use crate::base::warning::{self, Warning};
 use crate::field::calfile::{Calibration, TriadFile};
 use crate::field::correct::Method;
-pub use qc::{Place, Reference, Source};
+pub use qc::{Declination, DeclinationSource, Place, Reference, Source};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -61,6 +61,9 @@ pub struct ApplyOptions {
     pub weak_azimuth_deg: Option<f64>,
     /// MSA's drift allowance, `mbxy=70,mbz=70,msxy=0.0016,msz=0.0016,axial=1000` or part of it.
     pub msa_drift: Option<crate::field::correct::sigma::SizesGiven>,
+    /// Declination (degrees, east positive) for the true azimuths; default: the file's
+    /// `declination` line, else the World Magnetic Model at `place`.
+    pub declination_deg: Option<f64>,
 }
 
 /// Above this many rows the predicted errors are skipped (they cost ~60 corrections a row).
@@ -107,6 +110,9 @@ pub struct Row {
     pub md_m: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub run: Option<String>,
+    /// The azimuth from true north (`azimuth_deg` + declination), where the declination is known.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub azimuth_true_deg: Option<f64>,
     /// The shot after `--correct`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub corrected: Option<crate::field::correct::Corrected>,
@@ -177,6 +183,9 @@ pub struct ApplyReport {
     /// The survey correction, with `--correct`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub correction: Option<crate::field::correct::Correction>,
+    /// The declination of the true azimuths and its source, where one is known.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub declination: Option<Declination>,
 }
 
 /// Parses CSV text and applies the calibration to it.
@@ -186,7 +195,7 @@ pub fn apply_csv(cal: &Calibration, text: &str, o: &ApplyOptions) -> Result<Appl
 
 /// Applies the calibration to a file read by [`crate::intake`] (its warnings first).
 pub fn apply_parsed(cal: &Calibration, parsed: crate::intake::Parsed, o: &ApplyOptions) -> Result<ApplyReport> {
-    let mut r = apply(cal, &parsed.samples, o)?;
+    let mut r = apply_with(cal, &parsed.samples, o, parsed.declination.as_ref())?;
     r.warnings.splice(0..0, parsed.warnings); // how the file was read comes first
     Ok(r)
 }
@@ -232,6 +241,11 @@ fn triad<'a>(s: &'a Samples, cal: &'a Calibration, sensor: Sensor, notes: &mut V
 /// Applies a calibration to parsed readings (see the module docs): the triads used, their
 /// units, the reference and limits, the rows, what the rows say together, the correction.
 pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyReport> {
+    apply_with(cal, s, o, None)
+}
+
+/// [`apply`] with the file's `declination` header line, if any (its line and text).
+fn apply_with(cal: &Calibration, s: &Samples, o: &ApplyOptions, header_declination: Option<&(usize, String)>) -> Result<ApplyReport> {
     check_columns(s)?;
     let mut notes = Vec::new();
     let triads = triads(cal, s, o, &mut notes)?;
@@ -250,7 +264,17 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
     } else if predicted && (triads.g.is_some() && triads.noise_g.is_none() || triads.h.is_some() && triads.noise_h.is_none()) {
         notes.push(Warning::PredictionWithoutNoise);
     }
-    let correction = correct::run(o, s, &checked.rows, &triads, &basis)?;
+    let declination = qc::declination(o.declination_deg, header_declination, &basis.reference)?;
+    let mut correction = correct::run(o, s, &checked.rows, &triads, &basis)?;
+    if let Some(d) = declination {
+        let true_north = |az: Option<f64>| az.map(|a| crate::base::geometry::modulo(a + d.deg, 360.0));
+        for row in &mut checked.rows {
+            row.azimuth_true_deg = true_north(row.azimuth_deg);
+        }
+        for shot in correction.iter_mut().flat_map(|c| c.shots.iter_mut()) {
+            shot.azimuth_true_deg = true_north(shot.azimuth_deg);
+        }
+    }
     if let Some(c) = &correction {
         for (row, shot) in checked.rows.iter_mut().zip(&c.shots) {
             row.corrected = Some(shot.clone());
@@ -276,6 +300,7 @@ pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyRe
         warnings,
         notes,
         correction,
+        declination,
     })
 }
 

@@ -12,6 +12,9 @@ impl ApplyReport {
     /// One line per row: `line`, `temp_c`, corrected `gx gy gz hx hy hz`, the survey angles,
     /// totals, QC differences, `pass`, `failed` (`;`-separated), the errors against the
     /// table and the predicted errors; `#` lines give the units, reference and limits.
+    /// With a declination, a `# declination` line names it and its source, and the rows
+    /// end in `md_m`, `run` (unless the correction's columns have them) and the true
+    /// azimuths: `azimuth_true_deg`, and `corrected_azimuth_true_deg` after a correction.
     pub fn csv(&self) -> String {
         let mut s = String::with_capacity(64 + self.rows.len() * 256);
         let g_units = self.units.g.as_ref().map_or("-", |u| u.name.as_str());
@@ -29,6 +32,17 @@ impl ApplyReport {
             r.dip_source,
             self.qc.limits.text
         );
+        if let Some(d) = &self.declination {
+            let _ = writeln!(
+                s,
+                "# declination: {} ({}), east positive; azimuth_true_deg = azimuth_deg + declination",
+                opt(Some(d.deg)),
+                d.source.word()
+            );
+            if let Some(c) = &self.correction {
+                let _ = writeln!(s, "# correction: {} (corrected_azimuth_true_deg = corrected_azimuth_deg + declination)", c.mode.word());
+            }
+        }
         s.push_str(
             "line,temp_c,gx,gy,gz,hx,hy,hz,inclination_deg,azimuth_deg,toolface_gravity_deg,toolface_magnetic_deg,\
              g_total,b_total,dip_deg,g_total_diff,b_total_diff,dip_diff_deg,pass,failed,\
@@ -39,6 +53,13 @@ impl ApplyReport {
         let corrected = self.correction.is_some();
         if corrected {
             s.push_str(",md_m,run,corrected_azimuth_deg,corrected_azimuth_std_deg,delta_bz,weak,corrected_b_total,corrected_dip_deg,corrected_pass,corrected_failed");
+        }
+        // with a declination: where the shot was (unless written above) and the true azimuths
+        let declination = self.declination.is_some();
+        match (declination, corrected) {
+            (true, true) => s.push_str(",azimuth_true_deg,corrected_azimuth_true_deg"),
+            (true, false) => s.push_str(",md_m,run,azimuth_true_deg"),
+            _ => {}
         }
         s.push('\n');
         for row in &self.rows {
@@ -84,6 +105,15 @@ impl ApplyReport {
                     c.is_some_and(|c| c.pass),
                     c.map(|c| Check::join(&c.failed, ";")).unwrap_or_default()
                 );
+            }
+            match (declination, corrected) {
+                (true, true) => {
+                    let _ = write!(s, ",{},{}", opt(row.azimuth_true_deg), opt(row.corrected.as_ref().and_then(|c| c.azimuth_true_deg)));
+                }
+                (true, false) => {
+                    let _ = write!(s, ",{},{},{}", opt(row.md_m), row.run.as_deref().unwrap_or(""), opt(row.azimuth_true_deg));
+                }
+                _ => {}
             }
             s.push('\n');
         }

@@ -68,6 +68,61 @@ impl std::fmt::Display for Source {
     }
 }
 
+/// The declination apply turns magnetic azimuths into true ones with (east positive:
+/// true = magnetic + declination).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
+pub struct Declination {
+    pub deg: f64,
+    pub source: DeclinationSource,
+}
+
+/// Where the declination came from, in the order one wins over the next.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
+pub enum DeclinationSource {
+    /// Given by the user (`--declination`, the page's field).
+    #[serde(rename = "user")]
+    User,
+    /// The survey file's `declination` header line.
+    #[serde(rename = "header")]
+    Header,
+    /// The World Magnetic Model at the survey's place and date.
+    #[serde(rename = "WMM")]
+    Wmm,
+}
+
+impl DeclinationSource {
+    /// The word the JSON and the CSV write.
+    pub fn word(self) -> &'static str {
+        match self {
+            DeclinationSource::User => "user",
+            DeclinationSource::Header => "header",
+            DeclinationSource::Wmm => "WMM",
+        }
+    }
+    /// The source a word names (the CSV's header line read back).
+    pub fn from_word(word: &str) -> Option<Self> {
+        [DeclinationSource::User, DeclinationSource::Header, DeclinationSource::Wmm].into_iter().find(|s| s.word() == word)
+    }
+}
+
+/// The declination: the user's, else the survey file's header line (`header`: its line
+/// and text), else the World Magnetic Model's at the reference's place; `None` without any.
+pub fn declination(given: Option<f64>, header: Option<&(usize, String)>, r: &Reference) -> Result<Option<Declination>> {
+    let check = |d: f64, e: Error| if d.is_finite() && (-180.0..=180.0).contains(&d) { Ok(d) } else { Err(e) };
+    if let Some(d) = given {
+        let d = check(d, Error::input(Parameter::Declination, format!("must be between -180° and 180°, got {d}")))?;
+        return Ok(Some(Declination { deg: d, source: DeclinationSource::User }));
+    }
+    if let Some((line, text)) = header {
+        let bad = || Error::csv(*line, Some(2), Some("declination"), format!("cannot read {text:?} as a declination in degrees"));
+        let d = crate::base::dip::parse_angle(text, Parameter::Declination).map_err(|_| bad())?;
+        return Ok(Some(Declination { deg: check(d, bad())?, source: DeclinationSource::Header }));
+    }
+    Ok(r.wmm.as_ref().map(|w| Declination { deg: w.field.declination_deg, source: DeclinationSource::Wmm }))
+}
+
 /// What each row is checked against.
 #[derive(Debug, Clone, Serialize)]
 #[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]

@@ -181,6 +181,7 @@ fn row(s: &Samples, i: usize, t_c: Option<f64>, t: &Triads, b: &Basis, predict: 
         toolface_magnetic_std_deg: std[3],
         md_m: s.md.as_ref().map(|m| m[i]),
         run: s.run_of(i).map(str::to_string),
+        azimuth_true_deg: None,
         corrected: None,
     }
 }

@@ -65,6 +65,16 @@ impl std::str::FromStr for Method {
     }
 }
 
+impl Method {
+    /// The word of `--correct` and the JSON's `mode`.
+    pub fn word(self) -> &'static str {
+        match self {
+            Method::Axial => "axial",
+            Method::Msa => "msa",
+        }
+    }
+}
+
 impl TryFrom<String> for Method {
     type Error = Error;
     fn try_from(s: String) -> Result<Method> {
@@ -178,6 +188,10 @@ pub struct Corrected {
     pub azimuth_deg: Option<f64>,
     /// 1σ of the corrected azimuth; `None` where it is unbounded (not determined).
     pub azimuth_std_deg: Option<f64>,
+    /// The corrected azimuth from true north (`azimuth_deg` + declination), where the
+    /// declination is known (`apply`'s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub azimuth_true_deg: Option<f64>,
     /// Axial mode: measured minus corrected h_z (field units).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub delta_bz: Option<f64>,
@@ -196,6 +210,7 @@ impl Corrected {
             dip_deg: None,
             azimuth_deg: None,
             azimuth_std_deg: None,
+            azimuth_true_deg: None,
             delta_bz: None,
             weak: true,
             pass: false,
@@ -212,6 +227,7 @@ impl Corrected {
             h: Some(h.into()),
             azimuth_deg: az.map(|a| a.0),
             azimuth_std_deg: std,
+            azimuth_true_deg: None,
             delta_bz: None,
             weak: std.is_none_or(|x| x > s.weak_azimuth_deg),
             pass,

@@ -2,6 +2,7 @@
 //! term set), and a module's own error model from its calibration.
 //!
 //! - [`survey`]: stations and the reference field, read from CSV;
+//! - [`applied`]: `apply`'s output (its report, CSV or JSON) as a survey;
 //! - [`min_curvature`] gives the positions;
 //! - [`terms`]: error terms as data, [`terms::rev5`] the MWD Rev5 set;
 //! - [`weighting`]: the weighting functions;
@@ -14,13 +15,14 @@
 //! use drillcal::field::well::{survey, terms, uncertainty};
 //! let h = survey::Header { latitude_deg: None, g_ms2: 9.80665, total_field_nt: 50_000.0, dip_deg: 72.0,
 //!     declination_deg: -4.0, depth_unit: survey::DepthUnit::M };
-//! let st = [(0.0, 0.0), (30.0, 0.0), (60.0, 0.0)].map(|(md, inc)| survey::Station { md, inc_deg: inc, azi_deg: 0.0 });
+//! let st = [(0.0, 0.0), (30.0, 0.0), (60.0, 0.0)].map(|(md, inc)| survey::Station::new(md, inc, 0.0));
 //! let s = survey::Survey::new(h, st.to_vec()).unwrap();
 //! let u = uncertainty(&s, &terms::rev5(), "ISCWSA MWD Rev5", 2.0).unwrap();
 //! // the random depth reference (0.35 m) alone sets σ along hole just below the tie-on
 //! assert!((u.stations[1].cov_nev[2][2] - 0.12278).abs() < 1e-5);
 //! ```
 
+pub mod applied;
 pub mod ellipse;
 pub mod min_curvature;
 pub mod model;

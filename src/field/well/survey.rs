@@ -75,13 +75,45 @@ pub struct HeaderOptions {
 
 pub use crate::field::apply::Place;
 
-/// One survey station: md in the survey's depth unit, angles in degrees.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// One survey station: md in the survey's depth unit, angles in degrees, the azimuth
+/// from true north; where `apply` made it, the shot it came from. The one station type
+/// from apply to the propagation (docs/DECISIONS.md "One survey station type").
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable, rename = "SurveyStation"))]
 pub struct Station {
     pub md: f64,
     pub inc_deg: f64,
     pub azi_deg: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shot: Option<Box<Shot>>,
+}
+
+impl Station {
+    /// A station typed as md, inclination and true azimuth, without a shot behind it.
+    pub fn new(md: f64, inc_deg: f64, azi_deg: f64) -> Station {
+        Station { md, inc_deg, azi_deg, shot: None }
+    }
+}
+
+/// The shot behind a station that `apply` made: its file line, run, the readings as the
+/// calibration corrected them (body frame, apply's units), the magnetic azimuth the true
+/// one was made from (the corrected one where a correction ran), the correction and QC.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable, rename = "SurveyShot"))]
+pub struct Shot {
+    pub line: usize,
+    #[serde(default)]
+    pub run: Option<String>,
+    #[serde(default)]
+    pub g: Option<[f64; 3]>,
+    #[serde(default)]
+    pub h: Option<[f64; 3]>,
+    pub azimuth_magnetic_deg: f64,
+    /// The correction behind `azimuth_magnetic_deg` (`None`: the calibration's azimuth).
+    #[serde(default)]
+    pub correction: Option<crate::field::correct::Method>,
+    /// The QC of the shot as used (the corrected shot's where a correction ran).
+    pub pass: bool,
 }
 
 /// A checked survey: md increasing, inclination within 0–180°.
@@ -207,7 +239,7 @@ fn column(k: &str) -> Option<usize> {
 }
 
 /// The records of `text` (csv-core), each with its 1-based line; blank lines skipped.
-fn records(text: &str, delimiter: u8) -> Vec<(usize, Vec<String>)> {
+pub(super) fn records(text: &str, delimiter: u8) -> Vec<(usize, Vec<String>)> {
     let mut out = Vec::new();
     let mut r = csv_core::ReaderBuilder::new().delimiter(delimiter).build();
     for (n, line) in text.lines().enumerate() {
@@ -288,7 +320,7 @@ pub fn parse(text: &str, o: &HeaderOptions) -> Result<Survey> {
             let cell = cells.get(c[j]).ok_or_else(|| Error::csv(line, Some(c[j] + 1), Some(name), "missing cell"))?;
             number(cell, line, c[j] + 1, name)
         };
-        let s = Station { md: get(0)?, inc_deg: get(1)?, azi_deg: get(2)? };
+        let s = Station::new(get(0)?, get(1)?, get(2)?);
         if let Some(p) = stations.last().map(|p: &Station| p.md).filter(|p| s.md <= *p) {
             return Err(Error::csv(line, Some(c[0] + 1), Some("md"), format!("md must increase: {} after {p}", s.md)));
         }
