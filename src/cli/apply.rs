@@ -27,6 +27,9 @@ pub struct Args {
     /// Reference gravity, in the accelerometer calibration's units [default: its field]
     #[arg(long)]
     reference_g: Option<f64>,
+    /// Declination (degrees, east positive) for the true azimuths, azimuth_true_deg = azimuth + declination [default: the file's declination line, else the World Magnetic Model with --lat/--lon]
+    #[arg(long, allow_hyphen_values = true)]
+    declination: Option<String>,
     #[command(flatten)]
     place: PlaceArgs,
     /// Acceptance limits: g as a fraction of G (or 3mg), b in nT (or 0.6% of the field), dip in degrees; off turns a check off
@@ -78,6 +81,12 @@ pub fn run(a: Args) -> Result<(), String> {
         reference_sigma: Some(drillcal::field::correct::sigma::SizesGiven::Text(a.reference_sigma)),
         weak_azimuth_deg: Some(a.weak_azimuth),
         msa_drift: Some(drillcal::field::correct::sigma::SizesGiven::Text(a.msa_drift)),
+        declination_deg: a
+            .declination
+            .as_deref()
+            .map(|d| dip::parse_angle(d, drillcal::base::error::Parameter::Declination))
+            .transpose()
+            .map_err(|x| x.to_string())?,
         ..Default::default()
     };
     let r = apply_parsed(&cal, parsed, &o).map_err(|x| match x {

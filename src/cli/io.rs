@@ -98,6 +98,7 @@ pub fn error_line(e: &drillcal::Error) -> String {
             Parameter::Correct => " [--reference-field and --reference-dip, or --lat/--lon/--date]",
             Parameter::Errormodel => " [--g-units / --h-units]",
             Parameter::SurveyHeader => " [or --lat --lon --date]",
+            Parameter::Declination => " [--declination, or --lat/--lon/--date]",
             _ => "",
         },
         _ => "",

@@ -12,7 +12,7 @@ use std::fmt::Write;
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Survey CSV: header lines (total field, dip, declination; latitude, g, depth units) then md,inc,azi columns, azimuth true north
+    /// Survey CSV: header lines (total field, dip, declination; latitude, g, depth units) then md,inc,azi columns, azimuth true north; or drillcal apply's CSV or JSON as it is; - reads standard input
     survey: String,
     /// The error model: rev5 (ISCWSA MWD Rev5, Rev 5.11 magnitudes) or a model JSON of drillcal errormodel --format json
     #[arg(long, default_value = "rev5")]
@@ -53,7 +53,12 @@ pub fn run(a: Args) -> Result<(), String> {
         depth_unit: None,
         place: a.place.place()?,
     };
-    let s = survey::parse(&read_text(&a.survey)?, &o).map_err(|x| format!("{}: {}", a.survey, super::io::error_line(&x)))?;
+    let text = if a.survey == "-" { read_stdin()? } else { read_text(&a.survey)? };
+    let name = if a.survey == "-" { "standard input" } else { a.survey.as_str() };
+    let (s, notes) = drillcal::field::well::applied::read(&text, &o).map_err(|x| format!("{name}: {}", super::io::error_line(&x)))?;
+    for n in notes {
+        eprintln!("note: {n}");
+    }
     let u = uncertainty(&s, &m.terms, &m.short_name, a.sigma).map_err(|x| x.to_string())?;
     match a.format {
         Format::Json => print_json(&u)?,
@@ -61,6 +66,18 @@ pub fn run(a: Args) -> Result<(), String> {
         _ => print(&table(&u)), // table: the parser takes table, json and csv only
     }
     Ok(())
+}
+
+/// Standard input as text (apply's output piped in), with the file size limit.
+fn read_stdin() -> Result<String, String> {
+    use std::io::Read;
+    let max = drillcal::intake::limits::MAX_BYTES;
+    let mut text = String::new();
+    std::io::stdin().lock().take(max as u64 + 1).read_to_string(&mut text).map_err(|x| format!("standard input: {x}"))?;
+    if text.len() > max {
+        return Err(format!("standard input: too large (limit {} MiB)", max >> 20));
+    }
+    Ok(text)
 }
 
 fn table(u: &Uncertainty) -> String {

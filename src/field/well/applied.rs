@@ -39,12 +39,15 @@ struct Row {
     md_m: Option<f64>,
     inc: Option<f64>,
     azi: Option<f64>,
+    /// The azimuth from true north as apply wrote it, where it had a declination.
+    azi_true: Option<f64>,
     g: Option<[f64; 3]>,
     h: Option<[f64; 3]>,
     run: Option<String>,
     pass: bool,
-    /// After a correction: the corrected azimuth (`None`: the shot was not corrected) and QC.
-    corrected: Option<(Option<f64>, bool)>,
+    /// After a correction: the corrected azimuth, magnetic and true (`None`: the shot was
+    /// not corrected), and its QC.
+    corrected: Option<(Option<f64>, Option<f64>, bool)>,
 }
 
 /// Apply's output as read: the reference, the declination, the correction and the rows.
@@ -82,18 +85,22 @@ impl Applied {
                     format!("line {}: apply's output has no inclination and azimuth (both triads are needed)", r.line),
                 ));
             };
-            let (azimuth, correction, pass) = match (r.corrected, self.correction) {
-                (Some((Some(a), pass)), method) => (a, method, pass),
-                (Some((None, _)), _) => {
+            let (azimuth, written, correction, pass) = match (r.corrected, self.correction) {
+                (Some((Some(a), t, pass)), method) => (a, t, method, pass),
+                (Some((None, _, _)), _) => {
                     left.push(r.line);
-                    (azi, None, r.pass)
+                    (azi, r.azi_true, None, r.pass)
                 }
-                (None, _) => (azi, None, r.pass),
+                (None, _) => (azi, r.azi_true, None, r.pass),
             };
             if !pass {
                 failed.push(r.line);
             }
-            let true_north = self.declination.map_or(azimuth, |d| modulo(azimuth + d.deg, 360.0));
+            // the true azimuth as apply wrote it, else made here from the magnetic one
+            let true_north = match self.declination {
+                Some(d) => written.unwrap_or_else(|| modulo(azimuth + d.deg, 360.0)),
+                None => azimuth,
+            };
             let shot = Shot { line: r.line, run: r.run, g: r.g, h: r.h, azimuth_magnetic_deg: azimuth, correction, pass };
             stations.push(Station { md, inc_deg: inc, azi_deg: true_north, shot: Some(Box::new(shot)) });
         }
@@ -129,11 +136,12 @@ pub fn from_report(r: &ApplyReport) -> Result<AppliedSurvey> {
                 md_m: row.md_m,
                 inc: row.inclination_deg,
                 azi: row.azimuth_deg,
+                azi_true: row.azimuth_true_deg,
                 g: row.g,
                 h: row.h,
                 run: row.run.clone(),
                 pass: row.pass,
-                corrected: row.corrected.as_ref().map(|c| (c.azimuth_deg, c.pass)),
+                corrected: row.corrected.as_ref().map(|c| (c.azimuth_deg, c.azimuth_true_deg, c.pass)),
             })
             .collect(),
     };
@@ -170,10 +178,7 @@ impl AppliedSurvey {
                 [("total field (nT)", field), ("dip", dip)].iter().filter(|(_, v)| v.is_none()).map(|(n, _)| *n).collect();
             return Err(Error::input(
                 Parameter::SurveyHeader,
-                format!(
-                    "apply's output has no {} in nT: give it, or the place and date for the World Magnetic Model",
-                    missing.join(" or ")
-                ),
+                format!("apply's output gives no {}: give it, or the place and date for the World Magnetic Model", missing.join(", ")),
             ));
         };
         let again = self.declination != Some(dec);
@@ -247,6 +252,8 @@ pub fn from_json(text: &str) -> Result<AppliedSurvey> {
         h: Option<[f64; 3]>,
         inclination_deg: Option<f64>,
         azimuth_deg: Option<f64>,
+        #[serde(default)]
+        azimuth_true_deg: Option<f64>,
         pass: bool,
         #[serde(default)]
         md_m: Option<f64>,
@@ -258,6 +265,8 @@ pub fn from_json(text: &str) -> Result<AppliedSurvey> {
     #[derive(Deserialize)]
     struct JsonCorrected {
         azimuth_deg: Option<f64>,
+        #[serde(default)]
+        azimuth_true_deg: Option<f64>,
         pass: bool,
     }
     let r: Report = serde_json::from_str(text).map_err(|e| {
@@ -277,11 +286,12 @@ pub fn from_json(text: &str) -> Result<AppliedSurvey> {
                 md_m: row.md_m,
                 inc: row.inclination_deg,
                 azi: row.azimuth_deg,
+                azi_true: row.azimuth_true_deg,
                 g: row.g,
                 h: row.h,
                 run: row.run,
                 pass: row.pass,
-                corrected: row.corrected.map(|c| (c.azimuth_deg, c.pass)),
+                corrected: row.corrected.map(|c| (c.azimuth_deg, c.azimuth_true_deg, c.pass)),
             })
             .collect(),
     };
@@ -298,20 +308,21 @@ fn after(line: &str, word: &str) -> Option<f64> {
 pub fn from_csv(text: &str) -> Result<AppliedSurvey> {
     let mut a = Applied::default();
     let mut cols: Option<Vec<String>> = None;
+    for l in text.lines().map(str::trim).take_while(|l| l.starts_with('#')) {
+        if let Some(r) = l.strip_prefix("# reference:") {
+            a.field_nt = after(r, " field ").filter(|_| r.contains(" nT ("));
+            a.dip_deg = after(r, " dip ");
+        } else if let Some(d) = l.strip_prefix("# declination:") {
+            let deg = d.split_whitespace().next().and_then(|x| x.parse().ok());
+            let source = d.split(['(', ')']).nth(1).and_then(DeclinationSource::from_word);
+            a.declination = deg.zip(source).map(|(deg, source)| Declination { deg, source });
+        } else if let Some(m) = l.strip_prefix("# correction:") {
+            a.correction = m.split_whitespace().next().and_then(|m| m.parse().ok());
+        }
+    }
     for (line, cells) in survey::records(text, b',') {
         let Some(names) = &cols else {
-            let first = cells.first().map(String::as_str).unwrap_or("");
-            if first.starts_with("# reference:") {
-                let r = cells.join(",");
-                a.field_nt = after(&r, " field ").filter(|_| r.contains(" nT ("));
-                a.dip_deg = after(&r, " dip ");
-            } else if let Some(d) = first.strip_prefix("# declination:") {
-                let deg = d.split_whitespace().next().and_then(|x| x.parse().ok());
-                let source = d.split(['(', ')']).nth(1).and_then(DeclinationSource::from_word);
-                a.declination = deg.zip(source).map(|(deg, source)| Declination { deg, source });
-            } else if let Some(m) = first.strip_prefix("# correction:") {
-                a.correction = m.split_whitespace().next().and_then(|m| m.parse().ok());
-            } else if first == "line" {
+            if cells.first().map(String::as_str) == Some("line") {
                 cols = Some(cells);
             }
             continue;
@@ -335,12 +346,15 @@ pub fn from_csv(text: &str) -> Result<AppliedSurvey> {
             md_m: number("md_m")?,
             inc: number("inclination_deg")?,
             azi: number("azimuth_deg")?,
+            azi_true: number("azimuth_true_deg")?,
             g: three(["gx", "gy", "gz"])?,
             h: three(["hx", "hy", "hz"])?,
             run: cell("run").map(str::to_string),
             pass: cell("pass") == Some("true"),
             corrected: corrected
-                .then(|| -> Result<_> { Ok((number("corrected_azimuth_deg")?, cell("corrected_pass") == Some("true"))) })
+                .then(|| -> Result<_> {
+                    Ok((number("corrected_azimuth_deg")?, number("corrected_azimuth_true_deg")?, cell("corrected_pass") == Some("true")))
+                })
                 .transpose()?,
         });
     }
