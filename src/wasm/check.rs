@@ -25,7 +25,9 @@ pub(super) fn calibration(v: &JsValue, what: Parameter) -> Result<calfile::Calib
 /// `drillcal apply` (`{reference_field, reference_dip_deg, place, limits, …}`, and for a
 /// survey correction `correct` (`axial` | `msa`), `reference_sigma`, `weak_azimuth_deg`,
 /// `msa_drift`); with `csv: true` the result carries `csv`, the applied (and corrected)
-/// survey as `drillcal apply --format csv` writes it.
+/// survey as `drillcal apply --format csv` writes it. Where the rows have md the result
+/// carries `survey`, the core's stations for the Well tab
+/// ([`crate::field::well::applied::from_report`]), else `survey_error`, why not.
 #[wasm_bindgen(js_name = applyCsv)]
 pub fn apply_csv(cal: JsValue, csv: &str, options: JsValue) -> Result<JsValue, Failure> {
     #[derive(serde::Deserialize, Default)]
@@ -37,6 +39,13 @@ pub fn apply_csv(cal: JsValue, csv: &str, options: JsValue) -> Result<JsValue, F
     let o: apply::ApplyOptions = from_js(options, Parameter::Options)?;
     let r = apply::apply_csv(&calibration(&cal, Parameter::Calibration)?, csv, &o).map_err(err)?;
     let out = to_js(&r)?;
+    let set = |key: &str, v: &JsValue| {
+        js_sys::Reflect::set(&out, &key.into(), v).map(|_| ()).map_err(|_| Failure::Internal(format!("internal: cannot set {key}")))
+    };
+    match crate::field::well::applied::from_report(&r) {
+        Ok(s) => set("survey", &to_js(&s)?)?,
+        Err(e) => set("survey_error", &e.to_string().into())?,
+    }
     if extra.csv {
         js_sys::Reflect::set(&out, &"csv".into(), &r.csv().into())
             .map_err(|_| Failure::Internal("internal: cannot convert the CSV".into()))?;

@@ -4,8 +4,9 @@
 use super::{err, from_js, to_js, Failure};
 use crate::base::error::Parameter;
 use crate::field::calfile::UnitOptions;
+use crate::field::well::applied::{self, AppliedSurvey};
 use crate::field::well::model::ErrorModel;
-use crate::field::well::survey::{self, HeaderOptions};
+use crate::field::well::survey::{HeaderOptions, Survey};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
@@ -29,6 +30,19 @@ fn model(v: &JsValue) -> Result<ErrorModel, Failure> {
     ErrorModel::from_json(&text).map_err(err)
 }
 
+/// A survey from the page: text (a survey CSV, apply's CSV or JSON) or the stations the
+/// Check view handed over (an [`AppliedSurvey`]), with the header values beside it; and
+/// the notes apply's output gives.
+fn survey(v: &JsValue, header: &HeaderOptions) -> Result<(Survey, Vec<String>), Failure> {
+    match v.as_string() {
+        Some(text) => applied::read(&text, header).map_err(err),
+        None => {
+            let a: AppliedSurvey = from_js(v.clone(), Parameter::Survey)?;
+            Ok((a.survey(header).map_err(err)?, a.notes))
+        }
+    }
+}
+
 /// Positions and the position uncertainty at every station of a survey (CSV text);
 /// `model` as [`model`], options `{header: {total_field_nt, dip_deg, declination_deg,
 /// place, …}, sigma}`.
@@ -36,7 +50,7 @@ fn model(v: &JsValue) -> Result<ErrorModel, Failure> {
 pub fn uncertainty_csv(csv: &str, model_js: JsValue, options: JsValue) -> Result<JsValue, Failure> {
     let o: Options = from_js(options, Parameter::Options)?;
     let m = model(&model_js)?;
-    let s = survey::parse(csv, &o.header).map_err(err)?;
+    let (s, _) = applied::read(csv, &o.header).map_err(err)?;
     to_js(&crate::field::well::uncertainty(&s, &m.terms, &m.short_name, o.sigma.unwrap_or(2.0)).map_err(err)?)
 }
 
@@ -77,13 +91,13 @@ pub fn example_well() -> String {
     crate::field::well::plan::example_well_csv()
 }
 
-/// The Well panel's call: a survey (CSV text) under Rev5 and, with a calibration (and a
+/// The Well panel's call: a survey (as [`survey`]: text or the Check view's stations) under Rev5 and, with a calibration (and a
 /// previous one for the drift), under the module's own model — both uncertainties, their
 /// tables as CSV, plan views, the comparison at TD and the models as `{json, ipm}`.
 /// Options as [`uncertainty_csv`]'s plus `ellipses` (about how many in the plan view) and
 /// `units` (the calibration's unit options, as [`error_model`]'s).
 #[wasm_bindgen(js_name = wellSideBySide)]
-pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: JsValue) -> Result<JsValue, Failure> {
+pub fn well_side_by_side(survey_in: JsValue, cal: JsValue, previous: JsValue, options: JsValue) -> Result<JsValue, Failure> {
     #[derive(Deserialize, Default)]
     #[serde(default)]
     struct PanelOptions {
@@ -105,9 +119,11 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
         both: crate::field::well::plan::SideBySide,
         generic_model: Model,
         module_model: Option<Model>,
+        /// What apply's output says of its stations (rows that failed QC …).
+        survey_notes: Vec<String>,
     }
     let o: PanelOptions = from_js(options, Parameter::Options)?;
-    let s = survey::parse(csv, &o.header).map_err(err)?;
+    let (s, survey_notes) = survey(&survey_in, &o.header)?;
     let module = if cal.is_undefined() || cal.is_null() {
         None
     } else {
@@ -121,5 +137,5 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
     };
     let both = crate::field::well::plan::side_by_side(&s, module.as_ref(), o.sigma.unwrap_or(2.0), o.ellipses.unwrap_or(8)).map_err(err)?;
     let text = |m: &ErrorModel| Model { json: m.to_json(), ipm: m.to_ipm(), notes: m.notes.clone(), bench_only: m.bench_only };
-    to_js(&Out { both, generic_model: text(&ErrorModel::rev5()), module_model: module.as_ref().map(text) })
+    to_js(&Out { both, generic_model: text(&ErrorModel::rev5()), module_model: module.as_ref().map(text), survey_notes })
 }

@@ -13,6 +13,7 @@ import * as wasm from '../pkg/drillcal.js';
  * @typedef {import('../types/Report').Report} CalibrationReport
  * @typedef {import('../types/ApplyOptions').ApplyOptions} ApplyOptions
  * @typedef {import('../types/ApplyReport').ApplyReport} ApplyReport
+ * @typedef {import('../types/AppliedSurvey').AppliedSurvey} AppliedSurvey
  * @typedef {import('../types/CalibrationChange').CalibrationChange} CalibrationChange
  * @typedef {import('../types/Certificate').Certificate} Certificate
  * @typedef {import('../types/UnitOptions').UnitOptions} UnitOptions
@@ -58,7 +59,9 @@ import * as wasm from '../pkg/drillcal.js';
  * @typedef {ModelText & {notes: string[], bench_only: boolean}} ModelWithNotes
  * wasm: the Well panel's options and result.
  * @typedef {{header?: Input<HeaderOptions>, sigma?: number, ellipses?: number, units?: Input<UnitOptions>}} WellOptions
- * @typedef {SideBySide & {generic_model: ModelWithNotes, module_model: ModelWithNotes | null}} WellResult
+ * @typedef {SideBySide & {generic_model: ModelWithNotes, module_model: ModelWithNotes | null, survey_notes: string[]}} WellResult
+ * wasm: `applyCsv` adds the core's stations for the Well tab (`survey`), or why there are none.
+ * @typedef {ApplyReport & {csv?: string, survey?: AppliedSurvey, survey_error?: string}} AppliedResult
  * wasm: the input limits.
  * @typedef {{max_bytes: number, max_rows: number, max_line: number, max_field: number, max_columns: number}} Limits
  * @typedef {{push(chunk: Uint8Array): void, bytes(): number, calibrate(options?: CalibrationOptionsIn): CalibrationReport, free(): void}} CsvStream
@@ -77,7 +80,7 @@ import * as wasm from '../pkg/drillcal.js';
  * @property {(text: string, options?: CalibrationOptionsIn) => CalibrationReport} calibrateCsv
  * @property {new (size?: number) => CsvStream} CsvStream
  * @property {(options?: SimulateOptions) => SimulationResult} simulate
- * @property {(cal: CalibrationIn, csv: string, options?: Input<ApplyOptions> & {csv?: boolean}) => ApplyReport & {csv?: string}} applyCsv
+ * @property {(cal: CalibrationIn, csv: string, options?: Input<ApplyOptions> & {csv?: boolean}) => AppliedResult} applyCsv
  * @property {(old: CalibrationIn, next: CalibrationIn) => CalibrationChange} compareCalibrations
  * @property {(cal: CalibrationIn, surveyCsv?: string | null, applyOptions?: Input<ApplyOptions>, options?: Input<UnitOptions>) => Certificate} certificate
  * @property {(cal: CalibrationIn) => string} coefficientsCsv
@@ -96,7 +99,7 @@ import * as wasm from '../pkg/drillcal.js';
  * @property {(cal: CalibrationIn, previous?: CalibrationIn | null, options?: Input<UnitOptions>) => ModelText} errorModel
  * @property {() => ModelText} rev5Model
  * @property {() => string} exampleWell
- * @property {(csv: string, cal: CalibrationIn | null, previous: CalibrationIn | null, options?: WellOptions) => WellResult} wellSideBySide
+ * @property {(survey: string | AppliedSurvey, cal: CalibrationIn | null, previous: CalibrationIn | null, options?: WellOptions) => WellResult} wellSideBySide
  *
  * The object loadCore() gives the views.
  * @typedef {{wasm: Bindings, singleFile: boolean, startWorker: () => Worker}} Core

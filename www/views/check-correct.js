@@ -190,7 +190,7 @@ export function wireCorrection(view, print) {
   });
   $('#chk-corrected-json').addEventListener('click', () => {
     if (!view.report?.correction) return;
-    const { csv, ...report } = view.report; // the JSON is the report, as apply --format json writes it
+    const { csv, survey, survey_error, ...report } = view.report; // the report, as apply --format json writes it
     download(`${fileBase(view.report)}.json`, `${JSON.stringify(report, null, 2)}\n`, 'application/json');
   });
   $('#chk-corrected-print').addEventListener('click', () => view.report?.correction && print(view));

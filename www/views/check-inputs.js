@@ -16,6 +16,7 @@ import {
   refKind,
   shots,
   surveyArgs,
+  useInWell,
   wmmPreview,
 } from './check-run.js';
 import { printCorrectedSurvey } from './check-survey-print.js';
@@ -166,6 +167,7 @@ export function wireInputs(view) {
     error('Cancelled');
   });
   $('#chk-coeffs').addEventListener('click', () => coefficients(view));
+  $('#chk-use-in-well').addEventListener('click', () => useInWell(view));
   $('#chk-date').value = today();
   refFields(view);
   correctionOptions(); // the σ fields follow the choice

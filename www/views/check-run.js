@@ -2,7 +2,7 @@
 // (summary, plots, shots) and compared with the previous one; `view` is check.js's state.
 import { calibrationOf } from '../lib/calibration.js';
 import { $, numberIn, showAlert } from '../lib/dom.js';
-import { esc, NB, sentence } from '../lib/format.js';
+import { esc, NB, plain, sentence } from '../lib/format.js';
 import { renderWarnings } from '../lib/warnings.js';
 import { clearComparison, renderComparison } from './check-compare.js';
 import { correctionOptions, renderCorrection } from './check-correct.js';
@@ -247,6 +247,27 @@ function render(view, r, ms) {
   drawChecks(r);
   $('#chk-correction').classList.remove('stale');
   renderCorrection(r, { survey: view.applied.survey.name });
+  handOver(r);
+}
+
+// the Well tab's action: the core's stations of this survey, or why there are none
+function handOver(r) {
+  $('#chk-use-in-well').disabled = !r.survey;
+  const corrected = r.correction ? `the ${r.correction.mode.toUpperCase()}-corrected azimuths` : 'the azimuths';
+  const north = r.declination
+    ? `, true north with the declination ${plain(r.declination.deg)}° (${r.declination.source})`
+    : ' (magnetic: the Well tab asks for the place and date)';
+  $('#chk-use-in-well-hint').textContent = r.survey
+    ? `${r.survey.stations.length} stations: md, inclination and ${corrected}${north}.`
+    : sentence(r.survey_error ?? '');
+}
+
+/** Hands the last report's stations to the Well tab and shows it. */
+export function useInWell(view) {
+  const s = view.report?.survey;
+  if (!s) return;
+  view.state.set('well-survey', { stations: s, name: `${view.applied.survey.name} (Check view)` }, 'check');
+  document.getElementById('tab-well')?.click();
 }
 
 /** The table of shots (all, or the failed ones). */

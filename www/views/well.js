@@ -46,8 +46,23 @@ function summary(r) {
     );
   }
   $('#well-summary').innerHTML = rows.map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`).join('');
-  $('#well-notes').innerHTML = (r.module_model?.notes ?? []).map((n) => `<li>${esc(n)}</li>`).join('');
+  $('#well-notes').innerHTML = [...(r.survey_notes ?? []), ...(r.module_model?.notes ?? [])]
+    .map((n) => `<li>${esc(n)}</li>`)
+    .join('');
 }
+
+// the place and date typed, for the World Magnetic Model (all three, or none)
+function place() {
+  const [lat, lon, date] = ['#well-lat', '#well-lon', '#well-date'].map((id) => $(id).value.trim());
+  if (!lat || !lon || !date) return undefined;
+  return { lat_deg: numberIn('#well-lat'), lon_deg: numberIn('#well-lon'), date };
+}
+
+// the fields of this tab that give what an error names, by the core's `detail.parameter`
+const ERROR_FIELDS = {
+  declination: 'give the Latitude, Longitude and Date below (World Magnetic Model)',
+  survey_header: 'or give the Latitude, Longitude and Date below (World Magnetic Model)',
+};
 
 function compute(view) {
   if (!view.core || !view.survey) return;
@@ -55,10 +70,12 @@ function compute(view) {
   const module = model() === 'module' && cal;
   let r;
   try {
-    const options = { sigma: numberIn('#well-sigma'), units: cal?.units ?? {} };
-    r = view.core.wasm.wellSideBySide(view.survey.text, cal?.calibration ?? null, cal?.previous ?? null, options);
+    const options = { sigma: numberIn('#well-sigma'), units: cal?.units ?? {}, header: { place: place() } };
+    const survey = view.survey.stations ?? view.survey.text;
+    r = view.core.wasm.wellSideBySide(survey, cal?.calibration ?? null, cal?.previous ?? null, options);
   } catch (err) {
-    showAlert($('#well-error'), sentence(err.message));
+    const fields = ERROR_FIELDS[err?.detail?.parameter];
+    showAlert($('#well-error'), sentence(fields ? `${err.message}: ${fields}` : err.message));
     $('#well-results').classList.toggle('stale', !!view.result);
     return;
   }
@@ -132,6 +149,7 @@ function wire(view) {
     });
   }
   $('#well-sigma').addEventListener('change', () => compute(view));
+  for (const id of ['#well-lat', '#well-lon', '#well-date']) $(id).addEventListener('change', () => compute(view));
   const save = (ext, pick, type) => () => {
     const f = files(view);
     if (f.model) download(`${f.base}.${ext}`, pick(f), type);
@@ -170,6 +188,16 @@ export function wellView({ state }) {
   };
   wire(view);
   state.subscribe('check-calibration', (cal) => moduleChanged(view, cal), 'well');
+  // the Check view's "Use in Well tab": the core's stations, not text
+  state.subscribe(
+    'well-survey',
+    (s) => {
+      view.survey = s;
+      $('#well-info').textContent = `Survey: ${s.name}, ${s.stations.stations.length} stations`;
+      compute(view);
+    },
+    'well',
+  );
   return {
     /** The core is loaded: the example survey is shown on first open. */
     start(core) {

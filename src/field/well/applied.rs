@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 /// Apply's stations and what it knew of the reference: the field (nT, where apply's unit
 /// is nT) and dip it checked against, the declination and its source.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct AppliedSurvey {
     pub total_field_nt: Option<f64>,
