@@ -2,7 +2,9 @@
 // model, then with the Check example's calibration this module's model beside it — the
 // ratio at TD in words, both models along MD, the plan view with its ellipses drawn, the
 // model (JSON, IPM) and the table (CSV) downloaded as the core wrote them; a bad survey
-// is the core's message.
+// is the core's message. The Check view's "Use in Well tab" hands its corrected survey (the
+// core's stations) over; without a declination the Well tab names its place and date
+// fields, and with them gives the core's figures for those stations.
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
 import { callCore, canvasStats, screenshotPath, startPage, stopPage } from './helpers.mjs';
@@ -107,6 +109,52 @@ describe('Well panel', () => {
     assert.ok(await page.$eval('#well-results', (e) => e.classList.contains('stale')));
     await page.click('#well-example');
     await page.waitForFunction(() => document.querySelector('#well-error').textContent === '');
+    assert.deepEqual(problems, []);
+  });
+
+  it('takes the Check view’s corrected survey with one action, and the place and date for the WMM', async () => {
+    const ex = await core('checkExample', 1);
+    // the example's shots with md, 300 m and every 28.5 m after
+    const lines = ex.survey_csv.trim().split('\n');
+    const head = lines.findIndex((l) => l.startsWith('gx'));
+    const text = [
+      ...lines.slice(0, head),
+      `md,${lines[head]}`,
+      ...lines.slice(head + 1).map((l, k) => `${300 + 28.5 * k},${l}`),
+    ].join('\n');
+    await page.click('#tab-check');
+    await page.check('#chk-correct-msa');
+    await page.setInputFiles('#chk-survey-file', { name: 'shots-md.csv', mimeType: 'text/csv', buffer: Buffer.from(text) });
+    await page.waitForFunction(() => !document.querySelector('#chk-use-in-well').disabled, null, { timeout: 60000 });
+    const hint = await page.textContent('#chk-use-in-well-hint');
+    assert.match(hint, /^40 stations: md, inclination and the MSA-corrected azimuths \(magnetic/, hint);
+    await page.click('#chk-use-in-well');
+    await page.waitForFunction(() => !document.querySelector('#well-view').hidden);
+    assert.match(await page.textContent('#well-info'), /shots-md\.csv \(Check view\), 40 stations/);
+    // no declination yet: the message names the tab's fields
+    await page.waitForFunction(() => document.querySelector('#well-error').textContent !== '', null, { timeout: 5000 });
+    const message = await page.textContent('#well-error');
+    assert.match(message, /declination/, message);
+    assert.match(message, /Latitude, Longitude and Date/, message);
+    await page.fill('#well-lat', '57.1');
+    await page.fill('#well-lon', '2.1');
+    await page.fill('#well-date', '2026-06-01');
+    await page.dispatchEvent('#well-date', 'change');
+    await page.waitForFunction(() => document.querySelector('#well-error').textContent === '', null, { timeout: 10000 });
+    // the core's figures for the core's stations: those the Check view holds, with the place
+    const report = await core('applyCsv', ex.calibration, text, { correct: 'msa', limits: {} });
+    assert.equal(report.survey.stations.length, 40);
+    assert.equal(report.survey.stations[5].shot.correction, 'msa');
+    const place = { lat_deg: 57.1, lon_deg: 2.1, date: '2026-06-01' };
+    const want = await core('wellSideBySide', report.survey, ex.calibration, ex.previous, {
+      sigma: 2,
+      units: {},
+      header: { place },
+    });
+    assert.equal(want.generic.stations.at(-1).md, 300 + 28.5 * 39);
+    const ratio = await page.textContent('#well-ratio');
+    assert.ok(ratio.includes(`${want.at_td.semi_major_ratio.toFixed(2)}× the generic MWD ellipse at 1,41`), ratio);
+    assert.match(await page.textContent('#well-summary'), /declination/);
     assert.deepEqual(problems, []);
   });
 });

@@ -32,6 +32,10 @@ inclination_std_deg?: number | null, azimuth_std_deg?: number | null, toolface_g
  */
 md_m?: number | null, run?: string | null, 
 /**
+ * The azimuth from true north (`azimuth_deg` + declination), where the declination is known.
+ */
+azimuth_true_deg?: number | null, 
+/**
  * The shot after `--correct`.
  */
 corrected?: Corrected | null, };

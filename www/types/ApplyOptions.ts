@@ -54,4 +54,9 @@ weak_azimuth_deg?: number | null,
 /**
  * MSA's drift allowance, `mbxy=70,mbz=70,msxy=0.0016,msz=0.0016,axial=1000` or part of it.
  */
-msa_drift?: SizesGiven | null, };
+msa_drift?: SizesGiven | null, 
+/**
+ * Declination (degrees, east positive) for the true azimuths; default: the file's
+ * `declination` line, else the World Magnetic Model at `place`.
+ */
+declination_deg?: number | null, };

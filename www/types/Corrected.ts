@@ -14,6 +14,11 @@ h?: [number, number, number] | null, b_total?: number | null, dip_deg?: number |
  */
 azimuth_std_deg?: number | null, 
 /**
+ * The corrected azimuth from true north (`azimuth_deg` + declination), where the
+ * declination is known (`apply`'s).
+ */
+azimuth_true_deg?: number | null, 
+/**
  * Axial mode: measured minus corrected h_z (field units).
  */
 delta_bz?: number | null, weak: boolean, 
