@@ -40,6 +40,8 @@ async function start() {
   };
   const optimize = optimizeView({ state });
   setupTabs((name) => views[name].show?.());
+  // the Check view's "Use in Well tab": the Well tab takes the survey, then is shown
+  state.subscribe('well-survey', () => $('#tab-well').click());
 
   let core;
   try {

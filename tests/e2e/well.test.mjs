@@ -124,7 +124,11 @@ describe('Well panel', () => {
     ].join('\n');
     await page.click('#tab-check');
     await page.check('#chk-correct-msa');
-    await page.setInputFiles('#chk-survey-file', { name: 'shots-md.csv', mimeType: 'text/csv', buffer: Buffer.from(text) });
+    await page.setInputFiles('#chk-survey-file', {
+      name: 'shots-md.csv',
+      mimeType: 'text/csv',
+      buffer: Buffer.from(text),
+    });
     await page.waitForFunction(() => !document.querySelector('#chk-use-in-well').disabled, null, { timeout: 60000 });
     const hint = await page.textContent('#chk-use-in-well-hint');
     assert.match(hint, /^40 stations: md, inclination and the MSA-corrected azimuths \(magnetic/, hint);
@@ -140,7 +144,9 @@ describe('Well panel', () => {
     await page.fill('#well-lon', '2.1');
     await page.fill('#well-date', '2026-06-01');
     await page.dispatchEvent('#well-date', 'change');
-    await page.waitForFunction(() => document.querySelector('#well-error').textContent === '', null, { timeout: 10000 });
+    await page.waitForFunction(() => document.querySelector('#well-error').textContent === '', null, {
+      timeout: 10000,
+    });
     // the core's figures for the core's stations: those the Check view holds, with the place
     const report = await core('applyCsv', ex.calibration, text, { correct: 'msa', limits: {} });
     assert.equal(report.survey.stations.length, 40);

@@ -262,12 +262,11 @@ function handOver(r) {
     : sentence(r.survey_error ?? '');
 }
 
-/** Hands the last report's stations to the Well tab and shows it. */
+/** Hands the last report's stations to the Well tab (main.js then shows it). */
 export function useInWell(view) {
   const s = view.report?.survey;
   if (!s) return;
   view.state.set('well-survey', { stations: s, name: `${view.applied.survey.name} (Check view)` }, 'check');
-  document.getElementById('tab-well')?.click();
 }
 
 /** The table of shots (all, or the failed ones). */
