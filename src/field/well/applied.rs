@@ -363,3 +363,40 @@ pub fn from_csv(text: &str) -> Result<AppliedSurvey> {
     }
     a.survey()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn station(md: f64, magnetic: f64, pass: bool) -> Row {
+        Row { line: md as usize, md_m: Some(md), inc: Some(10.0), azi: Some(magnetic), pass, ..Row::default() }
+    }
+
+    #[test]
+    fn a_hash_line_gives_its_numbers() {
+        let r = " G 1 (calibration), field 51000 nT (WMM), dip 73.5 (user); limits g=0.003";
+        assert_eq!((after(r, " field "), after(r, " dip ")), (Some(51000.0), Some(73.5)));
+        assert_eq!(after(" G 1 (none), field  nT (none), dip  (none)", " dip "), None);
+    }
+
+    #[test]
+    fn the_declination_makes_the_magnetic_azimuths_true_and_a_later_one_wins() {
+        let a = Applied {
+            field_nt: Some(50_000.0),
+            dip_deg: Some(70.0),
+            declination: Some(Declination { deg: 5.0, source: DeclinationSource::Header }),
+            rows: vec![station(100.0, 358.0, true), station(130.0, 10.0, false)],
+            ..Applied::default()
+        };
+        let s = a.survey().unwrap_or_default();
+        assert_eq!(s.stations.iter().map(|s| s.azi_deg).collect::<Vec<_>>(), [3.0, 15.0]);
+        assert!(s.notes[0].starts_with("1 of 2 stations failed apply's QC (lines 130)"), "{:?}", s.notes);
+        let o = HeaderOptions { declination_deg: Some(-2.0), ..HeaderOptions::default() };
+        let got = s.survey(&o).map(|v| (v.header.declination_deg, v.stations.iter().map(|s| s.azi_deg).collect::<Vec<_>>()));
+        assert_eq!(got.ok(), Some((-2.0, vec![356.0, 8.0])));
+        let magnetic = AppliedSurvey { declination: None, ..s };
+        let e =
+            magnetic.survey(&HeaderOptions::default()).err().map(|e| matches!(e, Error::Input { parameter: Parameter::Declination, .. }));
+        assert_eq!(e, Some(true));
+    }
+}
