@@ -26,7 +26,7 @@ pub struct Args {
     /// Dip (degrees) [default: the survey header, else the World Magnetic Model]
     #[arg(long, allow_hyphen_values = true)]
     dip: Option<String>,
-    /// Declination (degrees, east positive) [default: the survey header, else the World Magnetic Model]
+    /// Declination (degrees, east positive) [default: the survey header or apply's, else the World Magnetic Model]
     #[arg(long, allow_hyphen_values = true)]
     declination: Option<String>,
     #[command(flatten)]
