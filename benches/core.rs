@@ -182,7 +182,7 @@ fn uncertainty(c: &mut Criterion) {
         .map(|k| {
             let inc = if k <= 20 { 0.0 } else { (2.0 * (k - 20) as f64).min(60.0) };
             let azi = if k <= 80 { 75.0 } else { (75.0 + 1.5 * (k - 80) as f64).min(220.0) };
-            survey::Station { md: 30.0 * k as f64, inc_deg: inc, azi_deg: azi }
+            survey::Station::new(30.0 * k as f64, inc, azi)
         })
         .collect();
     let h = survey::Header {

@@ -152,7 +152,7 @@ fn well() -> Survey {
                 31..=70 => (62.0, 100.0),
                 _ => (62.0 - 1.2 * (k - 70) as f64, 100.0 - 0.5 * (k - 70) as f64),
             };
-            Station { md, inc_deg: inc, azi_deg: azi }
+            Station::new(md, inc, azi)
         })
         .collect();
     Survey::new(h, st).expect("survey")
