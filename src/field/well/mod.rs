@@ -30,6 +30,7 @@ pub mod reference;
 pub mod survey;
 pub mod terms;
 pub mod weighting;
+pub mod witsml;
 
 use crate::base::error::Parameter;
 use crate::{Error, Result};
