@@ -8,6 +8,7 @@ use drillcal::base::limits::Check;
 use drillcal::base::limits::DEFAULT_LIMITS;
 use drillcal::field::apply::{apply_parsed, ApplyOptions, ApplyReport};
 use drillcal::field::correct::Method;
+use drillcal::field::well::witsml;
 use drillcal::{base::dip, field::calfile};
 use std::fmt::Write;
 
@@ -16,7 +17,7 @@ use std::fmt::Write;
 pub struct Args {
     /// Calibration file (the JSON of drillcal calibrate --format json)
     calibration: String,
-    /// CSV of raw readings to correct (the same columns as for calibrate)
+    /// CSV of raw readings to correct (the same columns as for calibrate), or a WITSML 1.4.1.1 trajectory with rawData
     file: String,
     /// Reference total field: a number in nT (in field units when the magnetometer's unit is unknown), or with a unit: 48500nT, 48.5uT [default: the World Magnetic Model with --lat/--lon, else the calibration's own field]
     #[arg(long, allow_hyphen_values = true)]
@@ -39,7 +40,7 @@ pub struct Args {
     #[arg(long)]
     g_units: Option<String>,
     /// Output format
-    #[arg(long, value_parser = Formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
+    #[arg(long, value_parser = Formats(&[Format::Table, Format::Json, Format::Csv, Format::Witsml]), default_value = "table")]
     format: Format,
     /// Survey correction against the reference: axial (per shot, the axial field) or msa (per run, the magnetometer's residual errors) [default: none]
     #[arg(long, value_parser = PossibleValuesParser::new(["axial", "msa"]).try_map(|s| s.parse::<Method>()))]
@@ -57,9 +58,16 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<(), String> {
     let cal = calfile::load(&read_text(&a.calibration)?).map_err(|x| format!("{}: {x}", a.calibration))?;
-    let file = open_file(&a.file)?;
+    let mut file = open_file(&a.file)?;
     let len = super::io::file_len(&file);
-    let parsed = drillcal::intake::read(file, len).map_err(|x| format!("{}: {x}", a.file))?;
+    let head = std::io::BufRead::fill_buf(&mut file).map_err(|x| format!("{}: {x}", a.file))?;
+    let parsed = if witsml::is_witsml(&String::from_utf8_lossy(head)) {
+        let t = witsml::read(&read_text(&a.file)?).map_err(|x| format!("{}: {x}", a.file))?;
+        let samples = witsml::samples_for(&t, &cal, a.g_units.as_deref(), a.h_units.as_deref()).map_err(|x| format!("{}: {x}", a.file))?;
+        drillcal::intake::Parsed { samples, warnings: Vec::new() }
+    } else {
+        drillcal::intake::read(file, len).map_err(|x| format!("{}: {x}", a.file))?
+    };
     let place = a.place.place()?;
     let o = ApplyOptions {
         reference_field: a.reference_field,
@@ -87,7 +95,12 @@ pub fn run(a: Args) -> Result<(), String> {
     match a.format {
         Format::Json => print_json(&r)?,
         Format::Csv => print(&r.csv()),
-        _ => print(&(table(&r) + &super::correction::table(&r))), // table: the parser takes table, json and csv only
+        Format::Witsml => {
+            // true north where the World Magnetic Model gave the place's declination, else magnetic
+            let declination = r.qc.reference.wmm.as_ref().map(|w| w.field.declination_deg);
+            print(&witsml::write(&witsml::from_apply(&r, declination).map_err(|x| x.to_string())?))
+        }
+        _ => print(&(table(&r) + &super::correction::table(&r))), // table: the parser takes table, json, csv and witsml only
     }
     Ok(())
 }

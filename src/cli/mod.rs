@@ -63,6 +63,7 @@ pub enum Format {
     Json,
     Csv,
     Ipm,
+    Witsml,
 }
 
 /// Formats every command with `--format` writes.

@@ -6,13 +6,14 @@ use super::{Format, Formats};
 use drillcal::base::error::Parameter;
 use drillcal::field::well::model::ErrorModel;
 use drillcal::field::well::survey::{self, HeaderOptions};
+use drillcal::field::well::witsml;
 use drillcal::field::well::{csv, uncertainty, Uncertainty};
 use std::fmt::Write;
 
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Survey CSV: header lines (total field, dip, declination; latitude, g, depth units) then md,inc,azi columns, azimuth true north
+    /// Survey CSV: header lines (total field, dip, declination; latitude, g, depth units) then md,inc,azi columns, azimuth true north; or a WITSML 1.4.1.1 trajectory
     survey: String,
     /// The error model: rev5 (ISCWSA MWD Rev5, Rev 5.11 magnitudes) or a model JSON of drillcal errormodel --format json
     #[arg(long, default_value = "rev5")]
@@ -32,7 +33,7 @@ pub struct Args {
     #[command(flatten)]
     place: PlaceArgs,
     /// Output format
-    #[arg(long, value_parser = Formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
+    #[arg(long, value_parser = Formats(&[Format::Table, Format::Json, Format::Csv, Format::Witsml]), default_value = "table")]
     format: Format,
 }
 
@@ -53,12 +54,15 @@ pub fn run(a: Args) -> Result<(), String> {
         depth_unit: None,
         place: a.place.place()?,
     };
-    let s = survey::parse(&read_text(&a.survey)?, &o).map_err(|x| format!("{}: {}", a.survey, super::io::error_line(&x)))?;
+    let text = read_text(&a.survey)?;
+    let s = if witsml::is_witsml(&text) { witsml::read(&text).and_then(|t| witsml::to_survey(&t, &o)) } else { survey::parse(&text, &o) };
+    let s = s.map_err(|x| format!("{}: {}", a.survey, super::io::error_line(&x)))?;
     let u = uncertainty(&s, &m.terms, &m.short_name, a.sigma).map_err(|x| x.to_string())?;
     match a.format {
         Format::Json => print_json(&u)?,
         Format::Csv => print(&csv(&u)),
-        _ => print(&table(&u)), // table: the parser takes table, json and csv only
+        Format::Witsml => print(&witsml::write(&witsml::from_uncertainty(&u))),
+        _ => print(&table(&u)), // table: the parser takes table, json, csv and witsml only
     }
     Ok(())
 }

@@ -2,8 +2,11 @@
 //! shots `apply` reads, and the trajectories of `apply` and `uncertainty`.
 
 use super::{refuse, Corrections, MagneticReference, North, RawData, Trajectory, TrajectoryStation, Valid};
+use crate::base::params::Sensor;
 use crate::base::samples::Samples;
+use crate::base::units;
 use crate::field::apply::{ApplyReport, Source};
+use crate::field::calfile::{Calibration, TriadFile};
 use crate::field::correct::Method;
 use crate::field::well::survey::{self, Header, HeaderOptions, Station, Survey};
 use crate::field::well::Uncertainty;
@@ -77,6 +80,24 @@ pub fn to_samples(t: &Trajectory, g_scale: f64, h_scale: f64) -> Result<Samples>
         md: Some(t.stations.iter().map(|s| s.md_m).collect()),
         ..Samples::default()
     })
+}
+
+/// The shots of a trajectory in the units of `cal`'s triads: `g_units`, `h_units` as
+/// apply's options say (given, else the calibration's meta, else inferred from its field).
+pub fn samples_for(t: &Trajectory, cal: &Calibration, g_units: Option<&str>, h_units: Option<&str>) -> Result<Samples> {
+    let scale = |tf: Option<&TriadFile>, given: Option<&str>| -> Result<f64> {
+        let Some(tf) = tf else { return Ok(1.0) };
+        let key = format!("{}_units", tf.sensor.letter());
+        let u = units::resolve(tf.sensor, tf.field, given, cal.meta.get(&key).map(String::as_str), None)?;
+        u.si.map(|si| 1.0 / si).ok_or_else(|| {
+            let flag = if tf.sensor == Sensor::Accelerometer { "g" } else { "h" };
+            refuse(
+                "rawData",
+                format!("the calibration's {} unit is unknown: give it (--{flag}-units) to read readings in SI units", tf.sensor),
+            )
+        })
+    };
+    to_samples(t, scale(cal.accelerometer.as_ref(), g_units)?, scale(cal.magnetometer.as_ref(), h_units)?)
 }
 
 /// The trajectory of an applied survey: per row md, inclination and azimuth (the

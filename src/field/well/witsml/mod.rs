@@ -13,7 +13,7 @@ mod convert;
 mod tree;
 mod write;
 
-pub use convert::{from_apply, from_uncertainty, to_samples, to_survey};
+pub use convert::{from_apply, from_uncertainty, samples_for, to_samples, to_survey};
 pub use write::write;
 
 use super::survey::DepthUnit;
