@@ -97,8 +97,7 @@ pub fn run(a: Args) -> Result<(), String> {
         Format::Csv => print(&r.csv()),
         Format::Witsml => {
             // true north where the World Magnetic Model gave the place's declination, else magnetic
-            let declination = r.qc.reference.wmm.as_ref().map(|w| w.field.declination_deg);
-            print(&witsml::write(&witsml::from_apply(&r, declination).map_err(|x| x.to_string())?))
+            print(&witsml::write(&witsml::from_apply(&r, witsml::report_declination(&r)).map_err(|x| x.to_string())?))
         }
         _ => print(&(table(&r) + &super::correction::table(&r))), // table: the parser takes table, json, csv and witsml only
     }

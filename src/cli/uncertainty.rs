@@ -55,8 +55,7 @@ pub fn run(a: Args) -> Result<(), String> {
         place: a.place.place()?,
     };
     let text = read_text(&a.survey)?;
-    let s = if witsml::is_witsml(&text) { witsml::read(&text).and_then(|t| witsml::to_survey(&t, &o)) } else { survey::parse(&text, &o) };
-    let s = s.map_err(|x| format!("{}: {}", a.survey, super::io::error_line(&x)))?;
+    let s = witsml::parse_survey(&text, &o).map_err(|x| format!("{}: {}", a.survey, super::io::error_line(&x)))?;
     let u = uncertainty(&s, &m.terms, &m.short_name, a.sigma).map_err(|x| x.to_string())?;
     match a.format {
         Format::Json => print_json(&u)?,

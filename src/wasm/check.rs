@@ -4,6 +4,7 @@
 
 use super::{err, from_js, to_js, Failure};
 use crate::base::error::Parameter;
+use crate::field::well::witsml;
 use crate::field::{apply, calfile, certificate, compare};
 use wasm_bindgen::prelude::*;
 
@@ -25,21 +26,31 @@ pub(super) fn calibration(v: &JsValue, what: Parameter) -> Result<calfile::Calib
 /// `drillcal apply` (`{reference_field, reference_dip_deg, place, limits, …}`, and for a
 /// survey correction `correct` (`axial` | `msa`), `reference_sigma`, `weak_azimuth_deg`,
 /// `msa_drift`); with `csv: true` the result carries `csv`, the applied (and corrected)
-/// survey as `drillcal apply --format csv` writes it.
+/// survey as `drillcal apply --format csv` writes it; with `witsml: true`, `witsml`, its
+/// WITSML trajectory (where the shots have md). The text may be a WITSML trajectory.
 #[wasm_bindgen(js_name = applyCsv)]
 pub fn apply_csv(cal: JsValue, csv: &str, options: JsValue) -> Result<JsValue, Failure> {
     #[derive(serde::Deserialize, Default)]
     #[serde(default)]
     struct Extra {
         csv: bool,
+        witsml: bool,
     }
     let extra: Extra = from_js(options.clone(), Parameter::Options)?;
     let o: apply::ApplyOptions = from_js(options, Parameter::Options)?;
-    let r = apply::apply_csv(&calibration(&cal, Parameter::Calibration)?, csv, &o).map_err(err)?;
+    let r = witsml::apply_text(&calibration(&cal, Parameter::Calibration)?, csv, &o).map_err(err)?;
     let out = to_js(&r)?;
+    let set = |key: &str, text: String| {
+        js_sys::Reflect::set(&out, &key.into(), &text.into()).map_err(|_| Failure::Internal(format!("internal: cannot convert the {key}")))
+    };
     if extra.csv {
-        js_sys::Reflect::set(&out, &"csv".into(), &r.csv().into())
-            .map_err(|_| Failure::Internal("internal: cannot convert the CSV".into()))?;
+        set("csv", r.csv())?;
+    }
+    // a WITSML trajectory only where the shots have md; else none (the page leaves its button off)
+    if extra.witsml {
+        if let Ok(t) = witsml::from_apply(&r, witsml::report_declination(&r)) {
+            set("witsml", witsml::write(&t))?;
+        }
     }
     Ok(out)
 }

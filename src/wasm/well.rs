@@ -1,11 +1,12 @@
-//! The well: position uncertainty of a survey (CSV text) under the Rev5 model or a
+//! The well: position uncertainty of a survey (CSV text or a WITSML trajectory) under the Rev5 model or a
 //! module's own, and that model from a calibration as JSON and IPM text.
 
 use super::{err, from_js, to_js, Failure};
 use crate::base::error::Parameter;
 use crate::field::calfile::UnitOptions;
 use crate::field::well::model::ErrorModel;
-use crate::field::well::survey::{self, HeaderOptions};
+use crate::field::well::survey::HeaderOptions;
+use crate::field::well::witsml;
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
@@ -36,7 +37,7 @@ fn model(v: &JsValue) -> Result<ErrorModel, Failure> {
 pub fn uncertainty_csv(csv: &str, model_js: JsValue, options: JsValue) -> Result<JsValue, Failure> {
     let o: Options = from_js(options, Parameter::Options)?;
     let m = model(&model_js)?;
-    let s = survey::parse(csv, &o.header).map_err(err)?;
+    let s = witsml::parse_survey(csv, &o.header).map_err(err)?;
     to_js(&crate::field::well::uncertainty(&s, &m.terms, &m.short_name, o.sigma.unwrap_or(2.0)).map_err(err)?)
 }
 
@@ -105,9 +106,12 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
         both: crate::field::well::plan::SideBySide,
         generic_model: Model,
         module_model: Option<Model>,
+        /// Each uncertainty as a WITSML 1.4.1.1 trajectory (`uncertainty --format witsml`).
+        generic_witsml: String,
+        module_witsml: Option<String>,
     }
     let o: PanelOptions = from_js(options, Parameter::Options)?;
-    let s = survey::parse(csv, &o.header).map_err(err)?;
+    let s = witsml::parse_survey(csv, &o.header).map_err(err)?;
     let module = if cal.is_undefined() || cal.is_null() {
         None
     } else {
@@ -121,5 +125,12 @@ pub fn well_side_by_side(csv: &str, cal: JsValue, previous: JsValue, options: Js
     };
     let both = crate::field::well::plan::side_by_side(&s, module.as_ref(), o.sigma.unwrap_or(2.0), o.ellipses.unwrap_or(8)).map_err(err)?;
     let text = |m: &ErrorModel| Model { json: m.to_json(), ipm: m.to_ipm(), notes: m.notes.clone(), bench_only: m.bench_only };
-    to_js(&Out { both, generic_model: text(&ErrorModel::rev5()), module_model: module.as_ref().map(text) })
+    let trajectory = |u: &crate::field::well::Uncertainty| witsml::write(&witsml::from_uncertainty(u));
+    to_js(&Out {
+        generic_witsml: trajectory(&both.generic),
+        module_witsml: both.module.as_ref().map(trajectory),
+        both,
+        generic_model: text(&ErrorModel::rev5()),
+        module_model: module.as_ref().map(text),
+    })
 }

@@ -123,12 +123,19 @@ describe('survey correction in the Check view', () => {
       reference_sigma: SIGMA,
       weak_azimuth_deg: 1,
       csv: true,
+      witsml: true,
     });
     const csv = await read('#chk-corrected-csv');
     assert.match(csv.name, /corrected-msa\.csv$/);
     assert.equal(csv.text, want.csv);
     assert.ok(csv.text.split('\n')[2].includes('corrected_azimuth_deg,corrected_azimuth_std_deg'));
+    const xml = await read('#chk-corrected-witsml');
+    assert.match(xml.name, /corrected-msa\.xml$/);
+    assert.equal(xml.text, want.witsml);
+    assert.ok(xml.text.includes('<trajectorys xmlns="http://www.witsml.org/schemas/1series" version="1.4.1.1">'));
+    assert.ok(xml.text.includes('<MSACorUsed>true</MSACorUsed>'));
     const json = JSON.parse((await read('#chk-corrected-json')).text);
+    assert.equal(json.witsml, undefined);
     assert.equal(json.correction.mode, 'msa');
     assert.deepEqual(json.correction.qc, want.correction.qc);
     await page.evaluate(() => {

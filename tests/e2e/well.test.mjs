@@ -96,6 +96,9 @@ describe('Well panel', () => {
     const csv = await read('#well-table-csv');
     assert.equal(csv.text, want.module_csv);
     assert.ok(csv.text.startsWith('md,inc,azi,north,east,tvd'));
+    const xml = await read('#well-table-witsml');
+    assert.equal(xml.text, want.module_witsml);
+    assert.match(xml.name, /\.xml$/);
     await page.check('#well-model-rev5');
     assert.equal((await read('#well-model-ipm')).text, want.generic_model.ipm);
   });

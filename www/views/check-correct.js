@@ -27,7 +27,7 @@ export function correctionOptions() {
     if (v !== '') reference_sigma[k] = v; // as typed: the core reads the unit or the share
   }
   const weak = $('#chk-weak').value.trim();
-  return { correct: mode, reference_sigma, ...(weak === '' ? {} : { weak_azimuth_deg: Number(weak) }), csv: true };
+  return { correct: mode, reference_sigma, ...(weak === '' ? {} : { weak_azimuth_deg: Number(weak) }), csv: true, witsml: true };
 }
 
 const qcText = (pass, failed) =>
@@ -150,6 +150,7 @@ export function renderCorrection(r, names) {
   const c = r.correction;
   $('#chk-correction').hidden = !c;
   if (!c) return;
+  $('#chk-corrected-witsml').hidden = !r.witsml; // only for shots with md
   const q = c.qc;
   const n = r.rows.length;
   $('#chk-correction-meta').textContent = `${MODE_NAMES[c.mode] ?? c.mode}: ${names.survey}`;
@@ -190,8 +191,11 @@ export function wireCorrection(view, print) {
   });
   $('#chk-corrected-json').addEventListener('click', () => {
     if (!view.report?.correction) return;
-    const { csv, ...report } = view.report; // the JSON is the report, as apply --format json writes it
+    const { csv, witsml, ...report } = view.report; // the JSON is the report, as apply --format json writes it
     download(`${fileBase(view.report)}.json`, `${JSON.stringify(report, null, 2)}\n`, 'application/json');
+  });
+  $('#chk-corrected-witsml').addEventListener('click', () => {
+    if (view.report?.witsml) download(`${fileBase(view.report)}.xml`, view.report.witsml, 'application/xml');
   });
   $('#chk-corrected-print').addEventListener('click', () => view.report?.correction && print(view));
 }

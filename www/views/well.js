@@ -71,7 +71,7 @@ function compute(view) {
   $('#well-ratio').textContent = ratioText(r);
   summary(r);
   drawWell(r, module ? 'module' : 'generic');
-  for (const id of ['#well-model-json', '#well-model-ipm', '#well-table-csv']) $(id).disabled = false;
+  for (const id of ['#well-model-json', '#well-model-ipm', '#well-table-csv', '#well-table-witsml']) $(id).disabled = false;
 }
 
 // the chosen model's files (the core's text)
@@ -81,6 +81,7 @@ function files(view) {
   return {
     model: mine ? r.module_model : r?.generic_model,
     csv: mine ? r.module_csv : r?.generic_csv,
+    witsml: mine ? r.module_witsml : r?.generic_witsml,
     base: mine ? 'drillcal-module-model' : 'iscwsa-mwd-rev5',
   };
 }
@@ -147,6 +148,10 @@ function wire(view) {
   $('#well-table-csv').addEventListener('click', () => {
     const f = files(view);
     if (f.csv) download(`${f.base}-uncertainty.csv`, f.csv);
+  });
+  $('#well-table-witsml').addEventListener('click', () => {
+    const f = files(view);
+    if (f.witsml) download(`${f.base}-trajectory.xml`, f.witsml, 'application/xml');
   });
 }
 

@@ -5,7 +5,7 @@ use super::{refuse, Corrections, MagneticReference, North, RawData, Trajectory, 
 use crate::base::params::Sensor;
 use crate::base::samples::Samples;
 use crate::base::units;
-use crate::field::apply::{ApplyReport, Source};
+use crate::field::apply::{ApplyOptions, ApplyReport, Source};
 use crate::field::calfile::{Calibration, TriadFile};
 use crate::field::correct::Method;
 use crate::field::well::survey::{self, Header, HeaderOptions, Station, Survey};
@@ -59,6 +59,32 @@ pub fn to_survey(t: &Trajectory, o: &HeaderOptions) -> Result<Survey> {
         depth_unit: unit,
     };
     Survey::new(header, stations)
+}
+
+/// A survey from text: a WITSML trajectory (recognized by content, [`super::is_witsml`])
+/// or a survey CSV ([`survey::parse`]).
+pub fn parse_survey(text: &str, o: &HeaderOptions) -> Result<Survey> {
+    if super::is_witsml(text) {
+        to_survey(&super::read(text)?, o)
+    } else {
+        survey::parse(text, o)
+    }
+}
+
+/// A calibration applied to text: a WITSML trajectory's `rawData` ([`samples_for`], the
+/// units as `o` gives them) or a CSV ([`crate::field::apply::apply_csv`]).
+pub fn apply_text(cal: &Calibration, text: &str, o: &ApplyOptions) -> Result<ApplyReport> {
+    if super::is_witsml(text) {
+        let s = samples_for(&super::read(text)?, cal, o.g_units.as_deref(), o.h_units.as_deref())?;
+        crate::field::apply::apply(cal, &s, o)
+    } else {
+        crate::field::apply::apply_csv(cal, text, o)
+    }
+}
+
+/// The declination a report knows: the World Magnetic Model's where it gave the reference.
+pub fn report_declination(r: &ApplyReport) -> Option<f64> {
+    r.qc.reference.wmm.as_ref().map(|w| w.field.declination_deg)
 }
 
 /// The shots of a trajectory for `apply`: each station's `rawData` (gravity × `g_scale`,

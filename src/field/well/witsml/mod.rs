@@ -13,7 +13,7 @@ mod convert;
 mod tree;
 mod write;
 
-pub use convert::{from_apply, from_uncertainty, samples_for, to_samples, to_survey};
+pub use convert::{apply_text, from_apply, from_uncertainty, parse_survey, report_declination, samples_for, to_samples, to_survey};
 pub use write::write;
 
 use super::survey::DepthUnit;
