@@ -27,7 +27,13 @@ export function correctionOptions() {
     if (v !== '') reference_sigma[k] = v; // as typed: the core reads the unit or the share
   }
   const weak = $('#chk-weak').value.trim();
-  return { correct: mode, reference_sigma, ...(weak === '' ? {} : { weak_azimuth_deg: Number(weak) }), csv: true, witsml: true };
+  return {
+    correct: mode,
+    reference_sigma,
+    ...(weak === '' ? {} : { weak_azimuth_deg: Number(weak) }),
+    csv: true,
+    witsml: true,
+  };
 }
 
 const qcText = (pass, failed) =>

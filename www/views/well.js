@@ -71,7 +71,8 @@ function compute(view) {
   $('#well-ratio').textContent = ratioText(r);
   summary(r);
   drawWell(r, module ? 'module' : 'generic');
-  for (const id of ['#well-model-json', '#well-model-ipm', '#well-table-csv', '#well-table-witsml']) $(id).disabled = false;
+  for (const id of ['#well-model-json', '#well-model-ipm', '#well-table-csv', '#well-table-witsml'])
+    $(id).disabled = false;
 }
 
 // the chosen model's files (the core's text)
