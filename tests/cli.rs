@@ -176,9 +176,9 @@ fn each_command_takes_its_own_formats() {
     for (command, other, listed) in [
         ("profile", "csv", "table, json"),
         ("calibrate", "ipm", "table, json"),
-        ("apply", "ipm", "table, json, csv"),
+        ("apply", "ipm", "table, json, csv, witsml"),
         ("errormodel", "csv", "table, json, ipm"),
-        ("uncertainty", "ipm", "table, json, csv"),
+        ("uncertainty", "ipm", "table, json, csv, witsml"),
     ] {
         let (code, _, err) = drillcal(&[command, "--format", other]);
         assert_eq!(code, 2, "{command}");
@@ -362,5 +362,41 @@ fn calibrate_table_shows_the_temperature_polynomials() {
         2,
         "the common profile: 12 rows each"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// WITSML end to end: apply writes a trajectory that uncertainty reads (and writes one that
+/// reads back to the same positions); a bad file is refused naming the element.
+#[test]
+fn witsml_from_apply_to_uncertainty() {
+    let dir = std::env::temp_dir().join(format!("drillcal-witsml-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp");
+    let p = |name: &str| dir.join(name).to_string_lossy().into_owned();
+    let run = |args: &[&str]| {
+        let (code, out, err) = drillcal(args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        out
+    };
+    run(&["simulate", "--dip", "73", "--profile", "dual", "--seed", "7", "--out", &p("cal-run.csv")]);
+    std::fs::write(p("cal.json"), run(&["calibrate", &p("cal-run.csv"), "--dip", "73", "--h", "51000", "--format", "json"]))
+        .expect("write");
+    run(&["simulate", "--dip", "73", "--seed", "7", "--survey", "--shots", "12", "--axial", "800", "--out", &p("survey.csv")]);
+    let place = ["--lat", "60", "--lon", "5", "--date", "2025-06-01"];
+    let xml = run(&[&["apply", &p("cal.json"), &p("survey.csv"), "--correct", "axial", "--format", "witsml"][..], &place].concat());
+    assert!(xml.contains("<aziRef>true north</aziRef>") && xml.contains("<axialMagInterferenceCorUsed>true"), "{xml}");
+    assert_eq!(xml.matches("<trajectoryStation ").count(), 12);
+    std::fs::write(p("apply.xml"), &xml).expect("write");
+    let csv = run(&["uncertainty", &p("apply.xml"), "--format", "csv"]);
+    let out = run(&["uncertainty", &p("apply.xml"), "--format", "witsml"]);
+    assert!(out.contains("<iscwsaToolErrorModel>ISCWSA MWD Rev5</iscwsaToolErrorModel>"));
+    std::fs::write(p("unc.xml"), &out).expect("write");
+    assert_eq!(run(&["uncertainty", &p("unc.xml"), "--format", "csv"]), csv);
+    // without the place the azimuths stay magnetic, and say so
+    let magnetic = run(&["apply", &p("cal.json"), &p("survey.csv"), "--format", "witsml"]);
+    assert!(magnetic.contains("<aziRef>magnetic north</aziRef>") && !magnetic.contains("magDeclUsed"));
+    std::fs::write(p("bad.xml"), xml.replacen("<md uom=\"m\">", "<md uom=\"yd\">", 1)).expect("write");
+    let (code, out, err) = drillcal(&["uncertainty", &p("bad.xml")]);
+    assert_eq!((code, out.as_str()), (2, ""));
+    assert!(err.contains("trajectoryStation 1, md") && err.contains("\"yd\""), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
