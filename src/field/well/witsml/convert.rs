@@ -40,9 +40,13 @@ pub fn to_survey(t: &Trajectory, o: &HeaderOptions) -> Result<Survey> {
         ));
     }
     let declination_deg = dec.unwrap_or_default();
+    // `unknown` is taken as true north, as a survey CSV's azimuths are
     let shift = match t.north {
         North::Magnetic => declination_deg,
-        _ => 0.0,
+        North::True | North::Unknown => 0.0,
+        North::Grid => {
+            return Err(refuse("trajectory, aziRef", "grid north: grid convergence is not modelled; give true or magnetic azimuths"))
+        }
     };
     let unit = o.depth_unit.unwrap_or(t.depth_unit);
     let stations = t

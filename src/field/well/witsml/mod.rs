@@ -131,7 +131,7 @@ pub struct Trajectory {
 /// Whether `text` is a WITSML document (its start has `<trajectorys` or the namespace).
 pub fn is_witsml(text: &str) -> bool {
     let head: String = text.chars().take(2000).collect();
-    head.trim_start().starts_with('<') && (head.contains("<trajectorys") || head.contains(NAMESPACE))
+    head.trim_start_matches('\u{feff}').trim_start().starts_with('<') && (head.contains("<trajectorys") || head.contains(NAMESPACE))
 }
 
 fn refuse(place: &str, reason: impl std::fmt::Display) -> Error {

@@ -1,4 +1,5 @@
 use super::*;
+use crate::field::well::survey::HeaderOptions;
 
 fn doc(stations: &str) -> String {
     format!(
@@ -61,4 +62,16 @@ fn write_reads_back() {
     assert_eq!(read(&write(&t)).unwrap(), t);
     assert!(is_witsml(&write(&t)));
     assert!(!is_witsml("md,inc,azi\n0,0,0\n"));
+}
+
+#[test]
+fn north_decides_the_azimuth() {
+    let t = read(&doc(&format!("{ONE}{}", ONE.replace(">100</md>", ">200</md>")))).unwrap();
+    let o = HeaderOptions { total_field_nt: Some(50_000.0), dip_deg: Some(70.0), ..HeaderOptions::default() };
+    // magnetic 45° with declination −4°: true 41°
+    assert!((convert::to_survey(&t, &o).unwrap().stations[0].azi_deg - 41.0).abs() < 1e-12);
+    let grid = Trajectory { north: North::Grid, ..t.clone() };
+    assert!(convert::to_survey(&grid, &o).unwrap_err().to_string().contains("grid north"));
+    let with_bom = format!("\u{feff}{}", doc(ONE));
+    assert!(is_witsml(&with_bom) && read(&with_bom).is_ok());
 }
