@@ -129,11 +129,9 @@ describe('survey correction in the Check view', () => {
     assert.match(csv.name, /corrected-msa\.csv$/);
     assert.equal(csv.text, want.csv);
     assert.ok(csv.text.split('\n')[2].includes('corrected_azimuth_deg,corrected_azimuth_std_deg'));
-    const xml = await read('#chk-corrected-witsml');
-    assert.match(xml.name, /corrected-msa\.xml$/);
-    assert.equal(xml.text, want.witsml);
-    assert.ok(xml.text.includes('<trajectorys xmlns="http://www.witsml.org/schemas/1series" version="1.4.1.1">'));
-    assert.ok(xml.text.includes('<MSACorUsed>true</MSACorUsed>'));
+    // the example's shots have no md: no WITSML trajectory, and no button for one
+    assert.equal(want.witsml, undefined);
+    assert.ok(await page.$eval('#chk-corrected-witsml', (b) => b.hidden));
     const json = JSON.parse((await read('#chk-corrected-json')).text);
     assert.equal(json.witsml, undefined);
     assert.equal(json.correction.mode, 'msa');

@@ -103,6 +103,25 @@ describe('Well panel', () => {
     assert.equal((await read('#well-model-ipm')).text, want.generic_model.ipm);
   });
 
+  it('reads a pasted WITSML trajectory as its survey', async () => {
+    const want = await core('wellSideBySide', await core('exampleWell'), null, null, { sigma: 2, units: {} });
+    await page.check('#well-model-rev5');
+    await page.$eval(
+      '#well-text',
+      (t, text) => {
+        t.value = text;
+        t.dispatchEvent(new Event('input'));
+      },
+      want.generic_witsml,
+    );
+    await page.waitForFunction(() => document.querySelector('#well-meta').textContent === 'pasted survey', null, {
+      timeout: 5000,
+    });
+    assert.equal(await page.textContent('#well-error'), '');
+    assert.equal((await read('#well-table-csv')).text, want.generic_csv);
+    assert.equal((await read('#well-table-witsml')).text, want.generic_witsml);
+  });
+
   it('says what is wrong with a pasted survey, in the core’s words', async () => {
     await page.fill('#well-text', 'total field,50000\ndip,72\ndeclination,-4\nmd,inc,azi\n0,0,0\n100,5,10\n90,6,10\n');
     await page.waitForFunction(() => document.querySelector('#well-error').textContent !== '', null, { timeout: 5000 });
