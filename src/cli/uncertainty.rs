@@ -9,13 +9,14 @@ use drillcal::base::error::Parameter;
 use drillcal::field::well::library;
 use drillcal::field::well::model::ErrorModel;
 use drillcal::field::well::survey::{self, HeaderOptions};
+use drillcal::field::well::witsml;
 use drillcal::field::well::{csv, uncertainty, Uncertainty};
 use std::fmt::Write;
 
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Survey CSV: header lines (total field, dip, declination; latitude, g, depth units) then md,inc,azi columns, azimuth true north; or drillcal apply's CSV or JSON as it is; - reads standard input
+    /// Survey CSV: header lines (total field, dip, declination; latitude, g, depth units) then md,inc,azi columns, azimuth true north; or drillcal apply's CSV or JSON as it is; or a WITSML 1.4.1.1 trajectory; - reads standard input
     survey: String,
     /// The error model: rev5 (ISCWSA MWD Rev5, Rev 5.11 magnitudes), an OWSG model's short name (MWD+SRGM, MWD+IFR1, MWD+IFR1+AX, MWD+IFR2+SAG+MS, …), a model in ISCWSA's model JSON, a model JSON of drillcal errormodel --format json, or an IPM file (.ipm)
     #[arg(long, default_value = "rev5")]
@@ -35,7 +36,7 @@ pub struct Args {
     #[command(flatten)]
     place: PlaceArgs,
     /// Output format
-    #[arg(long, value_parser = Formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
+    #[arg(long, value_parser = Formats(&[Format::Table, Format::Json, Format::Csv, Format::Witsml]), default_value = "table")]
     format: Format,
 }
 
@@ -94,7 +95,8 @@ pub fn run(a: Args) -> Result<(), String> {
     match a.format {
         Format::Json => print_json(&u)?,
         Format::Csv => print(&csv(&u)),
-        _ => print(&table(&u)), // table: the parser takes table, json and csv only
+        Format::Witsml => print(&witsml::write(&witsml::from_uncertainty(&u))),
+        _ => print(&table(&u)), // table: the parser takes table, json, csv and witsml only
     }
     Ok(())
 }

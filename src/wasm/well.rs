@@ -1,13 +1,14 @@
-//! The well: position uncertainty of a survey (CSV text) under the Rev5 model or a
+//! The well: position uncertainty of a survey (CSV text or a WITSML trajectory) under the Rev5 model or a
 //! module's own, and that model from a calibration as JSON and IPM text.
 
 use super::{err, from_js, to_js, Failure};
 use crate::base::error::Parameter;
 use crate::field::calfile::UnitOptions;
-use crate::field::well::library;
 use crate::field::well::applied::{self, AppliedSurvey};
+use crate::field::well::library;
 use crate::field::well::model::ErrorModel;
 use crate::field::well::survey::{HeaderOptions, Survey};
+use crate::field::well::witsml;
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
@@ -134,6 +135,9 @@ pub fn well_side_by_side(survey_in: JsValue, cal: JsValue, previous: JsValue, op
         module_model: Option<Model>,
         /// What apply's output says of its stations (rows that failed QC …).
         survey_notes: Vec<String>,
+        /// Each uncertainty as a WITSML 1.4.1.1 trajectory (`uncertainty --format witsml`).
+        generic_witsml: String,
+        module_witsml: Option<String>,
     }
     let o: PanelOptions = from_js(options, Parameter::Options)?;
     let (s, survey_notes) = survey(&survey_in, &o.header)?;
@@ -164,5 +168,13 @@ pub fn well_side_by_side(survey_in: JsValue, cal: JsValue, previous: JsValue, op
         };
         Model { json: m.to_json(), ipm, ipm_error, notes: m.notes.clone(), bench_only: m.bench_only }
     };
-    to_js(&Out { both, generic_model: text(&generic), module_model: module.as_ref().map(text), survey_notes })
+    let trajectory = |u: &crate::field::well::Uncertainty| witsml::write(&witsml::from_uncertainty(u));
+    to_js(&Out {
+        generic_witsml: trajectory(&both.generic),
+        module_witsml: both.module.as_ref().map(trajectory),
+        both,
+        generic_model: text(&generic),
+        module_model: module.as_ref().map(text),
+        survey_notes,
+    })
 }

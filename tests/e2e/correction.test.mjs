@@ -123,12 +123,17 @@ describe('survey correction in the Check view', () => {
       reference_sigma: SIGMA,
       weak_azimuth_deg: 1,
       csv: true,
+      witsml: true,
     });
     const csv = await read('#chk-corrected-csv');
     assert.match(csv.name, /corrected-msa\.csv$/);
     assert.equal(csv.text, want.csv);
     assert.ok(csv.text.split('\n')[2].includes('corrected_azimuth_deg,corrected_azimuth_std_deg'));
+    // the example's shots have no md: no WITSML trajectory, and no button for one
+    assert.equal(want.witsml, undefined);
+    assert.ok(await page.$eval('#chk-corrected-witsml', (b) => b.hidden));
     const json = JSON.parse((await read('#chk-corrected-json')).text);
+    assert.equal(json.witsml, undefined);
     assert.equal(json.correction.mode, 'msa');
     assert.deepEqual(json.correction.qc, want.correction.qc);
     await page.evaluate(() => {

@@ -98,8 +98,30 @@ describe('Well panel', () => {
     const csv = await read('#well-table-csv');
     assert.equal(csv.text, want.module_csv);
     assert.ok(csv.text.startsWith('md,inc,azi,north,east,tvd'));
+    const xml = await read('#well-table-witsml');
+    assert.equal(xml.text, want.module_witsml);
+    assert.match(xml.name, /\.xml$/);
     await page.check('#well-model-rev5');
     assert.equal((await read('#well-model-ipm')).text, want.generic_model.ipm);
+  });
+
+  it('reads a pasted WITSML trajectory as its survey', async () => {
+    const want = await core('wellSideBySide', await core('exampleWell'), null, null, { sigma: 2, units: {} });
+    await page.check('#well-model-rev5');
+    await page.$eval(
+      '#well-text',
+      (t, text) => {
+        t.value = text;
+        t.dispatchEvent(new Event('input'));
+      },
+      want.generic_witsml,
+    );
+    await page.waitForFunction(() => document.querySelector('#well-meta').textContent === 'pasted survey', null, {
+      timeout: 5000,
+    });
+    assert.equal(await page.textContent('#well-error'), '');
+    assert.equal((await read('#well-table-csv')).text, want.generic_csv);
+    assert.equal((await read('#well-table-witsml')).text, want.generic_witsml);
   });
 
   it('says what is wrong with a pasted survey, in the core’s words', async () => {

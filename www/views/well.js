@@ -94,7 +94,7 @@ function compute(view) {
   $('#well-ratio').textContent = ratioText(r);
   summary(r);
   drawWell(r, module ? 'module' : 'generic');
-  for (const id of ['#well-model-json', '#well-table-csv']) $(id).disabled = false;
+  for (const id of ['#well-model-json', '#well-table-csv', '#well-table-witsml']) $(id).disabled = false;
   const shown = files(view).model;
   $('#well-model-ipm').disabled = !shown?.ipm;
   $('#well-model-ipm').title = shown?.ipm_error ?? '';
@@ -120,6 +120,7 @@ function files(view) {
   return {
     model: mine ? r.module_model : r?.generic_model,
     csv: mine ? r.module_csv : r?.generic_csv,
+    witsml: mine ? r.module_witsml : r?.generic_witsml,
     base: mine ? 'drillcal-module-model' : genericBase(),
   };
 }
@@ -188,6 +189,10 @@ function wire(view) {
   $('#well-table-csv').addEventListener('click', () => {
     const f = files(view);
     if (f.csv) download(`${f.base}-uncertainty.csv`, f.csv);
+  });
+  $('#well-table-witsml').addEventListener('click', () => {
+    const f = files(view);
+    if (f.witsml) download(`${f.base}-trajectory.xml`, f.witsml, 'application/xml');
   });
 }
 

@@ -216,7 +216,8 @@ pub fn read(text: &str, o: &HeaderOptions) -> Result<(Survey, Vec<String>)> {
     };
     match applied {
         Some(a) => Ok((a.survey(o)?, a.notes)),
-        None => Ok((survey::parse(text, o)?, Vec::new())),
+        // a survey CSV or a WITSML trajectory (told apart by content)
+        None => Ok((super::witsml::parse_survey(text, o)?, Vec::new())),
     }
 }
 
