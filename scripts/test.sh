@@ -57,6 +57,19 @@ for t in accuracy apply calfile calibration compare correct csv_errors dip golde
 done
 suite "wasm (Chromium)" 30 "$(count "$LOG/wasm.txt" passed)" "$(count "$LOG/wasm.txt" failed)"
 
+echo "== independent oracle (welleng 0.30.0 from PyPI in a venv under target/, test-only)"
+# the IPM export read by welleng and propagated on two wells that are not ISCWSA examples
+# (within 2 % of drillcal at every station), and welleng's OWSG covariances recomputed:
+# the figures tests/owsg.rs compares with must be what welleng gives today
+oracle_pass=0; oracle_fail=0
+if bash tests/oracle/ipm.sh target/release/drillcal > "$LOG/oracle-ipm.txt" 2>&1; then oracle_pass=$((oracle_pass + 1)); else oracle_fail=$((oracle_fail + 1)); tail -20 "$LOG/oracle-ipm.txt"; fi
+if "$(bash tests/oracle/welleng_venv.sh)" tests/oracle/welleng_owsg.py > "$LOG/oracle-owsg.txt" 2>&1 && git diff --quiet -- tests/data/owsg; then
+  oracle_pass=$((oracle_pass + 1))
+else
+  oracle_fail=$((oracle_fail + 1)); tail -20 "$LOG/oracle-owsg.txt"; git diff --stat -- tests/data/owsg
+fi
+suite "oracle (welleng)" 2 "$oracle_pass" "$oracle_fail"
+
 echo "== browser end-to-end (Playwright + Chromium)"
 if bash scripts/build-web.sh && node scripts/single-file.mjs; then
   node --test tests/e2e/ 2>&1 | tee "$LOG/e2e.txt" | grep -E '^# (tests|pass|fail)|^not ok' || true

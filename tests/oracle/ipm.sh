@@ -3,17 +3,13 @@
 # reads drillcal's IPM export and propagates it on a well that is not an ISCWSA example;
 # the covariance must match drillcal's within 2 % at every station.
 # usage: bash tests/oracle/ipm.sh [DRILLCAL_BINARY]   (default: builds target/debug/drillcal)
-# The venv is made once under target/oracle-venv (idempotent; ~3 min cold, ~5 s warm);
+# The venv is made once (tests/oracle/welleng_venv.sh; idempotent; ~3 min cold, ~5 s warm);
 # prints the rows welleng took and the worst difference over the stations; exit 1 on a
-# mismatch. Not in scripts/test.sh (the cold install is too slow).
+# mismatch. scripts/test.sh runs it as the oracle suite.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-WELLENG=0.30.0
-VENV=target/oracle-venv
-if [ ! -x "$VENV/bin/python" ] || ! "$VENV/bin/python" -c "import importlib.metadata as m, sys; sys.exit(m.version('welleng') != '$WELLENG')" 2>/dev/null; then
-  python3 -m venv "$VENV"
-  "$VENV/bin/pip" install --quiet --disable-pip-version-check "welleng==$WELLENG"
-fi
+# the pinned venv (tests/oracle/welleng_venv.sh: made once under target/, ~3 min cold)
+PY=$(bash tests/oracle/welleng_venv.sh)
 BIN=${1:-}
 if [ -z "$BIN" ]; then cargo build --quiet --bin drillcal; BIN=target/debug/drillcal; fi
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
@@ -43,7 +39,7 @@ PY
 { printf 'total field (nT),%s\ndip,%s\ndeclination,%s\n' $FIELD $DIP $DEC; cat "$T/well.csv"; } > "$T/survey.csv"
 "$BIN" uncertainty "$T/survey.csv" --model "$T/rows.ipm" --format csv > "$T/drillcal.csv"
 "$BIN" uncertainty "$T/survey.csv" --model "$T/module.ipm" --format csv > "$T/drillcal-xcl.csv"
-"$VENV/bin/python" tests/oracle/ipm_welleng.py "$T/rows.ipm" "$T/well.csv" $FIELD $DIP $DEC > "$T/welleng.json"
+"$PY" tests/oracle/ipm_welleng.py "$T/rows.ipm" "$T/well.csv" $FIELD $DIP $DEC > "$T/welleng.json"
 python3 - "$T" <<'PY' || status=1
 import csv, json, math, sys
 t = sys.argv[1]
