@@ -158,17 +158,7 @@ pub fn read(text: &str) -> Result<ErrorModel> {
             .ok_or_else(|| term_err(format!("propagation {prop:?} is not one drillcal applies (R, S, W or G)")))?;
         terms.push(Term { code: code.to_string(), weighting: w, magnitude, unit, propagation, description: text_of(def, "description") });
     }
-    if terms.is_empty() {
-        return Err(bad("the model has no terms".into()));
-    }
-    Ok(ErrorModel {
-        short_name: text_of(meta, "short_name"),
-        long_name: text_of(meta, "long_name"),
-        measured: vec![None; terms.len()],
-        terms,
-        bench_only: false,
-        notes: vec![],
-    })
+    ErrorModel::of_terms(meta, terms, false, vec![])
 }
 
 /// The parameters the engine fixes: XCL tortuosity 1°/100 ft and the misalignment's 10 m

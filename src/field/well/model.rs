@@ -191,19 +191,26 @@ impl ErrorModel {
                 &text_of(t, "description"),
             )?);
         }
+        let bench_only = meta.get("bench_only").and_then(Value::as_bool).unwrap_or(false);
+        let notes =
+            meta.get("notes").and_then(Value::as_array).map_or(vec![], |n| n.iter().filter_map(|x| x.as_str().map(String::from)).collect());
+        ErrorModel::of_terms(meta, terms, bench_only, notes)
+    }
+
+    /// A model of `terms` named by `meta`'s `short_name` and `long_name` (a model file's
+    /// metadata), none of its terms measured; refused when it has no terms.
+    pub(crate) fn of_terms(meta: &Value, terms: Vec<Term>, bench_only: bool, notes: Vec<String>) -> Result<ErrorModel> {
         if terms.is_empty() {
-            return Err(bad("the model has no terms".into()));
+            return Err(Error::input(Parameter::Model, "the model has no terms"));
         }
+        let text_of = |k: &str| meta.get(k).and_then(Value::as_str).unwrap_or("").to_string();
         Ok(ErrorModel {
-            short_name: text_of(meta, "short_name"),
-            long_name: text_of(meta, "long_name"),
+            short_name: text_of("short_name"),
+            long_name: text_of("long_name"),
             measured: vec![None; terms.len()],
             terms,
-            bench_only: meta.get("bench_only").and_then(Value::as_bool).unwrap_or(false),
-            notes: meta
-                .get("notes")
-                .and_then(Value::as_array)
-                .map_or(vec![], |n| n.iter().filter_map(|x| x.as_str().map(String::from)).collect()),
+            bench_only,
+            notes,
         })
     }
 

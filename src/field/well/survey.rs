@@ -73,6 +73,26 @@ pub struct HeaderOptions {
     pub place: Option<Place>,
 }
 
+impl HeaderOptions {
+    /// `[total field, dip, declination, latitude]` as known, with what is missing of the
+    /// first three (and the latitude) from the World Magnetic Model at `place`, if given.
+    pub(crate) fn with_place(&self, known: [Option<f64>; 4]) -> Result<[Option<f64>; 4]> {
+        let [field, dip, dec, latitude] = known;
+        match &self.place {
+            Some(p) if field.is_none() || dip.is_none() || dec.is_none() => {
+                let f = crate::base::dip::field_at(p.lat_deg, p.lon_deg, p.height_m, &p.date)?;
+                Ok([
+                    field.or(Some(f.total_field_nt)),
+                    dip.or(Some(f.dip_deg)),
+                    dec.or(Some(f.declination_deg)),
+                    latitude.or(Some(p.lat_deg)),
+                ])
+            }
+            _ => Ok(known),
+        }
+    }
+}
+
 pub use crate::field::apply::Place;
 
 /// One survey station: md in the survey's depth unit, angles in degrees, the azimuth
@@ -350,17 +370,12 @@ pub fn parse(text: &str, o: &HeaderOptions) -> Result<Survey> {
         }
         (None, None) => DepthUnit::M,
     };
-    let mut field = o.total_field_nt.or(value(HeaderKey::Field, "total field")?);
-    let mut dip = o.dip_deg.or(value(HeaderKey::Dip, "dip")?);
-    let mut dec = o.declination_deg.or(value(HeaderKey::Declination, "declination")?);
-    let mut latitude = o.latitude_deg.or(value(HeaderKey::Latitude, "latitude")?);
-    if let (Some(p), true) = (&o.place, field.is_none() || dip.is_none() || dec.is_none()) {
-        let f = crate::base::dip::field_at(p.lat_deg, p.lon_deg, p.height_m, &p.date)?;
-        field = field.or(Some(f.total_field_nt));
-        dip = dip.or(Some(f.dip_deg));
-        dec = dec.or(Some(f.declination_deg));
-        latitude = latitude.or(Some(p.lat_deg));
-    }
+    let [field, dip, dec, latitude] = o.with_place([
+        o.total_field_nt.or(value(HeaderKey::Field, "total field")?),
+        o.dip_deg.or(value(HeaderKey::Dip, "dip")?),
+        o.declination_deg.or(value(HeaderKey::Declination, "declination")?),
+        o.latitude_deg.or(value(HeaderKey::Latitude, "latitude")?),
+    ])?;
     let missing: Vec<&str> =
         [("total field (nT)", field), ("dip", dip), ("declination", dec)].iter().filter(|(_, v)| v.is_none()).map(|(n, _)| *n).collect();
     if !missing.is_empty() {

@@ -17,17 +17,12 @@ use crate::Result;
 /// the header as for a survey CSV, `place` from the World Magnetic Model.
 pub fn to_survey(t: &Trajectory, o: &HeaderOptions) -> Result<Survey> {
     let r = &t.reference;
-    let mut field = o.total_field_nt.or(r.total_field_nt);
-    let mut dip = o.dip_deg.or(r.dip_deg);
-    let mut dec = o.declination_deg.or(t.declination_deg);
-    let mut latitude = o.latitude_deg;
-    if let (Some(p), true) = (&o.place, field.is_none() || dip.is_none() || dec.is_none()) {
-        let f = crate::base::dip::field_at(p.lat_deg, p.lon_deg, p.height_m, &p.date)?;
-        field = field.or(Some(f.total_field_nt));
-        dip = dip.or(Some(f.dip_deg));
-        dec = dec.or(Some(f.declination_deg));
-        latitude = latitude.or(Some(p.lat_deg));
-    }
+    let [field, dip, dec, latitude] = o.with_place([
+        o.total_field_nt.or(r.total_field_nt),
+        o.dip_deg.or(r.dip_deg),
+        o.declination_deg.or(t.declination_deg),
+        o.latitude_deg,
+    ])?;
     let missing: Vec<&str> = [("magTotalFieldReference", field), ("magDipAngleReference", dip), ("magDeclUsed", dec)]
         .iter()
         .filter(|(_, v)| v.is_none())
