@@ -170,7 +170,7 @@ fn help_lists_every_default() {
     for want in [
         "[default: g=0.003,b=300,dip=0.25]",
         "[default: table]",
-        "[possible values: table, json, csv]",
+        "[possible values: table, json, csv, witsml]",
         "[default: 0]",
         "--h-units",
         "--reference-field",

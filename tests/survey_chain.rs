@@ -285,7 +285,7 @@ mod command_line {
             ok(&["apply", &p("cal.json"), &p("survey.csv"), "--correct", "msa", "--declination", "-4.5", "--format", format], None)
         };
         let csv = apply("csv");
-        let typed: String = format!("total field,51000\ndip,73\ndeclination,-4.5\nmd,inc,azi\n")
+        let typed: String = "total field,51000\ndip,73\ndeclination,-4.5\nmd,inc,azi\n".to_string()
             + &csv_rows(&csv).iter().map(|r| r.join(",") + "\n").collect::<String>();
         std::fs::write(p("typed.csv"), typed).expect("write");
         let want = stations(&ok(&["uncertainty", &p("typed.csv"), "--model", "rev5", "--format", "json"], None));
