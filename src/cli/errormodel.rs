@@ -11,6 +11,7 @@ use drillcal::field::calfile::UnitOptions;
 use drillcal::field::correct::reference_model::ReferenceModel;
 use drillcal::field::correct::Method;
 use drillcal::field::well::family::{self, MsaTerms};
+use drillcal::field::well::iscwsa_json;
 use drillcal::field::well::model::ErrorModel;
 use std::fmt::Write;
 
@@ -43,7 +44,8 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<(), String> {
     let load = |p: &str| calfile::load(&read_text(p)?).map_err(|x| format!("{p}: {x}"));
-    let cal = load(&a.calibration)?;
+    let cal_text = read_text(&a.calibration)?;
+    let cal = calfile::load(&cal_text).map_err(|x| format!("{}: {x}", a.calibration))?;
     let previous = a.previous.as_deref().map(load).transpose()?;
     let o = UnitOptions { g_units: a.g_units, h_units: a.h_units, lab: None };
     let msa = a.msa.as_deref().map(|p| MsaTerms::from_report(&read_text(p)?).map_err(|x| format!("{p}: {x}"))).transpose()?;
@@ -53,15 +55,17 @@ pub fn run(a: Args) -> Result<(), String> {
         _ => None,
     };
     let family = a.reference.is_some() || a.correction.is_some() || msa.is_some();
-    let m = if family {
+    let mut m = if family {
         let reference = a.reference.or(msa.as_ref().and_then(|r| r.reference_model)).unwrap_or(ReferenceModel::Srgm);
         family::module_model(&cal, previous.as_ref(), &o, reference, correction, msa.as_ref()).map(|(m, _)| m)
     } else {
         ErrorModel::from_calibration(&cal, previous.as_ref(), &o)
     }
     .map_err(|x| super::io::error_line(&x))?;
+    // the model is made from the calibration file: ISCWSA's origin names it and its SHA-256
+    m.origin = Some(iscwsa_json::file_origin(&a.calibration, cal_text.as_bytes()));
     match a.format {
-        Format::Json => print_json(&drillcal::field::well::iscwsa_json::write(&m))?,
+        Format::Json => print_json(&iscwsa_json::write(&m))?,
         Format::Ipm => print(&m.to_ipm().map_err(|x| super::io::error_line(&x))?),
         _ => print(&table(&m)), // table: the parser takes table, json and ipm only
     }

@@ -189,6 +189,9 @@ pub fn module_model(
     m.long_name = format!("OWSG {} with this module's sensor terms", generic.short_name);
     m.measured = vec![None; m.terms.len()];
     m.bench_only = own.bench_only;
+    // the module's model is made from the calibration, not the generic model's workbook
+    m.revision_date = own.revision_date.clone();
+    m.origin = None;
     m.notes = own.notes.clone();
     m.notes.extend(generic.notes.iter().cloned());
     m.hor_ew_exclusion_deg = library::hor_ew_exclusion_deg(&generic.short_name);

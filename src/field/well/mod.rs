@@ -9,7 +9,8 @@
 //! - [`propagate`]: random / systematic / per-well / global propagation to the NEV covariance;
 //! - [`ellipse`]: σ along high side / lateral / along hole, the horizontal ellipse;
 //! - [`model`]: an error model (Rev5, or a calibration's), its JSON and IPM text;
-//! - [`iscwsa_json`]: a model in ISCWSA's model JSON, `x_drillcal` for drillcal's keys;
+//! - [`iscwsa_json`]: a model in ISCWSA's model JSON, drillcal's keys in `drillcal:` tags;
+//! - [`canonical`]: ISCWSA's identities of such a document (RFC 8785 hash, UUID v5);
 //! - [`family`]: the module's model for a survey as corrected (reference model × correction);
 //! - [`ipm`]: IPM text in the industry layout, written and read; [`formula`] its grammar;
 //! - [`plan`]: two models side by side on one survey (ratios at TD, plan view).
@@ -26,6 +27,7 @@
 //! ```
 
 pub mod applied;
+pub mod canonical;
 pub mod ellipse;
 pub mod family;
 pub mod formula;

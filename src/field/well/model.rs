@@ -52,6 +52,13 @@ pub struct ErrorModel {
     /// The model does not apply within this angle (degrees) of horizontal magnetic east /
     /// west (the axial-corrected models' `applicability.hor_ew_exclusion`; 0: none).
     pub hor_ew_exclusion_deg: f64,
+    /// The model's `revision_date` (`YYYY-MM-DD`): the calibration's meta `date`, or the
+    /// date of the model file read; None: none known (docs/FORMATS.md "Error model").
+    pub revision_date: Option<String>,
+    /// ISCWSA's `origin` of the model: the file it was made from and its SHA-256
+    /// (`{file, sha256}`, set by whoever read the calibration file), or the workbook sheet
+    /// of a model file read; None: none known.
+    pub origin: Option<Value>,
 }
 
 impl ErrorModel {
@@ -66,12 +73,15 @@ impl ErrorModel {
             bench_only: false,
             notes: vec![],
             hor_ew_exclusion_deg: 0.0,
+            revision_date: None,
+            origin: None,
         }
     }
 
     /// The model of the module a calibration describes (see the module docs).
     pub fn from_calibration(cal: &Calibration, previous: Option<&Calibration>, o: &UnitOptions) -> Result<ErrorModel> {
         let mut m = ErrorModel::rev5();
+        m.revision_date = cal.meta.get("date").and_then(|d| super::iscwsa_json::iso_date(d));
         m.short_name = match cal.meta.get("serial").or(cal.meta.get("module")) {
             Some(s) => format!("drillcal MWD {s}"),
             None => "drillcal MWD module".into(),
@@ -175,6 +185,8 @@ impl ErrorModel {
             bench_only,
             notes,
             hor_ew_exclusion_deg: 0.0,
+            revision_date: None,
+            origin: None,
         })
     }
 
@@ -194,6 +206,8 @@ impl ErrorModel {
             bench_only: m.notes.iter().any(|n| n == BENCH_ONLY),
             notes: m.notes,
             hor_ew_exclusion_deg: 0.0,
+            revision_date: None,
+            origin: None,
         })
     }
 }
