@@ -70,6 +70,19 @@ else
 fi
 suite "oracle (welleng)" 2 "$oracle_pass" "$oracle_fail"
 
+echo "== ISCWSA's model schema (jsonschema 4.26.0 + referencing 0.37.0 from PyPI in a venv under target/, test-only)"
+# ISCWSA's published models (0 errors: the validator works) and drillcal's plain,
+# MWD+SRGM+AX, MWD+IFR1+AX, MWD+IFR1+MS and MWD+IFR2 exports against schemas/model.json,
+# with each file's hash_value and model_uuid recomputed by ISCWSA's rules
+if "$(bash tests/oracle/schema_venv.sh)" tests/oracle/iscwsa_schema.py target/release/drillcal > "$LOG/oracle-schema.txt" 2>&1; then
+  schema_fail=0
+else
+  schema_fail=1; grep -v '^ok' "$LOG/oracle-schema.txt" | tail -30
+fi
+# one test per file validated
+suite "ISCWSA model schema" 25 "$(grep -c '^ok ' "$LOG/oracle-schema.txt")" "$(grep -c '^FAIL' "$LOG/oracle-schema.txt")"
+[ "$schema_fail" -eq 0 ] || status=1
+
 echo "== browser end-to-end (Playwright + Chromium)"
 if bash scripts/build-web.sh && node scripts/single-file.mjs; then
   node --test tests/e2e/ 2>&1 | tee "$LOG/e2e.txt" | grep -E '^# (tests|pass|fail)|^not ok' || true

@@ -78,19 +78,22 @@ fn model_json_round_trips_and_other_schemas_are_refused() {
     let cal = calfile::load(CAL).expect("loads");
     let m = ErrorModel::from_calibration(&cal, None, &UnitOptions::default()).expect("model");
     let json = drillcal::field::well::iscwsa_json::write(&m);
-    // ISCWSA's model layout: terms {term, magnitude} over the rev5 library; drillcal's keys under x_drillcal
+    // ISCWSA's model layout: terms {term, magnitude} over the rev5 library; drillcal's keys in metadata.tags
     assert_eq!(json["terms"].as_array().map(Vec::len), Some(35));
     assert_eq!(json["terms"][19]["term"], "DEC-OH");
     assert_eq!(json["terms"][19]["magnitude"], 0.21);
     assert_eq!(json["terms"][34]["term"], "XCLA");
     assert_eq!(json["libraries"][0]["id"], "iscwsa:rev5");
-    assert_eq!(json["x_drillcal"]["terms"][34]["code"], "XCLL");
-    assert_eq!(json["x_drillcal"]["terms"][12]["source"], "calibration");
+    let tags: Vec<&str> = json["metadata"]["tags"].as_array().map_or(vec![], |t| t.iter().filter_map(Value::as_str).collect());
+    assert_eq!(tags[0], drillcal::field::well::iscwsa_json::TAG_SCHEMA);
+    assert!(tags.contains(&"drillcal:term=XCLA;code=XCLL"), "{tags:?}");
+    assert!(tags.iter().any(|t| t.starts_with("drillcal:term=MBXY-TI1S;source=calibration;se=")), "{tags:?}");
+    assert!(json.get("x_drillcal").is_none() && json["metadata"]["status"] == "candidate");
     let back = library::model(&json.to_string()).expect("reads back");
     assert_eq!(back.terms.len(), m.terms.len());
     for ((b, t), (bs, ts)) in back.terms.iter().zip(&m.terms).zip(back.measured.iter().zip(&m.measured)) {
-        // serde_json reads a float to within an ulp or two of what it wrote
-        let near = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * b.abs();
+        // exactly: a sensor term's se and drift are in its tag as Rust writes an f64
+        let near = |a: f64, b: f64| a == b;
         assert!(near(b.magnitude, t.magnitude), "{}", t.code);
         assert_eq!((&b.code, b.weighting, b.unit, b.propagation), (&t.code, t.weighting, t.unit, t.propagation));
         let same = match (bs, ts) {
@@ -100,6 +103,17 @@ fn model_json_round_trips_and_other_schemas_are_refused() {
         assert!(same, "{}: {bs:?} {ts:?}", t.code);
     }
     assert!(back.bench_only && back.notes == m.notes);
+    // and so the same covariance, bit for bit
+    let s =
+        survey::parse(&format!("{HEAD}md,inc,azi\n0,0,0\n300,10,40\n600,30,60\n900,60,80\n"), &HeaderOptions::default()).expect("survey");
+    let cov =
+        |m: &ErrorModel| uncertainty(&s, &m.terms, "m", 2.0).expect("uncertainty").stations.iter().map(|x| x.cov_nev).collect::<Vec<_>>();
+    assert_eq!(cov(&back), cov(&m));
+    // a magnitude edited away from its tag's se and drift is refused naming the term
+    let mut edited = json.clone();
+    edited["terms"][12]["magnitude"] = Value::from(1.0);
+    let e = library::model(&edited.to_string()).expect_err("edited").to_string();
+    assert!(e.contains("term MBZ: se") && e.contains("magnitude is 1"), "{e}");
     // drillcal's earlier layout (drillcal.errormodel/1) is still read
     let old_text = include_str!("data/errormodel-drillcal-1.json");
     let old = library::model(old_text).expect("old layout");
@@ -114,11 +128,29 @@ fn model_json_round_trips_and_other_schemas_are_refused() {
     bad["terms"][12]["term"] = Value::from("MBQ");
     let e = library::model(&bad.to_string()).expect_err("term");
     assert!(e.to_string().contains("MBQ") && e.to_string().contains("not a term"), "{e}");
-    let mut bad = json.clone();
+    let retag = |from: &str, to: &str| {
+        let text = json.to_string();
+        assert!(text.contains(from), "{from}");
+        library::model(&text.replacen(from, to, 1)).expect_err(to).to_string()
+    };
+    let e = retag("MBXY-TI1S;source=calibration", "MBXY-TI1S;source=guess");
+    assert!(e.contains("metadata.tags[") && e.contains("term MBXY-TI1S: source") && e.contains("guess"), "{e}");
+    let e = retag("MBXY-TI1S;source=calibration;se=", "MBXY-TI1S;source=calibration;se=70 nT;x=");
+    assert!(e.contains("term MBXY-TI1S: se"), "{e}");
+    // the earlier layout, drillcal's keys under a top-level x_drillcal (drillcal.errormodel/2),
+    // is still read, and its terms and sources come back as written
+    let v2 = include_str!("data/errormodel-drillcal-2.json");
+    let old = library::model(v2).expect("x_drillcal layout");
+    assert!(old.bench_only && old.measured.iter().filter(|s| s.is_some()).count() == 14);
+    assert_eq!(
+        old.terms.iter().find(|t| t.weighting == drillcal::field::well::terms::Weighting::XCLL).map(|t| t.code.as_str()),
+        Some("XCLL")
+    );
+    let mut bad: Value = serde_json::from_str(v2).expect("json");
     bad["x_drillcal"]["terms"][12]["source"] = Value::from("guess");
     let e = library::model(&bad.to_string()).expect_err("source").to_string();
     assert!(e.contains("x_drillcal.terms[12].source"), "{e}");
-    let mut bad = json.clone();
+    let mut bad: Value = serde_json::from_str(v2).expect("json");
     bad["x_drillcal"]["terms"][12]["se"] = Value::from("70 nT");
     let e = library::model(&bad.to_string()).expect_err("se").to_string();
     assert!(e.contains("x_drillcal.terms[12].se"), "{e}");
@@ -244,8 +276,11 @@ mod cli {
         let (code, out, _) = drillcal(&["errormodel", &cal, "--previous", &cal, "--format", "json"]);
         assert_eq!(code, 0);
         let v: serde_json::Value = serde_json::from_str(&out).expect("json");
-        assert_eq!(v["x_drillcal"]["schema"], "drillcal.errormodel/2");
-        assert_eq!(v["x_drillcal"]["bench_only"], false);
+        assert_eq!(v["metadata"]["tags"][0], drillcal::field::well::iscwsa_json::TAG_SCHEMA);
+        assert_eq!(v["metadata"]["tags"][1], "drillcal:bench_only=false");
+        // ISCWSA's origin: the calibration file it was made from and its SHA-256
+        assert!(v["origin"]["file"].as_str().is_some_and(|f| f.ends_with("cal2.json") && !f.contains('/')), "{}", v["origin"]);
+        assert_eq!(v["origin"]["sha256"], drillcal::field::well::canonical::sha256_hex(super::CAL.as_bytes()));
         let m = file("m.json", &out);
         let s = file("s2.csv", &format!("{}md,inc,azi\n0,0,0\n300,10,40\n", super::HEAD));
         assert_eq!(drillcal(&["uncertainty", &s, "--model", &m]).0, 0);

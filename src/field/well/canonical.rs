@@ -9,7 +9,9 @@
 //! - `model_uuid`: the name-based (version 5, SHA-1) UUID of the model's `model_id` in
 //!   ISCWSA's namespace [`ISCWSA_NAMESPACE`].
 //!
-//! Both reproduce every published OWSG model's and library's values (tests here and in
+//! - `revision_date`: an ISO date `YYYY-MM-DD` ([`iso_date`]).
+//!
+//! Both identities reproduce every published OWSG model's and library's values (tests here and in
 //! tests/owsg.rs).
 
 use serde_json::Value;
@@ -17,6 +19,17 @@ use sha2::{Digest, Sha256};
 
 /// The namespace UUID ISCWSA's model and library identities are name-based in.
 pub const ISCWSA_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x7c9f_cf73_f032_422d_b9aa_a2d6_9fa4_6e1d);
+
+/// `text` as an ISO date `YYYY-MM-DD` (also the date of a date-time), where it is one.
+pub fn iso_date(text: &str) -> Option<String> {
+    let d = text.trim().get(..10)?;
+    let b = d.as_bytes();
+    let digits = |r: std::ops::Range<usize>| r.clone().all(|i| b[i].is_ascii_digit()).then(|| d[r].parse::<u32>().ok()).flatten();
+    let (_, m, day) = (digits(0..4)?, digits(5..7)?, digits(8..10)?);
+    let rest = &text.trim()[10..];
+    (b[4] == b'-' && b[7] == b'-' && (1..=12).contains(&m) && (1..=31).contains(&day) && (rest.is_empty() || rest.starts_with('T')))
+        .then(|| d.to_string())
+}
 
 /// The SHA-256 of `bytes`, lowercase hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
@@ -34,7 +47,9 @@ pub fn canonical(v: &Value) -> String {
 /// `hash_value` and `$schema`.
 pub fn content_hash(doc: &Value) -> String {
     let body = match doc {
-        Value::Object(o) => Value::Object(o.iter().filter(|(k, _)| *k != "hash_value" && *k != "$schema").map(|(k, v)| (k.clone(), v.clone())).collect()),
+        Value::Object(o) => {
+            Value::Object(o.iter().filter(|(k, _)| *k != "hash_value" && *k != "$schema").map(|(k, v)| (k.clone(), v.clone())).collect())
+        }
         other => other.clone(),
     };
     sha256_hex(canonical(&body).as_bytes())
@@ -103,7 +118,7 @@ fn number(x: f64) -> String {
         format!("0.{}{digits}", "0".repeat((-n) as usize))
     } else {
         let rest = if k > 1 { format!(".{}", &digits[1..]) } else { String::new() };
-        format!("{}{rest}e{}{}", &digits[..1], if n - 1 >= 0 { "+" } else { "-" }, (n - 1).abs())
+        format!("{}{rest}e{}{}", &digits[..1], if n > 0 { "+" } else { "-" }, (n - 1).abs())
     };
     if x < 0.0 {
         format!("-{body}")
@@ -116,6 +131,15 @@ fn number(x: f64) -> String {
 mod tests {
     use super::*;
     use serde_json::json;
+
+    #[test]
+    fn dates_are_taken_only_as_iso_dates() {
+        assert_eq!(iso_date("2026-03-01").as_deref(), Some("2026-03-01"));
+        assert_eq!(iso_date(" 2026-03-01T10:00:00Z").as_deref(), Some("2026-03-01"));
+        for d in ["2026-13-01", "2026-3-1", "01/03/2026", "2026-03-01x", "", "2026-03"] {
+            assert_eq!(iso_date(d), None, "{d}");
+        }
+    }
 
     #[test]
     fn numbers_are_written_as_ecmascript_writes_them() {

@@ -14,7 +14,7 @@
 //! The identity fields follow ISCWSA's rules ([`super::canonical`]). Files of the earlier
 //! layout, with those keys under a top-level `x_drillcal`, are still read.
 
-use super::canonical::{content_hash, model_uuid, sha256_hex};
+use super::canonical::{content_hash, iso_date, model_uuid, sha256_hex};
 use super::model::{ErrorModel, Measured};
 use super::propagate::XCL_TORTUOSITY;
 use super::terms::{Propagation, Term, REV5_ID, REV5_LIBRARY};
@@ -34,17 +34,6 @@ pub const OWSG_REVISION_DATE: &str = "2020-10-08";
 
 /// drillcal's codes the library writes otherwise: (drillcal's, the library's).
 const ALIASES: [(&str, &str); 1] = [("XCLL", "XCLA")];
-
-/// `text` as an ISO date `YYYY-MM-DD` (also the date of a date-time), where it is one.
-pub fn iso_date(text: &str) -> Option<String> {
-    let d = text.trim().get(..10)?;
-    let b = d.as_bytes();
-    let digits = |r: std::ops::Range<usize>| r.clone().all(|i| b[i].is_ascii_digit()).then(|| d[r].parse::<u32>().ok()).flatten();
-    let (_, m, day) = (digits(0..4)?, digits(5..7)?, digits(8..10)?);
-    let rest = &text.trim()[10..];
-    (b[4] == b'-' && b[7] == b'-' && (1..=12).contains(&m) && (1..=31).contains(&day) && (rest.is_empty() || rest.starts_with('T')))
-        .then(|| d.to_string())
-}
 
 /// ISCWSA's `origin` of a model made from a file: its name (without the folders) and the
 /// SHA-256 of its bytes.
@@ -95,8 +84,11 @@ pub fn write(m: &ErrorModel) -> Value {
     // the engine's fixed parameters, as the OWSG models write them
     let tortuosity_deg_per_100ft = XCL_TORTUOSITY.to_degrees() * 30.48;
     let (date, dated) = match m.revision_date.as_deref().and_then(iso_date) {
-        Some(d) => (d, "its calibration's date"),
-        None => (OWSG_REVISION_DATE.to_string(), "no date known: OWSG set A Rev 5.1's date"),
+        Some(d) => (d, "revision_date is the date of the calibration (or of the model file read)"),
+        None => (
+            OWSG_REVISION_DATE.to_string(),
+            "no calibration date: revision_date is that of OWSG set A Rev 5.1, which the model is built on",
+        ),
     };
     let terms = Value::Array(terms);
     // a model made from no file (drillcal's own tables, a calibration given as data) names
@@ -111,7 +103,7 @@ pub fn write(m: &ErrorModel) -> Value {
             "long_name": m.long_name,
             "revision": "5",
             "revision_date": date,
-            "revision_comment": format!("written by drillcal {}; revision date: {dated}", crate::build::VERSION),
+            "revision_comment": format!("written by drillcal {}; {dated}", crate::build::VERSION),
             "source": "ISCWSA MWD Rev5 / OWSG set A (SPE 67616, SPE 90408, SPE 187249); sensor terms from the calibration where its drillcal:term tags say so",
             "tool_type": "Magnetic",
             "status": "candidate",
@@ -217,7 +209,19 @@ fn restore_term(m: &mut ErrorModel, k: usize, get: &dyn Fn(&str) -> Option<Strin
         "generic" => None,
         "calibration" | "msa" => {
             let need = |f: &str| number(f).ok_or_else(|| bad(f, "must be a number ≥ 0"));
-            Some(Measured { se: need("se")?, drift: need("drift")?, rev5: need("generic_value")?, msa: source == "msa" })
+            let s = Measured { se: need("se")?, drift: need("drift")?, rev5: need("generic_value")?, msa: source == "msa" };
+            // the magnitude is √(se² + drift²) (docs/MODEL.md §9): taken from the exact se and
+            // drift, so that the model reads back to the covariance it was written with; a
+            // magnitude that is not is refused rather than half-believed
+            let m2 = s.se.hypot(s.drift);
+            if (t.magnitude - m2).abs() > 1e-12 * m2.max(f64::MIN_POSITIVE) {
+                return Err(bad(
+                    "se",
+                    &format!("se {} and drift {} give {m2}, but the term's magnitude is {}", s.se, s.drift, t.magnitude),
+                ));
+            }
+            t.magnitude = m2;
+            Some(s)
         }
         other => return Err(bad("source", &format!("{other:?} is not calibration, msa or generic"))),
     };
@@ -257,15 +261,6 @@ fn restore_x_drillcal(x: &Value, m: &mut ErrorModel) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn dates_are_taken_only_as_iso_dates() {
-        assert_eq!(iso_date("2026-03-01").as_deref(), Some("2026-03-01"));
-        assert_eq!(iso_date(" 2026-03-01T10:00:00Z").as_deref(), Some("2026-03-01"));
-        for d in ["2026-13-01", "2026-3-1", "01/03/2026", "2026-03-01x", "", "2026-03"] {
-            assert_eq!(iso_date(d), None, "{d}");
-        }
-    }
 
     #[test]
     fn the_identity_is_reproducible_and_follows_the_content() {

@@ -81,7 +81,7 @@ impl ErrorModel {
     /// The model of the module a calibration describes (see the module docs).
     pub fn from_calibration(cal: &Calibration, previous: Option<&Calibration>, o: &UnitOptions) -> Result<ErrorModel> {
         let mut m = ErrorModel::rev5();
-        m.revision_date = cal.meta.get("date").and_then(|d| super::iscwsa_json::iso_date(d));
+        m.revision_date = cal.meta.get("date").and_then(|d| super::canonical::iso_date(d));
         m.short_name = match cal.meta.get("serial").or(cal.meta.get("module")) {
             Some(s) => format!("drillcal MWD {s}"),
             None => "drillcal MWD module".into(),
