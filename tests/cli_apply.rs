@@ -181,3 +181,21 @@ fn help_lists_every_default() {
     assert!(h.contains("[default: table]"), "{h}");
     assert!(ok(&["help"]).contains("apply") && ok(&["help"]).contains("compare"));
 }
+
+/// A WITSML survey's `magDeclUsed` is apply's declination where none is typed, named
+/// `WITSML`; a typed one wins.
+#[test]
+fn a_witsml_survey_s_declination_is_its_mag_decl_used() {
+    let p = dir("witsml");
+    let cal = calibration(&p, "7", "dual", "cal");
+    let survey = p("survey.csv");
+    ok(&["simulate", "--dip", "73", "--seed", "7", "--survey", "--shots", "5", "--out", &survey]);
+    let xml = p("survey.xml");
+    std::fs::write(&xml, ok(&["apply", &cal, &survey, "--declination", "2.25", "--format", "witsml"])).expect("write");
+    let csv = ok(&["apply", &cal, &xml, "--format", "csv"]);
+    assert!(csv.contains("# declination: 2.25 (WITSML), east positive"), "{csv}");
+    let json: Value = serde_json::from_str(&ok(&["apply", &cal, &xml, "--format", "json"])).expect("json");
+    assert_eq!((json["declination"]["deg"].as_f64(), json["declination"]["source"].as_str()), (Some(2.25), Some("WITSML")));
+    let typed: Value = serde_json::from_str(&ok(&["apply", &cal, &xml, "--declination", "-1", "--format", "json"])).expect("json");
+    assert_eq!(typed["declination"]["source"], "user");
+}

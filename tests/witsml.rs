@@ -6,6 +6,7 @@
 use drillcal::base::geometry::Orientation;
 use drillcal::base::rng::Rng;
 use drillcal::calibrate::{calibrate, Options};
+use drillcal::field::apply::qc::{Declination, DeclinationSource};
 use drillcal::field::apply::{apply, ApplyOptions};
 use drillcal::field::calfile;
 use drillcal::field::well::survey::{self, DepthUnit, HeaderOptions};
@@ -239,6 +240,17 @@ fn apply_reads_raw_data_as_the_csv_shots() {
             assert!(close(p.expect("p"), q.expect("q"), 1e-9), "{p:?} {q:?}");
         }
     }
+    // the file's magDeclUsed is apply's declination where none is given, its source named
+    let text = witsml::write(&t);
+    let dec = t.declination_deg.expect("valid.xml has magDeclUsed");
+    let w = witsml::apply_text(&cal, &text, &ApplyOptions::default()).expect("applies");
+    assert_eq!(w.declination, Some(Declination { deg: dec, source: DeclinationSource::Witsml }));
+    let csv = w.csv();
+    assert!(csv.contains("# declination: -4.5 (WITSML), east positive"), "{}", &csv[..csv.len().min(600)]);
+    let r0 = &w.rows[0];
+    assert!(close(r0.azimuth_true_deg.expect("true"), (r0.azimuth_deg.expect("azimuth") + dec).rem_euclid(360.0), 1e-12));
+    let typed = witsml::apply_text(&cal, &text, &ApplyOptions { declination_deg: Some(1.5), ..Default::default() }).expect("applies");
+    assert_eq!(typed.declination.map(|d| (d.deg, d.source)), Some((1.5, DeclinationSource::User)));
     // and apply's trajectory: magnetic without a declination, true with one
     let m = witsml::from_apply(&a, None).expect("trajectory");
     assert_eq!((m.north, m.declination_deg), (North::Magnetic, None));

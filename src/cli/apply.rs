@@ -29,7 +29,7 @@ pub struct Args {
     /// Reference gravity, in the accelerometer calibration's units [default: its field]
     #[arg(long)]
     reference_g: Option<f64>,
-    /// Declination (degrees, east positive) for the true azimuths, azimuth_true_deg = azimuth + declination [default: the file's declination line, else the World Magnetic Model with --lat/--lon]
+    /// Declination (degrees, east positive) for the true azimuths, azimuth_true_deg = azimuth + declination [default: the file's declination line or a WITSML file's magDeclUsed, else the World Magnetic Model with --lat/--lon]
     #[arg(long, allow_hyphen_values = true)]
     declination: Option<String>,
     #[command(flatten)]
@@ -68,12 +68,13 @@ pub fn run(a: Args) -> Result<(), String> {
     let mut file = open_file(&a.file)?;
     let len = super::io::file_len(&file);
     let head = std::io::BufRead::fill_buf(&mut file).map_err(|x| format!("{}: {x}", a.file))?;
-    let parsed = if witsml::is_witsml(&String::from_utf8_lossy(head)) {
+    // a WITSML survey: its readings, and its magDeclUsed as the declination where none is given
+    let (parsed, witsml_declination) = if witsml::is_witsml(&String::from_utf8_lossy(head)) {
         let t = witsml::read(&read_text(&a.file)?).map_err(|x| format!("{}: {x}", a.file))?;
         let samples = witsml::samples_for(&t, &cal, a.g_units.as_deref(), a.h_units.as_deref()).map_err(|x| format!("{}: {x}", a.file))?;
-        drillcal::intake::Parsed { samples, warnings: Vec::new(), declination: None }
+        (drillcal::intake::Parsed { samples, warnings: Vec::new(), declination: None }, Some(t.declination_deg))
     } else {
-        drillcal::intake::read(file, len).map_err(|x| format!("{}: {x}", a.file))?
+        (drillcal::intake::read(file, len).map_err(|x| format!("{}: {x}", a.file))?, None)
     };
     let place = a.place.place()?;
     let o = ApplyOptions {
@@ -102,7 +103,11 @@ pub fn run(a: Args) -> Result<(), String> {
             .map_err(|x| x.to_string())?,
         ..Default::default()
     };
-    let r = apply_parsed(&cal, parsed, &o).map_err(|x| match x {
+    let applied = match witsml_declination {
+        Some(d) => drillcal::field::apply::apply_witsml(&cal, &parsed.samples, &o, d),
+        None => apply_parsed(&cal, parsed, &o),
+    };
+    let r = applied.map_err(|x| match x {
         drillcal::Error::Csv { .. } => format!("{}: {x}", a.file),
         other => super::io::error_line(&other),
     })?;

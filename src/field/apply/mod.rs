@@ -201,7 +201,7 @@ pub fn apply_csv(cal: &Calibration, text: &str, o: &ApplyOptions) -> Result<Appl
 
 /// Applies the calibration to a file read by [`crate::intake`] (its warnings first).
 pub fn apply_parsed(cal: &Calibration, parsed: crate::intake::Parsed, o: &ApplyOptions) -> Result<ApplyReport> {
-    let mut r = apply_with(cal, &parsed.samples, o, parsed.declination.as_ref())?;
+    let mut r = apply_with(cal, &parsed.samples, o, parsed.declination.as_ref(), None)?;
     r.warnings.splice(0..0, parsed.warnings); // how the file was read comes first
     Ok(r)
 }
@@ -247,11 +247,24 @@ fn triad<'a>(s: &'a Samples, cal: &'a Calibration, sensor: Sensor, notes: &mut V
 /// Applies a calibration to parsed readings (see the module docs): the triads used, their
 /// units, the reference and limits, the rows, what the rows say together, the correction.
 pub fn apply(cal: &Calibration, s: &Samples, o: &ApplyOptions) -> Result<ApplyReport> {
-    apply_with(cal, s, o, None)
+    apply_with(cal, s, o, None, None)
 }
 
-/// [`apply`] with the file's `declination` header line, if any (its line and text).
-fn apply_with(cal: &Calibration, s: &Samples, o: &ApplyOptions, header_declination: Option<&(usize, String)>) -> Result<ApplyReport> {
+/// [`apply`] to a WITSML survey's readings with its `magDeclUsed` (degrees, east positive),
+/// if it has one: the declination where none is given (its source `WITSML`).
+pub fn apply_witsml(cal: &Calibration, s: &Samples, o: &ApplyOptions, mag_decl_used: Option<f64>) -> Result<ApplyReport> {
+    apply_with(cal, s, o, None, mag_decl_used)
+}
+
+/// [`apply`] with the file's `declination` header line, if any (its line and text), or a
+/// WITSML file's `magDeclUsed`.
+fn apply_with(
+    cal: &Calibration,
+    s: &Samples,
+    o: &ApplyOptions,
+    header_declination: Option<&(usize, String)>,
+    witsml_declination: Option<f64>,
+) -> Result<ApplyReport> {
     check_columns(s)?;
     let mut notes = Vec::new();
     let triads = triads(cal, s, o, &mut notes)?;
@@ -270,7 +283,7 @@ fn apply_with(cal: &Calibration, s: &Samples, o: &ApplyOptions, header_declinati
     } else if predicted && (triads.g.is_some() && triads.noise_g.is_none() || triads.h.is_some() && triads.noise_h.is_none()) {
         notes.push(Warning::PredictionWithoutNoise);
     }
-    let declination = qc::declination(o.declination_deg, header_declination, &basis.reference)?;
+    let declination = qc::declination(o.declination_deg, header_declination, witsml_declination, &basis.reference)?;
     let mut correction = correct::run(o, s, &checked.rows, &triads, &basis)?;
     if let Some(d) = declination {
         let true_north = |az: Option<f64>| az.map(|a| crate::base::geometry::modulo(a + d.deg, 360.0));

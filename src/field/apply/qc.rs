@@ -77,7 +77,8 @@ pub struct Declination {
     pub source: DeclinationSource,
 }
 
-/// Where the declination came from, in the order one wins over the next.
+/// Where the declination came from: the user's wins over the file's (a CSV header line or a
+/// WITSML survey's `magDeclUsed`), which wins over the World Magnetic Model's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub enum DeclinationSource {
@@ -90,6 +91,9 @@ pub enum DeclinationSource {
     /// The World Magnetic Model at the survey's place and date.
     #[serde(rename = "WMM")]
     Wmm,
+    /// The WITSML trajectory's `magDeclUsed` (the declination the survey was reported with).
+    #[serde(rename = "WITSML")]
+    Witsml,
 }
 
 impl DeclinationSource {
@@ -99,17 +103,26 @@ impl DeclinationSource {
             DeclinationSource::User => "user",
             DeclinationSource::Header => "header",
             DeclinationSource::Wmm => "WMM",
+            DeclinationSource::Witsml => "WITSML",
         }
     }
     /// The source a word names (the CSV's header line read back).
     pub fn from_word(word: &str) -> Option<Self> {
-        [DeclinationSource::User, DeclinationSource::Header, DeclinationSource::Wmm].into_iter().find(|s| s.word() == word)
+        [DeclinationSource::User, DeclinationSource::Header, DeclinationSource::Wmm, DeclinationSource::Witsml]
+            .into_iter()
+            .find(|s| s.word() == word)
     }
 }
 
 /// The declination: the user's, else the survey file's header line (`header`: its line
-/// and text), else the World Magnetic Model's at the reference's place; `None` without any.
-pub fn declination(given: Option<f64>, header: Option<&(usize, String)>, r: &Reference) -> Result<Option<Declination>> {
+/// and text) or a WITSML survey's `magDeclUsed` (`witsml`, degrees), else the World Magnetic
+/// Model's at the reference's place; `None` without any.
+pub fn declination(
+    given: Option<f64>,
+    header: Option<&(usize, String)>,
+    witsml: Option<f64>,
+    r: &Reference,
+) -> Result<Option<Declination>> {
     let check = |d: f64, e: Error| if d.is_finite() && (-180.0..=180.0).contains(&d) { Ok(d) } else { Err(e) };
     if let Some(d) = given {
         let d = check(d, Error::input(Parameter::Declination, format!("must be between -180° and 180°, got {d}")))?;
@@ -119,6 +132,13 @@ pub fn declination(given: Option<f64>, header: Option<&(usize, String)>, r: &Ref
         let bad = || Error::csv(*line, Some(2), Some("declination"), format!("cannot read {text:?} as a declination in degrees"));
         let d = crate::base::dip::parse_angle(text, Parameter::Declination).map_err(|_| bad())?;
         return Ok(Some(Declination { deg: check(d, bad())?, source: DeclinationSource::Header }));
+    }
+    if let Some(d) = witsml {
+        let d = check(
+            d,
+            Error::input(Parameter::Declination, format!("the WITSML file's magDeclUsed must be between -180° and 180°, got {d}")),
+        )?;
+        return Ok(Some(Declination { deg: d, source: DeclinationSource::Witsml }));
     }
     Ok(r.wmm.as_ref().map(|w| Declination { deg: w.field.declination_deg, source: DeclinationSource::Wmm }))
 }

@@ -71,8 +71,9 @@ pub fn parse_survey(text: &str, o: &HeaderOptions) -> Result<Survey> {
 /// units as `o` gives them) or a CSV ([`crate::field::apply::apply_csv`]).
 pub fn apply_text(cal: &Calibration, text: &str, o: &ApplyOptions) -> Result<ApplyReport> {
     if super::is_witsml(text) {
-        let s = samples_for(&super::read(text)?, cal, o.g_units.as_deref(), o.h_units.as_deref())?;
-        crate::field::apply::apply(cal, &s, o)
+        let t = super::read(text)?;
+        let s = samples_for(&t, cal, o.g_units.as_deref(), o.h_units.as_deref())?;
+        crate::field::apply::apply_witsml(cal, &s, o, t.declination_deg)
     } else {
         crate::field::apply::apply_csv(cal, text, o)
     }
