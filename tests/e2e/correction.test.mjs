@@ -160,4 +160,40 @@ describe('survey correction in the Check view', () => {
     await page.dispatchEvent('#chk-sig-f', 'change');
     assert.deepEqual(problems, []);
   });
+
+  it('takes the reference model for the correction’s σ, as the core’s table gives it', async () => {
+    await page.waitForFunction(() => document.querySelector('#chk-error').textContent === '', null, { timeout: 30000 });
+    await page.selectOption('#chk-reference', 'ifr1');
+    await page.waitForFunction(
+      () => document.querySelector('#chk-correction-summary').textContent.includes('Reference σ (IFR1)'),
+      null,
+      { timeout: 60000 },
+    );
+    // the σ fields are emptied: the model's σ, not the typed ones, reach the core
+    for (const id of ['#chk-sig-f', '#chk-sig-dip', '#chk-sig-f-random', '#chk-sig-dip-random'])
+      assert.equal(await page.inputValue(id), '', id);
+    const want = await core('applyCsv', ex.calibration, ex.survey_csv, {
+      correct: 'msa',
+      reference_model: 'ifr1',
+      weak_azimuth_deg: 1,
+    });
+    const typed = await core('applyCsv', ex.calibration, ex.survey_csv, { correct: 'msa', reference_sigma: SIGMA });
+    assert.equal(want.reference_model, 'ifr1');
+    assert.notDeepEqual(want.correction.reference_sigma, typed.correction.reference_sigma);
+    const q = want.correction.qc;
+    const summary = await page.textContent('#chk-correction-summary');
+    assert.ok(summary.includes(`QC after${q.shots_passed} of ${want.rows.length} shots pass; ${q.weak} weak`), summary);
+    const json = JSON.parse((await read('#chk-corrected-json')).text);
+    assert.equal(json.reference_model, 'ifr1');
+    assert.deepEqual(json.correction.reference_sigma, want.correction.reference_sigma);
+    // HDGM has no field and dip σ in the OWSG models: the core says so
+    await page.selectOption('#chk-reference', 'hdgm');
+    await page.waitForFunction(() => document.querySelector('#chk-error').textContent !== '', null, { timeout: 30000 });
+    assert.match(await page.textContent('#chk-error'), /no total field and dip σ for hdgm/);
+    // none again: the typed σ are back
+    await page.selectOption('#chk-reference', '');
+    await page.waitForFunction(() => document.querySelector('#chk-error').textContent === '', null, { timeout: 30000 });
+    assert.equal(await page.inputValue('#chk-sig-f'), '130');
+    assert.deepEqual(problems, []);
+  });
 });

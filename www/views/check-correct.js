@@ -16,11 +16,25 @@ const SIGMA_KEYS = [
   ['dip_random', '#chk-sig-dip-random'],
 ];
 
-/** The correction options of the controls: {} for none, else `correct`, `reference_sigma`, `weak_azimuth_deg`. */
+/**
+ * A reference model chosen: its σ come from the core's table, so the σ fields are emptied (a
+ * value typed then replaces the model's); none chosen: the fields' own values again.
+ */
+export function referenceModelChanged() {
+  const model = /** @type {HTMLSelectElement} */ ($('#chk-reference')).value;
+  for (const [, id] of SIGMA_KEYS) {
+    const input = /** @type {HTMLInputElement} */ ($(id));
+    input.value = model ? '' : input.defaultValue;
+    input.placeholder = model ? 'the model’s' : '';
+  }
+}
+
+/** The correction options of the controls: {} for none, else `correct`, `reference_model`, `reference_sigma`, `weak_azimuth_deg`. */
 export function correctionOptions() {
   const mode = /** @type {HTMLInputElement} */ (document.querySelector('input[name="chk-correct"]:checked'))?.value;
   $('#chk-sigma-fields').hidden = !mode;
   if (!mode) return {};
+  const reference_model = /** @type {HTMLSelectElement} */ ($('#chk-reference')).value;
   const reference_sigma = {};
   for (const [k, id] of SIGMA_KEYS) {
     const v = $(id).value.trim();
@@ -29,7 +43,9 @@ export function correctionOptions() {
   const weak = $('#chk-weak').value.trim();
   return {
     correct: mode,
-    reference_sigma,
+    ...(reference_model ? { reference_model } : {}),
+    // none typed: the model's σ (or the default), and HDGM, which has none, is refused by the core
+    ...(Object.keys(reference_sigma).length ? { reference_sigma } : {}),
     ...(weak === '' ? {} : { weak_azimuth_deg: Number(weak) }),
     csv: true,
     witsml: true,
@@ -176,7 +192,7 @@ export function renderCorrection(r, names) {
     ],
     ['QC after', `${q.shots_passed} of ${n} shots pass; ${q.weak} weak (σ above ${plain(c.weak_azimuth_deg)}°)`],
     [
-      'Reference σ',
+      r.reference_model ? `Reference σ (${r.reference_model.toUpperCase()})` : 'Reference σ',
       `field ${termValue('f', s.f, hUnit)} per run, ${termValue('f', s.f_random, hUnit)} per shot; dip ${deg(s.dip_deg, 2)} per run, ${deg(s.dip_random_deg, 2)} per shot`,
     ],
     ['Runs', c.runs.map((run) => `${esc(run.run)}: ${run.shots} shots, χ²/dof ${fixed(run.chi2_dof, 2)}`).join(' · ')],

@@ -5,7 +5,7 @@ import { download, verdictTag } from '../lib/download.js';
 import { NB, today } from '../lib/format.js';
 import { wireJumps } from '../lib/nav.js';
 import { fillCertificate, printCertificate } from './certificate.js';
-import { correctionOptions, wireCorrection } from './check-correct.js';
+import { correctionOptions, referenceModelChanged, wireCorrection } from './check-correct.js';
 import {
   apply,
   buttons,
@@ -150,6 +150,10 @@ export function wireInputs(view) {
   for (const r of $$('input[name="chk-cal"]')) r.addEventListener('change', () => choose(view));
   for (const r of $$('input[name="chk-ref"]')) r.addEventListener('change', () => refFields(view));
   for (const r of $$('input[name="chk-correct"]')) r.addEventListener('change', () => apply(view));
+  $('#chk-reference').addEventListener('change', () => {
+    referenceModelChanged();
+    apply(view);
+  });
   for (const id of ['#chk-sig-f', '#chk-sig-dip', '#chk-sig-f-random', '#chk-sig-dip-random', '#chk-weak']) {
     $(id).addEventListener('change', () => apply(view));
   }
