@@ -25,7 +25,7 @@ export function referenceModelChanged() {
   for (const [, id] of SIGMA_KEYS) {
     const input = /** @type {HTMLInputElement} */ ($(id));
     input.value = model ? '' : input.defaultValue;
-    input.placeholder = model ? 'the model’s' : '';
+    input.placeholder = model ? 'model' : '';
   }
 }
 
