@@ -282,3 +282,22 @@ fn mwd_srgm_from_iscwsas_files_is_the_rev5_model_on_example_well_1() {
         }
     }
 }
+
+/// ISCWSA's identities of its own files, recomputed by drillcal's canonical form: the
+/// Rev0 model of SPE 67616 and an SPE 90408 gyro example (the embedded OWSG models and the
+/// Rev5 library are checked in src/field/well/canonical.rs), and a model drillcal writes.
+#[test]
+fn iscwsa_s_hash_value_and_model_uuid_are_reproduced() {
+    use drillcal::field::well::canonical::{content_hash, model_uuid};
+    for text in [include_str!("data/owsg/MWD_Rev0.json"), include_str!("data/owsg/SPE90408_Ex1.json")] {
+        let v: serde_json::Value = serde_json::from_str(text).expect("json");
+        assert_eq!(Some(content_hash(&v).as_str()), v["hash_value"].as_str(), "{}", v["metadata"]["model_id"]);
+        let id = v["metadata"]["model_id"].as_str().unwrap_or("");
+        assert_eq!(Some(model_uuid(id).as_str()), v["metadata"]["model_uuid"].as_str(), "{id}");
+    }
+    let written = drillcal::field::well::iscwsa_json::write(&library::model("MWD+IFR1+AX").expect("model"));
+    assert_eq!(Some(content_hash(&written).as_str()), written["hash_value"].as_str());
+    let mut edited = written.clone();
+    edited["terms"][0]["magnitude"] = serde_json::Value::from(0.36);
+    assert_ne!(content_hash(&edited), content_hash(&written));
+}
