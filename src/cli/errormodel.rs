@@ -65,7 +65,7 @@ pub fn run(a: Args) -> Result<(), String> {
     // the model is made from the calibration file: ISCWSA's origin names it and its SHA-256
     m.origin = Some(iscwsa_json::file_origin(&a.calibration, cal_text.as_bytes()));
     match a.format {
-        Format::Json => print_json(&iscwsa_json::write(&m))?,
+        Format::Json => print_json(&drillcal::field::well::library::model_json(&m))?,
         Format::Ipm => print(&m.to_ipm().map_err(|x| super::io::error_line(&x))?),
         _ => print(&table(&m)), // table: the parser takes table, json and ipm only
     }

@@ -8,10 +8,10 @@ use crate::field::correct::reference_model::ReferenceModel;
 use crate::field::correct::Method;
 use crate::field::well::applied::{self, AppliedSurvey};
 use crate::field::well::family::{self, MsaTerms};
+use crate::field::well::library;
 use crate::field::well::model::ErrorModel;
 use crate::field::well::survey::{HeaderOptions, Survey};
 use crate::field::well::witsml;
-use crate::field::well::{iscwsa_json, library};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
@@ -84,7 +84,7 @@ pub fn error_model(cal: JsValue, previous: JsValue, options: JsValue) -> Result<
     };
     let o: UnitOptions = from_js(options, Parameter::Options)?;
     let m = ErrorModel::from_calibration(&c, p.as_ref(), &o).map_err(err)?;
-    to_js(&Out { json: iscwsa_json::write(&m), ipm: m.to_ipm().map_err(err)? })
+    to_js(&Out { json: library::model_json(&m), ipm: m.to_ipm().map_err(err)? })
 }
 
 /// `{json, ipm}` of the ISCWSA MWD Rev5 model.
@@ -96,7 +96,7 @@ pub fn rev5_model() -> Result<JsValue, Failure> {
         ipm: String,
     }
     let m = ErrorModel::rev5();
-    to_js(&Out { json: iscwsa_json::write(&m), ipm: m.to_ipm().map_err(err)? })
+    to_js(&Out { json: library::model_json(&m), ipm: m.to_ipm().map_err(err)? })
 }
 
 /// ISCWSA example well #1 as a survey CSV (header lines and stations): the panel's example.
@@ -205,7 +205,7 @@ pub fn well_side_by_side(survey_in: JsValue, cal: JsValue, previous: JsValue, op
             Ok(t) => (Some(t), None),
             Err(e) => (None, Some(e.to_string())),
         };
-        Model { json: iscwsa_json::write(m), ipm, ipm_error, notes: m.notes.clone(), bench_only: m.bench_only }
+        Model { json: library::model_json(m), ipm, ipm_error, notes: m.notes.clone(), bench_only: m.bench_only }
     };
     let trajectory = |u: &crate::field::well::Uncertainty| witsml::write(&witsml::from_uncertainty(u));
     to_js(&Out {

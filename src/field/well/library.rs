@@ -80,6 +80,18 @@ pub fn model(name_or_text: &str) -> Result<ErrorModel> {
     read(s)
 }
 
+/// A model as ISCWSA's model JSON: an embedded OWSG model as ISCWSA published it (its own
+/// identity, status and author) where `m` is that model unchanged — its short name, its
+/// terms, none measured —, else as drillcal writes it ([`super::iscwsa_json::write`]).
+pub fn model_json(m: &ErrorModel) -> Value {
+    let unchanged = |text: &str| read(text).is_ok_and(|g| g.short_name == m.short_name && g.terms == m.terms);
+    let published = match m.measured.iter().all(Option::is_none) {
+        true => OWSG.iter().find(|(_, t)| unchanged(t)).and_then(|(_, t)| serde_json::from_str(t).ok()),
+        false => None,
+    };
+    published.unwrap_or_else(|| super::iscwsa_json::write(m))
+}
+
 /// A model's `applicability.hor_ew_exclusion` in degrees (0 when it has none), by short name
 /// or text: the axial-corrected models do not apply within it of horizontal magnetic east /
 /// west.
@@ -223,6 +235,18 @@ mod tests {
         let ax = owsg("mwd+ifr1+ax").expect("AX").expect("AX");
         assert!(ax.terms.iter().any(|t| t.code == "MDI-CI" && t.weighting == Weighting::MDI));
         assert!(ax.terms.iter().any(|t| t.code == "XCLA" && t.weighting == Weighting::XCLL));
+    }
+
+    #[test]
+    fn an_unchanged_owsg_model_is_written_as_iscwsa_published_it() {
+        let m = model("MWD+IFR1+AX").expect("model");
+        let v = model_json(&m);
+        assert_eq!(v, serde_json::from_str::<Value>(OWSG[5].1).expect("json"));
+        assert_eq!(v["metadata"]["status"], "current");
+        let mut changed = m.clone();
+        changed.terms[0].magnitude = 0.36;
+        assert_eq!(model_json(&changed)["metadata"]["status"], "candidate");
+        assert_eq!(model_json(&ErrorModel::rev5())["metadata"]["author"], "drillcal");
     }
 
     #[test]
