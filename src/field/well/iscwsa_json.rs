@@ -162,14 +162,17 @@ pub fn restore(v: &Value, m: &mut ErrorModel) -> Result<()> {
         return Ok(());
     }
     let bad = |k: usize, msg: String| Error::input(Parameter::Model, format!("metadata.tags[{k}]: {msg}"));
-    if tags.first() != Some(&TAG_SCHEMA) {
-        return Err(bad(0, format!("drillcal's tags must start with {TAG_SCHEMA:?}")));
+    // the layout of the others, wherever a tool that kept the tags put it
+    if !tags.contains(&TAG_SCHEMA) {
+        return Err(bad(mine[0].0, format!("drillcal's tags without {TAG_SCHEMA:?}: a layout drillcal does not read")));
     }
     m.notes.clear();
     let mut tagged = vec![false; m.terms.len()];
-    for &(k, tag) in &mine[1..] {
+    for &(k, tag) in &mine {
         let (key, value) = tag.split_once('=').ok_or_else(|| bad(k, format!("{tag:?} is not key=value")))?;
         match key {
+            "schema" if tag == &TAG_SCHEMA[TAG.len()..] => {}
+            "schema" => return Err(bad(k, format!("{value:?} is not a layout drillcal reads"))),
             "bench_only" => m.bench_only = value.parse().map_err(|_| bad(k, format!("bench_only {value:?} is not true or false")))?,
             "note" => m.notes.push(value.to_string()),
             "term" => {
@@ -184,7 +187,7 @@ pub fn restore(v: &Value, m: &mut ErrorModel) -> Result<()> {
                 let get = |f: &str| pairs.iter().find(|(p, _)| *p == f).map(|(_, x)| *x);
                 restore_term(m, i, &|f| get(f).map(String::from), &|f, msg| bad(k, format!("term {code}: {f}: {msg}")))?;
             }
-            other => return Err(bad(k, format!("{other:?} is not a drillcal tag (bench_only, note, term)"))),
+            other => return Err(bad(k, format!("{other:?} is not a drillcal tag (schema, bench_only, note, term)"))),
         }
     }
     Ok(())
@@ -288,9 +291,13 @@ mod tests {
         let mut back = m.clone();
         let e = restore(&v, &mut back).expect_err("unknown term").to_string();
         assert!(e.contains("metadata.tags[1]") && e.contains("NOPE"), "{e}");
-        v["metadata"]["tags"] = json!(["drillcal:bench_only=true"]);
+        v["metadata"]["tags"] = json!(["Magnetic", "drillcal:bench_only=true"]);
         let e = restore(&v, &mut back).expect_err("no schema tag").to_string();
-        assert!(e.contains("metadata.tags[0]"), "{e}");
+        assert!(e.contains("metadata.tags[1]") && e.contains("without"), "{e}");
+        // the tags in another order, and others beside them, read as written
+        v["metadata"]["tags"] = json!(["Magnetic", "drillcal:bench_only=true", TAG_SCHEMA]);
+        restore(&v, &mut back).expect("reordered");
+        assert!(back.bench_only);
         v["metadata"]["tags"] = json!([TAG_SCHEMA, "drillcal:term=MBZ;source=calibration;se=x;drift=0;generic_value=70"]);
         let e = restore(&v, &mut back).expect_err("se").to_string();
         assert!(e.contains("term MBZ: se"), "{e}");
