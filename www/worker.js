@@ -61,6 +61,21 @@ async function surveyText(m, progress) {
   return readText(m.file, (fraction) => progress(fraction, 'reading'));
 }
 
+// a calibration's result with the unit of each triad's field, as the core finds it from the
+// field and the meta (`g_units`, `h_units`); a unit the meta spells wrong is left unnamed
+function withUnits(result) {
+  const r = result.report;
+  const unit = (letter, t) => {
+    if (!t) return null;
+    try {
+      return core.fieldUnit(letter, t.field, r.meta?.[`${letter}_units`]);
+    } catch {
+      return null;
+    }
+  };
+  return { ...result, units: { g: unit('g', r.accelerometer), h: unit('h', r.magnetometer) } };
+}
+
 const cancelled = new Set();
 class Cancelled extends Error {}
 // between chunks: lets a cancel message (or a short task) in, then checks for it
@@ -99,23 +114,24 @@ const TASKS = {
       common: worst.map((w) => w[2]),
     };
   },
-  // a CSV (m.file, a File, or m.text), or the example m.simulate describes; csv: the example's input
+  // a CSV (m.file, a File, or m.text), or the example m.simulate describes; csv: the example's
+  // input; units: what each triad's field is in (the core's fieldUnit)
   async calibrate(m, progress) {
     if (m.simulate) {
       progress(undefined, 'calibrating');
       const csv = core.simulate(m.simulate).csv;
-      return { report: core.calibrateCsv(csv, m.options), csv };
+      return withUnits({ report: core.calibrateCsv(csv, m.options), csv });
     }
     if (!m.file) {
       progress(undefined, 'calibrating');
-      return { report: core.calibrateCsv(m.text, m.options) };
+      return withUnits({ report: core.calibrateCsv(m.text, m.options) });
     }
     core.checkSize(m.file.size); // before reading any of it
     const stream = new core.CsvStream(m.file.size);
     try {
       await readInto(stream, m.file, (fraction) => progress(fraction, 'reading'));
       progress(undefined, 'calibrating');
-      return { report: stream.calibrate(m.options) };
+      return withUnits({ report: stream.calibrate(m.options) });
     } finally {
       stream.free(); // the reader's buffers go back to the wasm heap at once
     }

@@ -57,6 +57,19 @@ impl CsvStream {
     }
 }
 
+/// The unit of a triad calibrated to `field` (`sensor`: `g` or `h`; `unit`: what the
+/// report's meta says, `g_units` / `h_units`, if anything), as the core finds it
+/// (`base::units::resolve`): what the page names a triad's field-unit figures in.
+#[wasm_bindgen(js_name = fieldUnit)]
+pub fn field_unit(sensor: &str, field: f64, unit: Option<String>) -> Result<JsValue, Failure> {
+    let sensor = match sensor {
+        "g" => crate::base::params::Sensor::Accelerometer,
+        "h" => crate::base::params::Sensor::Magnetometer,
+        _ => return Err(Failure::Internal(format!("internal: no sensor {sensor:?} (g or h)"))),
+    };
+    to_js(&crate::base::units::resolve(sensor, field, None, unit.as_deref(), None).map_err(err)?)
+}
+
 #[derive(serde::Deserialize, Default)]
 #[serde(default)]
 struct SimulateOptionsJs {

@@ -86,6 +86,28 @@ describe('calibrate view', () => {
     await page.screenshot({ path: screenshotPath('calibrate-example'), fullPage: true });
   });
 
+  it('names the unit of the field beside the modulus figures: nT for H = 51000, relative to H = 1', async () => {
+    const axes = () =>
+      page.evaluate(async () => {
+        const { chartOf } = await import('./lib/chart.js');
+        return chartOf('cal-chart-modulus').axes.map((a) => a.label ?? '');
+      });
+    await setOptions({ h: '51000' });
+    await page.click('#cal-load-example');
+    await done();
+    let q = await page.textContent('#cal-quality');
+    assert.match(q, /\|h\| − H, RMS \(nT\)/);
+    assert.match(q, /\|g\| − G, RMS \(g\)/);
+    assert.deepEqual((await axes()).slice(1), ['|g| − G (g)', '|h| − H (nT)']);
+    await setOptions();
+    await page.click('#cal-load-example');
+    await done();
+    q = await page.textContent('#cal-quality');
+    assert.match(q, /\|h\| − H, RMS \(relative to H = 1\)/);
+    assert.doesNotMatch(q, /units of/);
+    assert.deepEqual((await axes()).slice(1), ['|g| − G (g)', '|h| − H (relative to H = 1)']);
+  });
+
   it('downloads the calibration JSON and the corrected CSV', async () => {
     const json = await read('#cal-download-json');
     assert.equal(json.name, 'drillcal-example-calibration.json');

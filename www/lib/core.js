@@ -19,6 +19,7 @@ import * as wasm from '../pkg/drillcal.js';
  * @typedef {import('../types/UnitOptions').UnitOptions} UnitOptions
  * @typedef {import('../types/CheckExample').CheckExample} CheckExample
  * @typedef {import('../types/FieldAt').FieldAt} FieldAt
+ * @typedef {import('../types/FieldUnit').FieldUnit} FieldUnit
  * @typedef {import('../types/Profile').Profile} Profile
  * @typedef {import('../types/Timing').Timing} Timing
  * @typedef {import('../types/DipSweep').DipSweep} DipSweep
@@ -96,6 +97,7 @@ import * as wasm from '../pkg/drillcal.js';
  * @property {(bytes: number) => void} checkSize
  * @property {(text: string, options?: CalibrationOptionsIn) => CalibrationReport} calibrateCsv
  * @property {new (size?: number) => CsvStream} CsvStream
+ * @property {(sensor: 'g' | 'h', field: number, unit?: string) => FieldUnit} fieldUnit
  * @property {(options?: SimulateOptions) => SimulationResult} simulate
  * @property {(cal: CalibrationIn, csv: string, options?: Input<ApplyOptions> & {csv?: boolean}) => AppliedResult} applyCsv
  * @property {(old: CalibrationIn, next: CalibrationIn) => CalibrationChange} compareCalibrations

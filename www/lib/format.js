@@ -44,6 +44,19 @@ export function withErr(v, se, unit = '') {
 
 export const seconds = (ms) =>
   ms < 1000 ? `${Math.max(1, Math.round(ms))}${NB}ms` : `${(ms / 1000).toFixed(2)}${NB}s`;
+/**
+ * What a triad's |v| − F figures are in, for a label: the unit the core finds for its field
+ * (fieldUnit: given in the meta, or inferred from F, such as nT for H = 48 500), else
+ * relative to F where F is 1 (normalized), else F's own unit, unnamed (`letter`: G or H).
+ * @param {{name: string, source: string} | null | undefined} unit
+ * @param {string} letter
+ * @param {number | null | undefined} field
+ */
+export function fieldUnitLabel(unit, letter, field) {
+  if (unit && unit.source !== 'unknown') return unit.name;
+  if (field === 1) return `relative to ${letter} = 1`;
+  return field == null ? `units of ${letter}` : `units of ${letter} = ${plain(field)}`;
+}
 export const plain = (v) => (Number.isFinite(v) ? String(+v.toPrecision(6)).replace('-', MINUS) : '—'); // 30, 2.5
 
 const GREEK = { phi: 'φ', theta: 'θ', psi: 'ψ' };

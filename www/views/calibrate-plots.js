@@ -3,7 +3,7 @@
 // in the legend) and are named under the chart.
 import { COLORS, drawChart, emptyChart } from '../lib/chart.js';
 import { $, $$ } from '../lib/dom.js';
-import { deg, esc, fixed, NB, sig } from '../lib/format.js';
+import { deg, esc, fieldUnitLabel, fixed, NB, sig } from '../lib/format.js';
 
 const ROLL_COLORS = [COLORS[0], COLORS[1], COLORS[2], '#8a5ac2', '#d08a1e', '#3a9ca6'];
 const LINE_INCRS = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5, 2e5, 5e5, 1e6];
@@ -22,8 +22,12 @@ const markers = (m, size, format) => ({
   marked: true, // every row drawn, however long the file (lib/chart.js)
 });
 
-/** Draws the check charts of report `r`. */
-export function drawQuality(r) {
+/**
+ * Draws the check charts of report `r`; `units`: what each triad's field is in (the
+ * worker's, from the core's fieldUnit), for the modulus chart's axes.
+ * @param {import('./calibrate-report.js').Units} [units]
+ */
+export function drawQuality(r, units) {
   const q = r.quality ?? {};
   const rows = q.rows ?? [];
   const dots = (size) => ({ show: rows.length <= 2000, size }); // per-point markers cost too much on big files
@@ -35,7 +39,7 @@ export function drawQuality(r) {
   // at a left-out row, the value of column k (else nothing): the ring's place
   const atOut = (k) => rows.map((w) => (w.excluded ? (w[k] ?? null) : null));
 
-  drawModulus(r, q, rows, lines, dots, xRow);
+  drawModulus(r, q, rows, lines, dots, xRow, units);
   drawResidual(r, q, rows, lines, dots, xRow);
   drawRoll(q, rows, lines);
 
@@ -182,9 +186,9 @@ function drawRoll(q, rows, lines) {
   });
 }
 
-// field modulus error per row, raw vs corrected: g against the left axis (units of G), h
-// against the right one (units of H), so that each has its own scale
-function drawModulus(r, q, rows, lines, dots, xRow) {
+// field modulus error per row, raw vs corrected: g against the left axis (in G's unit), h
+// against the right one (in H's), so that each has its own scale
+function drawModulus(r, q, rows, lines, dots, xRow, units) {
   const val = (_u, v) => (v == null ? '—' : sig(v, 3));
   const has = (k) => rows.some((w) => w[k] != null);
   const s = [];
@@ -221,9 +225,11 @@ function drawModulus(r, q, rows, lines, dots, xRow) {
   };
   ring('accelerometer', 'g_modulus_error', 'y', OUT.label);
   ring('magnetometer', 'h_modulus_error', hScale, `${OUT.label} (h)`);
+  const gUnit = fieldUnitLabel(units?.g, 'G', r.accelerometer?.field);
+  const hUnit = fieldUnitLabel(units?.h, 'H', r.magnetometer?.field);
   const axes = {
-    y: { label: g ? '|g| − G (units of G)' : '|h| − H (units of H)' },
-    ...(g && h ? { y2: { label: '|h| − H (units of H)' } } : {}),
+    y: { label: g ? `|g| − G (${gUnit})` : `|h| − H (${hUnit})` },
+    ...(g && h ? { y2: { label: `|h| − H (${hUnit})` } } : {}),
   };
   drawChart('cal-chart-modulus', {
     series: s,

@@ -1,7 +1,7 @@
 // The Calibrate view's report as text: source line, parameters ± standard error, quality
 // figures, the rows left out of the fit, roll groups and matrices. Formatting only.
 import { $ } from '../lib/dom.js';
-import { deg, esc, fixed, NB, paramHtml, sig, withErr } from '../lib/format.js';
+import { deg, esc, fieldUnitLabel, fixed, NB, paramHtml, sig, withErr } from '../lib/format.js';
 import { renderWarnings } from '../lib/warnings.js';
 
 const SENSORS = ['accelerometer', 'magnetometer'];
@@ -82,8 +82,13 @@ function parameters(r) {
     stat('unobservable', (t) => (t.unobservable?.length ? t.unobservable.map(esc).join(', ') : 'none'));
 }
 
-function quality(r) {
+/** @typedef {{g: import('../lib/core.js').FieldUnit | null, h: import('../lib/core.js').FieldUnit | null}} Units */
+
+/** @param {Units} [units] what each triad's field is in */
+function quality(r, units) {
   const q = r.quality ?? {};
+  const gUnit = fieldUnitLabel(units?.g, 'G', r.accelerometer?.field);
+  const hUnit = fieldUnitLabel(units?.h, 'H', r.magnetometer?.field);
   const out = r.excluded_rows ?? [];
   const kv = [
     ['Rows', r.rows],
@@ -94,11 +99,11 @@ function quality(r) {
     ['Dip used', deg(r.dip_used_deg, 2)],
     ['Dip from data', q.dip_mean_deg == null ? '—' : `${deg(q.dip_mean_deg, 2)} ± ${fixed(q.dip_std_deg, 2)}° (1σ)`],
     [
-      '|g| − G, RMS (units of G)',
+      `|g| − G, RMS (${esc(gUnit)})`,
       `${sig(q.g_modulus_error_rms, 3)} <span class="muted small">before calibration ${sig(q.g_modulus_error_raw_rms, 3)}</span>`,
     ],
     [
-      '|h| − H, RMS (units of H)',
+      `|h| − H, RMS (${esc(hUnit)})`,
       `${sig(q.h_modulus_error_rms, 3)} <span class="muted small">before calibration ${sig(q.h_modulus_error_raw_rms, 3)}</span>`,
     ],
     ['Roll-test inclination spread, max', deg(q.roll_inclination_spread_deg_max, 2)],
@@ -154,12 +159,13 @@ function tables(r) {
  * @param {import('../lib/core.js').CalibrationReport} r
  * @param {{name: string, exampleCsv?: string}} source
  * @param {number} ms
- * @param {{onApply?: (fix: {sensor: string, mapping: string}) => void}} [how]
+ * @param {{onApply?: (fix: {sensor: string, mapping: string}) => void, units?: Units}} [how]
+ *   units: what each triad's field is in (the worker's, from the core's fieldUnit)
  */
-export function renderReport(r, source, ms, { onApply } = {}) {
+export function renderReport(r, source, ms, { onApply, units } = {}) {
   sourceLine(r, source, ms);
   renderWarnings($('#cal-warnings'), r.warnings ?? [], { onApply });
   parameters(r);
-  quality(r);
+  quality(r, units);
   tables(r);
 }

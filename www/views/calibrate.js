@@ -158,7 +158,7 @@ async function finish(view, job, result) {
   await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
   if (view.job !== job) return;
   try {
-    show(view, result.report, source, performance.now() - job.t0);
+    show(view, result.report, source, performance.now() - job.t0, result.units);
   } catch (err) {
     return fail(view, `Cannot show the report: ${err.message}`);
   }
@@ -185,17 +185,17 @@ function applyMapping(view, { sensor, mapping }) {
   if (view.lastSource) run(view, view.lastSource);
 }
 
-function show(view, r, source, ms) {
+function show(view, r, source, ms, units) {
   view.lastReport = r;
   view.state?.set('calibration', r, 'calibrate');
   $('#cal-results').hidden = false;
   $('#cal-results').classList.remove('stale');
   const onApply = (suggested) => applyMapping(view, suggested);
-  renderReport(r, source, ms, { onApply });
+  renderReport(r, source, ms, { onApply, units });
   renderVerdict(verdictBox(), r.verdict, { onApply });
   $('#cal-download-example')?.addEventListener('click', () => download(`${baseName(view)}.csv`, source.exampleCsv));
   $('#cal-download-corrected').disabled = typeof r.corrected_csv !== 'string' && source.kind !== 'file';
-  drawQuality(r);
+  drawQuality(r, units);
   showTemperature(view, r);
   markDownloads(r);
   updateJumps($('#cal-jumps'));

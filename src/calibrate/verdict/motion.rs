@@ -128,7 +128,8 @@ pub fn test(s: &Samples, r: &Report) -> Vec<MotionTest> {
         return vec![];
     }
     let out: std::collections::HashSet<usize> = r.excluded_rows.iter().map(|e| e.line).collect();
-    let noise: Vec<f64> = triads.iter().map(|(_, raw, _)| repeat_noise(raw)).collect();
+    // each triad's passes over the rows on their own (natively side by side)
+    let noise: Vec<f64> = crate::base::blocks::each_of(n, &triads, |(_, raw, _)| repeat_noise(raw));
     // a dwell: readings within the noise of its first one, in every triad (one triad
     // moving is motion); comparing with the first, not the previous, lets slow drift end it
     let repeats_of = |start: usize, i: usize| {
@@ -140,7 +141,7 @@ pub fn test(s: &Samples, r: &Report) -> Vec<MotionTest> {
     let mut pairs = Vec::new();
     let (mut repeats, mut start) = (0, None);
     for i in 0..n {
-        if out.contains(&s.line(i)) {
+        if !out.is_empty() && out.contains(&s.line(i)) {
             start = None; // a row left out ends the dwell and pairs with nothing
             continue;
         }
@@ -153,16 +154,13 @@ pub fn test(s: &Samples, r: &Report) -> Vec<MotionTest> {
             None => start = Some(i),
         }
     }
-    triads
-        .iter()
-        .zip(&noise)
-        .map(|((sensor, raw, t), &sigma)| {
-            let e = modulus_residuals(raw, t, s.temp.as_deref());
-            let autocorrelation = if pairs.len() >= 2 { lag1(&e, &pairs) } else { 0.0 };
-            let limit = MOTION_Z / (pairs.len().max(1) as f64).sqrt();
-            MotionTest { sensor: *sensor, autocorrelation, pairs: pairs.len(), repeats, limit, noise: sigma }
-        })
-        .collect()
+    let with_noise: Vec<_> = triads.iter().zip(noise).collect();
+    crate::base::blocks::each_of(n, &with_noise, |((sensor, raw, t), sigma)| {
+        let e = modulus_residuals(raw, t, s.temp.as_deref());
+        let autocorrelation = if pairs.len() >= 2 { lag1(&e, &pairs) } else { 0.0 };
+        let limit = MOTION_Z / (pairs.len().max(1) as f64).sqrt();
+        MotionTest { sensor: *sensor, autocorrelation, pairs: pairs.len(), repeats, limit, noise: *sigma }
+    })
 }
 
 /// The motion reason, if some triad moved (the strongest).
