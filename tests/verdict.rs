@@ -228,7 +228,8 @@ fn limits_change_the_acceptance_reasons() {
 #[test]
 #[ignore = "about a minute in release: cargo test --release --test verdict -- --ignored false_alarms --nocapture"]
 fn false_alarms() {
-    let runs = 1000;
+    // fewer runs while developing: DRILLCAL_RUNS=200
+    let runs = std::env::var("DRILLCAL_RUNS").ok().and_then(|v| v.parse().ok()).unwrap_or(1000u64);
     let optimized = optimized_stations();
     let mut counts: std::collections::BTreeMap<(String, String), usize> = Default::default();
     let mut kinds = vec![];
@@ -270,6 +271,63 @@ fn false_alarms() {
         );
     }
     assert_eq!(counts.iter().filter(|((_, c), _)| c == "fail").map(|(_, n)| n).sum::<usize>(), 0);
+}
+
+/// The deletion test's statistic on clean runs (docs/MODEL.md §3.8): every row against the
+/// fit without it, in that fit's own noise estimate. Per kind: the share of row statistics
+/// (the larger of the two triads') beyond 3 and 4 σ against the stated tail, two triads'
+/// F(3, ν) with ν = 3·(n − 1) − 12; the share of runs whose largest statistic exceeds the
+/// limit (the family-wise rate the limit is set to: 1 %); that largest statistic's 99 %
+/// quantile against the limit. `cargo test --release --test verdict -- --ignored deletion
+/// --nocapture` (DRILLCAL_RUNS to change the 1,000).
+#[cfg(not(target_arch = "wasm32"))]
+#[test]
+#[ignore = "a measurement: cargo test --release --test verdict -- --ignored deletion --nocapture"]
+fn deletion_statistic_has_its_stated_distribution() {
+    use drillcal::base::distributions::studentized_tail;
+    let runs = std::env::var("DRILLCAL_RUNS").ok().and_then(|v| v.parse().ok()).unwrap_or(1000u64);
+    let optimized = optimized_stations();
+    println!("| run ({runs} each) | rows | beyond 3 σ (stated) | beyond 4 σ (stated) | runs beyond the limit | largest: 99 % quantile (limit) | untestable rows |");
+    println!("|---|---|---|---|---|---|---|");
+    for kind in ["common", "optimized", "dual"] {
+        let (mut over3, mut over4, mut count, mut beyond, mut maxima, mut limits, mut untestable, mut rows) =
+            (0, 0, 0usize, 0, vec![], vec![], 0, 0);
+        for seed in 1..=runs {
+            let s = match kind {
+                "optimized" => simulate_over(&clean("optimized", seed), &optimized).expect("sim").samples(),
+                k => simulate(&clean(k, seed)).expect("sim").samples(),
+            };
+            rows = s.len();
+            let o = Options { dip_deg: Some(73.0), ..Default::default() };
+            let tests = drillcal::calibrate::outliers::deletion_test(&s, &o, drillcal::calibrate::steps).expect("refits");
+            let max = tests.iter().filter_map(|t| t.0).fold(0.0, f64::max);
+            let limit = tests.iter().map(|t| t.1).fold(0.0, f64::max);
+            for t in tests.iter().filter_map(|t| t.0) {
+                over3 += usize::from(t > 3.0);
+                over4 += usize::from(t > 4.0);
+                count += 1;
+            }
+            untestable += tests.iter().filter(|t| t.0.is_none()).count();
+            beyond += usize::from(max > limit);
+            maxima.push(max);
+            limits.push(limit);
+        }
+        maxima.sort_by(f64::total_cmp);
+        limits.sort_by(f64::total_cmp);
+        let nu = 3.0 * (rows as f64 - 1.0) - 12.0;
+        let stated = |x: f64| 100.0 * (1.0 - (1.0 - studentized_tail(x, 3, nu)).powi(2));
+        let share = |k: usize| 100.0 * k as f64 / count.max(1) as f64;
+        let q99 = maxima[((0.99 * maxima.len() as f64) as usize).saturating_sub(1)];
+        println!(
+            "| {kind} | {rows} | {:.2} % ({:.2} %) | {:.3} % ({:.3} %) | {beyond} ({:.1} %) | {q99:.2} σ ({:.2} σ) | {untestable} |",
+            share(over3),
+            stated(3.0),
+            share(over4),
+            stated(4.0),
+            100.0 * beyond as f64 / runs as f64,
+            limits[limits.len() / 2]
+        );
+    }
 }
 
 /// The Wilson score interval (95 %) of a rate of `k` in `n`.

@@ -64,3 +64,18 @@ pub fn for_file(f: &FileShape) -> f64 {
     let dof = robust_sigma_efficiency(comps) * (comps as f64 - params as f64);
     limit_for(f.rows * per_row, dims, dof) / robust_sigma_mean(comps)
 }
+
+/// The limit for the fit without some rows, whose residuals are divided by the fit's own
+/// noise estimate σ̂ on `dof` degrees of freedom (§3.6): a row left out is independent of
+/// the rows that predict it and of σ̂, so its residual in σ̂ has the tail of
+/// [`studentized_tail`] (F(k, ν)), nothing to correct; Bonferroni over the `testable` rows'
+/// residuals (per row: a triad's, or the dip of the pair). ν is at most the residuals'
+/// rank, their components less the parameters, counting the repeats of a setting (angles
+/// and temperature, `settings` of them) once: they share what the model leaves there.
+pub fn for_refit(f: &FileShape, testable: usize, dof: f64, settings: usize) -> f64 {
+    let per_row = if f.angles { f.triads } else { f.triads + (f.triads == 2) as usize };
+    let dims = if f.angles { 3 } else { 1 };
+    let params = if f.triads == 0 { 0 } else { f.coefficients + if f.angles { 3 } else { 0 } };
+    let rank = (dims * f.used.min(settings)) as f64 - params as f64;
+    limit_for(testable * per_row, dims, dof.min(rank).max(1.0))
+}

@@ -40,6 +40,11 @@ const LEVERAGE_ROWS: usize = 20_000;
 /// A row whose leverage exceeds this cannot be checked: the fit rests on it alone, and
 /// an error there is absorbed instead of showing in its residual.
 pub const MAX_LEVERAGE: f64 = 0.9;
+/// A row left out of a fit cannot be checked by it where its prediction spreads more than
+/// this in its own reading's noise, in some direction: `h/(1 − h)` at `h` =
+/// [`MAX_LEVERAGE`], the spread a least-squares fit without a row of that leverage gives
+/// its prediction (docs/MODEL.md §3.8). The rows left do not determine what it should read.
+pub const MAX_PREDICTION_SPREAD: f64 = MAX_LEVERAGE / (1.0 - MAX_LEVERAGE);
 
 /// The test of every row: its largest residual in robust σ, and its leverage (the share
 /// of its own reading the fit absorbs; the largest over the triads).
@@ -57,15 +62,39 @@ pub struct Tested {
 /// (ascending indices into `all`; `None`: all of them) — its largest residual in robust σ
 /// (none where its leverage is beyond [`MAX_LEVERAGE`]) and the file's limit.
 pub fn test(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Tested {
-    let Residuals { stats, leverage, triads } = residuals::studentized(fit, all, used);
-    let limit = limit::for_file(&limit::FileShape {
+    let Residuals { stats, leverage, triads, dof } = residuals::studentized(fit, all, used);
+    let shape = limit::FileShape {
         rows: all.len(),
         used: used.map_or(all.len(), <[usize]>::len),
         triads: fit.triads.len(),
         coefficients: fit.triads.iter().map(|t| t.sf.theta.len()).max().unwrap_or(0),
         angles: all.angles.is_some(),
-    });
+    };
+    let limit = match dof {
+        Some(dof) => {
+            let settings = used.map_or(all.len(), |u| distinct_settings(all, u));
+            limit::for_refit(&shape, stats.iter().filter(|t| t.is_some()).count(), dof, settings)
+        }
+        None => limit::for_file(&shape),
+    };
     Tested { stats, leverage, limit, triads }
+}
+
+/// How many distinct settings (table angles and temperature) the rows `used` were read
+/// at: repeats of one share whatever residual the model leaves there (§3.8).
+fn distinct_settings(all: &Samples, used: &[usize]) -> usize {
+    let Some(angles) = &all.angles else { return used.len() };
+    let mut keys: Vec<[u64; 4]> = used
+        .iter()
+        .map(|&i| {
+            let a = angles[i];
+            let t = all.temp.as_ref().map_or(0.0, |t| t[i]);
+            [a[0].to_bits(), a[1].to_bits(), a[2].to_bits(), t.to_bits()]
+        })
+        .collect();
+    keys.sort_unstable();
+    keys.dedup();
+    keys.len()
 }
 
 impl Tested {
@@ -284,6 +313,15 @@ fn search<'a>(s: &'a Samples, o: &'a Options, fit_rows: FitRows, tested0: &Teste
             break;
         }
         let retested = test(&refit, s, Some(&used));
+        // a suspect the rows left do not predict (§3.8) cannot be told from a good reading
+        // the fit needs: said, not left out
+        if flagged && next.iter().any(|&i| retested.stats[i].is_none()) {
+            failed = Some(Warning::ExclusionFailed {
+                lines: lines(&next),
+                reason: "the other rows do not determine what it should read".into(),
+            });
+            break;
+        }
         if next.iter().all(|&i| retested.stats[i].is_none_or(|t| f64::from(t.sigma) <= retested.limit)) {
             break; // predicted by the fit without them, they are fine
         }
@@ -292,8 +330,23 @@ fn search<'a>(s: &'a Samples, o: &'a Options, fit_rows: FitRows, tested0: &Teste
     }
     match found {
         Some((fit, tested)) => Search::Found { excluded, fit: Box::new(fit), tested, failed },
-        None => Search::Nothing(None),
+        None => Search::Nothing(failed),
     }
+}
+
+/// Every row against the fit without it (docs/MODEL.md §3.8): its residual in the
+/// least-squares scale of the other rows (`None`: not testable) and the limit that test is
+/// held to. The search tests only its suspects so; this tests every row, one refit each,
+/// to check the statistic's distribution on clean files.
+pub fn deletion_test(s: &Samples, o: &Options, fit_rows: FitRows) -> Result<Vec<(Option<f64>, f64)>> {
+    (0..s.len())
+        .map(|i| {
+            let used: Vec<usize> = (0..s.len()).filter(|&j| j != i).collect();
+            let refit = fit_rows(Cow::Owned(s.subset(&used)), o)?;
+            let tested = test(&refit, s, Some(&used));
+            Ok((tested.stats[i].map(|t| f64::from(t.sigma)), tested.limit))
+        })
+        .collect()
 }
 
 /// Step 4: the fit to report and what the test did — the rows left out (or, kept by the

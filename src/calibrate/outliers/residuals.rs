@@ -26,6 +26,9 @@ pub struct Residuals {
     pub leverage: Vec<f32>,
     /// Each triad's terms, for the leave-one-out test (none without the leverage terms).
     pub triads: Vec<TriadTerms>,
+    /// For a fit on some rows: the degrees of freedom of its least-squares scale (the
+    /// fewest over the triads), which every residual is divided by.
+    pub dof: Option<f64>,
 }
 
 /// The residuals of every row of `all` against a fit made on the rows `used` (ascending
@@ -33,22 +36,24 @@ pub struct Residuals {
 /// fitted, whitened by `D·Dᵀ` alone above.
 pub fn studentized(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Residuals {
     let every: Vec<usize>;
-    let used = match used {
-        Some(u) => u,
+    let (used, some) = match used {
+        Some(u) => (u, true),
         None if all.len() > LEVERAGE_ROWS => return plain(fit, all, &Used::All(all.len())),
         None => {
             every = (0..all.len()).collect();
-            &every
+            (&every[..], false)
         }
     };
     if used.len() > LEVERAGE_ROWS {
         return plain(fit, all, &Used::Rows(used));
     }
-    with_leverage(fit, all, used)
+    with_leverage(fit, all, used, some)
 }
 
-/// [`studentized`] with the leverage terms.
-fn with_leverage(fit: &Fit, all: &Samples, used: &[usize]) -> Residuals {
+/// [`studentized`] with the leverage terms; `some`: the fit left rows out, and is tested
+/// in its least-squares scale (§3.8) — the rows it left out are then tested as a fit
+/// without them predicts them, in a scale they took no part in.
+fn with_leverage(fit: &Fit, all: &Samples, used: &[usize], some: bool) -> Residuals {
     let n = all.len();
     let mut fitted = vec![u32::MAX; n];
     for (k, &i) in used.iter().enumerate() {
@@ -56,7 +61,7 @@ fn with_leverage(fit: &Fit, all: &Samples, used: &[usize]) -> Residuals {
     }
     let mut own = None;
     let expected = expected_for(fit, all, &mut own);
-    let mut out = Residuals { stats: vec![None; n], leverage: vec![0.0; n], triads: vec![] };
+    let mut out = Residuals { stats: vec![None; n], leverage: vec![0.0; n], triads: vec![], dof: None };
     let mut corrected: Vec<Option<Vec<Vector3<f64>>>> = vec![None, None];
     // each triad on its own (natively at the same time), then merged in order
     let one = |t: &Triad| {
@@ -67,12 +72,24 @@ fn with_leverage(fit: &Fit, all: &Samples, used: &[usize]) -> Residuals {
         let mut terms = TriadTerms::new(rows, tt.prop.as_ref().map(|p| &p.analysis.unit_cov), 1e-6 * tt.raw_scale());
         let w: Vec<Option<Vector3<f64>>> = (0..n).map(|i| terms.whitened(i)).collect();
         let k = |i: usize| terms.rows[i].k;
-        terms.sigma =
-            robust_sigma(used.iter().filter_map(|&i| Some((w[i]?, k(i)))).flat_map(|(w, k)| (0..k).map(move |c| w[c])), terms.floor);
+        // the fit's own noise estimate (§3.6): each step's residual sum of squares over its
+        // expected value, on the degrees of freedom it counts
+        let least_squares = tt
+            .prop
+            .filter(|p| some && p.analysis.sigma2.is_finite() && p.analysis.sigma2 > 0.0 && p.analysis.dof > 0.0)
+            .map(|p| (p.analysis.sigma2.sqrt().max(terms.floor), p.analysis.dof));
+        terms.sigma = match least_squares {
+            Some((sigma, _)) => sigma,
+            None => robust_sigma(used.iter().filter_map(|&i| Some((w[i]?, k(i)))).flat_map(|(w, k)| (0..k).map(move |c| w[c])), terms.floor),
+        };
+        let dof = least_squares.map(|(_, dof)| dof);
         let norms: Vec<Option<f64>> = w.iter().map(|wi| wi.map(|wi| wi.norm() / terms.sigma)).collect();
-        Some((t.sensor, terms, norms, (0..n).map(|i| tt.corrected(i)).collect::<Vec<_>>()))
+        Some((t.sensor, terms, norms, (0..n).map(|i| tt.corrected(i)).collect::<Vec<_>>(), dof))
     };
-    for (sensor, terms, norms, c) in crate::base::blocks::each_of(n, &fit.triads, one).into_iter().flatten() {
+    for (sensor, terms, norms, c, dof) in crate::base::blocks::each_of(n, &fit.triads, one).into_iter().flatten() {
+        if let Some(dof) = dof {
+            out.dof = Some(out.dof.map_or(dof, |d: f64| d.min(dof)));
+        }
         for (i, z) in norms.into_iter().enumerate() {
             out.leverage[i] = out.leverage[i].max(terms.rows[i].leverage() as f32);
             if let Some(z) = z {
@@ -141,7 +158,7 @@ fn plain(fit: &Fit, all: &Samples, used: &Used) -> Residuals {
     let n = all.len();
     let mut own = None;
     let expected = expected_for(fit, all, &mut own);
-    let mut out = Residuals { stats: vec![None; n], leverage: vec![], triads: vec![] };
+    let mut out = Residuals { stats: vec![None; n], leverage: vec![], triads: vec![], dof: None };
     let mut dips: Option<Vec<f64>> = None;
     let testers: Vec<TriadTest> =
         fit.triads.iter().filter_map(|t| Some(TriadTest::new(fit, t, all.triad(t.sensor)?, all.temp.as_deref(), used.len()))).collect();

@@ -4,7 +4,7 @@
 //! block (zero beyond k) and C's k rows in one slice: the test builds it for every row, and
 //! small dynamic matrices cost several times their arithmetic.
 
-use super::MAX_LEVERAGE;
+use super::{MAX_LEVERAGE, MAX_PREDICTION_SPREAD};
 use crate::base::stats::robust_sigma;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -26,15 +26,32 @@ pub(super) struct Terms {
     cuc: Matrix3<f64>,
     lev: f64,
     factor: Option<Matrix3<f64>>,
+    /// A row the fit did not use whose prediction the fit does not determine: the spread of
+    /// the prediction, in its own reading's noise, exceeds [`MAX_PREDICTION_SPREAD`] in some
+    /// direction (see [`TriadTerms::prepare`]).
+    undetermined: bool,
 }
 
 impl Terms {
     pub fn new(k: usize, rho: Vector3<f64>, d: Matrix3<f64>, c: Vec<f64>, l: Option<DMatrix<f64>>) -> Self {
-        Terms { k, rho, d, c, l, cl: Matrix3::zeros(), cuc: Matrix3::zeros(), lev: 0.0, factor: None }
+        Terms { k, rho, d, c, l, cl: Matrix3::zeros(), cuc: Matrix3::zeros(), lev: 0.0, factor: None, undetermined: false }
     }
     /// The share of an error in the row's own reading the fit absorbs, `1 − ‖D + C·L‖/‖D‖`.
     pub fn leverage(&self) -> f64 {
         self.lev
+    }
+    /// Whether the row can be tested: its leverage at most [`MAX_LEVERAGE`] and, for a row the
+    /// fit did not use, its prediction determined by the rows that were.
+    pub fn testable(&self) -> bool {
+        self.lev <= MAX_LEVERAGE && !self.undetermined
+    }
+    /// `G⁻¹·X·G⁻ᵀ` with `G·Gᵀ = D·Dᵀ` (the row's own reading noise), on the k×k block: a
+    /// covariance in units of that noise. `None` where D is degenerate.
+    fn in_own_noise(&self, x: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+        let g = pad(self.d * self.d.transpose(), self.k).cholesky()?.l();
+        let left = g.solve_lower_triangular(x)?;
+        let both = g.solve_lower_triangular(&left.transpose())?;
+        Some(Matrix3::from_fn(|r, s| if r < self.k && s < self.k { both[(r, s)] } else { 0.0 }))
     }
     fn c_row(&self, r: usize, m: usize) -> &[f64] {
         &self.c[r * m..(r + 1) * m]
@@ -89,12 +106,18 @@ impl TriadTerms {
             let own = t.d + t.cl;
             let var = own * own.transpose() + t.cuc - t.cl * t.cl.transpose();
             t.factor = pad(var, t.k).cholesky().map(|ch| ch.l());
+            // a row left out: its prediction's spread C·U·Cᵀ in its own noise; in least
+            // squares that is h/(1 − h) for a row of leverage h (§3.8), so the bound is the
+            // leverage bound's
+            if t.l.is_none() && !t.c.is_empty() {
+                t.undetermined = t.in_own_noise(&t.cuc).is_none_or(|s| s.symmetric_eigenvalues().max() > MAX_PREDICTION_SPREAD);
+            }
         }
     }
     /// Row i's residual whitened (its first k components), unless its leverage is too high.
     pub(super) fn whitened(&self, i: usize) -> Option<Vector3<f64>> {
         let t = &self.rows[i];
-        (t.leverage() <= MAX_LEVERAGE).then(|| whiten_by(&t.rho, t.factor.as_ref()))
+        t.testable().then(|| whiten_by(&t.rho, t.factor.as_ref()))
     }
     /// Row `k`'s residual as a fit without it would give it, to first order: the estimate
     /// moves by `−L_k·n_k` with `n_k` the reading error that explains `ρ_k`; every other
