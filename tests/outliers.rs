@@ -176,12 +176,11 @@ fn off_tests_nothing_and_fits_every_row() {
     let (off, keep) = (run(&s, 73.0, OutlierMode::Off), run(&s, 73.0, OutlierMode::Keep));
     assert!(off.excluded_rows.is_empty() && off.rows_used == 24);
     assert_eq!(off.gross_error_limit_sigma, None);
-    // the limit the rows were tested against (by the fit without the suspect: 23 rows):
-    // 5 σ in true σ, so a little more in the robust σ of their 69 components, which reads
-    // low by 1 − 0.88/69, and on ~47 degrees of freedom
+    // the limit the rows were tested against (by the fit without the suspect: 23 rows, in
+    // its own noise estimate on at most 3·23 − 12 = 57 degrees of freedom): F(3, 57) over
+    // 46 tests at 1 % asks for less than 5 σ, so 5
     let limit = keep.gross_error_limit_sigma.expect("tested");
-    let floor = 5.0 / drillcal::base::stats::robust_sigma_mean(69);
-    assert!(limit >= floor && limit < floor + 0.01, "{limit} against {floor}");
+    assert!(drillcal::calibrate::outliers::limit_for(46, 3, 57.0) == 5.0 && limit == 5.0, "{limit}");
     assert!(off.quality.rows.iter().all(|q| q.residual_sigma.is_none() && !q.excluded));
     assert!(!off
         .warnings

@@ -330,6 +330,19 @@ fn deletion_statistic_has_its_stated_distribution() {
     }
 }
 
+/// The deletion test names what it cannot test: in the 12-row common profile the row read
+/// alone at its setting (the others do not predict it), in the 24-row dual profile none.
+#[test]
+fn the_deletion_test_names_the_row_the_others_do_not_predict() {
+    let o = Options { dip_deg: Some(73.0), ..Default::default() };
+    for (profile, untestable) in [("common", 1), ("dual", 0)] {
+        let s = simulate(&clean(profile, 1)).expect("sim").samples();
+        let tests = drillcal::calibrate::outliers::deletion_test(&s, &o, drillcal::calibrate::steps).expect("refits");
+        assert_eq!(tests.iter().filter(|t| t.0.is_none()).count(), untestable, "{profile}: {tests:?}");
+        assert!(tests.iter().all(|t| t.0.is_none_or(|x| x < t.1)), "{profile}: a clean row beyond its limit: {tests:?}");
+    }
+}
+
 /// The Wilson score interval (95 %) of a rate of `k` in `n`.
 #[cfg(not(target_arch = "wasm32"))]
 fn wilson(k: usize, n: usize) -> (f64, f64) {

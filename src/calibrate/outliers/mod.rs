@@ -15,7 +15,10 @@
 //! `ρ_i ≈ (D + C·L_i)·n_i + C·Σ_{j≠i} L_j·n_j`, whose covariance whitens it (a row the fit
 //! did not use: `D·Dᵀ + C·U·Cᵀ`). Above 20,000 rows the terms in C are O(p/N) and left out.
 //! σ is robust (`robust_sigma`) over the whitened residuals of the rows fitted, floored at
-//! 10⁻⁶ of the field.
+//! 10⁻⁶ of the field: the screen. A fit without some rows (fewer than 200) is tested in its
+//! own noise estimate σ̂ instead, and a row stays out only by that deletion test — its
+//! residual as the fit without it predicts it, against F(k, ν) (§3.8); a row that fit does
+//! not predict cannot be tested, and is said so.
 
 mod limit;
 mod residuals;

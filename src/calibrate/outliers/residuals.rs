@@ -9,13 +9,19 @@ use crate::base::dual::Dual;
 use crate::base::geometry::dip;
 use crate::base::model::{ortho, x_align, z_align};
 use crate::base::samples::Samples;
-use crate::base::stats::{median, robust_sigma};
+use crate::base::stats::{median, robust_sigma, robust_sigma_mean};
 use crate::calibrate::expected::Expected;
 use crate::calibrate::fit::Fit;
 use crate::calibrate::triad::Triad;
 use crate::calibrate::uncertainty::Propagation;
 use nalgebra::{Matrix3, Vector3};
 use std::borrow::Cow;
+
+/// Below this many rows a fit on some rows is tested in its own noise estimate σ̂ (§3.6),
+/// whose distribution is known where a robust σ of few residuals is not; from this many on,
+/// in the robust σ, which many bad rows in the fit (a hand-moved module's) cannot inflate,
+/// and which is as good as σ̂ there (§3.8).
+const NOISE_SCALE_ROWS: usize = 200;
 
 /// Every row's residual in robust σ, and its leverage.
 #[derive(Debug, Clone, Default)]
@@ -37,7 +43,7 @@ pub struct Residuals {
 pub fn studentized(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Residuals {
     let every: Vec<usize>;
     let (used, some) = match used {
-        Some(u) => (u, true),
+        Some(u) => (u, u.len() < NOISE_SCALE_ROWS),
         None if all.len() > LEVERAGE_ROWS => return plain(fit, all, &Used::All(all.len())),
         None => {
             every = (0..all.len()).collect();
@@ -50,9 +56,10 @@ pub fn studentized(fit: &Fit, all: &Samples, used: Option<&[usize]>) -> Residual
     with_leverage(fit, all, used, some)
 }
 
-/// [`studentized`] with the leverage terms; `some`: the fit left rows out, and is tested
-/// in its least-squares scale (§3.8) — the rows it left out are then tested as a fit
-/// without them predicts them, in a scale they took no part in.
+/// [`studentized`] with the leverage terms; `some`: the fit left rows out (and has fewer
+/// than [`NOISE_SCALE_ROWS`]), and is tested in its own noise estimate σ̂ (§3.8) — the
+/// rows it left out are then tested as the fit without them predicts them, in a scale they
+/// took no part in.
 fn with_leverage(fit: &Fit, all: &Samples, used: &[usize], some: bool) -> Residuals {
     let n = all.len();
     let mut fitted = vec![u32::MAX; n];
@@ -78,9 +85,15 @@ fn with_leverage(fit: &Fit, all: &Samples, used: &[usize], some: bool) -> Residu
             .prop
             .filter(|p| some && p.analysis.sigma2.is_finite() && p.analysis.sigma2 > 0.0 && p.analysis.dof > 0.0)
             .map(|p| (p.analysis.sigma2.sqrt().max(terms.floor), p.analysis.dof));
+        let robust =
+            robust_sigma(used.iter().filter_map(|&i| Some((w[i]?, k(i)))).flat_map(|(w, k)| (0..k).map(move |c| w[c])), terms.floor);
+        // never below the spread the residuals themselves show (the robust σ, its small-sample
+        // bias taken out): where they carry what the steps' residuals do not — a residual
+        // per orientation — that is the scale a row must stand out from
+        let components = used.iter().filter(|&&i| w[i].is_some()).map(|&i| k(i)).sum();
         terms.sigma = match least_squares {
-            Some((sigma, _)) => sigma,
-            None => robust_sigma(used.iter().filter_map(|&i| Some((w[i]?, k(i)))).flat_map(|(w, k)| (0..k).map(move |c| w[c])), terms.floor),
+            Some((sigma, _)) => sigma.max(robust / robust_sigma_mean(components)),
+            None => robust,
         };
         let dof = least_squares.map(|(_, dof)| dof);
         let norms: Vec<Option<f64>> = w.iter().map(|wi| wi.map(|wi| wi.norm() / terms.sigma)).collect();
