@@ -85,16 +85,16 @@ mod tests {
     use super::*;
 
     /// The fit without one row of a 12-row profile with table angles: ν = 3·11 − 12 = 21
-    /// at most, 22 testable rows of 2 triads, so F(3, 21)'s level for 44 residuals (above 5);
+    /// at most, 12 testable rows of 2 triads, so F(3, 21)'s level for 24 residuals (5.28);
     /// a larger ν is capped there, and repeats of one setting count once.
     #[test]
     fn the_deletion_limit_is_f_on_the_rank() {
         let shape = FileShape { rows: 12, used: 11, triads: 2, coefficients: 9, angles: true };
-        let want = limit_for(22 * 2, 3, 21.0);
+        let want = limit_for(24, 3, 21.0);
         assert!(want > 5.2 && want < 5.4, "{want}");
-        assert_eq!(for_refit(&shape, 22, 60.0, 11), want);
-        assert_eq!(for_refit(&shape, 22, 15.0, 11), limit_for(44, 3, 15.0));
+        assert_eq!(for_refit(&shape, 12, 60.0, 11), want);
+        assert_eq!(for_refit(&shape, 12, 15.0, 11), limit_for(24, 3, 15.0));
         // 11 rows read at 7 settings: ν ≤ 3·7 − 12 = 9
-        assert_eq!(for_refit(&shape, 22, 60.0, 7), limit_for(44, 3, 9.0));
+        assert_eq!(for_refit(&shape, 12, 60.0, 7), limit_for(24, 3, 9.0));
     }
 }
