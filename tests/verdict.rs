@@ -406,7 +406,7 @@ fn files_of_a_failed_calibration_say_fail_first() {
 /// and the optimized profile (seeds 1–200 of the 1,000 measured in `false_alarms`). At the
 /// measured ~1.5 % the count is binomial with mean 3 and σ 1.7; at most 8 (4 %) holds with
 /// probability 99.6 % at that rate, and a rate of 6 % (the flat 5σ limit's) exceeds it
-/// with probability 90 %. Now: 3 (common) and 6 (optimized) of these 200.
+/// with probability 90 %. Over 1,000 runs each the rates are now 0.4 % and 0.5 % (docs/MODEL.md §3.8).
 #[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn small_files_rarely_go_to_review() {
