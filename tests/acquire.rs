@@ -306,7 +306,7 @@ fn bad_lines_of_every_kind_are_counted_and_named_and_nothing_is_lost() {
     text.extend_from_slice(b"\n1.5,0.2"); // the stream stops mid-line
     let (s, events) = session_of(&text, 101);
     let refused: Vec<(usize, &String)> =
-        events.iter().filter_map(|e| if let Event::Refused { line, message } = e { Some((*line, message)) } else { None }).collect();
+        events.iter().filter_map(|e| if let Event::Refused(r) = e { Some((r.line, &r.message)) } else { None }).collect();
     assert_eq!(refused.len(), 6, "{refused:?}");
     assert_eq!(s.snapshot().lines.refused, 6);
     let words: Vec<&str> = refused.iter().map(|r| r.1.as_str()).collect();
@@ -315,4 +315,15 @@ fn bad_lines_of_every_kind_are_counted_and_named_and_nothing_is_lost() {
     assert!(words.iter().any(|w| w.contains("\"abc\" is not a number")), "{words:?}");
     assert!(words.last().is_some_and(|w| w.contains("stopped in the middle")));
     assert_eq!(s.stations().len(), 24, "no station lost to a bad line");
+}
+
+/// Readings and refusals cross to the page as the acquisition gave them, in the shape the
+/// page reads: `{kind: "reading", t, g_norm, h_norm, rest}`, `{kind: "refused", line, message}`.
+#[test]
+fn events_keep_their_shape() {
+    use drillcal::acquire::{Refusal, Trace};
+    let r = serde_json::to_value(Event::Reading(Trace { t: 1.5, g_norm: 1.0, h_norm: 0.5, rest: true })).unwrap();
+    assert_eq!(r, serde_json::json!({"kind": "reading", "t": 1.5, "g_norm": 1.0, "h_norm": 0.5, "rest": true}));
+    let f = serde_json::to_value(Event::Refused(Refusal { line: 7, message: "3 fields".into() })).unwrap();
+    assert_eq!(f, serde_json::json!({"kind": "refused", "line": 7, "message": "3 fields"}));
 }

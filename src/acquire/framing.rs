@@ -21,8 +21,10 @@ pub struct Reading {
 }
 
 /// A line that is not a reading, and why.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Refusal {
+    /// Its line of the stream (1-based).
     pub line: usize,
     pub message: String,
 }

@@ -16,6 +16,7 @@ pub use list::read_list;
 pub use orientation::{check, read_orientation, WrongOrientation};
 
 use crate::base::error::{Error, Parameter, Result};
+use serde::Serialize;
 
 /// The options of an acquisition.
 #[derive(Debug, Clone)]
@@ -36,16 +37,23 @@ impl Default for AcquireOptions {
     }
 }
 
-/// What a chunk gave.
+/// A reading as the live trace shows it: its time (seconds), the moduli of g and h, and
+/// whether the module is at rest.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
+pub struct Trace {
+    pub t: f64,
+    pub g_norm: f64,
+    pub h_norm: f64,
+    pub rest: bool,
+}
+
+/// What a chunk gave. The session above passes readings and refusals on as they are
+/// ([`crate::live::Event`] carries the same [`Trace`] and [`Refusal`]).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Event {
-    /// A reading (its moduli and the rest state), at most ten a second.
-    Reading {
-        t: f64,
-        g_norm: f64,
-        h_norm: f64,
-        rest: bool,
-    },
+    /// A reading, at most ten a second.
+    Reading(Trace),
     Dwell(Dwell),
     Refused(Refusal),
 }
@@ -126,7 +134,7 @@ impl Acquisition {
                     let dwell = self.rest.push(r);
                     let rest = self.rest.at_rest();
                     if rest != self.last_rest || self.last_event.is_none_or(|l| t - l >= EVENT_INTERVAL_S || t < l) {
-                        out.push(Event::Reading { t, g_norm, h_norm, rest });
+                        out.push(Event::Reading(Trace { t, g_norm, h_norm, rest }));
                         self.last_event = Some(t);
                         self.last_rest = rest;
                     }

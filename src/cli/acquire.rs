@@ -118,7 +118,7 @@ impl Source {
 fn line(e: &Event, total: Option<usize>) -> Option<String> {
     let of = total.map_or(String::new(), |n| format!("/{n}"));
     Some(match e {
-        Event::Reading { .. } => return None,
+        Event::Reading(_) => return None,
         Event::Station { station: s } => format!(
             "station {}{of}: ai {} am {} ao {}, {} readings, spread g {:.2e} h {:.2e}",
             s.index + 1,
@@ -130,7 +130,7 @@ fn line(e: &Event, total: Option<usize>) -> Option<String> {
             s.spread_h
         ),
         Event::WrongOrientation { message, .. } => format!("not taken: {message}"),
-        Event::Refused { line, message } => format!("line {line} refused: {message}"),
+        Event::Refused(r) => format!("line {} refused: {}", r.line, r.message),
         Event::Calibrated { calibration: c } => format!(
             "calibration of {} stations: {}, worst σ {:.3e} (target {:.3e}, {})",
             c.stations, c.verdict, c.worst_sigma, c.target, c.limiting

@@ -9,6 +9,7 @@
 
 pub mod adaptive;
 pub mod calibration;
+pub mod demo;
 pub mod export;
 pub mod options;
 pub mod plan;
@@ -57,18 +58,14 @@ impl From<Orientation> for Angles {
     }
 }
 
-/// What happened, in order.
+/// What happened, in order. Readings and refusals are the acquisition's own
+/// ([`acquire::Trace`], [`acquire::Refusal`]), passed on as they came.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 #[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Event {
     /// A reading (at most ten a second): its moduli and the rest state.
-    Reading {
-        t: f64,
-        g_norm: f64,
-        h_norm: f64,
-        rest: bool,
-    },
+    Reading(acquire::Trace),
     Station {
         station: Station,
     },
@@ -78,10 +75,7 @@ pub enum Event {
         message: String,
     },
     /// A line that did not parse.
-    Refused {
-        line: usize,
-        message: String,
-    },
+    Refused(acquire::Refusal),
     Calibrated {
         calibration: Live,
     },
@@ -176,8 +170,8 @@ impl Session {
         let mut out = vec![];
         for e in events {
             match e {
-                acquire::Event::Reading { t, g_norm, h_norm, rest } => out.push(Event::Reading { t, g_norm, h_norm, rest }),
-                acquire::Event::Refused(r) => out.push(Event::Refused { line: r.line, message: r.message }),
+                acquire::Event::Reading(r) => out.push(Event::Reading(r)),
+                acquire::Event::Refused(r) => out.push(Event::Refused(r)),
                 acquire::Event::Dwell(d) => self.dwell(d, &mut out),
             }
         }

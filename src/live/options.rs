@@ -122,7 +122,8 @@ impl SessionOptions {
 /// The demo device's stream from the page's options (`profile`, `dip_deg`, `seed`,
 /// `dwell_s`, `rate_hz`, `wrong_every`, `vibration`, `noise`): the simulated module
 /// carried through the profile (a fixed one: adaptive mode asks as it goes, which a
-/// recorded stream cannot follow).
+/// recorded stream cannot follow: there the Demo device's operator follows the session,
+/// [`super::demo`]).
 pub fn demo_stream(v: &Value) -> Result<crate::simulate::stream::Stream> {
     let o = SessionOptions::from_data(v)?;
     let Some(list) = o.profile.orientations(o.dip_deg)? else {
@@ -131,10 +132,15 @@ pub fn demo_stream(v: &Value) -> Result<crate::simulate::stream::Stream> {
             "a recorded stream follows a fixed profile (dual, common, optimized or a list), not adaptive mode",
         ));
     };
+    crate::simulate::stream::stream(&stream_options(v, o.dip_deg), &list)
+}
+
+/// The simulated operator and module of the page's options (defaults where left out).
+pub fn stream_options(v: &Value, dip_deg: f64) -> crate::simulate::stream::StreamOptions {
     let num = |k: &str| v.get(k).and_then(Value::as_f64);
     let d = crate::simulate::stream::StreamOptions::default();
-    let s = crate::simulate::stream::StreamOptions {
-        dip_deg: o.dip_deg,
+    crate::simulate::stream::StreamOptions {
+        dip_deg,
         seed: num("seed").map_or(d.seed, |x| x.max(0.0) as u64),
         rate_hz: num("rate_hz").unwrap_or(d.rate_hz),
         dwell_s: num("dwell_s").unwrap_or(d.dwell_s),
@@ -142,8 +148,7 @@ pub fn demo_stream(v: &Value) -> Result<crate::simulate::stream::Stream> {
         vibration: num("vibration").unwrap_or(0.0),
         noise: num("noise").unwrap_or(d.noise),
         turn_rate_deg_s: d.turn_rate_deg_s,
-    };
-    crate::simulate::stream::stream(&s, &list)
+    }
 }
 
 #[cfg(test)]

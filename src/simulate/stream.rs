@@ -100,17 +100,12 @@ fn check(o: &StreamOptions) -> Result<()> {
 /// The stream of a random module (from the seed) carried through `stations`.
 pub fn stream(o: &StreamOptions, stations: &[Orientation]) -> Result<Stream> {
     let mut op = Operator::new(o)?;
-    let mut wrong = vec![];
-    for (i, s) in stations.iter().enumerate() {
-        if o.wrong_every.is_some_and(|n| (i + 1) % n == 0) {
-            op.set(&wrong_of(s));
-            wrong.push((i, wrong_of(s)));
-        }
-        op.set(s);
+    for s in stations {
+        op.ask(s);
     }
     op.set(&Orientation::new(0.0, 0.0, 0.0));
     let readings = op.readings();
-    let (text, accelerometer, magnetometer) = (op.take_text(), op.acc, op.mag);
+    let (text, accelerometer, magnetometer, wrong) = (op.take_text(), op.acc, op.mag, op.wrong);
     Ok(Stream { readings, text: format!("{HEADER}{text}"), accelerometer, magnetometer, stations: stations.to_vec(), wrong })
 }
 
@@ -118,7 +113,9 @@ pub fn stream(o: &StreamOptions, stations: &[Orientation]) -> Result<Stream> {
 pub const HEADER: &str = "t,gx,gy,gz,hx,hy,hz\n";
 
 /// The operator with the module on the table, for a session that asks as it goes
-/// (adaptive mode): each [`Operator::set`] turns the table to an orientation and dwells.
+/// (adaptive mode): each [`Operator::set`] turns the table to an orientation and dwells;
+/// [`Operator::ask`] is a station asked for (set wrong first every N-th time), and
+/// [`Operator::follow`] one asked for by a session that may ask again where the table stands.
 pub struct Operator {
     text: String,
     k: usize,
@@ -131,6 +128,11 @@ pub struct Operator {
     dwell_s: f64,
     turn_rate: f64,
     at: Orientation,
+    wrong_every: Option<usize>,
+    /// Stations asked for so far.
+    asked: usize,
+    /// The wrong orientations set (the index of the station they came before).
+    pub wrong: Vec<(usize, Orientation)>,
 }
 
 impl Operator {
@@ -152,7 +154,42 @@ impl Operator {
             dwell_s: o.dwell_s,
             turn_rate: o.turn_rate_deg_s,
             at: Orientation::new(0.0, 0.0, 0.0),
+            wrong_every: o.wrong_every,
+            asked: 0,
+            wrong: vec![],
         })
+    }
+
+    /// The next station asked for is `o`: every `wrong_every`-th one the table is first
+    /// set wrong ([`wrong_of`]) and dwells there, then set right.
+    pub fn ask(&mut self, o: &Orientation) {
+        if self.wrong_every.is_some_and(|n| (self.asked + 1) % n == 0) {
+            let w = wrong_of(o);
+            self.set(&w);
+            self.wrong.push((self.asked, w));
+        }
+        self.set(o);
+        self.asked += 1;
+    }
+
+    /// As [`Operator::ask`], for a session that asks as it goes: asked for the orientation
+    /// the table already stands in (a retake of the station just taken), the operator
+    /// turns away (to [`wrong_of`] it, without a dwell) and back, as a station is taken
+    /// again only after the module moved (docs/MODEL.md §10.1, "Taken once").
+    pub fn follow(&mut self, o: &Orientation) {
+        let here = self.at;
+        let d = |a: f64, b: f64| wrap_deg(a - b, 360.0).abs() < 1e-9;
+        if self.k > 0 && d(here.alpha_i_deg, o.alpha_i_deg) && d(here.alpha_m_deg, o.alpha_m_deg) && d(here.alpha_o_deg, o.alpha_o_deg) {
+            let away = wrong_of(o);
+            self.turn(&here, &away);
+            self.at = away;
+        }
+        self.ask(o);
+    }
+
+    /// Where the table stands.
+    pub fn at(&self) -> Orientation {
+        self.at
     }
 
     /// Turns the table to `o` and dwells there.
@@ -220,5 +257,31 @@ mod tests {
         assert!(s.text.starts_with("t,gx,gy,gz,hx,hy,hz\n0.000,"));
         assert_eq!(stream(&o, &list).unwrap().text, s.text, "seeded");
         assert!(stream(&StreamOptions { rate_hz: 0.0, ..o }, &list).is_err());
+    }
+
+    #[test]
+    fn an_operator_asked_as_it_goes_writes_what_the_stream_writes() {
+        let list = [Orientation::new(0.0, 90.0, 0.0), Orientation::new(180.0, 90.0, 0.0), Orientation::new(90.0, 45.0, 30.0)];
+        let o = StreamOptions { wrong_every: Some(2), ..Default::default() };
+        let mut op = Operator::new(&o).unwrap();
+        let mut text = String::from(HEADER);
+        for s in &list {
+            op.follow(s);
+            text.push_str(&op.take_text());
+        }
+        op.set(&Orientation::new(0.0, 0.0, 0.0));
+        text.push_str(&op.take_text());
+        let s = stream(&o, &list).unwrap();
+        assert_eq!(text, s.text);
+        assert_eq!(op.wrong, s.wrong);
+        // asked again where it stands: it turns away and back, then dwells
+        let mut op = Operator::new(&StreamOptions::default()).unwrap();
+        op.follow(&list[0]);
+        let first = op.readings();
+        op.follow(&list[0]);
+        let turns = op.readings() - first - 60;
+        assert_eq!(op.at(), list[0]);
+        // 45° away and back at 30°/s and 20 Hz: two turns of 30 steps, 29 lines each
+        assert_eq!(turns, 58);
     }
 }

@@ -1,9 +1,11 @@
 //! The Acquire view's door to the live session ([`crate::live`]): the session as a JS
-//! object whose methods translate (options and results as plain objects), and the demo
-//! device's stream. The page stores each chunk (its raw log) before it pushes it.
+//! object whose methods translate (options and results as plain objects), and the Demo
+//! device (its stream, or its operator who follows an adaptive session). The page stores each chunk (its raw log) before it pushes it.
 
 use super::{err, to_js, Failure};
 use crate::base::error::Parameter;
+use crate::base::geometry::Orientation;
+use crate::live::demo::Demo;
 use crate::live::{Session, SessionOptions};
 use wasm_bindgen::prelude::*;
 
@@ -63,4 +65,39 @@ impl AcquireSession {
 #[wasm_bindgen]
 pub fn simulate_stream(options: JsValue) -> Result<String, Failure> {
     Ok(crate::live::options::demo_stream(&value(options)?).map_err(err)?.text)
+}
+
+/// The Demo device as the page's worker plays it ([`crate::live::demo`]): `new
+/// DemoDevice({profile, dip_deg, seed, …, asked?})`, `start()` the text to send now,
+/// `follows` whether the operator then waits for `go(stations, ai, am, ao)` (the session's
+/// next orientation, handed on as the operator reads it; "" when asked already), `asked()`
+/// what it was asked (the page keeps it with the session, to rebuild the device).
+#[wasm_bindgen]
+pub struct DemoDevice {
+    inner: Demo,
+}
+
+#[wasm_bindgen]
+impl DemoDevice {
+    #[wasm_bindgen(constructor)]
+    pub fn new(options: JsValue) -> Result<DemoDevice, Failure> {
+        Ok(DemoDevice { inner: Demo::new(&value(options)?).map_err(err)? })
+    }
+
+    pub fn start(&mut self) -> String {
+        self.inner.start()
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn follows(&self) -> bool {
+        self.inner.follows()
+    }
+
+    pub fn go(&mut self, stations: usize, ai: f64, am: f64, ao: f64) -> String {
+        self.inner.go(stations, Orientation::new(ai, am, ao))
+    }
+
+    pub fn asked(&self) -> Result<JsValue, Failure> {
+        to_js(&self.inner.asked())
+    }
 }
