@@ -13,7 +13,9 @@ use drillcal::base::geometry::Orientation;
 use drillcal::base::information::{normal_equations, worst_sf_std};
 use drillcal::base::params::{Step, NOMINAL_SF};
 use drillcal::calibrate::{calibrate, Options};
-use drillcal::design::adaptive::{candidates, dual_target, first_set, predicted_worst, propose, AdaptiveOptions, Candidates};
+use drillcal::design::adaptive::{
+    candidates, dual_target, dual_worst, first_set, predicted_worst, propose, propose_next, AdaptiveOptions, Candidates,
+};
 use drillcal::design::optimize::stds;
 use drillcal::profile::{Profile, Timing};
 use drillcal::simulate::{read_module, ErrorSizes, Rng, SimOptions, TriadTruth};
@@ -140,6 +142,14 @@ fn done_fires_at_the_target() {
     let p = propose(&dual(dip), None, &o).expect("propose");
     assert!(p.done && p.next.is_none());
     assert_eq!(p.worst_now, Some(p.target));
+    // a session that stops by its calibration's σ asks for the best next station anyway
+    let q = propose_next(&dual(dip), None, &o).expect("propose");
+    assert!(!q.done && q.next.is_some() && q.worst_after < p.target);
+    // the target per triad: the larger of the two, each at its own noise
+    let [g, h] = dual_worst(dip).expect("dual");
+    assert_eq!(g.max(h), p.target);
+    let t = dual_target(&AdaptiveOptions { noise_g: 2.0, noise_h: 0.5, ..o }).expect("target");
+    assert_eq!(t, (2.0 * g).max(0.5 * h));
 }
 
 /// The estimate enters through the module's shape only: in raw units 50,000 times the
@@ -189,12 +199,14 @@ const NOISE: f64 = 1e-3;
 #[cfg(not(target_arch = "wasm32"))]
 type Sf = [[f64; 9]; 2];
 
-/// One simulated adaptive session: a seeded module read over the first set, calibrated,
-/// then each proposal read and the module recalibrated from every station so far, until
-/// the proposal says done (at most 40 stations). Returns the stations, the estimated and
-/// true sensor-frame parameters at the stop, and the predicted worst σ at the stop.
+/// One simulated adaptive session as the live session runs it (src/live): a seeded module
+/// read over the first set, calibrated, then each proposal read and the module recalibrated
+/// from every station so far, until the calibration's worst σ is at or below its target
+/// (the dual profile's worst σ at the calibration's own noise per triad; at most 40
+/// stations). Returns the stations, the estimated and true sensor-frame parameters at the
+/// stop, and the calibration's worst σ and target there.
 #[cfg(not(target_arch = "wasm32"))]
-fn session(dip: f64, seed: u64, o: &AdaptiveOptions) -> (Vec<Orientation>, Sf, Sf, f64) {
+fn session(dip: f64, seed: u64, o: &AdaptiveOptions) -> (Vec<Orientation>, Sf, Sf, f64, f64) {
     let mut rng = Rng::new(0xada_0000 + seed);
     let acc = TriadTruth::random(&mut rng, &ErrorSizes::default(), NOISE, 1.0);
     let mag = TriadTruth::random(&mut rng, &ErrorSizes::default(), NOISE, 1.0);
@@ -218,16 +230,19 @@ fn session(dip: f64, seed: u64, o: &AdaptiveOptions) -> (Vec<Orientation>, Sf, S
             std::array::from_fn(|k| p[k])
         };
         let est = [sf(&r.accelerometer), sf(&r.magnetometer)];
-        let p = propose(&taken, Some(&est), o).expect("propose");
-        match p.next {
-            Some(next) if taken.len() < 40 => {
-                let s = read_module(&sim, acc.clone(), mag.clone(), &[next], &mut rng);
-                g.extend(s.g);
-                h.extend(s.h);
-                taken.push(next);
-            }
-            _ => return (taken, est, truth, p.worst_now.unwrap_or(f64::INFINITY)),
+        let noise = drillcal::live::calibration::noise(&r).expect("noise");
+        let dual = dual_worst(dip).expect("dual");
+        let target = (dual[0] * noise[0]).max(dual[1] * noise[1]);
+        let worst = drillcal::live::calibration::worst(&r).0;
+        if worst <= target || taken.len() >= 40 {
+            return (taken, est, truth, worst, target);
         }
+        let at = AdaptiveOptions { noise_g: noise[0], noise_h: noise[1], ..o.clone() };
+        let next = propose_next(&taken, Some(&est), &at).expect("propose").next.expect("a proposal");
+        let s = read_module(&sim, acc.clone(), mag.clone(), &[next], &mut rng);
+        g.extend(s.g);
+        h.extend(s.h);
+        taken.push(next);
     }
 }
 
@@ -269,8 +284,8 @@ fn stations_to_dual() {
             let mut counts = vec![];
             let (mut sq, mut zsq) = ([[0.0; 9]; 2], [[0.0; 9]; 2]);
             for seed in 1..=seeds {
-                let (list, est, truth, at_stop) = session(dip, seed, &o);
-                assert!(at_stop <= target, "dip {dip} seed {seed}: stopped at {at_stop} above the target {target}");
+                let (list, est, truth, at_stop, own_target) = session(dip, seed, &o);
+                assert!(at_stop <= own_target, "dip {dip} seed {seed}: stopped at {at_stop} above its target {own_target}");
                 counts.push(list.len());
                 let own = predicted(&list, dip);
                 for s in 0..2 {

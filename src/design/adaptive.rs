@@ -271,13 +271,22 @@ fn words(sensor: usize, k: usize) -> String {
 /// The default target: the dual profile's worst sensor-frame σ at this noise (field units;
 /// with equal noises, [`crate::base::information::worst_sf_std`] of the dual list times it).
 pub fn dual_target(o: &AdaptiveOptions) -> Result<f64> {
-    let p = Profile::new(o.dip_deg, &Timing::default())?;
+    check(o)?;
+    let [g, h] = dual_worst(o.dip_deg)?;
+    Ok((g * o.noise_g).max(h * o.noise_h))
+}
+
+/// The dual profile's worst sensor-frame σ per unit station noise at `dip`, accelerometer
+/// and magnetometer (the nominal module).
+pub fn dual_worst(dip: f64) -> Result<[f64; 2]> {
+    crate::base::validate::dip(dip)?;
+    let p = Profile::new(dip, &Timing::default())?;
     let dual: Vec<Orientation> = p.profiles.dual.iter().map(|s| s.orientation()).collect();
-    let mut w: f64 = 0.0;
-    for sensor in 0..2 {
-        let t = Triad::new(Frame::new(None)?, if sensor == 0 { o.noise_g } else { o.noise_h }, &fields(&dual, sensor, o.dip_deg));
+    let mut w = [0.0; 2];
+    for (sensor, w) in w.iter_mut().enumerate() {
+        let t = Triad::new(Frame::new(None)?, 1.0, &fields(&dual, sensor, dip));
         let s = t.stds().ok_or_else(|| Error::input(Parameter::Profile, "the dual profile does not determine the sensor frame"))?;
-        w = w.max(s.iter().cloned().fold(0.0, f64::max));
+        *w = s.iter().cloned().fold(0.0, f64::max);
     }
     Ok(w)
 }
@@ -291,6 +300,17 @@ pub fn dual_target(o: &AdaptiveOptions) -> Result<f64> {
 /// gives the smallest worst σ of both triads (ties: the smaller sum of squared σ, then the
 /// first in the candidate list); done when the worst σ now is at or below the target.
 pub fn propose(taken: &[Orientation], estimate: Option<&[[f64; 9]; 2]>, o: &AdaptiveOptions) -> Result<Proposal> {
+    proposal(taken, estimate, o, true)
+}
+
+/// As [`propose`], but never done: the best next station whatever the target. A session
+/// that stops by the σ its calibration reports (crate::live, docs/MODEL.md §4.6 "Stop")
+/// asks this, so that the stop and the σ on screen are one figure.
+pub fn propose_next(taken: &[Orientation], estimate: Option<&[[f64; 9]; 2]>, o: &AdaptiveOptions) -> Result<Proposal> {
+    proposal(taken, estimate, o, false)
+}
+
+fn proposal(taken: &[Orientation], estimate: Option<&[[f64; 9]; 2]>, o: &AdaptiveOptions, stop: bool) -> Result<Proposal> {
     check(o)?;
     let target = match o.target {
         Some(t) => t,
@@ -321,7 +341,7 @@ pub fn propose(taken: &[Orientation], estimate: Option<&[[f64; 9]; 2]>, o: &Adap
     };
     let (worst, ws, wk) = worst_of(&now);
     let limiting = words(ws, wk);
-    if worst <= target {
+    if stop && worst <= target {
         return Ok(Proposal { next: None, worst_now: Some(worst), worst_after: worst, limiting, target, done: true });
     }
     let cands = candidates(o)?;

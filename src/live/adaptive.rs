@@ -4,7 +4,7 @@
 
 use crate::base::error::Result;
 use crate::base::geometry::Orientation;
-use crate::design::adaptive::{first_set, propose, AdaptiveOptions, Candidates, Proposal};
+use crate::design::adaptive::{first_set, propose_next, AdaptiveOptions, Candidates, Proposal};
 
 /// Adaptive mode's state: its options and the last proposal.
 #[derive(Debug, Clone)]
@@ -13,6 +13,8 @@ pub struct Adaptive {
     proposal: Option<Proposal>,
     /// The proposal's orientation was taken: none is open until the next proposal.
     consumed: bool,
+    /// The last calibration's worst σ is at or below its target.
+    done: bool,
 }
 
 impl Adaptive {
@@ -20,7 +22,7 @@ impl Adaptive {
     /// station's σ (both triads; the choice and the stop do not depend on its size).
     pub fn new(dip_deg: f64, noise: f64) -> Result<Adaptive> {
         let options = AdaptiveOptions { dip_deg, noise_g: noise, noise_h: noise, candidates: Candidates::Profiles, target: None };
-        Ok(Adaptive { options, proposal: None, consumed: false })
+        Ok(Adaptive { options, proposal: None, consumed: false, done: false })
     }
 
     pub fn first_set(&self) -> Result<Vec<Orientation>> {
@@ -37,19 +39,23 @@ impl Adaptive {
     }
 
     /// The next proposal after the stations `taken`, at the calibration's `estimate`, with
-    /// a station σ of `noise` (when known).
-    pub fn propose(&mut self, taken: &[Orientation], estimate: Option<&[[f64; 9]; 2]>, noise: Option<f64>) -> Result<()> {
-        if let Some(s) = noise.filter(|s| s.is_finite() && *s > 0.0) {
-            (self.options.noise_g, self.options.noise_h) = (s, s);
+    /// each triad's station σ `noise` (accelerometer, magnetometer: the calibration's, when
+    /// there is one); `done`: the calibration's worst σ is at or below its target. The stop
+    /// is the calibration's (the σ on screen), not the design's prediction of it, which
+    /// differs by a few per cent (docs/MODEL.md §4.6 "Stop").
+    pub fn propose(&mut self, taken: &[Orientation], estimate: Option<&[[f64; 9]; 2]>, noise: Option<[f64; 2]>, done: bool) -> Result<()> {
+        if let Some([g, h]) = noise.filter(|n| n.iter().all(|s| s.is_finite() && *s > 0.0)) {
+            (self.options.noise_g, self.options.noise_h) = (g, h);
         }
-        self.proposal = Some(propose(taken, estimate, &self.options)?);
+        self.done = done;
+        self.proposal = if done { None } else { Some(propose_next(taken, estimate, &self.options)?) };
         self.consumed = false;
         Ok(())
     }
 
     /// Whether every σ is below the target.
     pub fn done(&self) -> bool {
-        self.proposal.as_ref().is_some_and(|p| p.done)
+        self.done
     }
 
     /// The proposal in words: the worst σ now and after, the target, the limiting parameter.

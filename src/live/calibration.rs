@@ -18,7 +18,9 @@ pub struct Live {
     pub verdict: String,
     /// The worst sensor-frame standard error over both triads (field units).
     pub worst_sigma: f64,
-    /// The σ to reach: the dual profile's worst at this noise (docs/MODEL.md §10.3).
+    /// The σ to reach: the dual profile's worst at this calibration's noise ([`noise`],
+    /// docs/MODEL.md §10.3); in adaptive mode the session stops once `worst_sigma` is at
+    /// or below it.
     pub target: f64,
     /// The parameter that sets `worst_sigma`, in words.
     pub limiting: String,
@@ -99,6 +101,18 @@ pub fn estimate(r: &Report) -> Option<[[f64; 9]; 2]> {
             p[k] = if k < 6 { *t.m.get(*name)? } else { t.bias[k - 6] };
         }
         Some(p)
+    };
+    Some([of(&r.accelerometer)?, of(&r.magnetometer)?])
+}
+
+/// Each triad's noise per station as the report's standard errors use it (field units):
+/// the pooled residual σ̂ (`noise_estimate`, raw units) over the raw size of the field
+/// (`residual_rms_raw / residual_rms`). `None` where a triad is missing or has none.
+pub fn noise(r: &Report) -> Option<[f64; 2]> {
+    let of = |t: &Option<TriadReport>| {
+        let t = t.as_ref()?;
+        let s = t.noise_estimate * t.residual_rms / t.residual_rms_raw;
+        (s.is_finite() && s > 0.0).then_some(s)
     };
     Some([of(&r.accelerometer)?, of(&r.magnetometer)?])
 }

@@ -130,8 +130,8 @@ pub struct Session {
     plan: plan::Plan,
     stations: Vec<Station>,
     calibration: Option<Live>,
-    /// The dual profile's worst σ per unit station noise (the target's scale).
-    dual_worst: f64,
+    /// The dual profile's worst σ per unit station noise, per triad (the target's scale).
+    dual_worst: [f64; 2],
     /// Stations already offered for a retake (by t_start, which a retake does not reuse).
     offered: Vec<f64>,
     done: bool,
@@ -142,9 +142,7 @@ impl Session {
         crate::base::validate::dip(options.dip_deg)?;
         let acquisition = Acquisition::new(&options.acquire)?;
         let plan = plan::Plan::new(&options.profile, options.dip_deg, options.acquire.noise_g.unwrap_or(1e-3))?;
-        let p = crate::profile::Profile::new(options.dip_deg, &Default::default())?;
-        let dual: Vec<Orientation> = p.profiles.dual.iter().map(|s| s.orientation()).collect();
-        let dual_worst = crate::base::information::worst_sf_std(&dual, options.dip_deg);
+        let dual_worst = crate::design::adaptive::dual_worst(options.dip_deg)?;
         Ok(Session { options, acquisition, plan, stations: vec![], calibration: None, dual_worst, offered: vec![], done: false })
     }
 
@@ -209,22 +207,24 @@ impl Session {
         }
     }
 
-    /// The calibration of the stations so far, and the retakes it asks for.
+    /// The calibration of the stations so far, and the retakes it asks for. Its target and
+    /// adaptive mode's stop are in the calibration's own σ (docs/MODEL.md §4.6, §10.3).
     fn recalibrate(&mut self, out: &mut Vec<Event>) {
         let o = calibration::options(self.options.dip_deg, self.options.g, self.options.h);
         let report = calibration::calibrate(&self.stations, &o);
         let taken: Vec<Orientation> = self.stations.iter().map(|s| Orientation::new(s.ai, s.am, s.ao)).collect();
         let estimate = report.as_ref().and_then(calibration::estimate);
-        let noise = self.station_noise();
-        if let Err(e) = self.plan.update(&taken, estimate.as_ref(), noise) {
+        let noise = report.as_ref().and_then(calibration::noise).or_else(|| self.station_noise().map(|s| [s, s]));
+        let live = report.as_ref().map(|r| calibration::live(r, self.target(noise), self.stations.len()));
+        let done = live.as_ref().is_some_and(|l| l.worst_sigma <= l.target);
+        if let Err(e) = self.plan.update(&taken, estimate.as_ref(), noise, done) {
             out.push(Event::Done { message: format!("adaptive mode stopped: {e}") });
             self.done = true;
         }
-        let Some(r) = report else {
+        let (Some(r), Some(live)) = (report, live) else {
             self.calibration = None;
             return;
         };
-        let live = calibration::live(&r, self.target(), self.stations.len());
         for &k in &live.flagged {
             let Some(s) = self.stations.get(k) else { continue };
             if self.offered.contains(&s.t_start) {
@@ -241,10 +241,10 @@ impl Session {
         self.calibration = Some(live);
     }
 
-    /// The worst σ to reach: the dual profile's at the stations' noise (the accelerometer
-    /// reading σ over √count, from the first dwell or as given).
-    fn target(&self) -> f64 {
-        self.dual_worst * self.station_noise().unwrap_or(0.0)
+    /// The worst σ to reach: the dual profile's at each triad's station σ `noise` (the
+    /// calibration's; 0 when unknown).
+    fn target(&self, noise: Option<[f64; 2]>) -> f64 {
+        noise.map_or(0.0, |[g, h]| (self.dual_worst[0] * g).max(self.dual_worst[1] * h))
     }
 
     /// A station's σ: the accelerometer reading σ (mean over its axes) over √(mean count).

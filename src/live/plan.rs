@@ -52,11 +52,12 @@ impl Plan {
         self.queue.push_front(o);
     }
 
-    /// After a calibration of the stations `taken` (adaptive mode proposes the next, at a
-    /// station σ of `noise` where known).
-    pub fn update(&mut self, taken: &[Orientation], estimate: Option<&[[f64; 9]; 2]>, noise: Option<f64>) -> Result<()> {
+    /// After a calibration of the stations `taken` (adaptive mode proposes the next, at
+    /// each triad's station σ `noise` where known, unless `done`: the calibration reached
+    /// its target).
+    pub fn update(&mut self, taken: &[Orientation], estimate: Option<&[[f64; 9]; 2]>, noise: Option<[f64; 2]>, done: bool) -> Result<()> {
         match &mut self.adaptive {
-            Some(a) if self.queue.is_empty() => a.propose(taken, estimate, noise),
+            Some(a) if self.queue.is_empty() => a.propose(taken, estimate, noise, done),
             _ => Ok(()),
         }
     }
