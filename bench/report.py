@@ -184,6 +184,8 @@ def main():
         ("accuracy prediction, dual vs common at 73° — JS `accuracy('73', {})`", n["accuracy/compare_73"], w("accuracy_73"), None),
         ("position uncertainty, 1,000 stations, ISCWSA MWD Rev5 — JS `uncertaintyCsv(text, 'rev5', {sigma: 2})` (native without the CSV)", n["uncertainty/1000_stations_rev5"], w("uncertainty_1000"), None),
         ("Monte Carlo, 100 runs at 73° (200 calibrations) — JS `monteCarloChunk(73, {}, 0, 100)`", n["monte_carlo/100_runs_73"], w("monte_carlo_100"), None),
+        ("live update after the 24th station, adaptive over the profiles' orientations — JS `AcquireSession.push` of the line that completes it (target ≤ 5 ms native, ≤ 15 ms page)", n["live_24/update_profiles"], None, chrom("live_24_update_profiles_ms_median11")),
+        ("live update after the 24th station, adaptive over the 15° grid — same call", n["live_24/update_grid15"], None, chrom("live_24_update_grid15_ms_median11")),
     ]
     ratios = []
     for name, nat, wasm, ch in table:

@@ -110,6 +110,44 @@ try {
       }
       out.pageCalibrate100k = e2e;
     }
+    if (core.AcquireSession && core.DemoDevice) {
+      // the live session's update after the 24th station (issue 31: ≤ 15 ms in the page): an
+      // adaptive session that never stops (target 10⁻¹²), fed by the Demo device's operator
+      // one line at a time; the push whose line completes the 24th dwell is the update (the
+      // station, the calibration of 24 stations, the next proposal over the candidates, the
+      // events to JS). Then the 24th is retaken and taken again, 11 times.
+      out.live24 = {};
+      for (const candidates of ['profiles', 'grid15']) {
+        const options = { profile: 'adaptive', dip_deg: 73, seed: 1, candidates, target: 1e-12 };
+        const session = new core.AcquireSession(options);
+        const device = new core.DemoDevice(options);
+        session.push(device.start());
+        const ask = () => {
+          const snap = session.snapshot();
+          return device.go(snap.stations.length, snap.next.ai, snap.next.am, snap.next.ao);
+        };
+        const station = () => {
+          for (const line of ask().split(/(?<=\n)/)) {
+            const t0 = performance.now();
+            const events = session.push(line);
+            const dt = performance.now() - t0;
+            if (events.some((e) => e.kind === 'station')) return dt;
+          }
+          throw new Error(`the Demo device's operator made no station (${candidates})`);
+        };
+        while (session.snapshot().stations.length < 23) station();
+        const times = [];
+        for (let i = 0; i < 11; i++) {
+          times.push(station());
+          if (session.snapshot().stations.length !== 24) throw new Error('the live bench did not reach 24 stations');
+          ask(); // the operator turns to the 25th proposal (not read), then back for the retake
+          session.retake(23);
+        }
+        session.free();
+        device.free();
+        out.live24[candidates] = times;
+      }
+    }
     return out;
   });
 
@@ -180,6 +218,12 @@ try {
       calibrate_100k_rows_ms_median3: round(median(inPage.calibrate100k), 1),
       calibrate_100k_rows_bytes: inPage.bigBytes,
       page_calibrate_100k_rows_ms_median3: round(median(inPage.pageCalibrate100k), 1),
+    });
+  }
+  if (inPage.live24) {
+    Object.assign(result, {
+      live_24_update_profiles_ms_median11: round(median(inPage.live24.profiles)),
+      live_24_update_grid15_ms_median11: round(median(inPage.live24.grid15)),
     });
   }
   if (page1m.length) {

@@ -1,9 +1,10 @@
 // Long work off the main thread, driven by lib/worker-client.js. Messages in:
 // {type: 'init', wasm} (the single file's bytes), {type: 'task', task, id, ...args},
 // {type: 'cancel', id}, {type: 'demo', id, options, speed, from} (the Demo device: chunk
-// {text} messages, then end); out: progress {fraction, stage}, result {result, ms}, cancelled,
-// error {message, detail, fatal} (an Error's own properties, such as the core's `detail`,
-// do not survive postMessage: they are sent as data). Chunked tasks stop at a cancel
+// {text} messages, then end; 'demo-go' and 'demo-end' steer its operator, below); out:
+// progress {fraction, stage}, result {result, ms}, cancelled, error {message, detail,
+// fatal} (an Error's own properties, such as the core's `detail`, do not survive
+// postMessage: they are sent as data). Chunked tasks stop at a cancel
 // between chunks; calibration reads the File here, streamed into the core's reader, so
 // that a large file is never one text, then is one call into the core (the page restarts
 // the worker to cancel it).
@@ -134,44 +135,69 @@ const TASKS = {
   },
 };
 
-// The Acquire view's Demo device (lib/serial-source.js): the core's simulated stream, sent
-// as a serial port would send it: in pieces of up to 64 characters (split anywhere), each
-// line when its `t` comes (t / speed seconds after the first line played; speed Infinity:
-// no waits), from character `from` on. Timing only: the session parses the lines itself.
+// The Acquire view's Demo device (lib/serial-source.js): the core's DemoDevice, whose text
+// is sent as a serial port would send it: in pieces of up to 64 characters (split
+// anywhere), each line when its `t` comes (t / speed seconds after the first line of each
+// piece of text played; speed Infinity: no waits), from character `from` on. A fixed
+// profile's device plays its stream and ends. In adaptive mode its operator follows the
+// session: each {type: 'demo-go', stations, ai, am, ao} (the session's next orientation,
+// which the page hands on as an operator reads it off the screen) gives the text of the
+// table turned there (nothing when asked already), and {type: 'asked', asked} goes back for
+// the page to keep; {type: 'demo-end'} (the session is done) ends the stream. Timing only:
+// the session parses the lines itself. The messages are handled one after another.
 const PIECE = 64;
-async function playDemo(m, post) {
-  await initOnce();
-  const text = core.simulate_stream(m.options);
+const demo = { device: null, speed: Infinity, tAt: -1, chain: Promise.resolve() };
+
+async function play(text, from, post) {
   const lines = text.split(/(?<=\n)/);
   const header = lines.findIndex((l) => /^\s*[a-z]/i.test(l));
   const fields = (line) => line.trim().split(/[,;\t ]+/);
-  const tAt = header < 0 ? -1 : fields(lines[header]).indexOf('t');
-  const timeOf = (line) => (tAt < 0 ? NaN : Number(fields(line)[tAt]));
+  if (header >= 0) demo.tAt = fields(lines[header]).indexOf('t');
+  const timeOf = (line) => (demo.tAt < 0 ? NaN : Number(fields(line)[demo.tAt]));
   let at = 0;
   let t0 = null;
   const wall0 = performance.now();
   for (const line of lines) {
     const end = at + line.length;
-    const part = line.slice(Math.max(0, m.from - at));
+    const part = line.slice(Math.max(0, from - at));
     at = end;
     if (!part) continue;
     const t = timeOf(line);
-    if (Number.isFinite(t) && Number.isFinite(m.speed)) {
+    if (Number.isFinite(t) && Number.isFinite(demo.speed)) {
       t0 ??= t;
-      const wait = ((t - t0) / m.speed) * 1000 - (performance.now() - wall0);
+      const wait = ((t - t0) / demo.speed) * 1000 - (performance.now() - wall0);
       if (wait > 4) await new Promise((ok) => setTimeout(ok, wait));
     }
     for (let i = 0; i < part.length; i += PIECE) post({ type: 'chunk', text: part.slice(i, i + PIECE) });
   }
-  post({ type: 'end' });
+}
+
+async function demoMessage(m, post) {
+  if (m.type === 'demo') {
+    await initOnce();
+    demo.device = new core.DemoDevice(m.options);
+    demo.speed = m.speed;
+    await play(demo.device.start(), m.from, post);
+    if (!demo.device.follows) post({ type: 'end' });
+  } else if (!demo.device?.follows) {
+    // a recorded stream: it ends by itself
+  } else if (m.type === 'demo-go') {
+    const text = demo.device.go(m.stations, m.ai, m.am, m.ao);
+    if (!text) return;
+    post({ type: 'asked', asked: demo.device.asked() });
+    await play(text, 0, post);
+  } else if (m.type === 'demo-end') post({ type: 'end' });
 }
 
 self.onmessage = async ({ data: msg }) => {
   if (msg.type === 'init') return void initOnce(msg.wasm);
-  if (msg.type === 'demo')
-    return void playDemo(msg, (d) => self.postMessage({ id: msg.id, ...d })).catch((err) =>
-      self.postMessage({ id: msg.id, type: 'error', message: err?.message || String(err), detail: err?.detail }),
-    );
+  if (['demo', 'demo-go', 'demo-end'].includes(msg.type)) {
+    const post = (d) => self.postMessage({ id: msg.id, ...d });
+    demo.chain = demo.chain
+      .then(() => demoMessage(msg, post))
+      .catch((err) => post({ type: 'error', message: err?.message || String(err), detail: err?.detail }));
+    return;
+  }
   if (msg.type === 'cancel') return void cancelled.add(msg.id);
   const post = (m) => self.postMessage({ id: msg.id, ...m });
   try {

@@ -18,10 +18,9 @@ pub struct Adaptive {
 }
 
 impl Adaptive {
-    /// Candidates: the dual, common and optimized orientations at the dip; `noise`: a
-    /// station's σ (both triads; the choice and the stop do not depend on its size).
-    pub fn new(dip_deg: f64, noise: f64) -> Result<Adaptive> {
-        let options = AdaptiveOptions { dip_deg, noise_g: noise, noise_h: noise, candidates: Candidates::Profiles, target: None };
+    /// `noise`: a station's σ (both triads) until a calibration gives each its own.
+    pub fn new(dip_deg: f64, noise: f64, candidates: Candidates) -> Result<Adaptive> {
+        let options = AdaptiveOptions { dip_deg, noise_g: noise, noise_h: noise, candidates, target: None };
         Ok(Adaptive { options, proposal: None, consumed: false, done: false })
     }
 

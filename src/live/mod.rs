@@ -141,7 +141,7 @@ impl Session {
     pub fn new(options: SessionOptions) -> Result<Session> {
         crate::base::validate::dip(options.dip_deg)?;
         let acquisition = Acquisition::new(&options.acquire)?;
-        let plan = plan::Plan::new(&options.profile, options.dip_deg, options.acquire.noise_g.unwrap_or(1e-3))?;
+        let plan = plan::Plan::new(&options.profile, options.dip_deg, options.acquire.noise_g.unwrap_or(1e-3), &options.candidates)?;
         let dual_worst = crate::design::adaptive::dual_worst(options.dip_deg)?;
         Ok(Session { options, acquisition, plan, stations: vec![], calibration: None, dual_worst, offered: vec![], done: false })
     }
@@ -241,10 +241,10 @@ impl Session {
         self.calibration = Some(live);
     }
 
-    /// The worst σ to reach: the dual profile's at each triad's station σ `noise` (the
-    /// calibration's; 0 when unknown).
+    /// The worst σ to reach: the one given, else the dual profile's at each triad's station
+    /// σ `noise` (the calibration's; 0 when unknown).
     fn target(&self, noise: Option<[f64; 2]>) -> f64 {
-        noise.map_or(0.0, |[g, h]| (self.dual_worst[0] * g).max(self.dual_worst[1] * h))
+        self.options.target.unwrap_or_else(|| noise.map_or(0.0, |[g, h]| (self.dual_worst[0] * g).max(self.dual_worst[1] * h)))
     }
 
     /// A station's σ: the accelerometer reading σ (mean over its axes) over √(mean count).

@@ -1,10 +1,12 @@
 //! A session's options as the CLI and the page give them (the page's as a JSON object,
-//! snake_case: `profile`, `dip_deg`, `h_nt`, `columns`, `prefix`, `window_s`, `noise_g`),
+//! snake_case: `profile`, `dip_deg`, `h_nt`, `columns`, `prefix`, `window_s`, `noise_g`,
+//! and for adaptive mode `candidates` (`profiles` or `grid15`) and `target`),
 //! and the orientation list of each profile choice at the dip.
 
 use crate::acquire::{AcquireOptions, Framing};
 use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::Orientation;
+use crate::design::adaptive::Candidates;
 use serde_json::Value;
 
 /// Which orientations the session asks for.
@@ -79,11 +81,24 @@ pub struct SessionOptions {
     pub g: f64,
     pub h: f64,
     pub acquire: AcquireOptions,
+    /// Adaptive mode's candidate orientations (docs/MODEL.md §4.6).
+    pub candidates: Candidates,
+    /// The worst σ to reach (field units); `None`: the dual profile's at the calibration's
+    /// noise (docs/MODEL.md §10.3).
+    pub target: Option<f64>,
 }
 
 impl SessionOptions {
     pub fn new(profile: ProfileChoice, dip_deg: f64) -> SessionOptions {
-        SessionOptions { profile, dip_deg, g: 1.0, h: 1.0, acquire: AcquireOptions::default() }
+        SessionOptions {
+            profile,
+            dip_deg,
+            g: 1.0,
+            h: 1.0,
+            acquire: AcquireOptions::default(),
+            candidates: Candidates::Profiles,
+            target: None,
+        }
     }
 
     /// The page's options object (see the module's documentation).
@@ -115,6 +130,15 @@ impl SessionOptions {
         o.acquire.framing = Framing { columns: text("columns"), prefix: text("prefix") };
         o.acquire.window_s = num("window_s").unwrap_or(2.0);
         o.acquire.noise_g = num("noise_g");
+        o.candidates = match text("candidates").as_deref().map(str::trim) {
+            None | Some("profiles") => Candidates::Profiles,
+            Some("grid15") => Candidates::Grid15,
+            Some(other) => return Err(Error::input(Parameter::Profile, format!("candidates must be profiles or grid15, got {other:?}"))),
+        };
+        o.target = num("target");
+        if let Some(t) = o.target.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            return Err(Error::input(Parameter::Profile, format!("the target must be a finite number > 0, got {t}")));
+        }
         Ok(o)
     }
 }
@@ -164,6 +188,12 @@ mod tests {
         assert_eq!(l.profile, ProfileChoice::List(vec![Orientation::new(0.0, 90.0, 0.0)]));
         assert!(SessionOptions::from_data(&serde_json::json!({"profile": "nine", "dip_deg": 73})).is_err());
         assert!(SessionOptions::from_data(&serde_json::json!({"profile": "dual"})).is_err());
+        let a =
+            SessionOptions::from_data(&serde_json::json!({"profile": "adaptive", "dip_deg": 73, "candidates": "grid15", "target": 1e-4}))
+                .unwrap();
+        assert_eq!((a.candidates, a.target), (Candidates::Grid15, Some(1e-4)));
+        assert!(SessionOptions::from_data(&serde_json::json!({"profile": "adaptive", "dip_deg": 73, "candidates": "all"})).is_err());
+        assert!(SessionOptions::from_data(&serde_json::json!({"profile": "adaptive", "dip_deg": 73, "target": -1})).is_err());
         let d = demo_stream(&serde_json::json!({"profile": "common", "dip_deg": 73, "seed": 2, "dwell_s": 2.5})).unwrap();
         assert_eq!(d.stations.len(), 12);
         assert!(demo_stream(&serde_json::json!({"profile": "adaptive", "dip_deg": 73})).is_err());

@@ -5,6 +5,7 @@
 use super::options::ProfileChoice;
 use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::Orientation;
+use crate::design::adaptive::Candidates;
 use std::collections::VecDeque;
 
 /// The orientations still to take.
@@ -18,7 +19,7 @@ pub struct Plan {
 }
 
 impl Plan {
-    pub fn new(choice: &ProfileChoice, dip_deg: f64, noise: f64) -> Result<Plan> {
+    pub fn new(choice: &ProfileChoice, dip_deg: f64, noise: f64, candidates: &Candidates) -> Result<Plan> {
         match choice.orientations(dip_deg)? {
             Some(list) => {
                 if list.is_empty() {
@@ -27,7 +28,7 @@ impl Plan {
                 Ok(Plan { total: Some(list.len()), queue: list.into(), adaptive: None })
             }
             None => {
-                let a = super::adaptive::Adaptive::new(dip_deg, noise)?;
+                let a = super::adaptive::Adaptive::new(dip_deg, noise, candidates.clone())?;
                 Ok(Plan { queue: a.first_set()?.into(), total: None, adaptive: Some(a) })
             }
         }

@@ -15,7 +15,7 @@ fn value(options: JsValue) -> Result<serde_json::Value, Failure> {
 }
 
 /// A live session: `new AcquireSession({profile, dip_deg, h_nt?, columns?, prefix?,
-/// window_s?, noise_g?})`.
+/// window_s?, noise_g?, candidates?, target?})`.
 #[wasm_bindgen]
 pub struct AcquireSession {
     inner: Session,

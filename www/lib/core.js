@@ -75,9 +75,14 @@ import * as wasm from '../pkg/drillcal.js';
  * @typedef {import('../types/Snapshot').Snapshot} AcquireSnapshot
  * @typedef {import('../types/Event').Event} AcquireEvent
  * @typedef {{profile: string | TableAngles[], dip_deg: number, h_nt?: number, columns?: string, prefix?: string,
- *   window_s?: number, noise_g?: number}} AcquireOptions
+ *   window_s?: number, noise_g?: number, candidates?: 'profiles' | 'grid15', target?: number}} AcquireOptions
  * @typedef {{profile: string | TableAngles[], dip_deg: number, seed: number, dwell_s?: number, rate_hz?: number,
- *   wrong_every?: number, vibration?: number, noise?: number}} StreamOptions
+ *   wrong_every?: number, vibration?: number, noise?: number, asked?: Asked[]}} StreamOptions
+ * The Demo device (worker.js): start() the text to send now; in adaptive mode (follows) its
+ * operator then turns the table to each orientation go() is given (its text; "" when asked already).
+ * @typedef {import('../types/Asked').Asked} Asked
+ * @typedef {{start(): string, readonly follows: boolean, go(stations: number, ai: number, am: number, ao: number): string,
+ *   asked(): Asked[], free(): void}} DemoDevice
  * push(text, arrival_s): a chunk as it came (arrival_s: when, in seconds; left out, a stream
  * without a `t` column is timed by its count); finish(): the stream's end (a line cut short).
  * @typedef {{push(text: string, arrival_s?: number): AcquireEvent[], finish(): AcquireEvent[],
@@ -120,6 +125,7 @@ import * as wasm from '../pkg/drillcal.js';
  * @property {(survey: string | AppliedSurvey, cal: CalibrationIn | null, previous: CalibrationIn | null, options?: WellOptions) => WellResult} wellSideBySide
  * @property {new (options: AcquireOptions) => AcquireSession} AcquireSession
  * @property {(options: StreamOptions) => string} simulate_stream
+ * @property {new (options: StreamOptions) => DemoDevice} DemoDevice
  *
  * The object loadCore() gives the views.
  * @typedef {{wasm: Bindings, singleFile: boolean, startWorker: () => Worker}} Core

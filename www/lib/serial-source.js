@@ -73,15 +73,19 @@ export async function readPort(port, { baudRate, onChunk }) {
 }
 
 /**
- * The Demo device: a port whose bytes are the core's simulate_stream(options) text,
- * played by a worker at its `t` timing (`speed` × real time; Infinity: as fast as it is
- * read) in pieces the size of a serial read, from character `from` on (a session resumed
- * or reconnected goes on where the device stopped).
+ * The Demo device: a port whose bytes are the core's DemoDevice text (its simulated stream,
+ * or in adaptive mode its operator following the session), played by a worker at its `t`
+ * timing (`speed` × real time; Infinity: as fast as it is read) in pieces the size of a
+ * serial read, from character `from` on (a session resumed or reconnected goes on where the
+ * device stopped). `follow(snapshot)` hands the session's next orientation to the operator
+ * as one reads it off the screen (the core's device ignores it for a fixed profile); the
+ * orientations asked so far come back through `onAsked`, for the page to keep with the
+ * session (options.asked rebuilds the same device).
  * @param {() => Worker} startWorker
- * @param {{options: object, speed: number, from?: number}} play
- * @returns {PortLike}
+ * @param {{options: object, speed: number, from?: number, onAsked?: (asked: object[]) => void}} play
+ * @returns {PortLike & {follow(snapshot: {next: {ai: number, am: number, ao: number} | null, stations: unknown[], done: boolean}): void}}
  */
-export function demoPort(startWorker, { options, speed, from = 0 }) {
+export function demoPort(startWorker, { options, speed, from = 0, onAsked }) {
   let worker = null;
   const port = {
     demo: true,
@@ -93,6 +97,7 @@ export function demoPort(startWorker, { options, speed, from = 0 }) {
         start(controller) {
           worker.onmessage = ({ data: m }) => {
             if (m.type === 'chunk') controller.enqueue(encoder.encode(m.text));
+            else if (m.type === 'asked') onAsked?.(m.asked);
             else if (m.type === 'end') controller.close();
             else if (m.type === 'error') controller.error(Object.assign(new Error(m.message), { detail: m.detail }));
           };
@@ -104,6 +109,10 @@ export function demoPort(startWorker, { options, speed, from = 0 }) {
         },
         cancel: () => worker?.terminate(),
       });
+    },
+    follow({ next, stations, done }) {
+      if (done) worker?.postMessage({ type: 'demo-end', id: 1 });
+      else if (next) worker?.postMessage({ type: 'demo-go', id: 1, stations: stations.length, ...next });
     },
     async close() {
       worker?.terminate();

@@ -72,7 +72,9 @@ function locked(view) {
 function render(view) {
   view.timer = null;
   if (!view.recorder) return;
-  renderSnapshot(view.recorder.session.snapshot(), view.heard);
+  const snapshot = view.recorder.session.snapshot();
+  renderSnapshot(snapshot, view.heard);
+  view.port?.follow?.(snapshot); // the Demo device's operator reads the next orientation too
   if (!$('#acq-view').hidden) view.trace.draw();
 }
 const schedule = (view) => (view.timer ??= setTimeout(() => render(view), 120));
@@ -118,7 +120,13 @@ async function portFor(view) {
   const meta = view.recorder?.meta ?? view.pending.meta;
   const demo = meta.source.demo ?? sourceOf(meta.options).demo;
   const from = meta.source.kind === 'demo' && view.recorder ? view.recorder.pushed : 0;
-  return demoPort(view.core.startWorker, { options: demo, speed: Number($('#acq-speed').value), from });
+  // what its operator was asked is kept with the session: a reconnect or resume rebuilds it
+  const onAsked = (asked) => {
+    if (meta.source.demo !== demo) return;
+    demo.asked = asked;
+    view.log.saveMeta(meta).catch(() => {});
+  };
+  return demoPort(view.core.startWorker, { options: demo, speed: Number($('#acq-speed').value), from, onAsked });
 }
 
 async function connect(view) {
@@ -139,6 +147,7 @@ async function connect(view) {
     ? `Reading the Demo device (${$('#acq-speed').selectedOptions[0].text.toLowerCase()}).`
     : `Reading the serial port at ${baudRate} baud, 8N1.`;
   view.reader.ended.then((end) => ended(view, end));
+  render(view); // the Demo device's operator hears the first orientation asked for
   // on a phone the form fills the screen: the operator at the table needs the next orientation
   if (window.innerWidth < 700) $('#acq-live').scrollIntoView({ block: 'start' });
 }
