@@ -106,12 +106,14 @@ pub fn estimate(r: &Report) -> Option<[[f64; 9]; 2]> {
 }
 
 /// Each triad's noise per station as the report's standard errors use it (field units):
-/// the pooled residual σ̂ (`noise_estimate`, raw units) over the raw size of the field
-/// (`residual_rms_raw / residual_rms`). `None` where a triad is missing or has none.
+/// the pooled residual σ̂ (`noise_estimate`, raw units, docs/MODEL.md §3.6) times the scale
+/// of M (the geometric mean of its diagonal: raw units to field units). `None` where a
+/// triad is missing or has none.
 pub fn noise(r: &Report) -> Option<[f64; 2]> {
     let of = |t: &Option<TriadReport>| {
         let t = t.as_ref()?;
-        let s = t.noise_estimate * t.residual_rms / t.residual_rms_raw;
+        let scale = (t.m.get("m_xx")? * t.m.get("m_yy")? * t.m.get("m_zz")?).cbrt();
+        let s = t.noise_estimate * scale;
         (s.is_finite() && s > 0.0).then_some(s)
     };
     Some([of(&r.accelerometer)?, of(&r.magnetometer)?])

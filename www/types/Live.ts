@@ -13,7 +13,9 @@ verdict: string,
  */
 worst_sigma: number, 
 /**
- * The σ to reach: the dual profile's worst at this noise (docs/MODEL.md §10.3).
+ * The σ to reach: the dual profile's worst at this calibration's noise ([`noise`],
+ * docs/MODEL.md §10.3); in adaptive mode the session stops once `worst_sigma` is at
+ * or below it.
  */
 target: number, 
 /**
