@@ -308,6 +308,8 @@ def main():
     at_most("position uncertainty of a 1,000-station survey, native", n["uncertainty/1000_stations_rev5"], 20, "ms")
     at_most("the same in wasm (node, the page's worker runs the same export)", w("uncertainty_1000"), 50, "ms")
     at_most("live update, 24 stations (calibrate + adaptive proposal over the 15° grid), native", n["live_24/update_grid15"], 5, "ms")
+    if wc and wc.get("live_24_update_grid15_ms_median11") is not None:
+        at_most("the same in the page (Chromium: the wasm session's push that completes the 24th station)", wc["live_24_update_grid15_ms_median11"], 15, "ms")
     at_most("temperature, 5 set-points × 24 rows, order 2, native", n["temperature/5x24_order2"], 1, "ms")
     at_most("the same in wasm (node)", w("temperature_5x24"), 3, "ms")
     at_most(f"temperature, {rows_1m:,}-row cooling record, order 3, native", n["temperature_1m/cooling_order3"], 2.5, "s")
