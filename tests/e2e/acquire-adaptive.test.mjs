@@ -69,8 +69,9 @@ for (const width of [390, 1280]) {
     after(() => chrome?.close());
 
     it('the operator follows the proposals and the session stops by itself', async () => {
+      // 10× real time: each wrong dwell stays on screen long enough to be read
       if (width === 390) {
-        await start(page, 'Infinity');
+        await start(page, '10');
         await finished(page);
       } else {
         await start(page, '10');
@@ -82,7 +83,6 @@ for (const width of [390, 1280]) {
         const kept = await rows(page);
         assert.ok(kept >= 3 && kept < 9, `stations before the disconnect: ${kept}`);
         await page.screenshot({ path: screenshotPath('acquire-adaptive-disconnected-1280'), fullPage: true });
-        await page.selectOption('#acq-speed', 'Infinity');
         await page.click('#acq-connect'); // Reconnect: the operator goes on where it stopped
         await finished(page);
       }
