@@ -5,6 +5,7 @@
 use super::options::ProfileChoice;
 use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::Orientation;
+use crate::design::adaptive::Candidates;
 use std::collections::VecDeque;
 
 /// The orientations still to take.
@@ -18,7 +19,7 @@ pub struct Plan {
 }
 
 impl Plan {
-    pub fn new(choice: &ProfileChoice, dip_deg: f64, noise: f64) -> Result<Plan> {
+    pub fn new(choice: &ProfileChoice, dip_deg: f64, noise: f64, candidates: &Candidates) -> Result<Plan> {
         match choice.orientations(dip_deg)? {
             Some(list) => {
                 if list.is_empty() {
@@ -27,7 +28,7 @@ impl Plan {
                 Ok(Plan { total: Some(list.len()), queue: list.into(), adaptive: None })
             }
             None => {
-                let a = super::adaptive::Adaptive::new(dip_deg, noise)?;
+                let a = super::adaptive::Adaptive::new(dip_deg, noise, candidates.clone())?;
                 Ok(Plan { queue: a.first_set()?.into(), total: None, adaptive: Some(a) })
             }
         }
@@ -52,11 +53,12 @@ impl Plan {
         self.queue.push_front(o);
     }
 
-    /// After a calibration of the stations `taken` (adaptive mode proposes the next, at a
-    /// station σ of `noise` where known).
-    pub fn update(&mut self, taken: &[Orientation], estimate: Option<&[[f64; 9]; 2]>, noise: Option<f64>) -> Result<()> {
+    /// After a calibration of the stations `taken` (adaptive mode proposes the next, at
+    /// each triad's station σ `noise` where known, unless `done`: the calibration reached
+    /// its target).
+    pub fn update(&mut self, taken: &[Orientation], estimate: Option<&[[f64; 9]; 2]>, noise: Option<[f64; 2]>, done: bool) -> Result<()> {
         match &mut self.adaptive {
-            Some(a) if self.queue.is_empty() => a.propose(taken, estimate, noise),
+            Some(a) if self.queue.is_empty() => a.propose(taken, estimate, noise, done),
             _ => Ok(()),
         }
     }
