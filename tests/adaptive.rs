@@ -234,7 +234,9 @@ fn session(dip: f64, seed: u64, o: &AdaptiveOptions) -> (Vec<Orientation>, Sf, S
         let dual = dual_worst(dip).expect("dual");
         let target = (dual[0] * noise[0]).max(dual[1] * noise[1]);
         let worst = drillcal::live::calibration::worst(&r).0;
-        if worst <= target || taken.len() >= 40 {
+        // the live session's stop: the target met by a calibration the verdict does not fail
+        let judged = r.verdict.status != drillcal::calibrate::verdict::Status::Fail;
+        if (worst <= target && judged) || taken.len() >= 40 {
             return (taken, est, truth, worst, target);
         }
         let at = AdaptiveOptions { noise_g: noise[0], noise_h: noise[1], ..o.clone() };

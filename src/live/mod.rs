@@ -216,7 +216,11 @@ impl Session {
         let estimate = report.as_ref().and_then(calibration::estimate);
         let noise = report.as_ref().and_then(calibration::noise).or_else(|| self.station_noise().map(|s| [s, s]));
         let live = report.as_ref().map(|r| calibration::live(r, self.target(noise), self.stations.len()));
-        let done = live.as_ref().is_some_and(|l| l.worst_sigma <= l.target);
+        // Enough is the target met by a calibration the verdict does not fail: nine stations
+        // meet the target at most dips but determine the sensor frame exactly, with nothing
+        // left to check it (docs/MODEL.md §4.6), so the session asks for a tenth.
+        let judged = report.as_ref().is_some_and(|r| r.verdict.status != crate::calibrate::verdict::Status::Fail);
+        let done = judged && live.as_ref().is_some_and(|l| l.worst_sigma <= l.target);
         if let Err(e) = self.plan.update(&taken, estimate.as_ref(), noise, done) {
             out.push(Event::Done { message: format!("adaptive mode stopped: {e}") });
             self.done = true;
