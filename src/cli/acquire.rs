@@ -22,8 +22,8 @@ pub struct Args {
     /// A file of the stream, or - for standard input (a raw log replays; this or --port)
     #[arg(long, value_name = "FILE|-")]
     input: Option<String>,
-    /// Orientations: dual, common, optimized, adaptive, or a CSV list with ai, am, ao columns
-    #[arg(long, value_name = "dual|common|optimized|adaptive|LIST.csv")]
+    /// Orientations: dual, common, optimized, adaptive, a CSV list with ai, am, ao columns, or handheld (no table: every rest a shot, guided by coverage, until enough)
+    #[arg(long, value_name = "dual|common|optimized|adaptive|handheld|LIST.csv")]
     profile: String,
     /// Magnetic dip δ (degrees)
     #[arg(long, allow_hyphen_values = true)]
@@ -129,7 +129,7 @@ fn line(e: &Event, total: Option<usize>) -> Option<String> {
             s.spread_g,
             s.spread_h
         ),
-        Event::WrongOrientation { message, .. } => format!("not taken: {message}"),
+        Event::WrongOrientation { message, .. } | Event::Duplicate { message, .. } => format!("not taken: {message}"),
         Event::Refused { line, message } => format!("line {line} refused: {message}"),
         Event::Calibrated { calibration: c } => format!(
             "calibration of {} stations: {}, worst σ {:.3e} (target {:.3e}, {})",
@@ -198,6 +198,13 @@ fn report(
         if matches!(e, Event::Station { .. }) {
             raw.sync_data().map_err(|x| format!("{path}.raw: {x}"))?;
             write_file(path, &s.export_csv())?;
+        }
+    }
+    // hand-held mode: what is still missing and the next shot, once a station's events are out
+    if let Some(h) = events.iter().any(|e| matches!(e, Event::Station { .. })).then(|| s.snapshot().handheld).flatten() {
+        if !h.enough {
+            let _ = writeln!(out, "  missing: {}", h.missing.join("; "));
+            let _ = writeln!(out, "  next: {}", h.guidance);
         }
     }
     let _ = out.flush();

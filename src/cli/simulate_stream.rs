@@ -3,7 +3,7 @@
 
 use super::io::{json, write_file};
 use drillcal::live::ProfileChoice;
-use drillcal::simulate::stream::{stream, StreamOptions};
+use drillcal::simulate::stream::{handheld_stream, stream, StreamOptions};
 use std::io::Write;
 
 #[derive(clap::Args)]
@@ -26,6 +26,12 @@ pub struct StreamArgs {
     /// Stream: write at the stream's own pace (real time) instead of at once
     #[arg(long)]
     realtime: bool,
+    /// Stream: a hand-held instrument instead of a table (rests at random attitudes; for acquire --profile handheld)
+    #[arg(long, requires = "stream")]
+    handheld: bool,
+    /// Stream --handheld: the rests (shots held still)
+    #[arg(long, default_value_t = drillcal::simulate::stream::HANDHELD_RESTS, requires = "handheld")]
+    rests: usize,
 }
 
 /// Writes the stream to `out` (standard output if none) and the module's truth to `truth`.
@@ -38,11 +44,6 @@ pub fn run(
     out: Option<&str>,
     truth: Option<&str>,
 ) -> Result<(), String> {
-    let choice = ProfileChoice::named(profile).map_err(|e| format!("--profile: {e}"))?;
-    let list = choice
-        .orientations(dip_deg)
-        .map_err(|e| e.to_string())?
-        .ok_or("--profile: a recorded stream follows a fixed profile (dual, common, optimized)")?;
     let o = StreamOptions {
         dip_deg,
         seed,
@@ -53,7 +54,16 @@ pub fn run(
         noise,
         ..Default::default()
     };
-    let s = stream(&o, &list).map_err(|e| e.to_string())?;
+    let s = if a.handheld {
+        handheld_stream(&o, a.rests).map_err(|e| e.to_string())?
+    } else {
+        let choice = ProfileChoice::named(profile).map_err(|e| format!("--profile: {e}"))?;
+        let list = choice
+            .orientations(dip_deg)
+            .map_err(|e| e.to_string())?
+            .ok_or("--profile: a recorded stream follows a fixed profile (dual, common, optimized)")?;
+        stream(&o, &list).map_err(|e| e.to_string())?
+    };
     if let Some(p) = truth {
         #[derive(serde::Serialize)]
         struct Truth<'a> {
@@ -64,7 +74,12 @@ pub fn run(
         }
         write_file(
             p,
-            &json(&Truth { accelerometer: &s.accelerometer, magnetometer: &s.magnetometer, stations: list.len(), readings: s.readings })?,
+            &json(&Truth {
+                accelerometer: &s.accelerometer,
+                magnetometer: &s.magnetometer,
+                stations: s.stations.len(),
+                readings: s.readings,
+            })?,
         )?;
     }
     if let Some(p) = out.filter(|_| !a.realtime) {

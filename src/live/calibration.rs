@@ -48,6 +48,12 @@ pub fn samples(stations: &[Station]) -> Samples {
     }
 }
 
+/// The stations as samples without table angles (hand-held mode: the calibrator then runs
+/// the sensor frames and the relative step, docs/MODEL.md §3.4), lines as [`samples`].
+pub fn samples_without_angles(stations: &[Station]) -> Samples {
+    Samples { angles: None, ..samples(stations) }
+}
+
 /// The calibration options of a session: its dip and field moduli, the rest as
 /// `drillcal calibrate` defaults them.
 pub fn options(dip_deg: f64, g: f64, h: f64) -> Options {
@@ -56,10 +62,16 @@ pub fn options(dip_deg: f64, g: f64, h: f64) -> Options {
 
 /// The calibration of `stations`, when they determine every parameter (`None` before).
 pub fn calibrate(stations: &[Station], o: &Options) -> Option<Report> {
-    if stations.len() < MIN_STATIONS {
+    calibrate_samples(&samples(stations), o)
+}
+
+/// The calibration of stations given as samples (one row a station), when they determine
+/// every parameter.
+pub fn calibrate_samples(s: &Samples, o: &Options) -> Option<Report> {
+    if s.lines.len() < MIN_STATIONS {
         return None;
     }
-    let r = crate::calibrate::calibrate(&samples(stations), o).ok()?;
+    let r = crate::calibrate::calibrate(s, o).ok()?;
     let determined = |t: &Option<TriadReport>| t.as_ref().is_some_and(|t| t.unobservable.is_empty());
     (determined(&r.accelerometer) && determined(&r.magnetometer)).then_some(r)
 }

@@ -7,8 +7,8 @@ use serde::Serialize;
 
 /// Cells per triad.
 pub const CELLS: usize = 24;
-const BANDS: usize = 4;
-const SECTORS: usize = 6;
+pub const BANDS: usize = 4;
+pub const SECTORS: usize = 6;
 
 /// The directions and the cells they hit.
 #[derive(Debug, Clone, Serialize, PartialEq)]

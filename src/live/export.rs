@@ -9,6 +9,24 @@ use std::fmt::Write;
 /// The header of the export (line 1; the stations follow from line 2).
 pub const HEADER: &str = "ai,am,ao,gx,gy,gz,hx,hy,hz,count,spread_g,spread_h,t_start,t_end";
 
+/// The header of a hand-held session's export: no table angles (the calibrator then runs
+/// the relative step, docs/MODEL.md §3.4).
+pub const HANDHELD_HEADER: &str = "gx,gy,gz,hx,hy,hz,count,spread_g,spread_h,t_start,t_end";
+
+/// The stations CSV of a hand-held session: as [`stations_csv`] without the angles.
+pub fn handheld_csv(stations: &[Station]) -> String {
+    let mut s = String::with_capacity(64 + 180 * stations.len());
+    s.push_str(HANDHELD_HEADER);
+    s.push('\n');
+    for st in stations {
+        let [gx, gy, gz] = st.g;
+        let [hx, hy, hz] = st.h;
+        let (n, sg, sh, t0, t1) = (st.count, st.spread_g, st.spread_h, st.t_start, st.t_end);
+        let _ = writeln!(s, "{gx},{gy},{gz},{hx},{hy},{hz},{n},{sg},{sh},{t0},{t1}");
+    }
+    s
+}
+
 /// The stations CSV.
 pub fn stations_csv(stations: &[Station]) -> String {
     let mut s = String::with_capacity(64 + 200 * stations.len());
@@ -60,6 +78,10 @@ mod tests {
         let p = crate::intake::parse(&stations_csv(std::slice::from_ref(&st))).unwrap();
         assert_eq!(p.samples.g.unwrap()[0], st.g);
         assert_eq!(p.samples.angles.unwrap()[0], [45.0, 90.0, 0.0]);
+        assert_eq!(p.samples.lines, [2]);
+        let p = crate::intake::parse(&handheld_csv(std::slice::from_ref(&st))).unwrap();
+        assert_eq!((p.samples.g.unwrap()[0], p.samples.h.unwrap()[0]), (st.g, st.h));
+        assert!(p.samples.angles.is_none());
         assert_eq!(p.samples.lines, [2]);
     }
 }

@@ -10,6 +10,7 @@
 pub mod adaptive;
 pub mod calibration;
 pub mod export;
+pub mod handheld;
 pub mod options;
 pub mod plan;
 
@@ -26,7 +27,8 @@ use serde::Serialize;
 #[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Station {
     pub index: usize,
-    /// The orientation asked for (degrees).
+    /// The orientation asked for (degrees); in hand-held mode the one the module reads,
+    /// to 5° (docs/MODEL.md §10.2).
     pub ai: f64,
     pub am: f64,
     pub ao: f64,
@@ -77,6 +79,11 @@ pub enum Event {
         reads: Angles,
         message: String,
     },
+    /// Hand-held mode: a shot that repeats station `of` (not taken).
+    Duplicate {
+        of: usize,
+        message: String,
+    },
     /// A line that did not parse.
     Refused {
         line: usize,
@@ -125,6 +132,8 @@ pub struct Snapshot {
     pub calibration: Option<Live>,
     pub done: bool,
     pub coverage: coverage::Coverage,
+    /// Hand-held mode's coverage, what it still lacks and the next shot (`None` on a table).
+    pub handheld: Option<handheld::Handheld>,
 }
 
 pub mod coverage;
@@ -133,7 +142,8 @@ pub mod coverage;
 pub struct Session {
     options: SessionOptions,
     acquisition: Acquisition,
-    plan: plan::Plan,
+    /// The orientations asked for (`None`: hand-held mode, which asks for none).
+    plan: Option<plan::Plan>,
     stations: Vec<Station>,
     calibration: Option<Live>,
     /// The dual profile's worst σ per unit station noise (the target's scale).
@@ -147,7 +157,10 @@ impl Session {
     pub fn new(options: SessionOptions) -> Result<Session> {
         crate::base::validate::dip(options.dip_deg)?;
         let acquisition = Acquisition::new(&options.acquire)?;
-        let plan = plan::Plan::new(&options.profile, options.dip_deg, options.acquire.noise_g.unwrap_or(1e-3))?;
+        let plan = match options.profile {
+            ProfileChoice::Handheld => None,
+            _ => Some(plan::Plan::new(&options.profile, options.dip_deg, options.acquire.noise_g.unwrap_or(1e-3))?),
+        };
         let p = crate::profile::Profile::new(options.dip_deg, &Default::default())?;
         let dual: Vec<Orientation> = p.profiles.dual.iter().map(|s| s.orientation()).collect();
         let dual_worst = crate::base::information::worst_sf_std(&dual, options.dip_deg);
@@ -166,7 +179,7 @@ impl Session {
         let events = self.acquisition.finish();
         let mut out = self.handle(events);
         if !self.done {
-            let of = self.plan.total.map_or(String::new(), |n| format!(" of {n}"));
+            let of = self.plan.as_ref().and_then(|p| p.total).map_or(String::new(), |n| format!(" of {n}"));
             out.push(Event::Done { message: format!("the stream ended after {}{of} stations", self.stations.len()) });
         }
         out
@@ -186,7 +199,8 @@ impl Session {
 
     /// A dwell: a station if it is in the orientation asked for, named otherwise.
     fn dwell(&mut self, d: acquire::Dwell, out: &mut Vec<Event>) {
-        let Some(expected) = self.plan.next().filter(|_| !self.done) else { return };
+        let Some(plan) = &self.plan else { return self.handheld_dwell(d, out) };
+        let Some(expected) = plan.next().filter(|_| !self.done) else { return };
         if let Err(w) = acquire::check(&d.g, &d.h, &expected, self.options.dip_deg) {
             out.push(Event::WrongOrientation { expected: w.expected.into(), reads: w.reads.into(), message: w.message });
             return;
@@ -205,10 +219,12 @@ impl Session {
             t_end: d.t_end,
         };
         self.stations.push(station.clone());
-        self.plan.taken();
+        if let Some(p) = &mut self.plan {
+            p.taken();
+        }
         out.push(Event::Station { station });
         self.recalibrate(out);
-        if self.plan.done() {
+        if self.plan.as_ref().is_some_and(plan::Plan::done) {
             self.done = true;
             let verdict = self.calibration.as_ref().map_or(String::new(), |c| format!("; verdict {}", c.verdict));
             out.push(Event::Done { message: format!("all {} stations taken{verdict}", self.stations.len()) });
@@ -218,11 +234,14 @@ impl Session {
     /// The calibration of the stations so far, and the retakes it asks for.
     fn recalibrate(&mut self, out: &mut Vec<Event>) {
         let o = calibration::options(self.options.dip_deg, self.options.g, self.options.h);
-        let report = calibration::calibrate(&self.stations, &o);
+        let report = match self.plan {
+            Some(_) => calibration::calibrate(&self.stations, &o),
+            None => calibration::calibrate_samples(&calibration::samples_without_angles(&self.stations), &o),
+        };
         let taken: Vec<Orientation> = self.stations.iter().map(|s| Orientation::new(s.ai, s.am, s.ao)).collect();
         let estimate = report.as_ref().and_then(calibration::estimate);
         let noise = self.station_noise();
-        if let Err(e) = self.plan.update(&taken, estimate.as_ref(), noise) {
+        if let Err(e) = self.plan.as_mut().map_or(Ok(()), |p| p.update(&taken, estimate.as_ref(), noise)) {
             out.push(Event::Done { message: format!("adaptive mode stopped: {e}") });
             self.done = true;
         }
@@ -239,8 +258,9 @@ impl Session {
             self.offered.push(s.t_start);
             let sigma =
                 r.excluded_rows.iter().filter(|e| e.line == k + calibration::FIRST_LINE).map(|e| e.residual_sigma).fold(0.0, f64::max);
+            let at = if self.plan.is_some() { "" } else { "about " };
             let reason =
-                format!("station {} (ai {} am {} ao {}) is a suspected gross error: residual {sigma:.1} σ", k + 1, s.ai, s.am, s.ao);
+                format!("station {} ({at}ai {} am {} ao {}) is a suspected gross error: residual {sigma:.1} σ", k + 1, s.ai, s.am, s.ao);
             out.push(Event::Retake { index: k, reason });
         }
         out.push(Event::Calibrated { calibration: live.clone() });
@@ -272,7 +292,9 @@ impl Session {
         for (k, st) in self.stations.iter_mut().enumerate() {
             st.index = k;
         }
-        self.plan.retake(Orientation::new(s.ai, s.am, s.ao));
+        if let Some(p) = &mut self.plan {
+            p.retake(Orientation::new(s.ai, s.am, s.ao));
+        }
         self.done = false;
         let mut ignored = vec![];
         self.recalibrate(&mut ignored);
@@ -281,7 +303,8 @@ impl Session {
 
     pub fn snapshot(&self) -> Snapshot {
         let (read, refused) = self.acquisition.lines();
-        let next = self.plan.next().filter(|_| !self.done).map(|o| Next {
+        let plan = self.plan.as_ref();
+        let next = plan.and_then(plan::Plan::next).filter(|_| !self.done).map(|o| Next {
             ai: o.alpha_i_deg,
             am: o.alpha_m_deg,
             ao: o.alpha_o_deg,
@@ -290,7 +313,7 @@ impl Session {
                 o.alpha_i_deg,
                 o.alpha_m_deg,
                 o.alpha_o_deg,
-                self.plan.words().map_or(String::new(), |w| format!(" — {w}"))
+                plan.and_then(plan::Plan::words).map_or(String::new(), |w| format!(" — {w}"))
             ),
         });
         Snapshot {
@@ -301,6 +324,7 @@ impl Session {
             calibration: self.calibration.clone(),
             done: self.done,
             coverage: coverage::of(&self.stations),
+            handheld: self.plan.is_none().then(|| self.handheld_status()),
         }
     }
 
@@ -315,7 +339,10 @@ impl Session {
     }
     /// The stations CSV that `drillcal calibrate` reads.
     pub fn export_csv(&self) -> String {
-        export::stations_csv(&self.stations)
+        match self.plan {
+            Some(_) => export::stations_csv(&self.stations),
+            None => export::handheld_csv(&self.stations),
+        }
     }
     /// Everything pushed, byte for byte.
     pub fn raw_log(&self) -> &[u8] {

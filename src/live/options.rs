@@ -20,6 +20,9 @@ pub enum ProfileChoice {
     Adaptive,
     /// A lab's own list.
     List(Vec<Orientation>),
+    /// No table: every dwell at rest is a station, guided by coverage, calibrated with the
+    /// relative step (docs/MODEL.md §10.4).
+    Handheld,
 }
 
 impl ProfileChoice {
@@ -30,13 +33,10 @@ impl ProfileChoice {
             "common" => Ok(ProfileChoice::Common),
             "optimized" | "optimised" => Ok(ProfileChoice::Optimized),
             "adaptive" => Ok(ProfileChoice::Adaptive),
-            "handheld" | "hand-held" => Err(Error::input(
-                Parameter::Profile,
-                "hand-held mode is not built yet: take a table profile (dual, common, optimized, adaptive) or a list",
-            )),
+            "handheld" | "hand-held" => Ok(ProfileChoice::Handheld),
             other => Err(Error::input(
                 Parameter::Profile,
-                format!("must be dual, common, optimized, adaptive or an orientation list, got {other:?}"),
+                format!("must be dual, common, optimized, adaptive, handheld or an orientation list, got {other:?}"),
             )),
         }
     }
@@ -49,10 +49,12 @@ impl ProfileChoice {
             ProfileChoice::Optimized => "optimized",
             ProfileChoice::Adaptive => "adaptive",
             ProfileChoice::List(_) => "list",
+            ProfileChoice::Handheld => "handheld",
         }
     }
 
-    /// The orientations of a fixed profile at `dip_deg` (`None` for adaptive).
+    /// The orientations of a fixed profile at `dip_deg` (`None` for adaptive and hand-held
+    /// mode, which ask as they go).
     pub fn orientations(&self, dip_deg: f64) -> Result<Option<Vec<Orientation>>> {
         let profile = || crate::profile::Profile::new(dip_deg, &Default::default());
         let of = |l: &[crate::profile::stations::Station]| l.iter().map(|s| s.orientation()).collect::<Vec<_>>();
@@ -65,7 +67,7 @@ impl ProfileChoice {
                 .map(|s| Orientation::new(s.alpha_i_deg, s.alpha_m_deg, s.alpha_o_deg))
                 .collect(),
             ProfileChoice::List(l) => l.clone(),
-            ProfileChoice::Adaptive => return Ok(None),
+            ProfileChoice::Adaptive | ProfileChoice::Handheld => return Ok(None),
         }))
     }
 }
@@ -100,7 +102,7 @@ impl SessionOptions {
                     _ => return Err(bad(Parameter::Profile, "an orientation list is [{ai, am, ao}, …] in degrees")),
                 }
             }
-            _ => return Err(bad(Parameter::Profile, "must be dual, common, optimized, adaptive or [{ai, am, ao}, …]")),
+            _ => return Err(bad(Parameter::Profile, "must be dual, common, optimized, adaptive, handheld or [{ai, am, ao}, …]")),
         };
         let dip_deg = match v.get("dip_deg").or_else(|| v.get("dip")) {
             Some(Value::Number(n)) => n.as_f64().unwrap_or(f64::NAN),
@@ -120,17 +122,12 @@ impl SessionOptions {
 }
 
 /// The demo device's stream from the page's options (`profile`, `dip_deg`, `seed`,
-/// `dwell_s`, `rate_hz`, `wrong_every`, `vibration`, `noise`): the simulated module
-/// carried through the profile (a fixed one: adaptive mode asks as it goes, which a
-/// recorded stream cannot follow).
+/// `dwell_s`, `rate_hz`, `wrong_every`, `vibration`, `noise`; hand-held: `rests`): the
+/// simulated module carried through the profile (a fixed one: adaptive mode asks as it
+/// goes, which a recorded stream cannot follow), or held at rest in random directions
+/// (hand-held mode).
 pub fn demo_stream(v: &Value) -> Result<crate::simulate::stream::Stream> {
     let o = SessionOptions::from_data(v)?;
-    let Some(list) = o.profile.orientations(o.dip_deg)? else {
-        return Err(Error::input(
-            Parameter::Profile,
-            "a recorded stream follows a fixed profile (dual, common, optimized or a list), not adaptive mode",
-        ));
-    };
     let num = |k: &str| v.get(k).and_then(Value::as_f64);
     let d = crate::simulate::stream::StreamOptions::default();
     let s = crate::simulate::stream::StreamOptions {
@@ -142,6 +139,16 @@ pub fn demo_stream(v: &Value) -> Result<crate::simulate::stream::Stream> {
         vibration: num("vibration").unwrap_or(0.0),
         noise: num("noise").unwrap_or(d.noise),
         turn_rate_deg_s: d.turn_rate_deg_s,
+    };
+    if o.profile == ProfileChoice::Handheld {
+        let rests = num("rests").map_or(crate::simulate::stream::HANDHELD_RESTS, |x| x.clamp(1.0, 1000.0) as usize);
+        return crate::simulate::stream::handheld_stream(&s, rests);
+    }
+    let Some(list) = o.profile.orientations(o.dip_deg)? else {
+        return Err(Error::input(
+            Parameter::Profile,
+            "a recorded stream follows a fixed profile (dual, common, optimized or a list), not adaptive mode",
+        ));
     };
     crate::simulate::stream::stream(&s, &list)
 }

@@ -114,6 +114,45 @@ pub fn stream(o: &StreamOptions, stations: &[Orientation]) -> Result<Stream> {
     Ok(Stream { readings, text: format!("{HEADER}{text}"), accelerometer, magnetometer, stations: stations.to_vec(), wrong })
 }
 
+/// The rests of the demo device's hand-held stream (more than a session needs).
+pub const HANDHELD_RESTS: usize = 80;
+
+/// Every this many rests, the hand-held operator shoots the same attitude again after a
+/// glance away (a duplicate the session names).
+pub const HANDHELD_REPEAT_EVERY: usize = 11;
+
+/// A hand-held instrument (SPEC §12, hand-held mode): no table; the operator turns it by
+/// hand (three times the table's turning rate) to `rests` random attitudes — the nose
+/// direction uniform on the sphere, roll and heading uniform, each rounded to 1° — and
+/// holds it still at each; every [`HANDHELD_REPEAT_EVERY`]-th rest repeats the one
+/// before after a turn away and back. `stations` holds every attitude held, in order.
+pub fn handheld_stream(o: &StreamOptions, rests: usize) -> Result<Stream> {
+    let o = StreamOptions { wrong_every: None, turn_rate_deg_s: 3.0 * o.turn_rate_deg_s, ..o.clone() };
+    let mut op = Operator::new(&o)?;
+    let mut rng = Rng::new(o.seed ^ 0x5348_4f54); // "SHOT": other draws than the module's
+    let mut held: Vec<Orientation> = vec![];
+    for k in 0..rests {
+        let pose = match held.last() {
+            Some(last) if (k + 1) % HANDHELD_REPEAT_EVERY == 0 => {
+                let away = Orientation::new(last.alpha_i_deg, (last.alpha_m_deg + 60.0) % 180.0, last.alpha_o_deg);
+                op.pass(&away);
+                *last
+            }
+            _ => {
+                let ai = (360.0 * rng.uniform()).round() % 360.0;
+                let am = (1.0 - 2.0 * rng.uniform()).clamp(-1.0, 1.0).acos().to_degrees().round();
+                let ao = (360.0 * rng.uniform()).round() % 360.0;
+                Orientation::new(ai, am, ao)
+            }
+        };
+        op.set(&pose);
+        held.push(pose);
+    }
+    let readings = op.readings();
+    let (text, accelerometer, magnetometer) = (op.take_text(), op.acc, op.mag);
+    Ok(Stream { readings, text: format!("{HEADER}{text}"), accelerometer, magnetometer, stations: held, wrong: vec![] })
+}
+
 /// The stream's header line.
 pub const HEADER: &str = "t,gx,gy,gz,hx,hy,hz\n";
 
@@ -160,6 +199,13 @@ impl Operator {
         let from = self.at;
         self.turn(&from, o);
         self.dwell(o);
+        self.at = *o;
+    }
+
+    /// Turns to `o` without dwelling there.
+    pub fn pass(&mut self, o: &Orientation) {
+        let from = self.at;
+        self.turn(&from, o);
         self.at = *o;
     }
 
