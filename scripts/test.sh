@@ -52,7 +52,7 @@ lint "clippy no-panic (unwrap/expect/panic denied in library code)" cargo clippy
 echo "== wasm tests in headless Chromium (wasm-pack test --chrome)"
 WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --headless --chrome --release 2>&1 | tee "$LOG/wasm.txt" | grep -E '^(test result|error)|Running tests/|panicked' || true
 [ "${PIPESTATUS[0]}" -eq 0 ] || status=1
-for t in accuracy adaptive apply calfile calibration compare correct csv_errors dip errormodel_family golden intake ipm iscwsa model optimize outliers owsg paper temperature verdict web web_acquire well; do
+for t in accuracy adaptive apply calfile calibration compare correct csv_errors dip errormodel_family golden intake ipm iscwsa model optimize outliers owsg paper temperature verdict web web_acquire web_handheld well; do
   grep -q "Running tests/$t.rs" "$LOG/wasm.txt" || { echo "FAIL  wasm suite tests/$t.rs did not run"; status=1; }
 done
 suite "wasm (Chromium)" 30 "$(count "$LOG/wasm.txt" passed)" "$(count "$LOG/wasm.txt" failed)"

@@ -92,6 +92,73 @@ export function drawCoverage(el, coverage) {
     ${disc(65, 'g', coverage.g, COLORS[0])}${disc(195, 'h', coverage.h, COLORS[2])}</svg>`;
 }
 
+// the cells of the core's equal-area partition (live/coverage.rs): four bands of equal
+// height in z, six 60° sectors of azimuth; on a hemisphere's Lambert disc a band is the
+// ring between radii r·√(1 − |z|) of its edges
+const SECTORS = 6;
+const ringOf = (band, r) =>
+  ({ 3: [0, r * Math.SQRT1_2], 2: [r * Math.SQRT1_2, r], 1: [r * Math.SQRT1_2, r], 0: [0, r * Math.SQRT1_2] })[band];
+const at = (cx, cy, rho, deg) => [
+  f1(cx + rho * Math.cos((deg * Math.PI) / 180)),
+  f1(cy - rho * Math.sin((deg * Math.PI) / 180)),
+];
+
+// an annular sector from angle a0 to a1 (counter-clockwise, 0° along +x) between radii r0, r1
+function cellPath(cx, cy, [r0, r1], a0, a1) {
+  const [o0, o1] = [at(cx, cy, r1, a0), at(cx, cy, r1, a1)];
+  if (r0 === 0) return `M${cx} ${cy}L${o0}A${f1(r1)} ${f1(r1)} 0 0 0 ${o1}Z`;
+  const [i1, i0] = [at(cx, cy, r0, a1), at(cx, cy, r0, a0)];
+  return `M${o0}A${f1(r1)} ${f1(r1)} 0 0 0 ${o1}L${i1}A${f1(r0)} ${f1(r0)} 0 0 1 ${i0}Z`;
+}
+
+// one hemisphere of one triad: its twelve cells (hit: filled) and the stations' directions on it
+function hemisphere(cx, cy, r, name, cells, vectors, up, color) {
+  const bands = up ? [3, 2] : [0, 1];
+  const paths = bands
+    .flatMap((band) =>
+      Array.from({ length: SECTORS }, (_, k) => {
+        const hit = cells[band * SECTORS + k];
+        const d = cellPath(cx, cy, ringOf(band, r), k * 60, (k + 1) * 60);
+        return `<path d="${d}" class="cell${hit ? ' hit' : ''}"${hit ? ` style="fill:${color}"` : ''}/>`;
+      }),
+    )
+    .join('');
+  const dots = vectors
+    .filter(([, , z]) => (z >= 0) === up)
+    .map((v) => onDisc(v, cx, cy, r))
+    .map(([x, y]) => `<circle cx="${x}" cy="${y}" r="3" fill="#fff" stroke="#222" stroke-width="1.2"/>`)
+    .join('');
+  return `${paths}${dots}<text x="${cx}" y="${cy + r + 14}" class="axis-name">${name}</text>`;
+}
+
+/**
+ * Hand-held mode's coverage: each triad's 24 equal-area cells on two discs (z up, z down),
+ * a cell filled once a station's direction falls in it, the stations as dots; the eight
+ * roll sectors as a ring.
+ * @param {Element} el
+ * @param {{g: number[][], h: number[][]}} coverage
+ * @param {{g_cells: boolean[], h_cells: boolean[], rolls: boolean[]}} hand
+ */
+export function drawCells(el, coverage, hand) {
+  const r = 40;
+  const discs = [
+    hemisphere(50, 50, r, 'g, z up', hand.g_cells, coverage.g, true, COLORS[0]),
+    hemisphere(145, 50, r, 'g, z down', hand.g_cells, coverage.g, false, COLORS[0]),
+    hemisphere(50, 160, r, 'h, z up', hand.h_cells, coverage.h, true, COLORS[2]),
+    hemisphere(145, 160, r, 'h, z down', hand.h_cells, coverage.h, false, COLORS[2]),
+  ].join('');
+  const n = hand.rolls.length;
+  // the roll ring: 0° (x up) at the top, clockwise as a tool face reads
+  const roll = hand.rolls
+    .map((hit, k) => {
+      const d = cellPath(240, 105, [26, 40], 90 - (k + 1) * (360 / n), 90 - k * (360 / n));
+      return `<path d="${d}" class="cell${hit ? ' hit' : ''}"${hit ? ' style="fill:#1d6b35"' : ''}/>`;
+    })
+    .join('');
+  el.innerHTML = `<svg xmlns="${SVG}" viewBox="0 0 290 215" class="acq-coverage-svg" aria-hidden="true" focusable="false">
+    ${discs}${roll}<text x="240" y="109" class="axis-name">roll</text><text x="240" y="60" >0°</text></svg>`;
+}
+
 const WINDOW_S = 90; // the trace's span: the last minute and a half
 
 /** The live trace: |g| (left axis), |h| (right axis) and, thick, |g| while at rest. */

@@ -3,13 +3,13 @@
 // Retake button), the coverage, the lines read and refused. Nothing is computed here.
 import { $ } from '../lib/dom.js';
 import { esc, fixed, NB, plain, sentence, sig } from '../lib/format.js';
-import { drawCoverage, drawTable } from './acquire-draw.js';
+import { drawCells, drawCoverage, drawTable } from './acquire-draw.js';
 
 /**
  * @typedef {import('../lib/core.js').AcquireSnapshot} AcquireSnapshot
  * @typedef {import('../lib/core.js').AcquireEvent} AcquireEvent
  * What the view keeps of the events between snapshots.
- * @typedef {{wrong: (AcquireEvent & {kind: 'wrong_orientation'}) | null, refused: (AcquireEvent & {kind: 'refused'}) | null,
+ * @typedef {{wrong: (AcquireEvent & {kind: 'wrong_orientation' | 'duplicate'}) | null, refused: (AcquireEvent & {kind: 'refused'}) | null,
  *   offers: Map<number, string>, done: string | null}} Heard
  */
 
@@ -19,7 +19,8 @@ const angles = (o) => `ai${NB}${plain(o.ai)}° am${NB}${plain(o.am)}° ao${NB}${
 function nextText(snap, heard) {
   // the core's own words when it said why it is done ("all 24 stations taken; verdict pass")
   if (snap.done) return heard.done ? sentence(heard.done.charAt(0).toUpperCase() + heard.done.slice(1)) : 'Done.';
-  if (!snap.next) return 'Hold the module still in a new direction (hand-held: coverage guides the shots).';
+  if (snap.handheld) return sentence(snap.handheld.guidance.charAt(0).toUpperCase() + snap.handheld.guidance.slice(1));
+  if (!snap.next) return 'Hold the module still in a new direction.';
   return snap.next.words; // the angles in the core's words
 }
 
@@ -67,6 +68,25 @@ function stations(snap, heard) {
   $('#acq-retake-note').textContent = offers.length ? `${offers.join('; ')}. Retake it while the table is set up.` : '';
 }
 
+// the directions covered; hand-held mode: its cells and rolls filled, and what is still missing
+function coverage(snap) {
+  const h = snap.handheld;
+  say('#acq-next-title', h ? 'Next shot' : 'Next orientation');
+  if (!h) {
+    drawCoverage($('#acq-coverage'), snap.coverage);
+    $('#acq-coverage-text').textContent =
+      `${snap.coverage.bins_hit} of ${snap.coverage.bins} equal-area direction bins hit (filled: z up, rings: z down).`;
+    $('#acq-missing').textContent = '';
+    return;
+  }
+  drawCells($('#acq-coverage'), snap.coverage, h);
+  const n = (v) => v.filter(Boolean).length;
+  $('#acq-coverage-text').textContent =
+    `Cells hit: g ${n(h.g_cells)} of ${h.g_cells.length}, h ${n(h.h_cells)} of ${h.h_cells.length} (${h.cells_needed} each needed); ` +
+    `roll sectors ${n(h.rolls)} of ${h.rolls.length} (${h.rolls_needed} needed). Equal-area cells, filled once a shot's direction falls in them.`;
+  say('#acq-missing', h.enough ? 'Enough: coverage, verdict and σ all met.' : `Still needed: ${h.missing.join('; ')}.`);
+}
+
 function lines(snap, heard) {
   const r = heard.refused;
   const last = r ? ` — last: line ${r.line}: ${r.message}` : '';
@@ -90,16 +110,19 @@ export function renderSnapshot(snap, heard) {
   say('#acq-next', nextText(snap, heard));
   const wrong = heard.wrong;
   $('#acq-table').hidden = !snap.next;
-  if (snap.next) drawTable($('#acq-table'), snap.next, wrong?.reads ?? null);
-  say('#acq-wrong-note', wrong ? `Wrong orientation, not taken: ${wrong.message}` : '');
+  if (snap.next) drawTable($('#acq-table'), snap.next, wrong?.kind === 'wrong_orientation' ? wrong.reads : null);
+  const note = !wrong
+    ? ''
+    : wrong.kind === 'duplicate'
+      ? sentence(`Not taken: ${wrong.message}`)
+      : `Wrong orientation, not taken: ${wrong.message}`;
+  say('#acq-wrong-note', note);
   say('#acq-rest', snap.rest ? 'At rest' : 'Moving', `badge${snap.rest ? '' : ' warn'}`);
   const v = verdictOf(snap);
   say('#acq-verdict', v.text, v.cls);
   summary(snap);
   stations(snap, heard);
-  drawCoverage($('#acq-coverage'), snap.coverage);
-  $('#acq-coverage-text').textContent =
-    `${snap.coverage.bins_hit} of ${snap.coverage.bins} equal-area direction bins hit (filled: z up, rings: z down).`;
+  coverage(snap);
   lines(snap, heard);
   const any = snap.stations.length > 0;
   $('#acq-export-csv').disabled = !any;

@@ -80,7 +80,7 @@ const schedule = (view) => (view.timer ??= setTimeout(() => render(view), 120));
 function hear(view, events) {
   view.trace.add(events);
   for (const e of events) {
-    if (e.kind === 'wrong_orientation') view.heard.wrong = e;
+    if (e.kind === 'wrong_orientation' || e.kind === 'duplicate') view.heard.wrong = e;
     else if (e.kind === 'station') view.heard.wrong = null;
     else if (e.kind === 'refused') view.heard.refused = e;
     else if (e.kind === 'retake') view.heard.offers.set(e.index, e.reason);
