@@ -6,4 +6,4 @@ import type { Station } from "./Station";
 /**
  * What happened, in order.
  */
-export type Event = { "kind": "reading", t: number, g_norm: number, h_norm: number, rest: boolean, } | { "kind": "station", station: Station, } | { "kind": "wrong_orientation", expected: Angles, reads: Angles, message: string, } | { "kind": "refused", line: number, message: string, } | { "kind": "calibrated", calibration: Live, } | { "kind": "retake", index: number, reason: string, } | { "kind": "done", message: string, };
+export type Event = { "kind": "reading", t: number, g_norm: number, h_norm: number, rest: boolean, } | { "kind": "station", station: Station, } | { "kind": "wrong_orientation", expected: Angles, reads: Angles, message: string, } | { "kind": "duplicate", of: number, message: string, } | { "kind": "refused", line: number, message: string, } | { "kind": "calibrated", calibration: Live, } | { "kind": "retake", index: number, reason: string, } | { "kind": "done", message: string, };

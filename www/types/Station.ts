@@ -5,7 +5,8 @@
  */
 export type Station = { index: number, 
 /**
- * The orientation asked for (degrees).
+ * The orientation asked for (degrees); in hand-held mode the one the module reads,
+ * to 5° (docs/MODEL.md §10.2).
  */
 ai: number, am: number, ao: number, 
 /**

@@ -124,7 +124,7 @@ function hemisphere(cx, cy, r, name, cells, vectors, up, color) {
     )
     .join('');
   const dots = vectors
-    .filter(([, , z]) => (z >= 0) === up)
+    .filter(([, , z]) => z >= 0 === up)
     .map((v) => onDisc(v, cx, cy, r))
     .map(([x, y]) => `<circle cx="${x}" cy="${y}" r="3" fill="#fff" stroke="#222" stroke-width="1.2"/>`)
     .join('');
