@@ -69,7 +69,7 @@ fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
 pub fn roll_sector(g: &[f64; 3]) -> Option<usize> {
     let u = unit(g);
     let nose = u.z.clamp(-1.0, 1.0).acos().to_degrees();
-    if nose < ROLL_FROM_VERTICAL_DEG || nose > 180.0 - ROLL_FROM_VERTICAL_DEG {
+    if !(ROLL_FROM_VERTICAL_DEG..=180.0 - ROLL_FROM_VERTICAL_DEG).contains(&nose) {
         return None;
     }
     let roll = u.y.atan2(-u.x).to_degrees().rem_euclid(360.0);
@@ -210,7 +210,8 @@ impl Session {
                 if c.verdict != "pass" {
                     missing.push(format!("a pass verdict (now {})", c.verdict));
                 }
-                if !(c.worst_sigma <= c.target) {
+                let met = c.worst_sigma <= c.target; // a NaN σ is not met
+                if !met {
                     missing.push(format!("worst σ {:.2e} above the target {:.2e} ({})", c.worst_sigma, c.target, c.limiting));
                 }
             }
