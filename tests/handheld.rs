@@ -77,6 +77,8 @@ fn a_hand_held_session_stops_by_itself_when_it_has_enough() {
     );
     assert!(zg < 4.0 && zh < 4.0, "accelerometer {zg:.2} σ, magnetometer {zh:.2} σ from the truth");
     assert!(duplicates >= 1, "the stream repeats a shot every 11 rests");
+    let retakes: Vec<&Event> = events.iter().filter(|e| matches!(e, Event::Retake { .. })).collect();
+    assert!(retakes.is_empty(), "a clean stream has no gross error: {retakes:?}");
     assert!(n < st.stations.len() - duplicates, "the session stopped before the stream's end");
 }
 
@@ -122,7 +124,7 @@ fn the_guidance_names_an_empty_cell_and_an_attitude() {
     assert!(h.guidance.contains("g cells and"), "{}", h.guidance);
     assert!(h.suggest.is_some());
     assert!(h.missing[0].starts_with("coverage: g ") && h.missing[0].contains(" of 18 cells needed"), "{:?}", h.missing);
-    assert_eq!(h.missing[1], "a calibration: the stations do not yet determine every parameter");
+    assert_eq!(h.missing[1], "a calibration: it runs from 18 stations on");
     assert!(s.snapshot().next.is_none(), "no table orientation is asked for");
 }
 

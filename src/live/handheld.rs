@@ -35,6 +35,12 @@ pub const CELLS_NEEDED: usize = coverage::CELLS * 3 / 4;
 /// Roll sectors needed: three quarters (6 of 8).
 pub const ROLLS_NEEDED: usize = ROLL_SECTORS * 3 / 4;
 
+/// Stations before the first calibration: twice a triad's nine parameters. Without table
+/// angles a station gives one residual a triad (its modulus), so below this the residual
+/// noise estimate (§3.6) rests on fewer degrees of freedom than there are parameters, and
+/// the gross-error test (§3.8) names good shots; coverage needs 18 anyway.
+pub const MIN_STATIONS: usize = 18;
+
 /// What the page shows of a hand-held session.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 #[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
@@ -205,6 +211,7 @@ impl Session {
             ));
         }
         match &self.calibration {
+            None if self.stations.len() < MIN_STATIONS => missing.push(format!("a calibration: it runs from {MIN_STATIONS} stations on")),
             None => missing.push("a calibration: the stations do not yet determine every parameter".into()),
             Some(c) => {
                 if c.verdict != "pass" {

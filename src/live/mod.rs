@@ -236,7 +236,10 @@ impl Session {
         let o = calibration::options(self.options.dip_deg, self.options.g, self.options.h);
         let report = match self.plan {
             Some(_) => calibration::calibrate(&self.stations, &o),
-            None => calibration::calibrate_samples(&calibration::samples_without_angles(&self.stations), &o),
+            None if self.stations.len() >= handheld::MIN_STATIONS => {
+                calibration::calibrate_samples(&calibration::samples_without_angles(&self.stations), &o)
+            }
+            None => None,
         };
         let taken: Vec<Orientation> = self.stations.iter().map(|s| Orientation::new(s.ai, s.am, s.ao)).collect();
         let estimate = report.as_ref().and_then(calibration::estimate);

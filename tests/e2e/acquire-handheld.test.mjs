@@ -33,7 +33,7 @@ for (const width of [390, 1280]) {
       await page.focus('#acq-source-demo');
       await page.keyboard.press('Space');
       await page.fill('#acq-seed', '4');
-      await page.selectOption('#acq-speed', '60');
+      await page.selectOption('#acq-speed', '10'); // a shot every ~0.45 s: each one rendered
       await page.evaluate(() => {
         window.__said = [];
         const el = document.getElementById('acq-wrong-note');
@@ -53,6 +53,7 @@ for (const width of [390, 1280]) {
       assert.match(await page.textContent('#acq-missing'), /^Still needed: coverage: g \d+ of 18 cells needed/);
       assert.equal(await page.isVisible('#acq-table'), false, 'no table dials in hand-held mode');
       await page.screenshot({ path: screenshotPath(`acquire-handheld-shots-${width}`), fullPage: true });
+      await page.locator('.acq-coverage-box').screenshot({ path: screenshotPath(`acquire-handheld-coverage-${width}`) });
       await page.waitForFunction(() => /^Enough after \d+ stations/.test(document.querySelector('#acq-next').textContent), null, {
         timeout: 90000,
       });
@@ -72,11 +73,18 @@ for (const width of [390, 1280]) {
       );
       assert.ok((await overflow(page)) <= 0, `sideways scroll at ${width} px`);
       await page.screenshot({ path: screenshotPath(`acquire-handheld-done-${width}`), fullPage: true });
+      await page.locator('#acq-live').screenshot({
+        path: screenshotPath(`acquire-handheld-done-top-${width}`),
+        clip: undefined,
+      });
+      await page.setViewportSize({ width, height: 1400 });
+      await page.locator('.acq-next-box').scrollIntoViewIfNeeded();
+      await page.screenshot({ path: screenshotPath(`acquire-handheld-done-view-${width}`) });
       assert.deepEqual(problems, []);
     });
 
     it('exports the shots without table angles, and the core calibrates them', async () => {
-      await page.click('#acq-disconnect');
+      if (await page.isEnabled('#acq-disconnect')) await page.click('#acq-disconnect');
       const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#acq-export-csv')]);
       const { readFileSync } = await import('node:fs');
       const csv = readFileSync(await dl.path(), 'utf8');

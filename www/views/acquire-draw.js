@@ -119,7 +119,7 @@ function hemisphere(cx, cy, r, name, cells, vectors, up, color) {
       Array.from({ length: SECTORS }, (_, k) => {
         const hit = cells[band * SECTORS + k];
         const d = cellPath(cx, cy, ringOf(band, r), k * 60, (k + 1) * 60);
-        return `<path d="${d}" class="cell${hit ? ' hit' : ''}"${hit ? ` style="fill:${color}"` : ''}/>`;
+        return `<path d="${d}" class="cell${hit ? ' hit' : ''}"${hit ? ` fill="${color}"` : ''}/>`;
       }),
     )
     .join('');
@@ -152,10 +152,10 @@ export function drawCells(el, coverage, hand) {
   const roll = hand.rolls
     .map((hit, k) => {
       const d = cellPath(240, 105, [26, 40], 90 - (k + 1) * (360 / n), 90 - k * (360 / n));
-      return `<path d="${d}" class="cell${hit ? ' hit' : ''}"${hit ? ' style="fill:#1d6b35"' : ''}/>`;
+      return `<path d="${d}" class="cell${hit ? ' hit' : ''}"${hit ? ' fill="#1d6b35"' : ''}/>`;
     })
     .join('');
-  el.innerHTML = `<svg xmlns="${SVG}" viewBox="0 0 290 215" class="acq-coverage-svg" aria-hidden="true" focusable="false">
+  el.innerHTML = `<svg xmlns="${SVG}" viewBox="0 0 290 222" class="acq-coverage-svg" aria-hidden="true" focusable="false">
     ${discs}${roll}<text x="240" y="109" class="axis-name">roll</text><text x="240" y="60" >0°</text></svg>`;
 }
 

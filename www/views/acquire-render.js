@@ -65,7 +65,8 @@ function stations(snap, heard) {
     .join('');
   $('#acq-count').textContent = `(${snap.stations.length})`;
   const offers = [...heard.offers.values()].map((why) => why.charAt(0).toUpperCase() + why.slice(1));
-  $('#acq-retake-note').textContent = offers.length ? `${offers.join('; ')}. Retake it while the table is set up.` : '';
+  const when = snap.handheld ? 'Retake drops it: shoot that direction again' : 'Retake it while the table is set up';
+  $('#acq-retake-note').textContent = offers.length ? `${offers.join('; ')}. ${when}.` : '';
 }
 
 // the directions covered; hand-held mode: its cells and rolls filled, and what is still missing
