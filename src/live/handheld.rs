@@ -305,8 +305,8 @@ mod tests {
 
     #[test]
     fn cells_and_attitudes_in_words() {
-        // roll 0 (x up) with the nose level: g along −x, azimuth 180°, sector 3
-        let o = Orientation::new(0.0, 90.0, 0.0);
+        // roll 30° with the nose level: g's azimuth 150°, sector 2 (azimuth 120–180°, roll 0–60°)
+        let o = Orientation::new(30.0, 90.0, 0.0);
         let cell = coverage::cell(&o.gravity().into());
         assert_eq!(cell_words(cell), "nose 0–30° down, roll 0–60°");
         assert_eq!(
