@@ -53,10 +53,16 @@ for (const width of [390, 1280]) {
       assert.match(await page.textContent('#acq-missing'), /^Still needed: coverage: g \d+ of 18 cells needed/);
       assert.equal(await page.isVisible('#acq-table'), false, 'no table dials in hand-held mode');
       await page.screenshot({ path: screenshotPath(`acquire-handheld-shots-${width}`), fullPage: true });
-      await page.locator('.acq-coverage-box').screenshot({ path: screenshotPath(`acquire-handheld-coverage-${width}`) });
-      await page.waitForFunction(() => /^Enough after \d+ stations/.test(document.querySelector('#acq-next').textContent), null, {
-        timeout: 90000,
-      });
+      await page
+        .locator('.acq-coverage-box')
+        .screenshot({ path: screenshotPath(`acquire-handheld-coverage-${width}`) });
+      await page.waitForFunction(
+        () => /^Enough after \d+ stations/.test(document.querySelector('#acq-next').textContent),
+        null,
+        {
+          timeout: 90000,
+        },
+      );
       await page.waitForTimeout(200); // the last render
       const n = await rows(page);
       assert.ok(n >= 20 && n < 80, `${n} stations to enough`);
@@ -65,7 +71,10 @@ for (const width of [390, 1280]) {
       const hit = await page.$$eval('#acq-coverage path.cell.hit', (p) => p.length);
       assert.ok(hit >= 18 + 18 + 6, `cells filled: ${hit}`);
       assert.equal(await page.$$eval('#acq-coverage path.cell', (p) => p.length), 24 + 24 + 8);
-      assert.match(await page.textContent('#acq-coverage-text'), /^Cells hit: g (1[89]|2\d) of 24, h (1[89]|2\d) of 24/);
+      assert.match(
+        await page.textContent('#acq-coverage-text'),
+        /^Cells hit: g (1[89]|2\d) of 24, h (1[89]|2\d) of 24/,
+      );
       const said = await page.evaluate(() => window.__said);
       assert.ok(
         said.some((s) => /^Not taken: this shot repeats station \d+/.test(s)),
@@ -73,10 +82,6 @@ for (const width of [390, 1280]) {
       );
       assert.ok((await overflow(page)) <= 0, `sideways scroll at ${width} px`);
       await page.screenshot({ path: screenshotPath(`acquire-handheld-done-${width}`), fullPage: true });
-      await page.locator('#acq-live').screenshot({
-        path: screenshotPath(`acquire-handheld-done-top-${width}`),
-        clip: undefined,
-      });
       await page.setViewportSize({ width, height: 1400 });
       await page.locator('.acq-next-box').scrollIntoViewIfNeeded();
       await page.screenshot({ path: screenshotPath(`acquire-handheld-done-view-${width}`) });
