@@ -123,7 +123,7 @@ fn the_guidance_names_an_empty_cell_and_an_attitude() {
     assert!(h.guidance.contains("— the g cell nose"), "{}", h.guidance);
     assert!(h.guidance.contains("g cells and"), "{}", h.guidance);
     assert!(h.suggest.is_some());
-    assert!(h.missing[0].starts_with("coverage: g ") && h.missing[0].contains(" of 18 cells needed"), "{:?}", h.missing);
+    assert!(h.missing[0].starts_with("coverage: g ") && h.missing[0].contains(" of 24 cells (18 needed), h "), "{:?}", h.missing);
     assert_eq!(h.missing[1], "a calibration: it runs from 18 stations on");
     assert!(s.snapshot().next.is_none(), "no table orientation is asked for");
 }

@@ -120,15 +120,22 @@ fn pose_words(o: &Orientation) -> String {
     format!("point the nose {tilt}, heading about {heading}° magnetic, and roll to {roll}°")
 }
 
-/// The candidate attitudes of the guidance: nose every 30° from straight down, roll every
-/// 30°, heading every 45° (one heading with the nose vertical).
+/// The nose angles α_M of the guidance's attitudes: inside each band, near its middle
+/// (the bands' edges are at 60°, 90°, 120°), so that an uncalibrated module's few degrees
+/// do not put the shot in the next cell.
+const NOSES: [f64; 4] = [40.0, 75.0, 105.0, 140.0];
+
+/// The rolls of the guidance's attitudes: one inside each 45° roll sector, at least 10°
+/// from every edge of the g cells' 60° sectors.
+const ROLLS: [f64; 8] = [20.0, 70.0, 110.0, 160.0, 200.0, 250.0, 290.0, 340.0];
+
+/// The candidate attitudes of the guidance: [`NOSES`] × [`ROLLS`] × a heading every 45°.
 fn candidates() -> Vec<Orientation> {
     let mut v = vec![];
-    for m in 0..=6 {
-        let headings = if m == 0 || m == 6 { 1 } else { 8 };
-        for i in 0..12 {
-            for o in 0..headings {
-                v.push(Orientation::new(30.0 * i as f64, 30.0 * m as f64, 45.0 * o as f64));
+    for m in NOSES {
+        for i in ROLLS {
+            for o in 0..8 {
+                v.push(Orientation::new(i, m, 45.0 * o as f64));
             }
         }
     }
@@ -206,8 +213,9 @@ impl Session {
         let coverage_met = ng >= CELLS_NEEDED && nh >= CELLS_NEEDED && nr >= ROLLS_NEEDED;
         let mut missing = vec![];
         if !coverage_met {
+            let cells = coverage::CELLS;
             missing.push(format!(
-                "coverage: g {ng} of {CELLS_NEEDED} cells needed, h {nh} of {CELLS_NEEDED}, roll {nr} of {ROLLS_NEEDED} sectors"
+                "coverage: g {ng} of {cells} cells ({CELLS_NEEDED} needed), h {nh} of {cells} ({CELLS_NEEDED} needed), roll {nr} of {ROLL_SECTORS} sectors ({ROLLS_NEEDED} needed)"
             ));
         }
         match &self.calibration {
@@ -316,7 +324,16 @@ mod tests {
         assert_eq!(pose_words(&Orientation::new(30.0, 180.0, 0.0)), "point the nose straight up and roll to 30°");
         assert_eq!(roll_sector(&Orientation::new(100.0, 90.0, 0.0).gravity().into()), Some(2));
         assert_eq!(roll_sector(&[0.0, 0.0, 1.0]), None);
-        assert_eq!(candidates().len(), 2 * 12 + 5 * 12 * 8);
+        assert_eq!(candidates().len(), 4 * 8 * 8);
+        // every candidate lies inside its g cell and its roll sector, away from their edges
+        for c in candidates() {
+            let g: [f64; 3] = c.gravity().into();
+            for (a, b) in [(5.0, 0.0), (-5.0, 0.0), (0.0, 5.0), (0.0, -5.0)] {
+                let near: [f64; 3] = Orientation::new(c.alpha_i_deg + a, c.alpha_m_deg + b, 0.0).gravity().into();
+                assert_eq!(coverage::cell(&near), coverage::cell(&g), "{c:?}");
+                assert_eq!(roll_sector(&near), roll_sector(&g), "{c:?}");
+            }
+        }
     }
 
     #[test]

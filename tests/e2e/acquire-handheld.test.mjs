@@ -50,7 +50,7 @@ for (const width of [390, 1280]) {
       });
       assert.equal(await page.textContent('#acq-next-title'), 'Next shot');
       assert.match(await page.textContent('#acq-next'), /^Point the nose .* and roll to \d+°/);
-      assert.match(await page.textContent('#acq-missing'), /^Still needed: coverage: g \d+ of 18 cells needed/);
+      assert.match(await page.textContent('#acq-missing'), /^Still needed: coverage: g \d+ of 24 cells \(18 needed\)/);
       assert.equal(await page.isVisible('#acq-table'), false, 'no table dials in hand-held mode');
       await page.screenshot({ path: screenshotPath(`acquire-handheld-shots-${width}`), fullPage: true });
       await page
