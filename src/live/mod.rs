@@ -11,6 +11,7 @@ pub mod adaptive;
 pub mod calibration;
 pub mod demo;
 pub mod export;
+pub mod handheld;
 pub mod options;
 pub mod plan;
 
@@ -27,7 +28,8 @@ use serde::Serialize;
 #[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
 pub struct Station {
     pub index: usize,
-    /// The orientation asked for (degrees).
+    /// The orientation asked for (degrees); in hand-held mode the one the module reads,
+    /// to 5° (docs/MODEL.md §10.2).
     pub ai: f64,
     pub am: f64,
     pub ao: f64,
@@ -72,6 +74,11 @@ pub enum Event {
     WrongOrientation {
         expected: Angles,
         reads: Angles,
+        message: String,
+    },
+    /// Hand-held mode: a shot that repeats station `of` (not taken).
+    Duplicate {
+        of: usize,
         message: String,
     },
     /// A line that did not parse.
@@ -119,6 +126,8 @@ pub struct Snapshot {
     pub calibration: Option<Live>,
     pub done: bool,
     pub coverage: coverage::Coverage,
+    /// Hand-held mode's coverage, what it still lacks and the next shot (`None` on a table).
+    pub handheld: Option<handheld::Handheld>,
 }
 
 pub mod coverage;
@@ -127,7 +136,8 @@ pub mod coverage;
 pub struct Session {
     options: SessionOptions,
     acquisition: Acquisition,
-    plan: plan::Plan,
+    /// The orientations asked for (`None`: hand-held mode, which asks for none).
+    plan: Option<plan::Plan>,
     stations: Vec<Station>,
     calibration: Option<Live>,
     /// The dual profile's worst σ per unit station noise, per triad (the target's scale).
@@ -141,7 +151,10 @@ impl Session {
     pub fn new(options: SessionOptions) -> Result<Session> {
         crate::base::validate::dip(options.dip_deg)?;
         let acquisition = Acquisition::new(&options.acquire)?;
-        let plan = plan::Plan::new(&options.profile, options.dip_deg, options.acquire.noise_g.unwrap_or(1e-3), &options.candidates)?;
+        let plan = match options.profile {
+            ProfileChoice::Handheld => None,
+            _ => Some(plan::Plan::new(&options.profile, options.dip_deg, options.acquire.noise_g.unwrap_or(1e-3), &options.candidates)?),
+        };
         let dual_worst = crate::design::adaptive::dual_worst(options.dip_deg)?;
         Ok(Session { options, acquisition, plan, stations: vec![], calibration: None, dual_worst, offered: vec![], done: false })
     }
@@ -158,7 +171,7 @@ impl Session {
         let events = self.acquisition.finish();
         let mut out = self.handle(events);
         if !self.done {
-            let of = self.plan.total.map_or(String::new(), |n| format!(" of {n}"));
+            let of = self.plan.as_ref().and_then(|p| p.total).map_or(String::new(), |n| format!(" of {n}"));
             out.push(Event::Done { message: format!("the stream ended after {}{of} stations", self.stations.len()) });
         }
         out
@@ -178,7 +191,8 @@ impl Session {
 
     /// A dwell: a station if it is in the orientation asked for, named otherwise.
     fn dwell(&mut self, d: acquire::Dwell, out: &mut Vec<Event>) {
-        let Some(expected) = self.plan.next().filter(|_| !self.done) else { return };
+        let Some(plan) = &self.plan else { return self.handheld_dwell(d, out) };
+        let Some(expected) = plan.next().filter(|_| !self.done) else { return };
         if let Err(w) = acquire::check(&d.g, &d.h, &expected, self.options.dip_deg) {
             out.push(Event::WrongOrientation { expected: w.expected.into(), reads: w.reads.into(), message: w.message });
             return;
@@ -197,10 +211,12 @@ impl Session {
             t_end: d.t_end,
         };
         self.stations.push(station.clone());
-        self.plan.taken();
+        if let Some(p) = &mut self.plan {
+            p.taken();
+        }
         out.push(Event::Station { station });
         self.recalibrate(out);
-        if self.plan.done() {
+        if self.plan.as_ref().is_some_and(plan::Plan::done) {
             self.done = true;
             let verdict = self.calibration.as_ref().map_or(String::new(), |c| format!("; verdict {}", c.verdict));
             out.push(Event::Done { message: format!("all {} stations taken{verdict}", self.stations.len()) });
@@ -211,7 +227,13 @@ impl Session {
     /// adaptive mode's stop are in the calibration's own σ (docs/MODEL.md §4.6, §10.3).
     fn recalibrate(&mut self, out: &mut Vec<Event>) {
         let o = calibration::options(self.options.dip_deg, self.options.g, self.options.h);
-        let report = calibration::calibrate(&self.stations, &o);
+        let report = match self.plan {
+            Some(_) => calibration::calibrate(&self.stations, &o),
+            None if self.stations.len() >= handheld::MIN_STATIONS => {
+                calibration::calibrate_samples(&calibration::samples_without_angles(&self.stations), &o)
+            }
+            None => None,
+        };
         let taken: Vec<Orientation> = self.stations.iter().map(|s| Orientation::new(s.ai, s.am, s.ao)).collect();
         let estimate = report.as_ref().and_then(calibration::estimate);
         let noise = report.as_ref().and_then(calibration::noise).or_else(|| self.station_noise().map(|s| [s, s]));
@@ -221,7 +243,7 @@ impl Session {
         // left to check it (docs/MODEL.md §4.6), so the session asks for a tenth.
         let judged = report.as_ref().is_some_and(|r| r.verdict.status != crate::calibrate::verdict::Status::Fail);
         let done = judged && live.as_ref().is_some_and(|l| l.worst_sigma <= l.target);
-        if let Err(e) = self.plan.update(&taken, estimate.as_ref(), noise, done) {
+        if let Err(e) = self.plan.as_mut().map_or(Ok(()), |p| p.update(&taken, estimate.as_ref(), noise, done)) {
             out.push(Event::Done { message: format!("adaptive mode stopped: {e}") });
             self.done = true;
         }
@@ -237,8 +259,9 @@ impl Session {
             self.offered.push(s.t_start);
             let sigma =
                 r.excluded_rows.iter().filter(|e| e.line == k + calibration::FIRST_LINE).map(|e| e.residual_sigma).fold(0.0, f64::max);
+            let at = if self.plan.is_some() { "" } else { "about " };
             let reason =
-                format!("station {} (ai {} am {} ao {}) is a suspected gross error: residual {sigma:.1} σ", k + 1, s.ai, s.am, s.ao);
+                format!("station {} ({at}ai {} am {} ao {}) is a suspected gross error: residual {sigma:.1} σ", k + 1, s.ai, s.am, s.ao);
             out.push(Event::Retake { index: k, reason });
         }
         out.push(Event::Calibrated { calibration: live.clone() });
@@ -270,7 +293,9 @@ impl Session {
         for (k, st) in self.stations.iter_mut().enumerate() {
             st.index = k;
         }
-        self.plan.retake(Orientation::new(s.ai, s.am, s.ao));
+        if let Some(p) = &mut self.plan {
+            p.retake(Orientation::new(s.ai, s.am, s.ao));
+        }
         self.done = false;
         let mut ignored = vec![];
         self.recalibrate(&mut ignored);
@@ -279,7 +304,8 @@ impl Session {
 
     pub fn snapshot(&self) -> Snapshot {
         let (read, refused) = self.acquisition.lines();
-        let next = self.plan.next().filter(|_| !self.done).map(|o| Next {
+        let plan = self.plan.as_ref();
+        let next = plan.and_then(plan::Plan::next).filter(|_| !self.done).map(|o| Next {
             ai: o.alpha_i_deg,
             am: o.alpha_m_deg,
             ao: o.alpha_o_deg,
@@ -288,7 +314,7 @@ impl Session {
                 o.alpha_i_deg,
                 o.alpha_m_deg,
                 o.alpha_o_deg,
-                self.plan.words().map_or(String::new(), |w| format!(" — {w}"))
+                plan.and_then(plan::Plan::words).map_or(String::new(), |w| format!(" — {w}"))
             ),
         });
         Snapshot {
@@ -299,6 +325,7 @@ impl Session {
             calibration: self.calibration.clone(),
             done: self.done,
             coverage: coverage::of(&self.stations),
+            handheld: self.plan.is_none().then(|| self.handheld_status()),
         }
     }
 
@@ -313,7 +340,10 @@ impl Session {
     }
     /// The stations CSV that `drillcal calibrate` reads.
     pub fn export_csv(&self) -> String {
-        export::stations_csv(&self.stations)
+        match self.plan {
+            Some(_) => export::stations_csv(&self.stations),
+            None => export::handheld_csv(&self.stations),
+        }
     }
     /// Everything pushed, byte for byte.
     pub fn raw_log(&self) -> &[u8] {

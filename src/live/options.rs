@@ -22,6 +22,9 @@ pub enum ProfileChoice {
     Adaptive,
     /// A lab's own list.
     List(Vec<Orientation>),
+    /// No table: every dwell at rest is a station, guided by coverage, calibrated with the
+    /// relative step (docs/MODEL.md §10.4).
+    Handheld,
 }
 
 impl ProfileChoice {
@@ -32,13 +35,10 @@ impl ProfileChoice {
             "common" => Ok(ProfileChoice::Common),
             "optimized" | "optimised" => Ok(ProfileChoice::Optimized),
             "adaptive" => Ok(ProfileChoice::Adaptive),
-            "handheld" | "hand-held" => Err(Error::input(
-                Parameter::Profile,
-                "hand-held mode is not built yet: take a table profile (dual, common, optimized, adaptive) or a list",
-            )),
+            "handheld" | "hand-held" => Ok(ProfileChoice::Handheld),
             other => Err(Error::input(
                 Parameter::Profile,
-                format!("must be dual, common, optimized, adaptive or an orientation list, got {other:?}"),
+                format!("must be dual, common, optimized, adaptive, handheld or an orientation list, got {other:?}"),
             )),
         }
     }
@@ -51,10 +51,12 @@ impl ProfileChoice {
             ProfileChoice::Optimized => "optimized",
             ProfileChoice::Adaptive => "adaptive",
             ProfileChoice::List(_) => "list",
+            ProfileChoice::Handheld => "handheld",
         }
     }
 
-    /// The orientations of a fixed profile at `dip_deg` (`None` for adaptive).
+    /// The orientations of a fixed profile at `dip_deg` (`None` for adaptive and hand-held
+    /// mode, which ask as they go).
     pub fn orientations(&self, dip_deg: f64) -> Result<Option<Vec<Orientation>>> {
         let profile = || crate::profile::Profile::new(dip_deg, &Default::default());
         let of = |l: &[crate::profile::stations::Station]| l.iter().map(|s| s.orientation()).collect::<Vec<_>>();
@@ -67,7 +69,7 @@ impl ProfileChoice {
                 .map(|s| Orientation::new(s.alpha_i_deg, s.alpha_m_deg, s.alpha_o_deg))
                 .collect(),
             ProfileChoice::List(l) => l.clone(),
-            ProfileChoice::Adaptive => return Ok(None),
+            ProfileChoice::Adaptive | ProfileChoice::Handheld => return Ok(None),
         }))
     }
 }
@@ -115,7 +117,7 @@ impl SessionOptions {
                     _ => return Err(bad(Parameter::Profile, "an orientation list is [{ai, am, ao}, …] in degrees")),
                 }
             }
-            _ => return Err(bad(Parameter::Profile, "must be dual, common, optimized, adaptive or [{ai, am, ao}, …]")),
+            _ => return Err(bad(Parameter::Profile, "must be dual, common, optimized, adaptive, handheld or [{ai, am, ao}, …]")),
         };
         let dip_deg = match v.get("dip_deg").or_else(|| v.get("dip")) {
             Some(Value::Number(n)) => n.as_f64().unwrap_or(f64::NAN),
@@ -144,19 +146,24 @@ impl SessionOptions {
 }
 
 /// The demo device's stream from the page's options (`profile`, `dip_deg`, `seed`,
-/// `dwell_s`, `rate_hz`, `wrong_every`, `vibration`, `noise`): the simulated module
-/// carried through the profile (a fixed one: adaptive mode asks as it goes, which a
-/// recorded stream cannot follow: there the Demo device's operator follows the session,
-/// [`super::demo`]).
+/// `dwell_s`, `rate_hz`, `wrong_every`, `vibration`, `noise`; hand-held: `rests`): the
+/// simulated module carried through the profile (a fixed one: adaptive mode asks as it
+/// goes, which a recorded stream cannot follow: there the Demo device's operator follows
+/// the session, [`super::demo`]), or held at rest in random directions (hand-held mode).
 pub fn demo_stream(v: &Value) -> Result<crate::simulate::stream::Stream> {
     let o = SessionOptions::from_data(v)?;
+    let s = stream_options(v, o.dip_deg);
+    if o.profile == ProfileChoice::Handheld {
+        let rests = v.get("rests").and_then(Value::as_f64).map_or(crate::simulate::stream::HANDHELD_RESTS, |x| x.clamp(1.0, 1000.0) as usize);
+        return crate::simulate::stream::handheld_stream(&s, rests);
+    }
     let Some(list) = o.profile.orientations(o.dip_deg)? else {
         return Err(Error::input(
             Parameter::Profile,
             "a recorded stream follows a fixed profile (dual, common, optimized or a list), not adaptive mode",
         ));
     };
-    crate::simulate::stream::stream(&stream_options(v, o.dip_deg), &list)
+    crate::simulate::stream::stream(&s, &list)
 }
 
 /// The simulated operator and module of the page's options (defaults where left out).
