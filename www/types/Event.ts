@@ -9,4 +9,4 @@ import type { Trace } from "./Trace";
  * What happened, in order. Readings and refusals are the acquisition's own
  * ([`acquire::Trace`], [`acquire::Refusal`]), passed on as they came.
  */
-export type Event = { "kind": "reading" } & Trace | { "kind": "station", station: Station, } | { "kind": "wrong_orientation", expected: Angles, reads: Angles, message: string, } | { "kind": "refused" } & Refusal | { "kind": "calibrated", calibration: Live, } | { "kind": "retake", index: number, reason: string, } | { "kind": "done", message: string, };
+export type Event = { "kind": "reading" } & Trace | { "kind": "station", station: Station, } | { "kind": "wrong_orientation", expected: Angles, reads: Angles, message: string, } | { "kind": "duplicate", of: number, message: string, } | { "kind": "refused" } & Refusal | { "kind": "calibrated", calibration: Live, } | { "kind": "retake", index: number, reason: string, } | { "kind": "done", message: string, };
