@@ -254,7 +254,7 @@ fn help_version_and_negative_values() {
             // acquire: one source of two, and what the session is
             "--port <",
             "--input <",
-            "--profile <dual|common|optimized|adaptive|LIST.csv>",
+            "--profile <dual|common|optimized|adaptive|handheld|LIST.csv>",
             "--session <",
         ];
         // an option with its help, on one line or (clap's long layout) on the lines below it

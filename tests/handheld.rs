@@ -230,6 +230,8 @@ mod cli {
         let n = s.stations().len();
         for out in [&out_stdin, &out_pty] {
             assert_eq!(out.lines().filter(|l| l.starts_with("station ")).count(), n, "{out}");
+            // the attitude as read, not a table's setting
+            assert!(out.lines().filter(|l| l.starts_with("station ")).all(|l| l.contains(": about ai ")), "{out}");
             assert!(out.contains("not taken: this shot repeats station"), "{out}");
             assert!(out.contains("  next: point the nose"), "{out}");
             assert!(out.contains(&format!("done: enough after {n} stations")), "{out}");

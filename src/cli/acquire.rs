@@ -115,12 +115,14 @@ impl Source {
 }
 
 /// One event as a line of the terminal (none for readings).
-fn line(e: &Event, total: Option<usize>) -> Option<String> {
+/// A hand-held station's angles are the attitude as read (to 5°), so they are "about".
+fn line(e: &Event, total: Option<usize>, handheld: bool) -> Option<String> {
     let of = total.map_or(String::new(), |n| format!("/{n}"));
+    let about = if handheld { "about " } else { "" };
     Some(match e {
         Event::Reading(_) => return None,
         Event::Station { station: s } => format!(
-            "station {}{of}: ai {} am {} ao {}, {} readings, spread g {:.2e} h {:.2e}",
+            "station {}{of}: {about}ai {} am {} ao {}, {} readings, spread g {:.2e} h {:.2e}",
             s.index + 1,
             s.ai,
             s.am,
@@ -192,7 +194,7 @@ fn report(
     path: &str,
 ) -> Result<(), String> {
     for e in events {
-        if let Some(l) = line(e, total) {
+        if let Some(l) = line(e, total, s.options().profile == ProfileChoice::Handheld) {
             let _ = writeln!(out, "{l}");
         }
         if matches!(e, Event::Station { .. }) {

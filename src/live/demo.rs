@@ -8,7 +8,7 @@
 //! a device rebuilt from the same options and asks writes the same text again (a reconnect
 //! or a resumed session goes on where it stopped).
 
-use super::options::{stream_options, SessionOptions};
+use super::options::{stream_options, ProfileChoice, SessionOptions};
 use crate::base::error::{Error, Parameter, Result};
 use crate::base::geometry::Orientation;
 use crate::simulate::stream::{Operator, HEADER};
@@ -39,7 +39,8 @@ impl Demo {
     /// asks of this session so far, replayed).
     pub fn new(v: &Value) -> Result<Demo> {
         let o = SessionOptions::from_data(v)?;
-        if o.profile.orientations(o.dip_deg)?.is_some() {
+        // a fixed profile and hand-held mode (shots anywhere, asked for nothing) play a stream
+        if o.profile == ProfileChoice::Handheld || o.profile.orientations(o.dip_deg)?.is_some() {
             return Ok(Demo { text: super::options::demo_stream(v)?.text, operator: None, asked: vec![] });
         }
         let asked: Vec<Asked> = match v.get("asked") {
@@ -90,6 +91,18 @@ impl Demo {
 mod tests {
     use super::*;
     use crate::live::{Event, Session};
+
+    /// A hand-held Demo device is the hand-held stream (the session asks for no orientation,
+    /// so an operator following it would never move).
+    #[test]
+    fn a_hand_held_device_plays_its_stream() {
+        let v = serde_json::json!({"profile": "handheld", "dip_deg": 73, "seed": 4});
+        let mut demo = Demo::new(&v).unwrap();
+        assert!(!demo.follows());
+        let text = demo.start();
+        assert_eq!(text, super::super::options::demo_stream(&v).unwrap().text);
+        assert!(text.lines().count() > 1000, "{} lines", text.lines().count());
+    }
 
     /// The operator follows an adaptive session to its stop; a device rebuilt from the asks
     /// writes the same text; a fixed profile's device is its recorded stream.

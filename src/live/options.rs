@@ -154,7 +154,8 @@ pub fn demo_stream(v: &Value) -> Result<crate::simulate::stream::Stream> {
     let o = SessionOptions::from_data(v)?;
     let s = stream_options(v, o.dip_deg);
     if o.profile == ProfileChoice::Handheld {
-        let rests = v.get("rests").and_then(Value::as_f64).map_or(crate::simulate::stream::HANDHELD_RESTS, |x| x.clamp(1.0, 1000.0) as usize);
+        let rests =
+            v.get("rests").and_then(Value::as_f64).map_or(crate::simulate::stream::HANDHELD_RESTS, |x| x.clamp(1.0, 1000.0) as usize);
         return crate::simulate::stream::handheld_stream(&s, rests);
     }
     let Some(list) = o.profile.orientations(o.dip_deg)? else {

@@ -33,6 +33,9 @@ for (const width of [390, 1280]) {
       await page.focus('#acq-source-demo');
       await page.keyboard.press('Space');
       await page.fill('#acq-seed', '4');
+      // no table to set wrong in hand-held mode: the demo's wrong-orientation field is hidden
+      assert.equal(await page.isVisible('#acq-seed'), true);
+      assert.equal(await page.isVisible('#acq-wrong'), false);
       await page.selectOption('#acq-speed', '10'); // a shot every ~0.45 s: each one rendered
       await page.evaluate(() => {
         window.__said = [];

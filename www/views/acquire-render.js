@@ -26,11 +26,13 @@ function nextText(snap, heard) {
 
 function verdictOf(snap) {
   const c = snap.calibration;
-  if (!c)
-    return {
-      cls: 'verdict',
-      text: `Not calibrated yet: ${snap.stations.length} station${snap.stations.length === 1 ? '' : 's'} taken; the calibration runs once they determine every parameter.`,
-    };
+  const taken = `${snap.stations.length} station${snap.stations.length === 1 ? '' : 's'} taken`;
+  if (!c && snap.handheld) {
+    // the core's own words for what the calibration waits for ("it runs from 18 stations on")
+    const why = snap.handheld.missing.find((m) => m.startsWith('a calibration: ')) ?? '';
+    return { cls: 'verdict', text: `Not calibrated yet: ${taken}; ${why.replace('a calibration: ', 'the calibration: ')}.` };
+  }
+  if (!c) return { cls: 'verdict', text: `Not calibrated yet: ${taken}; the calibration runs once they determine every parameter.` };
   return {
     cls: `verdict ${c.verdict}`,
     text: `${VERDICT[c.verdict] ?? c.verdict}: worst σ ${sig(c.worst_sigma, 3)} against the target ${sig(c.target, 3)}${snap.done ? ' (session done)' : ''}.`,

@@ -55,6 +55,14 @@ function fillForm(meta) {
     $('#acq-seed').value = String(meta.source.demo.seed);
     $('#acq-wrong').value = String(meta.source.demo.wrong_every ?? 0);
   }
+  showProfileFields();
+}
+
+/** A hand-held session sets no table, so the demo's wrong-orientation field is hidden. */
+function showProfileFields() {
+  const handheld = $('#acq-profile').value === 'handheld';
+  $('#acq-wrong').closest('.field').hidden = handheld;
+  $('#acq-wrong-hint').hidden = handheld;
 }
 
 function locked(view) {
@@ -249,6 +257,8 @@ function wireForm() {
       $('#acq-serial-fields').hidden = source() !== 'serial';
       $('#acq-demo-fields').hidden = source() !== 'demo';
     });
+  $('#acq-profile').addEventListener('change', showProfileFields);
+  showProfileFields();
   const why = serialSupport();
   const where =
     location.protocol === 'file:'
