@@ -161,19 +161,7 @@ impl Session {
             return;
         }
         let reads = read_orientation(&d.g, &d.h);
-        let station = Station {
-            index: self.stations.len(),
-            ai: reads.alpha_i_deg,
-            am: reads.alpha_m_deg,
-            ao: reads.alpha_o_deg,
-            count: d.count,
-            g: d.g,
-            h: d.h,
-            spread_g: d.spread_g,
-            spread_h: d.spread_h,
-            t_start: d.t_start,
-            t_end: d.t_end,
-        };
+        let station = Station::of_dwell(self.stations.len(), &reads, &d);
         self.stations.push(station.clone());
         out.push(Event::Station { station });
         self.recalibrate(out);

@@ -45,6 +45,25 @@ pub struct Station {
     pub t_end: f64,
 }
 
+impl Station {
+    /// The station a dwell makes, numbered `index`, at the orientation `at`.
+    fn of_dwell(index: usize, at: &Orientation, d: &acquire::Dwell) -> Station {
+        Station {
+            index,
+            ai: at.alpha_i_deg,
+            am: at.alpha_m_deg,
+            ao: at.alpha_o_deg,
+            count: d.count,
+            g: d.g,
+            h: d.h,
+            spread_g: d.spread_g,
+            spread_h: d.spread_h,
+            t_start: d.t_start,
+            t_end: d.t_end,
+        }
+    }
+}
+
 /// Table angles (degrees).
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 #[cfg_attr(feature = "ts", derive(ts_rs::TS), ts(export, optional_fields = nullable))]
@@ -197,19 +216,7 @@ impl Session {
             out.push(Event::WrongOrientation { expected: w.expected.into(), reads: w.reads.into(), message: w.message });
             return;
         }
-        let station = Station {
-            index: self.stations.len(),
-            ai: expected.alpha_i_deg,
-            am: expected.alpha_m_deg,
-            ao: expected.alpha_o_deg,
-            count: d.count,
-            g: d.g,
-            h: d.h,
-            spread_g: d.spread_g,
-            spread_h: d.spread_h,
-            t_start: d.t_start,
-            t_end: d.t_end,
-        };
+        let station = Station::of_dwell(self.stations.len(), &expected, &d);
         self.stations.push(station.clone());
         if let Some(p) = &mut self.plan {
             p.taken();
