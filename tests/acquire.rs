@@ -88,96 +88,31 @@ fn the_export_calibrates_to_the_live_result() {
     assert_eq!(serde_json::to_string(&again.magnetometer).unwrap(), serde_json::to_string(&from_file.magnetometer).unwrap());
 }
 
+#[path = "common/acquire_cli.rs"]
+mod acquire_cli;
+
 mod cli {
     use super::*;
-    use std::io::Write;
-    use std::process::{Command, Stdio};
+    use std::process::Command;
 
     fn dir(name: &str) -> std::path::PathBuf {
-        let d = std::env::temp_dir().join(format!("drillcal-acquire-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        d
+        acquire_cli::dir("acquire", name)
     }
 
     fn acquire(source: &[&str], session: &std::path::Path) -> Command {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_drillcal"));
-        c.arg("acquire").args(source).args(["--profile", "dual", "--dip", "73", "--session"]).arg(session);
-        c
+        acquire_cli::acquire("dual", source, session)
     }
 
-    /// `drillcal acquire --input -` with `bytes` on standard input → (stdout, session CSV, raw log).
+    /// The session through standard input, in `d` → (stdout, session CSV, raw log).
     fn through_stdin(bytes: &[u8], d: &std::path::Path) -> (String, String, Vec<u8>) {
-        let session = d.join("stdin.csv");
-        let mut child = acquire(&["--input", "-"], &session).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
-        let mut stdin = child.stdin.take().unwrap();
-        let data = bytes.to_vec();
-        // the session may end (its last station) before the stream: a broken pipe then is fine
-        let writer = std::thread::spawn(move || {
-            for c in data.chunks(700) {
-                if stdin.write_all(c).is_err() {
-                    break;
-                }
-            }
-        });
-        let out = child.wait_with_output().unwrap();
-        let _ = writer.join();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let raw = std::fs::read(d.join("stdin.csv.raw")).unwrap();
-        (String::from_utf8(out.stdout).unwrap(), std::fs::read_to_string(&session).unwrap(), raw)
+        let (out, csv) = acquire_cli::through_stdin("dual", bytes, &d.join("stdin.csv"));
+        (out, csv, std::fs::read(d.join("stdin.csv.raw")).unwrap())
     }
 
-    /// A pseudo-terminal pair: (master fd, the slave's path), the slave in raw mode.
-    fn pty() -> (libc::c_int, libc::c_int, String) {
-        let (mut master, mut slave) = (0, 0);
-        let mut name = [0 as libc::c_char; 128];
-        // SAFETY: openpty writes the two fds and the name (128 bytes is more than a pts path needs)
-        let r = unsafe { libc::openpty(&mut master, &mut slave, name.as_mut_ptr(), std::ptr::null(), std::ptr::null()) };
-        assert_eq!(r, 0, "openpty");
-        // SAFETY: flags of the two fds just opened: not inherited by the session's process,
-        // which must hold only its own open of the slave (else closing the master is no hang-up)
-        unsafe {
-            libc::fcntl(master, libc::F_SETFD, libc::FD_CLOEXEC);
-            libc::fcntl(slave, libc::F_SETFD, libc::FD_CLOEXEC);
-        }
-        // SAFETY: termios of an open fd, set raw (no echo, no line editing)
-        unsafe {
-            let mut t: libc::termios = std::mem::zeroed();
-            assert_eq!(libc::tcgetattr(slave, &mut t), 0);
-            libc::cfmakeraw(&mut t);
-            assert_eq!(libc::tcsetattr(slave, libc::TCSANOW, &t), 0);
-        }
-        // SAFETY: the name is NUL-terminated by openpty
-        let path = unsafe { std::ffi::CStr::from_ptr(name.as_ptr()) }.to_string_lossy().into_owned();
-        (master, slave, path)
-    }
-
-    /// `drillcal acquire --port /dev/pts/N` fed `bytes` through the pair's master.
+    /// The session through a pseudo-terminal pair, in `d` → (stdout, session CSV, raw log).
     fn through_pty(bytes: &[u8], d: &std::path::Path) -> (String, String, Vec<u8>) {
-        let (master, slave, path) = pty();
-        let session = d.join("pty.csv");
-        let child =
-            acquire(&["--port", &path, "--baud", "115200"], &session).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-        // let it open the port (the parent's slave fd keeps the terminal up meanwhile)
-        std::thread::sleep(std::time::Duration::from_millis(700));
-        // SAFETY: closing the fd this test opened
-        unsafe { libc::close(slave) };
-        for c in bytes.chunks(256) {
-            // SAFETY: writing a live buffer to the master fd this test opened
-            let n = unsafe { libc::write(master, c.as_ptr().cast(), c.len()) };
-            if n < 0 {
-                break; // the session ended and closed the port
-            }
-            assert_eq!(n as usize, c.len());
-        }
-        // let the session read what is queued, then hang up (a session already done has ended)
-        std::thread::sleep(std::time::Duration::from_millis(1500));
-        // SAFETY: closing the fd this test opened
-        unsafe { libc::close(master) };
-        let out = child.wait_with_output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let raw = std::fs::read(d.join("pty.csv.raw")).unwrap();
-        (String::from_utf8(out.stdout).unwrap(), std::fs::read_to_string(&session).unwrap(), raw)
+        let (out, csv) = acquire_cli::through_pty("dual", bytes, &d.join("pty.csv"));
+        (out, csv, std::fs::read(d.join("pty.csv.raw")).unwrap())
     }
 
     #[test]

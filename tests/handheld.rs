@@ -128,86 +128,23 @@ fn the_guidance_names_an_empty_cell_and_an_attitude() {
     assert!(s.snapshot().next.is_none(), "no table orientation is asked for");
 }
 
+#[path = "common/acquire_cli.rs"]
+mod acquire_cli;
+
 mod cli {
     use super::*;
-    use std::io::Write;
-    use std::process::{Command, Stdio};
+    use std::process::Command;
 
     fn dir(name: &str) -> std::path::PathBuf {
-        let d = std::env::temp_dir().join(format!("drillcal-handheld-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        d
+        acquire_cli::dir("handheld", name)
     }
 
-    fn acquire(source: &[&str], session: &std::path::Path) -> Command {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_drillcal"));
-        c.arg("acquire").args(source).args(["--profile", "handheld", "--dip", "73", "--session"]).arg(session);
-        c
-    }
-
-    /// `drillcal acquire --input -` with `bytes` on standard input → (stdout, session CSV).
     fn through_stdin(bytes: &[u8], session: &std::path::Path) -> (String, String) {
-        let mut child = acquire(&["--input", "-"], session).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
-        let mut stdin = child.stdin.take().unwrap();
-        let data = bytes.to_vec();
-        // the session ends (enough) before the stream: a broken pipe then is fine
-        let writer = std::thread::spawn(move || {
-            for c in data.chunks(700) {
-                if stdin.write_all(c).is_err() {
-                    break;
-                }
-            }
-        });
-        let out = child.wait_with_output().unwrap();
-        let _ = writer.join();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        (String::from_utf8(out.stdout).unwrap(), std::fs::read_to_string(session).unwrap())
+        acquire_cli::through_stdin("handheld", bytes, session)
     }
 
-    /// `drillcal acquire --port` on a pseudo-terminal pair made here, fed `bytes`.
     fn through_pty(bytes: &[u8], session: &std::path::Path) -> (String, String) {
-        let (mut master, mut slave) = (0, 0);
-        let mut name = [0 as libc::c_char; 128];
-        // SAFETY: openpty writes the two fds and the name (128 bytes is more than a pts path needs)
-        let r = unsafe { libc::openpty(&mut master, &mut slave, name.as_mut_ptr(), std::ptr::null(), std::ptr::null()) };
-        assert_eq!(r, 0, "openpty");
-        // SAFETY: the fds just opened are not inherited; the slave is set raw
-        unsafe {
-            libc::fcntl(master, libc::F_SETFD, libc::FD_CLOEXEC);
-            libc::fcntl(slave, libc::F_SETFD, libc::FD_CLOEXEC);
-            let mut t: libc::termios = std::mem::zeroed();
-            assert_eq!(libc::tcgetattr(slave, &mut t), 0);
-            libc::cfmakeraw(&mut t);
-            assert_eq!(libc::tcsetattr(slave, libc::TCSANOW, &t), 0);
-        }
-        // SAFETY: the name is NUL-terminated by openpty
-        let path = unsafe { std::ffi::CStr::from_ptr(name.as_ptr()) }.to_string_lossy().into_owned();
-        let mut child = acquire(&["--port", &path], session).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(700));
-        // SAFETY: closing the fd this test opened; the master made non-blocking (the session
-        // stops reading once it has enough, before the stream's end)
-        unsafe {
-            libc::close(slave);
-            libc::fcntl(master, libc::F_SETFL, libc::fcntl(master, libc::F_GETFL) | libc::O_NONBLOCK);
-        }
-        let mut rest = bytes;
-        while !rest.is_empty() && child.try_wait().unwrap().is_none() {
-            let c = &rest[..rest.len().min(256)];
-            // SAFETY: writing a live buffer to the master fd this test opened
-            let n = unsafe { libc::write(master, c.as_ptr().cast(), c.len()) };
-            if n > 0 {
-                rest = &rest[n as usize..];
-            } else {
-                std::thread::sleep(std::time::Duration::from_millis(5));
-            }
-        }
-        std::thread::sleep(std::time::Duration::from_millis(1500));
-        // SAFETY: closing the fd this test opened
-        unsafe { libc::close(master) };
-        let out = child.wait_with_output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        (String::from_utf8(out.stdout).unwrap(), std::fs::read_to_string(session).unwrap())
+        acquire_cli::through_pty("handheld", bytes, session)
     }
 
     #[test]
