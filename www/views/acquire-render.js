@@ -30,9 +30,16 @@ function verdictOf(snap) {
   if (!c && snap.handheld) {
     // the core's own words for what the calibration waits for ("it runs from 18 stations on")
     const why = snap.handheld.missing.find((m) => m.startsWith('a calibration: ')) ?? '';
-    return { cls: 'verdict', text: `Not calibrated yet: ${taken}; ${why.replace('a calibration: ', 'the calibration: ')}.` };
+    return {
+      cls: 'verdict',
+      text: `Not calibrated yet: ${taken}; ${why.replace('a calibration: ', 'the calibration: ')}.`,
+    };
   }
-  if (!c) return { cls: 'verdict', text: `Not calibrated yet: ${taken}; the calibration runs once they determine every parameter.` };
+  if (!c)
+    return {
+      cls: 'verdict',
+      text: `Not calibrated yet: ${taken}; the calibration runs once they determine every parameter.`,
+    };
   return {
     cls: `verdict ${c.verdict}`,
     text: `${VERDICT[c.verdict] ?? c.verdict}: worst σ ${sig(c.worst_sigma, 3)} against the target ${sig(c.target, 3)}${snap.done ? ' (session done)' : ''}.`,
