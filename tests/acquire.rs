@@ -154,12 +154,39 @@ mod cli {
                 worst = worst.max(r[t]["std_err"][name].as_f64().unwrap());
             }
         }
-        // serde_json reads a float to within one unit in the last place (no float_roundtrip)
-        let same = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * b.abs();
+        // exactly: the JSON's floats read back to the f64 written (serde_json's float_roundtrip)
+        let same = |a: f64, b: f64| a == b;
         assert!(same(worst, live.worst_sigma), "calibrate {worst} and the live calibration {}", live.worst_sigma);
         assert!(same(r["accelerometer"]["residual_rms"].as_f64().unwrap(), live.residual_rms_g));
         assert!(same(r["magnetometer"]["residual_rms"].as_f64().unwrap(), live.residual_rms_h));
         assert_eq!(r["excluded_rows"].as_array().map_or(0, Vec::len), live.flagged.len());
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn adaptive_mode_takes_its_candidates_and_target_from_the_command_line() {
+        let d = dir("adaptive-flags");
+        let run = |extra: &[&str]| {
+            let mut c = acquire_cli::acquire("adaptive", &["--input", "-"], &d.join("s.csv"));
+            let out = c.args(extra).stdin(std::process::Stdio::null()).output().unwrap();
+            (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr))
+        };
+        let list = d.join("candidates.csv");
+        std::fs::write(&list, "ai,am,ao\n0,90,0\n90,90,0\n0,0,0\n").unwrap();
+        let list = list.to_string_lossy().into_owned();
+        for ok in [&["--candidates", "grid15", "--target", "1e-4"][..], &["--candidates", "profiles"], &["--candidates", &list]] {
+            let (success, out) = run(ok);
+            assert!(success && out.contains("done: the stream ended"), "{ok:?}: {out}");
+        }
+        for (bad, says) in [
+            (&["--target", "-1"][..], "--target"),
+            (&["--target", "0"], "--target"),
+            (&["--candidates", "grid5"], "--candidates"),
+            (&["--candidates", "missing.csv"], "--candidates missing.csv"),
+        ] {
+            let (success, out) = run(bad);
+            assert!(!success && out.contains(says), "{bad:?}: {out}");
+        }
         let _ = std::fs::remove_dir_all(&d);
     }
 

@@ -188,8 +188,8 @@ mod cli {
                 worst = worst.max(r[t]["std_err"][name].as_f64().unwrap());
             }
         }
-        // serde_json reads a float to within one unit in the last place (no float_roundtrip)
-        assert!((worst - live.worst_sigma).abs() <= 4.0 * f64::EPSILON * worst, "{worst} against {}", live.worst_sigma);
+        // exactly: the JSON's floats read back to the f64 written (serde_json's float_roundtrip)
+        assert_eq!(worst, live.worst_sigma);
         assert!(r["steps_run"].to_string().to_lowercase().contains("relative"), "{}", r["steps_run"]);
         let _ = std::fs::remove_dir_all(&d);
     }

@@ -52,6 +52,26 @@ pub struct Args {
     /// Earth-field modulus H in the units of the stream (1 = normalized)
     #[arg(long, default_value_t = 1.0)]
     h: f64,
+    /// Adaptive mode's candidate orientations: the three profiles' (profiles), a 15° grid of the table (grid15), or a lab's list (a CSV with ai, am, ao columns)
+    #[arg(long, value_name = "profiles|grid15|LIST.csv", default_value = "profiles")]
+    candidates: String,
+    /// Adaptive mode stops when every sensor-frame σ is at or below this (the stream's units) [default: the dual profile's worst σ at the module's noise]
+    #[arg(long, value_name = "SIGMA", allow_hyphen_values = true)]
+    target: Option<f64>,
+}
+
+/// The candidates of `--candidates`: a name, or a list file.
+fn candidates(c: &str) -> Result<drillcal::design::adaptive::Candidates, String> {
+    match SessionOptions::candidates_named(c) {
+        Ok(c) => Ok(c),
+        Err(e) if c.ends_with(".csv") || std::path::Path::new(c).is_file() => {
+            let text = std::fs::read_to_string(c).map_err(|x| format!("--candidates {c}: {x} ({e})"))?;
+            drillcal::acquire::read_list(&text)
+                .map(drillcal::design::adaptive::Candidates::List)
+                .map_err(|x| format!("--candidates {c}: {x}"))
+        }
+        Err(e) => Err(format!("--candidates: {e}")),
+    }
 }
 
 /// The profile choice of `--profile`: a name, or a list file.
@@ -149,6 +169,8 @@ pub fn run(a: Args) -> Result<(), String> {
     o.acquire.window_s = a.window;
     o.acquire.noise_g = a.noise_g;
     o.acquire.rate_hz = a.rate;
+    o.candidates = candidates(&a.candidates)?;
+    o.set_target(a.target).map_err(|x| format!("--target: {x}"))?;
     let total = o.profile.orientations(o.dip_deg).ok().flatten().map(|l| l.len());
     let mut session = Session::new(o).map_err(|x| x.to_string())?;
     let raw_path = format!("{}.raw", a.session);

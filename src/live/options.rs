@@ -132,16 +132,30 @@ impl SessionOptions {
         o.acquire.framing = Framing { columns: text("columns"), prefix: text("prefix") };
         o.acquire.window_s = num("window_s").unwrap_or(2.0);
         o.acquire.noise_g = num("noise_g");
-        o.candidates = match text("candidates").as_deref().map(str::trim) {
-            None | Some("profiles") => Candidates::Profiles,
-            Some("grid15") => Candidates::Grid15,
-            Some(other) => return Err(Error::input(Parameter::Profile, format!("candidates must be profiles or grid15, got {other:?}"))),
-        };
-        o.target = num("target");
-        if let Some(t) = o.target.filter(|t| !(t.is_finite() && *t > 0.0)) {
+        if let Some(c) = text("candidates") {
+            o.candidates = Self::candidates_named(&c)?;
+        }
+        o.set_target(num("target"))?;
+        Ok(o)
+    }
+
+    /// Adaptive mode's candidates by name: `profiles` or `grid15` (a lab's list is
+    /// [`Candidates::List`]).
+    pub fn candidates_named(name: &str) -> Result<Candidates> {
+        match name.trim() {
+            "profiles" => Ok(Candidates::Profiles),
+            "grid15" => Ok(Candidates::Grid15),
+            other => Err(Error::input(Parameter::Profile, format!("candidates must be profiles or grid15, got {other:?}"))),
+        }
+    }
+
+    /// The worst σ to reach (`None`: the dual profile's); refused unless finite and > 0.
+    pub fn set_target(&mut self, target: Option<f64>) -> Result<()> {
+        if let Some(t) = target.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(Error::input(Parameter::Profile, format!("the target must be a finite number > 0, got {t}")));
         }
-        Ok(o)
+        self.target = target;
+        Ok(())
     }
 }
 

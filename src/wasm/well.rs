@@ -132,6 +132,9 @@ pub fn well_side_by_side(survey_in: JsValue, cal: JsValue, previous: JsValue, op
         correction: Option<String>,
         /// For `msa`: the Check view's apply report (its MSA run).
         msa_report: Option<serde_json::Value>,
+        /// The calibration file's name, where `cal` is a file's text: the module model's
+        /// `origin` (its name and the SHA-256 of that text), as `drillcal errormodel` writes it.
+        calibration_file: Option<String>,
     }
     #[derive(Serialize)]
     struct Model {
@@ -175,7 +178,7 @@ pub fn well_side_by_side(survey_in: JsValue, cal: JsValue, previous: JsValue, op
         };
         Some((c, p))
     };
-    let (generic, module) = match o.reference {
+    let (generic, mut module) = match o.reference {
         Some(reference) => match &calibrations {
             Some((c, p)) => {
                 let (m, g) = family::module_model(c, p.as_ref(), &o.units, reference, correction, msa.as_ref()).map_err(err)?;
@@ -197,6 +200,9 @@ pub fn well_side_by_side(survey_in: JsValue, cal: JsValue, previous: JsValue, op
             (generic, module)
         }
     };
+    if let (Some(m), Some(name), Some(text)) = (module.as_mut(), &o.calibration_file, cal.as_string()) {
+        m.origin = Some(crate::field::well::iscwsa_json::file_origin(name, text.as_bytes()));
+    }
     let both = crate::field::well::plan::side_by_side_with(&s, &generic, module.as_ref(), o.sigma.unwrap_or(2.0), o.ellipses.unwrap_or(8))
         .map_err(err)?;
     // a model IPM cannot carry (a term without an IPM formula) has no IPM text: the reason instead

@@ -7,7 +7,8 @@
 // fields, and with them gives the core's figures for those stations. The reference model
 // and the correction give the module's model of that OWSG family beside the generic one;
 // the ratio is the core's, named, and not a pass when worse; the charts leave no empty
-// column at 1280 px; a loaded file replaces the paste box's text.
+// column at 1280 px; a loaded file replaces the paste box's text; a loaded calibration
+// file is the module model's origin (its name and the SHA-256 of its text).
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
 import { callCore, canvasStats, screenshotPath, startPage, stopPage } from './helpers.mjs';
@@ -278,6 +279,30 @@ describe('Well panel', () => {
       JSON.stringify(ms.module_model.notes),
     );
     assert.ok((await page.textContent('#well-ratio')).includes(ms.ratio.text));
+    assert.deepEqual(problems, []);
+  });
+
+  it('names a loaded calibration file, and the SHA-256 of its text, as the module model’s origin', async () => {
+    const ex = await core('checkExample', 1);
+    const text = typeof ex.calibration === 'string' ? ex.calibration : JSON.stringify(ex.calibration);
+    await page.click('#tab-check');
+    await page.setInputFiles('#chk-cal-file', {
+      name: 'module-7.json',
+      mimeType: 'application/json',
+      buffer: Buffer.from(text),
+    });
+    await page.waitForFunction(() => /module-7\.json/.test(document.querySelector('#chk-cal-info').textContent), null, {
+      timeout: 30000,
+    });
+    await page.click('#tab-well');
+    await page.selectOption('#well-reference', '');
+    await page.check('#well-model-module');
+    await page.waitForFunction(() => /^This module/.test(document.querySelector('#well-ratio').textContent), null, {
+      timeout: 30000,
+    });
+    const json = JSON.parse((await read('#well-model-json')).text);
+    const { createHash } = await import('node:crypto');
+    assert.deepEqual(json.origin, { file: 'module-7.json', sha256: createHash('sha256').update(text).digest('hex') });
     assert.deepEqual(problems, []);
   });
 });

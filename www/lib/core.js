@@ -59,7 +59,8 @@ import * as wasm from '../pkg/drillcal.js';
  * @typedef {{json: object, ipm: string | null, ipm_error?: string | null}} ModelText
  * @typedef {ModelText & {notes: string[], bench_only: boolean}} ModelWithNotes
  * wasm: the Well panel's options and result.
- * @typedef {{header?: Input<HeaderOptions>, sigma?: number, ellipses?: number, units?: Input<UnitOptions>, generic?: string}} WellOptions
+ * @typedef {{header?: Input<HeaderOptions>, sigma?: number, ellipses?: number, units?: Input<UnitOptions>, generic?: string,
+ *   reference?: string, correction?: string, msa_report?: unknown, calibration_file?: string}} WellOptions
  * @typedef {SideBySide & {generic_model: ModelWithNotes, module_model: ModelWithNotes | null, survey_notes: string[]}} WellResult
  * wasm: `applyCsv` adds the core's stations for the Well tab (`survey`), or why there are none.
  * @typedef {ApplyReport & {csv?: string, survey?: AppliedSurvey, survey_error?: string}} AppliedResult

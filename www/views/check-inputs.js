@@ -26,7 +26,7 @@ const EXAMPLE_SEED = 1;
 
 async function readJson(file, what) {
   try {
-    return { calibration: await file.text(), name: file.name };
+    return { calibration: await file.text(), name: file.name, file: file.name };
   } catch (err) {
     error(`${what}: cannot read ${file.name}: ${err.message}`);
     return null;

@@ -85,6 +85,8 @@ function compute(view) {
       reference: $('#well-reference').value || undefined,
       correction: $('#well-correction').value,
       msa_report: $('#well-correction').value === 'msa' ? (view.survey.report ?? undefined) : undefined,
+      // a loaded file's name: the module model's origin names it and hashes its text
+      calibration_file: cal?.file,
     };
     const survey = view.survey.stations ?? view.survey.text;
     r = view.core.wasm.wellSideBySide(survey, cal?.calibration ?? null, cal?.previous ?? null, options);

@@ -192,7 +192,30 @@ pub fn read(text: &str) -> Result<ErrorModel> {
     }
     let mut m = ErrorModel::of_terms(meta, terms, false, vec![])?;
     super::iscwsa_json::restore(&v, &mut m)?;
+    // last: what is wrong in the content is said before that it was changed
+    check_identity(&v)?;
     Ok(m)
+}
+
+/// A model's `hash_value`, where it has one, against its content (ISCWSA's rule,
+/// [`super::canonical::content_hash`]): a model changed after it was hashed is not the
+/// model its identity names, and is refused rather than used under that name.
+fn check_identity(v: &Value) -> Result<()> {
+    let bad = |m: String| Error::input(Parameter::Model, m);
+    let Some(stated) = v.get("hash_value").filter(|h| !h.is_null()) else { return Ok(()) };
+    let stated = stated.as_str().ok_or_else(|| bad(format!("hash_value: must be a text (hex SHA-256), got {stated}")))?;
+    match v.get("hash_function").and_then(Value::as_str) {
+        Some(f) if f.eq_ignore_ascii_case("SHA256") => {}
+        Some(f) => return Err(bad(format!("hash_function: {f:?} is not one drillcal checks (it checks SHA256)"))),
+        None => return Err(bad("hash_value without hash_function: say \"SHA256\" or remove hash_value".into())),
+    }
+    let content = super::canonical::content_hash(v);
+    if !stated.eq_ignore_ascii_case(&content) {
+        return Err(bad(format!(
+            "hash_value: the file says {stated}, its content hashes to {content}: the model was changed after it was hashed; restore it, or remove hash_value to use it as a model of your own"
+        )));
+    }
+    Ok(())
 }
 
 /// The parameters the engine fixes: XCL tortuosity 1°/100 ft and the misalignment's 10 m
@@ -291,5 +314,27 @@ mod tests {
         // a gyro term of the library: its capability is refused, not skipped
         let e = swap("\"term\": \"DRFR\"", "\"term\": \"GXY-B1R\"");
         assert!(e.contains("GXY-B1R") && e.contains("gyro_modes"), "{e}");
+    }
+
+    #[test]
+    fn a_model_changed_after_it_was_hashed_is_refused_and_one_without_a_hash_is_read() {
+        let base = OWSG[0].1;
+        assert!(read(base).is_ok());
+        let changed = base.replacen("\"magnitude\": 0.35", "\"magnitude\": 0.36", 1);
+        let e = read(&changed).expect_err("changed").to_string();
+        assert!(e.contains("hash_value") && e.contains("changed after it was hashed"), "{e}");
+        // the same change without the stated hash: a model of the user's own
+        let mut v: Value = serde_json::from_str(&changed).expect("json");
+        v.as_object_mut().expect("object").remove("hash_value");
+        let m = read(&v.to_string()).expect("without a hash");
+        assert_eq!(m.terms.iter().find(|t| t.code == "DRFR").map(|t| t.magnitude), Some(0.36));
+        // the hash in capitals is the same hash; another function is named
+        let mut v: Value = serde_json::from_str(base).expect("json");
+        let upper = v["hash_value"].as_str().expect("hash").to_uppercase();
+        v["hash_value"] = upper.into();
+        assert!(read(&v.to_string()).is_ok());
+        v["hash_function"] = "MD5".into();
+        let e = read(&v.to_string()).expect_err("md5").to_string();
+        assert!(e.contains("hash_function") && e.contains("MD5"), "{e}");
     }
 }
