@@ -23,14 +23,11 @@ fn dual_stream() -> Stream {
 
 /// The session of `bytes` pushed in chunks of `chunk` bytes.
 fn session_of(bytes: &[u8], chunk: usize) -> (Session, Vec<Event>) {
-    let mut s = Session::new(SessionOptions::new(ProfileChoice::Dual, DIP)).unwrap();
-    let mut events = vec![];
-    for c in bytes.chunks(chunk) {
-        events.extend(s.push(c, None));
-    }
-    events.extend(s.finish());
-    (s, events)
+    live_session::pushed(ProfileChoice::Dual, DIP, bytes, chunk)
 }
+
+#[path = "common/live_session.rs"]
+mod live_session;
 
 #[test]
 fn the_dual_profile_stream_gives_its_24_stations_near_the_truth() {

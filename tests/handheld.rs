@@ -19,14 +19,11 @@ fn shots(seed: u64) -> Stream {
 }
 
 fn session_of(bytes: &[u8], chunk: usize) -> (Session, Vec<Event>) {
-    let mut s = Session::new(SessionOptions::new(ProfileChoice::Handheld, DIP)).unwrap();
-    let mut events = vec![];
-    for c in bytes.chunks(chunk) {
-        events.extend(s.push(c, None));
-    }
-    events.extend(s.finish());
-    (s, events)
+    live_session::pushed(ProfileChoice::Handheld, DIP, bytes, chunk)
 }
+
+#[path = "common/live_session.rs"]
+mod live_session;
 
 /// The largest |estimate − truth| / σ over the nine sensor-frame parameters of a triad.
 fn worst_z(t: &drillcal::calibrate::TriadReport, truth: &TriadTruth) -> f64 {

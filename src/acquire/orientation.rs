@@ -3,8 +3,7 @@
 //! the field's direction about the vertical), and the check against the orientation the
 //! profile expects next (docs/MODEL.md §10.2).
 
-use crate::base::geometry::Orientation;
-use nalgebra::Vector3;
+use crate::base::geometry::{angle_deg, unit, Orientation};
 
 /// The largest angle (degrees) between a dwell's g (or h) direction and the one the
 /// expected orientation gives: room for an uncalibrated module's errors (a few degrees of
@@ -25,15 +24,6 @@ pub struct WrongOrientation {
     pub reads: Orientation,
     /// "expected ai 45 am 90 ao 0; the module reads about ai 45 am 0".
     pub message: String,
-}
-
-fn unit(v: &[f64; 3]) -> Vector3<f64> {
-    let v = Vector3::from(*v);
-    v / v.norm().max(1e-300)
-}
-
-fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    a.dot(b).clamp(-1.0, 1.0).acos().to_degrees()
 }
 
 /// The table angles of raw means `g`, `h` (any dip): α_M = acos g_z, α_I = the

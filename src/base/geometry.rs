@@ -111,6 +111,17 @@ pub fn azimuth(g: &Vector3<f64>, h: &Vector3<f64>) -> Option<f64> {
     Some(modulo(e.z.atan2(n.z), std::f64::consts::TAU))
 }
 
+/// The direction of a reading (a zero vector stays zero).
+pub fn unit(v: &[f64; 3]) -> Vector3<f64> {
+    let v = Vector3::from(*v);
+    v / v.norm().max(1e-300)
+}
+
+/// The angle between two unit vectors (degrees).
+pub fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    a.dot(b).clamp(-1.0, 1.0).acos().to_degrees()
+}
+
 /// Wraps an angle in degrees to [−period/2, period/2).
 pub fn wrap_deg(x: f64, period: f64) -> f64 {
     modulo(x + period / 2.0, period) - period / 2.0

@@ -11,7 +11,7 @@
 
 use super::{coverage, Angles, Event, Session, Station};
 use crate::acquire::{read_orientation, Dwell};
-use crate::base::geometry::Orientation;
+use crate::base::geometry::{angle_deg, unit, Orientation};
 use crate::design::adaptive::{propose, AdaptiveOptions, Candidates};
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -60,15 +60,6 @@ pub struct Handheld {
     /// The attitude suggested: roll α_I, nose α_M from straight down, heading α_O (degrees).
     pub suggest: Option<Angles>,
     pub enough: bool,
-}
-
-fn unit(v: &[f64; 3]) -> Vector3<f64> {
-    let v = Vector3::from(*v);
-    v / v.norm().max(1e-300)
-}
-
-fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    a.dot(b).clamp(-1.0, 1.0).acos().to_degrees()
 }
 
 /// The roll sector of a g direction (`None` near vertical).
